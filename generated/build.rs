@@ -20,18 +20,12 @@ fn main() {
         }
     };
     let builder = symdyn_codegen::Builder::new()
-        .runtime("crate")
+        .runtime("::symdyn_runtime")
         .source_base(&manifest)
         .out_dir(&out);
-    // Without the `robots` feature only the runtime (the `Robot` trait and helpers) is built,
-    // for downstream crates that generate their own arms.
-    let builder = if std::env::var_os("CARGO_FEATURE_ROBOTS").is_some() {
-        match builder.robot_dir(&robots) {
-            Ok(b) => b,
-            Err(e) => return report(&e),
-        }
-    } else {
-        builder
+    let builder = match builder.robot_dir(&robots) {
+        Ok(b) => b,
+        Err(e) => return report(&e),
     };
     if let Err(e) = builder.generate() {
         report(&e);

@@ -1,5 +1,5 @@
 //! 1. Generates `robots/planar_two_link.toml` into OUT_DIR through the downstream `Builder`
-//!    flow (runtime `::symdyn_generated`), so the tests can `include!` and call the compiled
+//!    flow (runtime `::symdyn_runtime`), so the tests can `include!` and call the compiled
 //!    functions (`symdyn_tests::planar`).
 //! 2. Writes `OUT_DIR/for_each_robot.rs`: a macro `for_each_robot!(m)` that expands to
 //!    `m!(module, Type, DOF);` for every robot file in `generated/robots/`, so the typed
@@ -12,7 +12,7 @@ fn main() {
     let manifest = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").expect("run by cargo"));
     let out = PathBuf::from(std::env::var_os("OUT_DIR").expect("run by cargo"));
     let result = symdyn_codegen::Builder::new()
-        .runtime("::symdyn_generated")
+        .runtime("::symdyn_runtime")
         .source_base(&manifest)
         .robot(manifest.join("robots/planar_two_link.toml"))
         .generate();

@@ -2,8 +2,8 @@
 
 use std::time::{Duration, Instant};
 
-use symdyn_codegen::numeric::{self, Workspace};
 use symdyn_generated::Function;
+use symdyn_model::numeric::{self, Workspace};
 
 use crate::CliError;
 use crate::source::select;

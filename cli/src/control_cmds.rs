@@ -10,14 +10,14 @@ mod plot;
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use symdyn_controller::experiments::{
-    self, CaseResult, NO_PREDICTOR_GAIN, PREDICTOR_GAIN, Reproduction, TASK_DURATION,
-};
 use symdyn_controller::sim::Noise;
-use symdyn_controller::trajectory::baxter_pick_and_place;
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, InitialInput, Sample, Scheme, SimConfig, simulate,
 };
+use symdyn_experiments::paper::{
+    self as experiments, CaseResult, NO_PREDICTOR_GAIN, PREDICTOR_GAIN, Reproduction, TASK_DURATION,
+};
+use symdyn_experiments::task::baxter_pick_and_place;
 use symdyn_generated::Robot;
 
 use output::StagedDir;
@@ -818,16 +818,16 @@ pub fn sweep_cmd<R: Robot<7>>(robot: &R, args: &SweepArgs) -> Result<(), Control
 
 /// The `control_step` entry of `symdyn bench`: mean time of one control step (D = 1 s, N = 100,
 /// RK4 at Ts) in ns, with the generated `robot` and with the numeric reference on `model`
-/// (the same robot's [`Model`](symdyn_codegen::model::Model)), as `(generated_ns, numeric_ns)`.
+/// (the same robot's [`Model`](symdyn_model::Model)), as `(generated_ns, numeric_ns)`.
 #[allow(dead_code)] // until `symdyn bench` reports a `control_step` entry
 pub fn control_step_ns<R: Robot<7>>(
     robot: &R,
-    model: &symdyn_codegen::model::Model,
+    model: &symdyn_model::Model,
     iters: usize,
 ) -> Result<(f64, f64), ControlCmdError> {
     let numeric = symdyn_controller::numeric::NumericRobot::<7>::new(model.clone())?;
-    let generated = symdyn_controller::bench::bench_baxter_control_step_ns(robot, iters);
-    let numeric = symdyn_controller::bench::bench_baxter_control_step_ns(&numeric, iters);
+    let generated = symdyn_experiments::bench::bench_baxter_control_step_ns(robot, iters);
+    let numeric = symdyn_experiments::bench::bench_baxter_control_step_ns(&numeric, iters);
     Ok((generated, numeric))
 }
 

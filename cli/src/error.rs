@@ -7,7 +7,7 @@ use std::path::PathBuf;
 pub enum CliError {
     /// A robot description was rejected.
     #[error(transparent)]
-    Model(#[from] symdyn_codegen::model::ModelError),
+    Model(#[from] symdyn_model::ModelError),
     /// Generation failed.
     #[error(transparent)]
     Generate(#[from] symdyn_codegen::GenerateError),

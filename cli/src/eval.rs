@@ -4,8 +4,8 @@ use std::path::Path;
 
 use serde_json::{Map, Value, json};
 use symdyn_codegen::dynamics::{Expansion, expand};
-use symdyn_codegen::model::Model;
-use symdyn_codegen::numeric;
+use symdyn_model::Model;
+use symdyn_model::numeric;
 
 use crate::CliError;
 use crate::source::select;

@@ -2,8 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
-use symdyn_codegen::model::{Model, load_robot_file};
 use symdyn_generated::AnyRobot;
+use symdyn_model::{Model, load_robot_file};
 
 use crate::CliError;
 

@@ -12,7 +12,7 @@ fn root() -> PathBuf {
 }
 
 fn fixture() -> PathBuf {
-    root().join("codegen/tests/fixtures/baxter_left_examples.json")
+    root().join("tests/support/fixtures/baxter_left_examples.json")
 }
 
 fn symdyn(args: &[&str]) -> Output {
@@ -276,8 +276,7 @@ fn stats_prints_op_counts() {
     let out = stdout(&o);
     assert!(out.contains("dof          7"), "{out}");
     let model =
-        symdyn_codegen::model::load_robot_file(&root().join("generated/robots/baxter_left.toml"))
-            .unwrap();
+        symdyn_model::load_robot_file(&root().join("generated/robots/baxter_left.toml")).unwrap();
     let g = symdyn_codegen::generate(&model, &Default::default()).unwrap();
     for f in [
         "mass_matrix",

@@ -8,7 +8,7 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use symdyn_codegen::emit::EmitOptions;
-use symdyn_codegen::model::parse_robot_str;
+use symdyn_model::parse_robot_str;
 
 /// A robot file for an n-joint chain: twists alternate ±π/2 like an anthropomorphic arm,
 /// with every fourth joint prismatic-free revolute, and link figures that vary with i so

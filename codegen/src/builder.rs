@@ -51,7 +51,7 @@ pub enum BuildError {
 ///     Ok(())
 /// }
 /// // src/lib.rs: include!(concat!(env!("OUT_DIR"), "/robots.rs"));
-/// // then my_arm::mass_matrix(&q), my_arm::MyArm as symdyn_generated::Robot<N>, ROBOTS, ...
+/// // then my_arm::mass_matrix(&q), my_arm::MyArm as symdyn_runtime::Robot<N>, ROBOTS, ...
 /// ```
 ///
 /// Every robot becomes `<out>/<name>.rs`; `<out>/robots.rs` declares `pub mod <name>` for each
@@ -107,7 +107,7 @@ impl Builder {
         self
     }
 
-    /// Path of the runtime crate in generated code (default `::symdyn_generated`).
+    /// Path of the runtime crate in generated code (default `::symdyn_runtime`).
     pub fn runtime(mut self, path: &str) -> Builder {
         self.runtime = Some(path.to_string());
         self

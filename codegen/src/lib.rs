@@ -6,19 +6,19 @@
 //! G(q), the inverse mass matrix M⁻¹(q) through an unrolled LDLᵀ factorization, the bias vector
 //! C q̇ + G and forward dynamics.
 //!
-//! The pipeline is parse → validate → [`model::Model`] → symbolic expansion ([`expr`],
-//! [`dynamics`]) → Rust emission ([`emit`]). [`generate`] is the pure entry point that build
-//! scripts and the `symdyn generate` command share; [`Builder`] wraps it for a downstream
-//! crate's `build.rs`.
+//! The pipeline is a validated [`model::Model`] (crate `symdyn-model`, re-exported as
+//! [`model`]) → symbolic expansion ([`expr`], [`dynamics`]) → Rust emission ([`emit`]).
+//! [`generate`] is the pure entry point that build scripts and the `symdyn generate` command
+//! share; [`Builder`] wraps it for a downstream crate's `build.rs`.
 //!
-//! [`numeric`] is an independent recursive Newton–Euler implementation on the same model, used
-//! to cross-check the generated code.
+//! The numeric reference that the generated code is held to lives in `symdyn-model`
+//! (`symdyn_model::numeric`) and shares nothing with this crate but the model.
 
 pub mod dynamics;
 pub mod emit;
 pub mod expr;
-pub mod model;
-pub mod numeric;
+/// The robot model this generator expands (the `symdyn-model` crate).
+pub use symdyn_model as model;
 
 mod builder;
 mod generate;

@@ -1,7 +1,7 @@
 //! The sampled controller: measurement in, saturated torque out, one call per sample, no heap
 //! allocation after construction.
 
-use symdyn_generated::Robot;
+use symdyn_runtime::Robot;
 
 use crate::delay::delay_samples;
 use crate::history::RingBuffer;

@@ -1,6 +1,6 @@
 //! The error coordinates and the feedback-linearizing law κ of the paper (Eqs. 4, 5, 15, 16, 26).
 
-use symdyn_generated::Robot;
+use symdyn_runtime::Robot;
 
 use crate::linalg::mat_vec;
 use crate::{DesiredState, Gains};
@@ -194,7 +194,7 @@ impl<const N: usize> TrackingLaw<N> {
 /// Clamps each torque to `±effort` of its joint; returns whether any was clamped.
 pub fn saturate<const N: usize>(
     tau: &mut [f64; N],
-    limits: &[symdyn_generated::JointLimits; N],
+    limits: &[symdyn_runtime::JointLimits; N],
 ) -> bool {
     let mut clamped = false;
     for i in 0..N {

@@ -5,8 +5,7 @@
 //! *Time delay control of a high-DOF robot manipulator through feedback linearization based
 //! predictor* (sections 3 and 4).
 //!
-//! * [`trajectory`]: desired joint trajectories (quintic segments through waypoints), including
-//!   the 6 s pick-and-place task for Baxter's left arm.
+//! * [`trajectory`]: desired joint trajectories (quintic segments through waypoints).
 //! * [`gains`], [`law`]: the error coordinates `e₁ = q_des − q`, `e₂ = ė₁ + αe₁` and the law
 //!   `κ(E) = M(h + (β + α)e₂)` that makes `ė₂ = −βe₂`.
 //! * [`history`], [`predictor`], [`controller`]: the ring buffer of applied torques, the two
@@ -15,20 +14,17 @@
 //! * [`plant`], [`sim`]: the delayed plant (RK4, zero-order hold, model and delay mismatch,
 //!   measurement noise) and the closed-loop simulator.
 //! * [`margin`]: the delay margin of the linearized loop without a predictor.
-//! * [`experiments`]: the paper's cases, delay sweeps, robustness and scheme comparisons.
 //! * [`test_arms`]: hand-written arms with closed-form dynamics for tests and benchmarks.
 //!
-//! Everything is generic over [`symdyn_generated::Robot`], so the same code drives the generated
+//! Everything is generic over [`symdyn_runtime::Robot`], so the same code drives the generated
 //! Baxter dynamics, a numeric reference or a test arm.
 #![warn(missing_docs)]
 // Fixed-size numerical kernels index several arrays with one joint index.
 #![allow(clippy::needless_range_loop)]
 
-pub mod bench;
 pub mod controller;
 pub mod delay;
 pub mod error;
-pub mod experiments;
 pub mod gains;
 pub mod history;
 pub mod law;

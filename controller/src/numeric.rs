@@ -1,11 +1,11 @@
-//! [`NumericRobot`]: the numeric reference dynamics of `symdyn_codegen::numeric` (RNEA, CRBA,
+//! [`NumericRobot`]: the numeric reference dynamics of `symdyn_model::numeric` (RNEA, CRBA,
 //! Cholesky) behind the [`Robot`] trait, to compare the controller's cost with generated code.
 
 use std::sync::Mutex;
 
-use symdyn_codegen::model::Model;
-use symdyn_codegen::numeric::{self, Workspace};
-use symdyn_generated::{Dynamics, JointLimits, Robot};
+use symdyn_model::Model;
+use symdyn_model::numeric::{self, Workspace};
+use symdyn_runtime::{Dynamics, JointLimits, Robot};
 
 use crate::ControlError;
 

@@ -1,7 +1,7 @@
 //! The plant side: RK4 integration of `M q̈ + C q̇ + G = τ` and [`Robot`] wrappers for model
 //! mismatch ([`Scaled`]) and ideal gravity compensation ([`GravityCompensated`]).
 
-use symdyn_generated::{Dynamics, JointLimits, Robot};
+use symdyn_runtime::{Dynamics, JointLimits, Robot};
 
 /// One classical RK4 step of the joint state under a torque held constant over `h`.
 #[inline]

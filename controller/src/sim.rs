@@ -1,7 +1,7 @@
 //! Closed-loop simulation: the sampled [`Controller`] at Ts driving a plant integrated by RK4 at
 //! `Ts / plant_substeps` (≥ 1 kHz by default) through a zero-order hold and an input delay.
 
-use symdyn_generated::Robot;
+use symdyn_runtime::Robot;
 
 use crate::delay::delay_samples;
 use crate::linalg::max_abs;

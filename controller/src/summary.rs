@@ -1,7 +1,7 @@
 //! Figures of merit of a simulated run.
 
 use serde::Serialize;
-use symdyn_generated::JointLimits;
+use symdyn_runtime::JointLimits;
 
 use crate::ControllerConfig;
 use crate::linalg::max_abs;

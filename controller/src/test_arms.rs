@@ -1,7 +1,7 @@
 //! Hand-written arms with closed-form dynamics, for tests and benchmarks: a 1-DOF pendulum and a
 //! 2-link planar arm in a vertical plane.
 
-use symdyn_generated::{Dynamics, JointLimits, Robot};
+use symdyn_runtime::{Dynamics, JointLimits, Robot};
 
 const WIDE: JointLimits = JointLimits {
     lower: -10.0,

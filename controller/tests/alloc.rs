@@ -73,9 +73,16 @@ fn control_step_does_not_allocate() {
 fn baxter_control_step_does_not_allocate() {
     use symdyn_generated::Robot;
     let robot = symdyn_generated::baxter_left::BaxterLeft;
-    let traj =
-        symdyn_controller::trajectory::baxter_pick_and_place(robot.joint_names(), robot.limits())
-            .unwrap();
+    // Two poses well inside Baxter's limits; the paper's task lives in symdyn-experiments.
+    let traj = QuinticTrajectory::new(
+        vec![0.0, 3.0],
+        vec![
+            [0.5, 0.1, -0.2, 1.3, 0.1, 1.0, -0.3],
+            [0.0, -0.7, 0.0, 1.4, 0.7, 0.8, 0.2],
+        ],
+    )
+    .unwrap();
+    traj.validate(robot.joint_names(), robot.limits()).unwrap();
     let q0 = symdyn_controller::Trajectory::sample(&traj, 0.0).q;
     for scheme in [None, Some(Scheme::default()), Some(Scheme::Eq9)] {
         let mut cc = ControllerConfig::new(1.0, Gains::uniform(3.0, 3.0).unwrap());

@@ -14,14 +14,14 @@ pub const DOF: usize = 2;
 /// Joint names, base to tip.
 pub static JOINT_NAMES: [&str; 2] = ["shoulder", "elbow"];
 /// Joint limits, base to tip.
-pub static LIMITS: [::symdyn_generated::JointLimits; 2] = [
-    ::symdyn_generated::JointLimits {
+pub static LIMITS: [::symdyn_runtime::JointLimits; 2] = [
+    ::symdyn_runtime::JointLimits {
         lower: -3.0,
         upper: 3.0,
         velocity: 2.0,
         effort: 40.0,
     },
-    ::symdyn_generated::JointLimits {
+    ::symdyn_runtime::JointLimits {
         lower: -2.5,
         upper: 2.5,
         velocity: 2.0,
@@ -36,7 +36,7 @@ pub const GRAVITY: [f64; 3] = [0.0, -9.81, 0.0];
 /// Operations: 2 mul, 2 add, 0 div, 0 neg, 1 trig.
 #[inline]
 pub fn mass_matrix(q: &[f64; 2]) -> [[f64; 2]; 2] {
-    let c1 = ::symdyn_generated::math::cos(q[1]);
+    let c1 = ::symdyn_runtime::math::cos(q[1]);
     let x1 = 0.6000000000000001 * c1;
     let x2 = x1 + 1.5300000000000002;
     let x3 = 0.30000000000000004 * c1;
@@ -49,7 +49,7 @@ pub fn mass_matrix(q: &[f64; 2]) -> [[f64; 2]; 2] {
 /// Operations: 6 mul, 3 add, 0 div, 0 neg, 1 trig.
 #[inline]
 pub fn coriolis_matrix(q: &[f64; 2], qd: &[f64; 2]) -> [[f64; 2]; 2] {
-    let s1 = ::symdyn_generated::math::sin(q[1]);
+    let s1 = ::symdyn_runtime::math::sin(q[1]);
     let x1 = qd[1] * s1;
     let x2 = -0.30000000000000004 * x1;
     let x3 = qd[0] * s1;
@@ -66,8 +66,8 @@ pub fn coriolis_matrix(q: &[f64; 2], qd: &[f64; 2]) -> [[f64; 2]; 2] {
 /// Operations: 8 mul, 3 add, 0 div, 0 neg, 4 trig.
 #[inline]
 pub fn gravity(q: &[f64; 2]) -> [f64; 2] {
-    let (s0, c0) = ::symdyn_generated::math::sin_cos(q[0]);
-    let (s1, c1) = ::symdyn_generated::math::sin_cos(q[1]);
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
     let x1 = 0.375 * c1;
     let x2 = x1 + 2.075;
     let x3 = c0 * x2;
@@ -87,7 +87,7 @@ pub fn gravity(q: &[f64; 2]) -> [f64; 2] {
 /// Operations: 6 mul, 4 add, 2 div, 1 neg, 1 trig.
 #[inline]
 pub fn mass_matrix_inverse(q: &[f64; 2]) -> [[f64; 2]; 2] {
-    let c1 = ::symdyn_generated::math::cos(q[1]);
+    let c1 = ::symdyn_runtime::math::cos(q[1]);
     let x1 = 0.6000000000000001 * c1;
     let x2 = x1 + 1.5300000000000002;
     let x3 = 1.0 / x2;
@@ -108,8 +108,8 @@ pub fn mass_matrix_inverse(q: &[f64; 2]) -> [[f64; 2]; 2] {
 /// Operations: 30 mul, 13 add, 0 div, 0 neg, 4 trig.
 #[inline]
 pub fn bias(q: &[f64; 2], qd: &[f64; 2]) -> [f64; 2] {
-    let (s0, c0) = ::symdyn_generated::math::sin_cos(q[0]);
-    let (s1, c1) = ::symdyn_generated::math::sin_cos(q[1]);
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
     let x1 = 8.583750000000002 * c0;
     let x2 = s0 * s1;
     let x3 = -9.81 * x2;
@@ -160,8 +160,8 @@ pub fn bias(q: &[f64; 2], qd: &[f64; 2]) -> [f64; 2] {
 /// Operations: 38 mul, 20 add, 2 div, 0 neg, 4 trig.
 #[inline]
 pub fn forward_dynamics(q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2]) -> [f64; 2] {
-    let (s1, c1) = ::symdyn_generated::math::sin_cos(q[1]);
-    let (s0, c0) = ::symdyn_generated::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
     let x1 = 0.6000000000000001 * c1;
     let x2 = x1 + 1.5300000000000002;
     let x3 = 1.0 / x2;
@@ -228,9 +228,9 @@ pub fn forward_dynamics(q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2]) -> [f64; 2]
 ///
 /// Operations: 20 mul, 10 add, 2 div, 1 neg, 4 trig.
 #[inline]
-pub fn dynamics(q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_generated::Dynamics<2> {
-    let (s1, c1) = ::symdyn_generated::math::sin_cos(q[1]);
-    let (s0, c0) = ::symdyn_generated::math::sin_cos(q[0]);
+pub fn dynamics(q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_runtime::Dynamics<2> {
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
     let x1 = 0.6000000000000001 * c1;
     let x2 = x1 + 1.5300000000000002;
     let x3 = 0.30000000000000004 * c1;
@@ -264,7 +264,7 @@ pub fn dynamics(q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_generated::Dynamics<2> 
     let x31 = x26 * x30;
     let x32 = x25 + x31;
     let x33 = -x30;
-    ::symdyn_generated::Dynamics {
+    ::symdyn_runtime::Dynamics {
         m: [[x2, x4], [x4, 0.14375]],
         c: [[x6, x11], [x13, 0.0]],
         g: [x20, x24],
@@ -274,14 +274,14 @@ pub fn dynamics(q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_generated::Dynamics<2> 
 /// The `planar_two_link` robot (2 joints), generated from `robots/planar_two_link.toml`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct PlanarTwoLink;
-impl ::symdyn_generated::Robot<2> for PlanarTwoLink {
+impl ::symdyn_runtime::Robot<2> for PlanarTwoLink {
     fn name(&self) -> &'static str {
         "planar_two_link"
     }
     fn joint_names(&self) -> &'static [&'static str; 2] {
         &JOINT_NAMES
     }
-    fn limits(&self) -> &'static [::symdyn_generated::JointLimits; 2] {
+    fn limits(&self) -> &'static [::symdyn_runtime::JointLimits; 2] {
         &LIMITS
     }
     fn mass_matrix(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
@@ -302,8 +302,8 @@ impl ::symdyn_generated::Robot<2> for PlanarTwoLink {
     fn forward_dynamics(&self, q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2]) -> [f64; 2] {
         forward_dynamics(q, qd, tau)
     }
-    fn dynamics(&self, q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_generated::Dynamics<2> {
+    fn dynamics(&self, q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_runtime::Dynamics<2> {
         dynamics(q, qd)
     }
 }
-::symdyn_generated::impl_any_robot!(PlanarTwoLink, 2, "robots/planar_two_link.toml");
+::symdyn_runtime::impl_any_robot!(PlanarTwoLink, 2, "robots/planar_two_link.toml");

@@ -5,8 +5,8 @@
 
 use std::path::{Path, PathBuf};
 
-use symdyn_codegen::model::{Model, load_robot_file};
 use symdyn_generated::AnyRobot;
+use symdyn_model::{Model, load_robot_file};
 
 /// The planar two-link arm compiled by `tests/build.rs` through `symdyn_codegen::Builder`
 /// (runtime `::symdyn_generated`): `planar::planar_two_link::mass_matrix`, `planar::ROBOTS`, ...
@@ -198,12 +198,12 @@ struct FixtureFile {
 
 /// Path of the Baxter fixture (values from Pinocchio 4.1.0).
 pub fn fixture_path() -> PathBuf {
-    workspace_root().join("codegen/tests/fixtures/baxter_left_examples.json")
+    workspace_root().join("tests/support/fixtures/baxter_left_examples.json")
 }
 
 /// The 20 Baxter states of the Pinocchio fixture.
 pub fn baxter_fixture() -> Vec<FixtureState> {
-    let text = include_str!("../../codegen/tests/fixtures/baxter_left_examples.json");
+    let text = include_str!("../support/fixtures/baxter_left_examples.json");
     let f: FixtureFile = serde_json::from_str(text).expect("fixture parses");
     assert_eq!(f.states.len(), 20);
     f.states

@@ -32,8 +32,6 @@ fn build_rs_reports_a_bad_robot_file_with_cargo_error() {
             "-p",
             "symdyn-generated",
             "--no-default-features",
-            "--features",
-            "robots",
             "--target-dir",
         ])
         .arg(root.join("target/no_std_check"))

@@ -1,11 +1,11 @@
 //! Every generated function of every compiled-in robot against the numeric reference
-//! (recursive Newton–Euler / CRBA / Cholesky in `symdyn_codegen::numeric`), on ≥ 1000 seeded
+//! (recursive Newton–Euler / CRBA / Cholesky in `symdyn_model::numeric`), on ≥ 1000 seeded
 //! random states per robot: q within the limits clipped to ±π, q̇ ∈ [−2, 2], τ ∈ [−10, 10].
 //! Relative error ‖got − ref‖∞ / max(‖ref‖∞, floor) ≤ 1e-10.
 
-use symdyn_codegen::model::Model;
-use symdyn_codegen::numeric::{self, Workspace};
 use symdyn_generated::{AnyRobot, Robot};
+use symdyn_model::Model;
+use symdyn_model::numeric::{self, Workspace};
 use symdyn_tests::*;
 
 const STATES: usize = 1000;

@@ -3,13 +3,13 @@
 //! energies (computed from link motion, not from M or G), and algebraic identities.
 
 use nalgebra::{DMatrix, SMatrix, SVector};
-use symdyn_codegen::numeric::{self, Workspace};
 use symdyn_generated::{Robot, RobotNalgebra};
+use symdyn_model::numeric::{self, Workspace};
 use symdyn_tests::*;
 
 const STATES: usize = 200;
 
-fn model_of(name: &str) -> symdyn_codegen::model::Model {
+fn model_of(name: &str) -> symdyn_model::Model {
     let r = symdyn_generated::robot(name).expect("in ROBOTS");
     load_model(r)
 }
@@ -182,8 +182,7 @@ fn identities_hold_for_every_robot() {
 #[test]
 fn identities_hold_for_the_planar_arm() {
     let model =
-        symdyn_codegen::model::parse_robot_str("planar", std::path::Path::new("."), PLANAR_TOML)
-            .unwrap();
+        symdyn_model::parse_robot_str("planar", std::path::Path::new("."), PLANAR_TOML).unwrap();
     let robot = planar::planar_two_link::PlanarTwoLink;
     let mut ws = Workspace::new(&model);
     let q = [0.3, -0.7];

@@ -37,15 +37,10 @@ fn generated_crate_and_a_no_std_user_build() {
         "-p",
         "symdyn-generated",
         "--no-default-features",
-        "--features",
-        "robots",
         "--target-dir",
     ])
     .arg(target_dir());
-    run(
-        c,
-        "cargo build -p symdyn-generated --no-default-features --features robots",
-    );
+    run(c, "cargo build -p symdyn-generated --no-default-features");
 
     let mut c = cargo();
     c.args([

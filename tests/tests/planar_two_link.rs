@@ -17,9 +17,9 @@ use std::path::{Path, PathBuf};
 
 use symdyn_codegen::dynamics::expand;
 use symdyn_codegen::emit::EmitOptions;
-use symdyn_codegen::model::{Model, load_robot_file, parse_robot_str};
-use symdyn_codegen::numeric::{self, Workspace};
 use symdyn_generated::Robot;
+use symdyn_model::numeric::{self, Workspace};
+use symdyn_model::{Model, load_robot_file, parse_robot_str};
 use symdyn_tests::planar::planar_two_link as compiled;
 use symdyn_tests::two_link as cf;
 use symdyn_tests::*;
@@ -214,7 +214,7 @@ fn current_output() -> String {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/planar_two_link.toml");
     let model = load_robot_file(&file).unwrap();
     let opts = EmitOptions {
-        runtime: "::symdyn_generated".into(),
+        runtime: "::symdyn_runtime".into(),
         source: "robots/planar_two_link.toml".into(),
         ..EmitOptions::default()
     };
@@ -287,7 +287,7 @@ fn golden_file_describes_the_arm() {
         "\"shoulder\"",
         "\"elbow\"",
         "pub struct PlanarTwoLink;",
-        "::symdyn_generated::Robot<2> for PlanarTwoLink",
+        "::symdyn_runtime::Robot<2> for PlanarTwoLink",
     ] {
         assert!(golden.contains(needle), "golden file lacks `{needle}`");
     }

@@ -1,5 +1,5 @@
 //! Baxter's generated code on the 20 states of the Pinocchio fixture
-//! (`codegen/tests/fixtures/baxter_left_examples.json`, values from Pinocchio 4.1.0):
+//! (`tests/support/fixtures/baxter_left_examples.json`, values from Pinocchio 4.1.0):
 //! M, C, G, M⁻¹ and τ = M q̈ + C q̇ + G within 1e-8 relative.
 
 use symdyn_generated::baxter_left;
@@ -75,7 +75,7 @@ fn baxter_matches_pinocchio_fixture() {
 
 #[test]
 fn fixture_joint_names_match() {
-    let text = include_str!("../../codegen/tests/fixtures/baxter_left_examples.json");
+    let text = include_str!("../support/fixtures/baxter_left_examples.json");
     let v: serde_json::Value = serde_json::from_str(text).unwrap();
     let names: Vec<&str> = v["header"]["joint_names"]
         .as_array()

@@ -3,13 +3,13 @@
 
 use std::path::{Path, PathBuf};
 
-use symdyn_codegen::model::{MAX_DOF, ModelError, load_robot_file, parse_robot_str};
+use symdyn_model::{MAX_DOF, ModelError, load_robot_file, parse_robot_str};
 use symdyn_tests::PLANAR_TOML;
 
 const FILE: &str = "bad_arm.toml";
 
 /// Parses `text` (under a catch_unwind: a panic fails the test with a clear message).
-fn parse(text: &str) -> Result<symdyn_codegen::model::Model, ModelError> {
+fn parse(text: &str) -> Result<symdyn_model::Model, ModelError> {
     let t = text.to_string();
     std::panic::catch_unwind(move || parse_robot_str(FILE, Path::new("."), &t))
         .expect("parser panicked")

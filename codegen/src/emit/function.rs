@@ -69,7 +69,7 @@ impl Atom {
 }
 
 /// Emits `spec` as a public function (and its private parts, if split). `rt` is the path of
-/// the runtime crate (`crate` inside symdyn-generated, `::symdyn_generated` elsewhere);
+/// the runtime crate (`::symdyn_runtime` unless the user re-exports it elsewhere);
 /// `max_ops` bounds the operations per emitted function body.
 pub fn emit_function(g: &Graph, spec: &FnSpec, rt: &TokenStream, max_ops: usize) -> TokenStream {
     let var_of: HashMap<Var, (Ident, usize)> = spec

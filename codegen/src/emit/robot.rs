@@ -13,7 +13,7 @@ use super::function::{FnSpec, Input, Output, emit_function};
 #[derive(Debug, Clone)]
 pub struct EmitOptions {
     /// Path of the runtime crate providing `math`, `Robot`, `Dynamics`, `JointLimits`:
-    /// `crate` inside symdyn-generated, `::symdyn_generated` in other crates.
+    /// `::symdyn_runtime` by default (the `symdyn-runtime` crate).
     pub runtime: String,
     /// Largest number of operations in one emitted function body.
     pub max_ops_per_function: usize,
@@ -24,7 +24,7 @@ pub struct EmitOptions {
 impl Default for EmitOptions {
     fn default() -> Self {
         EmitOptions {
-            runtime: "::symdyn_generated".into(),
+            runtime: "::symdyn_runtime".into(),
             max_ops_per_function: 1500,
             source: String::new(),
         }
@@ -130,7 +130,7 @@ pub fn emit_robot(
     let rt: TokenStream = opts
         .runtime
         .parse()
-        .unwrap_or_else(|_| quote!(::symdyn_generated));
+        .unwrap_or_else(|_| quote!(::symdyn_runtime));
     let n = e.n;
     let nl = Literal::usize_unsuffixed(n);
     let specs = function_specs(model, e);

@@ -1,0 +1,238 @@
+//! A structural pre-scan of the URDF XML, before urdf-rs reads it.
+//!
+//! urdf-rs reports malformed input with bare deserializer messages, silently drops non-numeric
+//! entries of vectors, and turns a missing `<inertial>` into zero mass. The scan walks the XML
+//! tree itself so that every problem names the file and the element, and records the facts that
+//! urdf-rs's data structures lose (which links have an `<inertial>`, which joints a `<limit>`).
+
+use std::collections::{HashMap, HashSet};
+
+use xml::{Element, Xml};
+
+use crate::ModelError;
+
+/// What the scan learnt beyond urdf-rs's data.
+#[derive(Debug, Default)]
+pub(super) struct Scan {
+    /// Links that have an `<inertial>` element.
+    pub has_inertial: HashSet<String>,
+    /// Joints that have a `<limit>` element.
+    pub has_limit: HashSet<String>,
+    /// Joints that have a `<mimic>` element, with the joint they mimic.
+    pub mimic: HashMap<String, String>,
+}
+
+const JOINT_TYPES: [&str; 7] = [
+    "revolute",
+    "continuous",
+    "prismatic",
+    "fixed",
+    "floating",
+    "planar",
+    "spherical",
+];
+
+fn err(file: &str, element: &str, reason: impl Into<String>) -> ModelError {
+    ModelError::Urdf {
+        file: file.to_string(),
+        element: element.to_string(),
+        reason: reason.into(),
+    }
+}
+
+fn children<'a, 'b>(
+    e: &'a Element,
+    name: &'b str,
+) -> impl Iterator<Item = &'a Element> + use<'a, 'b> {
+    e.children.iter().filter_map(move |c| match c {
+        Xml::ElementNode(el) if el.name == name => Some(el),
+        _ => None,
+    })
+}
+
+/// At most one child called `name`.
+fn child<'a>(
+    file: &str,
+    elem: &str,
+    e: &'a Element,
+    name: &str,
+) -> Result<Option<&'a Element>, ModelError> {
+    let mut it = children(e, name);
+    let first = it.next();
+    if it.next().is_some() {
+        return Err(err(file, elem, format!("more than one <{name}> element")));
+    }
+    Ok(first)
+}
+
+fn number(file: &str, elem: &str, attr: &str, v: &str, finite: bool) -> Result<f64, ModelError> {
+    match v.trim().parse::<f64>() {
+        Ok(x) if !x.is_nan() && (!finite || x.is_finite()) => Ok(x),
+        _ => Err(err(
+            file,
+            elem,
+            format!(
+                "attribute `{attr}` = \"{v}\" is not a {}number",
+                if finite { "finite " } else { "" }
+            ),
+        )),
+    }
+}
+
+/// An attribute holding three finite numbers, if present.
+fn vec3_attr(file: &str, elem: &str, e: &Element, attr: &str) -> Result<(), ModelError> {
+    if let Some(v) = e.get_attribute(attr, None) {
+        let parts: Vec<&str> = v.split_whitespace().collect();
+        if parts.len() != 3 {
+            return Err(err(
+                file,
+                elem,
+                format!(
+                    "attribute `{attr}` = \"{v}\" must hold 3 numbers, found {}",
+                    parts.len()
+                ),
+            ));
+        }
+        for p in parts {
+            number(file, elem, attr, p, true)?;
+        }
+    }
+    Ok(())
+}
+
+fn required<'a>(file: &str, elem: &str, e: &'a Element, attr: &str) -> Result<&'a str, ModelError> {
+    e.get_attribute(attr, None).ok_or_else(|| {
+        err(
+            file,
+            elem,
+            format!("<{}> lacks the required attribute `{attr}`", e.name),
+        )
+    })
+}
+
+fn origin(file: &str, elem: &str, e: &Element) -> Result<(), ModelError> {
+    if let Some(o) = child(file, elem, e, "origin")? {
+        let elem = format!("{elem} <origin>");
+        vec3_attr(file, &elem, o, "xyz")?;
+        vec3_attr(file, &elem, o, "rpy")?;
+    }
+    Ok(())
+}
+
+/// `major.minor` of `<robot version>`; 1.0 when absent or malformed (as urdfdom and urdf-rs).
+fn version(root: &Element) -> (u32, u32) {
+    root.get_attribute("version", None)
+        .and_then(|v| {
+            let (a, b) = v.trim().split_once('.')?;
+            Some((a.parse().ok()?, b.parse().ok()?))
+        })
+        .unwrap_or((1, 0))
+}
+
+/// Checks the XML structure of a URDF; `file` names it in errors.
+pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
+    // Expanded xacro output often keeps the `xmlns:xacro` declaration, so only xacro elements
+    // and substitutions mark unexpanded input.
+    if text.contains("<xacro:") || text.contains("=\"${") || text.contains("$(find ") {
+        return Err(err(
+            file,
+            "robot",
+            "this is a xacro file, not plain URDF; expand it first, e.g. \
+             `xacro robot.urdf.xacro > robot.urdf`",
+        ));
+    }
+    let root: Element = text
+        .parse()
+        .map_err(|e: xml::BuilderError| err(file, "XML", format!("not well-formed XML: {e}")))?;
+    if root.name != "robot" {
+        return Err(err(
+            file,
+            &format!("<{}>", root.name),
+            "the root element must be <robot>",
+        ));
+    }
+    let v12 = version(&root) >= (1, 2);
+    let mut out = Scan::default();
+    let mut links = HashSet::new();
+    let mut joints = HashSet::new();
+    for (k, link) in children(&root, "link").enumerate() {
+        let name = required(file, &format!("link #{}", k + 1), link, "name")?;
+        let elem = format!("link \"{name}\"");
+        if !links.insert(name.to_string()) {
+            return Err(err(file, &elem, "duplicate link name"));
+        }
+        if let Some(inertial) = child(file, &elem, link, "inertial")? {
+            let elem = format!("{elem} <inertial>");
+            origin(file, &elem, inertial)?;
+            let mass = child(file, &elem, inertial, "mass")?
+                .ok_or_else(|| err(file, &elem, "missing <mass>"))?;
+            let mel = format!("{elem} <mass>");
+            number(
+                file,
+                &mel,
+                "value",
+                required(file, &mel, mass, "value")?,
+                true,
+            )?;
+            let inertia = child(file, &elem, inertial, "inertia")?
+                .ok_or_else(|| err(file, &elem, "missing <inertia>"))?;
+            let iel = format!("{elem} <inertia>");
+            for a in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
+                number(file, &iel, a, required(file, &iel, inertia, a)?, true)?;
+            }
+            out.has_inertial.insert(name.to_string());
+        }
+    }
+    for (k, joint) in children(&root, "joint").enumerate() {
+        let name = required(file, &format!("joint #{}", k + 1), joint, "name")?;
+        let elem = format!("joint \"{name}\"");
+        if !joints.insert(name.to_string()) {
+            return Err(err(file, &elem, "duplicate joint name"));
+        }
+        let ty = required(file, &elem, joint, "type")?;
+        if !JOINT_TYPES.contains(&ty) {
+            return Err(err(
+                file,
+                &elem,
+                format!("unknown joint type `{ty}`; expected one of {JOINT_TYPES:?}"),
+            ));
+        }
+        for tag in ["parent", "child"] {
+            let e = child(file, &elem, joint, tag)?
+                .ok_or_else(|| err(file, &elem, format!("missing <{tag}>")))?;
+            required(file, &format!("{elem} <{tag}>"), e, "link")?;
+        }
+        origin(file, &elem, joint)?;
+        if let Some(axis) = child(file, &elem, joint, "axis")? {
+            let ael = format!("{elem} <axis>");
+            required(file, &ael, axis, "xyz")?;
+            vec3_attr(file, &ael, axis, "xyz")?;
+        }
+        if let Some(limit) = child(file, &elem, joint, "limit")? {
+            let lel = format!("{elem} <limit>");
+            for a in ["lower", "upper", "effort", "velocity"] {
+                if let Some(v) = limit.get_attribute(a, None) {
+                    number(file, &lel, a, v, false)?;
+                } else if a == "velocity" && !v12 {
+                    return Err(err(
+                        file,
+                        &lel,
+                        "<limit> lacks the required attribute `velocity`",
+                    ));
+                }
+            }
+            out.has_limit.insert(name.to_string());
+        }
+        if let Some(m) = child(file, &elem, joint, "mimic")? {
+            let mel = format!("{elem} <mimic>");
+            let target = required(file, &mel, m, "joint")?;
+            for a in ["multiplier", "offset"] {
+                if let Some(v) = m.get_attribute(a, None) {
+                    number(file, &mel, a, v, true)?;
+                }
+            }
+            out.mimic.insert(name.to_string(), target.to_string());
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,462 @@
+//! Every way a URDF robot file can be rejected: each gives an error (never a panic) that names
+//! the file and the element at fault.
+
+mod common;
+
+use common::load_urdf_str;
+use symdyn_model::{ModelError, parse_robot_str};
+
+const LINK: &str = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/><origin xyz="0.1 0 0"/></inertial>"#;
+
+fn link(name: &str) -> String {
+    format!("<link name=\"{name}\">{LINK}</link>\n")
+}
+
+fn joint(name: &str, ty: &str, parent: &str, child: &str, extra: &str) -> String {
+    format!(
+        "<joint name=\"{name}\" type=\"{ty}\"><parent link=\"{parent}\"/><child link=\"{child}\"/>\
+         <axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>{extra}</joint>\n"
+    )
+}
+
+/// base -> a -> b through j1, j2, with `body` appended inside <robot>.
+fn robot(body: &str) -> String {
+    format!(
+        "<?xml version=\"1.0\"?>\n<robot name=\"r\">\n<link name=\"base\"/>\n{}{}{}{}{body}</robot>\n",
+        link("a"),
+        link("b"),
+        joint("j1", "revolute", "base", "a", ""),
+        joint("j2", "revolute", "a", "b", ""),
+    )
+}
+
+/// Loads and expects an error whose message contains every needle.
+#[track_caller]
+fn expect_err(tag: &str, urdf: &str, tip: &str, extra: &str, needles: &[&str]) -> ModelError {
+    let e = load_urdf_str(tag, urdf, "base", tip, extra).expect_err("should be rejected");
+    let msg = e.to_string();
+    for n in needles {
+        assert!(msg.contains(n), "`{msg}` lacks `{n}`");
+    }
+    e
+}
+
+#[test]
+fn valid_template_loads() {
+    let m = load_urdf_str("ok", &robot(""), "base", "b", "").unwrap();
+    assert_eq!(m.dof(), 2);
+}
+
+#[test]
+fn mimic_joint_in_chain() {
+    let u = robot("").replace(
+        "<child link=\"b\"/>",
+        "<child link=\"b\"/><mimic joint=\"j1\" multiplier=\"2\"/>",
+    );
+    expect_err(
+        "mimic",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "joint \"j2\"", "mimic"],
+    );
+}
+
+#[test]
+fn floating_joint_in_chain() {
+    let u = robot("").replace(
+        "name=\"j2\" type=\"revolute\"",
+        "name=\"j2\" type=\"floating\"",
+    );
+    expect_err(
+        "floating",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "joint \"j2\"", "floating"],
+    );
+}
+
+#[test]
+fn planar_joint_in_chain() {
+    let u = robot("").replace(
+        "name=\"j1\" type=\"revolute\"",
+        "name=\"j1\" type=\"planar\"",
+    );
+    expect_err(
+        "planar",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "joint \"j1\"", "planar"],
+    );
+}
+
+#[test]
+fn unknown_joint_type() {
+    let u = robot("").replace("type=\"revolute\"", "type=\"hinge\"");
+    expect_err(
+        "type",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "joint \"j1\"", "hinge"],
+    );
+}
+
+#[test]
+fn tip_not_reachable_from_base() {
+    // `c` hangs off `base` in another branch; asking for base_link = a, tip = c fails.
+    let u = robot(&format!(
+        "{}{}",
+        link("c"),
+        joint("j3", "revolute", "base", "c", "")
+    ));
+    let e = load_urdf_str("reach", &u, "a", "c", "").expect_err("unreachable");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("robot.toml") && msg.contains("tip_link \"c\""),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("not reachable") && msg.contains("robot.urdf"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn unknown_base_link() {
+    let e = load_urdf_str("ubase", &robot(""), "nope", "b", "").expect_err("unknown base");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("base_link \"nope\"") && msg.contains("robot.urdf"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn unknown_tip_link() {
+    expect_err(
+        "utip",
+        &robot(""),
+        "nope",
+        "",
+        &["tip_link \"nope\"", "robot.urdf"],
+    );
+}
+
+#[test]
+fn dangling_joint_parent() {
+    let u = robot(&joint("j9", "fixed", "ghost", "b", ""))
+        .replace(&joint("j2", "revolute", "a", "b", ""), "");
+    expect_err(
+        "dparent",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "joint \"j9\"", "ghost", "dangling"],
+    );
+}
+
+#[test]
+fn dangling_joint_child() {
+    let u = robot(&joint("j9", "fixed", "b", "ghost", ""));
+    expect_err(
+        "dchild",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "joint \"j9\"", "ghost", "dangling"],
+    );
+}
+
+#[test]
+fn duplicate_link_name() {
+    let u = robot(&link("a"));
+    expect_err(
+        "duplink",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "link \"a\"", "duplicate"],
+    );
+}
+
+#[test]
+fn duplicate_joint_name() {
+    let u = robot(&format!(
+        "{}{}",
+        link("c"),
+        joint("j1", "fixed", "b", "c", "")
+    ));
+    expect_err(
+        "dupjoint",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "joint \"j1\"", "duplicate"],
+    );
+}
+
+#[test]
+fn link_with_two_parents() {
+    let u = robot(&joint("j3", "fixed", "base", "b", ""));
+    expect_err(
+        "twoparents",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "link \"b\"", "two parents"],
+    );
+}
+
+#[test]
+fn cycle_of_joints() {
+    // c -> d -> c: each has one parent, but the loop has no root.
+    let u = robot(&format!(
+        "{}{}{}{}",
+        link("c"),
+        link("d"),
+        joint("j3", "fixed", "c", "d", ""),
+        joint("j4", "fixed", "d", "c", "")
+    ));
+    expect_err("cycle", &u, "b", "", &["robot.urdf", "cycle"]);
+}
+
+#[test]
+fn xacro_by_extension() {
+    let dir = std::env::temp_dir();
+    let toml =
+        "name = \"t\"\nurdf = \"robot.urdf.xacro\"\nbase_link = \"base\"\ntip_link = \"b\"\n";
+    let e = parse_robot_str("robot.toml", &dir, toml).expect_err("xacro");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("robot.urdf.xacro") && msg.contains("xacro robot.urdf.xacro > robot.urdf"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn xacro_by_content() {
+    let u = robot("<xacro:property name=\"x\" value=\"1\"/>").replace(
+        "<robot name=\"r\">",
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">",
+    );
+    expect_err(
+        "xacro",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "xacro", "expand it first"],
+    );
+}
+
+#[test]
+fn xacro_substitution_is_detected() {
+    let u = robot("").replacen("value=\"1\"", "value=\"${mass}\"", 1);
+    expect_err("xacrosub", &u, "b", "", &["robot.urdf", "xacro"]);
+}
+
+#[test]
+fn expanded_xacro_with_namespace_declaration_loads() {
+    let u = robot("").replace(
+        "<robot name=\"r\">",
+        "<robot name=\"r\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\">",
+    );
+    assert_eq!(
+        load_urdf_str("xacrons", &u, "base", "b", "").unwrap().dof(),
+        2
+    );
+}
+
+#[test]
+fn not_xml() {
+    expect_err(
+        "notxml",
+        "this is { not xml",
+        "b",
+        "",
+        &["robot.urdf", "XML"],
+    );
+    expect_err(
+        "badnest",
+        "<robot><link name=\"a\"></robot>",
+        "b",
+        "",
+        &["robot.urdf", "XML"],
+    );
+}
+
+#[test]
+fn root_is_not_robot() {
+    expect_err(
+        "root",
+        "<model name=\"x\"/>",
+        "b",
+        "",
+        &["robot.urdf", "<model>", "<robot>"],
+    );
+}
+
+#[test]
+fn missing_attribute() {
+    let u = robot("").replace(
+        "<joint name=\"j2\" type=\"revolute\">",
+        "<joint name=\"j2\">",
+    );
+    expect_err(
+        "noattr",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "joint \"j2\"", "`type`"],
+    );
+    let u = robot("").replace("<link name=\"b\">", "<link>");
+    expect_err("noname", &u, "b", "", &["robot.urdf", "link #3", "`name`"]);
+    let u = robot("").replace("<mass value=\"1\"/>", "<mass/>");
+    expect_err(
+        "nomass",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "link \"a\" <inertial> <mass>", "`value`"],
+    );
+}
+
+#[test]
+fn missing_inertia_element() {
+    let u = robot("").replacen(
+        "<inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/>",
+        "",
+        1,
+    );
+    expect_err(
+        "noinertia",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "link \"a\" <inertial>", "<inertia>"],
+    );
+}
+
+#[test]
+fn non_numeric_values() {
+    let u = robot("").replacen(
+        "<origin xyz=\"0.1 0 0\"/>",
+        "<origin xyz=\"0.1 0 abc\"/>",
+        1,
+    );
+    expect_err(
+        "nan1",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "link \"a\" <inertial> <origin>", "abc"],
+    );
+    // urdf-rs would silently drop the stray entry; we refuse it.
+    let u = robot("").replacen("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 1 x\"/>", 1);
+    expect_err(
+        "nan2",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "joint \"j1\" <axis>", "3 numbers"],
+    );
+    let u = robot("").replacen("ixx=\"0.01\"", "ixx=\"heavy\"", 1);
+    expect_err("nan3", &u, "b", "", &["robot.urdf", "<inertia>", "ixx"]);
+    let u = robot("").replacen("velocity=\"1\"", "velocity=\"fast\"", 1);
+    expect_err(
+        "nan4",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "joint \"j1\" <limit>", "velocity"],
+    );
+}
+
+#[test]
+fn zero_axis() {
+    let u = robot("").replacen("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 0\"/>", 1);
+    expect_err(
+        "zeroaxis",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "joint \"j1\" <axis>", "zero"],
+    );
+}
+
+#[test]
+fn physically_invalid_inertial() {
+    let u = robot("").replacen("<mass value=\"1\"/>", "<mass value=\"-1\"/>", 1);
+    expect_err(
+        "negmass",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "link \"a\"", "negative"],
+    );
+    let u = robot("").replacen("izz=\"0.01\"", "izz=\"0.5\"", 1);
+    expect_err(
+        "triangle",
+        &u,
+        "b",
+        "",
+        &["robot.urdf", "link \"a\"", "triangle"],
+    );
+}
+
+#[test]
+fn joint_moving_only_massless_links() {
+    // `c` has no <inertial>: j3 moves nothing, M would be singular.
+    let u = robot(&format!(
+        "<link name=\"c\"/><link name=\"d\"/>{}{}",
+        joint("j3", "revolute", "b", "c", ""),
+        joint("j4", "fixed", "c", "d", "")
+    ));
+    let e = expect_err("singular", &u, "c", "", &["robot.urdf", "j3", "singular"]);
+    assert!(matches!(e, ModelError::SingularMassMatrix { .. }));
+}
+
+#[test]
+fn unknown_locked_joint() {
+    expect_err(
+        "locked",
+        &robot(""),
+        "b",
+        "[locked]\nfinger = 0.1\n",
+        &["robot.toml", "locked \"finger\"", "robot.urdf", "no joint"],
+    );
+}
+
+#[test]
+fn locked_chain_joint() {
+    expect_err(
+        "lockedchain",
+        &robot(""),
+        "b",
+        "[locked]\nj2 = 0.1\n",
+        &["robot.toml", "locked \"j2\"", "chain"],
+    );
+}
+
+#[test]
+fn missing_urdf_file() {
+    let dir = std::env::temp_dir();
+    let toml = "name = \"t\"\nurdf = \"no_such_symdyn_file.urdf\"\nbase_link = \"base\"\ntip_link = \"b\"\n";
+    let e = parse_robot_str("robot.toml", &dir, toml).expect_err("missing");
+    assert!(matches!(e, ModelError::Io { .. }));
+    assert!(e.to_string().contains("no_such_symdyn_file.urdf"));
+}
+
+#[test]
+fn chain_without_moving_joints() {
+    let u = robot(&format!(
+        "{}{}",
+        link("c"),
+        joint("j3", "fixed", "b", "c", "")
+    ));
+    let e = load_urdf_str("nojoints", &u, "b", "c", "").expect_err("no joints");
+    assert!(matches!(e, ModelError::NoJoints { .. }), "{e}");
+    assert!(e.to_string().contains("robot.urdf"));
+}

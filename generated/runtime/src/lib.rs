@@ -1,0 +1,23 @@
+//! # symdyn-runtime
+//!
+//! What symdyn's generated dynamics and a crate that compiles its own arm need at run time, and
+//! nothing else: the [`Robot`] trait that every generated robot implements, its object-safe face
+//! [`AnyRobot`] for registries, [`JointLimits`], and the [`math`] shim (`sin_cos`) the generated
+//! code calls.
+//!
+//! Conventions: `tau = M(q) q̈ + C(q, q̇) q̇ + G(q)`; matrices are row-major nested arrays
+//! (`m[i][j]` is row i, column j); C is the Christoffel-symbol Coriolis matrix, so Ṁ − 2C is
+//! skew-symmetric; SI units (rad, m, kg, s, N·m).
+//!
+//! The crate is `no_std` without its default `std` feature (math through the `libm` crate).
+#![cfg_attr(not(feature = "std"), no_std)]
+
+pub mod math;
+mod robot;
+
+pub use robot::{AnyRobot, DimensionError, Dynamics, Function, JointLimits, Robot};
+#[doc(hidden)]
+pub use robot::{as_array as __as_array, check_len as __check_len, run_states as __run_states};
+
+#[cfg(feature = "nalgebra")]
+pub use robot::RobotNalgebra;
