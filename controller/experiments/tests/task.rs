@@ -1,7 +1,7 @@
 //! The paper's task is inside Baxter's limits, smooth, and held at its ends; a tighter limit
 //! is an error naming the joint.
 
-#![allow(clippy::needless_range_loop)]
+#![allow(clippy::needless_range_loop, clippy::approx_constant)]
 
 use symdyn_controller::{ControlError, QuinticTrajectory, Trajectory};
 use symdyn_experiments::task::{BAXTER_TASK_TIMES, BAXTER_TASK_WAYPOINTS, baxter_pick_and_place};
