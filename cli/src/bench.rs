@@ -1,5 +1,6 @@
 //! `symdyn bench`: generated functions against the numeric reference, in the same run.
 
+use std::fmt::Write as _;
 use std::time::{Duration, Instant};
 
 use symdyn_generated::Function;
@@ -136,27 +137,29 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
         });
     }
     rows.extend(crate::extra_bench_rows(robot, budget)?);
+    let mut o = String::new();
     if json {
         let list: Vec<serde_json::Value> = rows
             .iter()
             .map(|r| serde_json::json!({"name": r.name, "generated_ns": r.generated_ns, "numeric_ns": r.numeric_ns}))
             .collect();
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&list).map_err(|e| CliError::Usage(e.to_string()))?
-        );
+        o = serde_json::to_string_pretty(&list).map_err(|e| CliError::Usage(e.to_string()))?;
+        o.push('\n');
     } else {
-        println!(
+        let _ = writeln!(
+            o,
             "robot {} ({} joints), ns per call, best of 5 rounds, {STATES} random states",
             model.name(),
             n
         );
-        println!(
+        let _ = writeln!(
+            o,
             "{:<22} {:>12} {:>12} {:>9}",
             "function", "generated", "numeric", "speed-up"
         );
         for r in &rows {
-            println!(
+            let _ = writeln!(
+                o,
                 "{:<22} {:>12.1} {:>12.1} {:>8.1}x",
                 r.name,
                 r.generated_ns,
@@ -165,5 +168,5 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
             );
         }
     }
-    Ok(())
+    crate::stdout::print(&o)
 }

@@ -1,5 +1,10 @@
 //! `symdyn eval`: M, C, G, M⁻¹ and τ on states from a JSON file.
+//!
+//! States are streamed (memory does not grow with their number) in two passes: the first reads,
+//! evaluates and checks every state and writes nothing, so that a bad state or a result that is
+//! not finite is an error before any output; the second writes.
 
+use std::io::Write;
 use std::path::Path;
 
 use serde_json::{Map, Value, json};
@@ -9,72 +14,8 @@ use symdyn_model::numeric;
 
 use crate::CliError;
 use crate::source::select;
-
-/// One state read from the file.
-pub struct State {
-    /// Joint positions.
-    pub q: Vec<f64>,
-    /// Joint velocities.
-    pub qd: Vec<f64>,
-    /// Joint accelerations.
-    pub qdd: Vec<f64>,
-}
-
-/// Reads and checks `{"states": [{"q", "qd", "qdd"}, …]}`; other fields are kept.
-pub fn read_states(path: &Path, n: usize) -> Result<(Value, Vec<State>), CliError> {
-    let bad = |what: String| CliError::States {
-        path: path.to_path_buf(),
-        what,
-    };
-    let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let doc: Value =
-        serde_json::from_str(&text).map_err(|e| bad(format!("not valid JSON: {e}")))?;
-    let list = doc
-        .get("states")
-        .ok_or_else(|| bad("missing field `states`".into()))?
-        .as_array()
-        .ok_or_else(|| bad("`states` must be a list".into()))?;
-    let mut states = Vec::with_capacity(list.len());
-    for (i, s) in list.iter().enumerate() {
-        let field = |k: &str| -> Result<Vec<f64>, CliError> {
-            let v = s
-                .get(k)
-                .ok_or_else(|| bad(format!("states[{i}]: missing field `{k}`")))?;
-            let arr = v
-                .as_array()
-                .ok_or_else(|| bad(format!("states[{i}].{k}: expected a list of {n} numbers")))?;
-            if arr.len() != n {
-                return Err(bad(format!(
-                    "states[{i}].{k}: expected {n} numbers, found {}",
-                    arr.len()
-                )));
-            }
-            arr.iter()
-                .enumerate()
-                .map(|(j, x)| match x.as_f64() {
-                    Some(f) if f.is_finite() => Ok(f),
-                    _ => Err(bad(format!(
-                        "states[{i}].{k}[{j}]: expected a finite number, found {x}"
-                    ))),
-                })
-                .collect()
-        };
-        if !s.is_object() {
-            return Err(bad(format!(
-                "states[{i}]: expected an object with q, qd, qdd"
-            )));
-        }
-        states.push(State {
-            q: field("q")?,
-            qd: field("qd")?,
-            qdd: field("qdd")?,
-        });
-    }
-    Ok((doc, states))
-}
+use crate::states::{Item, State, stream_states};
+use crate::stdout::Stdout;
 
 /// M, C, G and M⁻¹ (flat, row-major) at one state.
 pub struct Evaluated {
@@ -126,7 +67,11 @@ impl Evaluator<'_> {
                 numeric::mass_matrix(model, ws, q, &mut out.m).map_err(f)?;
                 numeric::coriolis_matrix(model, ws, q, qd, &mut out.c).map_err(f)?;
                 numeric::gravity(model, ws, q, &mut out.g).map_err(f)?;
-                numeric::mass_matrix_inverse(model, ws, q, &mut out.minv).map_err(f)?;
+                // A factorization failure is reported by the checks on M (not finite, or not
+                // positive definite), which name the cause; here it only leaves M⁻¹ undefined.
+                if numeric::mass_matrix_inverse(model, ws, q, &mut out.minv).is_err() {
+                    out.minv.fill(f64::NAN);
+                }
             }
         }
         Ok(out)
@@ -137,11 +82,160 @@ fn matrix(flat: &[f64], n: usize) -> Value {
     Value::Array(flat.chunks(n).map(|r| json!(r)).collect())
 }
 
+/// τ = M q̈ + C q̇ + G.
+fn inverse_dynamics(e: &Evaluated, s: &State, n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| e.m[i * n + j] * s.qdd[j] + e.c[i * n + j] * s.qd[j])
+                .sum::<f64>()
+                + e.g[i]
+        })
+        .collect()
+}
+
+/// Whether the symmetric `n × n` matrix `m` (row-major) is positive definite (Cholesky).
+fn positive_definite(m: &[f64], n: usize) -> bool {
+    let mut l = m.to_vec();
+    for j in 0..n {
+        let mut d = l[j * n + j];
+        for k in 0..j {
+            d -= l[j * n + k] * l[j * n + k];
+        }
+        if !(d > 0.0) || !d.is_finite() {
+            return false;
+        }
+        let d = d.sqrt();
+        l[j * n + j] = d;
+        for i in j + 1..n {
+            let mut x = l[i * n + j];
+            for k in 0..j {
+                x -= l[i * n + k] * l[j * n + k];
+            }
+            l[i * n + j] = x / d;
+        }
+    }
+    true
+}
+
+/// Why a state's results are not a valid answer, naming the quantity: a non-finite entry, or an
+/// M that is not positive definite (a validated model's M is, wherever it is finite).
+fn check_results(e: &Evaluated, tau: &[f64], n: usize) -> Result<(), String> {
+    let overflow = |name: &str, v: &[f64]| match v.iter().position(|x| !x.is_finite()) {
+        Some(k) => Err(format!(
+            "{name}[{k}] is not finite: the state or the robot's figures are so large that the \
+             result overflows"
+        )),
+        None => Ok(()),
+    };
+    overflow("M", &e.m)?;
+    if !positive_definite(&e.m, n) {
+        return Err(
+            "M is not positive definite at this state (the model degenerates here, or \
+                    its figures are too large for double precision)"
+                .into(),
+        );
+    }
+    overflow("C", &e.c)?;
+    overflow("G", &e.g)?;
+    overflow("Minv", &e.minv)?;
+    overflow("tau", tau)
+}
+
+/// Writes the document: each top-level field and each state on a line of its own.
+struct JsonLines<'w> {
+    out: &'w mut dyn Write,
+    fields: usize,
+    states: usize,
+}
+
+impl JsonLines<'_> {
+    fn io(e: std::io::Error) -> CliError {
+        CliError::Io {
+            path: "<stdout>".into(),
+            source: e,
+        }
+    }
+    fn key(&mut self, k: &str) -> Result<(), CliError> {
+        let sep = if self.fields == 0 { "{\n" } else { ",\n" };
+        self.fields += 1;
+        write!(self.out, "{sep}  {}: ", Value::String(k.into())).map_err(Self::io)
+    }
+    fn item(&mut self, item: &Item, evaluated: Option<Map<String, Value>>) -> Result<(), CliError> {
+        match item {
+            Item::Field(k, v) => {
+                self.key(k)?;
+                serde_json::to_writer(&mut *self.out, v).map_err(|e| Self::io(e.into()))
+            }
+            Item::StatesStart => {
+                self.key("states")?;
+                self.out.write_all(b"[").map_err(Self::io)
+            }
+            Item::State(..) => {
+                let sep = if self.states == 0 {
+                    "\n    "
+                } else {
+                    ",\n    "
+                };
+                self.states += 1;
+                self.out.write_all(sep.as_bytes()).map_err(Self::io)?;
+                serde_json::to_writer(&mut *self.out, &evaluated.unwrap_or_default())
+                    .map_err(|e| Self::io(e.into()))
+            }
+            Item::StatesEnd => self.out.write_all(b"\n  ]").map_err(Self::io),
+        }
+    }
+    fn finish(&mut self) -> Result<(), CliError> {
+        let open = if self.fields == 0 { "{" } else { "" };
+        writeln!(self.out, "{open}\n}}").map_err(Self::io)
+    }
+}
+
+/// One pass over the states file: evaluates and checks every state; writes when `out` is given.
+fn pass(
+    ev: &mut Evaluator,
+    path: &Path,
+    n: usize,
+    out: Option<&mut dyn Write>,
+) -> Result<(), CliError> {
+    let mut sink = std::io::sink();
+    let writing = out.is_some();
+    let mut w = JsonLines {
+        out: out.unwrap_or(&mut sink),
+        fields: 0,
+        states: 0,
+    };
+    stream_states(path, n, &mut |item| {
+        let evaluated = match &item {
+            Item::State(i, s, obj) => {
+                let e = ev.eval(n, &s.q, &s.qd)?;
+                let tau = inverse_dynamics(&e, s, n);
+                check_results(&e, &tau, n).map_err(|what| CliError::States {
+                    path: path.to_path_buf(),
+                    what: format!("states[{i}]: {what}"),
+                })?;
+                if !writing {
+                    return Ok(());
+                }
+                let mut obj = obj.clone();
+                obj.insert("M".into(), matrix(&e.m, n));
+                obj.insert("C".into(), matrix(&e.c, n));
+                obj.insert("G".into(), json!(e.g));
+                obj.insert("Minv".into(), matrix(&e.minv, n));
+                obj.insert("tau".into(), json!(tau));
+                Some(obj)
+            }
+            _ => None,
+        };
+        w.item(&item, evaluated)
+    })?;
+    w.finish()
+}
+
 /// `symdyn eval`.
 pub fn eval(robot: &str, states_path: &Path, use_numeric: bool) -> Result<(), CliError> {
     let sel = select(robot)?;
     let n = sel.model.dof();
-    let (mut doc, states) = read_states(states_path, n)?;
     let mut ev = if use_numeric {
         Evaluator::Numeric(&sel.model, Box::new(numeric::Workspace::new(&sel.model)))
     } else if let Some(r) = sel.compiled {
@@ -149,34 +243,8 @@ pub fn eval(robot: &str, states_path: &Path, use_numeric: bool) -> Result<(), Cl
     } else {
         Evaluator::Interpreted(Box::new(expand(&sel.model)))
     };
-    let mut results = Vec::with_capacity(states.len());
-    for s in &states {
-        let e = ev.eval(n, &s.q, &s.qd)?;
-        let tau: Vec<f64> = (0..n)
-            .map(|i| {
-                (0..n)
-                    .map(|j| e.m[i * n + j] * s.qdd[j] + e.c[i * n + j] * s.qd[j])
-                    .sum::<f64>()
-                    + e.g[i]
-            })
-            .collect();
-        results.push((e, tau));
-    }
-    let list = doc
-        .get_mut("states")
-        .and_then(Value::as_array_mut)
-        .expect("checked by read_states");
-    for (s, (e, tau)) in list.iter_mut().zip(results) {
-        let obj: &mut Map<String, Value> = s.as_object_mut().expect("checked by read_states");
-        obj.insert("M".into(), matrix(&e.m, n));
-        obj.insert("C".into(), matrix(&e.c, n));
-        obj.insert("G".into(), json!(e.g));
-        obj.insert("Minv".into(), matrix(&e.minv, n));
-        obj.insert("tau".into(), json!(tau));
-    }
-    println!(
-        "{}",
-        serde_json::to_string_pretty(&doc).map_err(|e| CliError::Usage(e.to_string()))?
-    );
-    Ok(())
+    pass(&mut ev, states_path, n, None)?;
+    let mut out = Stdout::new();
+    pass(&mut ev, states_path, n, Some(&mut out))?;
+    out.finish()
 }

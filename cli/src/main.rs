@@ -6,7 +6,9 @@ mod erased;
 mod error;
 mod eval;
 mod source;
+mod states;
 mod stats;
+mod stdout;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -130,10 +132,7 @@ fn main() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Robots => {
-            source::list_robots();
-            Ok(())
-        }
+        Command::Robots => source::list_robots(),
         Command::Generate { file, out, runtime } => {
             stats::generate(&file, out.as_deref(), &runtime)
         }

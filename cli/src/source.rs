@@ -54,9 +54,15 @@ pub fn select(arg: &str) -> Result<Selected, CliError> {
 }
 
 /// `symdyn robots`.
-pub fn list_robots() {
-    println!("{:<20} {:>4}  source", "robot", "dof");
+pub fn list_robots() -> Result<(), CliError> {
+    let mut o = format!("{:<20} {:>4}  source\n", "robot", "dof");
     for r in symdyn_generated::ROBOTS {
-        println!("{:<20} {:>4}  generated/{}", r.name(), r.dof(), r.source());
+        o.push_str(&format!(
+            "{:<20} {:>4}  generated/{}\n",
+            r.name(),
+            r.dof(),
+            r.source()
+        ));
     }
+    crate::stdout::print(&o)
 }

@@ -1,6 +1,6 @@
 //! `symdyn generate` and `symdyn stats`.
 
-use std::io::Write;
+use std::fmt::Write as _;
 use std::path::Path;
 
 use symdyn_codegen::emit::EmitOptions;
@@ -17,15 +17,7 @@ pub fn generate(file: &Path, out: Option<&Path>, runtime: &str) -> Result<(), Cl
     };
     let g = symdyn_codegen::generate_file(file, &opts)?;
     match out {
-        None => {
-            let mut stdout = std::io::stdout().lock();
-            stdout
-                .write_all(g.code.as_bytes())
-                .map_err(|source| CliError::Io {
-                    path: "<stdout>".into(),
-                    source,
-                })
-        }
+        None => crate::stdout::print(&g.code),
         Some(path) => write_atomically(path, g.code.as_bytes()),
     }
 }
@@ -72,44 +64,53 @@ pub fn stats(robot: &str) -> Result<(), CliError> {
     };
     let g = symdyn_codegen::generate(&sel.model, &opts)?;
     let s = &g.stats;
-    println!("robot        {}", s.robot);
-    println!("source       {}", sel.path.display());
-    println!("dof          {}", s.dof);
-    println!(
+    let mut o = String::new();
+    let _ = writeln!(o, "robot        {}", s.robot);
+    let _ = writeln!(o, "source       {}", sel.path.display());
+    let _ = writeln!(o, "dof          {}", s.dof);
+    let _ = writeln!(
+        o,
         "compiled in  {}",
         if sel.compiled.is_some() { "yes" } else { "no" }
     );
-    println!("graph nodes  {}", s.graph_nodes);
-    println!("expand time  {:.2} ms", s.expand_time.as_secs_f64() * 1e3);
-    println!(
+    let _ = writeln!(o, "graph nodes  {}", s.graph_nodes);
+    let _ = writeln!(
+        o,
+        "expand time  {:.2} ms",
+        s.expand_time.as_secs_f64() * 1e3
+    );
+    let _ = writeln!(
+        o,
         "emit time    {:.2} ms (quote → syn → prettyplease)",
         s.emit_time.as_secs_f64() * 1e3
     );
-    println!("lines        {}", s.lines);
-    println!();
-    println!(
+    let _ = writeln!(o, "lines        {}", s.lines);
+    o.push('\n');
+    let _ = writeln!(
+        o,
         "{:<22} {:>6} {:>6} {:>5} {:>5} {:>5} {:>7}",
         "function", "mul", "add", "div", "neg", "trig", "total"
     );
     for f in &s.functions {
-        let o = f.ops;
-        println!(
+        let c = f.ops;
+        let _ = writeln!(
+            o,
             "{:<22} {:>6} {:>6} {:>5} {:>5} {:>5} {:>7}",
             f.name,
-            o.mul,
-            o.add,
-            o.div,
-            o.neg,
-            o.trig,
-            o.total()
+            c.mul,
+            c.add,
+            c.div,
+            c.neg,
+            c.trig,
+            c.total()
         );
     }
     if !s.notes.is_empty() {
-        println!();
-        println!("notes:");
+        o.push('\n');
+        let _ = writeln!(o, "notes:");
         for n in &s.notes {
-            println!("  {n}");
+            let _ = writeln!(o, "  {n}");
         }
     }
-    Ok(())
+    crate::stdout::print(&o)
 }

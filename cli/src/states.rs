@@ -1,0 +1,208 @@
+//! Streaming reader of states files: `{"states": [{"q": [...], "qd": [...], "qdd": [...]}, ...]}`.
+//!
+//! The file is parsed state by state from a buffered reader, so memory does not grow with the
+//! number of states, and input that is not JSON (`/dev/zero`, a binary file) fails at its first
+//! byte. Fields other than `states` (at the top level and inside each state) are handed to the
+//! caller unchanged, in file order.
+
+use std::fmt;
+use std::io::{BufReader, Read};
+use std::path::{Path, PathBuf};
+
+use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
+use serde_json::{Map, Value};
+
+use crate::CliError;
+
+/// The largest states file `eval` reads (16 GiB): far beyond any real use, small enough that a
+/// runaway input (a device, a pipe that never ends) is stopped with a clear error.
+pub const MAX_STATES_FILE_BYTES: u64 = 16 << 30;
+
+/// One state read from the file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct State {
+    /// Joint positions.
+    pub q: Vec<f64>,
+    /// Joint velocities.
+    pub qd: Vec<f64>,
+    /// Joint accelerations.
+    pub qdd: Vec<f64>,
+}
+
+/// What the reader found, in file order.
+pub enum Item {
+    /// A top-level field other than `states`.
+    Field(String, Value),
+    /// The `states` list begins.
+    StatesStart,
+    /// State `index`: the checked state and its JSON object (all of its fields).
+    State(usize, State, Map<String, Value>),
+    /// The `states` list ended.
+    StatesEnd,
+}
+
+/// Reads `path` as a states file for an `n`-joint robot, calling `visit` for each item in order.
+/// Stops at the first error: a malformed file (naming the state index and field) or an error
+/// returned by `visit`.
+pub fn stream_states(
+    path: &Path,
+    n: usize,
+    visit: &mut dyn FnMut(Item) -> Result<(), CliError>,
+) -> Result<(), CliError> {
+    let file = std::fs::File::open(path).map_err(|source| CliError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let reader = BufReader::with_capacity(1 << 16, file.take(MAX_STATES_FILE_BYTES));
+    let mut de = serde_json::Deserializer::from_reader(reader);
+    let mut ctx = Ctx {
+        path: path.to_path_buf(),
+        n,
+        visit,
+        failure: None,
+        saw_states: false,
+    };
+    let parsed = de::Deserializer::deserialize_map(&mut de, TopLevel(&mut ctx));
+    let parsed = parsed.and_then(|()| de.end());
+    if let Some(e) = ctx.failure.take() {
+        return Err(e);
+    }
+    parsed.map_err(|e| {
+        let what = if e.is_eof()
+            && std::fs::metadata(path).is_ok_and(|m| m.len() >= MAX_STATES_FILE_BYTES)
+        {
+            format!("larger than the limit of {MAX_STATES_FILE_BYTES} bytes")
+        } else {
+            format!("not valid JSON for a states file: {e}")
+        };
+        ctx.bad(what)
+    })?;
+    if !ctx.saw_states {
+        return Err(ctx.bad("missing field `states`".into()));
+    }
+    Ok(())
+}
+
+/// Reader state shared by the visitors. A failure of the caller's `visit` (or of a state's
+/// checks) is stored here and reported instead of serde's generic message.
+struct Ctx<'a> {
+    path: PathBuf,
+    n: usize,
+    visit: &'a mut dyn FnMut(Item) -> Result<(), CliError>,
+    failure: Option<CliError>,
+    saw_states: bool,
+}
+
+impl Ctx<'_> {
+    fn bad(&self, what: String) -> CliError {
+        CliError::States {
+            path: self.path.clone(),
+            what,
+        }
+    }
+
+    /// Runs `f`; on error keeps it and returns a placeholder serde error that aborts parsing.
+    fn emit<E: de::Error>(&mut self, r: Result<(), CliError>) -> Result<(), E> {
+        r.map_err(|e| {
+            self.failure = Some(e);
+            E::custom("aborted")
+        })
+    }
+
+    fn check_state(&self, i: usize, v: Value) -> Result<(State, Map<String, Value>), CliError> {
+        let Value::Object(obj) = v else {
+            return Err(self.bad(format!("states[{i}]: expected an object with q, qd, qdd")));
+        };
+        let field = |k: &str| -> Result<Vec<f64>, CliError> {
+            let v = obj
+                .get(k)
+                .ok_or_else(|| self.bad(format!("states[{i}]: missing field `{k}`")))?;
+            let arr = v.as_array().ok_or_else(|| {
+                self.bad(format!(
+                    "states[{i}].{k}: expected a list of {} numbers",
+                    self.n
+                ))
+            })?;
+            if arr.len() != self.n {
+                return Err(self.bad(format!(
+                    "states[{i}].{k}: expected {} numbers, found {}",
+                    self.n,
+                    arr.len()
+                )));
+            }
+            arr.iter()
+                .enumerate()
+                .map(|(j, x)| match x.as_f64() {
+                    Some(f) if f.is_finite() => Ok(f),
+                    _ => Err(self.bad(format!(
+                        "states[{i}].{k}[{j}]: expected a finite number, found {x}"
+                    ))),
+                })
+                .collect()
+        };
+        let state = State {
+            q: field("q")?,
+            qd: field("qd")?,
+            qdd: field("qdd")?,
+        };
+        Ok((state, obj))
+    }
+}
+
+struct TopLevel<'c, 'a>(&'c mut Ctx<'a>);
+
+impl<'de> Visitor<'de> for TopLevel<'_, '_> {
+    type Value = ();
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("an object with a `states` list")
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+        let ctx = self.0;
+        while let Some(key) = map.next_key::<String>()? {
+            if key == "states" {
+                if ctx.saw_states {
+                    return Err(de::Error::custom("duplicate field `states`"));
+                }
+                ctx.saw_states = true;
+                let r = (ctx.visit)(Item::StatesStart);
+                ctx.emit(r)?;
+                map.next_value_seed(StatesSeed(&mut *ctx))?;
+                let r = (ctx.visit)(Item::StatesEnd);
+                ctx.emit(r)?;
+            } else {
+                let v: Value = map.next_value()?;
+                let r = (ctx.visit)(Item::Field(key, v));
+                ctx.emit(r)?;
+            }
+        }
+        Ok(())
+    }
+}
+
+struct StatesSeed<'c, 'a>(&'c mut Ctx<'a>);
+
+impl<'de> DeserializeSeed<'de> for StatesSeed<'_, '_> {
+    type Value = ();
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for StatesSeed<'_, '_> {
+    type Value = ();
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("`states` to be a list of states")
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+        let ctx = self.0;
+        let mut i = 0;
+        while let Some(v) = seq.next_element::<Value>()? {
+            let r = ctx
+                .check_state(i, v)
+                .and_then(|(s, obj)| (ctx.visit)(Item::State(i, s, obj)));
+            ctx.emit(r)?;
+            i += 1;
+        }
+        Ok(())
+    }
+}
