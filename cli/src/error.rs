@@ -22,6 +22,15 @@ pub enum CliError {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// An output path that symdyn refuses to write (it would replace an input or a node that
+    /// is not a regular file).
+    #[error("{}: {why}", path.display())]
+    Output {
+        /// The path.
+        path: PathBuf,
+        /// Why it is refused.
+        why: String,
+    },
     /// A states file is malformed.
     #[error("{}: {what}", path.display())]
     States {

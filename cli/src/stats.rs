@@ -18,8 +18,52 @@ pub fn generate(file: &Path, out: Option<&Path>, runtime: &str) -> Result<(), Cl
     let g = symdyn_codegen::generate_file(file, &opts)?;
     match out {
         None => crate::stdout::print(&g.code),
-        Some(path) => write_atomically(path, g.code.as_bytes()),
+        Some(path) => {
+            check_output_path(path, &[file])?;
+            write_atomically(path, g.code.as_bytes())
+        }
     }
+}
+
+/// Refuses an output path that would destroy something: an input of the command (the robot
+/// file; `generate` reads nothing else of the user's that could be named), or an existing
+/// path that is not a regular file (a directory, symlink, FIFO or device node would be
+/// replaced by the rename, not written through).
+pub fn check_output_path(path: &Path, inputs: &[&Path]) -> Result<(), CliError> {
+    let refuse = |why: &str| CliError::Output {
+        path: path.to_path_buf(),
+        why: why.to_string(),
+    };
+    match std::fs::symlink_metadata(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+        Err(source) => {
+            return Err(CliError::Io {
+                path: path.to_path_buf(),
+                source,
+            });
+        }
+        Ok(m) if m.is_dir() => return Err(refuse("is a directory; give a file name")),
+        Ok(m) if m.file_type().is_symlink() => {
+            return Err(refuse(
+                "is a symbolic link; give the path of a regular file",
+            ));
+        }
+        Ok(m) if !m.is_file() => {
+            return Err(refuse(
+                "is not a regular file (a FIFO, socket or device); symdyn writes only regular files",
+            ));
+        }
+        Ok(_) => {}
+    }
+    let target = std::fs::canonicalize(path).ok();
+    for input in inputs {
+        if target.is_some() && std::fs::canonicalize(input).ok() == target {
+            return Err(refuse(
+                "is an input of this command; refusing to overwrite it",
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The source path as build.rs records it: relative to the folder holding `robots/`, so that

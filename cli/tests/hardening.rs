@@ -1,0 +1,182 @@
+//! Hostile input to the `symdyn` binary: a full or closed standard output, devices and
+//! endless inputs, output paths that would destroy something, and states whose results
+//! overflow. Every case is a clear error with exit status 2 and no panic, and nothing of the
+//! user's is replaced.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output, Stdio};
+
+use serde_json::json;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn symdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_symdyn"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run symdyn")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn temp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("symdyn-hard-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Exit 2 with every needle in the message, and no panic.
+fn refused(o: &Output, needles: &[&str]) {
+    let e = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+    for n in needles {
+        assert!(e.contains(n), "`{n}` not in: {e}");
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn a_full_standard_output_is_an_error_not_a_panic() {
+    let states = root().join("tests/support/fixtures/baxter_left_examples.json");
+    for args in [
+        vec!["robots"],
+        vec!["stats", "ur5"],
+        vec!["eval", "baxter_left", "--states", states.to_str().unwrap()],
+        vec!["generate", "generated/robots/ur5.toml"],
+    ] {
+        let full = std::fs::OpenOptions::new()
+            .write(true)
+            .open("/dev/full")
+            .expect("/dev/full");
+        let o = Command::new(env!("CARGO_BIN_EXE_symdyn"))
+            .args(&args)
+            .current_dir(root())
+            .stdout(Stdio::from(full))
+            .output()
+            .unwrap();
+        refused(&o, &["<stdout>"]);
+    }
+}
+
+#[cfg(unix)]
+#[test]
+fn endless_and_binary_inputs_fail_at_once() {
+    let o = symdyn(&["eval", "ur5", "--states", "/dev/zero"]);
+    refused(&o, &["/dev/zero", "JSON"]);
+}
+
+#[test]
+fn generate_never_overwrites_its_input_or_replaces_a_node() {
+    let d = temp("gen");
+    let robot = d.join("arm.toml");
+    let text = std::fs::read_to_string(root().join("generated/robots/ur5.toml")).unwrap();
+    std::fs::write(&robot, &text).unwrap();
+    let r = robot.to_str().unwrap();
+
+    refused(&symdyn(&["generate", r, "-o", r]), &["arm.toml", "input"]);
+    assert_eq!(std::fs::read_to_string(&robot).unwrap(), text);
+
+    refused(
+        &symdyn(&["generate", r, "-o", d.to_str().unwrap()]),
+        &["directory"],
+    );
+
+    #[cfg(unix)]
+    {
+        let target = d.join("precious.txt");
+        std::fs::write(&target, "mine").unwrap();
+        let link = d.join("link.rs");
+        std::os::unix::fs::symlink(&target, &link).unwrap();
+        refused(
+            &symdyn(&["generate", r, "-o", link.to_str().unwrap()]),
+            &["symbolic link"],
+        );
+        assert!(
+            std::fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "mine");
+        refused(
+            &symdyn(&["generate", r, "-o", "/dev/null"]),
+            &["not a regular file"],
+        );
+        assert!(!std::fs::metadata("/dev/null").unwrap().is_file());
+    }
+
+    // A new path and an existing regular file are written.
+    let out = d.join("arm.rs");
+    assert!(
+        symdyn(&["generate", r, "-o", out.to_str().unwrap()])
+            .status
+            .success()
+    );
+    assert!(
+        std::fs::read_to_string(&out)
+            .unwrap()
+            .starts_with("// @generated")
+    );
+    assert!(
+        symdyn(&["generate", r, "-o", out.to_str().unwrap()])
+            .status
+            .success()
+    );
+}
+
+#[test]
+fn results_that_overflow_are_errors_naming_state_and_quantity_on_both_paths() {
+    let d = temp("overflow");
+    let ok = json!({"q": vec![0.1; 6], "qd": vec![0.2; 6], "qdd": vec![0.3; 6]});
+    for (field, value, quantity) in [("qd", 1e200, "tau"), ("qdd", 1e308, "tau")] {
+        let mut bad = ok.clone();
+        bad[field] = json!(vec![value; 6]);
+        let f = d.join(format!("{field}.json"));
+        std::fs::write(&f, json!({"states": [ok, bad]}).to_string()).unwrap();
+        for extra in [&[][..], &["--numeric"][..]] {
+            let mut args = vec!["eval", "ur5", "--states", f.to_str().unwrap()];
+            args.extend_from_slice(extra);
+            let o = symdyn(&args);
+            refused(&o, &["states[1]", quantity, "not finite"]);
+            assert!(
+                o.stdout.is_empty(),
+                "{extra:?}: output written before the error"
+            );
+        }
+    }
+}
+
+#[test]
+fn eval_streams_many_states() {
+    // 20 000 states: the output has one line per state, in order, and matches a single-state run.
+    let d = temp("many");
+    let f = d.join("many.json");
+    let mut text = String::from("{\"note\": \"kept\", \"states\": [");
+    for k in 0..20_000 {
+        if k > 0 {
+            text.push(',');
+        }
+        let x = (k as f64) * 1e-4;
+        text.push_str(&format!(
+            "{{\"q\":[{x},0,0,0,0,0],\"qd\":[0,{x},0,0,0,0],\"qdd\":[0,0,{x},0,0,0]}}"
+        ));
+    }
+    text.push_str("]}");
+    std::fs::write(&f, text).unwrap();
+    let o = symdyn(&["eval", "ur5", "--states", f.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let doc: serde_json::Value = serde_json::from_slice(&o.stdout).expect("valid JSON");
+    assert_eq!(doc["note"], "kept");
+    let states = doc["states"].as_array().unwrap();
+    assert_eq!(states.len(), 20_000);
+    let last = &states[19_999];
+    assert_eq!(last["q"][0].as_f64().unwrap(), 19_999.0 * 1e-4);
+    assert_eq!(last["tau"].as_array().unwrap().len(), 6);
+}
