@@ -8,6 +8,8 @@ use std::path::{Path, PathBuf};
 use symdyn_generated::AnyRobot;
 use symdyn_model::{Model, load_robot_file};
 
+pub mod lagrangian;
+
 /// The planar two-link arm compiled by `tests/build.rs` through `symdyn_codegen::Builder`
 /// (runtime `::symdyn_generated`): `planar::planar_two_link::mass_matrix`, `planar::ROBOTS`, ...
 pub mod planar {
