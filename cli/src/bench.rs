@@ -62,15 +62,10 @@ pub struct Row {
     pub numeric_ns: f64,
 }
 
-/// `symdyn bench`.
-pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
-    let sel = select(robot)?;
-    let r = sel.compiled.ok_or_else(|| {
-        CliError::Usage(format!("`{robot}` is not compiled in; `symdyn bench` times compiled-in robots (see `symdyn robots`)"))
-    })?;
-    let model = &sel.model;
+/// `STATES` random states of `model` as consecutive `[q, qd, tau]` blocks: angles inside the
+/// limits (and ±3 rad), speeds within ±1.5 rad/s, torques within ±10 N·m.
+fn random_states(model: &symdyn_model::Model) -> Vec<f64> {
     let n = model.dof();
-    let budget = Duration::from_millis(millis.max(10));
     let mut rng = Rng::new(0x5eed);
     let mut states = Vec::with_capacity(STATES * 3 * n);
     for _ in 0..STATES {
@@ -85,6 +80,12 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
             states.push(rng.uniform(-10.0, 10.0));
         }
     }
+    states
+}
+
+/// Time per call of the numeric reference's `f` over `states`.
+fn numeric_ns(model: &symdyn_model::Model, f: Function, states: &[f64], budget: Duration) -> f64 {
+    let n = model.dof();
     let mut ws = Workspace::new(model);
     let (mut m, mut c, mut g, mut minv, mut out) = (
         vec![0.0; n * n],
@@ -93,49 +94,39 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
         vec![0.0; n * n],
         vec![0.0; n],
     );
-    let mut rows = Vec::new();
-    for f in Function::ALL {
-        let generated_ns = time_per_call(STATES, budget, || {
-            r.run_states(f, &states).unwrap_or(f64::NAN)
-        });
-        let numeric_ns = time_per_call(STATES, budget, || {
-            let mut sum = 0.0;
-            for s in states.chunks_exact(3 * n) {
-                let (q, qd, tau) = (
-                    std::hint::black_box(&s[..n]),
-                    std::hint::black_box(&s[n..2 * n]),
-                    std::hint::black_box(&s[2 * n..]),
-                );
-                // Lengths were fixed above, so these calls cannot fail.
-                let _ = match f {
-                    Function::MassMatrix => numeric::mass_matrix(model, &mut ws, q, &mut m),
-                    Function::CoriolisMatrix => {
-                        numeric::coriolis_matrix(model, &mut ws, q, qd, &mut c)
-                    }
-                    Function::Gravity => numeric::gravity(model, &mut ws, q, &mut g),
-                    Function::MassMatrixInverse => {
-                        numeric::mass_matrix_inverse(model, &mut ws, q, &mut minv)
-                    }
-                    Function::Bias => numeric::bias(model, &mut ws, q, qd, &mut out),
-                    Function::ForwardDynamics => {
-                        numeric::forward_dynamics(model, &mut ws, q, qd, tau, &mut out)
-                    }
-                    Function::All => numeric::mass_matrix(model, &mut ws, q, &mut m)
-                        .and_then(|_| numeric::coriolis_matrix(model, &mut ws, q, qd, &mut c))
-                        .and_then(|_| numeric::gravity(model, &mut ws, q, &mut g))
-                        .and_then(|_| numeric::mass_matrix_inverse(model, &mut ws, q, &mut minv)),
-                };
-                sum += m[0] + c[0] + g[0] + minv[0] + out[0];
-            }
-            std::hint::black_box(sum)
-        });
-        rows.push(Row {
-            name: f.name().to_string(),
-            generated_ns,
-            numeric_ns,
-        });
-    }
-    rows.extend(crate::extra_bench_rows(robot, budget)?);
+    time_per_call(STATES, budget, || {
+        let mut sum = 0.0;
+        for s in states.chunks_exact(3 * n) {
+            let (q, qd, tau) = (
+                std::hint::black_box(&s[..n]),
+                std::hint::black_box(&s[n..2 * n]),
+                std::hint::black_box(&s[2 * n..]),
+            );
+            // Lengths were fixed above, so these calls cannot fail.
+            let _ = match f {
+                Function::MassMatrix => numeric::mass_matrix(model, &mut ws, q, &mut m),
+                Function::CoriolisMatrix => numeric::coriolis_matrix(model, &mut ws, q, qd, &mut c),
+                Function::Gravity => numeric::gravity(model, &mut ws, q, &mut g),
+                Function::MassMatrixInverse => {
+                    numeric::mass_matrix_inverse(model, &mut ws, q, &mut minv)
+                }
+                Function::Bias => numeric::bias(model, &mut ws, q, qd, &mut out),
+                Function::ForwardDynamics => {
+                    numeric::forward_dynamics(model, &mut ws, q, qd, tau, &mut out)
+                }
+                Function::All => numeric::mass_matrix(model, &mut ws, q, &mut m)
+                    .and_then(|_| numeric::coriolis_matrix(model, &mut ws, q, qd, &mut c))
+                    .and_then(|_| numeric::gravity(model, &mut ws, q, &mut g))
+                    .and_then(|_| numeric::mass_matrix_inverse(model, &mut ws, q, &mut minv)),
+            };
+            sum += m[0] + c[0] + g[0] + minv[0] + out[0];
+        }
+        std::hint::black_box(sum)
+    })
+}
+
+/// Prints the rows as JSON or as a table.
+fn print_rows(model: &symdyn_model::Model, rows: &[Row], json: bool) -> Result<(), CliError> {
     if json {
         let list: Vec<serde_json::Value> = rows
             .iter()
@@ -145,25 +136,49 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
             "{}",
             serde_json::to_string_pretty(&list).map_err(|e| CliError::Usage(e.to_string()))?
         );
-    } else {
+        return Ok(());
+    }
+    println!(
+        "robot {} ({} joints), ns per call, best of 5 rounds, {STATES} random states",
+        model.name(),
+        model.dof()
+    );
+    println!(
+        "{:<22} {:>12} {:>12} {:>9}",
+        "function", "generated", "numeric", "speed-up"
+    );
+    for r in rows {
         println!(
-            "robot {} ({} joints), ns per call, best of 5 rounds, {STATES} random states",
-            model.name(),
-            n
+            "{:<22} {:>12.1} {:>12.1} {:>8.1}x",
+            r.name,
+            r.generated_ns,
+            r.numeric_ns,
+            r.numeric_ns / r.generated_ns
         );
-        println!(
-            "{:<22} {:>12} {:>12} {:>9}",
-            "function", "generated", "numeric", "speed-up"
-        );
-        for r in &rows {
-            println!(
-                "{:<22} {:>12.1} {:>12.1} {:>8.1}x",
-                r.name,
-                r.generated_ns,
-                r.numeric_ns,
-                r.numeric_ns / r.generated_ns
-            );
-        }
     }
     Ok(())
+}
+
+/// `symdyn bench`.
+pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
+    let sel = select(robot)?;
+    let r = sel.compiled.ok_or_else(|| {
+        CliError::Usage(format!("`{robot}` is not compiled in; `symdyn bench` times compiled-in robots (see `symdyn robots`)"))
+    })?;
+    let model = &sel.model;
+    let budget = Duration::from_millis(millis.max(10));
+    let states = random_states(model);
+    let mut rows = Vec::new();
+    for f in Function::ALL {
+        let generated_ns = time_per_call(STATES, budget, || {
+            r.run_states(f, &states).unwrap_or(f64::NAN)
+        });
+        rows.push(Row {
+            name: f.name().to_string(),
+            generated_ns,
+            numeric_ns: numeric_ns(model, f, &states, budget),
+        });
+    }
+    rows.extend(crate::extra_bench_rows(robot, budget)?);
+    print_rows(model, &rows, json)
 }

@@ -55,10 +55,7 @@ impl<const N: usize> Robot<N> for Erased<N> {
     fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
         self.dynamics(q, &[0.0; N]).minv
     }
-    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
-        let d = self.dynamics(q, qd);
-        std::array::from_fn(|i| d.g[i] + (0..N).map(|j| d.c[i][j] * qd[j]).sum::<f64>())
-    }
+    // `bias`: the trait default, C q̇ + G.
     fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
         let mut qdd = [0.0; N];
         // Lengths are N by construction, so this cannot fail; NaN would flag it if it did.

@@ -362,5 +362,10 @@ fn simulate_with_the_predictor_converges() {
     };
     assert_eq!(s["predictor"], json!(true));
     assert_eq!(s["unstable"], json!(false));
-    assert!(s["max_err_after_4s"].as_f64().unwrap() < 1e-2, "{s}");
+    assert!(s["max_err_window"].as_f64().unwrap() < 1e-2, "{s}");
+    assert_eq!(
+        s["window"],
+        json!([5.0, 6.0]),
+        "default window: the last second"
+    );
 }

@@ -11,8 +11,10 @@
 //! * [`history`], [`predictor`], [`controller`]: the ring buffer of applied torques, the two
 //!   prediction schemes (anchored re-simulation, the paper's Eq. (9)) and the allocation-free
 //!   control step.
-//! * [`plant`], [`sim`]: the delayed plant (RK4, zero-order hold, model and delay mismatch,
-//!   measurement noise) and the closed-loop simulator.
+//! * [`delay`]: [`SampledDelay`], a delay as a whole number of sampling periods.
+//! * [`plant`], [`sim`], [`summary`]: the delayed plant (RK4, zero-order hold, model and delay mismatch,
+//!   measurement noise), the closed-loop simulator and
+//!   the figures of merit of a run (NaN-aware: a non-finite sample ends the run as diverged).
 //! * [`margin`]: the delay margin of the linearized loop without a predictor.
 //! * [`test_arms`]: hand-written arms with closed-form dynamics for tests and benchmarks.
 //!
@@ -28,26 +30,26 @@ pub mod error;
 pub mod gains;
 pub mod history;
 pub mod law;
-mod linalg;
+pub mod linalg;
 pub mod margin;
 #[cfg(feature = "numeric")]
 pub mod numeric;
 pub mod plant;
 pub mod predictor;
 pub mod rng;
+pub mod sample;
 pub mod sim;
 pub mod summary;
 pub mod test_arms;
 pub mod trajectory;
 
 pub use controller::{Controller, ControllerConfig, InitialInput};
+pub use delay::SampledDelay;
 pub use error::ControlError;
 pub use gains::Gains;
 pub use law::{ErrorState, TrackingLaw};
-pub use predictor::Scheme;
-pub use sim::{Sample, SimConfig, SimResult, simulate};
-pub use summary::Summary;
+pub use predictor::{Predictor, Scheme};
+pub use sample::Sample;
+pub use sim::{SimConfig, SimResult, simulate};
+pub use summary::{RunInfo, Summary};
 pub use trajectory::{DesiredState, QuinticTrajectory, Trajectory};
-
-/// The controller's sampling period on Baxter (100 Hz), in seconds.
-pub const BAXTER_TS: f64 = 0.01;

@@ -5,7 +5,7 @@ use std::sync::Mutex;
 
 use symdyn_model::Model;
 use symdyn_model::numeric::{self, Workspace};
-use symdyn_runtime::{Dynamics, JointLimits, Robot};
+use symdyn_runtime::{JointLimits, Robot};
 
 use crate::ControlError;
 
@@ -125,25 +125,5 @@ impl<const N: usize> Robot<N> for NumericRobot<N> {
         nan_on_error(r, &mut a, f64::NAN);
         a
     }
-    fn dynamics(&self, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
-        let mut m = [[0.0; N]; N];
-        let mut c = [[0.0; N]; N];
-        let mut g = [0.0; N];
-        let r = self.with_ws(|model, ws| {
-            numeric::mass_matrix(model, ws, q, m.as_flattened_mut())?;
-            numeric::coriolis_matrix(model, ws, q, qd, c.as_flattened_mut())?;
-            numeric::gravity(model, ws, q, &mut g)
-        });
-        if r.is_err() {
-            m = [[f64::NAN; N]; N];
-            c = [[f64::NAN; N]; N];
-            g = [f64::NAN; N];
-        }
-        Dynamics {
-            m,
-            c,
-            g,
-            minv: self.mass_matrix_inverse(q),
-        }
-    }
+    // `dynamics`: the trait default (M, C, G and M⁻¹ from the four functions above).
 }

@@ -1,5 +1,6 @@
-//! The plant side: RK4 integration of `M q̈ + C q̇ + G = τ` and [`Robot`] wrappers for model
-//! mismatch ([`Scaled`]) and ideal gravity compensation ([`GravityCompensated`]).
+//! The plant side: RK4 integration of `M q̈ + C q̇ + G = τ` and one generic [`Robot`] adapter,
+//! [`Adjusted`], with the two changes the simulator needs: model mismatch ([`Scaled`]) and ideal
+//! gravity compensation ([`GravityCompensated`]).
 
 use symdyn_runtime::{Dynamics, JointLimits, Robot};
 
@@ -41,23 +42,122 @@ pub fn rk4_step<const N: usize, R: Robot<N> + ?Sized>(
     }
 }
 
-/// A robot whose masses and inertias are all scaled by `k`: M, C, G are linear in the inertial
-/// parameters, so `k·M`, `k·C`, `k·G` and `M⁻¹/k` are exact for a uniform scaling.
-#[derive(Debug, Clone, Copy)]
-pub struct Scaled<'a, R: ?Sized> {
-    robot: &'a R,
-    k: f64,
+/// A change to a robot's dynamics, applied by [`Adjusted`]. Every method gets the wrapped robot
+/// and by default forwards to it, so an adjustment states only what it changes — but it must
+/// override every method whose result the change affects (e.g. a change of G also changes the
+/// bias, the forward dynamics and [`Robot::dynamics`]).
+pub trait Adjustment<const N: usize>: Sync {
+    /// M(q).
+    fn mass_matrix<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N]) -> [[f64; N]; N] {
+        r.mass_matrix(q)
+    }
+    /// C(q, q̇).
+    fn coriolis_matrix<R: Robot<N> + ?Sized>(
+        &self,
+        r: &R,
+        q: &[f64; N],
+        qd: &[f64; N],
+    ) -> [[f64; N]; N] {
+        r.coriolis_matrix(q, qd)
+    }
+    /// G(q).
+    fn gravity<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N]) -> [f64; N] {
+        r.gravity(q)
+    }
+    /// M⁻¹(q).
+    fn mass_matrix_inverse<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N]) -> [[f64; N]; N] {
+        r.mass_matrix_inverse(q)
+    }
+    /// C q̇ + G.
+    fn bias<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        r.bias(q, qd)
+    }
+    /// q̈ = M⁻¹(τ − C q̇ − G).
+    fn forward_dynamics<R: Robot<N> + ?Sized>(
+        &self,
+        r: &R,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> [f64; N] {
+        r.forward_dynamics(q, qd, tau)
+    }
+    /// M, C, G, M⁻¹ together.
+    fn dynamics<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
+        r.dynamics(q, qd)
+    }
 }
 
-impl<'a, R: ?Sized> Scaled<'a, R> {
+/// A robot with an [`Adjustment`]: the one generic adapter behind [`Scaled`] and
+/// [`GravityCompensated`] (names and limits are the wrapped robot's).
+#[derive(Debug, Clone, Copy)]
+pub struct Adjusted<'a, R: ?Sized, A> {
+    robot: &'a R,
+    adjustment: A,
+}
+
+impl<'a, R: ?Sized, A> Adjusted<'a, R, A> {
+    /// `robot` changed by `adjustment`.
+    pub fn with(robot: &'a R, adjustment: A) -> Self {
+        Self { robot, adjustment }
+    }
+
+    /// The adjustment.
+    pub fn adjustment(&self) -> &A {
+        &self.adjustment
+    }
+}
+
+impl<const N: usize, R: Robot<N> + ?Sized, A: Adjustment<N>> Robot<N> for Adjusted<'_, R, A> {
+    fn name(&self) -> &'static str {
+        self.robot.name()
+    }
+    fn joint_names(&self) -> &'static [&'static str; N] {
+        self.robot.joint_names()
+    }
+    fn limits(&self) -> &'static [JointLimits; N] {
+        self.robot.limits()
+    }
+    fn mass_matrix(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        self.adjustment.mass_matrix(self.robot, q)
+    }
+    fn coriolis_matrix(&self, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
+        self.adjustment.coriolis_matrix(self.robot, q, qd)
+    }
+    fn gravity(&self, q: &[f64; N]) -> [f64; N] {
+        self.adjustment.gravity(self.robot, q)
+    }
+    fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        self.adjustment.mass_matrix_inverse(self.robot, q)
+    }
+    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        self.adjustment.bias(self.robot, q, qd)
+    }
+    fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
+        self.adjustment.forward_dynamics(self.robot, q, qd, tau)
+    }
+    fn dynamics(&self, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
+        self.adjustment.dynamics(self.robot, q, qd)
+    }
+}
+
+/// Every mass and inertia scaled by a factor k: M, C, G are linear in the inertial parameters,
+/// so `k·M`, `k·C`, `k·G` and `M⁻¹/k` are exact for a uniform scaling.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassScale(pub f64);
+
+/// A robot whose masses and inertias are all scaled by `k` (model mismatch).
+pub type Scaled<'a, R> = Adjusted<'a, R, MassScale>;
+
+impl<'a, R: ?Sized> Adjusted<'a, R, MassScale> {
     /// `robot` with every mass and inertia multiplied by `k` (k > 0).
     pub fn new(robot: &'a R, k: f64) -> Self {
-        Self { robot, k }
+        Self::with(robot, MassScale(k))
     }
 
     /// The scale factor.
     pub fn factor(&self) -> f64 {
-        self.k
+        self.adjustment.0
     }
 }
 
@@ -71,120 +171,101 @@ fn scale_vec<const N: usize>(mut v: [f64; N], k: f64) -> [f64; N] {
     v
 }
 
-impl<const N: usize, R: Robot<N> + ?Sized> Robot<N> for Scaled<'_, R> {
-    fn name(&self) -> &'static str {
-        self.robot.name()
+impl<const N: usize> Adjustment<N> for MassScale {
+    fn mass_matrix<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N]) -> [[f64; N]; N] {
+        scale_mat(r.mass_matrix(q), self.0)
     }
-    fn joint_names(&self) -> &'static [&'static str; N] {
-        self.robot.joint_names()
+    fn coriolis_matrix<R: Robot<N> + ?Sized>(
+        &self,
+        r: &R,
+        q: &[f64; N],
+        qd: &[f64; N],
+    ) -> [[f64; N]; N] {
+        scale_mat(r.coriolis_matrix(q, qd), self.0)
     }
-    fn limits(&self) -> &'static [JointLimits; N] {
-        self.robot.limits()
+    fn gravity<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N]) -> [f64; N] {
+        scale_vec(r.gravity(q), self.0)
     }
-    fn mass_matrix(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        scale_mat(self.robot.mass_matrix(q), self.k)
+    fn mass_matrix_inverse<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N]) -> [[f64; N]; N] {
+        scale_mat(r.mass_matrix_inverse(q), 1.0 / self.0)
     }
-    fn coriolis_matrix(&self, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
-        scale_mat(self.robot.coriolis_matrix(q, qd), self.k)
+    fn bias<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        scale_vec(r.bias(q, qd), self.0)
     }
-    fn gravity(&self, q: &[f64; N]) -> [f64; N] {
-        scale_vec(self.robot.gravity(q), self.k)
-    }
-    fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        scale_mat(self.robot.mass_matrix_inverse(q), 1.0 / self.k)
-    }
-    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
-        scale_vec(self.robot.bias(q, qd), self.k)
-    }
-    fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
+    fn forward_dynamics<R: Robot<N> + ?Sized>(
+        &self,
+        r: &R,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> [f64; N] {
         // q̈ = (kM)⁻¹(τ − k b) = M⁻¹(τ/k − b)
-        self.robot
-            .forward_dynamics(q, qd, &scale_vec(*tau, 1.0 / self.k))
+        r.forward_dynamics(q, qd, &scale_vec(*tau, 1.0 / self.0))
     }
-    fn dynamics(&self, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
-        let d = self.robot.dynamics(q, qd);
+    fn dynamics<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
+        let d = r.dynamics(q, qd);
         Dynamics {
-            m: scale_mat(d.m, self.k),
-            c: scale_mat(d.c, self.k),
-            g: scale_vec(d.g, self.k),
-            minv: scale_mat(d.minv, 1.0 / self.k),
+            m: scale_mat(d.m, self.0),
+            c: scale_mat(d.c, self.0),
+            g: scale_vec(d.g, self.0),
+            minv: scale_mat(d.minv, 1.0 / self.0),
         }
     }
 }
 
-/// A robot seen through an ideal gravity compensator (when `enabled`): the compensator adds
-/// `G(q)` to every commanded torque, so the commanded torque sees `M q̈ + C q̇ = τ` and
-/// [`Robot::gravity`] is zero. This is how Baxter runs in torque mode ("no control torque before
-/// t = D" leaves it stationary). With `enabled = false` it is the robot itself.
-#[derive(Debug, Clone, Copy)]
-pub struct GravityCompensated<'a, R: ?Sized> {
-    robot: &'a R,
-    enabled: bool,
-}
+/// An ideal gravity compensator (when enabled): it adds `G(q)` to every commanded torque, so the
+/// commanded torque sees `M q̈ + C q̇ = τ` and [`Robot::gravity`] is zero. This is how Baxter runs
+/// in torque mode ("no control torque before t = D" leaves it stationary). Disabled, it changes
+/// nothing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GravityCompensation(pub bool);
 
-impl<'a, R: ?Sized> GravityCompensated<'a, R> {
+/// A robot seen through an ideal gravity compensator ([`GravityCompensation`]).
+pub type GravityCompensated<'a, R> = Adjusted<'a, R, GravityCompensation>;
+
+impl<'a, R: ?Sized> Adjusted<'a, R, GravityCompensation> {
     /// `robot` with (if `enabled`) its gravity torque compensated.
     pub fn new(robot: &'a R, enabled: bool) -> Self {
-        Self { robot, enabled }
+        Self::with(robot, GravityCompensation(enabled))
     }
 
     /// Whether gravity is compensated.
     pub fn enabled(&self) -> bool {
-        self.enabled
+        self.adjustment.0
     }
 }
 
-impl<const N: usize, R: Robot<N> + ?Sized> Robot<N> for GravityCompensated<'_, R> {
-    fn name(&self) -> &'static str {
-        self.robot.name()
+impl<const N: usize> Adjustment<N> for GravityCompensation {
+    fn gravity<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N]) -> [f64; N] {
+        if self.0 { [0.0; N] } else { r.gravity(q) }
     }
-    fn joint_names(&self) -> &'static [&'static str; N] {
-        self.robot.joint_names()
-    }
-    fn limits(&self) -> &'static [JointLimits; N] {
-        self.robot.limits()
-    }
-    fn mass_matrix(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        self.robot.mass_matrix(q)
-    }
-    fn coriolis_matrix(&self, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
-        self.robot.coriolis_matrix(q, qd)
-    }
-    fn gravity(&self, q: &[f64; N]) -> [f64; N] {
-        if self.enabled {
-            [0.0; N]
-        } else {
-            self.robot.gravity(q)
-        }
-    }
-    fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        self.robot.mass_matrix_inverse(q)
-    }
-    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
-        let mut b = self.robot.bias(q, qd);
-        if self.enabled {
-            let g = self.robot.gravity(q);
+    fn bias<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        let mut b = r.bias(q, qd);
+        if self.0 {
+            let g = r.gravity(q);
             for i in 0..N {
                 b[i] -= g[i];
             }
         }
         b
     }
-    fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
-        if self.enabled {
-            let g = self.robot.gravity(q);
-            let mut t = *tau;
-            for i in 0..N {
-                t[i] += g[i];
-            }
-            self.robot.forward_dynamics(q, qd, &t)
-        } else {
-            self.robot.forward_dynamics(q, qd, tau)
+    fn forward_dynamics<R: Robot<N> + ?Sized>(
+        &self,
+        r: &R,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> [f64; N] {
+        if !self.0 {
+            return r.forward_dynamics(q, qd, tau);
         }
+        let g = r.gravity(q);
+        let t: [f64; N] = std::array::from_fn(|i| tau[i] + g[i]);
+        r.forward_dynamics(q, qd, &t)
     }
-    fn dynamics(&self, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
-        let mut d = self.robot.dynamics(q, qd);
-        if self.enabled {
+    fn dynamics<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
+        let mut d = r.dynamics(q, qd);
+        if self.0 {
             d.g = [0.0; N];
         }
         d

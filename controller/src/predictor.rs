@@ -18,6 +18,17 @@
 //!   re-simulation, which restarts from the measurement each step, works to D = 2 s. It also
 //!   carries the rectangle rule's `O(Ts)` error against
 //!   RK4's `O(Ts⁴)`. Kept for comparison only.
+//!
+//! [`Predictor`] holds a scheme's state (the buffered torques, the Eq. (9) integrand) and runs
+//! it; the [`Controller`](crate::Controller) calls it once per sample.
+
+use symdyn_runtime::Robot;
+
+use crate::Trajectory;
+use crate::delay::SampledDelay;
+use crate::history::RingBuffer;
+use crate::law::{ErrorState, TrackingLaw};
+use crate::plant::rk4_step;
 
 /// How the controller predicts the state D ahead.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -47,7 +58,8 @@ impl Default for Scheme {
 }
 
 impl Scheme {
-    /// Short name: `resim` or `eq9`.
+    /// Short name: `resim`, `resim-mid` (re-simulation with κ at the middle of the hold
+    /// interval) or `eq9`.
     pub fn name(&self) -> &'static str {
         match self {
             Scheme::Resimulation {
@@ -55,6 +67,128 @@ impl Scheme {
             } => "resim",
             Scheme::Resimulation { midpoint: true, .. } => "resim-mid",
             Scheme::Eq9 => "eq9",
+        }
+    }
+}
+
+/// A prediction scheme's state over the window `[t − D, t)`; no allocation after construction.
+#[derive(Debug, Clone)]
+pub struct Predictor<const N: usize> {
+    scheme: Option<Scheme>,
+    delay: SampledDelay,
+    initial_torque: [f64; N],
+    torques: RingBuffer<[f64; N]>,
+    integrand: RingBuffer<ErrorState<N>>,
+    eq9_started: bool,
+}
+
+impl<const N: usize> Predictor<N> {
+    /// `scheme` (`None`: no prediction) over `delay`, with `initial_torque` applied over `[−D, 0)`.
+    pub fn new(scheme: Option<Scheme>, delay: SampledDelay, initial_torque: [f64; N]) -> Self {
+        let n = delay.samples();
+        let eq9 = matches!(scheme, Some(Scheme::Eq9));
+        Self {
+            scheme,
+            delay,
+            initial_torque,
+            torques: RingBuffer::new(n, initial_torque),
+            integrand: RingBuffer::new(if eq9 { n } else { 0 }, ErrorState::ZERO),
+            eq9_started: false,
+        }
+    }
+
+    /// Restarts with the initial input history.
+    pub fn reset(&mut self) {
+        self.torques.fill(self.initial_torque);
+        self.integrand.fill(ErrorState::ZERO);
+        self.eq9_started = false;
+    }
+
+    /// The predicted joint state `(q, q̇)` at `t + D` from the measured one at `t`, and the
+    /// (unsaturated) torque κ for it. Without a scheme the prediction is the measurement.
+    pub fn predict<M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
+        &mut self,
+        model: &M,
+        trajectory: &T,
+        law: &TrackingLaw<N>,
+        t: f64,
+        q: &[f64; N],
+        qd: &[f64; N],
+    ) -> (([f64; N], [f64; N]), [f64; N]) {
+        let (ts, d) = (self.delay.ts(), self.delay.sampled_seconds());
+        match self.scheme {
+            None => ((*q, *qd), law.torque(model, q, qd, &trajectory.sample(t))),
+            Some(Scheme::Resimulation { substeps, midpoint }) => {
+                let (mut pq, mut pqd) = (*q, *qd);
+                let h = ts / substeps as f64;
+                for u in self.torques.iter() {
+                    for _ in 0..substeps {
+                        rk4_step(model, &mut pq, &mut pqd, &u, h);
+                    }
+                }
+                let predicted = (pq, pqd);
+                let tau = law.torque(model, &pq, &pqd, &trajectory.sample(t + d));
+                if !midpoint {
+                    return (predicted, tau);
+                }
+                rk4_step(model, &mut pq, &mut pqd, &tau, 0.5 * ts);
+                let des = trajectory.sample(t + d + 0.5 * ts);
+                (predicted, law.torque(model, &pq, &pqd, &des))
+            }
+            Some(Scheme::Eq9) => {
+                let e = law.error_state(q, qd, &trajectory.sample(t));
+                if !self.eq9_started {
+                    self.start_eq9(model, trajectory, law, t, &e);
+                }
+                let mut p = e;
+                for f in self.integrand.iter() {
+                    p = p.add_scaled(ts, &f);
+                }
+                let des = trajectory.sample(t + d);
+                let (pq, pqd) = law.joint_state(&p, &des);
+                ((pq, pqd), law.torque(model, &pq, &pqd, &des))
+            }
+        }
+    }
+
+    /// Buffers the torque `tau` sent at `t` (and, for Eq. (9), the integrand at the predicted
+    /// state).
+    pub fn record<M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
+        &mut self,
+        model: &M,
+        trajectory: &T,
+        law: &TrackingLaw<N>,
+        t: f64,
+        predicted: &([f64; N], [f64; N]),
+        tau: &[f64; N],
+    ) {
+        self.torques.push(*tau);
+        if matches!(self.scheme, Some(Scheme::Eq9)) && !self.integrand.is_empty() {
+            let des = trajectory.sample(t + self.delay.sampled_seconds());
+            let p = law.error_state(&predicted.0, &predicted.1, &des);
+            self.integrand.push(law.error_rate_fd(model, &p, tau, &des));
+        }
+    }
+
+    /// Eq. (10): fills the integrand window over θ ∈ [t₀ − D, t₀) by Euler from P(t₀ − D) = E(t₀)
+    /// under the initial input.
+    fn start_eq9<M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
+        &mut self,
+        model: &M,
+        trajectory: &T,
+        law: &TrackingLaw<N>,
+        t0: f64,
+        e0: &ErrorState<N>,
+    ) {
+        self.eq9_started = true;
+        let (ts, d) = (self.delay.ts(), self.delay.sampled_seconds());
+        let mut p = *e0;
+        for i in 0..self.delay.samples() {
+            let theta = t0 - d + i as f64 * ts;
+            let des = trajectory.sample(theta + d);
+            let f = law.error_rate_fd(model, &p, &self.initial_torque, &des);
+            self.integrand.push(f);
+            p = p.add_scaled(ts, &f);
         }
     }
 }

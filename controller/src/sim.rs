@@ -3,11 +3,12 @@
 
 use symdyn_runtime::Robot;
 
-use crate::delay::delay_samples;
+use crate::delay::SampledDelay;
 use crate::linalg::max_abs;
 use crate::plant::{GravityCompensated, Scaled, rk4_step};
 use crate::rng::Rng;
-use crate::summary::Summary;
+pub use crate::sample::Sample;
+use crate::summary::{RunInfo, Summary};
 use crate::{ControlError, Controller, ControllerConfig, InitialInput, Trajectory};
 
 /// Gaussian measurement noise added to the joint state the controller sees.
@@ -47,12 +48,16 @@ pub struct SimConfig<const N: usize> {
     /// `max |e₁|` above which the run counts as diverged (rad).
     pub divergence_threshold: f64,
     /// `max |e₁|` at which the simulation stops early (rad; the real robot would be e-stopped).
+    /// A non-finite state or torque always stops it.
     pub abort_threshold: f64,
+    /// Time window `[t0, t1]` of [`Summary::max_err_window`] (s); `None`: the last second of the
+    /// run, `[duration − 1, duration]` (from 0 for shorter runs).
+    pub window: Option<[f64; 2]>,
 }
 
 impl<const N: usize> SimConfig<N> {
-    /// 1 kHz plant, no mismatch, no noise, start on the trajectory at rest, divergence at 1 rad,
-    /// abort at π rad.
+    /// 1 kHz plant (at Ts = 0.01 s), no mismatch, no noise, start on the trajectory at rest,
+    /// divergence at 1 rad, abort at π rad, error window the last second.
     pub fn new(controller: ControllerConfig<N>, duration: f64) -> Self {
         Self {
             controller,
@@ -65,31 +70,9 @@ impl<const N: usize> SimConfig<N> {
             qd0: [0.0; N],
             divergence_threshold: 1.0,
             abort_threshold: std::f64::consts::PI,
+            window: None,
         }
     }
-}
-
-/// One recorded control sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Sample<const N: usize> {
-    /// Time (s).
-    pub t: f64,
-    /// True joint angles (rad).
-    pub q: [f64; N],
-    /// True joint velocities (rad/s).
-    pub qd: [f64; N],
-    /// Desired angles (rad).
-    pub q_des: [f64; N],
-    /// Desired velocities (rad/s).
-    pub qd_des: [f64; N],
-    /// Tracking error e₁ = q_des − q (rad).
-    pub e1: [f64; N],
-    /// Torque the controller sends at t (acts at t + D).
-    pub tau_cmd: [f64; N],
-    /// Torque acting on the joints at t (the delayed command; the initial input before D).
-    pub tau: [f64; N],
-    /// The controller's predicted joint angles for t + D.
-    pub q_pred: [f64; N],
 }
 
 /// A simulation's time series and summary.
@@ -101,44 +84,93 @@ pub struct SimResult<const N: usize> {
     pub summary: Summary,
 }
 
+/// The checked plant settings of a run: plant step, plant delay, error window.
+struct PlantSetup {
+    h: f64,
+    plant_delay: f64,
+    delay_steps: usize,
+    window: [f64; 2],
+}
+
+fn check<const N: usize>(config: &SimConfig<N>) -> Result<PlantSetup, ControlError> {
+    let cc = &config.controller;
+    let bad = |m: String| Err(ControlError::InvalidConfig(m));
+    if !(config.duration.is_finite() && config.duration >= 0.0) {
+        return bad(format!(
+            "duration {} s must be finite and non-negative",
+            config.duration
+        ));
+    }
+    if config.plant_substeps == 0 {
+        return bad("plant_substeps must be at least 1".into());
+    }
+    if !(config.mass_scale.is_finite() && config.mass_scale > 0.0) {
+        return bad(format!(
+            "mass scale {} must be positive and finite",
+            config.mass_scale
+        ));
+    }
+    let h = cc.ts() / config.plant_substeps as f64;
+    if !(h.is_finite() && h > 0.0 && h <= 1e-3 * (1.0 + 1e-9)) {
+        return bad(format!(
+            "plant step Ts / plant_substeps = {h} s: the plant must be integrated at 1 kHz or faster"
+        ));
+    }
+    let plant_delay = config.plant_delay.unwrap_or(cc.delay.seconds());
+    let dp = SampledDelay::new(plant_delay, h).map_err(|e| match e {
+        ControlError::DelayNotMultiple { below, above, .. } => ControlError::InvalidConfig(format!(
+            "plant delay {plant_delay} s is not a whole number of plant steps of {h} s (nearest: {below} s, {above} s)"
+        )),
+        other => other,
+    })?;
+    let window = config
+        .window
+        .unwrap_or([(config.duration - 1.0).max(0.0), config.duration]);
+    if !(window[0].is_finite() && window[1].is_finite() && window[0] <= window[1]) {
+        return bad(format!(
+            "error window [{}, {}] s must be finite and ordered",
+            window[0], window[1]
+        ));
+    }
+    Ok(PlantSetup {
+        h,
+        plant_delay,
+        delay_steps: dp.samples(),
+        window,
+    })
+}
+
+/// The joint state the controller sees: the true one plus measurement noise, if any.
+fn measure<const N: usize>(
+    rng: &mut Option<(Noise, Rng)>,
+    q: &[f64; N],
+    qd: &[f64; N],
+) -> ([f64; N], [f64; N]) {
+    let (mut qm, mut qdm) = (*q, *qd);
+    if let Some((n, r)) = rng.as_mut() {
+        for i in 0..N {
+            qm[i] += n.q_std * r.normal();
+            qdm[i] += n.qd_std * r.normal();
+        }
+    }
+    (qm, qdm)
+}
+
 /// Simulates the delayed closed loop for `robot` (the controller's model; the plant is the same
-/// robot with masses scaled by `mass_scale`) tracking `trajectory`.
+/// robot with masses scaled by `mass_scale`) tracking `trajectory`. Stops early when max |e₁|
+/// reaches the abort threshold or the state or a torque becomes non-finite.
 pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
     robot: &R,
     trajectory: &T,
     config: &SimConfig<N>,
 ) -> Result<SimResult<N>, ControlError> {
     let cc = &config.controller;
-    if !(config.duration.is_finite() && config.duration >= 0.0) {
-        return Err(ControlError::InvalidConfig(format!(
-            "duration {} s must be finite and non-negative",
-            config.duration
-        )));
-    }
-    if config.plant_substeps == 0 {
-        return Err(ControlError::InvalidConfig(
-            "plant_substeps must be at least 1".into(),
-        ));
-    }
-    if !(config.mass_scale.is_finite() && config.mass_scale > 0.0) {
-        return Err(ControlError::InvalidConfig(format!(
-            "mass scale {} must be positive and finite",
-            config.mass_scale
-        )));
-    }
-    let h = cc.ts / config.plant_substeps as f64;
-    if !(h.is_finite() && h > 0.0 && h <= 1e-3 * (1.0 + 1e-9)) {
-        return Err(ControlError::InvalidConfig(format!(
-            "plant step Ts / plant_substeps = {h} s: the plant must be integrated at 1 kHz or faster"
-        )));
-    }
-    let plant_delay = config.plant_delay.unwrap_or(cc.delay);
-    let dp = delay_samples(plant_delay, h).map_err(|e| match e {
-        ControlError::DelayNotMultiple { below, above, .. } => ControlError::InvalidConfig(format!(
-            "plant delay {plant_delay} s is not a whole number of plant steps of {h} s (nearest: {below} s, {above} s)"
-        )),
-        other => other,
-    })?;
+    let PlantSetup {
+        h,
+        plant_delay,
+        delay_steps: dp,
+        window,
+    } = check(config)?;
     let compensate = cc.initial_input == InitialInput::Zero;
     let scaled = Scaled::new(robot, config.mass_scale);
     let plant = GravityCompensated::new(&scaled, compensate);
@@ -148,24 +180,19 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
     let initial = ctrl.initial_torque();
     let mut rng = config.noise.map(|n| (n, Rng::new(n.seed)));
 
-    let steps = (config.duration / cc.ts + 1e-9).floor() as usize;
+    let ts = cc.ts();
+    let steps = (config.duration / ts + 1e-9).floor() as usize;
     let mut commands: Vec<[f64; N]> = Vec::with_capacity(steps + 1);
     let mut samples = Vec::with_capacity(steps + 1);
     let (mut q, mut qd) = (q0, config.qd0);
     let sub = config.plant_substeps;
     let mut aborted = false;
     for k in 0..=steps {
-        let t = k as f64 * cc.ts;
-        let (mut qm, mut qdm) = (q, qd);
-        if let Some((n, r)) = rng.as_mut() {
-            for i in 0..N {
-                qm[i] += n.q_std * r.normal();
-                qdm[i] += n.qd_std * r.normal();
-            }
-        }
+        let t = k as f64 * ts;
+        let (qm, qdm) = measure(&mut rng, &q, &qd);
         let tau_cmd = ctrl.step(t, &qm, &qdm);
         commands.push(tau_cmd);
-        let input = |j: usize| -> [f64; N] {
+        let input = |j: usize| {
             if j >= dp {
                 commands[(j - dp) / sub]
             } else {
@@ -173,11 +200,8 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
             }
         };
         let des = trajectory.sample(t);
-        let mut e1 = [0.0; N];
-        for i in 0..N {
-            e1[i] = des.q[i] - q[i];
-        }
-        samples.push(Sample {
+        let e1: [f64; N] = std::array::from_fn(|i| des.q[i] - q[i]);
+        let sample = Sample {
             t,
             q,
             qd,
@@ -187,9 +211,10 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
             tau_cmd,
             tau: input(k * sub),
             q_pred: ctrl.prediction().0,
-        });
-        let err = max_abs(&e1);
-        if !err.is_finite() || err > config.abort_threshold {
+        };
+        samples.push(sample);
+        // NaN-aware: a non-finite state or torque stops the run here, like a large error.
+        if !sample.is_finite() || max_abs(&e1) > config.abort_threshold {
             aborted = true;
             break;
         }
@@ -197,18 +222,18 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
             break;
         }
         for s in 0..sub {
-            let u = input(k * sub + s);
-            rk4_step(&plant, &mut q, &mut qd, &u, h);
+            rk4_step(&plant, &mut q, &mut qd, &input(k * sub + s), h);
         }
     }
-    let summary = Summary::from_samples(
-        &samples,
-        cc,
-        robot.limits(),
+    let info = RunInfo {
+        controller: cc,
+        limits: robot.limits(),
         plant_delay,
-        config.mass_scale,
-        config.divergence_threshold,
+        mass_scale: config.mass_scale,
+        divergence_threshold: config.divergence_threshold,
         aborted,
-    );
+        window,
+    };
+    let summary = Summary::from_samples(&samples, &info);
     Ok(SimResult { samples, summary })
 }

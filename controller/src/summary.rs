@@ -5,7 +5,7 @@ use symdyn_runtime::JointLimits;
 
 use crate::ControllerConfig;
 use crate::linalg::max_abs;
-use crate::sim::Sample;
+use crate::sample::Sample;
 
 /// Settling band for [`Summary::settle_time`] (rad).
 pub const SETTLE_BAND: f64 = 1e-3;
@@ -37,13 +37,16 @@ pub struct Summary {
     pub gains: GainsSummary,
     /// Plant mass scale relative to the model.
     pub mass_scale: f64,
-    /// max |e₁| over t ∈ [4, 6] s, all joints (rad); `None` if the run stopped before 6 s.
-    pub max_err_after_4s: Option<f64>,
-    /// RMS of e₁ over all samples and joints (rad).
+    /// The time window of [`max_err_window`](Self::max_err_window), `[t0, t1]` (s).
+    pub window: [f64; 2],
+    /// max |e₁| over t ∈ `window`, all joints (rad); `None` if the run stopped before `t1`.
+    pub max_err_window: Option<f64>,
+    /// RMS of e₁ over all samples and joints up to the first non-finite sample (rad).
     pub rms_err: f64,
     /// Per joint, the largest |τ| acting on the joints (N·m).
     pub peak_torque: Vec<f64>,
-    /// Whether max |e₁| exceeded the divergence threshold or became non-finite.
+    /// Whether max |e₁| exceeded the divergence threshold, or the state or a torque became
+    /// non-finite, or the run was aborted.
     pub diverged: bool,
     /// When it first did (s).
     pub diverged_at: Option<f64>,
@@ -65,86 +68,131 @@ pub struct Summary {
     pub unstable: bool,
 }
 
-impl Summary {
-    /// Summary of a recorded run.
-    pub fn from_samples<const N: usize>(
-        samples: &[Sample<N>],
-        cc: &ControllerConfig<N>,
-        limits: &[JointLimits; N],
-        plant_delay: f64,
-        mass_scale: f64,
-        divergence_threshold: f64,
-        aborted: bool,
-    ) -> Self {
-        let mut peak = vec![0.0_f64; N];
-        let mut sq = 0.0;
-        let mut count = 0usize;
-        let mut diverged_at = None;
-        let mut after4: Option<f64> = None;
-        let mut last_outside: Option<usize> = None;
-        let end = samples.last().map_or(0.0, |s| s.t);
-        let mut final_err = 0.0_f64;
-        let (mut sat_last, mut n_last) = (0usize, 0usize);
-        for (k, s) in samples.iter().enumerate() {
+/// How a run was set up, for [`Summary::from_samples`].
+#[derive(Debug, Clone, Copy)]
+pub struct RunInfo<'a, const N: usize> {
+    /// The controller's settings.
+    pub controller: &'a ControllerConfig<N>,
+    /// The model's joint limits (saturation is measured against their efforts).
+    pub limits: &'a [JointLimits; N],
+    /// The plant's actual delay (s).
+    pub plant_delay: f64,
+    /// Plant mass scale relative to the model.
+    pub mass_scale: f64,
+    /// `max |e₁|` above which the run counts as diverged (rad).
+    pub divergence_threshold: f64,
+    /// Whether the run stopped early.
+    pub aborted: bool,
+    /// The window `[t0, t1]` of [`Summary::max_err_window`] (s).
+    pub window: [f64; 2],
+}
+
+/// Sums over the finite samples of a run.
+struct Stats {
+    peak: Vec<f64>,
+    sq: f64,
+    count: usize,
+    diverged_at: Option<f64>,
+    in_window: Option<f64>,
+    last_outside: Option<usize>,
+    final_err: f64,
+    sat_last: usize,
+    n_last: usize,
+}
+
+impl Stats {
+    fn collect<const N: usize>(good: &[Sample<N>], info: &RunInfo<'_, N>) -> Self {
+        let end = good.last().map_or(0.0, |s| s.t);
+        let [t0, t1] = info.window;
+        let mut st = Stats {
+            peak: vec![0.0; N],
+            sq: 0.0,
+            count: 0,
+            diverged_at: None,
+            in_window: None,
+            last_outside: None,
+            final_err: 0.0,
+            sat_last: 0,
+            n_last: 0,
+        };
+        for (k, s) in good.iter().enumerate() {
+            // Every sample here is finite, so `max` cannot drop a NaN.
             let err = max_abs(&s.e1);
             for i in 0..N {
-                peak[i] = peak[i].max(s.tau[i].abs());
-                sq += s.e1[i] * s.e1[i];
-                count += 1;
+                st.peak[i] = st.peak[i].max(s.tau[i].abs());
+                st.sq += s.e1[i] * s.e1[i];
+                st.count += 1;
             }
-            if diverged_at.is_none() && (!err.is_finite() || err > divergence_threshold) {
-                diverged_at = Some(s.t);
+            if st.diverged_at.is_none() && err > info.divergence_threshold {
+                st.diverged_at = Some(s.t);
             }
-            if s.t >= 4.0 - 1e-9 && s.t <= 6.0 + 1e-9 {
-                after4 = Some(after4.unwrap_or(0.0).max(err));
+            if s.t >= t0 - 1e-9 && s.t <= t1 + 1e-9 {
+                st.in_window = Some(st.in_window.unwrap_or(0.0).max(err));
             }
             if s.t >= end - 1.0 - 1e-9 {
-                final_err = final_err.max(err);
-                n_last += 1;
-                if (0..N).any(|i| s.tau[i].abs() >= limits[i].effort * (1.0 - 1e-9)) {
-                    sat_last += 1;
+                st.final_err = st.final_err.max(err);
+                st.n_last += 1;
+                if (0..N).any(|i| s.tau[i].abs() >= info.limits[i].effort * (1.0 - 1e-9)) {
+                    st.sat_last += 1;
                 }
             }
-            if err.is_nan() || err >= SETTLE_BAND {
-                last_outside = Some(k);
+            if err >= SETTLE_BAND {
+                st.last_outside = Some(k);
             }
         }
-        let settle_time = match last_outside {
-            None => samples.first().map(|s| s.t),
-            Some(k) if k + 1 < samples.len() && !aborted => Some(samples[k + 1].t),
-            Some(_) => None,
+        st
+    }
+}
+
+impl Summary {
+    /// Summary of a recorded run. Only the samples before the first non-finite one (state, error
+    /// or torque) enter the figures of merit; a non-finite sample makes the run diverged (at its
+    /// time) and aborted, so no field is ever NaN.
+    pub fn from_samples<const N: usize>(samples: &[Sample<N>], info: &RunInfo<'_, N>) -> Self {
+        let cc = info.controller;
+        let bad = samples.iter().position(|s| !s.is_finite());
+        let good = &samples[..bad.unwrap_or(samples.len())];
+        let aborted = info.aborted || bad.is_some();
+        let st = Stats::collect(good, info);
+        let diverged_at = st.diverged_at.or(bad.map(|k| samples[k].t));
+        let end = samples.last().map_or(0.0, |s| s.t);
+        let settle_time = match st.last_outside {
+            None if !aborted => good.first().map(|s| s.t),
+            Some(k) if k + 1 < good.len() && !aborted => Some(good[k + 1].t),
+            _ => None,
         };
-        let reached_6 = !aborted && end >= 6.0 - 1e-9;
+        let reached = !aborted && end >= info.window[1] - 1e-9;
         let diverged = diverged_at.is_some() || aborted;
-        let saturated_fraction_last_s = if n_last > 0 {
-            sat_last as f64 / n_last as f64
+        let saturated_fraction_last_s = if st.n_last > 0 {
+            st.sat_last as f64 / st.n_last as f64
         } else {
             0.0
         };
         let limit_cycle = !diverged
             && saturated_fraction_last_s > LIMIT_CYCLE_SATURATION
-            && final_err > 10.0 * SETTLE_BAND;
+            && st.final_err > 10.0 * SETTLE_BAND;
         Self {
-            delay: cc.delay,
-            plant_delay,
+            delay: cc.delay.seconds(),
+            plant_delay: info.plant_delay,
             predictor: cc.predictor.is_some(),
             scheme: cc.predictor.map(|p| p.name().to_string()),
             gains: GainsSummary {
                 alpha: cc.gains.alpha().to_vec(),
                 beta: cc.gains.beta().to_vec(),
             },
-            mass_scale,
-            max_err_after_4s: if reached_6 { after4 } else { None },
-            rms_err: if count > 0 {
-                (sq / count as f64).sqrt()
+            mass_scale: info.mass_scale,
+            window: info.window,
+            max_err_window: if reached { st.in_window } else { None },
+            rms_err: if st.count > 0 {
+                (st.sq / st.count as f64).sqrt()
             } else {
                 0.0
             },
-            peak_torque: peak,
+            peak_torque: st.peak,
             diverged,
             diverged_at,
             settle_time,
-            final_err: if aborted { None } else { Some(final_err) },
+            final_err: if aborted { None } else { Some(st.final_err) },
             duration: end,
             aborted,
             saturated_fraction_last_s,

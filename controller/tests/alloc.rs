@@ -51,7 +51,10 @@ fn control_step_does_not_allocate() {
         }),
         Some(Scheme::Eq9),
     ] {
-        let mut cc = ControllerConfig::new(1.0, Gains::uniform(5.0, 5.0).unwrap());
+        let mut cc = ControllerConfig::new(
+            symdyn_controller::SampledDelay::new(1.0, 0.01).unwrap(),
+            Gains::uniform(5.0, 5.0).unwrap(),
+        );
         cc.predictor = scheme;
         let mut c = Controller::new(&arm, &traj, cc, &[0.0, 0.5]).unwrap();
         ALLOCS.store(0, Ordering::Relaxed);
@@ -85,7 +88,10 @@ fn baxter_control_step_does_not_allocate() {
     traj.validate(robot.joint_names(), robot.limits()).unwrap();
     let q0 = symdyn_controller::Trajectory::sample(&traj, 0.0).q;
     for scheme in [None, Some(Scheme::default()), Some(Scheme::Eq9)] {
-        let mut cc = ControllerConfig::new(1.0, Gains::uniform(3.0, 3.0).unwrap());
+        let mut cc = ControllerConfig::new(
+            symdyn_controller::SampledDelay::new(1.0, 0.01).unwrap(),
+            Gains::uniform(3.0, 3.0).unwrap(),
+        );
         cc.predictor = scheme;
         let mut c = Controller::new(&robot, &traj, cc, &q0).unwrap();
         ALLOCS.store(0, Ordering::Relaxed);

@@ -19,11 +19,13 @@ fn delay_free_loop_converges_at_the_rate_the_gains_set() {
     .unwrap();
     let (alpha, beta) = ([3.0, 4.0], [5.0, 7.0]);
     let gains = Gains::new(alpha, beta).unwrap();
-    let mut cc = ControllerConfig::new(0.0, gains);
+    let mut cc = ControllerConfig::new(
+        symdyn_controller::SampledDelay::zero(2.5e-5).unwrap(),
+        gains,
+    );
     cc.predictor = None;
     // Fine sampling: the zero-order hold lags q̈_des by ≈ Ts/2, a forcing of order
     // (Ts/2)·jerk on ė₂ (≈ 4e-4 rad/s offset at Ts = 1e-4 for this trajectory).
-    cc.ts = 2.5e-5;
     let mut cfg = SimConfig::new(cc, 2.0);
     cfg.plant_substeps = 1;
     let d0 = traj.sample(0.0);

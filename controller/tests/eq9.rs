@@ -14,7 +14,10 @@ fn run(delay: f64, scheme: Scheme) -> bool {
     };
     let up = std::f64::consts::PI;
     let traj = QuinticTrajectory::new(vec![0.0, 1.0], vec![[up], [up]]).unwrap();
-    let mut cc = ControllerConfig::new(delay, Gains::uniform(2.0, 2.0).unwrap());
+    let mut cc = ControllerConfig::new(
+        symdyn_controller::SampledDelay::new(delay, 0.01).unwrap(),
+        Gains::uniform(2.0, 2.0).unwrap(),
+    );
     cc.predictor = Some(scheme);
     cc.saturate = false;
     let mut cfg = SimConfig::new(cc, 15.0);

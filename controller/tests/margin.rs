@@ -44,8 +44,10 @@ fn late_error(delay: f64, gains: Gains<1>) -> f64 {
         g: 0.0,
     };
     let traj = QuinticTrajectory::new(vec![0.0, 1.0], vec![[0.0], [0.0]]).unwrap();
-    let mut cc = ControllerConfig::new(delay, gains);
-    cc.ts = 1e-3;
+    let mut cc = ControllerConfig::new(
+        symdyn_controller::SampledDelay::new(delay, 1e-3).unwrap(),
+        gains,
+    );
     cc.predictor = None;
     cc.saturate = false;
     let mut cfg = SimConfig::new(cc, 40.0);

@@ -8,7 +8,10 @@ use symdyn_controller::{
 fn run(substeps: usize) -> f64 {
     let arm = TwoLinkArm::STANDARD;
     let traj = QuinticTrajectory::new(vec![0.0, 2.0], vec![[0.0, 0.5], [1.0, 1.5]]).unwrap();
-    let mut cc = ControllerConfig::new(0.3, Gains::uniform(4.0, 6.0).unwrap());
+    let mut cc = ControllerConfig::new(
+        symdyn_controller::SampledDelay::new(0.3, 0.01).unwrap(),
+        Gains::uniform(4.0, 6.0).unwrap(),
+    );
     cc.predictor = Some(Scheme::Resimulation {
         substeps,
         midpoint: false,

@@ -4,12 +4,16 @@
 
 use symdyn_controller::test_arms::TwoLinkArm;
 use symdyn_controller::{
-    ControlError, Controller, ControllerConfig, Gains, QuinticTrajectory, Scheme,
+    ControlError, Controller, ControllerConfig, Gains, QuinticTrajectory, SampledDelay, Scheme,
 };
 
 fn controller_err(delay: f64) -> ControlError {
     let arm = TwoLinkArm::STANDARD;
     let traj = QuinticTrajectory::new(vec![0.0, 1.0], vec![[0.0, 0.0], [1.0, 1.0]]).unwrap();
+    let delay = match SampledDelay::new(delay, 0.01) {
+        Ok(d) => d,
+        Err(e) => return e,
+    };
     let cc = ControllerConfig::new(delay, Gains::uniform(1.0, 1.0).unwrap());
     Controller::new(&arm, &traj, cc, &[0.0, 0.0]).unwrap_err()
 }
@@ -39,7 +43,10 @@ fn good_delays_are_accepted() {
     let traj = QuinticTrajectory::new(vec![0.0, 1.0], vec![[0.0, 0.0], [1.0, 1.0]]).unwrap();
     for (d, n) in [(0.0, 0), (0.01, 1), (0.8, 80), (0.9, 90), (1.0, 100)] {
         for scheme in [None, Some(Scheme::Eq9), Some(Scheme::default())] {
-            let mut cc = ControllerConfig::new(d, Gains::uniform(1.0, 1.0).unwrap());
+            let mut cc = ControllerConfig::new(
+                SampledDelay::new(d, 0.01).unwrap(),
+                Gains::uniform(1.0, 1.0).unwrap(),
+            );
             cc.predictor = scheme;
             let c = Controller::new(&arm, &traj, cc, &[0.0, 0.0]).unwrap();
             assert_eq!(c.delay_samples(), n);

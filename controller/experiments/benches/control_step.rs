@@ -15,7 +15,10 @@ fn main() {
 }
 
 fn config<const N: usize>(midpoint: bool) -> ControllerConfig<N> {
-    let mut cfg = ControllerConfig::new(1.0, Gains::uniform(3.0, 3.0).unwrap());
+    let mut cfg = ControllerConfig::new(
+        symdyn_controller::SampledDelay::new(1.0, 0.01).unwrap(),
+        Gains::uniform(3.0, 3.0).unwrap(),
+    );
     cfg.predictor = Some(Scheme::Resimulation {
         substeps: 1,
         midpoint,

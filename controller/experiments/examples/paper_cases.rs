@@ -1,12 +1,19 @@
 //! Prints the summaries of the paper's cases on the generated Baxter arm:
-//! `cargo run --release -p symdyn-controller --example paper_cases`.
+//! `cargo run --release -p symdyn-experiments --example paper_cases`.
 
 use symdyn_controller::Gains;
 use symdyn_controller::InitialInput;
-use symdyn_experiments::paper::{PREDICTOR_GAIN, compare_schemes, reproduce, robustness};
+use symdyn_controller::SampledDelay;
 use symdyn_experiments::task::baxter_pick_and_place;
+use symdyn_experiments::{
+    PAPER_TS, PAPER_WINDOW, PREDICTOR_GAIN, compare_schemes, reproduce, robustness,
+};
 use symdyn_generated::Robot;
 use symdyn_generated::baxter_left::BaxterLeft;
+
+fn d(seconds: f64) -> SampledDelay {
+    SampledDelay::new(seconds, PAPER_TS).expect("a multiple of Ts")
+}
 
 fn main() {
     let robot = BaxterLeft;
@@ -15,11 +22,11 @@ fn main() {
     for c in &r.cases {
         let s = &c.summary;
         println!(
-            "{:<14} unstable {:<5} diverged at {:?} max_err_after_4s {:?} rms {:.4} settle {:?} peak {:?}",
+            "{:<14} unstable {:<5} diverged at {:?} max_err_window {:?} rms {:.4} settle {:?} peak {:?}",
             c.case.name,
             s.unstable,
             s.diverged_at,
-            s.max_err_after_4s,
+            s.max_err_window,
             s.rms_err,
             s.settle_time,
             s.peak_torque
@@ -32,15 +39,33 @@ fn main() {
     println!("reproduce took {:?}", t0.elapsed());
     let traj = baxter_pick_and_place(robot.joint_names(), robot.limits()).unwrap();
     let g = Gains::uniform(PREDICTOR_GAIN, PREDICTOR_GAIN).unwrap();
-    for p in robustness(&robot, &traj, 1.0, g, 6.0, InitialInput::Zero).unwrap() {
+    for p in robustness(
+        &robot,
+        &traj,
+        d(1.0),
+        g,
+        6.0,
+        Some(PAPER_WINDOW),
+        InitialInput::Zero,
+    )
+    .unwrap()
+    {
         println!(
-            "{:<10} diverged {} max_err_after_4s {:?} settle {:?}",
-            p.label, p.summary.diverged, p.summary.max_err_after_4s, p.summary.settle_time
+            "{:<10} diverged {} max_err_window {:?} settle {:?}",
+            p.label, p.summary.diverged, p.summary.max_err_window, p.summary.settle_time
         );
     }
-    for c in compare_schemes(&robot, &traj, &[0.1, 0.3, 0.5, 0.8, 1.0, 1.5, 2.0], g, 8.0).unwrap() {
+    for c in compare_schemes(
+        &robot,
+        &traj,
+        &[0.1, 0.3, 0.5, 0.8, 1.0, 1.5, 2.0].map(d),
+        g,
+        8.0,
+    )
+    .unwrap()
+    {
         println!(
-            "D {:.2}: resim div {} final {:?} pred_rms {:.2e} | eq9 div {} at {:?} final {:?} pred_rms {:?}",
+            "D {:.2}: resim div {} final {:?} pred_rms {:?} | eq9 div {} at {:?} final {:?} pred_rms {:?}",
             c.delay,
             c.resim.diverged,
             c.resim.final_err,

@@ -4,7 +4,9 @@ use std::time::Instant;
 
 use symdyn_runtime::Robot;
 
-use symdyn_controller::{Controller, ControllerConfig, Gains, Scheme, Trajectory};
+use symdyn_controller::{Controller, ControllerConfig, Gains, SampledDelay, Scheme, Trajectory};
+
+use crate::task::PAPER_TS;
 
 /// Mean wall time of one re-simulation control step (D = 1.0 s, Ts = 0.01 s, so N = 100
 /// buffered torques, RK4 at Ts) in nanoseconds, over `iters` steps (after 10 warm-up steps).
@@ -14,23 +16,24 @@ pub fn bench_control_step_ns<const N: usize, R: Robot<N> + ?Sized, T: Trajectory
     iters: usize,
 ) -> f64 {
     let gains = Gains::uniform(5.0, 5.0).expect("constant gains are valid");
-    let mut cfg = ControllerConfig::new(1.0, gains);
+    let delay = SampledDelay::new(1.0, PAPER_TS).expect("1 s is 100 samples");
+    let mut cfg = ControllerConfig::new(delay, gains);
     cfg.predictor = Some(Scheme::Resimulation {
         substeps: 1,
         midpoint: false,
     });
     let q0 = trajectory.sample(0.0).q;
-    let mut c = Controller::new(robot, trajectory, cfg, &q0).expect("D = 1.0 s is 100 samples");
+    let mut c = Controller::new(robot, trajectory, cfg, &q0).expect("one substep");
     // The measured state follows the desired trajectory (a loop that tracks well), cycling
     // through the task so that the prediction never runs away from a frozen measurement.
     let states: Vec<([f64; N], [f64; N])> = (0..500)
         .map(|k| {
-            let d = trajectory.sample(k as f64 * 0.01);
+            let d = trajectory.sample(k as f64 * PAPER_TS);
             (d.q, d.qd)
         })
         .collect();
     for (k, (q, qd)) in states.iter().take(10).enumerate() {
-        std::hint::black_box(c.step(k as f64 * 0.01, q, qd));
+        std::hint::black_box(c.step(k as f64 * PAPER_TS, q, qd));
     }
     let iters = iters.max(1);
     let start = Instant::now();
@@ -40,7 +43,7 @@ pub fn bench_control_step_ns<const N: usize, R: Robot<N> + ?Sized, T: Trajectory
             c.reset();
         }
         let (q, qd) = &states[i];
-        let t = std::hint::black_box(i as f64 * 0.01);
+        let t = std::hint::black_box(i as f64 * PAPER_TS);
         std::hint::black_box(c.step(t, std::hint::black_box(q), std::hint::black_box(qd)));
     }
     start.elapsed().as_nanos() as f64 / iters as f64

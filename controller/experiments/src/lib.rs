@@ -1,10 +1,32 @@
 //! # symdyn-experiments
 //!
-//! The studies built on the delay controller: the paper's task on Baxter ([`task`]), the
-//! paper's cases, delay sweeps, robustness and scheme comparisons ([`paper`]), and the timing
-//! of one control step for `symdyn bench` ([`bench`]). Every study is a function returning data;
-//! the command line writes it out.
+//! The studies built on the delay controller, each a function returning a serde-serializable
+//! result (the time series are kept in the results but not serialized; the command line writes
+//! them as CSV and figures):
+//!
+//! * [`task`]: the paper's task on Baxter, its sampling period and error window.
+//! * [`run`]: [`simulate`], one run of the task with every setting exposed ([`Run`]).
+//! * [`paper`]: the paper's cases, gains and delays.
+//! * [`reproduce`](mod@reproduce): [`reproduce()`], the seven cases and the delay margin against
+//!   the simulated onset ([`Reproduction`]).
+//! * [`sweep`](mod@sweep): [`sweep()`], error against delay, robustness and schemes
+//!   ([`SweepStudy`]).
+//! * [`robustness`](mod@robustness), [`schemes`]: the robustness runs and the scheme comparison.
+//! * [`bench`](mod@bench): the timing of one control step for `symdyn bench`.
 
 pub mod bench;
 pub mod paper;
+pub mod reproduce;
+pub mod robustness;
+pub mod run;
+pub mod schemes;
+pub mod sweep;
 pub mod task;
+
+pub use paper::{Case, CaseResult, NO_PREDICTOR_GAIN, PREDICTOR_GAIN};
+pub use reproduce::{MarginReport, Reproduction, reproduce};
+pub use robustness::{RobustnessPoint, robustness};
+pub use run::{Run, RunSettings, simulate};
+pub use schemes::{SchemeComparison, compare_schemes};
+pub use sweep::{Progress, SweepPoint, SweepSettings, SweepStudy, sweep};
+pub use task::{PAPER_TS, PAPER_WINDOW, TASK_DURATION, baxter_pick_and_place};

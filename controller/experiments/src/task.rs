@@ -35,3 +35,12 @@ pub fn baxter_pick_and_place(
     traj.validate(names, limits)?;
     Ok(traj)
 }
+
+/// The paper's controller sampling period on Baxter (100 Hz), in seconds.
+pub const PAPER_TS: f64 = 0.01;
+
+/// Duration of the task and of the paper's runs (s).
+pub const TASK_DURATION: f64 = 6.0;
+
+/// The window of the paper's error figure, "after 4 s" to the end of the task (s).
+pub const PAPER_WINDOW: [f64; 2] = [4.0, TASK_DURATION];

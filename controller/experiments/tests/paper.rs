@@ -4,7 +4,7 @@
 //! stable and within the settling band after the paper's 4 s mark.
 
 use symdyn_controller::InitialInput;
-use symdyn_experiments::paper::reproduce;
+use symdyn_experiments::reproduce;
 use symdyn_generated::baxter_left::BaxterLeft;
 
 #[test]
@@ -16,21 +16,24 @@ fn paper_cases_reproduce() {
     for stable in ["nopred_d0.00", "nopred_d0.01"] {
         let s = &by(stable).summary;
         assert!(!s.unstable, "{stable}");
-        assert!(s.max_err_after_4s.unwrap() < 1e-3, "{stable}");
+        assert!(s.max_err_window.unwrap() < 1e-3, "{stable}");
     }
     for unstable in ["nopred_d0.02", "nopred_d0.04"] {
         assert!(by(unstable).summary.unstable, "{unstable}");
     }
     assert_eq!(r.margin.simulated_last_stable, Some(0.01));
     assert_eq!(r.margin.simulated_onset, Some(0.02));
+    for c in &r.cases {
+        assert_eq!(c.summary.window, [4.0, 6.0], "{}", c.case.name);
+    }
     // With the predictor: stable, converged before 4 s, within the torque limits by construction.
     for name in ["pred_d0.80", "pred_d0.90", "pred_d1.00"] {
         let s = &by(name).summary;
         assert!(!s.unstable, "{name}");
         assert!(
-            s.max_err_after_4s.unwrap() < 1e-3,
+            s.max_err_window.unwrap() < 1e-3,
             "{name}: {:?}",
-            s.max_err_after_4s
+            s.max_err_window
         );
         assert!(s.settle_time.unwrap() < 4.0, "{name}: {:?}", s.settle_time);
     }

@@ -2,6 +2,7 @@
 //! is an error naming the joint.
 
 #![allow(clippy::needless_range_loop)]
+#![allow(clippy::approx_constant)] // joint limits copied from the robot file
 
 use symdyn_controller::{ControlError, QuinticTrajectory, Trajectory};
 use symdyn_experiments::task::{BAXTER_TASK_TIMES, BAXTER_TASK_WAYPOINTS, baxter_pick_and_place};

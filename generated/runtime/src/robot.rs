@@ -28,6 +28,11 @@ pub struct Dynamics<const N: usize> {
 
 /// The dynamics of an N-joint serial arm: `tau = M(q) q̈ + C(q, q̇) q̇ + G(q)`.
 ///
+/// The required methods are the names, limits, M, C, G and M⁻¹; [`bias`](Self::bias),
+/// [`forward_dynamics`](Self::forward_dynamics), [`dynamics`](Self::dynamics) and
+/// [`inverse_dynamics`](Self::inverse_dynamics) have default implementations in terms of them,
+/// which generated robots override with their shared-subexpression code.
+///
 /// Implemented by every generated robot (unit types, calls straight into generated code) and by
 /// anything else with the same interface (the numeric reference, a plant with scaled
 /// parameters), so controllers and simulators can be generic over it.
@@ -46,12 +51,40 @@ pub trait Robot<const N: usize>: Sync {
     fn gravity(&self, q: &[f64; N]) -> [f64; N];
     /// Inverse mass matrix M⁻¹(q).
     fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N];
-    /// Bias vector C(q, q̇) q̇ + G(q).
-    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N];
-    /// Forward dynamics q̈ = M⁻¹(τ − C q̇ − G).
-    fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N];
-    /// M, C, G and M⁻¹ together.
-    fn dynamics(&self, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N>;
+    /// Bias vector C(q, q̇) q̇ + G(q). Defaults to computing it from
+    /// [`coriolis_matrix`](Self::coriolis_matrix) and [`gravity`](Self::gravity).
+    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        let c = self.coriolis_matrix(q, qd);
+        let mut b = self.gravity(q);
+        for i in 0..N {
+            for j in 0..N {
+                b[i] += c[i][j] * qd[j];
+            }
+        }
+        b
+    }
+    /// Forward dynamics q̈ = M⁻¹(τ − C q̇ − G). Defaults to computing it from
+    /// [`mass_matrix_inverse`](Self::mass_matrix_inverse) and [`bias`](Self::bias).
+    fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
+        let minv = self.mass_matrix_inverse(q);
+        let b = self.bias(q, qd);
+        let mut qdd = [0.0; N];
+        for i in 0..N {
+            for j in 0..N {
+                qdd[i] += minv[i][j] * (tau[j] - b[j]);
+            }
+        }
+        qdd
+    }
+    /// M, C, G and M⁻¹ together. Defaults to the four separate functions.
+    fn dynamics(&self, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
+        Dynamics {
+            m: self.mass_matrix(q),
+            c: self.coriolis_matrix(q, qd),
+            g: self.gravity(q),
+            minv: self.mass_matrix_inverse(q),
+        }
+    }
     /// Inverse dynamics τ = M q̈ + C q̇ + G.
     fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
         let m = self.mass_matrix(q);

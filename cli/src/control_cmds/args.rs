@@ -1,0 +1,211 @@
+//! The command-line arguments of the control commands, and their conversion into the
+//! experiments' settings.
+
+use std::path::PathBuf;
+
+use symdyn_controller::sim::Noise;
+use symdyn_controller::{Gains, InitialInput, Scheme};
+use symdyn_experiments::{
+    NO_PREDICTOR_GAIN, PREDICTOR_GAIN, RunSettings, SweepSettings, TASK_DURATION,
+};
+
+use super::ControlCmdError;
+
+/// Prediction scheme on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SchemeArg {
+    /// Anchored re-simulation from the measured state (default).
+    Resim,
+    /// The paper's Eq. (9) taken literally (unstable for large D; for comparison).
+    Eq9,
+}
+
+/// Input over [−D, 0) on the command line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum InitialArg {
+    /// Gravity-holding torque G(q₀), plant without gravity compensation (default).
+    GravityHold,
+    /// Zero torque; the plant compensates its own gravity (Baxter's torque mode).
+    Zero,
+}
+
+impl From<InitialArg> for InitialInput {
+    fn from(a: InitialArg) -> Self {
+        match a {
+            InitialArg::GravityHold => InitialInput::GravityHold,
+            InitialArg::Zero => InitialInput::Zero,
+        }
+    }
+}
+
+/// Arguments of `symdyn simulate`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SimulateArgs {
+    /// Compiled-in 7-joint robot to control (see `symdyn robots`).
+    #[arg(long, default_value = "baxter_left")]
+    pub robot: String,
+    /// Input delay D (s), a whole number of samples of Ts = 0.01 s.
+    #[arg(long, allow_negative_numbers = true)]
+    pub delay: f64,
+    /// Run the plain law κ(E(t)) without a predictor.
+    #[arg(long)]
+    pub no_predictor: bool,
+    /// Prediction scheme.
+    #[arg(long, value_enum, default_value = "resim")]
+    pub scheme: SchemeArg,
+    /// Evaluate κ at the start of each hold interval instead of its middle (re-simulation only).
+    #[arg(long)]
+    pub no_midpoint: bool,
+    /// α: one value for every joint or seven comma-separated values
+    /// [default: 3 with a predictor, 30 without].
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub alpha: Vec<f64>,
+    /// β: one value or seven comma-separated values [default: as α].
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    pub beta: Vec<f64>,
+    /// Simulated time (s); the summary's error window is its last second.
+    #[arg(long, default_value_t = TASK_DURATION, allow_negative_numbers = true)]
+    pub duration: f64,
+    /// Input over [−D, 0).
+    #[arg(long, value_enum, default_value = "gravity-hold")]
+    pub initial: InitialArg,
+    /// Plant masses and inertias relative to the model (model mismatch).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub mass_scale: f64,
+    /// The plant's actual delay (s), if not D (delay mismatch; a multiple of 1 ms).
+    #[arg(long, allow_negative_numbers = true)]
+    pub plant_delay: Option<f64>,
+    /// Standard deviation of the angle measurement noise (rad; velocity noise is 10× in rad/s).
+    #[arg(long, default_value_t = 0.0)]
+    pub noise: f64,
+    /// Seed of the measurement noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Write simulation.csv, summary.json and the figures into this directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Arguments of `symdyn reproduce`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct ReproduceArgs {
+    /// Compiled-in 7-joint robot to control (see `symdyn robots`).
+    #[arg(long, default_value = "baxter_left")]
+    pub robot: String,
+    /// Output directory: a CSV and three figures per case, the paper-style overlays and summary.json.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Input over [−D, 0).
+    #[arg(long, value_enum, default_value = "gravity-hold")]
+    pub initial: InitialArg,
+}
+
+/// Arguments of `symdyn sweep`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SweepArgs {
+    /// Compiled-in 7-joint robot to control (see `symdyn robots`).
+    #[arg(long, default_value = "baxter_left")]
+    pub robot: String,
+    /// Output directory: sweep.csv/svg, robustness.csv, schemes.csv/svg, summary.json.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Largest delay of the sweep (s); the grid is 0…0.1 s by 0.01 s, then by 0.05 s.
+    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
+    pub max_delay: f64,
+    /// Simulated time per run (s); the final error is the max over the last second.
+    #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+    pub duration: f64,
+    /// α = β of every run (with and without predictor).
+    #[arg(long, default_value_t = PREDICTOR_GAIN, allow_negative_numbers = true)]
+    pub gain: f64,
+    /// Delay of the robustness runs (s).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub robust_delay: f64,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+fn gains_from(alpha: &[f64], beta: &[f64], default: f64) -> Result<Gains<7>, ControlCmdError> {
+    fn expand(v: &[f64], fallback: [f64; 7], name: &str) -> Result<[f64; 7], ControlCmdError> {
+        match v.len() {
+            0 => Ok(fallback),
+            1 => Ok([v[0]; 7]),
+            7 => Ok(v.try_into().expect("seven values")),
+            n => Err(ControlCmdError::Usage(format!(
+                "--{name} takes one value or seven comma-separated values, got {n}"
+            ))),
+        }
+    }
+    let a = expand(alpha, [default; 7], "alpha")?;
+    let b = expand(beta, a, "beta")?;
+    Ok(Gains::new(a, b)?)
+}
+
+fn check_duration(d: f64) -> Result<(), ControlCmdError> {
+    if d.is_finite() && d > 0.0 && d <= 600.0 {
+        Ok(())
+    } else {
+        Err(ControlCmdError::Usage(format!(
+            "--duration {d} must be a positive number of seconds, at most 600"
+        )))
+    }
+}
+
+impl SimulateArgs {
+    /// The run's settings (the delay and plant settings are validated by the run itself).
+    pub fn settings(&self) -> Result<RunSettings<7>, ControlCmdError> {
+        let default_gain = if self.no_predictor {
+            NO_PREDICTOR_GAIN
+        } else {
+            PREDICTOR_GAIN
+        };
+        let gains = gains_from(&self.alpha, &self.beta, default_gain)?;
+        check_duration(self.duration)?;
+        if !(self.noise.is_finite() && self.noise >= 0.0) {
+            return Err(ControlCmdError::Usage(format!(
+                "--noise {} must be a non-negative number",
+                self.noise
+            )));
+        }
+        let mut s = RunSettings::new(self.delay, gains);
+        s.duration = self.duration;
+        s.initial_input = self.initial.into();
+        s.predictor = match (self.no_predictor, self.scheme) {
+            (true, _) => None,
+            (false, SchemeArg::Resim) => Some(Scheme::Resimulation {
+                substeps: 1,
+                midpoint: !self.no_midpoint,
+            }),
+            (false, SchemeArg::Eq9) => Some(Scheme::Eq9),
+        };
+        s.mass_scale = self.mass_scale;
+        s.plant_delay = self.plant_delay;
+        s.noise = (self.noise > 0.0).then_some(Noise {
+            q_std: self.noise,
+            qd_std: 10.0 * self.noise,
+            seed: self.seed,
+        });
+        Ok(s)
+    }
+}
+
+impl SweepArgs {
+    /// The study's settings, with the argument checks of `--duration` and `--max-delay`.
+    pub fn settings(&self) -> Result<SweepSettings, ControlCmdError> {
+        check_duration(self.duration)?;
+        if !(self.max_delay.is_finite() && self.max_delay >= 0.0 && self.max_delay <= 10.0) {
+            return Err(ControlCmdError::Usage(format!(
+                "--max-delay {} must be between 0 and 10 s",
+                self.max_delay
+            )));
+        }
+        Ok(SweepSettings {
+            max_delay: self.max_delay,
+            duration: self.duration,
+            gain: self.gain,
+            robust_delay: self.robust_delay,
+            ..SweepSettings::default()
+        })
+    }
+}

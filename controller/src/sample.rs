@@ -1,0 +1,34 @@
+//! One recorded control sample of a closed-loop run.
+
+/// One recorded control sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample<const N: usize> {
+    /// Time (s).
+    pub t: f64,
+    /// True joint angles (rad).
+    pub q: [f64; N],
+    /// True joint velocities (rad/s).
+    pub qd: [f64; N],
+    /// Desired angles (rad).
+    pub q_des: [f64; N],
+    /// Desired velocities (rad/s).
+    pub qd_des: [f64; N],
+    /// Tracking error e₁ = q_des − q (rad).
+    pub e1: [f64; N],
+    /// Torque the controller sends at t (acts at t + D).
+    pub tau_cmd: [f64; N],
+    /// Torque acting on the joints at t (the delayed command; the initial input before D).
+    pub tau: [f64; N],
+    /// The controller's predicted joint angles for t + D.
+    pub q_pred: [f64; N],
+}
+
+impl<const N: usize> Sample<N> {
+    /// Whether the state, the error and both torques are all finite.
+    pub fn is_finite(&self) -> bool {
+        use crate::linalg::all_finite;
+        [self.q, self.qd, self.e1, self.tau, self.tau_cmd]
+            .iter()
+            .all(|a| all_finite(a))
+    }
+}

@@ -1,0 +1,103 @@
+//! NaN-safety: a non-finite sample ends the run as unstable at its time, and no figure of merit
+//! is computed from it (checked against closed forms over the finite samples).
+
+use symdyn_controller::linalg::max_abs;
+use symdyn_controller::summary::RunInfo;
+use symdyn_controller::test_arms::TwoLinkArm;
+use symdyn_controller::{ControllerConfig, Gains, Sample, SampledDelay, Summary};
+use symdyn_generated::Robot;
+
+fn sample(t: f64, e: f64, tau: f64) -> Sample<2> {
+    Sample {
+        t,
+        q: [0.0; 2],
+        qd: [0.0; 2],
+        q_des: [e; 2],
+        qd_des: [0.0; 2],
+        e1: [e, -e],
+        tau_cmd: [tau; 2],
+        tau: [tau, -tau],
+        q_pred: [0.0; 2],
+    }
+}
+
+fn summarize(samples: &[Sample<2>], aborted: bool) -> Summary {
+    let cc = ControllerConfig::new(
+        SampledDelay::new(0.1, 0.01).unwrap(),
+        Gains::uniform(1.0, 1.0).unwrap(),
+    );
+    let info = RunInfo {
+        controller: &cc,
+        limits: TwoLinkArm::STANDARD.limits(),
+        plant_delay: 0.1,
+        mass_scale: 1.0,
+        divergence_threshold: 1.0,
+        aborted,
+        window: [0.0, 1.0],
+    };
+    Summary::from_samples(samples, &info)
+}
+
+#[test]
+fn max_abs_keeps_nan() {
+    assert_eq!(max_abs(&[-3.0, 2.0]), 3.0);
+    assert!(max_abs(&[1.0, f64::NAN, 2.0]).is_nan());
+    assert!(max_abs(&[f64::NAN, 5.0]).is_nan());
+    assert_eq!(max_abs(&[f64::NEG_INFINITY, 1.0]), f64::INFINITY);
+}
+
+#[test]
+fn finite_run_has_closed_form_figures() {
+    let s: Vec<_> = (0..=100)
+        .map(|k| sample(k as f64 * 0.01, 1e-4, 2.0))
+        .collect();
+    let sum = summarize(&s, false);
+    assert!(!sum.unstable);
+    assert!((sum.rms_err - 1e-4).abs() < 1e-16, "{}", sum.rms_err);
+    assert_eq!(sum.peak_torque, vec![2.0, 2.0]);
+    assert_eq!(sum.max_err_window, Some(1e-4));
+    assert_eq!(sum.window, [0.0, 1.0]);
+}
+
+#[test]
+fn an_injected_nan_marks_the_run_unstable_at_its_time() {
+    for field in 0..4 {
+        let mut s: Vec<_> = (0..=100)
+            .map(|k| sample(k as f64 * 0.01, 1e-4, 2.0))
+            .collect();
+        let k = 37;
+        match field {
+            0 => s[k].tau[1] = f64::NAN,
+            1 => s[k].qd[0] = f64::NAN,
+            2 => s[k].e1[0] = f64::INFINITY,
+            _ => s[k].tau_cmd[0] = f64::NAN,
+        }
+        // Later samples carry huge values that must not enter the figures either.
+        for x in &mut s[k + 1..] {
+            x.tau = [1e9; 2];
+        }
+        let sum = summarize(&s, false);
+        assert!(sum.unstable && sum.diverged && sum.aborted, "field {field}");
+        assert_eq!(sum.diverged_at, Some(s[k].t));
+        assert!(
+            (sum.rms_err - 1e-4).abs() < 1e-16,
+            "over the 37 finite samples only"
+        );
+        assert_eq!(sum.peak_torque, vec![2.0, 2.0]);
+        assert_eq!(sum.max_err_window, None);
+        assert_eq!(sum.final_err, None);
+        assert_eq!(sum.settle_time, None);
+        assert!(sum.saturated_fraction_last_s.is_finite());
+    }
+}
+
+#[test]
+fn a_nan_first_sample_leaves_no_nan_fields() {
+    let mut s = vec![sample(0.0, 0.0, 0.0)];
+    s[0].q[0] = f64::NAN;
+    let sum = summarize(&s, false);
+    assert!(sum.unstable);
+    assert_eq!(sum.diverged_at, Some(0.0));
+    assert_eq!(sum.rms_err, 0.0);
+    assert_eq!(sum.peak_torque, vec![0.0, 0.0]);
+}
