@@ -1,5 +1,5 @@
 //! Desired joint trajectories: quintic segments through waypoints, held before the start and
-//! after the end, and the paper's pick-and-place task for Baxter's left arm.
+//! after the end, validated against joint limits (the paper's task is in `symdyn-experiments`).
 
 use symdyn_runtime::JointLimits;
 

@@ -1,6 +1,8 @@
 //! Plant wrappers: uniform mass scaling and ideal gravity compensation behave like the physics
 //! says (checked against the arm's closed-form M, C, G).
 
+#![allow(clippy::needless_range_loop)]
+
 use symdyn_controller::plant::{GravityCompensated, Scaled};
 use symdyn_controller::test_arms::TwoLinkArm;
 use symdyn_generated::Robot;
@@ -54,4 +56,80 @@ fn gravity_compensated_arm_is_the_arm_without_gravity() {
     }
     let off = GravityCompensated::new(&arm, false);
     assert_eq!(off.gravity(&q), arm.gravity(&q));
+}
+
+/// The arm through only the trait's required methods (M, C, G, M⁻¹): the defaults of `bias`,
+/// `forward_dynamics` and `dynamics` must equal the arm's own closed forms.
+struct RequiredOnly(TwoLinkArm);
+
+impl Robot<2> for RequiredOnly {
+    fn name(&self) -> &'static str {
+        "required_only"
+    }
+    fn joint_names(&self) -> &'static [&'static str; 2] {
+        self.0.joint_names()
+    }
+    fn limits(&self) -> &'static [symdyn_generated::JointLimits; 2] {
+        self.0.limits()
+    }
+    fn mass_matrix(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
+        self.0.mass_matrix(q)
+    }
+    fn coriolis_matrix(&self, q: &[f64; 2], qd: &[f64; 2]) -> [[f64; 2]; 2] {
+        self.0.coriolis_matrix(q, qd)
+    }
+    fn gravity(&self, q: &[f64; 2]) -> [f64; 2] {
+        self.0.gravity(q)
+    }
+    fn mass_matrix_inverse(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
+        self.0.mass_matrix_inverse(q)
+    }
+}
+
+#[test]
+fn trait_defaults_match_the_closed_forms() {
+    let arm = TwoLinkArm::STANDARD;
+    let r = RequiredOnly(arm);
+    let (q, qd, tau) = ([0.4, -1.1], [0.7, 2.0], [3.0, -1.0]);
+    let (a, b) = (
+        r.forward_dynamics(&q, &qd, &tau),
+        arm.forward_dynamics(&q, &qd, &tau),
+    );
+    let (ba, bb) = (r.bias(&q, &qd), arm.bias(&q, &qd));
+    let (da, db) = (r.dynamics(&q, &qd), arm.dynamics(&q, &qd));
+    for i in 0..2 {
+        assert!((a[i] - b[i]).abs() < 1e-12);
+        assert!((ba[i] - bb[i]).abs() < 1e-12);
+        assert!((da.g[i] - db.g[i]).abs() < 1e-12);
+        for j in 0..2 {
+            assert!((da.m[i][j] - db.m[i][j]).abs() < 1e-12);
+            assert!((da.c[i][j] - db.c[i][j]).abs() < 1e-12);
+            assert!((da.minv[i][j] - db.minv[i][j]).abs() < 1e-12);
+        }
+    }
+    // τ = M q̈ + C q̇ + G inverts the forward dynamics.
+    let back = r.inverse_dynamics(&q, &qd, &a);
+    for i in 0..2 {
+        assert!((back[i] - tau[i]).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn adjusted_dynamics_agree_with_the_single_functions() {
+    let arm = TwoLinkArm::STANDARD;
+    let (q, qd) = ([0.4, -1.1], [0.7, 2.0]);
+    let s = Scaled::new(&arm, 0.8);
+    let c = GravityCompensated::new(&s, true);
+    let d = c.dynamics(&q, &qd);
+    assert_eq!(d.g, [0.0, 0.0]);
+    let (m, minv) = (c.mass_matrix(&q), c.mass_matrix_inverse(&q));
+    for i in 0..2 {
+        for j in 0..2 {
+            assert!((d.m[i][j] - 0.8 * arm.mass_matrix(&q)[i][j]).abs() < 1e-12);
+            assert!((d.m[i][j] - m[i][j]).abs() < 1e-12);
+            assert!((d.minv[i][j] - minv[i][j]).abs() < 1e-12);
+        }
+    }
+    assert_eq!(s.factor(), 0.8);
+    assert!(c.enabled());
 }

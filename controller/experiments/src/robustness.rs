@@ -38,7 +38,7 @@ pub fn initial_input_label(initial_input: InitialInput) -> &'static str {
 }
 
 /// The predictor at delay `delay` with: the exact plant; plant masses ±10 %; plant delay ±5 %
-/// (rounded to the plant's 1 ms step); measurement noise (0.5 mrad, 5 mrad/s, seeded). Errors
+/// (rounded to the plant's step, 1 ms at Ts = 0.01 s); measurement noise (0.5 mrad, 5 mrad/s, seeded). Errors
 /// are taken over `window` (`None`: the last second).
 ///
 /// With [`InitialInput::GravityHold`] the commanded torque carries the model's gravity term, so
@@ -58,7 +58,9 @@ pub fn robustness<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Size
     let mut cc = ControllerConfig::new(delay, gains);
     cc.initial_input = initial_input;
     let d = delay.seconds();
-    let round_ms = |d: f64| (d * 1000.0).round() / 1000.0;
+    // The plant's delay must be a whole number of plant steps (1 ms at the paper's Ts).
+    let steps_per_s = SimConfig::new(cc, duration).plant_substeps as f64 / delay.ts();
+    let round_ms = |d: f64| (d * steps_per_s).round() / steps_per_s;
     let noise = Noise {
         q_std: 5e-4,
         qd_std: 5e-3,
