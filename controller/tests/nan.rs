@@ -101,3 +101,59 @@ fn a_nan_first_sample_leaves_no_nan_fields() {
     assert_eq!(sum.rms_err, 0.0);
     assert_eq!(sum.peak_torque, vec![0.0, 0.0]);
 }
+
+/// A model whose bias is NaN: the first commanded torque is NaN.
+struct NanBias(TwoLinkArm);
+
+impl Robot<2> for NanBias {
+    fn name(&self) -> &'static str {
+        "nan_bias"
+    }
+    fn joint_names(&self) -> &'static [&'static str; 2] {
+        self.0.joint_names()
+    }
+    fn limits(&self) -> &'static [symdyn_generated::JointLimits; 2] {
+        self.0.limits()
+    }
+    fn mass_matrix(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
+        self.0.mass_matrix(q)
+    }
+    fn coriolis_matrix(&self, q: &[f64; 2], qd: &[f64; 2]) -> [[f64; 2]; 2] {
+        self.0.coriolis_matrix(q, qd)
+    }
+    fn gravity(&self, q: &[f64; 2]) -> [f64; 2] {
+        self.0.gravity(q)
+    }
+    fn mass_matrix_inverse(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
+        self.0.mass_matrix_inverse(q)
+    }
+    fn bias(&self, _q: &[f64; 2], _qd: &[f64; 2]) -> [f64; 2] {
+        [f64::NAN; 2]
+    }
+}
+
+#[test]
+fn a_nan_command_stops_the_simulation_when_it_is_sent() {
+    use symdyn_controller::{QuinticTrajectory, SimConfig, simulate};
+    let traj = QuinticTrajectory::new(vec![0.0, 1.0], vec![[0.0, 0.0], [1.0, 1.0]]).unwrap();
+    for delay in [0.0, 0.2] {
+        let mut cc = ControllerConfig::new(
+            SampledDelay::new(delay, 0.01).unwrap(),
+            Gains::uniform(1.0, 1.0).unwrap(),
+        );
+        // Without a predictor the plant still acts on the finite initial input until t = D,
+        // but the run must stop at t = 0, when the NaN command is sent.
+        cc.predictor = None;
+        let r = simulate(
+            &NanBias(TwoLinkArm::STANDARD),
+            &traj,
+            &SimConfig::new(cc, 1.0),
+        )
+        .unwrap();
+        let s = &r.summary;
+        assert!(s.unstable && s.aborted, "D = {delay}");
+        assert_eq!(s.diverged_at, Some(0.0));
+        assert_eq!(r.samples.len(), 1);
+        assert_eq!(s.rms_err, 0.0);
+    }
+}
