@@ -104,10 +104,10 @@ pub fn stats(robot: &str) -> Result<(), CliError> {
             o.total()
         );
     }
-    if !s.notes.is_empty() {
+    if !s.provenance.steps.is_empty() {
         println!();
         println!("notes:");
-        for n in &s.notes {
+        for n in &s.provenance.steps {
             println!("  {n}");
         }
     }

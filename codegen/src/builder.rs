@@ -119,7 +119,8 @@ impl Builder {
         self
     }
 
-    /// Whether to print `cargo::rerun-if-changed` lines (default true).
+    /// Whether to print `cargo::rerun-if-changed` lines (default true): one for every robot
+    /// file and every file it reads (a URDF), and one for each robot folder.
     pub fn cargo_directives(mut self, on: bool) -> Builder {
         self.cargo_directives = on;
         self
@@ -169,12 +170,10 @@ impl Builder {
                     second: shown,
                 });
             }
-            for note in g.stats.notes.iter().filter(|n| n.starts_with("URDF file:")) {
-                if self.cargo_directives {
-                    println!(
-                        "cargo::rerun-if-changed={}",
-                        note.trim_start_matches("URDF file:").trim()
-                    );
+            if self.cargo_directives {
+                // The robot file itself was printed above (before it could fail to load).
+                for input in g.stats.provenance.inputs.iter().filter(|i| &i.path != path) {
+                    println!("cargo::rerun-if-changed={}", input.path.display());
                 }
             }
             generated.push((g, shown));

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 use crate::dynamics::expand;
 use crate::emit::{EmitOptions, emit_robot};
 use crate::expr::OpCount;
-use crate::model::{Model, ModelError, load_robot_file};
+use crate::model::{Model, ModelError, Provenance, load_robot_file};
 
 pub use crate::emit::FunctionStats;
 
@@ -43,8 +43,8 @@ pub struct Stats {
     pub emit_time: Duration,
     /// Lines of generated Rust.
     pub lines: usize,
-    /// How the description was reduced to the chain.
-    pub notes: Vec<String>,
+    /// The files the model was read from and how it was reduced to the chain.
+    pub provenance: Provenance,
 }
 
 impl Stats {
@@ -108,7 +108,7 @@ pub fn generate(model: &Model, opts: &EmitOptions) -> Result<Generated, Generate
         expand_time,
         emit_time,
         lines: code.lines().count(),
-        notes: model.provenance().notes.clone(),
+        provenance: model.provenance().clone(),
     };
     Ok(Generated {
         module: model.name().to_string(),

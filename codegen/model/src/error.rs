@@ -1,4 +1,11 @@
 //! Errors from reading and validating robot descriptions.
+//!
+//! Every cause has its own variant: [`Invalid`] (a robot-file or model field) carries an
+//! [`InvalidReason`], [`Urdf`] (the URDF or the robot-file keys that point into it) a
+//! [`UrdfReason`]. Their `Display` gives the human-readable message.
+//!
+//! [`Invalid`]: ModelError::Invalid
+//! [`Urdf`]: ModelError::Urdf
 
 use std::path::PathBuf;
 
@@ -14,7 +21,8 @@ pub enum ModelError {
         /// The underlying error.
         source: std::io::Error,
     },
-    /// The file is not valid TOML, or its keys or value types do not match the robot-file schema.
+    /// The file is not valid TOML, or its keys or value types do not match the robot-file schema
+    /// (the toml crate's own message).
     #[error("{file}: {message}")]
     Syntax {
         /// The file.
@@ -32,7 +40,7 @@ pub enum ModelError {
         /// The field.
         field: String,
         /// What is wrong with it.
-        reason: String,
+        reason: InvalidReason,
     },
     /// The description has no moving joints.
     #[error("{file}: the robot has no links/joints; at least one is needed")]
@@ -65,21 +73,370 @@ pub enum ModelError {
     Urdf {
         /// The URDF file (or the robot file that points at it).
         file: String,
-        /// The URDF element (`link "x"`, `joint "y"`, ...).
+        /// The URDF element (`link "x"`, `joint "y"`, ...) or robot-file key (`locked "x"`).
         element: String,
         /// What is wrong.
-        reason: String,
+        reason: UrdfReason,
     },
 }
 
 impl ModelError {
     /// Shorthand for [`ModelError::Invalid`].
-    pub fn invalid(file: &str, element: &str, field: &str, reason: &str) -> ModelError {
+    pub fn invalid(file: &str, element: &str, field: &str, reason: InvalidReason) -> ModelError {
         ModelError::Invalid {
             file: file.to_string(),
             element: element.to_string(),
             field: field.to_string(),
-            reason: reason.to_string(),
+            reason,
         }
     }
+
+    /// Shorthand for [`ModelError::Urdf`].
+    pub fn urdf(file: &str, element: &str, reason: UrdfReason) -> ModelError {
+        ModelError::Urdf {
+            file: file.to_string(),
+            element: element.to_string(),
+            reason,
+        }
+    }
+}
+
+/// What is wrong with a robot-file or model field ([`ModelError::Invalid`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum InvalidReason {
+    /// Infinite or NaN where a finite number is needed.
+    #[error("must be finite")]
+    NotFinite,
+    /// NaN where a number (possibly infinite) is needed.
+    #[error("must be a number")]
+    NotANumber,
+    /// A negative mass.
+    #[error("must not be negative")]
+    NegativeMass,
+    /// A velocity or effort limit that is zero or negative.
+    #[error("must be positive")]
+    NotPositive,
+    /// A fixed-length array with the wrong number of entries.
+    #[error("expected {expected} {what}, found {found}{}", line_suffix(*line))]
+    WrongLength {
+        /// Entries the field needs.
+        expected: usize,
+        /// Entries the file gives.
+        found: usize,
+        /// What the entries are.
+        what: Entries,
+        /// 1-based line of the value in the file, if known.
+        line: Option<u32>,
+    },
+    /// An inertia tensor that is not symmetric.
+    #[error("not symmetric: [{row}][{col}] = {upper} but [{col}][{row}] = {lower}")]
+    NotSymmetric {
+        /// Row of the upper entry.
+        row: usize,
+        /// Column of the upper entry.
+        col: usize,
+        /// `inertia[row][col]`.
+        upper: f64,
+        /// `inertia[col][row]`.
+        lower: f64,
+    },
+    /// An inertia tensor with a negative principal moment.
+    #[error(
+        "not positive semi-definite (principal moments {:.6e}, {:.6e}, {:.6e})",
+        moments[0], moments[1], moments[2]
+    )]
+    NotPositiveSemiDefinite {
+        /// The principal moments.
+        moments: [f64; 3],
+    },
+    /// Principal moments with `a > b + c`.
+    #[error("principal moments {a:.6e} > {b:.6e} + {c:.6e} violate the triangle inequality")]
+    TriangleInequality {
+        /// The largest moment.
+        a: f64,
+        /// Another moment.
+        b: f64,
+        /// The third moment.
+        c: f64,
+    },
+    /// Zero mass but non-zero rotational inertia.
+    #[error("a massless body cannot have rotational inertia")]
+    MasslessWithInertia,
+    /// `limits.position` with lower > upper (or NaN).
+    #[error("lower limit must not exceed the upper limit")]
+    LimitsReversed,
+    /// A joint axis that is not a finite unit vector.
+    #[error("must be a finite unit vector")]
+    NotUnitAxis,
+    /// A joint origin whose rotation is not a rotation.
+    #[error("rotation is not orthonormal")]
+    NotOrthonormal,
+    /// A joint with an empty name.
+    #[error("joint name is empty")]
+    EmptyName,
+    /// Two joints with the same name.
+    #[error("duplicate joint name")]
+    DuplicateJoint,
+    /// A robot name that is not a Rust identifier.
+    #[error("`{name}` is not an identifier (letters, digits and `_`, not starting with a digit)")]
+    NotIdentifier {
+        /// The name.
+        name: String,
+    },
+    /// A robot name that is an identifier but cannot name a generated module or type.
+    #[error("`{name}` cannot name a generated robot: {}", why.describe(name))]
+    ReservedName {
+        /// The name.
+        name: String,
+        /// What it clashes with.
+        why: Reserved,
+    },
+    /// A `convention` other than `standard` or `modified`.
+    #[error("unknown DH convention `{found}`; expected \"standard\" or \"modified\"")]
+    UnknownConvention {
+        /// The value in the file.
+        found: String,
+    },
+    /// A joint `type` other than `revolute` or `prismatic`.
+    #[error("unsupported joint type `{found}`; expected \"revolute\" or \"prismatic\"")]
+    UnsupportedJointType {
+        /// The value in the file.
+        found: String,
+    },
+}
+
+fn line_suffix(line: Option<u32>) -> String {
+    line.map(|l| format!(" (line {l})")).unwrap_or_default()
+}
+
+/// The entries of a fixed-length array ([`InvalidReason::WrongLength`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum Entries {
+    /// Numbers.
+    #[error("values")]
+    Values,
+    /// Rows of a matrix.
+    #[error("rows")]
+    Rows,
+}
+
+/// What a reserved robot name clashes with ([`InvalidReason::ReservedName`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Reserved {
+    /// A Rust keyword (strict, reserved or `_`), which cannot name a module
+    /// ([`crate::KEYWORDS`]).
+    Keyword,
+    /// A primitive type name, which a module of that name would shadow ([`crate::PRIMITIVES`]).
+    Primitive,
+    /// An item generated beside the robot modules: `robots.rs` and the runtime re-exports
+    /// ([`crate::BESIDE_MODULES`]).
+    BesideModules,
+    /// The robot's type name (`my_arm` → `MyArm`, see [`crate::type_name`]) equals an item
+    /// generated inside its module ([`crate::IN_MODULE`]) or beside it.
+    TypeName,
+}
+
+impl Reserved {
+    /// Why robot `name` clashes, as a clause.
+    fn describe(self, name: &str) -> String {
+        match self {
+            Reserved::Keyword => "it is a Rust keyword".into(),
+            Reserved::Primitive => format!("it would shadow the primitive type `{name}`"),
+            Reserved::BesideModules => {
+                format!("it collides with the generated item `{name}` beside the robot modules")
+            }
+            Reserved::TypeName => {
+                let ty = crate::type_name(name);
+                format!("its type name `{ty}` collides with the generated item `{ty}`")
+            }
+        }
+    }
+}
+
+/// What is wrong with a URDF or the robot-file keys that point into it ([`ModelError::Urdf`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum UrdfReason {
+    /// The robot file points at a `.xacro` file.
+    #[error(
+        "xacro files are not read directly; expand it first, e.g. \
+         `xacro robot.urdf.xacro > robot.urdf`, and point `urdf` at the result"
+    )]
+    XacroPath,
+    /// The file contains unexpanded xacro elements or substitutions.
+    #[error(
+        "this is a xacro file, not plain URDF; expand it first, e.g. \
+         `xacro robot.urdf.xacro > robot.urdf`"
+    )]
+    XacroContent,
+    /// The XML parser rejected the file.
+    #[error("not well-formed XML: {message}")]
+    NotWellFormedXml {
+        /// The XML parser's message.
+        message: String,
+    },
+    /// urdf-rs rejected the file.
+    #[error("malformed URDF: {message}")]
+    Malformed {
+        /// urdf-rs's message.
+        message: String,
+    },
+    /// The root element is not `<robot>`.
+    #[error("the root element must be <robot>")]
+    RootNotRobot,
+    /// An element that may appear once appears more often.
+    #[error("more than one <{tag}> element")]
+    MoreThanOne {
+        /// The repeated child element.
+        tag: String,
+    },
+    /// A required child element is missing.
+    #[error("missing <{tag}>")]
+    MissingElement {
+        /// The missing child element.
+        tag: &'static str,
+    },
+    /// A required attribute is missing.
+    #[error("<{tag}> lacks the required attribute `{attr}`")]
+    MissingAttribute {
+        /// The element.
+        tag: String,
+        /// The attribute.
+        attr: String,
+    },
+    /// An attribute that is not a (finite) number.
+    #[error("attribute `{attr}` = \"{value}\" is not a {}number", if *finite { "finite " } else { "" })]
+    NotANumber {
+        /// The attribute.
+        attr: String,
+        /// Its text.
+        value: String,
+        /// Whether infinities are also rejected.
+        finite: bool,
+    },
+    /// A vector attribute without exactly three entries.
+    #[error("attribute `{attr}` = \"{value}\" must hold 3 numbers, found {found}")]
+    NotThreeNumbers {
+        /// The attribute.
+        attr: String,
+        /// Its text.
+        value: String,
+        /// Entries found.
+        found: usize,
+    },
+    /// Two links with the same name.
+    #[error("duplicate link name")]
+    DuplicateLink,
+    /// Two joints with the same name.
+    #[error("duplicate joint name")]
+    DuplicateJoint,
+    /// A joint type URDF does not define.
+    #[error(
+        "unknown joint type `{found}`; expected one of {:?}",
+        crate::urdf::JOINT_TYPES
+    )]
+    UnknownJointType {
+        /// The value in the file.
+        found: String,
+    },
+    /// A joint axis of zero length.
+    #[error("the axis is the zero vector")]
+    ZeroAxis,
+    /// A joint naming a link that does not exist.
+    #[error("{role} link `{link}` is not defined (dangling joint)")]
+    DanglingJoint {
+        /// `"parent"` or `"child"`.
+        role: &'static str,
+        /// The missing link.
+        link: String,
+    },
+    /// A joint whose parent and child are the same link.
+    #[error("parent and child are the same link (cycle)")]
+    SelfLoop,
+    /// A link that is the child of two joints.
+    #[error("has two parents, through joints `{first}` and `{second}` (the URDF must be a tree)")]
+    TwoParents {
+        /// The first parent joint.
+        first: String,
+        /// The second parent joint.
+        second: String,
+    },
+    /// A link on a cycle of joints.
+    #[error("lies on a cycle of joints (the URDF must be a tree)")]
+    Cycle,
+    /// `base_link` or `tip_link` names no link of the URDF.
+    #[error("the URDF {urdf} has no link named `{link}`")]
+    NoSuchLink {
+        /// The URDF file.
+        urdf: String,
+        /// The missing link.
+        link: String,
+    },
+    /// `tip_link` does not lie below `base_link`.
+    #[error(
+        "is not reachable from base_link `{base}` in {urdf} (walking up from the tip ends at the \
+         root link `{root}`)"
+    )]
+    UnreachableTip {
+        /// The base link.
+        base: String,
+        /// The URDF file.
+        urdf: String,
+        /// Where walking up from the tip ends.
+        root: String,
+    },
+    /// A joint on the chain of a type symdyn cannot use.
+    #[error(
+        "{kind} joints cannot be part of the chain; only revolute, continuous, prismatic and \
+         fixed joints can"
+    )]
+    UnsupportedChainJoint {
+        /// The URDF joint type.
+        kind: &'static str,
+    },
+    /// A chain joint that mimics another joint.
+    #[error(
+        "mimics joint `{target}`; mimic joints in the chain are not supported (symdyn needs \
+         independent coordinates)"
+    )]
+    MimicInChain {
+        /// The mimicked joint.
+        target: String,
+    },
+    /// A `locked` key naming no joint of the URDF.
+    #[error("the URDF {urdf} has no joint named `{joint}`")]
+    NoSuchJoint {
+        /// The URDF file.
+        urdf: String,
+        /// The missing joint.
+        joint: String,
+    },
+    /// A `locked` key naming a joint of the chain.
+    #[error("is a joint of the chain; only joints off the chain can be locked")]
+    LockedOnChain,
+    /// A `locked` position that is infinite or NaN.
+    #[error("the locked position must be finite")]
+    LockedNotFinite,
+    /// A `locked` position outside the joint's `<limit>`.
+    #[error("the locked position {position} is outside the joint's limits [{lower}, {upper}]")]
+    LockedOutOfRange {
+        /// The locked position.
+        position: f64,
+        /// The joint's lower limit.
+        lower: f64,
+        /// The joint's upper limit.
+        upper: f64,
+    },
+    /// A `locked` position so far out that the lumped inertia of the body overflows.
+    #[error(
+        "locking at {position} moves link {link} so far that the lumped inertia of the body of \
+         {body} is not finite"
+    )]
+    LockedOverflow {
+        /// The locked position.
+        position: f64,
+        /// The link it moves.
+        link: String,
+        /// The chain joint whose body it is lumped into.
+        body: String,
+    },
 }

@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use super::ModelError;
+use super::{InvalidReason, ModelError};
 
 /// A rigid transform: `p_parent = rotation · p_child + translation`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -104,7 +104,7 @@ impl Frame {
                 file,
                 element,
                 "origin",
-                "must be finite",
+                InvalidReason::NotFinite,
             ));
         }
         let err = (self.rotation.transpose() * self.rotation - Matrix3::identity())
@@ -115,7 +115,7 @@ impl Frame {
                 file,
                 element,
                 "origin",
-                "rotation is not orthonormal",
+                InvalidReason::NotOrthonormal,
             ));
         }
         Ok(())

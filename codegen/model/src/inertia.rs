@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
-use super::{Frame, ModelError};
+use super::{Frame, InvalidReason, ModelError};
 
 /// Mass, centre of mass and rotational inertia of a rigid body.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,85 +60,52 @@ impl Inertial {
     }
 
     pub(crate) fn validate(&self, file: &str, element: &str) -> Result<(), ModelError> {
+        let bad = |field: &str, reason| Err(ModelError::invalid(file, element, field, reason));
         if !self.mass.is_finite() {
-            return Err(ModelError::invalid(file, element, "mass", "must be finite"));
+            return bad("mass", InvalidReason::NotFinite);
         }
         if self.mass < 0.0 {
-            return Err(ModelError::invalid(
-                file,
-                element,
-                "mass",
-                "must not be negative",
-            ));
+            return bad("mass", InvalidReason::NegativeMass);
         }
         if let Some(i) = (0..3).find(|&i| !self.com[i].is_finite()) {
-            return Err(ModelError::invalid(
-                file,
-                element,
-                &format!("com[{i}]"),
-                "must be finite",
-            ));
+            return bad(&format!("com[{i}]"), InvalidReason::NotFinite);
         }
         for r in 0..3 {
             for c in 0..3 {
                 if !self.inertia[(r, c)].is_finite() {
-                    return Err(ModelError::invalid(
-                        file,
-                        element,
-                        &format!("inertia[{r}][{c}]"),
-                        "must be finite",
-                    ));
+                    return bad(&format!("inertia[{r}][{c}]"), InvalidReason::NotFinite);
                 }
             }
         }
         let scale = self.inertia.abs().max().max(1e-300);
         for (r, c) in [(0, 1), (0, 2), (1, 2)] {
             if (self.inertia[(r, c)] - self.inertia[(c, r)]).abs() > 1e-9 * scale {
-                return Err(ModelError::invalid(
-                    file,
-                    element,
-                    "inertia",
-                    &format!(
-                        "not symmetric: [{r}][{c}] = {} but [{c}][{r}] = {}",
-                        self.inertia[(r, c)],
-                        self.inertia[(c, r)]
-                    ),
-                ));
+                let reason = InvalidReason::NotSymmetric {
+                    row: r,
+                    col: c,
+                    upper: self.inertia[(r, c)],
+                    lower: self.inertia[(c, r)],
+                };
+                return bad("inertia", reason);
             }
         }
         let eig = SymmetricEigen::new(self.inertia).eigenvalues;
         let tol = 1e-9 * scale;
         if eig.iter().any(|&e| e < -tol) {
-            return Err(ModelError::invalid(
-                file,
-                element,
+            let moments = [eig[0], eig[1], eig[2]];
+            return bad(
                 "inertia",
-                &format!(
-                    "not positive semi-definite (principal moments {:.6e}, {:.6e}, {:.6e})",
-                    eig[0], eig[1], eig[2]
-                ),
-            ));
+                InvalidReason::NotPositiveSemiDefinite { moments },
+            );
         }
         for k in 0..3 {
             let (a, b, c) = (eig[k], eig[(k + 1) % 3], eig[(k + 2) % 3]);
             if a > b + c + tol {
-                return Err(ModelError::invalid(
-                    file,
-                    element,
-                    "inertia",
-                    &format!(
-                        "principal moments {a:.6e} > {b:.6e} + {c:.6e} violate the triangle inequality"
-                    ),
-                ));
+                return bad("inertia", InvalidReason::TriangleInequality { a, b, c });
             }
         }
         if self.mass == 0.0 && scale > 1e-300 && eig.iter().any(|&e| e > tol) {
-            return Err(ModelError::invalid(
-                file,
-                element,
-                "inertia",
-                "a massless body cannot have rotational inertia",
-            ));
+            return bad("inertia", InvalidReason::MasslessWithInertia);
         }
         Ok(())
     }

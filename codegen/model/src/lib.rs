@@ -25,14 +25,18 @@ mod dh;
 mod error;
 mod frame;
 mod inertia;
+mod names;
 pub mod numeric;
+mod provenance;
 mod robot_file;
 pub mod urdf;
 
 pub use dh::{DhConvention, DhLink};
-pub use error::ModelError;
+pub use error::{Entries, InvalidReason, ModelError, Reserved, UrdfReason};
 pub use frame::Frame;
 pub use inertia::Inertial;
+pub use names::{BESIDE_MODULES, IN_MODULE, KEYWORDS, PRIMITIVES, type_name};
+pub use provenance::{InputFile, InputKind, Provenance, Reduction};
 pub use robot_file::{load_robot_file, parse_robot_str};
 
 use nalgebra::Vector3;
@@ -103,16 +107,6 @@ pub struct Joint {
     pub limits: Limits,
 }
 
-/// Notes a parser records about how a description was reduced to the chain (lumped links,
-/// locked joints, massless links, ...); `symdyn stats` prints them.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Provenance {
-    /// The file the model came from, if any.
-    pub source: Option<std::path::PathBuf>,
-    /// Human-readable remarks, one per line.
-    pub notes: Vec<String>,
-}
-
 /// A validated serial chain: joints from base to tip, gravity in the base frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -133,7 +127,7 @@ impl Model {
         joints: Vec<Joint>,
         provenance: Provenance,
     ) -> Result<Model, ModelError> {
-        validate_identifier(context, "name", name)?;
+        names::validate_robot_name(context, "name", name)?;
         if joints.is_empty() {
             return Err(ModelError::NoJoints {
                 file: context.to_string(),
@@ -151,7 +145,7 @@ impl Model {
                 context,
                 "model",
                 &format!("gravity[{i}]"),
-                "must be finite",
+                InvalidReason::NotFinite,
             ));
         }
         let mut seen = std::collections::HashSet::new();
@@ -162,7 +156,7 @@ impl Model {
                     context,
                     &elem,
                     "joint",
-                    "joint name is empty",
+                    InvalidReason::EmptyName,
                 ));
             }
             if !seen.insert(j.name.clone()) {
@@ -170,7 +164,7 @@ impl Model {
                     context,
                     &elem,
                     "joint",
-                    "duplicate joint name",
+                    InvalidReason::DuplicateJoint,
                 ));
             }
             j.origin.validate(context, &elem)?;
@@ -180,7 +174,7 @@ impl Model {
                     context,
                     &elem,
                     "axis",
-                    "must be a finite unit vector",
+                    InvalidReason::NotUnitAxis,
                 ));
             }
             j.body.validate(context, &elem)?;
@@ -190,7 +184,7 @@ impl Model {
                     context,
                     &elem,
                     "limits.position",
-                    "lower limit must not exceed the upper limit",
+                    InvalidReason::LimitsReversed,
                 ));
             }
             if l.velocity.is_nan() || l.velocity <= 0.0 {
@@ -198,7 +192,7 @@ impl Model {
                     context,
                     &elem,
                     "limits.velocity",
-                    "must be positive",
+                    InvalidReason::NotPositive,
                 ));
             }
             if l.effort.is_nan() || l.effort <= 0.0 {
@@ -206,7 +200,7 @@ impl Model {
                     context,
                     &elem,
                     "limits.effort",
-                    "must be positive",
+                    InvalidReason::NotPositive,
                 ));
             }
         }
@@ -309,27 +303,5 @@ fn moves_mass(chain: &[Joint]) -> bool {
                 about_axis > 1e-12
             })
         }
-    }
-}
-
-/// Robot names become Rust module and type names.
-pub(crate) fn validate_identifier(file: &str, field: &str, name: &str) -> Result<(), ModelError> {
-    let ok = !name.is_empty()
-        && name
-            .chars()
-            .next()
-            .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
-        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
-    if ok {
-        Ok(())
-    } else {
-        Err(ModelError::invalid(
-            file,
-            "robot",
-            field,
-            &format!(
-                "`{name}` is not an identifier (letters, digits and `_`, not starting with a digit)"
-            ),
-        ))
     }
 }

@@ -3,24 +3,28 @@
 //! Parsing is strict (unknown keys are errors) and produces a [`Model`] only through
 //! [`Model::new`]'s validation.
 
-use std::collections::BTreeMap;
 use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
+use toml::Spanned;
 
 use super::dh::{DhConvention, DhLink, dh_to_joints};
-use super::{Inertial, JointKind, Limits, Model, ModelError, Provenance};
+use super::error::{Entries, InvalidReason};
+use super::urdf::UrdfSpec;
+use super::{
+    Inertial, InputFile, InputKind, JointKind, Limits, Model, ModelError, Provenance, Reduction,
+};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DhFile {
     name: String,
-    #[serde(default)]
-    #[allow(dead_code)] // documentation for humans; kept so that the key is accepted
-    description: Option<String>,
+    /// Documentation for humans: accepted (and type-checked), never read.
+    #[serde(default, rename = "description")]
+    _description: Option<String>,
     convention: String,
-    gravity: [f64; 3],
+    gravity: Spanned<Vec<f64>>,
     #[serde(default)]
     link: Vec<LinkEntry>,
 }
@@ -36,40 +40,61 @@ struct LinkEntry {
     alpha: f64,
     theta_offset: f64,
     mass: f64,
-    com: [f64; 3],
-    inertia: [[f64; 3]; 3],
+    // Arrays are read as vectors and their lengths checked afterwards: serde's fixed-size
+    // arrays silently ignore extra entries.
+    com: Spanned<Vec<f64>>,
+    inertia: Spanned<Vec<Vec<f64>>>,
     limits: LimitsEntry,
 }
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct LimitsEntry {
-    position: [f64; 2],
+    position: Spanned<Vec<f64>>,
     velocity: f64,
     effort: f64,
 }
 
-/// A robot file that takes its chain from a URDF (`urdf = "…"`).
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct UrdfSpec {
-    /// Robot name (a Rust identifier).
-    pub name: String,
-    /// Free text.
-    #[serde(default)]
-    pub description: Option<String>,
-    /// Path of the URDF, relative to the robot file.
-    pub urdf: String,
-    /// First link of the chain (fixed to the base).
-    pub base_link: String,
-    /// Last link of the chain.
-    pub tip_link: String,
-    /// Gravity in the base link's frame; default (0, 0, −9.81).
-    #[serde(default)]
-    pub gravity: Option<[f64; 3]>,
-    /// Positions at which joints outside the chain (gripper fingers, ...) are locked; default 0.
-    #[serde(default)]
-    pub locked: BTreeMap<String, f64>,
+/// Where a fixed-length array sits: file, element and field for errors, and its line.
+pub(crate) struct Site<'a> {
+    /// The file.
+    pub file: &'a str,
+    /// The link or section.
+    pub element: &'a str,
+    /// The field.
+    pub field: &'a str,
+    /// 1-based line of the value, if known.
+    pub line: Option<u32>,
+}
+
+/// `values` as an array of exactly `N` entries, or an error naming the site.
+pub(crate) fn exactly<const N: usize, T: Copy + Default>(
+    site: &Site<'_>,
+    what: Entries,
+    values: &[T],
+) -> Result<[T; N], ModelError> {
+    if values.len() != N {
+        let reason = InvalidReason::WrongLength {
+            expected: N,
+            found: values.len(),
+            what,
+            line: site.line,
+        };
+        return Err(ModelError::invalid(
+            site.file,
+            site.element,
+            site.field,
+            reason,
+        ));
+    }
+    let mut out = [T::default(); N];
+    out.copy_from_slice(values);
+    Ok(out)
+}
+
+/// The 1-based line of byte offset `at` in `text`.
+fn line_of(text: &str, at: usize) -> Option<u32> {
+    u32::try_from(text[..at.min(text.len())].matches('\n').count() + 1).ok()
 }
 
 /// Reads and validates a robot file. Errors name the file.
@@ -80,7 +105,11 @@ pub fn load_robot_file(path: &Path) -> Result<Model, ModelError> {
     })?;
     let dir = path.parent().unwrap_or_else(|| Path::new("."));
     let mut model = parse_robot_str(&path.display().to_string(), dir, &text)?;
-    model.provenance.source = Some(path.to_path_buf());
+    let input = InputFile {
+        path: path.to_path_buf(),
+        kind: InputKind::RobotFile,
+    };
+    model.provenance.inputs.insert(0, input);
     Ok(model)
 }
 
@@ -94,7 +123,7 @@ pub fn parse_robot_str(context: &str, dir: &Path, text: &str) -> Result<Model, M
     let table: toml::Table = toml::from_str(text).map_err(syntax)?;
     if table.contains_key("urdf") {
         let spec: UrdfSpec = toml::from_str(text).map_err(syntax)?;
-        return super::urdf::load_chain(context, dir, &spec);
+        return spec.load(context, dir);
     }
     let file: DhFile = toml::from_str(text).map_err(|e| {
         // Name the link the error sits in, so that "missing field `mass`" says where.
@@ -111,96 +140,128 @@ pub fn parse_robot_str(context: &str, dir: &Path, text: &str) -> Result<Model, M
         "standard" => DhConvention::Standard,
         "modified" => DhConvention::Modified,
         other => {
-            return Err(ModelError::invalid(
-                context,
-                "robot",
-                "convention",
-                &format!("unknown DH convention `{other}`; expected \"standard\" or \"modified\""),
-            ));
+            let reason = InvalidReason::UnknownConvention {
+                found: other.to_string(),
+            };
+            return Err(ModelError::invalid(context, "robot", "convention", reason));
         }
     };
-    let mut links = Vec::with_capacity(file.link.len());
-    for (i, l) in file.link.iter().enumerate() {
-        let elem = format!("link {} ({})", i + 1, l.joint);
-        let kind = match l.kind.as_str() {
-            "revolute" => JointKind::Revolute,
-            "prismatic" => JointKind::Prismatic,
-            other => {
-                return Err(ModelError::invalid(
-                    context,
-                    &elem,
-                    "type",
-                    &format!(
-                        "unsupported joint type `{other}`; expected \"revolute\" or \"prismatic\""
-                    ),
-                ));
-            }
-        };
-        for (field, v) in [
-            ("a", l.a),
-            ("d", l.d),
-            ("alpha", l.alpha),
-            ("theta_offset", l.theta_offset),
-        ] {
-            if !v.is_finite() {
-                return Err(ModelError::invalid(context, &elem, field, "must be finite"));
-            }
-        }
-        for (field, v) in [
-            ("limits.position[0]", l.limits.position[0]),
-            ("limits.position[1]", l.limits.position[1]),
-            ("limits.velocity", l.limits.velocity),
-            ("limits.effort", l.limits.effort),
-        ] {
-            if v.is_nan() {
-                return Err(ModelError::invalid(
-                    context,
-                    &elem,
-                    field,
-                    "must be a number",
-                ));
-            }
-        }
-        let inertia = Matrix3::from_fn(|r, c| l.inertia[r][c]);
-        let body = Inertial {
-            mass: l.mass,
-            com: Vector3::from(l.com),
-            inertia,
-        };
-        // Validate in the DH frame the user wrote, so errors refer to the numbers in the file.
-        body.validate(context, &elem)?;
-        links.push(DhLink {
-            joint: l.joint.clone(),
-            kind,
-            a: l.a,
-            d: l.d,
-            alpha: l.alpha,
-            theta_offset: l.theta_offset,
-            body,
-            limits: Limits {
-                lower: l.limits.position[0],
-                upper: l.limits.position[1],
-                velocity: l.limits.velocity,
-                effort: l.limits.effort,
-            },
-        });
-    }
+    let links = file
+        .link
+        .iter()
+        .enumerate()
+        .map(|(i, l)| dh_link(context, text, &format!("link {} ({})", i + 1, l.joint), l))
+        .collect::<Result<Vec<_>, _>>()?;
+    let gravity_site = Site {
+        file: context,
+        element: "robot",
+        field: "gravity",
+        line: line_of(text, file.gravity.span().start),
+    };
+    let gravity = exactly::<3, f64>(&gravity_site, Entries::Values, file.gravity.get_ref())?;
     let joints = dh_to_joints(convention, &links);
-    let kind = match convention {
-        DhConvention::Standard => "standard",
-        DhConvention::Modified => "modified",
-    };
     let provenance = Provenance {
-        source: None,
-        notes: vec![format!("{kind} DH table, {} links", links.len())],
+        inputs: Vec::new(),
+        steps: vec![Reduction::DhTable {
+            convention,
+            links: links.len(),
+        }],
     };
     Model::new(
         context,
         &file.name,
-        Vector3::from(file.gravity),
+        Vector3::from(gravity),
         joints,
         provenance,
     )
+}
+
+/// One `[[link]]` entry, checked, as a DH row; `elem` names it in errors.
+fn dh_link(context: &str, text: &str, elem: &str, l: &LinkEntry) -> Result<DhLink, ModelError> {
+    let bad = |field: &str, reason| Err(ModelError::invalid(context, elem, field, reason));
+    let kind = match l.kind.as_str() {
+        "revolute" => JointKind::Revolute,
+        "prismatic" => JointKind::Prismatic,
+        other => {
+            let found = other.to_string();
+            return bad("type", InvalidReason::UnsupportedJointType { found });
+        }
+    };
+    let site = |field, span: std::ops::Range<usize>| Site {
+        file: context,
+        element: elem,
+        field,
+        line: line_of(text, span.start),
+    };
+    let com = exactly::<3, f64>(&site("com", l.com.span()), Entries::Values, l.com.get_ref())?;
+    let position = &l.limits.position;
+    let position = exactly::<2, f64>(
+        &site("limits.position", position.span()),
+        Entries::Values,
+        position.get_ref(),
+    )?;
+    let inertia = inertia_rows(&site("inertia", l.inertia.span()), l.inertia.get_ref())?;
+    for (field, v) in [
+        ("a", l.a),
+        ("d", l.d),
+        ("alpha", l.alpha),
+        ("theta_offset", l.theta_offset),
+    ] {
+        if !v.is_finite() {
+            return bad(field, InvalidReason::NotFinite);
+        }
+    }
+    for (field, v) in [
+        ("limits.position[0]", position[0]),
+        ("limits.position[1]", position[1]),
+        ("limits.velocity", l.limits.velocity),
+        ("limits.effort", l.limits.effort),
+    ] {
+        if v.is_nan() {
+            return bad(field, InvalidReason::NotANumber);
+        }
+    }
+    let body = Inertial {
+        mass: l.mass,
+        com: Vector3::from(com),
+        inertia,
+    };
+    // Validate in the DH frame the user wrote, so errors refer to the numbers in the file.
+    body.validate(context, elem)?;
+    Ok(DhLink {
+        joint: l.joint.clone(),
+        kind,
+        a: l.a,
+        d: l.d,
+        alpha: l.alpha,
+        theta_offset: l.theta_offset,
+        body,
+        limits: Limits {
+            lower: position[0],
+            upper: position[1],
+            velocity: l.limits.velocity,
+            effort: l.limits.effort,
+        },
+    })
+}
+
+/// A 3×3 inertia given as rows, each checked for length.
+fn inertia_rows(site: &Site<'_>, rows: &[Vec<f64>]) -> Result<Matrix3<f64>, ModelError> {
+    let rows = exactly::<3, usize>(site, Entries::Rows, &(0..rows.len()).collect::<Vec<_>>())
+        .map(|idx| idx.map(|i| &rows[i]))?;
+    let mut m = Matrix3::zeros();
+    for (r, row) in rows.iter().enumerate() {
+        let field = format!("{}[{r}]", site.field);
+        let row_site = Site {
+            field: &field,
+            ..*site
+        };
+        let row = exactly::<3, f64>(&row_site, Entries::Values, row)?;
+        for (c, v) in row.into_iter().enumerate() {
+            m[(r, c)] = v;
+        }
+    }
+    Ok(m)
 }
 
 /// The `[[link]]` table containing byte offset `at`, as "link N (joint)".

@@ -114,7 +114,7 @@ fn fixture_fingers_default_to_zero() {
 #[test]
 fn fixture_notes_record_the_reduction() {
     let m = lumped("[locked]\nfinger_l_joint = 0.02\n");
-    let notes = m.provenance().notes.join("\n");
+    let notes = notes(&m);
     for needle in [
         "joint finger_l_joint (prismatic) locked at 0.02",
         "joint finger_r_joint (prismatic) locked at 0 (its mimic of finger_l_joint is ignored)",
@@ -193,7 +193,7 @@ fn baxter_urdf_matches_dh() {
             assert!((sd[i].mass - su[i].mass).abs() < 1e-12);
         }
     }
-    let notes = ur.provenance().notes.join("\n");
+    let notes = notes(&ur);
     assert!(
         notes.contains("body of left_w2 lumps links: left_wrist, left_hand"),
         "{notes}"
@@ -204,9 +204,15 @@ fn baxter_urdf_matches_dh() {
 #[test]
 fn locking_a_joint_off_the_base_is_noted() {
     let m = lumped("[locked]\nhead_pan = 0.5\n");
-    let notes = m.provenance().notes.join("\n");
+    let notes = notes(&m);
     assert!(
         notes.contains("locked joint head_pan does not move with the chain"),
         "{notes}"
     );
+}
+
+/// The reduction steps as `symdyn stats` prints them, one per line.
+fn notes(m: &symdyn_model::Model) -> String {
+    let steps: Vec<String> = m.provenance().steps.iter().map(|s| s.to_string()).collect();
+    steps.join("\n")
 }

@@ -1,6 +1,6 @@
 //! One generated function.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -72,224 +72,217 @@ impl Atom {
 /// the runtime crate (`::symdyn_runtime` unless the user re-exports it elsewhere);
 /// `max_ops` bounds the operations per emitted function body.
 pub fn emit_function(g: &Graph, spec: &FnSpec, rt: &TokenStream, max_ops: usize) -> TokenStream {
-    let var_of: HashMap<Var, (Ident, usize)> = spec
-        .inputs
-        .iter()
-        .flat_map(|inp| {
-            (0..inp.len).map(move |i| {
-                (
-                    Var(inp.first_var + i as u32),
-                    (format_ident!("{}", inp.name), i),
-                )
-            })
-        })
-        .collect();
-    // Depth-first post-order from the outputs: each value is computed close to where it is
-    // used, which keeps live ranges short (fewer register spills, smaller code) compared with
-    // the graph's creation order.
-    let mut order: Vec<Id> = postorder(g, &spec.roots)
-        .into_iter()
-        .filter(|&id| !matches!(g.node(id), Node::Const(_) | Node::Var(_)))
-        .collect();
-    // sin/cos of inputs first, so that each pair lands in the same part and is one call.
-    let trig_of_input = |id: &Id| matches!(g.node(*id), Node::Sin(a) | Node::Cos(a) if matches!(g.node(a), Node::Var(_)));
-    order.sort_by_key(|id| !trig_of_input(id));
-
-    // Names: sin/cos of input element i are s{i}/c{i} (emitted together); the rest x{k}.
-    let mut names: HashMap<Id, Ident> = HashMap::new();
-    let mut k = 0usize;
-    for &id in &order {
-        let name = match g.node(id) {
-            Node::Sin(a) | Node::Cos(a) if matches!(g.node(a), Node::Var(_)) => {
-                let Node::Var(v) = g.node(a) else {
-                    unreachable!()
-                };
-                let (arr, i) = &var_of[&v];
-                let prefix = if matches!(g.node(id), Node::Sin(_)) {
-                    "s"
-                } else {
-                    "c"
-                };
-                if arr == "q" {
-                    format_ident!("{}{}", prefix, i)
-                } else {
-                    format_ident!("{}_{}{}", prefix, arr, i)
-                }
-            }
-            _ => {
-                k += 1;
-                format_ident!("x{}", k)
-            }
-        };
-        names.insert(id, name);
+    let e = Emitter::new(g, spec, rt);
+    let parts = Parts::split(g, spec, &e.order, max_ops);
+    let sig = Signature::of(spec, rt);
+    if parts.ids.len() == 1 {
+        e.single(&sig)
+    } else {
+        e.split(&sig, &parts)
     }
-    let atom = |id: Id| -> Atom {
-        match g.node(id) {
+}
+
+/// One function's schedule and local names.
+struct Emitter<'a> {
+    g: &'a Graph,
+    spec: &'a FnSpec,
+    rt: &'a TokenStream,
+    /// Which argument element each input variable is.
+    var_of: HashMap<Var, (Ident, usize)>,
+    /// The operations in emission order.
+    order: Vec<Id>,
+    /// The local each operation binds.
+    names: HashMap<Id, Ident>,
+}
+
+/// The operations split into function parts, and the values carried between them.
+struct Parts {
+    /// The operations of each part, in order.
+    ids: Vec<Vec<Id>>,
+    /// The part each operation is in.
+    part_of: HashMap<Id, usize>,
+    /// The scratch-array slot of each value used after its own part (or in the result).
+    slot: HashMap<Id, usize>,
+}
+
+/// The public signature: name, docs, arguments and result type.
+struct Signature {
+    name: Ident,
+    docs: Vec<TokenStream>,
+    args: Vec<TokenStream>,
+    arg_names: Vec<Ident>,
+    ret_ty: TokenStream,
+}
+
+impl<'a> Emitter<'a> {
+    fn new(g: &'a Graph, spec: &'a FnSpec, rt: &'a TokenStream) -> Emitter<'a> {
+        let var_of = spec
+            .inputs
+            .iter()
+            .flat_map(|inp| {
+                (0..inp.len).map(move |i| {
+                    let var = Var(inp.first_var + i as u32);
+                    (var, (format_ident!("{}", inp.name), i))
+                })
+            })
+            .collect();
+        let order = schedule(g, &spec.roots);
+        let mut e = Emitter {
+            g,
+            spec,
+            rt,
+            var_of,
+            order,
+            names: HashMap::new(),
+        };
+        e.names = e.local_names();
+        e
+    }
+
+    /// Names: sin/cos of input element i are `s{i}`/`c{i}` (`s_qd{i}` for other arrays); the
+    /// rest `x{k}` in order.
+    fn local_names(&self) -> HashMap<Id, Ident> {
+        let mut k = 0usize;
+        let mut names = HashMap::new();
+        for &id in &self.order {
+            let name = match self.g.node(id) {
+                Node::Sin(a) | Node::Cos(a) if self.input_of(a).is_some() => {
+                    let (arr, i) = self.input_of(a).expect("checked above");
+                    let prefix = if matches!(self.g.node(id), Node::Sin(_)) {
+                        "s"
+                    } else {
+                        "c"
+                    };
+                    if arr == "q" {
+                        format_ident!("{}{}", prefix, i)
+                    } else {
+                        format_ident!("{}_{}{}", prefix, arr, i)
+                    }
+                }
+                _ => {
+                    k += 1;
+                    format_ident!("x{}", k)
+                }
+            };
+            names.insert(id, name);
+        }
+        names
+    }
+
+    /// The argument element `id` is, if it is an input variable.
+    fn input_of(&self, id: Id) -> Option<&(Ident, usize)> {
+        match self.g.node(id) {
+            Node::Var(v) => Some(&self.var_of[&v]),
+            _ => None,
+        }
+    }
+
+    /// How `id` is referred to: a literal, an argument element or a local.
+    fn atom(&self, id: Id) -> Atom {
+        match self.g.node(id) {
             Node::Const(bits) => Atom::Lit(f64::from_bits(bits)),
             Node::Var(v) => {
-                let (arr, i) = &var_of[&v];
+                let (arr, i) = &self.var_of[&v];
                 Atom::Input(arr.clone(), *i)
             }
-            _ => Atom::Local(names[&id].clone()),
-        }
-    };
-
-    // Split the sequence into parts of at most `max_ops` operations.
-    let mut part_of: HashMap<Id, usize> = HashMap::new();
-    let mut parts: Vec<Vec<Id>> = vec![Vec::new()];
-    for &id in &order {
-        if parts.last().is_some_and(|p| p.len() >= max_ops) {
-            parts.push(Vec::new());
-        }
-        part_of.insert(id, parts.len() - 1);
-        parts.last_mut().expect("at least one part").push(id);
-    }
-    let nparts = parts.len();
-    // Values defined in one part and used in a later one (or by the result of a split
-    // function) travel through the scratch array `t`.
-    let mut carried: Vec<Id> = Vec::new();
-    let mut slot: HashMap<Id, usize> = HashMap::new();
-    if nparts > 1 {
-        let mut last_use: HashMap<Id, usize> = HashMap::new();
-        for &id in &order {
-            for o in g.node(id).operands() {
-                if part_of.contains_key(&o) {
-                    let e = last_use.entry(o).or_insert(0);
-                    *e = (*e).max(part_of[&id]);
-                }
-            }
-        }
-        for &r in &spec.roots {
-            if part_of.contains_key(&r) {
-                last_use.insert(r, nparts);
-            }
-        }
-        for &id in &order {
-            if last_use.get(&id).is_some_and(|&u| u > part_of[&id]) {
-                slot.insert(id, carried.len());
-                carried.push(id);
-            }
+            _ => Atom::Local(self.names[&id].clone()),
         }
     }
 
-    let binding =
-        |id: Id, s: &mut Vec<TokenStream>, done_pairs: &mut std::collections::HashSet<Id>| {
-            let name = &names[&id];
-            let expr = match g.node(id) {
-                Node::Add(a, b) => {
-                    // `x + -0.5` reads better as `x - 0.5`.
-                    let neg_lit = |x: Id| g.constant(x).filter(|v| *v < 0.0);
-                    match (neg_lit(a), neg_lit(b)) {
-                        (None, Some(k)) => {
-                            let (a, k) = (atom(a).tokens(), Atom::Lit(-k).tokens());
-                            quote!(#a - #k)
+    /// Appends the `let` binding of `id` to `out`; a sin/cos pair of one argument becomes a
+    /// single `sin_cos` call (`pairs` records the arguments already done).
+    fn bind(&self, id: Id, out: &mut Vec<TokenStream>, pairs: &mut HashSet<Id>) {
+        let t = |x: Id| self.atom(x).tokens();
+        let rt = self.rt;
+        let expr = match self.g.node(id) {
+            Node::Add(a, b) => self.add(a, b),
+            Node::Sub(a, b) => {
+                let (a, b) = (t(a), t(b));
+                quote!(#a - #b)
+            }
+            Node::Mul(a, b) => {
+                let (a, b) = (t(a), t(b));
+                quote!(#a * #b)
+            }
+            Node::Div(a, b) => {
+                let (a, b) = (t(a), t(b));
+                quote!(#a / #b)
+            }
+            Node::Neg(a) => {
+                let a = t(a);
+                quote!(-#a)
+            }
+            Node::Sin(a) | Node::Cos(a) => {
+                let arg = t(a);
+                let sin = self.name_of(Node::Sin(a));
+                let cos = self.name_of(Node::Cos(a));
+                match (sin, cos) {
+                    (Some(sn), Some(cn)) => {
+                        if pairs.insert(a) {
+                            out.push(quote!(let (#sn, #cn) = #rt::math::sin_cos(#arg);));
                         }
-                        (Some(k), None) => {
-                            let (b, k) = (atom(b).tokens(), Atom::Lit(-k).tokens());
-                            quote!(#b - #k)
-                        }
-                        _ => {
-                            let (a, b) = (atom(a).tokens(), atom(b).tokens());
-                            quote!(#a + #b)
-                        }
+                        return;
                     }
+                    _ if matches!(self.g.node(id), Node::Sin(_)) => quote!(#rt::math::sin(#arg)),
+                    _ => quote!(#rt::math::cos(#arg)),
                 }
-                Node::Sub(a, b) => {
-                    let (a, b) = (atom(a).tokens(), atom(b).tokens());
-                    quote!(#a - #b)
-                }
-                Node::Mul(a, b) => {
-                    let (a, b) = (atom(a).tokens(), atom(b).tokens());
-                    quote!(#a * #b)
-                }
-                Node::Div(a, b) => {
-                    let (a, b) = (atom(a).tokens(), atom(b).tokens());
-                    quote!(#a / #b)
-                }
-                Node::Neg(a) => {
-                    let a = atom(a).tokens();
-                    quote!(-#a)
-                }
-                Node::Sin(a) | Node::Cos(a) => {
-                    let arg = atom(a).tokens();
-                    let (sin, cos) = (
-                        g_find(g, &names, Node::Sin(a)),
-                        g_find(g, &names, Node::Cos(a)),
-                    );
-                    match (sin, cos) {
-                        (Some(sn), Some(cn)) => {
-                            if !done_pairs.insert(a) {
-                                return;
-                            }
-                            s.push(quote!(let (#sn, #cn) = #rt::math::sin_cos(#arg);));
-                            return;
-                        }
-                        _ if matches!(g.node(id), Node::Sin(_)) => quote!(#rt::math::sin(#arg)),
-                        _ => quote!(#rt::math::cos(#arg)),
-                    }
-                }
-                Node::Const(_) | Node::Var(_) => return,
-            };
-            s.push(quote!(let #name = #expr;));
+            }
+            Node::Const(_) | Node::Var(_) => return,
         };
+        let name = &self.names[&id];
+        out.push(quote!(let #name = #expr;));
+    }
 
-    let args: Vec<TokenStream> = spec
-        .inputs
-        .iter()
-        .map(|inp| {
-            let name = format_ident!("{}", inp.name);
-            let len = Literal::usize_unsuffixed(inp.len);
-            quote!(#name: &[f64; #len])
-        })
-        .collect();
-    let arg_names: Vec<Ident> = spec
-        .inputs
-        .iter()
-        .map(|inp| format_ident!("{}", inp.name))
-        .collect();
-    let ret_ty = match spec.output {
-        Output::Vector(n) => {
-            let n = Literal::usize_unsuffixed(n);
-            quote!([f64; #n])
-        }
-        Output::Matrix(n) => {
-            let n = Literal::usize_unsuffixed(n);
-            quote!([[f64; #n]; #n])
-        }
-        Output::Dynamics(n) => {
-            let n = Literal::usize_unsuffixed(n);
-            quote!(#rt::Dynamics<#n>)
-        }
-    };
-    let name = format_ident!("{}", spec.name);
-    // A leading space, so that prettyplease prints `/// text`.
-    let docs: Vec<String> = spec.doc.iter().map(|d| format!(" {d}")).collect();
-    let docs = docs.iter().map(|d| quote!(#[doc = #d]));
-
-    // Result expression over atoms (locals in a single-part function, `t[..]` otherwise).
-    let result_atom = |id: Id| -> TokenStream {
-        match slot.get(&id) {
-            Some(&k) => {
-                let k = Literal::usize_unsuffixed(k);
-                quote!(t[#k])
+    /// `a + b`, written `x - 0.5` rather than `x + -0.5`.
+    fn add(&self, a: Id, b: Id) -> TokenStream {
+        let neg_lit = |x: Id| self.g.constant(x).filter(|v| *v < 0.0);
+        let (x, k) = match (neg_lit(a), neg_lit(b)) {
+            (None, Some(k)) => (a, k),
+            (Some(k), None) => (b, k),
+            _ => {
+                let (a, b) = (self.atom(a).tokens(), self.atom(b).tokens());
+                return quote!(#a + #b);
             }
-            None => atom(id).tokens(),
-        }
-    };
-    let result = shape_result(spec, &result_atom, rt);
+        };
+        let (x, k) = (self.atom(x).tokens(), Atom::Lit(-k).tokens());
+        quote!(#x - #k)
+    }
 
-    if nparts == 1 {
-        let mut body = Vec::new();
-        let mut pairs = std::collections::HashSet::new();
-        for &id in &order {
-            binding(id, &mut body, &mut pairs);
-        }
-        let unused: Vec<TokenStream> = arg_names
+    /// The local bound to the node of this shape, if the function computes it. The graph is
+    /// hash-consed, so the sibling exists iff some scheduled node has this shape.
+    fn name_of(&self, node: Node) -> Option<Ident> {
+        self.names
             .iter()
-            .filter(|a| !uses_input(&order, &spec.roots, g, &var_of, a))
+            .find(|(id, _)| self.g.node(**id) == node)
+            .map(|(_, n)| n.clone())
+    }
+
+    /// `let _ = arg;` for every argument the operations `ids` (and results `roots`) never read.
+    fn unused_args(&self, sig: &Signature, ids: &[Id], roots: &[Id]) -> Vec<TokenStream> {
+        sig.arg_names
+            .iter()
+            .filter(|a| !uses_input(ids, roots, self.g, &self.var_of, a))
             .map(|a| quote!(let _ = #a;))
-            .collect();
-        return quote! {
+            .collect()
+    }
+
+    /// The whole function in one body.
+    fn single(&self, sig: &Signature) -> TokenStream {
+        let mut body = Vec::new();
+        let mut pairs = HashSet::new();
+        for &id in &self.order {
+            self.bind(id, &mut body, &mut pairs);
+        }
+        let unused = self.unused_args(sig, &self.order, &self.spec.roots);
+        let result = shape_result(self.spec, &|id| self.atom(id).tokens(), self.rt);
+        let Signature {
+            name,
+            docs,
+            args,
+            ret_ty,
+            ..
+        } = sig;
+        quote! {
             #(#docs)*
             #[inline]
             pub fn #name(#(#args),*) -> #ret_ty {
@@ -297,67 +290,199 @@ pub fn emit_function(g: &Graph, spec: &FnSpec, rt: &TokenStream, max_ops: usize)
                 #(#body)*
                 #result
             }
-        };
+        }
     }
 
-    let nslots = Literal::usize_unsuffixed(carried.len());
-    let mut part_fns = Vec::new();
-    let mut calls = Vec::new();
-    for (p, ids) in parts.iter().enumerate() {
-        let part_name = format_ident!("{}_part{}", spec.name, p);
-        let mut body = Vec::new();
-        // Bring in the carried values this part reads.
+    /// The public function calling its parts in turn, and the parts.
+    fn split(&self, sig: &Signature, parts: &Parts) -> TokenStream {
+        let nslots = Literal::usize_unsuffixed(parts.slot.len());
+        let arg_names = &sig.arg_names;
+        let mut part_fns = Vec::new();
+        let mut calls = Vec::new();
+        for p in 0..parts.ids.len() {
+            let part_name = format_ident!("{}_part{}", self.spec.name, p);
+            part_fns.push(self.part(sig, parts, p, &part_name, &nslots));
+            calls.push(quote!(#part_name(#(#arg_names,)* &mut t);));
+        }
+        let result_atom = |id: Id| match parts.slot.get(&id) {
+            Some(&k) => {
+                let k = Literal::usize_unsuffixed(k);
+                quote!(t[#k])
+            }
+            None => self.atom(id).tokens(),
+        };
+        let result = shape_result(self.spec, &result_atom, self.rt);
+        let Signature {
+            name,
+            docs,
+            args,
+            ret_ty,
+            ..
+        } = sig;
+        quote! {
+            #(#docs)*
+            pub fn #name(#(#args),*) -> #ret_ty {
+                let mut t = [0.0f64; #nslots];
+                #(#calls)*
+                #result
+            }
+            #(#part_fns)*
+        }
+    }
+
+    /// Part `p`: loads the carried values it reads, computes its operations, stores the values
+    /// later parts need.
+    fn part(
+        &self,
+        sig: &Signature,
+        parts: &Parts,
+        p: usize,
+        part_name: &Ident,
+        nslots: &Literal,
+    ) -> TokenStream {
+        let ids = &parts.ids[p];
         let mut needed: Vec<Id> = ids
             .iter()
-            .flat_map(|&id| g.node(id).operands())
-            .filter(|o| part_of.get(o).is_some_and(|&q| q < p))
+            .flat_map(|&id| self.g.node(id).operands())
+            .filter(|o| parts.part_of.get(o).is_some_and(|&q| q < p))
             .collect();
         needed.sort_unstable();
         needed.dedup();
-        for o in needed {
-            let n = &names[&o];
-            let k = Literal::usize_unsuffixed(slot[&o]);
-            body.push(quote!(let #n = t[#k];));
-        }
-        let mut pairs = std::collections::HashSet::new();
+        let mut body: Vec<TokenStream> = needed
+            .into_iter()
+            .map(|o| {
+                let (n, k) = (&self.names[&o], Literal::usize_unsuffixed(parts.slot[&o]));
+                quote!(let #n = t[#k];)
+            })
+            .collect();
+        let mut pairs = HashSet::new();
         for &id in ids {
-            binding(id, &mut body, &mut pairs);
-            if let Some(&k) = slot.get(&id) {
-                let n = &names[&id];
-                let k = Literal::usize_unsuffixed(k);
+            self.bind(id, &mut body, &mut pairs);
+            if let Some(&k) = parts.slot.get(&id) {
+                let (n, k) = (&self.names[&id], Literal::usize_unsuffixed(k));
                 body.push(quote!(t[#k] = #n;));
             }
         }
-        let doc = format!(" Part {} of {} of [`{}`].", p + 1, nparts, spec.name);
-        let unused: Vec<TokenStream> = arg_names
-            .iter()
-            .filter(|a| !uses_input(ids, &[], g, &var_of, a))
-            .map(|a| quote!(let _ = #a;))
-            .collect();
-        part_fns.push(quote! {
+        let doc = format!(
+            " Part {} of {} of [`{}`].",
+            p + 1,
+            parts.ids.len(),
+            self.spec.name
+        );
+        let unused = self.unused_args(sig, ids, &[]);
+        let args = &sig.args;
+        quote! {
             #[doc = #doc]
             #[inline(never)]
             fn #part_name(#(#args,)* t: &mut [f64; #nslots]) {
                 #(#unused)*
                 #(#body)*
             }
-        });
-        calls.push(quote!(#part_name(#(#arg_names,)* &mut t);));
-    }
-    quote! {
-        #(#docs)*
-        pub fn #name(#(#args),*) -> #ret_ty {
-            let mut t = [0.0f64; #nslots];
-            #(#calls)*
-            #result
         }
-        #(#part_fns)*
     }
+}
+
+impl Parts {
+    /// Splits `order` into parts of at most `max_ops` operations and assigns a scratch slot to
+    /// every value used after its own part (values the result reads count as used last).
+    fn split(g: &Graph, spec: &FnSpec, order: &[Id], max_ops: usize) -> Parts {
+        let mut part_of: HashMap<Id, usize> = HashMap::new();
+        let mut ids: Vec<Vec<Id>> = vec![Vec::new()];
+        for &id in order {
+            if ids.last().is_some_and(|p| p.len() >= max_ops) {
+                ids.push(Vec::new());
+            }
+            part_of.insert(id, ids.len() - 1);
+            ids.last_mut().expect("at least one part").push(id);
+        }
+        let mut slot = HashMap::new();
+        if ids.len() > 1 {
+            let mut last_use: HashMap<Id, usize> = HashMap::new();
+            for &id in order {
+                for o in g.node(id).operands().filter(|o| part_of.contains_key(o)) {
+                    let e = last_use.entry(o).or_insert(0);
+                    *e = (*e).max(part_of[&id]);
+                }
+            }
+            for &r in spec.roots.iter().filter(|r| part_of.contains_key(r)) {
+                last_use.insert(r, ids.len());
+            }
+            for &id in order {
+                if last_use.get(&id).is_some_and(|&u| u > part_of[&id]) {
+                    slot.insert(id, slot.len());
+                }
+            }
+        }
+        Parts { ids, part_of, slot }
+    }
+}
+
+impl Signature {
+    fn of(spec: &FnSpec, rt: &TokenStream) -> Signature {
+        let args = spec
+            .inputs
+            .iter()
+            .map(|inp| {
+                let name = format_ident!("{}", inp.name);
+                let len = Literal::usize_unsuffixed(inp.len);
+                quote!(#name: &[f64; #len])
+            })
+            .collect();
+        let arg_names = spec
+            .inputs
+            .iter()
+            .map(|inp| format_ident!("{}", inp.name))
+            .collect();
+        let ret_ty = match spec.output {
+            Output::Vector(n) => {
+                let n = Literal::usize_unsuffixed(n);
+                quote!([f64; #n])
+            }
+            Output::Matrix(n) => {
+                let n = Literal::usize_unsuffixed(n);
+                quote!([[f64; #n]; #n])
+            }
+            Output::Dynamics(n) => {
+                let n = Literal::usize_unsuffixed(n);
+                quote!(#rt::Dynamics<#n>)
+            }
+        };
+        // A leading space, so that prettyplease prints `/// text`.
+        let docs = spec
+            .doc
+            .iter()
+            .map(|d| {
+                let d = format!(" {d}");
+                quote!(#[doc = #d])
+            })
+            .collect();
+        Signature {
+            name: format_ident!("{}", spec.name),
+            docs,
+            args,
+            arg_names,
+            ret_ty,
+        }
+    }
+}
+
+/// The operations to emit, in order: depth-first post-order from the outputs, so that each
+/// value is computed close to where it is used, which keeps live ranges short (fewer register
+/// spills, smaller code) compared with the graph's creation order; then sin/cos of inputs moved
+/// first, so that each pair lands in the same part and is one call.
+fn schedule(g: &Graph, roots: &[Id]) -> Vec<Id> {
+    let mut order: Vec<Id> = postorder(g, roots)
+        .into_iter()
+        .filter(|&id| !matches!(g.node(id), Node::Const(_) | Node::Var(_)))
+        .collect();
+    let trig_of_input = |id: &Id| matches!(g.node(*id), Node::Sin(a) | Node::Cos(a) if matches!(g.node(a), Node::Var(_)));
+    order.sort_by_key(|id| !trig_of_input(id));
+    order
 }
 
 /// Operands before users, outputs in order, each node once.
 fn postorder(g: &Graph, roots: &[Id]) -> Vec<Id> {
-    let mut done = std::collections::HashSet::new();
+    let mut done = HashSet::new();
     let mut out = Vec::new();
     let mut stack: Vec<(Id, bool)> = Vec::new();
     for &r in roots {
@@ -382,14 +507,6 @@ fn postorder(g: &Graph, roots: &[Id]) -> Vec<Id> {
         }
     }
     out
-}
-
-fn g_find(g: &Graph, names: &HashMap<Id, Ident>, node: Node) -> Option<Ident> {
-    // The graph is hash-consed, so the sibling exists iff some reachable node has this shape.
-    names
-        .iter()
-        .find(|(id, _)| g.node(**id) == node)
-        .map(|(_, n)| n.clone())
 }
 
 fn uses_input(

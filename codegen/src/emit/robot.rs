@@ -41,7 +41,7 @@ pub struct FunctionStats {
 }
 
 /// The function specifications of a robot, with their op counts.
-pub fn function_specs(model: &Model, e: &Expansion) -> Vec<FnSpec> {
+pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
     let n = e.n;
     let q = Input {
         name: "q",
@@ -59,7 +59,6 @@ pub fn function_specs(model: &Model, e: &Expansion) -> Vec<FnSpec> {
         len: n,
     };
     let conv = "Matrices are row-major: `m[i][j]` is row i, column j.";
-    let _ = model;
     let mut all = e.m.clone();
     all.extend(&e.c);
     all.extend(&e.g);
@@ -133,7 +132,7 @@ pub fn emit_robot(
         .unwrap_or_else(|_| quote!(::symdyn_runtime));
     let n = e.n;
     let nl = Literal::usize_unsuffixed(n);
-    let specs = function_specs(model, e);
+    let specs = function_specs(e);
     let mut stats = Vec::new();
     let mut fns = Vec::new();
     for mut spec in specs {
@@ -216,22 +215,6 @@ pub fn emit_robot(
     (tokens, stats)
 }
 
-/// `baxter_left` → `BaxterLeft`.
-pub fn type_name(name: &str) -> String {
-    let mut out = String::new();
-    let mut upper = true;
-    for ch in name.chars() {
-        if ch == '_' {
-            upper = true;
-        } else if upper {
-            out.extend(ch.to_uppercase());
-            upper = false;
-        } else {
-            out.push(ch);
-        }
-    }
-    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
-        out.insert(0, 'R');
-    }
-    out
-}
+/// `baxter_left` → `BaxterLeft` (defined in `symdyn-model`, which also rejects robot names
+/// whose type would clash with a generated item).
+pub use crate::model::type_name;

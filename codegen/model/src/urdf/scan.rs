@@ -9,7 +9,8 @@ use std::collections::{HashMap, HashSet};
 
 use xml::{Element, Xml};
 
-use crate::ModelError;
+use super::JOINT_TYPES;
+use crate::{ModelError, UrdfReason};
 
 /// What the scan learnt beyond urdf-rs's data.
 #[derive(Debug, Default)]
@@ -22,22 +23,8 @@ pub(super) struct Scan {
     pub mimic: HashMap<String, String>,
 }
 
-const JOINT_TYPES: [&str; 7] = [
-    "revolute",
-    "continuous",
-    "prismatic",
-    "fixed",
-    "floating",
-    "planar",
-    "spherical",
-];
-
-fn err(file: &str, element: &str, reason: impl Into<String>) -> ModelError {
-    ModelError::Urdf {
-        file: file.to_string(),
-        element: element.to_string(),
-        reason: reason.into(),
-    }
+fn err(file: &str, element: &str, reason: UrdfReason) -> ModelError {
+    ModelError::urdf(file, element, reason)
 }
 
 fn children<'a, 'b>(
@@ -60,7 +47,13 @@ fn child<'a>(
     let mut it = children(e, name);
     let first = it.next();
     if it.next().is_some() {
-        return Err(err(file, elem, format!("more than one <{name}> element")));
+        return Err(err(
+            file,
+            elem,
+            UrdfReason::MoreThanOne {
+                tag: name.to_string(),
+            },
+        ));
     }
     Ok(first)
 }
@@ -71,10 +64,11 @@ fn number(file: &str, elem: &str, attr: &str, v: &str, finite: bool) -> Result<f
         _ => Err(err(
             file,
             elem,
-            format!(
-                "attribute `{attr}` = \"{v}\" is not a {}number",
-                if finite { "finite " } else { "" }
-            ),
+            UrdfReason::NotANumber {
+                attr: attr.to_string(),
+                value: v.to_string(),
+                finite,
+            },
         )),
     }
 }
@@ -87,10 +81,11 @@ fn vec3_attr(file: &str, elem: &str, e: &Element, attr: &str) -> Result<(), Mode
             return Err(err(
                 file,
                 elem,
-                format!(
-                    "attribute `{attr}` = \"{v}\" must hold 3 numbers, found {}",
-                    parts.len()
-                ),
+                UrdfReason::NotThreeNumbers {
+                    attr: attr.to_string(),
+                    value: v.to_string(),
+                    found: parts.len(),
+                },
             ));
         }
         for p in parts {
@@ -105,7 +100,10 @@ fn required<'a>(file: &str, elem: &str, e: &'a Element, attr: &str) -> Result<&'
         err(
             file,
             elem,
-            format!("<{}> lacks the required attribute `{attr}`", e.name),
+            UrdfReason::MissingAttribute {
+                tag: e.name.clone(),
+                attr: attr.to_string(),
+            },
         )
     })
 }
@@ -134,21 +132,17 @@ pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
     // Expanded xacro output often keeps the `xmlns:xacro` declaration, so only xacro elements
     // and substitutions mark unexpanded input.
     if text.contains("<xacro:") || text.contains("=\"${") || text.contains("$(find ") {
-        return Err(err(
-            file,
-            "robot",
-            "this is a xacro file, not plain URDF; expand it first, e.g. \
-             `xacro robot.urdf.xacro > robot.urdf`",
-        ));
+        return Err(err(file, "robot", UrdfReason::XacroContent));
     }
-    let root: Element = text
-        .parse()
-        .map_err(|e: xml::BuilderError| err(file, "XML", format!("not well-formed XML: {e}")))?;
+    let root: Element = text.parse().map_err(|e: xml::BuilderError| {
+        let message = e.to_string();
+        err(file, "XML", UrdfReason::NotWellFormedXml { message })
+    })?;
     if root.name != "robot" {
         return Err(err(
             file,
             &format!("<{}>", root.name),
-            "the root element must be <robot>",
+            UrdfReason::RootNotRobot,
         ));
     }
     let v12 = version(&root) >= (1, 2);
@@ -159,13 +153,13 @@ pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
         let name = required(file, &format!("link #{}", k + 1), link, "name")?;
         let elem = format!("link \"{name}\"");
         if !links.insert(name.to_string()) {
-            return Err(err(file, &elem, "duplicate link name"));
+            return Err(err(file, &elem, UrdfReason::DuplicateLink));
         }
         if let Some(inertial) = child(file, &elem, link, "inertial")? {
             let elem = format!("{elem} <inertial>");
             origin(file, &elem, inertial)?;
             let mass = child(file, &elem, inertial, "mass")?
-                .ok_or_else(|| err(file, &elem, "missing <mass>"))?;
+                .ok_or_else(|| err(file, &elem, UrdfReason::MissingElement { tag: "mass" }))?;
             let mel = format!("{elem} <mass>");
             number(
                 file,
@@ -175,7 +169,7 @@ pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
                 true,
             )?;
             let inertia = child(file, &elem, inertial, "inertia")?
-                .ok_or_else(|| err(file, &elem, "missing <inertia>"))?;
+                .ok_or_else(|| err(file, &elem, UrdfReason::MissingElement { tag: "inertia" }))?;
             let iel = format!("{elem} <inertia>");
             for a in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
                 number(file, &iel, a, required(file, &iel, inertia, a)?, true)?;
@@ -187,19 +181,21 @@ pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
         let name = required(file, &format!("joint #{}", k + 1), joint, "name")?;
         let elem = format!("joint \"{name}\"");
         if !joints.insert(name.to_string()) {
-            return Err(err(file, &elem, "duplicate joint name"));
+            return Err(err(file, &elem, UrdfReason::DuplicateJoint));
         }
         let ty = required(file, &elem, joint, "type")?;
         if !JOINT_TYPES.contains(&ty) {
             return Err(err(
                 file,
                 &elem,
-                format!("unknown joint type `{ty}`; expected one of {JOINT_TYPES:?}"),
+                UrdfReason::UnknownJointType {
+                    found: ty.to_string(),
+                },
             ));
         }
         for tag in ["parent", "child"] {
             let e = child(file, &elem, joint, tag)?
-                .ok_or_else(|| err(file, &elem, format!("missing <{tag}>")))?;
+                .ok_or_else(|| err(file, &elem, UrdfReason::MissingElement { tag }))?;
             required(file, &format!("{elem} <{tag}>"), e, "link")?;
         }
         origin(file, &elem, joint)?;
@@ -217,7 +213,10 @@ pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
                     return Err(err(
                         file,
                         &lel,
-                        "<limit> lacks the required attribute `velocity`",
+                        UrdfReason::MissingAttribute {
+                            tag: "limit".into(),
+                            attr: "velocity".into(),
+                        },
                     ));
                 }
             }

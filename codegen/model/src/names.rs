@@ -1,0 +1,116 @@
+//! Robot names: they become a Rust module (`my_arm`) and a type (`MyArm`), so they must be
+//! identifiers that clash with nothing generated around them.
+
+use crate::ModelError;
+use crate::error::{InvalidReason, Reserved};
+
+/// Rust keywords (strict, reserved and `_`); none can name a module.
+pub const KEYWORDS: &[&str] = &[
+    "_", "abstract", "as", "async", "await", "become", "box", "break", "const", "continue",
+    "crate", "do", "dyn", "else", "enum", "extern", "false", "final", "fn", "for", "gen", "if",
+    "impl", "in", "let", "loop", "macro", "match", "mod", "move", "mut", "override", "priv", "pub",
+    "ref", "return", "self", "Self", "static", "struct", "super", "trait", "true", "try", "type",
+    "typeof", "unsafe", "unsized", "use", "virtual", "where", "while", "yield",
+];
+
+/// Primitive types, which a module of the same name would shadow.
+pub const PRIMITIVES: &[&str] = &[
+    "bool", "char", "str", "f32", "f64", "i8", "i16", "i32", "i64", "i128", "isize", "u8", "u16",
+    "u32", "u64", "u128", "usize",
+];
+
+/// Items generated beside the robot modules: `robots.rs` (`ROBOTS`, `robot`) and what the
+/// runtime exports at the root of a crate that re-exports it (as symdyn-generated does).
+pub const BESIDE_MODULES: &[&str] = &[
+    "ROBOTS",
+    "robot",
+    "math",
+    "Robot",
+    "AnyRobot",
+    "Dynamics",
+    "JointLimits",
+    "DimensionError",
+    "Function",
+    "RobotNalgebra",
+    "impl_any_robot",
+];
+
+/// Items generated inside a robot's module, beside its type (the `*_partN` helpers of split
+/// functions are lowercase and cannot clash with a type name).
+pub const IN_MODULE: &[&str] = &[
+    "DOF",
+    "JOINT_NAMES",
+    "LIMITS",
+    "GRAVITY",
+    "mass_matrix",
+    "coriolis_matrix",
+    "gravity",
+    "mass_matrix_inverse",
+    "bias",
+    "forward_dynamics",
+    "dynamics",
+];
+
+/// The type generated for robot `name`: `baxter_left` → `BaxterLeft`.
+pub fn type_name(name: &str) -> String {
+    let mut out = String::new();
+    let mut upper = true;
+    for ch in name.chars() {
+        if ch == '_' {
+            upper = true;
+        } else if upper {
+            out.extend(ch.to_uppercase());
+            upper = false;
+        } else {
+            out.push(ch);
+        }
+    }
+    if out.is_empty() || out.starts_with(|c: char| c.is_ascii_digit()) {
+        out.insert(0, 'R');
+    }
+    out
+}
+
+/// Why `name` cannot name a generated robot, if it cannot.
+fn reserved(name: &str) -> Option<Reserved> {
+    if KEYWORDS.contains(&name) {
+        return Some(Reserved::Keyword);
+    }
+    if PRIMITIVES.contains(&name) {
+        return Some(Reserved::Primitive);
+    }
+    if BESIDE_MODULES.contains(&name) {
+        return Some(Reserved::BesideModules);
+    }
+    let ty = type_name(name);
+    IN_MODULE
+        .iter()
+        .chain(BESIDE_MODULES)
+        .any(|&i| i == ty)
+        .then_some(Reserved::TypeName)
+}
+
+/// Robot names become Rust module and type names.
+pub(crate) fn validate_robot_name(file: &str, field: &str, name: &str) -> Result<(), ModelError> {
+    let ok = name
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if !ok {
+        let reason = InvalidReason::NotIdentifier {
+            name: name.to_string(),
+        };
+        return Err(ModelError::invalid(file, "robot", field, reason));
+    }
+    match reserved(name) {
+        None => Ok(()),
+        Some(why) => {
+            let reason = InvalidReason::ReservedName {
+                name: name.to_string(),
+                why,
+            };
+            Err(ModelError::invalid(file, "robot", field, reason))
+        }
+    }
+}

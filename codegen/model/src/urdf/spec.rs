@@ -1,0 +1,54 @@
+//! The keys of a robot file that takes its chain from a URDF.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::error::Entries;
+use crate::robot_file::{Site, exactly};
+use crate::{Model, ModelError};
+
+/// A robot file that takes its chain from a URDF (`urdf = "…"`).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UrdfSpec {
+    /// Robot name (a Rust identifier).
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: Option<String>,
+    /// Path of the URDF, relative to the robot file.
+    pub urdf: String,
+    /// First link of the chain (fixed to the base).
+    pub base_link: String,
+    /// Last link of the chain.
+    pub tip_link: String,
+    /// Gravity in the base link's frame (3 values); default (0, 0, −9.81).
+    #[serde(default)]
+    pub gravity: Option<Vec<f64>>,
+    /// Positions at which joints outside the chain (gripper fingers, ...) are locked; default 0.
+    #[serde(default)]
+    pub locked: BTreeMap<String, f64>,
+}
+
+impl UrdfSpec {
+    /// Extracts the chain from the URDF this spec points at (see [`super::load_chain`]).
+    pub fn load(&self, context: &str, dir: &Path) -> Result<Model, ModelError> {
+        super::load_chain(context, dir, self)
+    }
+
+    /// Gravity in the base link's frame; `context` names the robot file in errors.
+    pub(super) fn gravity(&self, context: &str) -> Result<[f64; 3], ModelError> {
+        let Some(g) = &self.gravity else {
+            return Ok([0.0, 0.0, -9.81]);
+        };
+        let site = Site {
+            file: context,
+            element: "robot",
+            field: "gravity",
+            line: None,
+        };
+        exactly::<3, f64>(&site, Entries::Values, g)
+    }
+}
