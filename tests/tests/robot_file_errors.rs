@@ -366,3 +366,117 @@ fn builder_on_a_bad_file_writes_nothing() {
     assert!(out.join("robots.rs").is_file() && out.join("planar_two_link.rs").is_file());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+/// The exact message for `text`.
+#[track_caller]
+fn message(text: &str) -> String {
+    match parse(text) {
+        Ok(_) => panic!("accepted a bad robot file:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn arrays_that_are_too_long_are_errors_not_truncated() {
+    // serde's fixed-size arrays ignore extra entries; every one must be an error.
+    assert_eq!(
+        message(&top("gravity", Some("gravity = [0, 0, -9.81, 1000]"))),
+        "bad_arm.toml: robot: field `gravity`: expected 3 values, found 4 (line 12)"
+    );
+    assert_eq!(
+        message(&with_link2("com", Some("com = [-0.35, 0.0, 0.0, 7.0]"))),
+        "bad_arm.toml: link 2 (elbow): field `com`: expected 3 values, found 4 (line 34)"
+    );
+    assert_eq!(
+        message(&with_link2(
+            "limits",
+            Some("limits = { position = [-2.5, 2.5, 9.0], velocity = 2.0, effort = 20.0 }")
+        )),
+        "bad_arm.toml: link 2 (elbow): field `limits.position`: expected 2 values, found 3 (line 36)"
+    );
+    assert_eq!(
+        message(&with_link2(
+            "inertia",
+            Some("inertia = [[0.005, 0.0, 0.0], [0.0, 0.05, 0.0, 1.0], [0.0, 0.0, 0.05]]")
+        )),
+        "bad_arm.toml: link 2 (elbow): field `inertia[1]`: expected 3 values, found 4 (line 35)"
+    );
+    assert_eq!(
+        message(&with_link2(
+            "inertia",
+            Some(
+                "inertia = [[0.005, 0.0, 0.0], [0.0, 0.05, 0.0], [0.0, 0.0, 0.05], [0.0, 0.0, 0.0]]"
+            )
+        )),
+        "bad_arm.toml: link 2 (elbow): field `inertia`: expected 3 rows, found 4 (line 35)"
+    );
+    // Too short is the same error.
+    assert_eq!(
+        message(&with_link2("com", Some("com = [0.0, 0.0]"))),
+        "bad_arm.toml: link 2 (elbow): field `com`: expected 3 values, found 2 (line 34)"
+    );
+}
+
+#[test]
+fn robot_names_that_clash_with_rust_or_generated_items_are_rejected() {
+    let named = |n: &str| message(&top("name", Some(&format!("name = \"{n}\""))));
+    let prefix = "bad_arm.toml: robot: field `name`: ";
+    for kw in [
+        "fn", "type", "match", "async", "super", "crate", "dyn", "_", "Self", "self",
+    ] {
+        assert_eq!(
+            named(kw),
+            format!("{prefix}`{kw}` cannot name a generated robot: it is a Rust keyword"),
+        );
+    }
+    for item in [
+        "math",
+        "robot",
+        "Robot",
+        "ROBOTS",
+        "Dynamics",
+        "JointLimits",
+        "AnyRobot",
+    ] {
+        assert_eq!(
+            named(item),
+            format!(
+                "{prefix}`{item}` cannot name a generated robot: it collides with the generated \
+                 item `{item}` beside the robot modules"
+            ),
+        );
+    }
+    // The type of robot `DOF` would be `DOF`, beside the constant `DOF` in its module.
+    for (name, ty) in [
+        ("DOF", "DOF"),
+        ("GRAVITY", "GRAVITY"),
+        ("LIMITS", "LIMITS"),
+        ("D_O_F", "DOF"),
+        ("robots", "Robots"),
+    ] {
+        if ty == "Robots" {
+            // `robots` → `Robots` clashes with nothing: accepted.
+            assert!(parse(&top("name", Some(&format!("name = \"{name}\"")))).is_ok());
+            continue;
+        }
+        assert_eq!(
+            named(name),
+            format!(
+                "{prefix}`{name}` cannot name a generated robot: its type name `{ty}` collides \
+                 with the generated item `{ty}`"
+            ),
+        );
+    }
+    assert_eq!(
+        named("f64"),
+        format!(
+            "{prefix}`f64` cannot name a generated robot: it would shadow the primitive type `f64`"
+        )
+    );
+    assert_eq!(
+        named("3arm"),
+        format!(
+            "{prefix}`3arm` is not an identifier (letters, digits and `_`, not starting with a digit)"
+        )
+    );
+}

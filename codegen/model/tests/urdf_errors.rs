@@ -460,3 +460,100 @@ fn chain_without_moving_joints() {
     assert!(matches!(e, ModelError::NoJoints { .. }), "{e}");
     assert!(e.to_string().contains("robot.urdf"));
 }
+
+/// The template with a finger `f` hanging off `b` through prismatic joint `fj` (along z),
+/// with limits [-1, 1] if `limited`.
+fn with_finger(limited: bool) -> String {
+    let fj = if limited {
+        joint("fj", "prismatic", "b", "f", "")
+    } else {
+        "<joint name=\"fj\" type=\"prismatic\"><parent link=\"b\"/><child link=\"f\"/>\
+         <axis xyz=\"0 0 1\"/></joint>\n"
+            .to_string()
+    };
+    robot(&format!("{}{fj}", link("f")))
+}
+
+#[test]
+fn locked_position_outside_the_limits_names_the_locked_key() {
+    let e = load_urdf_str(
+        "lockedrange",
+        &with_finger(true),
+        "base",
+        "b",
+        "[locked]\nfj = 5.0\n",
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "robot.toml: locked \"fj\": the locked position 5 is outside the joint's limits [-1, 1]"
+    );
+    // 1e300 used to surface as a non-finite lumped inertia blamed on joint j2.
+    let e = load_urdf_str(
+        "lockedhuge",
+        &with_finger(true),
+        "base",
+        "b",
+        "[locked]\nfj = 1e300\n",
+    )
+    .unwrap_err();
+    assert!(
+        matches!(
+            &e,
+            ModelError::Urdf { element, reason: symdyn_model::UrdfReason::LockedOutOfRange { position, lower, upper }, .. }
+                if element == "locked \"fj\"" && *position == 1e300 && *lower == -1.0 && *upper == 1.0
+        ),
+        "{e}"
+    );
+}
+
+#[test]
+fn locked_position_that_overflows_the_lumped_inertia_names_the_locked_key() {
+    // Without <limit> any finite position is allowed, but 1e300 m throws the finger's
+    // inertia (m d² with d = 1e300) to infinity.
+    let e = load_urdf_str(
+        "lockedinf",
+        &with_finger(false),
+        "base",
+        "b",
+        "[locked]\nfj = 1e300\n",
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "robot.toml: locked \"fj\": locking at {} moves link f so far that the lumped inertia \
+             of the body of j2 is not finite",
+            1e300
+        )
+    );
+}
+
+#[test]
+fn locked_finger_is_lumped_at_its_position() {
+    use symdyn_model::Reduction;
+    let m = load_urdf_str(
+        "lockedok",
+        &with_finger(true),
+        "base",
+        "b",
+        "[locked]\nfj = 0.5\n",
+    )
+    .unwrap();
+    // Body of j2: link b (1 kg at x = 0.1) and finger f (1 kg at x = 0.1, z = 0.5).
+    let b = m.joints()[1].body;
+    assert_eq!(b.mass, 2.0);
+    assert!(
+        (b.com - nalgebra::Vector3::new(0.1, 0.0, 0.25)).norm() < 1e-15,
+        "{}",
+        b.com
+    );
+    assert!(m.provenance().steps.contains(&Reduction::Locked {
+        joint: "fj".into(),
+        kind: "prismatic",
+        position: Some(0.5),
+        mimic: None,
+        link: "f".into(),
+        body: "j2".into(),
+    }));
+}

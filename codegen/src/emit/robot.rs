@@ -218,3 +218,61 @@ pub fn emit_robot(
 /// `baxter_left` → `BaxterLeft` (defined in `symdyn-model`, which also rejects robot names
 /// whose type would clash with a generated item).
 pub use crate::model::type_name;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every item the emitter generates in a robot module is one `symdyn-model` reserves, so
+    /// that robot-name validation knows every name a robot's type could clash with.
+    #[test]
+    fn every_generated_item_is_reserved_in_the_model() {
+        let toml = "name = \"arm\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n\
+            [[link]]\njoint = \"j1\"\ntype = \"revolute\"\na = 0.5\nd = 0.0\nalpha = 0.3\n\
+            theta_offset = 0.0\nmass = 1.0\ncom = [0.1, 0.0, 0.0]\n\
+            inertia = [[0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]]\n\
+            limits = { position = [-1.0, 1.0], velocity = 1.0, effort = 1.0 }\n";
+        let toml = format!(
+            "{toml}{}",
+            &toml[toml.find("[[link]]").unwrap()..].replace("j1", "j2")
+        );
+        let model =
+            crate::model::parse_robot_str("arm.toml", std::path::Path::new("."), &toml).unwrap();
+        let e = crate::dynamics::expand(&model);
+        let opts = EmitOptions {
+            max_ops_per_function: 16, // forces split functions and their parts
+            ..EmitOptions::default()
+        };
+        let (tokens, _) = emit_robot(&model, &e, &opts);
+        let file: syn::File = syn::parse2(tokens).unwrap();
+        let mut parts = 0;
+        for item in &file.items {
+            let name = match item {
+                syn::Item::Const(c) => c.ident.to_string(),
+                syn::Item::Static(s) => s.ident.to_string(),
+                syn::Item::Fn(f) => f.sig.ident.to_string(),
+                syn::Item::Struct(s) => s.ident.to_string(),
+                syn::Item::Impl(_) | syn::Item::Macro(_) => continue,
+                other => panic!("unexpected item {}", quote!(#other)),
+            };
+            if name == "Arm" {
+                continue;
+            }
+            let base = match name.split_once("_part") {
+                Some((f, n)) if n.parse::<usize>().is_ok() => {
+                    parts += 1;
+                    f.to_string()
+                }
+                _ => name.clone(),
+            };
+            assert!(
+                crate::model::IN_MODULE.contains(&base.as_str()),
+                "`{name}` is not in symdyn_model::IN_MODULE"
+            );
+        }
+        assert!(
+            parts > 0,
+            "no split functions: the part names went unchecked"
+        );
+    }
+}

@@ -1,0 +1,108 @@
+//! `Builder` tells cargo to re-run the build script when any file a robot was read from
+//! changes: the robot file and, for a URDF robot file, the URDF. The test runs the builder in a
+//! child process (this test binary, re-executed) and reads the directives it prints on stdout,
+//! exactly as cargo would.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const CHILD: &str = "SYMDYN_BUILDER_DIRECTIVES_CHILD";
+
+fn fixtures() -> PathBuf {
+    symdyn_tests::workspace_root().join("tests/support/fixtures")
+}
+
+/// In the child: generate the robot file named by the environment into a temporary folder.
+fn child(robot: &Path) {
+    let out = robot.parent().unwrap().join("out");
+    std::fs::create_dir_all(&out).unwrap();
+    symdyn_codegen::Builder::new()
+        .robot(robot)
+        .out_dir(&out)
+        .cargo_directives(true)
+        .generate()
+        .unwrap();
+}
+
+#[test]
+fn builder_prints_rerun_if_changed_for_the_urdf() {
+    if let Some(robot) = std::env::var_os(CHILD) {
+        return child(Path::new(&robot));
+    }
+    let dir = std::env::temp_dir().join(format!("symdyn-builder-rerun-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let urdf = fixtures().join("lumped_arm.urdf");
+    let robot = dir.join("lumped.toml");
+    std::fs::write(
+        &robot,
+        format!(
+            "name = \"lumped\"\nurdf = \"{}\"\nbase_link = \"world\"\ntip_link = \"link3\"\n",
+            urdf.display()
+        ),
+    )
+    .unwrap();
+    let out = Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "builder_prints_rerun_if_changed_for_the_urdf",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env(CHILD, &robot)
+        .output()
+        .expect("run the child");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(out.status.success(), "child failed:\n{stdout}");
+    let directives: Vec<&str> = stdout
+        .lines()
+        .filter(|l| l.starts_with("cargo::"))
+        .collect();
+    assert_eq!(
+        directives,
+        [
+            format!("cargo::rerun-if-changed={}", robot.display()),
+            format!("cargo::rerun-if-changed={}", urdf.display()),
+        ],
+        "{stdout}"
+    );
+}
+
+#[test]
+fn provenance_lists_the_robot_file_and_the_urdf() {
+    use symdyn_model::{InputFile, InputKind};
+    let robots = symdyn_tests::workspace_root().join("generated/robots");
+    let path = robots.join("baxter_left_urdf.toml");
+    let m = symdyn_model::load_robot_file(&path).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    let urdf = text
+        .lines()
+        .find_map(|l| l.strip_prefix("urdf = \""))
+        .and_then(|l| l.strip_suffix('"'))
+        .unwrap();
+    assert_eq!(
+        m.provenance().inputs,
+        [
+            InputFile {
+                path: path.clone(),
+                kind: InputKind::RobotFile
+            },
+            InputFile {
+                path: robots.join(urdf),
+                kind: InputKind::Urdf
+            },
+        ]
+    );
+    assert_eq!(m.provenance().robot_file(), Some(path.as_path()));
+    // A DH robot file reads only itself.
+    let dh = symdyn_model::load_robot_file(&robots.join("baxter_left.toml")).unwrap();
+    assert_eq!(dh.provenance().inputs.len(), 1);
+    assert_eq!(
+        dh.provenance().steps,
+        [symdyn_model::Reduction::DhTable {
+            convention: symdyn_model::DhConvention::Standard,
+            links: 7
+        }]
+    );
+}
