@@ -55,9 +55,10 @@ fn builder_prints_rerun_if_changed_for_the_urdf() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     let _ = std::fs::remove_dir_all(&dir);
     assert!(out.status.success(), "child failed:\n{stdout}");
+    // The test harness prints `test … ` on the same line as the first directive.
     let directives: Vec<&str> = stdout
         .lines()
-        .filter(|l| l.starts_with("cargo::"))
+        .filter_map(|l| l.find("cargo::").map(|at| &l[at..]))
         .collect();
     assert_eq!(
         directives,
