@@ -9,6 +9,7 @@
 
 mod function;
 mod robot;
+mod schedule;
 
 pub use function::{FnSpec, Input, Output, emit_function};
 pub use robot::{EmitOptions, FunctionStats, emit_robot, function_specs, type_name};
