@@ -149,10 +149,10 @@ pub fn stats(robot: &str) -> Result<(), CliError> {
             c.total()
         );
     }
-    if !s.notes.is_empty() {
+    if !s.provenance.steps.is_empty() {
         o.push('\n');
         let _ = writeln!(o, "notes:");
-        for n in &s.notes {
+        for n in &s.provenance.steps {
             let _ = writeln!(o, "  {n}");
         }
     }
