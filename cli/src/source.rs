@@ -3,15 +3,22 @@
 use std::path::{Path, PathBuf};
 
 use symdyn_generated::AnyRobot;
-use symdyn_model::{Model, load_robot_file};
+use symdyn_model::{Embedded, Model, load_robot_file, load_robot_file_from};
 
 use crate::CliError;
 
-/// Where a compiled-in robot's file lives: symdyn-generated's manifest folder + its source.
-pub fn compiled_source_path(robot: &dyn AnyRobot) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../generated")
-        .join(robot.source())
+/// The model a compiled-in robot was generated from, rebuilt from the files embedded in its
+/// generated code: the same model whatever robot files exist (or not) where `symdyn` runs.
+pub fn compiled_model(robot: &dyn AnyRobot) -> Result<Model, CliError> {
+    let files: Vec<(&str, &str)> = robot
+        .source_files()
+        .iter()
+        .map(|f| (f.path, f.text))
+        .collect();
+    Ok(load_robot_file_from(
+        Path::new(robot.source()),
+        &Embedded(&files),
+    )?)
 }
 
 /// A robot selected on the command line.
@@ -27,23 +34,20 @@ pub struct Selected {
 /// Resolves `arg` as a compiled-in robot name first, then as a robot file path.
 pub fn select(arg: &str) -> Result<Selected, CliError> {
     if let Some(r) = symdyn_generated::robot(arg) {
-        let path = compiled_source_path(r);
-        let model = load_robot_file(&path)?;
         return Ok(Selected {
             compiled: Some(r),
-            model,
-            path,
+            model: compiled_model(r)?,
+            path: PathBuf::from("generated").join(r.source()),
         });
     }
     let path = PathBuf::from(arg);
     if path.is_file() {
         let model = load_robot_file(&path)?;
-        // A file whose robot is compiled in (same name, same DOF) uses the compiled code.
-        let compiled = symdyn_generated::robot(model.name()).filter(|r| {
-            r.dof() == model.dof()
-                && std::fs::canonicalize(compiled_source_path(*r)).ok()
-                    == std::fs::canonicalize(&path).ok()
-        });
+        // A file whose robot is compiled in uses the compiled code only if it is the very
+        // model that was compiled (same name and the same figures): an edited copy, or the
+        // robot file edited after the build, is interpreted instead.
+        let compiled = symdyn_generated::robot(model.name())
+            .filter(|r| compiled_model(*r).is_ok_and(|m| same_model(&m, &model)));
         return Ok(Selected {
             compiled,
             model,
@@ -51,6 +55,12 @@ pub fn select(arg: &str) -> Result<Selected, CliError> {
         });
     }
     Err(CliError::UnknownRobot(arg.to_string()))
+}
+
+/// Whether two models have the same chain, figures and gravity (their provenance may differ:
+/// the files were read from different places).
+fn same_model(a: &Model, b: &Model) -> bool {
+    a.name() == b.name() && a.gravity() == b.gravity() && a.joints() == b.joints()
 }
 
 /// `symdyn robots`.

@@ -181,3 +181,94 @@ fn eval_streams_many_states() {
     assert_eq!(last["q"][0].as_f64().unwrap(), 19_999.0 * 1e-4);
     assert_eq!(last["tau"].as_array().unwrap().len(), 6);
 }
+
+/// The compiled-in robots do not depend on the source tree at run time: a copy of the binary
+/// in another folder, run from there, still knows every robot's model (URDF included), and
+/// the generated and numeric paths agree because both use the model embedded at build time.
+#[test]
+fn an_installed_binary_works_away_from_the_source_tree() {
+    let d = temp("installed");
+    let bin = d.join("symdyn");
+    std::fs::copy(env!("CARGO_BIN_EXE_symdyn"), &bin).unwrap();
+    let states = d.join("s.json");
+    std::fs::copy(
+        root().join("tests/support/fixtures/baxter_left_examples.json"),
+        &states,
+    )
+    .unwrap();
+    let run = |args: &[&str]| {
+        Command::new(&bin)
+            .args(args)
+            .current_dir(&d)
+            .env_remove("CARGO_MANIFEST_DIR")
+            .output()
+            .unwrap()
+    };
+    let o = run(&["stats", "baxter_left_urdf"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("lumps links: left_wrist"), "{text}");
+    let mut tau = Vec::new();
+    for extra in [&[][..], &["--numeric"][..]] {
+        let mut args = vec!["eval", "baxter_left_urdf", "--states", "s.json"];
+        args.extend_from_slice(extra);
+        let o = run(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        tau.push(doc["states"][3]["tau"].clone());
+    }
+    let (a, b) = (tau[0].as_array().unwrap(), tau[1].as_array().unwrap());
+    for (x, y) in a.iter().zip(b) {
+        let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+        assert!((x - y).abs() <= 1e-9 * (1.0 + y.abs()), "{x} vs {y}");
+    }
+}
+
+/// A robot file edited after the build is not mistaken for the compiled-in robot of the same
+/// name: it is interpreted, and agrees with the numeric reference on the edited figures.
+#[test]
+fn an_edited_copy_of_a_compiled_robot_file_is_not_the_compiled_robot() {
+    let d = temp("edited");
+    let text = std::fs::read_to_string(root().join("generated/robots/ur5.toml")).unwrap();
+    // The upper arm's mass (the second link's): it loads the shoulder under gravity.
+    let first = text.find("mass = ").unwrap();
+    let second = first + 1 + text[first + 1..].find("mass = ").unwrap();
+    let end = second + text[second..].find('\n').unwrap();
+    let edited = format!("{}mass = 15.0{}", &text[..second], &text[end..]);
+    let f = d.join("ur5.toml");
+    std::fs::write(&f, edited).unwrap();
+    let states = d.join("s.json");
+    std::fs::write(
+        &states,
+        json!({"states": [{"q": vec![0.3; 6], "qd": vec![0.2; 6], "qdd": vec![0.1; 6]}]})
+            .to_string(),
+    )
+    .unwrap();
+    let s = states.to_str().unwrap();
+    let tau = |robot: &str, extra: &[&str]| -> Vec<f64> {
+        let mut args = vec!["eval", robot, "--states", s];
+        args.extend_from_slice(extra);
+        let o = symdyn(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let doc: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        doc["states"][0]["tau"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
+    let compiled = tau("ur5", &[]);
+    let interpreted = tau(f.to_str().unwrap(), &[]);
+    let numeric = tau(f.to_str().unwrap(), &["--numeric"]);
+    for (i, n) in interpreted.iter().zip(&numeric) {
+        assert!((i - n).abs() <= 1e-9 * (1.0 + n.abs()), "{i} vs {n}");
+    }
+    assert!(
+        compiled
+            .iter()
+            .zip(&interpreted)
+            .any(|(c, i)| (c - i).abs() > 1e-3),
+        "the edited file gave the compiled robot's torques"
+    );
+}

@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 use crate::dynamics::expand;
 use crate::emit::{EmitOptions, emit_robot};
 use crate::expr::OpCount;
-use crate::model::{Model, ModelError, Provenance, load_robot_file};
+use crate::model::{Disk, Files, Model, ModelError, Provenance, load_robot_file};
 
 pub use crate::emit::FunctionStats;
 
@@ -119,11 +119,39 @@ pub fn generate(model: &Model, opts: &EmitOptions) -> Result<Generated, Generate
 }
 
 /// Loads a robot file and generates its module; `source` in the options defaults to the path.
+///
+/// Every input file of the model (the robot file and the URDF it points at) is embedded in the
+/// generated module as `SOURCE_FILES`, under paths relative to `source`'s folder as the robot
+/// file refers to them, so that `symdyn_model::load_robot_file_from(source, Embedded(..))`
+/// rebuilds the same model with no file at hand.
 pub fn generate_file(path: &Path, opts: &EmitOptions) -> Result<Generated, GenerateError> {
     let model = load_robot_file(path)?;
     let mut opts = opts.clone();
     if opts.source.is_empty() {
         opts.source = path.display().to_string();
     }
+    opts.embedded = embedded_inputs(&model, path, &opts.source)?;
     generate(&model, &opts)
+}
+
+/// `(label, text)` of every input file: the robot file under `source`, the others under
+/// `source`'s folder joined with their path relative to the robot file's folder.
+fn embedded_inputs(
+    model: &Model,
+    path: &Path,
+    source: &str,
+) -> Result<Vec<(String, String)>, GenerateError> {
+    let robot_dir = path.parent().unwrap_or(Path::new(""));
+    let label_dir = Path::new(source).parent().unwrap_or(Path::new(""));
+    let mut out = Vec::new();
+    for input in &model.provenance().inputs {
+        let label = if input.path == path {
+            source.to_string()
+        } else {
+            let rel = input.path.strip_prefix(robot_dir).unwrap_or(&input.path);
+            label_dir.join(rel).display().to_string()
+        };
+        out.push((label, Disk.read(&input.path)?));
+    }
+    Ok(out)
 }

@@ -30,6 +30,14 @@ pub static LIMITS: [::symdyn_runtime::JointLimits; 2] = [
 ];
 /// Gravity acceleration in the base frame (m/s²).
 pub const GRAVITY: [f64; 3] = [0.0, -9.81, 0.0];
+/// The robot file and the files it points at, as they were when this code was
+/// generated (what `symdyn` rebuilds the model from at run time).
+pub static SOURCE_FILES: [::symdyn_runtime::SourceFile; 1] = [
+    ::symdyn_runtime::SourceFile {
+        path: "robots/planar_two_link.toml",
+        text: "# A planar two-link arm in a vertical plane, for closed-form and golden-file tests.\n#\n# Standard DH: both joints rotate about parallel z axes; DH frame i sits at the distal end of\n# link i with x along the link, so a centre of mass lc from the proximal joint is at\n# x = lc - l in frame i. Gravity acts along -y of the base frame, so q = 0 is horizontal.\n# l1 = 0.8, l2 = 0.6, lc1 = 0.35, lc2 = 0.25, m1 = 2.5, m2 = 1.5, I1 = 0.12, I2 = 0.05\n# (I about the centre of mass, about z).\n\nname = \"planar_two_link\"\ndescription = \"Planar 2R arm (tests)\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n\n[[link]]\njoint = \"shoulder\"\ntype = \"revolute\"\na = 0.8\nd = 0.0\nalpha = 0.0\ntheta_offset = 0.0\nmass = 2.5\ncom = [-0.45, 0.0, 0.0]\ninertia = [[0.01, 0.0, 0.0], [0.0, 0.12, 0.0], [0.0, 0.0, 0.12]]\nlimits = { position = [-3.0, 3.0], velocity = 2.0, effort = 40.0 }\n\n[[link]]\njoint = \"elbow\"\ntype = \"revolute\"\na = 0.6\nd = 0.0\nalpha = 0.0\ntheta_offset = 0.0\nmass = 1.5\ncom = [-0.35, 0.0, 0.0]\ninertia = [[0.005, 0.0, 0.0], [0.0, 0.05, 0.0], [0.0, 0.0, 0.05]]\nlimits = { position = [-2.5, 2.5], velocity = 2.0, effort = 20.0 }\n",
+    },
+];
 /// Mass matrix M(q) (kg·m², symmetric positive definite).
 /// Matrices are row-major: `m[i][j]` is row i, column j.
 ///
@@ -306,4 +314,6 @@ impl ::symdyn_runtime::Robot<2> for PlanarTwoLink {
         dynamics(q, qd)
     }
 }
-::symdyn_runtime::impl_any_robot!(PlanarTwoLink, 2, "robots/planar_two_link.toml");
+::symdyn_runtime::impl_any_robot!(
+    PlanarTwoLink, 2, "robots/planar_two_link.toml", & SOURCE_FILES
+);

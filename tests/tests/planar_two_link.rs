@@ -19,7 +19,7 @@ use symdyn_codegen::dynamics::expand;
 use symdyn_codegen::emit::EmitOptions;
 use symdyn_generated::Robot;
 use symdyn_model::numeric::{self, Workspace};
-use symdyn_model::{Model, load_robot_file, parse_robot_str};
+use symdyn_model::{Model, parse_robot_str};
 use symdyn_tests::planar::planar_two_link as compiled;
 use symdyn_tests::two_link as cf;
 use symdyn_tests::*;
@@ -212,13 +212,13 @@ fn golden_path() -> PathBuf {
 
 fn current_output() -> String {
     let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("robots/planar_two_link.toml");
-    let model = load_robot_file(&file).unwrap();
     let opts = EmitOptions {
         runtime: "::symdyn_runtime".into(),
         source: "robots/planar_two_link.toml".into(),
         ..EmitOptions::default()
     };
-    symdyn_codegen::generate(&model, &opts).unwrap().code
+    // generate_file, as Builder does: it also embeds the robot file as SOURCE_FILES.
+    symdyn_codegen::generate_file(&file, &opts).unwrap().code
 }
 
 /// `generate` output is unchanged from the reviewed golden file (set SYMDYN_BLESS=1 to

@@ -21,6 +21,14 @@ pub enum ModelError {
         /// The underlying error.
         source: std::io::Error,
     },
+    /// The file is larger than symdyn reads ([`crate::MAX_INPUT_BYTES`]).
+    #[error("{}: larger than the limit of {limit} bytes for robot files and URDFs", file.display())]
+    TooLarge {
+        /// The file.
+        file: PathBuf,
+        /// The limit in bytes.
+        limit: u64,
+    },
     /// The file is not valid TOML, or its keys or value types do not match the robot-file schema
     /// (the toml crate's own message).
     #[error("{file}: {message}")]

@@ -23,6 +23,7 @@
 
 mod dh;
 mod error;
+mod files;
 mod frame;
 mod inertia;
 mod names;
@@ -33,11 +34,14 @@ pub mod urdf;
 
 pub use dh::{DhConvention, DhLink};
 pub use error::{Entries, InvalidReason, ModelError, Reserved, UrdfReason};
+pub use files::{Disk, Embedded, Files, MAX_INPUT_BYTES};
 pub use frame::Frame;
 pub use inertia::Inertial;
 pub use names::{BESIDE_MODULES, IN_MODULE, KEYWORDS, PRIMITIVES, type_name};
 pub use provenance::{InputFile, InputKind, Provenance, Reduction};
-pub use robot_file::{load_robot_file, parse_robot_str};
+pub use robot_file::{
+    load_robot_file, load_robot_file_from, parse_robot_str, parse_robot_str_from,
+};
 
 use nalgebra::Vector3;
 

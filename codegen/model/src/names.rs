@@ -42,6 +42,7 @@ pub const IN_MODULE: &[&str] = &[
     "JOINT_NAMES",
     "LIMITS",
     "GRAVITY",
+    "SOURCE_FILES",
     "mass_matrix",
     "coriolis_matrix",
     "gravity",

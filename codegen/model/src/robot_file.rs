@@ -13,7 +13,8 @@ use super::dh::{DhConvention, DhLink, dh_to_joints};
 use super::error::{Entries, InvalidReason};
 use super::urdf::UrdfSpec;
 use super::{
-    Inertial, InputFile, InputKind, JointKind, Limits, Model, ModelError, Provenance, Reduction,
+    Disk, Files, Inertial, InputFile, InputKind, JointKind, Limits, Model, ModelError, Provenance,
+    Reduction,
 };
 
 #[derive(Deserialize)]
@@ -97,14 +98,16 @@ fn line_of(text: &str, at: usize) -> Option<u32> {
     u32::try_from(text[..at.min(text.len())].matches('\n').count() + 1).ok()
 }
 
-/// Reads and validates a robot file. Errors name the file.
+/// Reads and validates a robot file from the disk. Errors name the file.
 pub fn load_robot_file(path: &Path) -> Result<Model, ModelError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
-        file: path.to_path_buf(),
-        source,
-    })?;
+    load_robot_file_from(path, &Disk)
+}
+
+/// Reads and validates a robot file, and the URDF it points at, from `files`.
+pub fn load_robot_file_from(path: &Path, files: &dyn Files) -> Result<Model, ModelError> {
+    let text = files.read(path)?;
     let dir = path.parent().unwrap_or_else(|| Path::new("."));
-    let mut model = parse_robot_str(&path.display().to_string(), dir, &text)?;
+    let mut model = parse_robot_str_from(&path.display().to_string(), dir, &text, files)?;
     let input = InputFile {
         path: path.to_path_buf(),
         kind: InputKind::RobotFile,
@@ -114,8 +117,18 @@ pub fn load_robot_file(path: &Path) -> Result<Model, ModelError> {
 }
 
 /// Parses robot-file text. `context` names the file in errors; `dir` resolves relative paths
-/// (the URDF of a URDF robot file).
+/// (the URDF of a URDF robot file, read from the disk).
 pub fn parse_robot_str(context: &str, dir: &Path, text: &str) -> Result<Model, ModelError> {
+    parse_robot_str_from(context, dir, text, &Disk)
+}
+
+/// [`parse_robot_str`], reading the files the robot file points at from `files`.
+pub fn parse_robot_str_from(
+    context: &str,
+    dir: &Path,
+    text: &str,
+    files: &dyn Files,
+) -> Result<Model, ModelError> {
     let syntax = |e: toml::de::Error| ModelError::Syntax {
         file: context.to_string(),
         message: e.to_string(),
@@ -123,7 +136,7 @@ pub fn parse_robot_str(context: &str, dir: &Path, text: &str) -> Result<Model, M
     let table: toml::Table = toml::from_str(text).map_err(syntax)?;
     if table.contains_key("urdf") {
         let spec: UrdfSpec = toml::from_str(text).map_err(syntax)?;
-        return spec.load(context, dir);
+        return spec.load(context, dir, files);
     }
     let file: DhFile = toml::from_str(text).map_err(|e| {
         // Name the link the error sits in, so that "missing field `mass`" says where.

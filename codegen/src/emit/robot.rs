@@ -19,6 +19,10 @@ pub struct EmitOptions {
     pub max_ops_per_function: usize,
     /// The robot file path recorded in the header and returned by `AnyRobot::source`.
     pub source: String,
+    /// Input files embedded as `SOURCE_FILES` (`(path, text)`; the robot file first, under the
+    /// same path as `source`), so that a binary can rebuild the model it was generated from
+    /// without the files ([`crate::generate_file`] fills this in).
+    pub embedded: Vec<(String, String)>,
 }
 
 impl Default for EmitOptions {
@@ -27,6 +31,7 @@ impl Default for EmitOptions {
             runtime: "::symdyn_runtime".into(),
             max_ops_per_function: 1500,
             source: String::new(),
+            embedded: Vec::new(),
         }
     }
 }
@@ -179,6 +184,11 @@ pub fn emit_robot(
     let robot_name = model.name();
     let source = &opts.source;
     let ty_doc = format!(" The `{robot_name}` robot ({n} joints), generated from `{source}`.");
+    let files = opts
+        .embedded
+        .iter()
+        .map(|(path, text)| quote!(#rt::SourceFile { path: #path, text: #text }));
+    let n_files = Literal::usize_unsuffixed(opts.embedded.len());
     let tokens = quote! {
         /// Degrees of freedom.
         pub const DOF: usize = #nl;
@@ -188,6 +198,9 @@ pub fn emit_robot(
         pub static LIMITS: [#rt::JointLimits; #nl] = [#(#limits),*];
         /// Gravity acceleration in the base frame (m/s²).
         pub const GRAVITY: [f64; 3] = [#(#gravity),*];
+        /// The robot file and the files it points at, as they were when this code was
+        /// generated (what `symdyn` rebuilds the model from at run time).
+        pub static SOURCE_FILES: [#rt::SourceFile; #n_files] = [#(#files),*];
 
         #(#fns)*
 
@@ -210,7 +223,7 @@ pub fn emit_robot(
             fn dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> #rt::Dynamics<#nl> { dynamics(q, qd) }
         }
 
-        #rt::impl_any_robot!(#ty, #nl, #source);
+        #rt::impl_any_robot!(#ty, #nl, #source, &SOURCE_FILES);
     };
     (tokens, stats)
 }

@@ -15,7 +15,7 @@
 pub mod math;
 mod robot;
 
-pub use robot::{AnyRobot, DimensionError, Dynamics, Function, JointLimits, Robot};
+pub use robot::{AnyRobot, DimensionError, Dynamics, Function, JointLimits, Robot, SourceFile};
 #[doc(hidden)]
 pub use robot::{as_array as __as_array, check_len as __check_len, run_states as __run_states};
 

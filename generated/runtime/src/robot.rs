@@ -216,6 +216,15 @@ pub fn run_states<const N: usize, R: Robot<N> + ?Sized>(
     Ok(sum)
 }
 
+/// One input file of a generated robot, embedded in the generated code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SourceFile {
+    /// Its path, relative to the generated crate (as [`AnyRobot::source`]).
+    pub path: &'static str,
+    /// Its text when the code was generated.
+    pub text: &'static str,
+}
+
 /// The object-safe face of a [`Robot`], on slices, for registries and command-line tools that
 /// pick a robot by name at run time. Matrices are flat row-major slices of length n².
 pub trait AnyRobot: Sync {
@@ -225,6 +234,9 @@ pub trait AnyRobot: Sync {
     fn dof(&self) -> usize;
     /// The robot file it was generated from, relative to the generated crate.
     fn source(&self) -> &'static str;
+    /// The robot file and every file it points at (a URDF), as they were when the code was
+    /// generated: the model can be rebuilt from these with no file at hand.
+    fn source_files(&self) -> &'static [SourceFile];
     /// Joint names.
     fn joint_names(&self) -> &'static [&'static str];
     /// Joint limits.
@@ -281,7 +293,7 @@ pub fn check_len(argument: &'static str, s: &[f64], expected: usize) -> Result<(
 #[doc(hidden)]
 #[macro_export]
 macro_rules! impl_any_robot {
-    ($ty:ty, $n:expr, $source:expr) => {
+    ($ty:ty, $n:expr, $source:expr, $files:expr) => {
         impl $crate::AnyRobot for $ty {
             fn name(&self) -> &'static str {
                 <$ty as $crate::Robot<$n>>::name(self)
@@ -291,6 +303,9 @@ macro_rules! impl_any_robot {
             }
             fn source(&self) -> &'static str {
                 $source
+            }
+            fn source_files(&self) -> &'static [$crate::SourceFile] {
+                $files
             }
             fn joint_names(&self) -> &'static [&'static str] {
                 <$ty as $crate::Robot<$n>>::joint_names(self)

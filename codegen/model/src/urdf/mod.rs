@@ -80,18 +80,20 @@ fn held(j: &urdf_rs::Joint, axis: Vector3<f64>, q: f64) -> Frame {
 /// Extracts the chain `spec.base_link → spec.tip_link` from the URDF a robot file points at.
 ///
 /// `context` names the robot file (used for errors in its own keys); `dir` resolves
-/// `spec.urdf`. Errors about the URDF name the URDF file and the element. The URDF is recorded
+/// `spec.urdf`, which is read from `files`. Errors about the URDF name the URDF file and the element. The URDF is recorded
 /// in the model's [`Provenance::inputs`](crate::Provenance::inputs).
-pub fn load_chain(context: &str, dir: &Path, spec: &UrdfSpec) -> Result<Model, ModelError> {
+pub fn load_chain(
+    context: &str,
+    dir: &Path,
+    spec: &UrdfSpec,
+    files: &dyn crate::Files,
+) -> Result<Model, ModelError> {
     let path = dir.join(&spec.urdf);
     let file = path.display().to_string();
     if spec.urdf.ends_with(".xacro") {
         return Err(ModelError::urdf(&file, "robot", UrdfReason::XacroPath));
     }
-    let text = std::fs::read_to_string(&path).map_err(|source| ModelError::Io {
-        file: path.clone(),
-        source,
-    })?;
+    let text = files.read(&path)?;
     let scan = scan::scan(&file, &text)?;
     let robot = urdf_rs::read_from_string(&text).map_err(|e| {
         let message = e.to_string();

@@ -34,8 +34,13 @@ pub struct UrdfSpec {
 
 impl UrdfSpec {
     /// Extracts the chain from the URDF this spec points at (see [`super::load_chain`]).
-    pub fn load(&self, context: &str, dir: &Path) -> Result<Model, ModelError> {
-        super::load_chain(context, dir, self)
+    pub fn load(
+        &self,
+        context: &str,
+        dir: &Path,
+        files: &dyn crate::Files,
+    ) -> Result<Model, ModelError> {
+        super::load_chain(context, dir, self, files)
     }
 
     /// Gravity in the base link's frame; `context` names the robot file in errors.
