@@ -70,6 +70,22 @@ fn a_full_standard_output_is_an_error_not_a_panic() {
 fn endless_and_binary_inputs_fail_at_once() {
     let o = symdyn(&["eval", "ur5", "--states", "/dev/zero"]);
     refused(&o, &["/dev/zero", "JSON"]);
+    // A robot file or URDF that never ends is cut at the documented size limit.
+    refused(
+        &symdyn(&["generate", "/dev/zero"]),
+        &["/dev/zero", "larger than the limit"],
+    );
+    let d = temp("zero");
+    let f = d.join("z.toml");
+    std::fs::write(
+        &f,
+        "name = \"z\"\nurdf = \"/dev/zero\"\nbase_link = \"a\"\ntip_link = \"b\"\n",
+    )
+    .unwrap();
+    refused(
+        &symdyn(&["stats", f.to_str().unwrap()]),
+        &["/dev/zero", "larger than the limit"],
+    );
 }
 
 #[test]

@@ -291,6 +291,24 @@ pub enum UrdfReason {
     /// The root element is not `<robot>`.
     #[error("the root element must be <robot>")]
     RootNotRobot,
+    /// Elements are nested deeper than [`crate::urdf::MAX_DEPTH`] (a URDF needs 4 levels).
+    #[error("elements nested deeper than {max} levels (at line {line}); a URDF needs 4")]
+    TooDeep {
+        /// The limit.
+        max: usize,
+        /// The line where the limit is passed.
+        line: usize,
+    },
+    /// More links or joints than [`crate::urdf::MAX_ELEMENTS`].
+    #[error("{count} <{tag}> elements exceed the limit of {max}")]
+    TooMany {
+        /// `link` or `joint`.
+        tag: &'static str,
+        /// How many the file has.
+        count: usize,
+        /// The limit.
+        max: usize,
+    },
     /// An element that may appear once appears more often.
     #[error("more than one <{tag}> element")]
     MoreThanOne {

@@ -557,3 +557,60 @@ fn locked_finger_is_lumped_at_its_position() {
         body: "j2".into(),
     }));
 }
+
+#[test]
+fn nesting_beyond_the_limit_is_an_error_not_a_stack_overflow() {
+    // 30 000 levels would overflow the parsers' stacks; the lexical pre-check stops it.
+    let n = 30_000;
+    let deep = format!(
+        "<robot name=\"r\">{}{}</robot>",
+        "<a>".repeat(n),
+        "</a>".repeat(n)
+    );
+    expect_err(
+        "deep",
+        &deep,
+        "b",
+        "",
+        &["nested deeper than 64 levels", "line 1"],
+    );
+    // Self-closing tags, comments and quoted `>` do not count as nesting.
+    let benign = robot(&format!(
+        "<!-- <a><a><a> -->{}<link name=\"c\" note=\"x>y\"/>",
+        "<material name=\"m\"/>".repeat(100)
+    ));
+    load_urdf_str("benign", &benign, "base", "b", "").expect("benign nesting loads");
+}
+
+#[test]
+fn too_many_links_is_an_error() {
+    let mut body = String::new();
+    for i in 0..=symdyn_model::urdf::MAX_ELEMENTS {
+        body.push_str(&format!("<link name=\"x{i}\"/>"));
+    }
+    expect_err(
+        "many",
+        &robot(&body),
+        "b",
+        "",
+        &["<link> elements exceed the limit of 4096"],
+    );
+}
+
+#[test]
+fn a_long_chain_of_fixed_links_reduces() {
+    // 4000 links in one chain (linear cycle check and reduction): the mass is all lumped.
+    let n = 4000;
+    let mut body = String::new();
+    let mut prev = "b".to_string();
+    for i in 0..n {
+        let name = format!("f{i}");
+        body.push_str(&link(&name));
+        body.push_str(&joint(&format!("fj{i}"), "fixed", &prev, &name, ""));
+        prev = name;
+    }
+    let m = load_urdf_str("long", &robot(&body), "base", &prev, "").expect("loads");
+    assert_eq!(m.dof(), 2);
+    let mass: f64 = m.joints().iter().map(|j| j.body.mass).sum();
+    assert!((mass - (n as f64 + 2.0)).abs() < 1e-9, "{mass}");
+}

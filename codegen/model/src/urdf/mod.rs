@@ -24,6 +24,16 @@ pub use spec::UrdfSpec;
 use crate::{Frame, InputFile, InputKind, Model, ModelError, UrdfReason};
 
 /// The joint types URDF defines.
+/// The deepest element nesting a URDF may have (a URDF needs 4 levels: robot, link, inertial,
+/// origin). The XML parsers recurse per level; this keeps them far from the stack's end.
+pub const MAX_DEPTH: usize = 64;
+
+/// The most `<link>` (and, separately, `<joint>`) elements a URDF may have. Real robots have
+/// tens to a few hundred; the reduction is linear, but composing thousands of fixed
+/// transforms loses accuracy (about 1e-12 per transform), so longer files are refused.
+pub const MAX_ELEMENTS: usize = 4096;
+
+/// Joint types of the URDF specification.
 pub const JOINT_TYPES: [&str; 7] = [
     "revolute",
     "continuous",

@@ -78,20 +78,28 @@ impl<'a> Tree<'a> {
         Ok(())
     }
 
-    /// Every link reaches a root by walking up.
+    /// Every link reaches a root by walking up. Each walk stops at a link already known to
+    /// reach a root, so the check is linear in the number of links.
     fn check_acyclic(&self, file: &str) -> Result<(), ModelError> {
         let nl = self.robot.links.len();
+        let mut reaches_root = vec![false; nl];
+        let mut walk = Vec::new();
         for start in 0..nl {
             let mut l = start;
-            for _ in 0..=nl {
+            walk.clear();
+            while !reaches_root[l] {
+                walk.push(l);
                 match self.parent_link(l) {
-                    Some(p) => l = p,
+                    Some(p) if walk.len() <= nl => l = p,
+                    Some(_) => {
+                        let elem = format!("link \"{}\"", self.robot.links[start].name);
+                        return Err(ModelError::urdf(file, &elem, UrdfReason::Cycle));
+                    }
                     None => break,
                 }
             }
-            if self.parent_link(l).is_some() {
-                let elem = format!("link \"{}\"", self.robot.links[start].name);
-                return Err(ModelError::urdf(file, &elem, UrdfReason::Cycle));
+            for &w in &walk {
+                reaches_root[w] = true;
             }
         }
         Ok(())
