@@ -12,24 +12,6 @@ use crate::source::select;
 /// States per timed batch; several, so that branch predictors cannot learn one input.
 const STATES: usize = 16;
 
-/// A small deterministic generator (xorshift64*), so runs are repeatable.
-pub struct Rng(u64);
-
-impl Rng {
-    /// Seeded generator.
-    pub fn new(seed: u64) -> Rng {
-        Rng(seed.max(1))
-    }
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 ^= self.0 >> 12;
-        self.0 ^= self.0 << 25;
-        self.0 ^= self.0 >> 27;
-        let u = (self.0.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 11) as f64 / (1u64 << 53) as f64;
-        lo + (hi - lo) * u
-    }
-}
-
 /// Mean time per call of `batch` (which makes `per_batch` calls), over about `budget`,
 /// taking the best of five rounds to shed interference from other processes.
 fn time_per_call(per_batch: usize, budget: Duration, mut batch: impl FnMut() -> f64) -> f64 {
@@ -67,18 +49,20 @@ pub struct Row {
 /// limits (and ±3 rad), speeds within ±1.5 rad/s, torques within ±10 N·m.
 fn random_states(model: &symdyn_model::Model) -> Vec<f64> {
     let n = model.dof();
-    let mut rng = Rng::new(0x5eed);
+    // The controller's seeded generator, so runs are repeatable.
+    let mut rng = symdyn_controller::rng::Rng::new(0x5eed);
+    let mut uniform = |lo: f64, hi: f64| lo + (hi - lo) * rng.uniform();
     let mut states = Vec::with_capacity(STATES * 3 * n);
     for _ in 0..STATES {
         for j in model.joints() {
             let (lo, hi) = (j.limits.lower.max(-3.0), j.limits.upper.min(3.0));
-            states.push(rng.uniform(lo, hi));
+            states.push(uniform(lo, hi));
         }
         for _ in 0..n {
-            states.push(rng.uniform(-1.5, 1.5));
+            states.push(uniform(-1.5, 1.5));
         }
         for _ in 0..n {
-            states.push(rng.uniform(-10.0, 10.0));
+            states.push(uniform(-10.0, 10.0));
         }
     }
     states

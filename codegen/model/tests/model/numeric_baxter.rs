@@ -9,7 +9,7 @@ const ROBOT: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/../../generated/robots/baxter_left.toml"
 );
-const FIXTURE: &str = include_str!("../../../tests/support/fixtures/baxter_left_examples.json");
+const FIXTURE: &str = include_str!("../../../../tests/support/fixtures/baxter_left_examples.json");
 const TOL: f64 = 1e-8;
 /// Forward dynamics inverts M, whose condition number (~1e3 for Baxter) amplifies the ~1e-11
 /// agreement of M and τ with the reference; the sampled q̈ comes back to a few 1e-9.

@@ -1,9 +1,7 @@
 //! M, C and G through the numeric reference (RNEA/CRBA): the URDF and DH descriptions of the
 //! same robot must give the same joint-space dynamics.
 
-mod common;
-
-use common::{Lcg, fixtures, max_diff, robots};
+use crate::common::{Rng, fixtures, max_diff, robots};
 use symdyn_model::numeric::{Workspace, coriolis_matrix, gravity, mass_matrix};
 use symdyn_model::{Model, load_robot_file, parse_robot_str};
 
@@ -18,10 +16,10 @@ fn dynamics(m: &Model, q: &[f64], qd: &[f64]) -> (Vec<f64>, Vec<f64>, Vec<f64>) 
 }
 
 fn assert_same(a: &Model, b: &Model, seed: u64, tol: f64) {
-    let mut rng = Lcg(seed);
+    let mut rng = Rng::new(seed);
     for _ in 0..20 {
-        let q = rng.q(a.dof());
-        let qd = rng.q(a.dof());
+        let q = rng.vec(a.dof(), -2.0, 2.0);
+        let qd = rng.vec(a.dof(), -2.0, 2.0);
         let (ma, ca, ga) = dynamics(a, &q, &qd);
         let (mb, cb, gb) = dynamics(b, &q, &qd);
         assert!(max_diff(&ma, &mb) < tol, "M: {} vs {}", a.name(), b.name());
@@ -48,11 +46,11 @@ fn rpr_urdf_matches_its_lumped_structure_numerically() {
         "name = \"rpr_urdf\"\nurdf = \"rpr_arm.urdf\"\nbase_link = \"base\"\ntip_link = \"l3\"\n";
     let ur = parse_robot_str("rpr_urdf.toml", &fixtures(), toml).unwrap();
     // Against the geometric-Jacobian mass matrix of the test helpers.
-    let mut rng = Lcg(9);
+    let mut rng = Rng::new(9);
     for _ in 0..10 {
-        let q = rng.q(3);
+        let q = rng.vec(3, -2.0, 2.0);
         let (m, _, _) = dynamics(&ur, &q, &[0.0; 3]);
-        let h = common::mass_matrix(&ur, &q);
+        let h = crate::common::mass_matrix(&ur, &q);
         let h: Vec<f64> = (0..9).map(|k| h[(k / 3, k % 3)]).collect();
         assert!(max_diff(&m, &h) < 1e-12);
     }

@@ -1,6 +1,5 @@
 //! Test helpers: forward kinematics over a canonical model, written from the chain definition
 //! (`T_0i = T_0(i-1) · origin_i · motion(axis_i, q_i)`) independently of the generators.
-#![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
 
@@ -76,22 +75,7 @@ pub fn mass_matrix(model: &Model, q: &[f64]) -> nalgebra::DMatrix<f64> {
     m
 }
 
-/// A deterministic pseudo-random generator (no dev-dependency needed).
-pub struct Lcg(pub u64);
-impl Lcg {
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
-    }
-    /// A vector of `n` values in [-2, 2).
-    pub fn q(&mut self, n: usize) -> Vec<f64> {
-        (0..n).map(|_| self.uniform(-2.0, 2.0)).collect()
-    }
-}
+pub use symdyn_test_support::Rng;
 
 /// Largest absolute entry difference.
 pub fn max_diff<'a>(

@@ -1,9 +1,7 @@
 //! Every way a URDF robot file can be rejected: each gives an error (never a panic) that names
 //! the file and the element at fault.
 
-mod common;
-
-use common::load_urdf_str;
+use crate::common::load_urdf_str;
 use symdyn_model::{ModelError, parse_robot_str};
 
 const LINK: &str = r#"<inertial><mass value="1"/><inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/><origin xyz="0.1 0 0"/></inertial>"#;

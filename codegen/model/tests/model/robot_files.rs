@@ -1,9 +1,7 @@
 //! Every robot file in generated/robots/ loads and passes validation, and the published
 //! figures copied into the new ones survive parsing.
 
-mod common;
-
-use common::robots;
+use crate::common::robots;
 use symdyn_model::load_robot_file;
 
 #[test]

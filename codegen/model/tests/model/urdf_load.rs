@@ -1,9 +1,7 @@
 //! URDF chains: the lumping fixture against hand-lumped figures, and the Baxter URDF robot
 //! file against the DH robot file.
 
-mod common;
-
-use common::{Lcg, fixtures, fk, max_diff, robots};
+use crate::common::{Rng, fixtures, fk, max_diff, robots};
 use nalgebra::{Matrix3, Vector3};
 use symdyn_model::{Frame, JointKind, Model, load_robot_file, parse_robot_str};
 
@@ -172,9 +170,9 @@ fn baxter_urdf_matches_dh() {
         assert_eq!(a.name, c.name);
         assert_eq!(a.limits, c.limits);
     }
-    let mut rng = Lcg(42);
+    let mut rng = Rng::new(42);
     for _ in 0..50 {
-        let q = rng.q(7);
+        let q = rng.vec(7, -2.0, 2.0);
         let sd = fk(&dh, &q);
         let su = fk(&ur, &q);
         for i in 0..7 {

@@ -3,9 +3,7 @@
 //! other, and a mass matrix from finite-difference Jacobians of the closed form against one
 //! from geometric Jacobians of the model.
 
-mod common;
-
-use common::{Lcg, fixtures, fk, mass_matrix, max_diff};
+use crate::common::{Rng, fixtures, fk, mass_matrix, max_diff};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 use symdyn_model::{JointKind, Model, parse_robot_str};
 
@@ -158,9 +156,9 @@ fn prismatic_joint_kind_and_axis() {
 #[test]
 fn standard_dh_matches_closed_form() {
     let m = standard();
-    let mut rng = Lcg(7);
+    let mut rng = Rng::new(7);
     for _ in 0..20 {
-        let q = rng.q(3);
+        let q = rng.vec(3, -2.0, 2.0);
         let s = fk(&m, &q);
         let cf = closed_form(&q);
         for i in 0..3 {
@@ -214,10 +212,10 @@ fn closed_form_mass_matrix(q: &[f64]) -> DMatrix<f64> {
 
 #[test]
 fn mass_matrix_matches_closed_form() {
-    let mut rng = Lcg(11);
+    let mut rng = Rng::new(11);
     for m in [standard(), modified(), urdf()] {
         for _ in 0..10 {
-            let q = rng.q(3);
+            let q = rng.vec(3, -2.0, 2.0);
             let a = mass_matrix(&m, &q);
             let b = closed_form_mass_matrix(&q);
             assert!(
@@ -232,9 +230,9 @@ fn mass_matrix_matches_closed_form() {
 #[test]
 fn standard_modified_and_urdf_agree() {
     let (s, md, u) = (standard(), modified(), urdf());
-    let mut rng = Lcg(3);
+    let mut rng = Rng::new(3);
     for _ in 0..50 {
-        let q = rng.q(3);
+        let q = rng.vec(3, -2.0, 2.0);
         let a = fk(&s, &q);
         for other in [&md, &u] {
             let b = fk(other, &q);
@@ -265,10 +263,10 @@ fn standard_modified_and_urdf_agree() {
 fn numeric_dynamics_agree() {
     use symdyn_model::numeric::{Workspace, coriolis_matrix, gravity, mass_matrix as crba};
     let models = [standard(), modified(), urdf()];
-    let mut rng = Lcg(17);
+    let mut rng = Rng::new(17);
     for _ in 0..20 {
-        let q = rng.q(3);
-        let qd = rng.q(3);
+        let q = rng.vec(3, -2.0, 2.0);
+        let qd = rng.vec(3, -2.0, 2.0);
         let mut results = Vec::new();
         for m in &models {
             let mut ws = Workspace::new(m);
