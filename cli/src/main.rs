@@ -55,9 +55,9 @@ enum Command {
         /// Write to this file instead of standard output.
         #[arg(short, long)]
         out: Option<PathBuf>,
-        /// Path of the runtime crate in the generated code (`crate` as in symdyn-generated,
-        /// `::symdyn_generated` for code placed in another crate).
-        #[arg(long, default_value = "crate")]
+        /// Path of the runtime crate in the generated code (`::symdyn_runtime`, as build.rs
+        /// emits; another path if your crate re-exports the runtime).
+        #[arg(long, default_value = "::symdyn_runtime")]
         runtime: String,
     },
     /// Operation counts per function, graph size and generation time.
