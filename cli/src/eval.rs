@@ -94,28 +94,10 @@ fn inverse_dynamics(e: &Evaluated, s: &State, n: usize) -> Vec<f64> {
         .collect()
 }
 
-/// Whether the symmetric `n × n` matrix `m` (row-major) is positive definite (Cholesky).
+/// Whether the symmetric `n × n` matrix `m` (row-major) is positive definite: its Cholesky
+/// factorization (the numeric reference's) succeeds.
 fn positive_definite(m: &[f64], n: usize) -> bool {
-    let mut l = m.to_vec();
-    for j in 0..n {
-        let mut d = l[j * n + j];
-        for k in 0..j {
-            d -= l[j * n + k] * l[j * n + k];
-        }
-        if d.is_nan() || d <= 0.0 || d.is_infinite() {
-            return false;
-        }
-        let d = d.sqrt();
-        l[j * n + j] = d;
-        for i in j + 1..n {
-            let mut x = l[i * n + j];
-            for k in 0..j {
-                x -= l[i * n + k] * l[j * n + k];
-            }
-            l[i * n + j] = x / d;
-        }
-    }
-    true
+    numeric::cholesky_in_place(&mut m.to_vec(), n).is_ok()
 }
 
 /// Why a state's results are not a valid answer, naming the quantity: a non-finite entry, or an

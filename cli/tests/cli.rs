@@ -2,39 +2,16 @@
 //! `--numeric`), bad states files (exit 2, a message naming the state and field, no panic),
 //! `generate` output identical to what build.rs writes, `-o`, and `stats`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+#[allow(dead_code)] // each test binary uses a part of the helpers
+mod common;
+
+use common::*;
+use std::path::PathBuf;
 
 use serde_json::{Value, json};
 
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
 fn fixture() -> PathBuf {
     root().join("tests/support/fixtures/baxter_left_examples.json")
-}
-
-fn symdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_symdyn"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run symdyn")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn temp(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("symdyn-cli-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
 }
 
 fn flat(v: &Value) -> Vec<f64> {

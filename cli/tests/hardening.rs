@@ -3,33 +3,13 @@
 //! overflow. Every case is a clear error with exit status 2 and no panic, and nothing of the
 //! user's is replaced.
 
-use std::path::{Path, PathBuf};
+#[allow(dead_code)] // each test binary uses a part of the helpers
+mod common;
+
+use common::*;
 use std::process::{Command, Output, Stdio};
 
 use serde_json::json;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn symdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_symdyn"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run symdyn")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn temp(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("symdyn-hard-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// Exit 2 with every needle in the message, and no panic.
 fn refused(o: &Output, needles: &[&str]) {

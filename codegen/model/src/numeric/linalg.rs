@@ -7,7 +7,7 @@ use super::NumericError;
 
 /// Overwrites the lower triangle of the symmetric positive definite `a` (n × n, row-major) with
 /// its Cholesky factor L, `a = L Lᵀ`. The strict upper triangle is left as it was.
-pub(super) fn cholesky_in_place(a: &mut [f64], n: usize) -> Result<(), NumericError> {
+pub fn cholesky_in_place(a: &mut [f64], n: usize) -> Result<(), NumericError> {
     for j in 0..n {
         let mut d = a[j * n + j];
         for k in 0..j {

@@ -54,6 +54,8 @@
 
 mod linalg;
 
+pub use linalg::cholesky_in_place;
+
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
 use crate::{Frame, JointKind, Model};
