@@ -187,7 +187,7 @@ fn eval_unknown_robot_and_bad_json() {
 
 fn expected_generate() -> String {
     let opts = symdyn_codegen::emit::EmitOptions {
-        runtime: "crate".into(),
+        runtime: "::symdyn_runtime".into(),
         source: "robots/baxter_left.toml".into(),
         ..Default::default()
     };
@@ -204,7 +204,7 @@ fn generate_prints_what_build_rs_writes() {
     let got = stdout(&o);
     assert!(
         got == want || got == format!("{want}\n"),
-        "symdyn generate output differs from generate_file (runtime crate)"
+        "symdyn generate output differs from generate_file (runtime ::symdyn_runtime, as build.rs)"
     );
     let d = temp("gen");
     let out = d.join("baxter.rs");
