@@ -120,6 +120,8 @@ pub struct Model {
     gravity: Vector3<f64>,
     joints: Vec<Joint>,
     provenance: Provenance,
+    /// From the last body frame to the tool frame (identity unless set with `with_tool`).
+    tool: Frame,
 }
 
 impl Model {
@@ -225,6 +227,7 @@ impl Model {
             gravity,
             joints,
             provenance,
+            tool: Frame::identity(),
         })
     }
 
@@ -258,6 +261,41 @@ impl Model {
             j.body.inertia *= factor;
         }
         m
+    }
+
+    /// The constant transform from the last body frame (body n) to the tool frame: identity for
+    /// DH files (the tool is DH frame n); for URDF chains, the fixed joints between the last
+    /// moving joint's child link and `tip_link`.
+    pub fn tool(&self) -> &Frame {
+        &self.tool
+    }
+
+    /// The same model with the tool frame at `tool` (from the last body frame).
+    ///
+    /// Validated like a joint origin: every entry finite and the rotation orthonormal with
+    /// determinant +1; `context` names the source in the error.
+    pub fn with_tool(mut self, context: &str, tool: Frame) -> Result<Model, ModelError> {
+        let finite = tool
+            .rotation
+            .iter()
+            .chain(tool.translation.iter())
+            .all(|v| v.is_finite());
+        if !finite {
+            return Err(ModelError::invalid(context, "tool", "tool", "must be finite"));
+        }
+        let err = (tool.rotation.transpose() * tool.rotation - nalgebra::Matrix3::identity())
+            .abs()
+            .max();
+        if err > 1e-9 || tool.rotation.determinant() < 0.0 {
+            return Err(ModelError::invalid(
+                context,
+                "tool",
+                "tool",
+                "rotation is not orthonormal",
+            ));
+        }
+        self.tool = tool;
+        Ok(self)
     }
 
     /// A copy with a different gravity vector.

@@ -60,6 +60,31 @@ pub fn bias_vector(
     own: &[SpatialInertia],
     qd: &[Id],
 ) -> Vec<Id> {
+    newton_euler(g, model, links, own, qd, None)
+}
+
+/// Inverse dynamics `τ = M(q) q̈ + C(q, q̇) q̇ + G(q)` by the same recursion with the joint
+/// accelerations `qdd`: O(n) nodes, so its derivatives stay far smaller than those of M q̈.
+pub fn inverse_dynamics(
+    g: &mut Graph,
+    model: &Model,
+    links: &[LinkTransform],
+    own: &[SpatialInertia],
+    qd: &[Id],
+    qdd: &[Id],
+) -> Vec<Id> {
+    newton_euler(g, model, links, own, qd, Some(qdd))
+}
+
+/// The recursive Newton–Euler pass; `qdd = None` is q̈ = 0 (and builds no acceleration terms).
+fn newton_euler(
+    g: &mut Graph,
+    model: &Model,
+    links: &[LinkTransform],
+    own: &[SpatialInertia],
+    qd: &[Id],
+    qdd: Option<&[Id]>,
+) -> Vec<Id> {
     let n = model.dof();
     let zero = g.zero();
     let z3 = [zero; 3];
@@ -88,6 +113,14 @@ pub fn bias_vector(
             w: v3_add(g, &ap.w, &coriolis.w),
             v: v3_add(g, &ap.v, &coriolis.v),
         };
+        if let Some(qdd) = qdd {
+            // The joint's own acceleration S q̈ (body coordinates, like the axis).
+            let sa = v3_scale(g, qdd[i], &x.axis);
+            match x.kind {
+                JointKind::Revolute => acc.w = v3_add(g, &acc.w, &sa),
+                JointKind::Prismatic => acc.v = v3_add(g, &acc.v, &sa),
+            }
+        }
         // f = I a + v ×* I v, with (ω, v) ×* (n, f) = (ω × n + v × f, ω × f).
         let (ia_n, ia_f) = inertia_times(g, &own[i], &acc);
         let (iv_n, iv_f) = inertia_times(g, &own[i], &vel);

@@ -39,6 +39,23 @@ impl Ldl {
         Ldl { n, l, dinv }
     }
 
+    /// The factors packed row-major n×n: `L_ij` below the diagonal, `1 / D_j` on it (what
+    /// the run time's `ldl_solve` takes).
+    pub fn packed(&self, g: &mut Graph) -> Vec<Id> {
+        let n = self.n;
+        let zero = g.zero();
+        (0..n * n)
+            .map(|k| {
+                let (i, j) = (k / n, k % n);
+                match i.cmp(&j) {
+                    std::cmp::Ordering::Greater => self.l[k],
+                    std::cmp::Ordering::Equal => self.dinv[i],
+                    std::cmp::Ordering::Less => zero,
+                }
+            })
+            .collect()
+    }
+
     /// `M⁻¹ = L⁻ᵀ D⁻¹ L⁻¹`, row-major, symmetric entries shared.
     pub fn inverse(&self, g: &mut Graph) -> Vec<Id> {
         let n = self.n;

@@ -12,6 +12,8 @@
 
 pub mod bias;
 pub mod coriolis;
+pub mod derivatives;
+pub mod frames;
 pub mod gravity;
 pub mod kinematics;
 pub mod ldl;
@@ -23,7 +25,8 @@ use crate::model::Model;
 
 /// The symbolic dynamics of a model: handles into [`Expansion::graph`].
 ///
-/// Variables: `q_i` is `Var(i)`, `q̇_i` is `Var(n + i)`, `τ_i` is `Var(2n + i)`.
+/// Variables: `q_i` is `Var(i)`, `q̇_i` is `Var(n + i)`, `τ_i` is `Var(2n + i)`, and the
+/// joint accelerations of inverse dynamics `q̈_i` are `Var(3n + i)`.
 #[derive(Debug, Clone)]
 pub struct Expansion {
     /// The expression graph holding everything.
@@ -50,6 +53,12 @@ pub struct Expansion {
     pub bias: Vec<Id>,
     /// Forward dynamics M⁻¹(τ − C q̇ − G).
     pub qdd: Vec<Id>,
+    /// Joint accelerations (inputs of inverse dynamics and its derivatives).
+    pub qdd_in: Vec<Id>,
+    /// Poses, tool Jacobian and its drift term.
+    pub kinematics: frames::ToolKinematics,
+    /// Inverse dynamics, its derivatives, and the parts of the forward-dynamics derivatives.
+    pub derivatives: derivatives::DynamicsDerivatives,
 }
 
 /// Variable of `q_i`.
@@ -63,6 +72,11 @@ pub fn qd_var(n: usize, i: usize) -> Var {
 /// Variable of `τ_i`.
 pub fn tau_var(n: usize, i: usize) -> Var {
     Var((2 * n + i) as u32)
+}
+
+/// Variable of `q̈_i` (inverse dynamics).
+pub fn qdd_var(n: usize, i: usize) -> Var {
+    Var((3 * n + i) as u32)
 }
 
 /// Expands the dynamics of `model` symbolically.
@@ -86,6 +100,11 @@ pub fn expand(model: &Model) -> Expansion {
     let rhs: Vec<Id> = (0..n).map(|i| g.sub(tau[i], bias[i])).collect();
     let qdd = ldl.solve(&mut g, &rhs);
 
+    let qdd_in: Vec<Id> = (0..n).map(|i| g.var(qdd_var(n, i))).collect();
+    let kin = frames::tool_kinematics(&mut g, model, &links, &qd);
+    let tau_id = bias::inverse_dynamics(&mut g, model, &links, &crba.own, &qd, &qdd_in);
+    let derivs = derivatives::dynamics_derivatives(&mut g, n, tau_id, &ldl, &qdd);
+
     Expansion {
         graph: g,
         n,
@@ -99,5 +118,8 @@ pub fn expand(model: &Model) -> Expansion {
         minv,
         bias,
         qdd,
+        qdd_in,
+        kinematics: kin,
+        derivatives: derivs,
     }
 }

@@ -11,6 +11,7 @@ mod diff;
 mod eval;
 mod graph;
 mod node;
+mod subst;
 
 pub use count::OpCount;
 pub use diff::Derivatives;

@@ -3,7 +3,9 @@
 //! What symdyn's generated dynamics and a crate that compiles its own arm need at run time, and
 //! nothing else: the [`Robot`] trait that every generated robot implements, its object-safe face
 //! [`AnyRobot`] for registries, [`JointLimits`], and the [`math`] shim (`sin_cos`) the generated
-//! code calls.
+//! code calls; [`Kinematics`] (poses, tool Jacobian) and [`Derivatives`] (of inverse and forward
+//! dynamics) beside `Robot`, with the allocation-free LDLᵀ solve ([`ldl_solve`]) that turns
+//! generated ∂τ/∂x into ∂q̈/∂x.
 //!
 //! Conventions: `tau = M(q) q̈ + C(q, q̇) q̇ + G(q)`; matrices are row-major nested arrays
 //! (`m[i][j]` is row i, column j); C is the Christoffel-symbol Coriolis matrix, so Ṁ − 2C is
@@ -12,10 +14,22 @@
 //! The crate is `no_std` without its default `std` feature (math through the `libm` crate).
 #![cfg_attr(not(feature = "std"), no_std)]
 
+mod any_derived;
+mod derivatives;
+mod kinematics;
 pub mod math;
 mod robot;
 
+pub use derivatives::{
+    Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives,
+    forward_dynamics_derivatives_from_ldl, ldl_solve,
+};
+pub use kinematics::{Kinematics, Pose};
 pub use robot::{AnyRobot, DimensionError, Dynamics, Function, JointLimits, Robot};
+#[doc(hidden)]
+pub use any_derived::copy_rows as __copy_rows;
+#[doc(hidden)]
+pub use kinematics::{reshape as __reshape, reshape_poses as __reshape_poses};
 #[doc(hidden)]
 pub use robot::{as_array as __as_array, check_len as __check_len, run_states as __run_states};
 

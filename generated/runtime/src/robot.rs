@@ -103,11 +103,27 @@ pub enum Function {
     ForwardDynamics,
     /// [`Robot::dynamics`] (M, C, G and M⁻¹ together).
     All,
+    /// [`crate::Kinematics::tool_pose`].
+    ToolPose,
+    /// [`crate::Kinematics::tool_jacobian`].
+    ToolJacobian,
+    /// [`crate::Kinematics::tool_pose`] and [`crate::Kinematics::tool_jacobian`] at one state.
+    ToolPoseJacobian,
+    /// [`crate::Kinematics::link_poses`].
+    LinkPoses,
+    /// [`crate::Kinematics::tool_jacobian_dot_qd`].
+    ToolJacobianDotQd,
+    /// [`Robot::inverse_dynamics`] (the state's third block taken as q̈).
+    InverseDynamics,
+    /// [`crate::Derivatives::inverse_dynamics_derivatives`] (third block as q̈).
+    InverseDynamicsDerivatives,
+    /// [`crate::Derivatives::forward_dynamics_derivatives`].
+    ForwardDynamicsDerivatives,
 }
 
 impl Function {
     /// Every function, in report order.
-    pub const ALL: [Function; 7] = [
+    pub const ALL: [Function; 15] = [
         Function::MassMatrix,
         Function::CoriolisMatrix,
         Function::Gravity,
@@ -115,6 +131,14 @@ impl Function {
         Function::Bias,
         Function::ForwardDynamics,
         Function::All,
+        Function::ToolPose,
+        Function::ToolJacobian,
+        Function::ToolPoseJacobian,
+        Function::LinkPoses,
+        Function::ToolJacobianDotQd,
+        Function::InverseDynamics,
+        Function::InverseDynamicsDerivatives,
+        Function::ForwardDynamicsDerivatives,
     ];
 
     /// The function's name (`all` for [`Function::All`]).
@@ -127,6 +151,14 @@ impl Function {
             Function::Bias => "bias",
             Function::ForwardDynamics => "forward_dynamics",
             Function::All => "all",
+            Function::ToolPose => "tool_pose",
+            Function::ToolJacobian => "tool_jacobian",
+            Function::ToolPoseJacobian => "tool_pose+tool_jacobian",
+            Function::LinkPoses => "link_poses",
+            Function::ToolJacobianDotQd => "tool_jacobian_dot_qd",
+            Function::InverseDynamics => "inverse_dynamics",
+            Function::InverseDynamicsDerivatives => "inverse_dynamics_derivatives",
+            Function::ForwardDynamicsDerivatives => "forward_dynamics_derivatives",
         }
     }
 }
@@ -134,7 +166,10 @@ impl Function {
 /// Calls `f` once per state of `states` (consecutive `[q, qd, tau]` blocks of 3N values) and
 /// folds one output entry into the returned checksum, so that nothing is optimized away.
 #[doc(hidden)]
-pub fn run_states<const N: usize, R: Robot<N> + ?Sized>(
+pub fn run_states<
+    const N: usize,
+    R: Robot<N> + crate::Kinematics<N> + crate::Derivatives<N> + ?Sized,
+>(
     r: &R,
     f: Function,
     states: &[f64],
@@ -178,6 +213,7 @@ pub fn run_states<const N: usize, R: Robot<N> + ?Sized>(
             Function::Bias => core::hint::black_box(r.bias(q, qd))[0],
             Function::ForwardDynamics => core::hint::black_box(r.forward_dynamics(q, qd, tau))[0],
             Function::All => core::hint::black_box(r.dynamics(q, qd)).minv[N - 1][0],
+            _ => crate::any_derived::run_one(r, f, q, qd, tau),
         };
     }
     Ok(sum)
@@ -213,6 +249,46 @@ pub trait AnyRobot: Sync {
         qd: &[f64],
         tau: &[f64],
         qdd: &mut [f64],
+    ) -> Result<(), DimensionError>;
+    /// The tool pose into `pose` (16, row-major 4×4).
+    fn tool_pose_into(&self, q: &[f64], pose: &mut [f64]) -> Result<(), DimensionError>;
+    /// Every body frame's pose into `poses` (16 n: n row-major 4×4 blocks, base to tip).
+    fn link_poses_into(&self, q: &[f64], poses: &mut [f64]) -> Result<(), DimensionError>;
+    /// The tool Jacobian into `jacobian` (6 n, row-major 6×n).
+    fn tool_jacobian_into(&self, q: &[f64], jacobian: &mut [f64]) -> Result<(), DimensionError>;
+    /// `J̇ q̇` of the tool into `out` (6).
+    fn tool_jacobian_dot_qd_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), DimensionError>;
+    /// Inverse dynamics into `tau`.
+    fn inverse_dynamics_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<(), DimensionError>;
+    /// `∂τ/∂q` and `∂τ/∂q̇` (n² each, row-major, `[i * n + j] = ∂τᵢ/∂xⱼ`).
+    fn inverse_dynamics_derivatives_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        dtau_dq: &mut [f64],
+        dtau_dqd: &mut [f64],
+    ) -> Result<(), DimensionError>;
+    /// `∂q̈/∂q`, `∂q̈/∂q̇` and `∂q̈/∂τ` at `(q, q̇, τ)` (n² each, row-major).
+    fn forward_dynamics_derivatives_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        dqdd_dq: &mut [f64],
+        dqdd_dqd: &mut [f64],
+        dqdd_dtau: &mut [f64],
     ) -> Result<(), DimensionError>;
     /// Runs `function` once per state (consecutive `[q, qd, tau]` blocks); for benchmarks.
     fn run_states(&self, function: Function, states: &[f64]) -> Result<f64, DimensionError>;
@@ -307,6 +383,7 @@ macro_rules! impl_any_robot {
                 ));
                 Ok(())
             }
+            $crate::__impl_any_robot_derived!($ty, $n);
             fn run_states(
                 &self,
                 function: $crate::Function,
