@@ -1,8 +1,13 @@
 //! Analytic derivatives of inverse dynamics, and what forward dynamics needs for its own.
 //!
 //! `τ(q, q̇, q̈)` is the symbolic Newton–Euler graph of [`super::bias::inverse_dynamics`];
-//! ∂τ/∂qⱼ and ∂τ/∂q̇ⱼ are one [`Derivatives`] pass per variable over that one graph, so the
-//! passes share every node they have in common through hash-consing (∂τ/∂q̈ is M itself).
+//! ∂τ/∂qⱼ is one [`Derivatives`] pass per variable over that one graph, so the passes share
+//! every node they have in common through hash-consing (∂τ/∂q̈ is M itself).
+//!
+//! ∂τ/∂q̇ is `2 C(q, q̇)` for the Christoffel C: `C(q, q̇) q̇ = Σ Γᵢₖₗ q̇ₖ q̇ₗ` with Γ symmetric in
+//! (k, l), so `∂(C q̇)ᵢ/∂q̇ⱼ = 2 Σₗ Γᵢⱼₗ q̇ₗ = 2 Cᵢⱼ`. C is already the symbolic derivative of M, and
+//! reusing it costs n² multiplications, where differentiating the Newton–Euler graph by q̇ costs
+//! more than twice C itself (4.7k against 2.0k operations on Baxter).
 //!
 //! Forward dynamics is differentiated through `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = FD(q, q̇, τ)`.
 //! Substituting the symbolic q̈ into the *derivatives* (not differentiating through it) adds
@@ -14,7 +19,7 @@ use std::collections::HashMap;
 use crate::expr::{Derivatives, Graph, Id, Var};
 
 use super::ldl::Ldl;
-use super::{q_var, qd_var, qdd_var};
+use super::{q_var, qdd_var};
 
 /// Handles of the derivative outputs.
 #[derive(Debug, Clone)]
@@ -53,13 +58,14 @@ pub fn dynamics_derivatives(
     g: &mut Graph,
     n: usize,
     tau: Vec<Id>,
+    christoffel: &[Id],
     ldl: &Ldl,
     fd_qdd: &[Id],
 ) -> DynamicsDerivatives {
     let qs: Vec<Var> = (0..n).map(q_var).collect();
-    let qds: Vec<Var> = (0..n).map(|i| qd_var(n, i)).collect();
     let dtau_dq = jacobian(g, &tau, &qs);
-    let dtau_dqd = jacobian(g, &tau, &qds);
+    let two = g.c(2.0);
+    let dtau_dqd: Vec<Id> = christoffel.iter().map(|&c| g.mul(two, c)).collect();
     let at_fd: HashMap<Var, Id> = (0..n).map(|i| (qdd_var(n, i), fd_qdd[i])).collect();
     let fd_dtau_dq = g.substitute(&dtau_dq, &at_fd);
     let fd_dtau_dqd = g.substitute(&dtau_dqd, &at_fd);

@@ -103,7 +103,7 @@ pub fn expand(model: &Model) -> Expansion {
     let qdd_in: Vec<Id> = (0..n).map(|i| g.var(qdd_var(n, i))).collect();
     let kin = frames::tool_kinematics(&mut g, model, &links, &qd);
     let tau_id = bias::inverse_dynamics(&mut g, model, &links, &crba.own, &qd, &qdd_in);
-    let derivs = derivatives::dynamics_derivatives(&mut g, n, tau_id, &ldl, &qdd);
+    let derivs = derivatives::dynamics_derivatives(&mut g, n, tau_id, &c, &ldl, &qdd);
 
     Expansion {
         graph: g,

@@ -6,6 +6,7 @@
 //! through a stack array, so that no single function overwhelms LLVM (compile time grows
 //! super-linearly with function size).
 
+mod derived;
 mod function;
 mod robot;
 

@@ -60,11 +60,13 @@ pub fn function_specs(model: &Model, e: &Expansion) -> Vec<FnSpec> {
     };
     let conv = "Matrices are row-major: `m[i][j]` is row i, column j.";
     let _ = model;
+    let mut derived = super::derived::kinematics_specs(e);
+    derived.extend(super::derived::derivative_specs(e));
     let mut all = e.m.clone();
     all.extend(&e.c);
     all.extend(&e.g);
     all.extend(&e.minv);
-    vec![
+    let mut specs = vec![
         FnSpec {
             name: "mass_matrix".into(),
             doc: vec!["Mass matrix M(q) (kg·m², symmetric positive definite).".into(), conv.into()],
@@ -117,7 +119,9 @@ pub fn function_specs(model: &Model, e: &Expansion) -> Vec<FnSpec> {
             output: Output::Dynamics(n),
             roots: all,
         },
-    ]
+    ];
+    specs.extend(derived);
+    specs
 }
 
 /// Emits the module body for `model` (to be placed in `pub mod <name> { … }`), and the op
@@ -141,7 +145,8 @@ pub fn emit_robot(
         spec.doc.push(String::new());
         spec.doc.push(format!("Operations: {ops}."));
         stats.push(FunctionStats {
-            name: spec.name.clone(),
+            // A flat function's cost is its public wrapper's (the reshape is a copy).
+            name: spec.name.trim_end_matches(super::derived::FLAT).to_string(),
             ops,
         });
         fns.push(emit_function(
@@ -180,6 +185,8 @@ pub fn emit_robot(
     let robot_name = model.name();
     let source = &opts.source;
     let ty_doc = format!(" The `{robot_name}` robot ({n} joints), generated from `{source}`.");
+    let wrappers = super::derived::wrappers(n, &rt);
+    let derived_impls = super::derived::impls(&ty, n, &rt);
     let tokens = quote! {
         /// Degrees of freedom.
         pub const DOF: usize = #nl;
@@ -191,6 +198,7 @@ pub fn emit_robot(
         pub const GRAVITY: [f64; 3] = [#(#gravity),*];
 
         #(#fns)*
+        #wrappers
 
         #[doc = #ty_doc]
         #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -209,7 +217,12 @@ pub fn emit_robot(
                 forward_dynamics(q, qd, tau)
             }
             fn dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> #rt::Dynamics<#nl> { dynamics(q, qd) }
+            fn inverse_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], qdd: &[f64; #nl]) -> [f64; #nl] {
+                inverse_dynamics(q, qd, qdd)
+            }
         }
+
+        #derived_impls
 
         #rt::impl_any_robot!(#ty, #nl, #source);
     };

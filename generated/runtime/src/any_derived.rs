@@ -46,7 +46,7 @@ pub fn copy_rows<const R: usize, const C: usize>(m: &[[f64; C]; R], out: &mut [f
 /// The [`crate::AnyRobot`] methods for kinematics and derivatives, inside `impl_any_robot!`.
 #[doc(hidden)]
 #[macro_export]
-macro_rules! impl_any_robot_derived {
+macro_rules! __impl_any_robot_derived {
     ($ty:ty, $n:expr) => {
         fn tool_pose_into(&self, q: &[f64], pose: &mut [f64]) -> Result<(), $crate::DimensionError> {
             let q = $crate::__as_array::<$n>("q", q)?;

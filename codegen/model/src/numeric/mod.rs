@@ -10,6 +10,10 @@
 //!   RNEA ([`coriolis_matrix`]);
 //! * M⁻¹ and forward dynamics through a Cholesky factorisation of M ([`mass_matrix_inverse`],
 //!   [`forward_dynamics`]);
+//! * the tool pose, its geometric Jacobian and J̇ q̇ from the chain ([`tool_pose`],
+//!   [`tool_jacobian`], [`tool_jacobian_dot_qd`]);
+//! * derivatives of inverse and forward dynamics by central differences
+//!   ([`inverse_dynamics_derivatives`], [`forward_dynamics_derivatives`]);
 //! * kinetic and potential energy from the link motion itself, not from M
 //!   ([`kinetic_energy`], [`potential_energy`]), so that energy identities test M and G.
 //!
@@ -52,7 +56,12 @@
 //! Matrices are flat row-major slices of length n², `m[i * n + j]` being row i, column j.
 //! Gravity is [`Model::gravity`]; the `*_without_gravity` variants drop it.
 
+mod derivatives;
+mod frames;
 mod linalg;
+
+pub use derivatives::{STEP, forward_dynamics_derivatives, inverse_dynamics_derivatives};
+pub use frames::{tool_jacobian, tool_jacobian_dot_qd, tool_pose};
 
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
@@ -128,6 +137,10 @@ pub struct Workspace {
     r0: Vec<f64>,
     r1: Vec<f64>,
     r2: Vec<f64>,
+    /// Perturbed argument and the two results of a central difference, n each.
+    dx: Vec<f64>,
+    fplus: Vec<f64>,
+    fminus: Vec<f64>,
 }
 
 impl Workspace {
@@ -160,6 +173,9 @@ impl Workspace {
             r0: vec![0.0; n],
             r1: vec![0.0; n],
             r2: vec![0.0; n],
+            dx: vec![0.0; n],
+            fplus: vec![0.0; n],
+            fminus: vec![0.0; n],
         }
     }
 
