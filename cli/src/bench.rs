@@ -53,6 +53,58 @@ fn time_per_call(per_batch: usize, budget: Duration, mut batch: impl FnMut() -> 
     best * 1e9
 }
 
+/// Outputs of the numeric kinematics and derivatives.
+struct Buffers {
+    jacobian: Vec<f64>,
+    poses: Vec<symdyn_model::Frame>,
+    six: Vec<f64>,
+    tau: Vec<f64>,
+    d: [Vec<f64>; 3],
+}
+
+impl Buffers {
+    fn new(n: usize) -> Buffers {
+        Buffers {
+            jacobian: vec![0.0; 6 * n],
+            poses: vec![symdyn_model::Frame::identity(); n],
+            six: vec![0.0; 6],
+            tau: vec![0.0; n],
+            d: std::array::from_fn(|_| vec![0.0; n * n]),
+        }
+    }
+}
+
+/// One numeric call of a kinematics or derivative function (the third state block is τ for
+/// forward dynamics and q̈ for inverse dynamics, as in the generated runner); returns an entry.
+fn numeric_derived(
+    f: Function,
+    model: &symdyn_model::Model,
+    ws: &mut Workspace,
+    [q, qd, third]: [&[f64]; 3],
+    b: &mut Buffers,
+) -> f64 {
+    let [d0, d1, d2] = &mut b.d;
+    // Lengths were fixed by the caller, so these calls cannot fail.
+    let _ = match f {
+        Function::ToolPose => numeric::tool_pose(model, ws, q).map(|p| b.six[0] = p.translation[0]),
+        Function::ToolJacobian => numeric::tool_jacobian(model, ws, q, &mut b.jacobian),
+        Function::ToolPoseJacobian => numeric::tool_pose(model, ws, q)
+            .map(|p| b.six[0] = p.translation[0])
+            .and_then(|_| numeric::tool_jacobian(model, ws, q, &mut b.jacobian)),
+        Function::LinkPoses => numeric::link_poses(model, ws, q, &mut b.poses),
+        Function::ToolJacobianDotQd => numeric::tool_jacobian_dot_qd(model, ws, q, qd, &mut b.six),
+        Function::InverseDynamics => numeric::rnea(model, ws, q, qd, third, &mut b.tau),
+        Function::InverseDynamicsDerivatives => {
+            numeric::inverse_dynamics_derivatives(model, ws, q, qd, third, d0, d1)
+        }
+        Function::ForwardDynamicsDerivatives => {
+            numeric::forward_dynamics_derivatives(model, ws, q, qd, third, d0, d1, d2)
+        }
+        _ => Ok(()),
+    };
+    b.jacobian[0] + b.six[0] + b.tau[0] + d0[0] + d1[0] + d2[0]
+}
+
 /// One measured pair.
 pub struct Row {
     /// Function name.
@@ -94,6 +146,7 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
         vec![0.0; n * n],
         vec![0.0; n],
     );
+    let mut bufs = Buffers::new(n);
     let mut rows = Vec::new();
     for f in Function::ALL {
         let generated_ns = time_per_call(STATES, budget, || {
@@ -125,6 +178,10 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
                         .and_then(|_| numeric::coriolis_matrix(model, &mut ws, q, qd, &mut c))
                         .and_then(|_| numeric::gravity(model, &mut ws, q, &mut g))
                         .and_then(|_| numeric::mass_matrix_inverse(model, &mut ws, q, &mut minv)),
+                    _ => {
+                        sum += numeric_derived(f, model, &mut ws, [q, qd, tau], &mut bufs);
+                        Ok(())
+                    }
                 };
                 sum += m[0] + c[0] + g[0] + minv[0] + out[0];
             }

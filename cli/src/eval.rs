@@ -1,4 +1,5 @@
-//! `symdyn eval`: M, C, G, M⁻¹ and τ on states from a JSON file.
+//! `symdyn eval`: M, C, G, M⁻¹ and τ on states from a JSON file, and the tool pose, tool
+//! Jacobian and dynamics derivatives of [`crate::eval_derived`].
 //!
 //! States are streamed (memory does not grow with their number) in two passes: the first reads,
 //! evaluates and checks every state and writes nothing, so that a bad state or a result that is
@@ -7,12 +8,13 @@
 use std::io::Write;
 use std::path::Path;
 
-use serde_json::{Map, Value, json};
+use serde_json::{Map, Value};
 use symdyn_codegen::dynamics::{Expansion, expand};
 use symdyn_model::Model;
 use symdyn_model::numeric;
 
 use crate::CliError;
+use crate::eval_derived::{Derived, FIELDS, parse_only};
 use crate::source::select;
 use crate::states::{Item, State, stream_states};
 use crate::stdout::Stdout;
@@ -76,10 +78,6 @@ impl Evaluator<'_> {
         }
         Ok(out)
     }
-}
-
-fn matrix(flat: &[f64], n: usize) -> Value {
-    Value::Array(flat.chunks(n).map(|r| json!(r)).collect())
 }
 
 /// τ = M q̈ + C q̇ + G.
@@ -191,13 +189,30 @@ impl JsonLines<'_> {
     }
 }
 
-/// One pass over the states file: evaluates and checks every state; writes when `out` is given.
+/// Non-finite kinematics or derivative results, naming the quantity.
+fn check_derived(d: &Derived) -> Result<(), String> {
+    for (name, v) in d.fields() {
+        if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+            return Err(format!(
+                "{name}[{k}] is not finite: the state or the robot's figures are so large that \
+                 the result overflows"
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// One pass over the states file: evaluates and checks every state; writes the fields `only`
+/// when `out` is given.
 fn pass(
     ev: &mut Evaluator,
     path: &Path,
     n: usize,
+    only: &[&str],
     out: Option<&mut dyn Write>,
 ) -> Result<(), CliError> {
+    // Kinematics and derivatives cost more than M, C, G: only when asked for.
+    let derived = only.iter().any(|f| FIELDS[5..].contains(f));
     let mut sink = std::io::sink();
     let writing = out.is_some();
     let mut w = JsonLines {
@@ -210,19 +225,23 @@ fn pass(
             Item::State(i, s, obj) => {
                 let e = ev.eval(n, &s.q, &s.qd)?;
                 let tau = inverse_dynamics(&e, s, n);
-                check_results(&e, &tau, n).map_err(|what| CliError::States {
+                let state_error = |what: String| CliError::States {
                     path: path.to_path_buf(),
                     what: format!("states[{i}]: {what}"),
-                })?;
+                };
+                check_results(&e, &tau, n).map_err(state_error)?;
+                let d = if derived {
+                    let d = ev.eval_derived(n, &s.q, &s.qd, &s.qdd, &tau)?;
+                    check_derived(&d).map_err(state_error)?;
+                    Some(d)
+                } else {
+                    None
+                };
                 if !writing {
                     return Ok(());
                 }
                 let mut obj = obj.clone();
-                obj.insert("M".into(), matrix(&e.m, n));
-                obj.insert("C".into(), matrix(&e.c, n));
-                obj.insert("G".into(), json!(e.g));
-                obj.insert("Minv".into(), matrix(&e.minv, n));
-                obj.insert("tau".into(), json!(tau));
+                crate::eval_derived::insert(&mut obj, only, &e, &tau, d.as_ref(), n);
                 Some(obj)
             }
             _ => None,
@@ -232,8 +251,14 @@ fn pass(
     w.finish()
 }
 
-/// `symdyn eval`.
-pub fn eval(robot: &str, states_path: &Path, use_numeric: bool) -> Result<(), CliError> {
+/// `symdyn eval`; `only` is the `--only` list (every field when `None`).
+pub fn eval(
+    robot: &str,
+    states_path: &Path,
+    use_numeric: bool,
+    only: Option<&str>,
+) -> Result<(), CliError> {
+    let only = parse_only(only)?;
     let sel = select(robot)?;
     let n = sel.model.dof();
     let mut ev = if use_numeric {
@@ -243,8 +268,8 @@ pub fn eval(robot: &str, states_path: &Path, use_numeric: bool) -> Result<(), Cl
     } else {
         Evaluator::Interpreted(Box::new(expand(&sel.model)))
     };
-    pass(&mut ev, states_path, n, None)?;
+    pass(&mut ev, states_path, n, &only, None)?;
     let mut out = Stdout::new();
-    pass(&mut ev, states_path, n, Some(&mut out))?;
+    pass(&mut ev, states_path, n, &only, Some(&mut out))?;
     out.finish()
 }

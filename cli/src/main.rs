@@ -5,6 +5,7 @@ mod control_cmds;
 mod erased;
 mod error;
 mod eval;
+mod eval_derived;
 mod source;
 mod states;
 mod stats;
@@ -65,7 +66,8 @@ enum Command {
         /// A compiled-in robot name or a robot file path.
         robot: String,
     },
-    /// Evaluate M, C, G, M⁻¹ and τ on states read from a JSON file.
+    /// Evaluate M, C, G, M⁻¹, τ, the tool pose and Jacobian and the dynamics derivatives on
+    /// states read from a JSON file.
     Eval {
         /// A compiled-in robot name or a robot file path.
         robot: String,
@@ -75,6 +77,10 @@ enum Command {
         /// Use the numeric reference (recursive Newton–Euler) instead of the generated code.
         #[arg(long)]
         numeric: bool,
+        /// Write only these comma-separated fields: M, C, G, Minv, tau, T_tip, J_tip, dtau_dq,
+        /// dtau_dqd, dqdd_dq, dqdd_dqd, dqdd_dtau (default: all).
+        #[arg(long)]
+        only: Option<String>,
     },
     /// Time each generated function against the numeric reference, in the same run.
     Bench {
@@ -141,7 +147,8 @@ fn main() -> ExitCode {
             robot,
             states,
             numeric,
-        } => eval::eval(&robot, &states, numeric),
+            only,
+        } => eval::eval(&robot, &states, numeric, only.as_deref()),
         Command::Bench {
             robot,
             json,

@@ -281,7 +281,12 @@ impl Model {
             .chain(tool.translation.iter())
             .all(|v| v.is_finite());
         if !finite {
-            return Err(ModelError::invalid(context, "tool", "tool", "must be finite"));
+            return Err(ModelError::invalid(
+                context,
+                "tool",
+                "tool",
+                "must be finite",
+            ));
         }
         let err = (tool.rotation.transpose() * tool.rotation - nalgebra::Matrix3::identity())
             .abs()

@@ -116,7 +116,13 @@ pub fn tool_kinematics(
     // Row-major 6×n: rows 0..3 linear, 3..6 angular.
     let tool_jacobian: Vec<Id> = (0..6)
         .flat_map(|r| (0..n).map(move |c| (r, c)))
-        .map(|(r, c)| if r < 3 { cols[c].0[r] } else { cols[c].1[r - 3] })
+        .map(|(r, c)| {
+            if r < 3 {
+                cols[c].0[r]
+            } else {
+                cols[c].1[r - 3]
+            }
+        })
         .collect();
     let velocity: Vec<Id> = (0..6)
         .map(|r| g.dot(&tool_jacobian[r * n..(r + 1) * n], qd))

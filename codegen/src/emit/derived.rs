@@ -55,7 +55,9 @@ pub fn kinematics_specs(e: &Expansion) -> Vec<FnSpec> {
         ),
         spec(
             "link_poses_flat",
-            &["Poses of the body frames in the base frame: n row-major 4×4 blocks (see `link_poses`)."],
+            &[
+                "Poses of the body frames in the base frame: n row-major 4×4 blocks (see `link_poses`).",
+            ],
             &[&q],
             Output::Vector(16 * n),
             k.link_poses.clone(),
@@ -94,7 +96,9 @@ pub fn derivative_specs(e: &Expansion) -> Vec<FnSpec> {
     vec![
         spec(
             "inverse_dynamics",
-            &["Inverse dynamics τ = M(q) q̈ + C(q, q̇) q̇ + G(q), by symbolic recursive Newton–Euler."],
+            &[
+                "Inverse dynamics τ = M(q) q̈ + C(q, q̇) q̇ + G(q), by symbolic recursive Newton–Euler.",
+            ],
             &[&q, &qd, &qdd],
             Output::Vector(n),
             d.inverse_dynamics.clone(),

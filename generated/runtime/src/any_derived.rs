@@ -48,13 +48,21 @@ pub fn copy_rows<const R: usize, const C: usize>(m: &[[f64; C]; R], out: &mut [f
 #[macro_export]
 macro_rules! __impl_any_robot_derived {
     ($ty:ty, $n:expr) => {
-        fn tool_pose_into(&self, q: &[f64], pose: &mut [f64]) -> Result<(), $crate::DimensionError> {
+        fn tool_pose_into(
+            &self,
+            q: &[f64],
+            pose: &mut [f64],
+        ) -> Result<(), $crate::DimensionError> {
             let q = $crate::__as_array::<$n>("q", q)?;
             $crate::__check_len("pose", pose, 16)?;
             $crate::__copy_rows(&<$ty as $crate::Kinematics<$n>>::tool_pose(self, q), pose);
             Ok(())
         }
-        fn link_poses_into(&self, q: &[f64], poses: &mut [f64]) -> Result<(), $crate::DimensionError> {
+        fn link_poses_into(
+            &self,
+            q: &[f64],
+            poses: &mut [f64],
+        ) -> Result<(), $crate::DimensionError> {
             let q = $crate::__as_array::<$n>("q", q)?;
             $crate::__check_len("poses", poses, 16 * $n)?;
             let p = <$ty as $crate::Kinematics<$n>>::link_poses(self, q);
@@ -63,10 +71,17 @@ macro_rules! __impl_any_robot_derived {
             }
             Ok(())
         }
-        fn tool_jacobian_into(&self, q: &[f64], jacobian: &mut [f64]) -> Result<(), $crate::DimensionError> {
+        fn tool_jacobian_into(
+            &self,
+            q: &[f64],
+            jacobian: &mut [f64],
+        ) -> Result<(), $crate::DimensionError> {
             let q = $crate::__as_array::<$n>("q", q)?;
             $crate::__check_len("jacobian", jacobian, 6 * $n)?;
-            $crate::__copy_rows(&<$ty as $crate::Kinematics<$n>>::tool_jacobian(self, q), jacobian);
+            $crate::__copy_rows(
+                &<$ty as $crate::Kinematics<$n>>::tool_jacobian(self, q),
+                jacobian,
+            );
             Ok(())
         }
         fn tool_jacobian_dot_qd_into(
@@ -78,7 +93,9 @@ macro_rules! __impl_any_robot_derived {
             let q = $crate::__as_array::<$n>("q", q)?;
             let qd = $crate::__as_array::<$n>("qd", qd)?;
             $crate::__check_len("out", out, 6)?;
-            out.copy_from_slice(&<$ty as $crate::Kinematics<$n>>::tool_jacobian_dot_qd(self, q, qd));
+            out.copy_from_slice(&<$ty as $crate::Kinematics<$n>>::tool_jacobian_dot_qd(
+                self, q, qd,
+            ));
             Ok(())
         }
         fn inverse_dynamics_into(
@@ -92,7 +109,9 @@ macro_rules! __impl_any_robot_derived {
             let qd = $crate::__as_array::<$n>("qd", qd)?;
             let qdd = $crate::__as_array::<$n>("qdd", qdd)?;
             $crate::__check_len("tau", tau, $n)?;
-            tau.copy_from_slice(&<$ty as $crate::Robot<$n>>::inverse_dynamics(self, q, qd, qdd));
+            tau.copy_from_slice(&<$ty as $crate::Robot<$n>>::inverse_dynamics(
+                self, q, qd, qdd,
+            ));
             Ok(())
         }
         fn inverse_dynamics_derivatives_into(
@@ -108,7 +127,8 @@ macro_rules! __impl_any_robot_derived {
             let qdd = $crate::__as_array::<$n>("qdd", qdd)?;
             $crate::__check_len("dtau_dq", dtau_dq, $n * $n)?;
             $crate::__check_len("dtau_dqd", dtau_dqd, $n * $n)?;
-            let d = <$ty as $crate::Derivatives<$n>>::inverse_dynamics_derivatives(self, q, qd, qdd);
+            let d =
+                <$ty as $crate::Derivatives<$n>>::inverse_dynamics_derivatives(self, q, qd, qdd);
             $crate::__copy_rows(&d.dtau_dq, dtau_dq);
             $crate::__copy_rows(&d.dtau_dqd, dtau_dqd);
             Ok(())
@@ -128,7 +148,8 @@ macro_rules! __impl_any_robot_derived {
             $crate::__check_len("dqdd_dq", dqdd_dq, $n * $n)?;
             $crate::__check_len("dqdd_dqd", dqdd_dqd, $n * $n)?;
             $crate::__check_len("dqdd_dtau", dqdd_dtau, $n * $n)?;
-            let d = <$ty as $crate::Derivatives<$n>>::forward_dynamics_derivatives(self, q, qd, tau);
+            let d =
+                <$ty as $crate::Derivatives<$n>>::forward_dynamics_derivatives(self, q, qd, tau);
             $crate::__copy_rows(&d.dqdd_dq, dqdd_dq);
             $crate::__copy_rows(&d.dqdd_dqd, dqdd_dqd);
             $crate::__copy_rows(&d.dqdd_dtau, dqdd_dtau);

@@ -125,3 +125,35 @@ pub fn forward_dynamics_derivatives_from_ldl<const N: usize>(
     }
     out
 }
+
+/// [`ldl_solve`] on flat row-major slices for an `n` known only at run time (interpreters):
+/// solves `M X = B` in place for the n×n `b`, M given by its packed factors `factor` (n²).
+///
+/// # Panics
+/// If `factor` or `b` is shorter than n².
+pub fn ldl_solve_flat(n: usize, factor: &[f64], b: &mut [f64]) {
+    for i in 1..n {
+        for k in 0..i {
+            let l = factor[i * n + k];
+            let (done, rest) = b.split_at_mut(i * n);
+            for (x, y) in rest[..n].iter_mut().zip(&done[k * n..(k + 1) * n]) {
+                *x -= l * y;
+            }
+        }
+    }
+    for i in 0..n {
+        let dinv = factor[i * n + i];
+        for x in &mut b[i * n..(i + 1) * n] {
+            *x *= dinv;
+        }
+    }
+    for i in (0..n).rev() {
+        for k in i + 1..n {
+            let l = factor[k * n + i];
+            let (head, tail) = b.split_at_mut(k * n);
+            for (x, y) in head[i * n..(i + 1) * n].iter_mut().zip(&tail[..n]) {
+                *x -= l * y;
+            }
+        }
+    }
+}

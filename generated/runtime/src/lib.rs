@@ -20,16 +20,16 @@ mod kinematics;
 pub mod math;
 mod robot;
 
-pub use derivatives::{
-    Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives,
-    forward_dynamics_derivatives_from_ldl, ldl_solve,
-};
-pub use kinematics::{Kinematics, Pose};
-pub use robot::{AnyRobot, DimensionError, Dynamics, Function, JointLimits, Robot};
 #[doc(hidden)]
 pub use any_derived::copy_rows as __copy_rows;
+pub use derivatives::{
+    Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives,
+    forward_dynamics_derivatives_from_ldl, ldl_solve, ldl_solve_flat,
+};
+pub use kinematics::{Kinematics, Pose};
 #[doc(hidden)]
 pub use kinematics::{reshape as __reshape, reshape_poses as __reshape_poses};
+pub use robot::{AnyRobot, DimensionError, Dynamics, Function, JointLimits, Robot};
 #[doc(hidden)]
 pub use robot::{as_array as __as_array, check_len as __check_len, run_states as __run_states};
 

@@ -11,11 +11,7 @@ use super::{NumericError, Workspace, check_len, dof, kinematics};
 use crate::{Frame, JointKind, Model};
 
 /// The tool frame's pose in the base frame: `T_0n · tool`.
-pub fn tool_pose(
-    model: &Model,
-    ws: &mut Workspace,
-    q: &[f64],
-) -> Result<Frame, NumericError> {
+pub fn tool_pose(model: &Model, ws: &mut Workspace, q: &[f64]) -> Result<Frame, NumericError> {
     let n = dof(model, ws)?;
     check_len("q", q.len(), n)?;
     kinematics(model, &mut ws.bodies, q);

@@ -1,0 +1,236 @@
+//! The kinematics and derivative fields of `symdyn eval` (`T_tip`, `J_tip`, `dtau_*`,
+//! `dqdd_*`), on the same three paths as M, C, G: compiled-in code, the interpreted symbolic
+//! expansion, and the numeric reference.
+
+use serde_json::{Map, Value, json};
+use symdyn_model::numeric;
+
+use crate::CliError;
+use crate::eval::{Evaluated, Evaluator};
+
+/// Every field `eval` can write, in output order; the first five are the dynamics.
+pub const FIELDS: [&str; 12] = [
+    "M",
+    "C",
+    "G",
+    "Minv",
+    "tau",
+    "T_tip",
+    "J_tip",
+    "dtau_dq",
+    "dtau_dqd",
+    "dqdd_dq",
+    "dqdd_dqd",
+    "dqdd_dtau",
+];
+
+/// The fields of `--only a,b,...` (all when `None`), or a usage error naming the known ones.
+pub fn parse_only(only: Option<&str>) -> Result<Vec<&'static str>, CliError> {
+    let Some(list) = only else {
+        return Ok(FIELDS.to_vec());
+    };
+    let mut out = Vec::new();
+    for f in list.split(',').map(str::trim).filter(|f| !f.is_empty()) {
+        match FIELDS.iter().find(|k| **k == f) {
+            Some(k) if !out.contains(k) => out.push(*k),
+            Some(_) => {}
+            None => {
+                return Err(CliError::Usage(format!(
+                    "--only: unknown field `{f}`; known fields: {}",
+                    FIELDS.join(", ")
+                )));
+            }
+        }
+    }
+    if out.is_empty() {
+        return Err(CliError::Usage(format!(
+            "--only needs at least one field: {}",
+            FIELDS.join(", ")
+        )));
+    }
+    Ok(out)
+}
+
+/// Kinematics and derivatives at one state, flat row-major.
+#[derive(Default)]
+pub struct Derived {
+    /// Tool pose, 4×4.
+    pub t_tip: Vec<f64>,
+    /// Tool Jacobian, 6×n.
+    pub j_tip: Vec<f64>,
+    /// ∂τ/∂q at (q, q̇, q̈).
+    pub dtau_dq: Vec<f64>,
+    /// ∂τ/∂q̇.
+    pub dtau_dqd: Vec<f64>,
+    /// ∂q̈/∂q at (q, q̇, τ(q, q̇, q̈)).
+    pub dqdd_dq: Vec<f64>,
+    /// ∂q̈/∂q̇.
+    pub dqdd_dqd: Vec<f64>,
+    /// ∂q̈/∂τ.
+    pub dqdd_dtau: Vec<f64>,
+}
+
+impl Derived {
+    fn zeros(n: usize) -> Derived {
+        Derived {
+            t_tip: vec![0.0; 16],
+            j_tip: vec![0.0; 6 * n],
+            dtau_dq: vec![0.0; n * n],
+            dtau_dqd: vec![0.0; n * n],
+            dqdd_dq: vec![0.0; n * n],
+            dqdd_dqd: vec![0.0; n * n],
+            dqdd_dtau: vec![0.0; n * n],
+        }
+    }
+
+    /// `(name, values)` of every field, for the checks and the output.
+    pub fn fields(&self) -> [(&'static str, &[f64]); 7] {
+        [
+            ("T_tip", &self.t_tip),
+            ("J_tip", &self.j_tip),
+            ("dtau_dq", &self.dtau_dq),
+            ("dtau_dqd", &self.dtau_dqd),
+            ("dqdd_dq", &self.dqdd_dq),
+            ("dqdd_dqd", &self.dqdd_dqd),
+            ("dqdd_dtau", &self.dqdd_dtau),
+        ]
+    }
+}
+
+impl Evaluator<'_> {
+    /// Kinematics and derivatives at `(q, q̇, q̈)`, the forward-dynamics ones at `tau`
+    /// (the state's own inverse dynamics, so that their q̈ is the state's).
+    pub fn eval_derived(
+        &mut self,
+        n: usize,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        tau: &[f64],
+    ) -> Result<Derived, CliError> {
+        let mut d = Derived::zeros(n);
+        let fail = |e: String| CliError::Usage(format!("evaluation failed: {e}"));
+        match self {
+            Evaluator::Compiled(r) => compiled(*r, q, qd, qdd, tau, &mut d)
+                .map_err(|e: symdyn_generated::DimensionError| fail(e.to_string()))?,
+            Evaluator::Interpreted(e) => interpreted(e, q, qd, qdd, tau, &mut d),
+            Evaluator::Numeric(model, ws) => {
+                let f = |e: numeric::NumericError| fail(e.to_string());
+                let pose = numeric::tool_pose(model, ws, q).map_err(f)?;
+                for r in 0..3 {
+                    for c in 0..3 {
+                        d.t_tip[r * 4 + c] = pose.rotation[(r, c)];
+                    }
+                    d.t_tip[r * 4 + 3] = pose.translation[r];
+                }
+                d.t_tip[15] = 1.0;
+                numeric::tool_jacobian(model, ws, q, &mut d.j_tip).map_err(f)?;
+                numeric::inverse_dynamics_derivatives(
+                    model,
+                    ws,
+                    q,
+                    qd,
+                    qdd,
+                    &mut d.dtau_dq,
+                    &mut d.dtau_dqd,
+                )
+                .map_err(f)?;
+                // Like M⁻¹: a factorization failure is reported by the checks on M.
+                let fd = numeric::forward_dynamics_derivatives(
+                    model,
+                    ws,
+                    q,
+                    qd,
+                    tau,
+                    &mut d.dqdd_dq,
+                    &mut d.dqdd_dqd,
+                    &mut d.dqdd_dtau,
+                );
+                if fd.is_err() {
+                    for v in [&mut d.dqdd_dq, &mut d.dqdd_dqd, &mut d.dqdd_dtau] {
+                        v.fill(f64::NAN);
+                    }
+                }
+            }
+        }
+        Ok(d)
+    }
+}
+
+fn compiled(
+    r: &dyn symdyn_generated::AnyRobot,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &[f64],
+    d: &mut Derived,
+) -> Result<(), symdyn_generated::DimensionError> {
+    r.tool_pose_into(q, &mut d.t_tip)?;
+    r.tool_jacobian_into(q, &mut d.j_tip)?;
+    r.inverse_dynamics_derivatives_into(q, qd, qdd, &mut d.dtau_dq, &mut d.dtau_dqd)?;
+    r.forward_dynamics_derivatives_into(
+        q,
+        qd,
+        tau,
+        &mut d.dqdd_dq,
+        &mut d.dqdd_dqd,
+        &mut d.dqdd_dtau,
+    )
+}
+
+/// The same expansion the generated code is emitted from, interpreted; the forward-dynamics
+/// derivatives solve with its LDLᵀ factors exactly as the generated wrapper does.
+fn interpreted(
+    e: &symdyn_codegen::dynamics::Expansion,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau: &[f64],
+    d: &mut Derived,
+) {
+    let n = e.n;
+    let inputs = [q, qd, tau, qdd].concat();
+    let (k, x) = (&e.kinematics, &e.derivatives);
+    d.t_tip = e.graph.eval(&k.tool_pose, &inputs);
+    d.j_tip = e.graph.eval(&k.tool_jacobian, &inputs);
+    d.dtau_dq = e.graph.eval(&x.dtau_dq, &inputs);
+    d.dtau_dqd = e.graph.eval(&x.dtau_dqd, &inputs);
+    let factor = e.graph.eval(&x.ldl_factor, &inputs);
+    d.dqdd_dq = e.graph.eval(&x.fd_dtau_dq, &inputs);
+    d.dqdd_dqd = e.graph.eval(&x.fd_dtau_dqd, &inputs);
+    d.dqdd_dtau = (0..n * n).map(|k| f64::from(k / n == k % n)).collect();
+    for b in [&mut d.dqdd_dq, &mut d.dqdd_dqd] {
+        symdyn_generated::ldl_solve_flat(n, &factor, b);
+        b.iter_mut().for_each(|v| *v = -*v);
+    }
+    symdyn_generated::ldl_solve_flat(n, &factor, &mut d.dqdd_dtau);
+}
+
+/// Inserts the fields of `only` that `e` and `d` hold into a state's object.
+pub fn insert(
+    obj: &mut Map<String, Value>,
+    only: &[&str],
+    e: &Evaluated,
+    tau: &[f64],
+    d: Option<&Derived>,
+    n: usize,
+) {
+    let matrix = |flat: &[f64], cols: usize| -> Value {
+        Value::Array(flat.chunks(cols).map(|r| json!(r)).collect())
+    };
+    for &f in only {
+        let v = match f {
+            "M" => matrix(&e.m, n),
+            "C" => matrix(&e.c, n),
+            "G" => json!(e.g),
+            "Minv" => matrix(&e.minv, n),
+            "tau" => json!(tau),
+            _ => match d.and_then(|d| d.fields().into_iter().find(|(k, _)| *k == f)) {
+                Some(("T_tip", v)) => matrix(v, 4),
+                Some((_, v)) => matrix(v, n),
+                None => continue,
+            },
+        };
+        obj.insert(f.into(), v);
+    }
+}
