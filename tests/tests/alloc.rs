@@ -6,7 +6,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use symdyn_generated::Robot;
+use symdyn_generated::{Derivatives, Kinematics, Robot};
 use symdyn_tests::*;
 
 struct Counting;
@@ -88,7 +88,7 @@ fn any_robot_calls_do_not_allocate() {
     }
 }
 
-fn typed<const N: usize, R: Robot<N>>(r: &R) {
+fn typed<const N: usize, R: Robot<N> + Kinematics<N> + Derivatives<N>>(r: &R) {
     let s = random_state(&mut Rng::new(10), r.limits());
     let (q, qd, tau): ([f64; N], [f64; N], [f64; N]) = (
         s.q.try_into().unwrap(),
@@ -104,6 +104,12 @@ fn typed<const N: usize, R: Robot<N>>(r: &R) {
         std::hint::black_box(r.forward_dynamics(&q, &qd, &tau));
         std::hint::black_box(r.dynamics(&q, &qd));
         std::hint::black_box(r.inverse_dynamics(&q, &qd, &tau));
+        std::hint::black_box(r.tool_pose(&q));
+        std::hint::black_box(r.link_poses(&q));
+        std::hint::black_box(r.tool_jacobian(&q));
+        std::hint::black_box(r.tool_jacobian_dot_qd(&q, &qd));
+        std::hint::black_box(r.inverse_dynamics_derivatives(&q, &qd, &tau));
+        std::hint::black_box(r.forward_dynamics_derivatives(&q, &qd, &tau));
     });
     assert_eq!(count, 0, "{}: typed calls allocated", r.name());
 }
@@ -134,6 +140,67 @@ fn baxter_free_functions_do_not_allocate() {
         std::hint::black_box(b::bias(&q, &qd));
         std::hint::black_box(b::forward_dynamics(&q, &qd, &tau));
         std::hint::black_box(b::dynamics(&q, &qd));
+    });
+    assert_eq!(count, 0);
+}
+
+#[test]
+fn kinematics_and_derivatives_into_do_not_allocate() {
+    for r in symdyn_generated::ROBOTS {
+        let n = r.dof();
+        let s = random_state(&mut Rng::new(11), r.limits());
+        let (mut pose, mut poses, mut jac, mut six, mut tau) = (
+            vec![0.0; 16],
+            vec![0.0; 16 * n],
+            vec![0.0; 6 * n],
+            vec![0.0; 6],
+            vec![0.0; n],
+        );
+        let mut d: Vec<Vec<f64>> = vec![vec![0.0; n * n]; 5];
+        let count = allocations(|| {
+            for _ in 0..10 {
+                r.tool_pose_into(&s.q, &mut pose).unwrap();
+                r.link_poses_into(&s.q, &mut poses).unwrap();
+                r.tool_jacobian_into(&s.q, &mut jac).unwrap();
+                r.tool_jacobian_dot_qd_into(&s.q, &s.qd, &mut six).unwrap();
+                r.inverse_dynamics_into(&s.q, &s.qd, &s.tau, &mut tau)
+                    .unwrap();
+                let [a, b, c, e, f] = &mut d[..] else {
+                    unreachable!()
+                };
+                r.inverse_dynamics_derivatives_into(&s.q, &s.qd, &s.tau, a, b)
+                    .unwrap();
+                r.forward_dynamics_derivatives_into(&s.q, &s.qd, &s.tau, c, e, f)
+                    .unwrap();
+                std::hint::black_box(r.tool_jacobian_into(&s.q[1..], &mut jac).unwrap_err());
+            }
+        });
+        assert_eq!(
+            count,
+            0,
+            "{}: kinematics/derivative calls allocated",
+            r.name()
+        );
+        assert!(pose[15] == 1.0 && jac.iter().all(|x| x.is_finite()));
+        assert!(
+            d.iter().all(|m| m.iter().any(|&x| x != 0.0)),
+            "outputs written"
+        );
+    }
+}
+
+#[test]
+fn baxter_kinematics_free_functions_do_not_allocate() {
+    use symdyn_generated::baxter_left as b;
+    let (q, qd, qdd) = ([0.3; 7], [-0.4; 7], [1.0; 7]);
+    let count = allocations(|| {
+        std::hint::black_box(b::tool_pose(std::hint::black_box(&q)));
+        std::hint::black_box(b::link_poses(&q));
+        std::hint::black_box(b::tool_jacobian(&q));
+        std::hint::black_box(b::tool_jacobian_dot_qd(&q, &qd));
+        std::hint::black_box(b::inverse_dynamics(&q, &qd, &qdd));
+        std::hint::black_box(b::inverse_dynamics_derivatives(&q, &qd, &qdd));
+        std::hint::black_box(b::forward_dynamics_derivatives(&q, &qd, &qdd));
     });
     assert_eq!(count, 0);
 }

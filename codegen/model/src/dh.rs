@@ -38,6 +38,57 @@ pub struct DhLink {
     pub limits: Limits,
 }
 
+/// The constant transform after the motion of a standard-DH joint, `Tz(d) Tx(a) Rx(α)`
+/// (`Tx(a) Rx(α)` for prismatic joints, whose d is before the motion).
+fn standard_post(kind: JointKind, a: f64, d: f64, alpha: f64) -> Frame {
+    let d = if kind == JointKind::Revolute { d } else { 0.0 };
+    Frame::translation(0.0, 0.0, d)
+        .then(&Frame::translation(a, 0.0, 0.0))
+        .then(&Frame::rot_x(alpha))
+        .snapped()
+}
+
+/// The tool frame of a DH table: DH frame n seen from the last body frame. In the standard
+/// convention the body frame of joint n is the frame right after its motion, so the tool is
+/// the last row's `Tz(d) Tx(a) Rx(α)`; in the modified convention DH frame n is the last body
+/// frame.
+pub fn dh_tool(convention: DhConvention, links: &[DhLink]) -> Frame {
+    match (convention, links.last()) {
+        (DhConvention::Standard, Some(l)) => standard_post(l.kind, l.a, l.d, l.alpha),
+        _ => Frame::identity(),
+    }
+}
+
+/// [`dh_tool`] from the text of a robot file that has already been parsed and validated
+/// (identity for URDF pointers and anything unexpected).
+///
+/// Until the robot-file reader sets the tool itself (`Model::with_tool(…, dh_tool(…))` after
+/// `dh_to_joints`), [`crate::load_robot_file`] and [`crate::parse_robot_str`] re-read the last
+/// row's `type`, `a`, `d` and `alpha` here.
+pub(crate) fn dh_tool_of_text(text: &str) -> Frame {
+    let Ok(table) = toml::from_str::<toml::Table>(text) else {
+        return Frame::identity();
+    };
+    let standard = table.get("convention").and_then(|c| c.as_str()) == Some("standard");
+    let last = table
+        .get("link")
+        .and_then(|l| l.as_array())
+        .and_then(|l| l.last());
+    let (true, Some(last)) = (standard, last) else {
+        return Frame::identity();
+    };
+    let num = |k: &str| {
+        last.get(k)
+            .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+            .unwrap_or(0.0)
+    };
+    let kind = match last.get("type").and_then(|t| t.as_str()) {
+        Some("prismatic") => JointKind::Prismatic,
+        _ => JointKind::Revolute,
+    };
+    standard_post(kind, num("a"), num("d"), num("alpha"))
+}
+
 /// Converts a DH table into canonical joints (joint frame axis = z).
 ///
 /// In the standard convention the constant part after the joint motion, `Tz(d) Tx(a) Rx(α)`

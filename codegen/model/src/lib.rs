@@ -29,11 +29,31 @@ pub mod numeric;
 mod robot_file;
 pub mod urdf;
 
+pub use dh::dh_tool;
 pub use dh::{DhConvention, DhLink};
 pub use error::ModelError;
 pub use frame::Frame;
 pub use inertia::Inertial;
-pub use robot_file::{load_robot_file, parse_robot_str};
+
+/// Reads and validates a robot file (a DH table or a URDF pointer); for a standard-DH table
+/// the tool frame is DH frame n ([`dh_tool`]).
+pub fn load_robot_file(path: &std::path::Path) -> Result<Model, ModelError> {
+    let model = robot_file::load_robot_file(path)?;
+    // The file was just read and validated, so reading it again can only fail by a race.
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    model.with_tool(&path.display().to_string(), dh::dh_tool_of_text(&text))
+}
+
+/// Parses and validates the text of a robot file; `base_dir` resolves a URDF pointer. For a
+/// standard-DH table the tool frame is DH frame n ([`dh_tool`]).
+pub fn parse_robot_str(
+    context: &str,
+    base_dir: &std::path::Path,
+    text: &str,
+) -> Result<Model, ModelError> {
+    let model = robot_file::parse_robot_str(context, base_dir, text)?;
+    model.with_tool(context, dh::dh_tool_of_text(text))
+}
 
 use nalgebra::Vector3;
 

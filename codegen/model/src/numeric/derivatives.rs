@@ -1,16 +1,18 @@
 //! Derivatives of inverse and forward dynamics by central differences of [`super::rnea`] and
 //! [`super::forward_dynamics`]: a check on analytic derivatives that shares nothing with them.
 //!
-//! Each variable xⱼ is stepped by `hⱼ = STEP · max(1, |xⱼ|)` both ways:
-//! `∂f/∂xⱼ ≈ (f(x + hⱼ eⱼ) − f(x − hⱼ eⱼ)) / 2hⱼ`. The truncation error is `hⱼ² |f'''| / 6` and
-//! the rounding error about `ε |f| / hⱼ`; [`STEP`] ≈ ε^⅓ balances them, so results carry about
-//! ten significant digits: compare with a relative tolerance of 1e-6 of the matrix's size.
+//! Each variable xⱼ is stepped by `h = STEP · max(1, |xⱼ|)` and by h/2, both ways, and the two
+//! central differences `Dₕ = (f(x + h eⱼ) − f(x − h eⱼ)) / 2h` are combined by Richardson
+//! extrapolation, `(4 D_{h/2} − Dₕ) / 3`, which cancels the h² term: the truncation error is
+//! O(h⁴) and the rounding error about `ε |f| / h`. With [`STEP`] = 1e-3 both stay near 1e-11 of
+//! the result's size for the compiled-in arms, even where M is ill-conditioned (wrists):
+//! compare with a relative tolerance of 1e-7 of the matrix's size.
 
 use super::{NumericError, Workspace, check_len, dof, forward_dynamics, rnea};
 use crate::Model;
 
-/// The relative central-difference step (≈ cube root of the machine epsilon).
-pub const STEP: f64 = 6e-6;
+/// The relative step of the extrapolated central differences.
+pub const STEP: f64 = 1e-3;
 
 /// Which argument of a function of `(q, q̇, x)` is differentiated.
 #[derive(Clone, Copy)]
@@ -39,16 +41,24 @@ fn central(
     let mut result = Ok(());
     for j in 0..n {
         let h = STEP * args[k][j].abs().max(1.0);
-        for (sign, buf) in [(1.0, &mut plus), (-1.0, &mut minus)] {
-            x[j] = args[k][j] + sign * h;
-            let mut a = args;
-            a[k] = &x;
-            result = result.and(f(model, ws, a[0], a[1], a[2], buf));
+        // Richardson: out = (4 D(h/2) − D(h)) / 3, accumulated as −D(h)/3 then + 4 D(h/2)/3.
+        for (step, weight) in [(h, -1.0 / 3.0), (0.5 * h, 4.0 / 3.0)] {
+            for (sign, buf) in [(1.0, &mut plus), (-1.0, &mut minus)] {
+                x[j] = args[k][j] + sign * step;
+                let mut a = args;
+                a[k] = &x;
+                result = result.and(f(model, ws, a[0], a[1], a[2], buf));
+            }
+            for i in 0..n {
+                let d = (plus[i] - minus[i]) / (2.0 * step);
+                out[i * n + j] = if weight < 0.0 {
+                    weight * d
+                } else {
+                    out[i * n + j] + weight * d
+                };
+            }
         }
         x[j] = args[k][j];
-        for i in 0..n {
-            out[i * n + j] = (plus[i] - minus[i]) / (2.0 * h);
-        }
     }
     ws.dx = x;
     ws.fplus = plus;
