@@ -8,6 +8,13 @@
 //   bias                 30 mul, 13 add, 0 div, 0 neg, 4 trig
 //   forward_dynamics     38 mul, 20 add, 2 div, 0 neg, 4 trig
 //   dynamics             20 mul, 10 add, 2 div, 1 neg, 4 trig
+//   tool_pose            8 mul, 4 add, 0 div, 1 neg, 4 trig
+//   link_poses           6 mul, 2 add, 0 div, 2 neg, 4 trig
+//   tool_jacobian        8 mul, 6 add, 0 div, 1 neg, 4 trig
+//   tool_jacobian_dot_qd 20 mul, 12 add, 0 div, 0 neg, 4 trig
+//   inverse_dynamics     33 mul, 18 add, 0 div, 0 neg, 4 trig
+//   inverse_dynamics_derivatives 55 mul, 31 add, 0 div, 0 neg, 4 trig
+//   forward_dynamics_derivatives 75 mul, 48 add, 2 div, 0 neg, 4 trig
 
 /// Degrees of freedom.
 pub const DOF: usize = 2;
@@ -271,6 +278,487 @@ pub fn dynamics(q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_runtime::Dynamics<2> {
         minv: [[x32, x33], [x33, x29]],
     }
 }
+/// Pose of the tool frame in the base frame, homogeneous 4×4, row-major.
+///
+/// Operations: 8 mul, 4 add, 0 div, 1 neg, 4 trig.
+#[inline]
+pub fn tool_pose(q: &[f64; 2]) -> [[f64; 4]; 4] {
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let x1 = c0 * c1;
+    let x2 = s0 * s1;
+    let x3 = x1 - x2;
+    let x4 = c0 * s1;
+    let x5 = s0 * c1;
+    let x6 = x4 + x5;
+    let x7 = -x6;
+    let x8 = 0.8 * c0;
+    let x9 = 0.6 * x3;
+    let x10 = x8 + x9;
+    let x11 = 0.8 * s0;
+    let x12 = 0.6 * x6;
+    let x13 = x11 + x12;
+    [[x3, x7, 0.0, x10], [x6, x3, 0.0, x13], [0.0, 0.0, 1.0, 0.0], [0.0, 0.0, 0.0, 1.0]]
+}
+/// Poses of the body frames in the base frame: n row-major 4×4 blocks (see `link_poses`).
+///
+/// Operations: 6 mul, 2 add, 0 div, 2 neg, 4 trig.
+#[inline]
+pub fn link_poses_flat(q: &[f64; 2]) -> [f64; 32] {
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let x1 = -s0;
+    let x2 = c0 * c1;
+    let x3 = s0 * s1;
+    let x4 = x2 - x3;
+    let x5 = c0 * s1;
+    let x6 = s0 * c1;
+    let x7 = x5 + x6;
+    let x8 = -x7;
+    let x9 = 0.8 * c0;
+    let x10 = 0.8 * s0;
+    [
+        c0,
+        x1,
+        0.0,
+        0.0,
+        s0,
+        c0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        x4,
+        x8,
+        0.0,
+        x9,
+        x7,
+        x4,
+        0.0,
+        x10,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    ]
+}
+/// Geometric Jacobian of the tool origin, row-major 6×n (see `tool_jacobian`).
+///
+/// Operations: 8 mul, 6 add, 0 div, 1 neg, 4 trig.
+#[inline]
+pub fn tool_jacobian_flat(q: &[f64; 2]) -> [f64; 12] {
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let x1 = 0.8 * s0;
+    let x2 = c0 * s1;
+    let x3 = s0 * c1;
+    let x4 = x2 + x3;
+    let x5 = 0.6 * x4;
+    let x6 = x1 + x5;
+    let x7 = -x6;
+    let x8 = x1 - x6;
+    let x9 = 0.8 * c0;
+    let x10 = c0 * c1;
+    let x11 = s0 * s1;
+    let x12 = x10 - x11;
+    let x13 = 0.6 * x12;
+    let x14 = x9 + x13;
+    let x15 = x14 - x9;
+    [x7, x8, x14, x15, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0]
+}
+/// Drift term J̇(q, q̇) q̇ of the tool Jacobian (vx, vy, vz, ωx, ωy, ωz; base axes): the tool's
+/// classical acceleration at q̈ = 0, from the time derivative of J q̇ (J̇ is never formed).
+///
+/// Operations: 20 mul, 12 add, 0 div, 0 neg, 4 trig.
+#[inline]
+pub fn tool_jacobian_dot_qd(q: &[f64; 2], qd: &[f64; 2]) -> [f64; 6] {
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let x1 = qd[0] * c0;
+    let x2 = 0.8 * x1;
+    let x3 = qd[1] * c1;
+    let x4 = c0 * x3;
+    let x5 = qd[0] * s0;
+    let x6 = s1 * x5;
+    let x7 = x4 - x6;
+    let x8 = c1 * x1;
+    let x9 = qd[1] * s1;
+    let x10 = s0 * x9;
+    let x11 = x8 - x10;
+    let x12 = x7 + x11;
+    let x13 = 0.6 * x12;
+    let x14 = x2 + x13;
+    let x15 = x2 - x14;
+    let x16 = qd[1] * x15;
+    let x17 = qd[0] * x14;
+    let x18 = x16 - x17;
+    let x19 = -0.8 * x5;
+    let x20 = s1 * x1;
+    let x21 = s0 * x3;
+    let x22 = x20 + x21;
+    let x23 = c1 * x5;
+    let x24 = c0 * x9;
+    let x25 = x23 + x24;
+    let x26 = x22 + x25;
+    let x27 = -0.6 * x26;
+    let x28 = x19 + x27;
+    let x29 = qd[0] * x28;
+    let x30 = x28 - x19;
+    let x31 = qd[1] * x30;
+    let x32 = x29 + x31;
+    [x18, x32, 0.0, 0.0, 0.0, 0.0]
+}
+/// Inverse dynamics τ = M(q) q̈ + C(q, q̇) q̇ + G(q), by symbolic recursive Newton–Euler.
+///
+/// Operations: 33 mul, 18 add, 0 div, 0 neg, 4 trig.
+#[inline]
+pub fn inverse_dynamics(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 2] {
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let x1 = 8.583750000000002 * c0;
+    let x2 = 0.4262500000000001 * qdd[0];
+    let x3 = x1 + x2;
+    let x4 = qd[0] * s1;
+    let x5 = qd[0] * c1;
+    let x6 = 1.2000000000000002 * x5;
+    let x7 = qd[0] + qd[1];
+    let x8 = -0.375 * x7;
+    let x9 = x6 - x8;
+    let x10 = x4 * x9;
+    let x11 = 0.8 * x10;
+    let x12 = x4 * x5;
+    let x13 = 0.9600000000000002 * x12;
+    let x14 = x11 - x13;
+    let x15 = qdd[0] + qdd[1];
+    let x16 = 0.14375 * x15;
+    let x17 = qd[1] * x4;
+    let x18 = -0.8 * x17;
+    let x19 = s0 * s1;
+    let x20 = -9.81 * x19;
+    let x21 = 9.81 * c0;
+    let x22 = -0.8 * qdd[0];
+    let x23 = x21 - x22;
+    let x24 = c1 * x23;
+    let x25 = x20 + x24;
+    let x26 = x18 + x25;
+    let x27 = 0.375 * x26;
+    let x28 = x16 + x27;
+    let x29 = x14 + x28;
+    let x30 = qd[1] * x5;
+    let x31 = 0.8 * x30;
+    let x32 = s0 * c1;
+    let x33 = 9.81 * x32;
+    let x34 = s1 * x23;
+    let x35 = x33 + x34;
+    let x36 = x31 + x35;
+    let x37 = 1.5 * x36;
+    let x38 = x7 * x9;
+    let x39 = x37 - x38;
+    let x40 = s1 * x39;
+    let x41 = x4 * x7;
+    let x42 = 1.2000000000000002 * x41;
+    let x43 = 1.5 * x26;
+    let x44 = -0.375 * x15;
+    let x45 = x43 - x44;
+    let x46 = x42 + x45;
+    let x47 = c1 * x46;
+    let x48 = x40 + x47;
+    let x49 = 0.8 * x48;
+    let x50 = x29 + x49;
+    let x51 = x3 + x50;
+    [x51, x29]
+}
+/// ∂τ/∂q then ∂τ/∂q̇, each row-major n×n (see `inverse_dynamics_derivatives`).
+///
+/// Operations: 55 mul, 31 add, 0 div, 0 neg, 4 trig.
+#[inline]
+pub fn inverse_dynamics_derivatives_flat(
+    q: &[f64; 2],
+    qd: &[f64; 2],
+    qdd: &[f64; 2],
+) -> [f64; 8] {
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let x1 = -8.583750000000002 * s0;
+    let x2 = c0 * s1;
+    let x3 = -9.81 * x2;
+    let x4 = s0 * c1;
+    let x5 = -9.81 * x4;
+    let x6 = x3 + x5;
+    let x7 = 0.375 * x6;
+    let x8 = s0 * s1;
+    let x9 = -9.81 * x8;
+    let x10 = c0 * c1;
+    let x11 = 9.81 * x10;
+    let x12 = x9 + x11;
+    let x13 = s1 * x12;
+    let x14 = 1.5 * x13;
+    let x15 = c1 * x6;
+    let x16 = 1.5 * x15;
+    let x17 = x14 + x16;
+    let x18 = 0.8 * x17;
+    let x19 = x7 + x18;
+    let x20 = x1 + x19;
+    let x21 = qd[0] * c1;
+    let x22 = 1.2000000000000002 * x21;
+    let x23 = qd[0] + qd[1];
+    let x24 = -0.375 * x23;
+    let x25 = x22 - x24;
+    let x26 = x21 * x25;
+    let x27 = qd[0] * s1;
+    let x28 = x27 * x27;
+    let x29 = -1.2000000000000002 * x28;
+    let x30 = x26 + x29;
+    let x31 = 0.8 * x30;
+    let x32 = x21 * x21;
+    let x33 = x32 - x28;
+    let x34 = 0.9600000000000002 * x33;
+    let x35 = x31 - x34;
+    let x36 = qd[1] * x21;
+    let x37 = -0.8 * x36;
+    let x38 = 9.81 * c0;
+    let x39 = -0.8 * qdd[0];
+    let x40 = x38 - x39;
+    let x41 = s1 * x40;
+    let x42 = x5 - x41;
+    let x43 = x37 + x42;
+    let x44 = 0.375 * x43;
+    let x45 = x35 + x44;
+    let x46 = 0.8 * x36;
+    let x47 = 9.81 * x4;
+    let x48 = x47 + x41;
+    let x49 = x46 + x48;
+    let x50 = 1.5 * x49;
+    let x51 = x23 * x25;
+    let x52 = x50 - x51;
+    let x53 = c1 * x52;
+    let x54 = qd[1] * x27;
+    let x55 = -0.8 * x54;
+    let x56 = c1 * x40;
+    let x57 = x9 + x56;
+    let x58 = x55 + x57;
+    let x59 = 1.5 * x58;
+    let x60 = x27 * x23;
+    let x61 = -1.2000000000000002 * x60;
+    let x62 = x59 - x61;
+    let x63 = s1 * x62;
+    let x64 = x53 + x63;
+    let x65 = x21 * x23;
+    let x66 = 1.2000000000000002 * x65;
+    let x67 = 1.5 * x43;
+    let x68 = x66 + x67;
+    let x69 = c1 * x68;
+    let x70 = 1.2000000000000002 * x60;
+    let x71 = qdd[0] + qdd[1];
+    let x72 = -0.375 * x71;
+    let x73 = x59 - x72;
+    let x74 = x70 + x73;
+    let x75 = s1 * x74;
+    let x76 = x69 - x75;
+    let x77 = x64 + x76;
+    let x78 = 0.8 * x77;
+    let x79 = x45 + x78;
+    let x80 = qd[1] * s1;
+    let x81 = -0.6000000000000001 * x80;
+    let x82 = -0.30000000000000004 * x80;
+    let x83 = -0.6000000000000001 * x27;
+    let x84 = x82 + x83;
+    let x85 = x82 + x84;
+    let x86 = x82 - x84;
+    [x20, x79, x7, x45, x81, x85, x86, 0.0]
+}
+/// The packed LDLᵀ factors of M (n²), q̈ = FD(q, q̇, τ) (n), and ∂τ/∂q, ∂τ/∂q̇ at that q̈
+/// (n² each): what `forward_dynamics_derivatives` solves with.
+///
+/// Operations: 75 mul, 48 add, 2 div, 0 neg, 4 trig.
+#[inline]
+pub fn forward_dynamics_derivatives_flat(
+    q: &[f64; 2],
+    qd: &[f64; 2],
+    tau: &[f64; 2],
+) -> [f64; 14] {
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let x1 = 0.6000000000000001 * c1;
+    let x2 = x1 + 1.5300000000000002;
+    let x3 = 1.0 / x2;
+    let x4 = 0.30000000000000004 * c1;
+    let x5 = 0.14375 + x4;
+    let x6 = x5 * x3;
+    let x7 = x5 * x6;
+    let x8 = 0.14375 - x7;
+    let x9 = 1.0 / x8;
+    let x10 = 8.583750000000002 * c0;
+    let x11 = s0 * s1;
+    let x12 = -9.81 * x11;
+    let x13 = c0 * c1;
+    let x14 = 9.81 * x13;
+    let x15 = x12 + x14;
+    let x16 = qd[0] * s1;
+    let x17 = qd[1] * x16;
+    let x18 = -0.8 * x17;
+    let x19 = x15 + x18;
+    let x20 = 0.375 * x19;
+    let x21 = qd[0] * c1;
+    let x22 = 1.2000000000000002 * x21;
+    let x23 = qd[0] + qd[1];
+    let x24 = -0.375 * x23;
+    let x25 = x22 - x24;
+    let x26 = x16 * x25;
+    let x27 = 0.8 * x26;
+    let x28 = x16 * x21;
+    let x29 = 0.9600000000000002 * x28;
+    let x30 = x27 - x29;
+    let x31 = x20 + x30;
+    let x32 = s0 * c1;
+    let x33 = 9.81 * x32;
+    let x34 = c0 * s1;
+    let x35 = 9.81 * x34;
+    let x36 = x33 + x35;
+    let x37 = qd[1] * x21;
+    let x38 = 0.8 * x37;
+    let x39 = x36 + x38;
+    let x40 = 1.5 * x39;
+    let x41 = x23 * x25;
+    let x42 = x40 - x41;
+    let x43 = s1 * x42;
+    let x44 = 1.5 * x19;
+    let x45 = x16 * x23;
+    let x46 = 1.2000000000000002 * x45;
+    let x47 = x44 + x46;
+    let x48 = c1 * x47;
+    let x49 = x43 + x48;
+    let x50 = 0.8 * x49;
+    let x51 = x31 + x50;
+    let x52 = x10 + x51;
+    let x53 = tau[0] - x52;
+    let x54 = x3 * x53;
+    let x55 = tau[1] - x31;
+    let x56 = x6 * x53;
+    let x57 = x55 - x56;
+    let x58 = x9 * x57;
+    let x59 = x6 * x58;
+    let x60 = x54 - x59;
+    let x61 = -8.583750000000002 * s0;
+    let x62 = -9.81 * x34;
+    let x63 = -9.81 * x32;
+    let x64 = x62 + x63;
+    let x65 = 0.375 * x64;
+    let x66 = s1 * x15;
+    let x67 = 1.5 * x66;
+    let x68 = c1 * x64;
+    let x69 = 1.5 * x68;
+    let x70 = x67 + x69;
+    let x71 = 0.8 * x70;
+    let x72 = x65 + x71;
+    let x73 = x61 + x72;
+    let x74 = x21 * x25;
+    let x75 = x16 * x16;
+    let x76 = -1.2000000000000002 * x75;
+    let x77 = x74 + x76;
+    let x78 = 0.8 * x77;
+    let x79 = x21 * x21;
+    let x80 = x79 - x75;
+    let x81 = 0.9600000000000002 * x80;
+    let x82 = x78 - x81;
+    let x83 = -0.8 * x37;
+    let x84 = 9.81 * c0;
+    let x85 = -0.8 * x60;
+    let x86 = x84 - x85;
+    let x87 = s1 * x86;
+    let x88 = x63 - x87;
+    let x89 = x83 + x88;
+    let x90 = 0.375 * x89;
+    let x91 = x82 + x90;
+    let x92 = x33 + x87;
+    let x93 = x38 + x92;
+    let x94 = 1.5 * x93;
+    let x95 = x94 - x41;
+    let x96 = c1 * x95;
+    let x97 = c1 * x86;
+    let x98 = x12 + x97;
+    let x99 = x18 + x98;
+    let x100 = 1.5 * x99;
+    let x101 = -1.2000000000000002 * x45;
+    let x102 = x100 - x101;
+    let x103 = s1 * x102;
+    let x104 = x96 + x103;
+    let x105 = x21 * x23;
+    let x106 = 1.2000000000000002 * x105;
+    let x107 = 1.5 * x89;
+    let x108 = x106 + x107;
+    let x109 = c1 * x108;
+    let x110 = x58 + x60;
+    let x111 = -0.375 * x110;
+    let x112 = x100 - x111;
+    let x113 = x46 + x112;
+    let x114 = s1 * x113;
+    let x115 = x109 - x114;
+    let x116 = x104 + x115;
+    let x117 = 0.8 * x116;
+    let x118 = x91 + x117;
+    let x119 = qd[1] * s1;
+    let x120 = -0.6000000000000001 * x119;
+    let x121 = -0.30000000000000004 * x119;
+    let x122 = -0.6000000000000001 * x16;
+    let x123 = x121 + x122;
+    let x124 = x121 + x123;
+    let x125 = x121 - x123;
+    [x3, 0.0, x6, x9, x60, x58, x73, x118, x65, x91, x120, x124, x125, 0.0]
+}
+/// Pose of every body frame in the base frame (homogeneous 4×4, row-major), base to tip.
+#[inline]
+pub fn link_poses(q: &[f64; 2]) -> [::symdyn_runtime::Pose; 2] {
+    ::symdyn_runtime::__reshape_poses::<2>(&link_poses_flat(q))
+}
+/// Geometric Jacobian of the tool origin: rows vx, vy, vz, ωx, ωy, ωz in base-frame axes
+/// (Pinocchio's LOCAL_WORLD_ALIGNED), so `(v, ω) = J q̇`.
+#[inline]
+pub fn tool_jacobian(q: &[f64; 2]) -> [[f64; 2]; 6] {
+    ::symdyn_runtime::__reshape::<6, 2>(&tool_jacobian_flat(q))
+}
+/// ∂τ/∂q and ∂τ/∂q̇ at (q, q̇, q̈), by symbolic differentiation of inverse dynamics;
+/// `[i][j]` is ∂τᵢ/∂xⱼ (∂τ/∂q̈ is the mass matrix).
+#[inline]
+pub fn inverse_dynamics_derivatives(
+    q: &[f64; 2],
+    qd: &[f64; 2],
+    qdd: &[f64; 2],
+) -> ::symdyn_runtime::InverseDynamicsDerivatives<2> {
+    let f = inverse_dynamics_derivatives_flat(q, qd, qdd);
+    ::symdyn_runtime::InverseDynamicsDerivatives {
+        dtau_dq: ::symdyn_runtime::__reshape::<2, 2>(&f[..4]),
+        dtau_dqd: ::symdyn_runtime::__reshape::<2, 2>(&f[4..]),
+    }
+}
+/// q̈ = FD(q, q̇, τ) with ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ = M⁻¹, from ∂q̈/∂x = −M⁻¹ ∂τ/∂x at that
+/// q̈, solved column by column with the LDLᵀ factors of M (no inverse is formed).
+#[inline]
+pub fn forward_dynamics_derivatives(
+    q: &[f64; 2],
+    qd: &[f64; 2],
+    tau: &[f64; 2],
+) -> ::symdyn_runtime::ForwardDynamicsDerivatives<2> {
+    let f = forward_dynamics_derivatives_flat(q, qd, tau);
+    let factor = ::symdyn_runtime::__reshape::<2, 2>(&f[..4]);
+    let qdd: [f64; 2] = core::array::from_fn(|i| f[4 + i]);
+    ::symdyn_runtime::forward_dynamics_derivatives_from_ldl(
+        &factor,
+        qdd,
+        ::symdyn_runtime::__reshape::<2, 2>(&f[6..10]),
+        ::symdyn_runtime::__reshape::<2, 2>(&f[10..]),
+    )
+}
 /// The `planar_two_link` robot (2 joints), generated from `robots/planar_two_link.toml`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct PlanarTwoLink;
@@ -304,6 +792,41 @@ impl ::symdyn_runtime::Robot<2> for PlanarTwoLink {
     }
     fn dynamics(&self, q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_runtime::Dynamics<2> {
         dynamics(q, qd)
+    }
+    fn inverse_dynamics(&self, q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 2] {
+        inverse_dynamics(q, qd, qdd)
+    }
+}
+impl ::symdyn_runtime::Kinematics<2> for PlanarTwoLink {
+    fn tool_pose(&self, q: &[f64; 2]) -> ::symdyn_runtime::Pose {
+        tool_pose(q)
+    }
+    fn link_poses(&self, q: &[f64; 2]) -> [::symdyn_runtime::Pose; 2] {
+        link_poses(q)
+    }
+    fn tool_jacobian(&self, q: &[f64; 2]) -> [[f64; 2]; 6] {
+        tool_jacobian(q)
+    }
+    fn tool_jacobian_dot_qd(&self, q: &[f64; 2], qd: &[f64; 2]) -> [f64; 6] {
+        tool_jacobian_dot_qd(q, qd)
+    }
+}
+impl ::symdyn_runtime::Derivatives<2> for PlanarTwoLink {
+    fn inverse_dynamics_derivatives(
+        &self,
+        q: &[f64; 2],
+        qd: &[f64; 2],
+        qdd: &[f64; 2],
+    ) -> ::symdyn_runtime::InverseDynamicsDerivatives<2> {
+        inverse_dynamics_derivatives(q, qd, qdd)
+    }
+    fn forward_dynamics_derivatives(
+        &self,
+        q: &[f64; 2],
+        qd: &[f64; 2],
+        tau: &[f64; 2],
+    ) -> ::symdyn_runtime::ForwardDynamicsDerivatives<2> {
+        forward_dynamics_derivatives(q, qd, tau)
     }
 }
 ::symdyn_runtime::impl_any_robot!(PlanarTwoLink, 2, "robots/planar_two_link.toml");
