@@ -70,6 +70,19 @@ pub fn kinematics_specs(e: &Expansion) -> Vec<FnSpec> {
             k.tool_jacobian.clone(),
         ),
         spec(
+            "tool_pose_jacobian_flat",
+            &[
+                "Tool pose (16, row-major) then tool Jacobian (6n, row-major), sharing their work (see `tool_pose_jacobian`).",
+            ],
+            &[&q],
+            Output::Vector(16 + 6 * n),
+            k.tool_pose
+                .iter()
+                .chain(&k.tool_jacobian)
+                .copied()
+                .collect(),
+        ),
+        spec(
             "tool_jacobian_dot_qd",
             &[
                 "Drift term J̇(q, q̇) q̇ of the tool Jacobian (vx, vy, vz, ωx, ωy, ωz; base axes): the tool's",
@@ -141,6 +154,12 @@ pub fn wrappers(n: usize, rt: &TokenStream) -> TokenStream {
         pub fn tool_jacobian(q: &[f64; #nl]) -> [[f64; #nl]; 6] {
             #rt::__reshape::<6, #nl>(&tool_jacobian_flat(q))
         }
+        /// The tool pose and the tool Jacobian together (one pass over the chain).
+        #[inline]
+        pub fn tool_pose_jacobian(q: &[f64; #nl]) -> (#rt::Pose, [[f64; #nl]; 6]) {
+            let f = tool_pose_jacobian_flat(q);
+            (#rt::__reshape::<4, 4>(&f[..16]), #rt::__reshape::<6, #nl>(&f[16..]))
+        }
         /// ∂τ/∂q and ∂τ/∂q̇ at (q, q̇, q̈), by symbolic differentiation of inverse dynamics;
         /// `[i][j]` is ∂τᵢ/∂xⱼ (∂τ/∂q̈ is the mass matrix).
         #[inline]
@@ -184,6 +203,9 @@ pub fn impls(ty: &Ident, n: usize, rt: &TokenStream) -> TokenStream {
             fn tool_pose(&self, q: &[f64; #nl]) -> #rt::Pose { tool_pose(q) }
             fn link_poses(&self, q: &[f64; #nl]) -> [#rt::Pose; #nl] { link_poses(q) }
             fn tool_jacobian(&self, q: &[f64; #nl]) -> [[f64; #nl]; 6] { tool_jacobian(q) }
+            fn tool_pose_jacobian(&self, q: &[f64; #nl]) -> (#rt::Pose, [[f64; #nl]; 6]) {
+                tool_pose_jacobian(q)
+            }
             fn tool_jacobian_dot_qd(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [f64; 6] {
                 tool_jacobian_dot_qd(q, qd)
             }

@@ -18,7 +18,8 @@ pub(crate) fn run_one<const N: usize, R: Robot<N> + Kinematics<N> + Derivatives<
         Function::ToolPose => black_box(r.tool_pose(q))[0][3],
         Function::ToolJacobian => black_box(r.tool_jacobian(q))[5][0],
         Function::ToolPoseJacobian => {
-            black_box(r.tool_pose(q))[0][3] + black_box(r.tool_jacobian(q))[5][0]
+            let (pose, jacobian) = black_box(r.tool_pose_jacobian(q));
+            pose[0][3] + jacobian[5][0]
         }
         Function::LinkPoses => black_box(r.link_poses(q))[N - 1][0][3],
         Function::ToolJacobianDotQd => black_box(r.tool_jacobian_dot_qd(q, qd))[0],

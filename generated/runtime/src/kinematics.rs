@@ -23,6 +23,11 @@ pub trait Kinematics<const N: usize>: Robot<N> {
     /// all in base-frame axes, the linear rows being the velocity of the tool origin (Pinocchio's
     /// LOCAL_WORLD_ALIGNED), so that `(v, ω) = J q̇`.
     fn tool_jacobian(&self, q: &[f64; N]) -> [[f64; N]; 6];
+    /// [`Kinematics::tool_pose`] and [`Kinematics::tool_jacobian`] together; generated robots
+    /// compute both in one pass (shared sines, cosines and rotations).
+    fn tool_pose_jacobian(&self, q: &[f64; N]) -> (Pose, [[f64; N]; 6]) {
+        (self.tool_pose(q), self.tool_jacobian(q))
+    }
     /// The drift term `J̇(q, q̇) q̇` (the tool's classical acceleration at q̈ = 0), same rows.
     fn tool_jacobian_dot_qd(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; 6];
 }

@@ -107,7 +107,7 @@ pub enum Function {
     ToolPose,
     /// [`crate::Kinematics::tool_jacobian`].
     ToolJacobian,
-    /// [`crate::Kinematics::tool_pose`] and [`crate::Kinematics::tool_jacobian`] at one state.
+    /// [`crate::Kinematics::tool_pose_jacobian`] (pose and Jacobian in one pass).
     ToolPoseJacobian,
     /// [`crate::Kinematics::link_poses`].
     LinkPoses,
