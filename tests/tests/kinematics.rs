@@ -205,3 +205,28 @@ fn baxter_urdf_tool_matches_dh_tool() {
         }
     }
 }
+
+#[test]
+fn tool_frame_is_validated() {
+    let model = load_model(symdyn_generated::robot("baxter_left").unwrap());
+    let mut bad = Frame::identity();
+    bad.translation[1] = f64::NAN;
+    let err = model
+        .clone()
+        .with_tool("t.toml", bad)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("tool") && err.contains("finite"), "{err}");
+    let mut skew = Frame::identity();
+    skew.rotation[(0, 1)] = 0.5;
+    let err = model
+        .clone()
+        .with_tool("t.toml", skew)
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("orthonormal"), "{err}");
+    let moved = model
+        .with_tool("t.toml", Frame::translation(0.0, 0.0, 0.1))
+        .unwrap();
+    assert_eq!(moved.tool().translation[2], 0.1);
+}

@@ -1,0 +1,132 @@
+//! `symdyn eval`'s kinematics and derivative fields on its three paths (compiled-in code, the
+//! interpreted expansion of a robot file that is not compiled in, `--numeric`), and `--only`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+const DERIVED: [&str; 7] = [
+    "T_tip",
+    "J_tip",
+    "dtau_dq",
+    "dtau_dqd",
+    "dqdd_dq",
+    "dqdd_dqd",
+    "dqdd_dtau",
+];
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn symdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_symdyn"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run symdyn")
+}
+
+fn flat(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(a) => a.iter().flat_map(flat).collect(),
+        x => vec![x.as_f64().expect("number")],
+    }
+}
+
+fn eval(robot: &str, extra: &[&str]) -> Vec<Value> {
+    let f = root().join("tests/support/fixtures/baxter_left_examples.json");
+    let mut args = vec!["eval", robot, "--states", f.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let o = symdyn(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    v["states"].as_array().unwrap().clone()
+}
+
+fn close(what: &str, a: &Value, b: &Value, tol: f64) {
+    let (a, b) = (flat(a), flat(b));
+    assert_eq!(a.len(), b.len(), "{what}: shapes");
+    let size = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    let err = a
+        .iter()
+        .zip(&b)
+        .fold(0.0f64, |m, (x, y)| m.max((x - y).abs()));
+    assert!(
+        err <= tol * size,
+        "{what}: error {err:e} > {tol:e} · {size}"
+    );
+}
+
+#[test]
+fn three_paths_agree_on_kinematics_and_derivatives() {
+    let only = format!("--only={}", DERIVED.join(","));
+    let compiled = eval("baxter_left", &[&only]);
+    let numeric = eval("baxter_left", &[&only, "--numeric"]);
+    // A copy of the robot file elsewhere is not compiled in: interpreted.
+    let dir = std::env::temp_dir().join(format!("symdyn-derived-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let copy = dir.join("baxter_left.toml");
+    std::fs::copy(root().join("generated/robots/baxter_left.toml"), &copy).unwrap();
+    let interpreted = eval(copy.to_str().unwrap(), &[&only]);
+    assert_eq!(compiled.len(), 20);
+    for (k, ((c, n), i)) in compiled.iter().zip(&numeric).zip(&interpreted).enumerate() {
+        for f in DERIVED {
+            close(&format!("state {k} {f} interpreted"), &i[f], &c[f], 1e-12);
+            let tol = if f.starts_with('d') { 1e-6 } else { 1e-12 };
+            close(&format!("state {k} {f} numeric"), &n[f], &c[f], tol);
+        }
+        assert_eq!(c["J_tip"].as_array().unwrap().len(), 6);
+        assert_eq!(c["T_tip"].as_array().unwrap().len(), 4);
+    }
+}
+
+#[test]
+fn only_limits_fields_and_rejects_unknown_ones() {
+    // A states file with only q, q̇, q̈ (the fixture's states carry M, C, … of their own).
+    let dir = std::env::temp_dir().join(format!("symdyn-only-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let states = dir.join("states.json");
+    let q = "[0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]";
+    let doc = format!(r#"{{"states": [{{"q": {q}, "qd": {q}, "qdd": {q}}}]}}"#);
+    std::fs::write(&states, doc).unwrap();
+    let o = symdyn(&[
+        "eval",
+        "baxter_left",
+        "--states",
+        states.to_str().unwrap(),
+        "--only",
+        "tau,T_tip",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: Value = serde_json::from_slice(&o.stdout).expect("JSON");
+    let s = v["states"].as_array().unwrap();
+    let keys: Vec<&str> = s[0]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
+    for k in ["tau", "T_tip"] {
+        assert!(keys.contains(&k), "{keys:?}");
+    }
+    for k in ["M", "C", "J_tip", "dtau_dq"] {
+        assert!(!keys.contains(&k), "{keys:?}");
+    }
+    let o = symdyn(&[
+        "eval",
+        "baxter_left",
+        "--states",
+        states.to_str().unwrap(),
+        "--only",
+        "M,Jtip",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("`Jtip`") && err.contains("J_tip") && err.contains("dqdd_dtau"),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty());
+}
