@@ -211,13 +211,13 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
         );
         let _ = writeln!(
             o,
-            "{:<22} {:>12} {:>12} {:>9}",
+            "{:<30} {:>12} {:>12} {:>9}",
             "function", "generated", "numeric", "speed-up"
         );
         for r in &rows {
             let _ = writeln!(
                 o,
-                "{:<22} {:>12.1} {:>12.1} {:>8.1}x",
+                "{:<30} {:>12.1} {:>12.1} {:>8.1}x",
                 r.name,
                 r.generated_ns,
                 r.numeric_ns,

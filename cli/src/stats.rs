@@ -132,14 +132,14 @@ pub fn stats(robot: &str) -> Result<(), CliError> {
     o.push('\n');
     let _ = writeln!(
         o,
-        "{:<22} {:>6} {:>6} {:>5} {:>5} {:>5} {:>7}",
+        "{:<30} {:>6} {:>6} {:>5} {:>5} {:>5} {:>7}",
         "function", "mul", "add", "div", "neg", "trig", "total"
     );
     for f in &s.functions {
         let c = f.ops;
         let _ = writeln!(
             o,
-            "{:<22} {:>6} {:>6} {:>5} {:>5} {:>5} {:>7}",
+            "{:<30} {:>6} {:>6} {:>5} {:>5} {:>5} {:>7}",
             f.name,
             c.mul,
             c.add,
