@@ -73,6 +73,8 @@ pub trait Derivatives<const N: usize>: Robot<N> {
 /// Works on whole rows of `b` (row operations `bᵢ −= Lᵢₖ bₖ`), so all columns are solved at
 /// once with contiguous, vectorizable inner loops.
 #[inline]
+// Index loops: each step reads one row of the factor and updates rows of `b` split apart.
+#[allow(clippy::needless_range_loop)]
 pub fn ldl_solve<const N: usize>(factor: &[[f64; N]; N], b: &mut [[f64; N]; N]) {
     for i in 1..N {
         for k in 0..i {

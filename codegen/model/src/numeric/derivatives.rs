@@ -14,6 +14,10 @@ use crate::Model;
 /// The relative step of the extrapolated central differences.
 pub const STEP: f64 = 1e-3;
 
+/// A numeric function of `(q, q̇, x)` writing n values, like [`rnea`] and [`forward_dynamics`].
+type Numeric =
+    fn(&Model, &mut Workspace, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), NumericError>;
+
 /// Which argument of a function of `(q, q̇, x)` is differentiated.
 #[derive(Clone, Copy)]
 enum Arg {
@@ -29,7 +33,7 @@ fn central(
     args: [&[f64]; 3],
     arg: Arg,
     out: &mut [f64],
-    f: fn(&Model, &mut Workspace, &[f64], &[f64], &[f64], &mut [f64]) -> Result<(), NumericError>,
+    f: Numeric,
 ) -> Result<(), NumericError> {
     let n = model.dof();
     // The scratch vectors leave the workspace while `f` borrows it; taking a Vec moves no heap.
