@@ -160,6 +160,8 @@ fn tool_pose_is_homogeneous_and_last_link_times_tool() {
 /// is DH frame 0 moved by the `left_s0` joint origin (yaw 0.7854 rad and an offset). So
 /// `T_urdf(q) = X_s0 · T_dh(q) · Tz(−d7)` for every q.
 #[test]
+// 0.7854 is the URDF's own yaw (rounded π/4), not an approximation made here.
+#[allow(clippy::approx_constant)]
 fn baxter_urdf_tool_matches_dh_tool() {
     let dh = symdyn_generated::robot("baxter_left").unwrap();
     let urdf = symdyn_generated::robot("baxter_left_urdf").unwrap();
