@@ -11,6 +11,7 @@
 //   tool_pose            8 mul, 4 add, 0 div, 1 neg, 4 trig
 //   link_poses           6 mul, 2 add, 0 div, 2 neg, 4 trig
 //   tool_jacobian        8 mul, 6 add, 0 div, 1 neg, 4 trig
+//   tool_pose_jacobian   8 mul, 6 add, 0 div, 2 neg, 4 trig
 //   tool_jacobian_dot_qd 20 mul, 12 add, 0 div, 0 neg, 4 trig
 //   inverse_dynamics     33 mul, 18 add, 0 div, 0 neg, 4 trig
 //   inverse_dynamics_derivatives 55 mul, 31 add, 0 div, 0 neg, 4 trig
@@ -376,6 +377,60 @@ pub fn tool_jacobian_flat(q: &[f64; 2]) -> [f64; 12] {
     let x15 = x14 - x9;
     [x7, x8, x14, x15, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0]
 }
+/// Tool pose (16, row-major) then tool Jacobian (6n, row-major), sharing their work (see `tool_pose_jacobian`).
+///
+/// Operations: 8 mul, 6 add, 0 div, 2 neg, 4 trig.
+#[inline]
+pub fn tool_pose_jacobian_flat(q: &[f64; 2]) -> [f64; 28] {
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let x1 = c0 * c1;
+    let x2 = s0 * s1;
+    let x3 = x1 - x2;
+    let x4 = c0 * s1;
+    let x5 = s0 * c1;
+    let x6 = x4 + x5;
+    let x7 = -x6;
+    let x8 = 0.8 * c0;
+    let x9 = 0.6 * x3;
+    let x10 = x8 + x9;
+    let x11 = 0.8 * s0;
+    let x12 = 0.6 * x6;
+    let x13 = x11 + x12;
+    let x14 = -x13;
+    let x15 = x11 - x13;
+    let x16 = x10 - x8;
+    [
+        x3,
+        x7,
+        0.0,
+        x10,
+        x6,
+        x3,
+        0.0,
+        x13,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        x14,
+        x15,
+        x10,
+        x16,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        1.0,
+    ]
+}
 /// Drift term J̇(q, q̇) q̇ of the tool Jacobian (vx, vy, vz, ωx, ωy, ωz; base axes): the tool's
 /// classical acceleration at q̈ = 0, from the time derivative of J q̇ (J̇ is never formed).
 ///
@@ -727,6 +782,15 @@ pub fn link_poses(q: &[f64; 2]) -> [::symdyn_runtime::Pose; 2] {
 pub fn tool_jacobian(q: &[f64; 2]) -> [[f64; 2]; 6] {
     ::symdyn_runtime::__reshape::<6, 2>(&tool_jacobian_flat(q))
 }
+/// The tool pose and the tool Jacobian together (one pass over the chain).
+#[inline]
+pub fn tool_pose_jacobian(q: &[f64; 2]) -> (::symdyn_runtime::Pose, [[f64; 2]; 6]) {
+    let f = tool_pose_jacobian_flat(q);
+    (
+        ::symdyn_runtime::__reshape::<4, 4>(&f[..16]),
+        ::symdyn_runtime::__reshape::<6, 2>(&f[16..]),
+    )
+}
 /// ∂τ/∂q and ∂τ/∂q̇ at (q, q̇, q̈), by symbolic differentiation of inverse dynamics;
 /// `[i][j]` is ∂τᵢ/∂xⱼ (∂τ/∂q̈ is the mass matrix).
 #[inline]
@@ -806,6 +870,12 @@ impl ::symdyn_runtime::Kinematics<2> for PlanarTwoLink {
     }
     fn tool_jacobian(&self, q: &[f64; 2]) -> [[f64; 2]; 6] {
         tool_jacobian(q)
+    }
+    fn tool_pose_jacobian(
+        &self,
+        q: &[f64; 2],
+    ) -> (::symdyn_runtime::Pose, [[f64; 2]; 6]) {
+        tool_pose_jacobian(q)
     }
     fn tool_jacobian_dot_qd(&self, q: &[f64; 2], qd: &[f64; 2]) -> [f64; 6] {
         tool_jacobian_dot_qd(q, qd)
