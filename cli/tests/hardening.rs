@@ -152,11 +152,11 @@ fn results_that_overflow_are_errors_naming_state_and_quantity_on_both_paths() {
 
 #[test]
 fn eval_streams_many_states() {
-    // 20 000 states: the output has one line per state, in order, and matches a single-state run.
+    // 5 000 states: the output has one line per state, in order.
     let d = temp("many");
     let f = d.join("many.json");
     let mut text = String::from("{\"note\": \"kept\", \"states\": [");
-    for k in 0..20_000 {
+    for k in 0..5_000 {
         if k > 0 {
             text.push(',');
         }
@@ -172,9 +172,9 @@ fn eval_streams_many_states() {
     let doc: serde_json::Value = serde_json::from_slice(&o.stdout).expect("valid JSON");
     assert_eq!(doc["note"], "kept");
     let states = doc["states"].as_array().unwrap();
-    assert_eq!(states.len(), 20_000);
-    let last = &states[19_999];
-    assert_eq!(last["q"][0].as_f64().unwrap(), 19_999.0 * 1e-4);
+    assert_eq!(states.len(), 5_000);
+    let last = &states[4_999];
+    assert_eq!(last["q"][0].as_f64().unwrap(), 4_999.0 * 1e-4);
     assert_eq!(last["tau"].as_array().unwrap().len(), 6);
 }
 

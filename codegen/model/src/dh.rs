@@ -38,6 +38,27 @@ pub struct DhLink {
     pub limits: Limits,
 }
 
+/// The constant transform after the motion of a standard-DH joint, `Tz(d) Tx(a) Rx(α)`
+/// (`Tx(a) Rx(α)` for prismatic joints, whose d is before the motion).
+fn standard_post(kind: JointKind, a: f64, d: f64, alpha: f64) -> Frame {
+    let d = if kind == JointKind::Revolute { d } else { 0.0 };
+    Frame::translation(0.0, 0.0, d)
+        .then(&Frame::translation(a, 0.0, 0.0))
+        .then(&Frame::rot_x(alpha))
+        .snapped()
+}
+
+/// The tool frame of a DH table: DH frame n seen from the last body frame. In the standard
+/// convention the body frame of joint n is the frame right after its motion, so the tool is
+/// the last row's `Tz(d) Tx(a) Rx(α)`; in the modified convention DH frame n is the last body
+/// frame.
+pub fn dh_tool(convention: DhConvention, links: &[DhLink]) -> Frame {
+    match (convention, links.last()) {
+        (DhConvention::Standard, Some(l)) => standard_post(l.kind, l.a, l.d, l.alpha),
+        _ => Frame::identity(),
+    }
+}
+
 /// Converts a DH table into canonical joints (joint frame axis = z).
 ///
 /// In the standard convention the constant part after the joint motion, `Tz(d) Tx(a) Rx(α)`

@@ -9,7 +9,7 @@ use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::dh::{DhConvention, DhLink, dh_to_joints};
+use super::dh::{DhConvention, DhLink, dh_to_joints, dh_tool};
 use super::error::{Entries, InvalidReason};
 use super::urdf::UrdfSpec;
 use super::{
@@ -180,13 +180,17 @@ pub fn parse_robot_str_from(
             links: links.len(),
         }],
     };
+    // The tool frame of a DH table is DH frame n (for the standard convention, the last
+    // row's Tz(d) Tx(a) Rx(α) after the last body frame).
+    let tool = dh_tool(convention, &links);
     Model::new(
         context,
         &file.name,
         Vector3::from(gravity),
         joints,
         provenance,
-    )
+    )?
+    .with_tool(context, tool)
 }
 
 /// One `[[link]]` entry, checked, as a DH row; `elem` names it in errors.

@@ -7,6 +7,7 @@
 //! through a stack array, so that no single function overwhelms LLVM (compile time grows
 //! super-linearly with function size).
 
+mod derived;
 mod function;
 mod robot;
 mod schedule;
