@@ -4,7 +4,9 @@
 use symdyn_runtime::Robot;
 
 use crate::delay::SampledDelay;
+use crate::disturbance::{DisturbanceObserver, Offset, TorqueOffset};
 use crate::law::{TrackingLaw, saturate};
+use crate::plant::Adjusted;
 use crate::predictor::Predictor;
 use crate::{ControlError, Gains, Scheme, Trajectory};
 
@@ -32,6 +34,10 @@ pub struct ControllerConfig<const N: usize> {
     pub saturate: bool,
     /// Torque over `[−D, 0)`.
     pub initial_input: InitialInput,
+    /// Estimate a constant unmodelled torque d̂ and add it to the model in the predictor and
+    /// the law ([`crate::disturbance`]): the integrator gain g (1/s), `None` for no estimate.
+    /// Needs the re-simulation predictor and D > 0; stable for `g D < π/2`.
+    pub disturbance_gain: Option<f64>,
 }
 
 impl<const N: usize> ControllerConfig<N> {
@@ -44,7 +50,15 @@ impl<const N: usize> ControllerConfig<N> {
             gains,
             saturate: true,
             initial_input: InitialInput::GravityHold,
+            disturbance_gain: None,
         }
+    }
+
+    /// Turns on the disturbance estimate with the default gain `g = 0.5 / D`.
+    pub fn with_disturbance_estimate(mut self) -> Self {
+        let d = self.delay.sampled_seconds().max(self.delay.ts());
+        self.disturbance_gain = Some(crate::disturbance::DEFAULT_GAIN_DELAY_PRODUCT / d);
+        self
     }
 
     /// The sampling period Ts (s).
@@ -66,6 +80,7 @@ pub struct Controller<'a, const N: usize, M: ?Sized, T: ?Sized> {
     initial_torque: [f64; N],
     predictor: Predictor<N>,
     predicted: ([f64; N], [f64; N]),
+    observer: Option<DisturbanceObserver<N>>,
 }
 
 impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Controller<'a, N, M, T> {
@@ -82,6 +97,7 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
                 "the re-simulation predictor needs at least one RK4 substep".into(),
             ));
         }
+        let observer = Self::observer(&config)?;
         let initial_torque = match config.initial_input {
             InitialInput::GravityHold => model.gravity(q0),
             InitialInput::Zero => [0.0; N],
@@ -94,7 +110,31 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             initial_torque,
             predictor: Predictor::new(config.predictor, config.delay, initial_torque),
             predicted: (*q0, [0.0; N]),
+            observer,
         })
+    }
+
+    fn observer(
+        config: &ControllerConfig<N>,
+    ) -> Result<Option<DisturbanceObserver<N>>, ControlError> {
+        let Some(g) = config.disturbance_gain else {
+            return Ok(None);
+        };
+        let n = config.delay.samples();
+        let resim = matches!(config.predictor, Some(Scheme::Resimulation { .. }));
+        let d = config.delay.sampled_seconds();
+        if !resim || n == 0 || !(g.is_finite() && g > 0.0 && g * d < std::f64::consts::FRAC_PI_2) {
+            return Err(ControlError::InvalidConfig(format!(
+                "the disturbance estimate needs the re-simulation predictor, D > 0 and a gain g > 0 \
+                 with g·D < π/2 (got g = {g} 1/s, D = {d} s)"
+            )));
+        }
+        Ok(Some(DisturbanceObserver::new(n, config.delay.ts(), g)))
+    }
+
+    /// The current disturbance estimate d̂ (N·m; zero without the estimate).
+    pub fn disturbance_estimate(&self) -> [f64; N] {
+        self.observer.as_ref().map_or([0.0; N], |o| o.estimate())
     }
 
     /// The delay in samples, N = D / Ts.
@@ -121,18 +161,29 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
     /// Restarts with the initial input history (as after construction).
     pub fn reset(&mut self) {
         self.predictor.reset();
+        if let Some(o) = self.observer.as_mut() {
+            o.reset();
+        }
     }
 
     /// One control step at time `t` with the measured joint state: returns the (saturated)
     /// torque to apply now. Allocation-free.
     pub fn step(&mut self, t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
-        let (model, trajectory, law) = (self.model, self.trajectory, &self.law);
-        let (predicted, mut tau) = self.predictor.predict(model, trajectory, law, t, q, qd);
+        let (trajectory, law) = (self.trajectory, &self.law);
+        if let Some(o) = self.observer.as_mut() {
+            o.update(self.model, q, qd);
+        }
+        let model: Offset<'_, M, N> =
+            Adjusted::with(self.model, TorqueOffset(self.disturbance_estimate()));
+        let (predicted, mut tau) = self.predictor.predict(&model, trajectory, law, t, q, qd);
         if self.config.saturate {
-            saturate(&mut tau, model.limits());
+            saturate(&mut tau, self.model.limits());
         }
         self.predictor
-            .record(model, trajectory, law, t, &predicted, &tau);
+            .record(&model, trajectory, law, t, &predicted, &tau);
+        if let Some(o) = self.observer.as_mut() {
+            o.record(&predicted.1);
+        }
         self.predicted = predicted;
         tau
     }

@@ -11,10 +11,12 @@
 //! * [`history`], [`predictor`], [`controller`]: the ring buffer of applied torques, the two
 //!   prediction schemes (anchored re-simulation, the paper's Eq. (9)) and the allocation-free
 //!   control step.
+//! * [`disturbance`]: the optional estimate d̂ of a constant unmodelled torque.
 //! * [`delay`]: [`SampledDelay`], a delay as a whole number of sampling periods.
 //! * [`plant`], [`sim`], [`summary`]: the delayed plant (RK4, zero-order hold, model and delay mismatch,
 //!   measurement noise), the closed-loop simulator and
 //!   the figures of merit of a run (NaN-aware: a non-finite sample ends the run as diverged).
+//! * `perturb` (feature `numeric`): a plant with inertial-parameter errors or a payload.
 //! * [`margin`]: the delay margin of the linearized loop without a predictor.
 //! * [`test_arms`]: hand-written arms with closed-form dynamics for tests and benchmarks.
 //!
@@ -26,6 +28,7 @@
 
 pub mod controller;
 pub mod delay;
+pub mod disturbance;
 pub mod error;
 pub mod gains;
 pub mod history;
@@ -34,6 +37,8 @@ pub mod linalg;
 pub mod margin;
 #[cfg(feature = "numeric")]
 pub mod numeric;
+#[cfg(feature = "numeric")]
+pub mod perturb;
 pub mod plant;
 pub mod predictor;
 pub mod rng;
@@ -50,6 +55,6 @@ pub use gains::Gains;
 pub use law::{ErrorState, TrackingLaw};
 pub use predictor::{Predictor, Scheme};
 pub use sample::Sample;
-pub use sim::{SimConfig, SimResult, simulate};
+pub use sim::{SimConfig, SimResult, simulate, simulate_plant};
 pub use summary::{RunInfo, Summary};
 pub use trajectory::{DesiredState, QuinticTrajectory, Trajectory};

@@ -271,3 +271,64 @@ impl<const N: usize> Adjustment<N> for GravityCompensation {
         d
     }
 }
+
+/// A robot's firmware gravity compensation computed with the controller's *nominal* model: when
+/// enabled, `G_nominal(q)` is added to every commanded torque, so the commanded torque sees
+/// `M q̈ + C q̇ + (G − G_nominal) = τ`. A plant that differs from the nominal model keeps a real
+/// gravity residual, as on a robot whose firmware compensates with its own (imperfect) model.
+#[derive(Debug, Clone, Copy)]
+pub struct NominalGravity<'m, M: ?Sized> {
+    /// The model whose gravity torque the firmware adds.
+    pub nominal: &'m M,
+    /// Whether the compensation is on.
+    pub enabled: bool,
+}
+
+impl<'m, M: ?Sized> NominalGravity<'m, M> {
+    fn offset<const N: usize>(&self, q: &[f64; N]) -> [f64; N]
+    where
+        M: Robot<N>,
+    {
+        if self.enabled {
+            self.nominal.gravity(q)
+        } else {
+            [0.0; N]
+        }
+    }
+}
+
+impl<const N: usize, M: Robot<N> + ?Sized> Adjustment<N> for NominalGravity<'_, M> {
+    fn gravity<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N]) -> [f64; N] {
+        let (g, c) = (r.gravity(q), self.offset(q));
+        std::array::from_fn(|i| g[i] - c[i])
+    }
+    fn bias<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        let (b, c) = (r.bias(q, qd), self.offset(q));
+        std::array::from_fn(|i| b[i] - c[i])
+    }
+    fn forward_dynamics<R: Robot<N> + ?Sized>(
+        &self,
+        r: &R,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> [f64; N] {
+        if !self.enabled {
+            return r.forward_dynamics(q, qd, tau);
+        }
+        let c = self.offset(q);
+        let t: [f64; N] = std::array::from_fn(|i| tau[i] + c[i]);
+        r.forward_dynamics(q, qd, &t)
+    }
+    fn dynamics<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
+        let mut d = r.dynamics(q, qd);
+        let c = self.offset(q);
+        for i in 0..N {
+            d.g[i] -= c[i];
+        }
+        d
+    }
+}
+
+/// A plant seen through firmware gravity compensation with a nominal model ([`NominalGravity`]).
+pub type FirmwareCompensated<'a, R, M> = Adjusted<'a, R, NominalGravity<'a, M>>;

@@ -5,7 +5,7 @@ use symdyn_runtime::Robot;
 
 use crate::delay::SampledDelay;
 use crate::linalg::max_abs;
-use crate::plant::{GravityCompensated, Scaled, rk4_step};
+use crate::plant::{Adjusted, GravityCompensated, NominalGravity, Scaled, rk4_step};
 use crate::rng::Rng;
 pub use crate::sample::Sample;
 use crate::summary::{RunInfo, Summary};
@@ -53,6 +53,9 @@ pub struct SimConfig<const N: usize> {
     /// Time window `[t0, t1]` of [`Summary::max_err_window`] (s); `None`: the last second of the
     /// run, `[duration − 1, duration]` (from 0 for shorter runs).
     pub window: Option<[f64; 2]>,
+    /// Time constant of a first-order lag between the delayed torque and the joints (s), the
+    /// robot's torque loop; `None` for an ideal torque source.
+    pub torque_lag: Option<f64>,
 }
 
 impl<const N: usize> SimConfig<N> {
@@ -71,6 +74,7 @@ impl<const N: usize> SimConfig<N> {
             divergence_threshold: 1.0,
             abort_threshold: std::f64::consts::PI,
             window: None,
+            torque_lag: None,
         }
     }
 }
@@ -114,6 +118,13 @@ fn check<const N: usize>(config: &SimConfig<N>) -> Result<PlantSetup, ControlErr
     if !(h.is_finite() && h > 0.0 && h <= 1e-3 * (1.0 + 1e-9)) {
         return bad(format!(
             "plant step Ts / plant_substeps = {h} s: the plant must be integrated at 1 kHz or faster"
+        ));
+    }
+    if let Some(tau) = config.torque_lag
+        && !(tau.is_finite() && tau >= 0.0)
+    {
+        return bad(format!(
+            "torque lag {tau} s must be finite and non-negative"
         ));
     }
     let plant_delay = config.plant_delay.unwrap_or(cc.delay.seconds());
@@ -164,6 +175,25 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
     trajectory: &T,
     config: &SimConfig<N>,
 ) -> Result<SimResult<N>, ControlError> {
+    simulate_plant(robot, robot, trajectory, config)
+}
+
+/// [`simulate`] against a plant that is not the controller's model: `model` is what the
+/// controller knows, `plant` what the joints obey (masses scaled by `mass_scale`). With
+/// [`InitialInput::Zero`] the plant's firmware compensates gravity with the *nominal* model
+/// ([`NominalGravity`]), so a plant/model difference leaves a real gravity residual.
+pub fn simulate_plant<const N: usize, R, P, T>(
+    model: &R,
+    plant: &P,
+    trajectory: &T,
+    config: &SimConfig<N>,
+) -> Result<SimResult<N>, ControlError>
+where
+    R: Robot<N> + ?Sized,
+    P: Robot<N> + ?Sized,
+    T: Trajectory<N> + ?Sized,
+{
+    let robot = model;
     let cc = &config.controller;
     let PlantSetup {
         h,
@@ -172,8 +202,12 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
         window,
     } = check(config)?;
     let compensate = cc.initial_input == InitialInput::Zero;
-    let scaled = Scaled::new(robot, config.mass_scale);
-    let plant = GravityCompensated::new(&scaled, compensate);
+    let scaled = Scaled::new(plant, config.mass_scale);
+    let firmware = NominalGravity {
+        nominal: robot,
+        enabled: compensate,
+    };
+    let plant = Adjusted::with(&scaled, firmware);
     let model = GravityCompensated::new(robot, compensate);
     let q0 = config.q0.unwrap_or_else(|| trajectory.sample(0.0).q);
     let mut ctrl = Controller::new(&model, trajectory, *cc, &q0)?;
@@ -186,6 +220,8 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
     let mut samples = Vec::with_capacity(steps + 1);
     let (mut q, mut qd) = (q0, config.qd0);
     let sub = config.plant_substeps;
+    let lag = config.torque_lag.map_or(1.0, |tau| -(-h / tau).exp_m1());
+    let mut acting = initial;
     let mut aborted = false;
     for k in 0..=steps {
         let t = k as f64 * ts;
@@ -209,7 +245,11 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
             qd_des: des.qd,
             e1,
             tau_cmd,
-            tau: input(k * sub),
+            tau: if config.torque_lag.is_some() {
+                acting
+            } else {
+                input(k * sub)
+            },
             q_pred: ctrl.prediction().0,
         };
         samples.push(sample);
@@ -222,7 +262,12 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
             break;
         }
         for s in 0..sub {
-            rk4_step(&plant, &mut q, &mut qd, &input(k * sub + s), h);
+            // First-order torque loop, exact for an input held over the plant step.
+            let u = input(k * sub + s);
+            for i in 0..N {
+                acting[i] += lag * (u[i] - acting[i]);
+            }
+            rk4_step(&plant, &mut q, &mut qd, &acting, h);
         }
     }
     let info = RunInfo {

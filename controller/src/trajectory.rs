@@ -33,16 +33,18 @@ impl<const N: usize, T: Trajectory<N> + ?Sized> Trajectory<N> for &T {
     }
 }
 
-/// Piecewise quintic joint trajectory through waypoints: position and velocity are interpolated
-/// exactly at every knot, acceleration is zero at every knot, so q, q̇ and q̈ are continuous.
-/// Interior knot velocities are the mean of the neighbouring chord slopes when both have the same
-/// sign, zero otherwise (no overshoot at turning points). Before the first knot and after the last
-/// the trajectory rests at the first / last waypoint.
+/// Piecewise quintic joint trajectory through waypoints: position, velocity and acceleration are
+/// interpolated exactly at every knot, so q, q̇ and q̈ are continuous. With [`new`](Self::new)
+/// the knot accelerations are zero and interior knot velocities are the mean of the neighbouring
+/// chord slopes when both have the same sign, zero otherwise (no overshoot at turning points);
+/// [`with_derivatives`](Self::with_derivatives) takes them given. Before the first knot and
+/// after the last the trajectory rests at the first / last waypoint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct QuinticTrajectory<const N: usize> {
     times: Vec<f64>,
     points: Vec<[f64; N]>,
     velocities: Vec<[f64; N]>,
+    accelerations: Vec<[f64; N]>,
 }
 
 impl<const N: usize> QuinticTrajectory<N> {
@@ -74,11 +76,46 @@ impl<const N: usize> QuinticTrajectory<N> {
                 velocities[k][j] = if s0 * s1 > 0.0 { 0.5 * (s0 + s1) } else { 0.0 };
             }
         }
+        let accelerations = vec![[0.0; N]; n];
         Ok(Self {
             times,
             points,
             velocities,
+            accelerations,
         })
+    }
+
+    /// Trajectory through `points` at strictly increasing `times` with the given knot velocities
+    /// and accelerations (all finite, one per knot). The first and last knot velocities and
+    /// accelerations should be zero for the trajectory to rest smoothly outside its span.
+    pub fn with_derivatives(
+        times: Vec<f64>,
+        points: Vec<[f64; N]>,
+        velocities: Vec<[f64; N]>,
+        accelerations: Vec<[f64; N]>,
+    ) -> Result<Self, ControlError> {
+        let mut t = Self::new(times, points)?;
+        let n = t.times.len();
+        if velocities.len() != n || accelerations.len() != n {
+            return Err(ControlError::InvalidTrajectory(format!(
+                "need one velocity and one acceleration per knot ({n}), got {} and {}",
+                velocities.len(),
+                accelerations.len()
+            )));
+        }
+        if velocities
+            .iter()
+            .chain(&accelerations)
+            .flatten()
+            .any(|x| !x.is_finite())
+        {
+            return Err(ControlError::InvalidTrajectory(
+                "knot velocities and accelerations must be finite".into(),
+            ));
+        }
+        t.velocities = velocities;
+        t.accelerations = accelerations;
+        Ok(t)
     }
 
     /// Knot times.
@@ -158,15 +195,18 @@ impl<const N: usize> Trajectory<N> for QuinticTrajectory<N> {
         for j in 0..N {
             let p0 = self.points[k][j];
             let p1 = self.points[k + 1][j];
-            let v0 = self.velocities[k][j];
-            let v1 = self.velocities[k + 1][j];
-            let d = p1 - p0;
-            let c3 = (20.0 * d - (8.0 * v1 + 12.0 * v0) * h) / (2.0 * h.powi(3));
-            let c4 = (-30.0 * d + (14.0 * v1 + 16.0 * v0) * h) / (2.0 * h.powi(4));
-            let c5 = (12.0 * d - 6.0 * (v1 + v0) * h) / (2.0 * h.powi(5));
-            out.q[j] = p0 + s * (v0 + s * s * (c3 + s * (c4 + s * c5)));
-            out.qd[j] = v0 + s * s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5));
-            out.qdd[j] = s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5));
+            let (v0, v1) = (self.velocities[k][j], self.velocities[k + 1][j]);
+            let (a0, a1) = (self.accelerations[k][j], self.accelerations[k + 1][j]);
+            // q(s) = p0 + v0 s + a0 s²/2 + c3 s³ + c4 s⁴ + c5 s⁵ matching p1, v1, a1 at s = h.
+            let a = p1 - p0 - v0 * h - 0.5 * a0 * h * h;
+            let b = v1 - v0 - a0 * h;
+            let c = a1 - a0;
+            let c3 = (20.0 * a - 8.0 * b * h + c * h * h) / (2.0 * h.powi(3));
+            let c4 = (-30.0 * a + 14.0 * b * h - 2.0 * c * h * h) / (2.0 * h.powi(4));
+            let c5 = (12.0 * a - 6.0 * b * h + c * h * h) / (2.0 * h.powi(5));
+            out.q[j] = p0 + s * (v0 + s * (0.5 * a0 + s * (c3 + s * (c4 + s * c5))));
+            out.qd[j] = v0 + s * (a0 + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)));
+            out.qdd[j] = a0 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5));
         }
         out
     }
