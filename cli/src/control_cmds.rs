@@ -9,6 +9,7 @@
 mod args;
 mod figures;
 mod output;
+mod plant_arg;
 mod plot;
 mod report;
 mod tables;
@@ -62,11 +63,33 @@ fn run_title(summary: &symdyn_controller::Summary) -> String {
     format!("D = {} s, {scheme}", summary.delay)
 }
 
-/// `symdyn simulate`: one delayed closed-loop run of the Baxter task on `robot`; prints the
-/// summary as JSON, and with `--out` writes simulation.csv, summary.json and three figures.
-pub fn simulate_cmd<R: Robot<7>>(robot: &R, args: &SimulateArgs) -> Result<(), ControlCmdError> {
-    // Validates everything (delay grid, gains, plant settings) before any output exists.
-    let run = symdyn_experiments::simulate(robot, &args.settings()?)?;
+/// The task of a `simulate` run: `--trajectory FILE`, or the robot's built-in task.
+fn task<const N: usize, R: Robot<N>>(
+    robot: &R,
+    args: &SimulateArgs,
+) -> Result<symdyn_controller::QuinticTrajectory<N>, ControlCmdError> {
+    let (names, limits) = (robot.joint_names(), robot.limits());
+    Ok(match &args.trajectory {
+        Some(path) => symdyn_experiments::load_task(path, names, limits)?,
+        None => symdyn_experiments::default_task(robot.name(), names, limits)?,
+    })
+}
+
+/// `symdyn simulate`: one delayed closed-loop run of a task on the `N`-joint `robot`, against
+/// the plant the arguments describe; prints the summary as JSON, and with `--out` writes
+/// simulation.csv, summary.json and three figures.
+pub fn simulate_cmd<const N: usize, R: Robot<N>>(
+    robot: &R,
+    args: &SimulateArgs,
+) -> Result<(), ControlCmdError> {
+    // Validates everything (task, delay grid, gains, plant settings) before any output exists.
+    let settings = args.settings::<N>()?;
+    let task = task(robot, args)?;
+    let (plant, spec) = plant_arg::resolve::<N>(robot.name(), args)?;
+    let run = match &plant {
+        Some(p) => symdyn_experiments::simulate_task(robot, p.as_ref(), spec, &task, &settings)?,
+        None => symdyn_experiments::simulate_task(robot, robot, spec, &task, &settings)?,
+    };
     if let Some(out) = &args.out {
         let dir = StagedDir::new(out)?;
         let names = robot.joint_names();
@@ -167,6 +190,12 @@ mod tests {
     fn args(delay: f64, out: PathBuf) -> SimulateArgs {
         SimulateArgs {
             robot: "baxter_left".into(),
+            trajectory: None,
+            plant_model: None,
+            param_error: 0.0,
+            payload: 0.0,
+            torque_lag: None,
+            disturbance_estimate: false,
             delay,
             no_predictor: true,
             scheme: SchemeArg::Resim,

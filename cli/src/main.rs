@@ -87,7 +87,7 @@ enum Command {
         #[arg(long, default_value_t = 300)]
         millis: u64,
     },
-    /// One closed-loop run of the delayed Baxter arm.
+    /// One closed-loop run of a delayed arm (any compiled-in 6- or 7-joint robot, any task).
     Simulate(control_cmds::SimulateArgs),
     /// The paper's experiments: CSV, SVG figures and summary.json per case.
     Reproduce(control_cmds::ReproduceArgs),
@@ -97,6 +97,35 @@ enum Command {
 
 fn control_error(e: control_cmds::ControlCmdError) -> CliError {
     CliError::Usage(e.to_string())
+}
+
+/// Runs a controller command on the named compiled-in arm of 6 or 7 joints: Baxter through its
+/// own generated type (the fast path), any other arm through the registry, at its DOF.
+macro_rules! with_any_arm {
+    ($name:expr, |$r:ident| $body:expr) => {{
+        let name: &str = $name;
+        if name == "baxter_left" {
+            let $r = &symdyn_generated::baxter_left::BaxterLeft;
+            $body.map_err(control_error)
+        } else {
+            match symdyn_generated::robot(name) {
+                None => Err(CliError::UnknownRobot(name.to_string())),
+                Some(any) => match any.dof() {
+                    6 => erased::Erased::<6>::new(any).and_then(|arm| {
+                        let $r = &arm;
+                        $body.map_err(control_error)
+                    }),
+                    7 => erased::Erased::<7>::new(any).and_then(|arm| {
+                        let $r = &arm;
+                        $body.map_err(control_error)
+                    }),
+                    n => Err(CliError::Usage(format!(
+                        "robot `{name}` has {n} joints; the controller commands drive 6- and 7-joint arms"
+                    ))),
+                },
+            }
+        }
+    }};
 }
 
 /// Runs a controller command on the named 7-joint robot: Baxter through its own generated type
@@ -147,7 +176,7 @@ fn main() -> ExitCode {
             json,
             millis,
         } => bench::bench(&robot, json, millis),
-        Command::Simulate(a) => with_arm!(&a.robot, |r| control_cmds::simulate_cmd(r, &a)),
+        Command::Simulate(a) => with_any_arm!(&a.robot, |r| control_cmds::simulate_cmd(r, &a)),
         Command::Reproduce(a) => with_arm!(&a.robot, |r| control_cmds::reproduce_cmd(r, &a)),
         Command::Sweep(a) => with_arm!(&a.robot, |r| control_cmds::sweep_cmd(r, &a)),
     };

@@ -23,9 +23,10 @@ pub enum SchemeArg {
 /// Input over [−D, 0) on the command line.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum InitialArg {
-    /// Gravity-holding torque G(q₀), plant without gravity compensation (default).
+    /// Gravity-holding torque G(q₀), plant without gravity compensation.
     GravityHold,
-    /// Zero torque; the plant compensates its own gravity (Baxter's torque mode).
+    /// Zero torque; the plant compensates its gravity with the controller's nominal model
+    /// (Baxter's torque mode; the default of `simulate`).
     Zero,
 }
 
@@ -41,10 +42,14 @@ impl From<InitialArg> for InitialInput {
 /// Arguments of `symdyn simulate`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct SimulateArgs {
-    /// Compiled-in 7-joint robot to control (see `symdyn robots`).
+    /// Compiled-in robot to control, 6 or 7 joints (see `symdyn robots`).
     #[arg(long, default_value = "baxter_left")]
     pub robot: String,
-    /// Input delay D (s), a whole number of samples of Ts = 0.01 s.
+    /// Task file: TOML `[[waypoint]]` tables with `t` (s), `q` (rad) and optional `qd`, `qdd`
+    /// (default: the paper's task on Baxter; required for other robots).
+    #[arg(long)]
+    pub trajectory: Option<PathBuf>,
+    /// Input delay D (s), a whole number of samples of Ts = 0.01 s, at most 10 s.
     #[arg(long, allow_negative_numbers = true)]
     pub delay: f64,
     /// Run the plain law κ(E(t)) without a predictor.
@@ -56,19 +61,34 @@ pub struct SimulateArgs {
     /// Evaluate κ at the start of each hold interval instead of its middle (re-simulation only).
     #[arg(long)]
     pub no_midpoint: bool,
-    /// α: one value for every joint or seven comma-separated values
+    /// α: one value for every joint or one comma-separated value per joint
     /// [default: 3 with a predictor, 30 without].
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub alpha: Vec<f64>,
-    /// β: one value or seven comma-separated values [default: as α].
+    /// β: one value or one per joint [default: as α].
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     pub beta: Vec<f64>,
     /// Simulated time (s); the summary's error window is its last second.
     #[arg(long, default_value_t = TASK_DURATION, allow_negative_numbers = true)]
     pub duration: f64,
-    /// Input over [−D, 0).
-    #[arg(long, value_enum, default_value = "gravity-hold")]
+    /// Input over [−D, 0) (and whether the plant compensates its gravity).
+    #[arg(long, value_enum, default_value = "zero")]
     pub initial: InitialArg,
+    /// The plant's dynamics: another compiled-in robot or a robot file (default: the model's).
+    #[arg(long)]
+    pub plant_model: Option<String>,
+    /// Relative error of every plant link's mass, centre of mass and inertia (0 … 0.5).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub param_error: f64,
+    /// Unmodelled point mass at the plant's last link frame (kg).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub payload: f64,
+    /// Time constant of the plant's first-order torque loop (s).
+    #[arg(long, allow_negative_numbers = true)]
+    pub torque_lag: Option<f64>,
+    /// Estimate a constant unmodelled torque and compensate it in the predictor and the law.
+    #[arg(long)]
+    pub disturbance_estimate: bool,
     /// Plant masses and inertias relative to the model (model mismatch).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub mass_scale: f64,
@@ -78,7 +98,7 @@ pub struct SimulateArgs {
     /// Standard deviation of the angle measurement noise (rad; velocity noise is 10× in rad/s).
     #[arg(long, default_value_t = 0.0)]
     pub noise: f64,
-    /// Seed of the measurement noise.
+    /// Seed of the measurement noise and of the parameter errors.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Write simulation.csv, summary.json and the figures into this directory.
@@ -126,18 +146,26 @@ pub struct SweepArgs {
     pub quiet: bool,
 }
 
-fn gains_from(alpha: &[f64], beta: &[f64], default: f64) -> Result<Gains<7>, ControlCmdError> {
-    fn expand(v: &[f64], fallback: [f64; 7], name: &str) -> Result<[f64; 7], ControlCmdError> {
+fn gains_from<const N: usize>(
+    alpha: &[f64],
+    beta: &[f64],
+    default: f64,
+) -> Result<Gains<N>, ControlCmdError> {
+    fn expand<const N: usize>(
+        v: &[f64],
+        fallback: [f64; N],
+        name: &str,
+    ) -> Result<[f64; N], ControlCmdError> {
         match v.len() {
             0 => Ok(fallback),
-            1 => Ok([v[0]; 7]),
-            7 => Ok(v.try_into().expect("seven values")),
+            1 => Ok([v[0]; N]),
+            n if n == N => Ok(v.try_into().expect("N values")),
             n => Err(ControlCmdError::Usage(format!(
-                "--{name} takes one value or seven comma-separated values, got {n}"
+                "--{name} takes one value or {N} comma-separated values (one per joint), got {n}"
             ))),
         }
     }
-    let a = expand(alpha, [default; 7], "alpha")?;
+    let a = expand(alpha, [default; N], "alpha")?;
     let b = expand(beta, a, "beta")?;
     Ok(Gains::new(a, b)?)
 }
@@ -154,7 +182,7 @@ fn check_duration(d: f64) -> Result<(), ControlCmdError> {
 
 impl SimulateArgs {
     /// The run's settings (the delay and plant settings are validated by the run itself).
-    pub fn settings(&self) -> Result<RunSettings<7>, ControlCmdError> {
+    pub fn settings<const N: usize>(&self) -> Result<RunSettings<N>, ControlCmdError> {
         let default_gain = if self.no_predictor {
             NO_PREDICTOR_GAIN
         } else {
@@ -181,6 +209,8 @@ impl SimulateArgs {
         };
         s.mass_scale = self.mass_scale;
         s.plant_delay = self.plant_delay;
+        s.torque_lag = self.torque_lag;
+        s.disturbance_estimate = self.disturbance_estimate;
         s.noise = (self.noise > 0.0).then_some(Noise {
             q_std: self.noise,
             qd_std: 10.0 * self.noise,

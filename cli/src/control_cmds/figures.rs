@@ -21,25 +21,25 @@ const ROBUST_COLORS: [plotters::style::RGBColor; 6] = [
 /// Where unstable runs are drawn in the error-against-delay figures (rad).
 const UNSTABLE_Y: f64 = 10.0;
 
-fn times(samples: &[Sample<7>]) -> Vec<f64> {
+fn times<const N: usize>(samples: &[Sample<N>]) -> Vec<f64> {
     samples.iter().map(|s| s.t).collect()
 }
 
 /// `{prefix}angles.svg`, `{prefix}torques.svg`, `{prefix}errors.svg`: angles against desired,
 /// torques and tracking errors of one run.
-pub fn run(
+pub fn run<const N: usize>(
     dir: &StagedDir,
     prefix: &str,
     title: &str,
-    names: &[&str; 7],
-    samples: &[Sample<7>],
+    names: &[&str; N],
+    samples: &[Sample<N>],
 ) -> Result<(), ControlCmdError> {
     let t = times(samples);
-    let series = |label: &str, color, pick: fn(&Sample<7>) -> [f64; 7]| Series {
+    let series = |label: &str, color, pick: fn(&Sample<N>) -> [f64; N]| Series {
         label: label.into(),
         color,
         t: &t,
-        y: samples.iter().map(pick).collect(),
+        y: samples.iter().map(|s| pick(s).to_vec()).collect(),
     };
     joint_panels(
         &dir.path(&format!("{prefix}angles.svg")),
@@ -92,7 +92,7 @@ fn overlay(
             label: format!("D = {} s", c.case.delay.seconds()),
             color: PALETTE[i % PALETTE.len()],
             t,
-            y: c.samples.iter().map(fig.pick).collect(),
+            y: c.samples.iter().map(|s| (fig.pick)(s).to_vec()).collect(),
         })
         .collect();
     let longest = cases
@@ -104,7 +104,7 @@ fn overlay(
             label: "desired".into(),
             color: plotters::style::BLACK,
             t: &ts[k],
-            y: c.samples.iter().map(|s| s.q_des).collect(),
+            y: c.samples.iter().map(|s| s.q_des.to_vec()).collect(),
         });
     }
     joint_panels(&dir.path(fig.file), fig.title, fig.ylabel, names, &series)

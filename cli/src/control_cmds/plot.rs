@@ -15,7 +15,7 @@ pub struct Series<'a> {
     /// Times (s).
     pub t: &'a [f64],
     /// Values, one row per time, one column per joint.
-    pub y: Vec<[f64; 7]>,
+    pub y: Vec<Vec<f64>>,
 }
 
 /// Distinct colours (blue, orange, green, red, purple), as in the paper's figures.
@@ -31,12 +31,13 @@ fn plot_err(e: impl std::fmt::Display) -> ControlCmdError {
     ControlCmdError::Plot(e.to_string())
 }
 
-/// Seven panels (4 × 2 grid, the eighth holds the legend) of `series` against time.
+/// One panel per joint, up to seven (4 × 2 grid, the eighth holds the legend), of `series`
+/// against time.
 pub fn joint_panels(
     path: &Path,
     title: &str,
     ylabel: &str,
-    joint_names: &[&str; 7],
+    joint_names: &[&str],
     series: &[Series<'_>],
 ) -> Result<(), ControlCmdError> {
     let root = SVGBackend::new(path, (1200, 1400)).into_drawing_area();
@@ -48,7 +49,7 @@ pub fn joint_panels(
         .flat_map(|s| s.t.last().copied())
         .fold(0.0_f64, f64::max)
         .max(1e-3);
-    for (j, area) in areas.iter().enumerate().take(7) {
+    for (j, area) in areas.iter().enumerate().take(joint_names.len().min(7)) {
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for s in series {
             for row in &s.y {

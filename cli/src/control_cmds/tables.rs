@@ -49,10 +49,10 @@ pub fn final_err(s: &Summary) -> f64 {
 }
 
 /// A run: time, then per joint q, q̇, q_des, e₁, τ (acting), τ (commanded), predicted q.
-pub fn samples(
+pub fn samples<const N: usize>(
     path: &Path,
-    names: &[&str; 7],
-    samples: &[Sample<7>],
+    names: &[&str; N],
+    samples: &[Sample<N>],
 ) -> Result<(), ControlCmdError> {
     let cols = ["q", "qd", "q_des", "e1", "tau", "tau_cmd", "q_pred"];
     let mut head = vec!["t".to_string()];

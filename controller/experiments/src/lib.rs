@@ -5,6 +5,7 @@
 //! them as CSV and figures):
 //!
 //! * [`task`]: the paper's task on Baxter, its sampling period and error window.
+//! * [`task_file`]: task files (TOML `[[waypoint]]` tables) for any arm.
 //! * [`run`]: [`simulate`], one run of the task with every setting exposed ([`Run`]).
 //! * [`paper`]: the paper's cases, gains and delays.
 //! * [`reproduce`](mod@reproduce): [`reproduce()`], the seven cases and the delay margin against
@@ -22,11 +23,15 @@ pub mod run;
 pub mod schemes;
 pub mod sweep;
 pub mod task;
+pub mod task_file;
 
 pub use paper::{Case, CaseResult, NO_PREDICTOR_GAIN, PREDICTOR_GAIN};
 pub use reproduce::{MarginReport, Reproduction, reproduce};
 pub use robustness::{RobustnessPoint, robustness};
-pub use run::{Run, RunSettings, simulate};
+pub use run::{
+    MAX_DELAY, MAX_DURATION, PlantReport, PlantSpec, Run, RunSettings, simulate, simulate_task,
+};
 pub use schemes::{SchemeComparison, compare_schemes};
 pub use sweep::{Progress, SweepPoint, SweepSettings, SweepStudy, sweep};
-pub use task::{PAPER_TS, PAPER_WINDOW, TASK_DURATION, baxter_pick_and_place};
+pub use task::{PAPER_TS, PAPER_WINDOW, TASK_DURATION, baxter_pick_and_place, default_task};
+pub use task_file::{load_task, parse_task, require_limits};

@@ -1,4 +1,5 @@
-//! `simulate`: one closed-loop run of the Baxter task with every setting exposed.
+//! `simulate`: one closed-loop run of a task (the paper's Baxter task, or any trajectory) with
+//! every setting exposed, against the controller's own model or another plant.
 
 use serde::Serialize;
 use symdyn_runtime::Robot;
@@ -8,9 +9,15 @@ use crate::task::{PAPER_TS, TASK_DURATION, baxter_pick_and_place};
 use symdyn_controller::margin::min_delay_margin;
 use symdyn_controller::sim::Noise;
 use symdyn_controller::{
-    ControlError, ControllerConfig, Gains, InitialInput, Sample, SampledDelay, Scheme, SimConfig,
-    Summary,
+    ControlError, ControllerConfig, Gains, InitialInput, QuinticTrajectory, Sample, SampledDelay,
+    Scheme, SimConfig, Summary,
 };
+
+/// The largest delay a run accepts (s): beyond it a run is minutes of simulation for a loop no
+/// robot would run.
+pub const MAX_DELAY: f64 = 10.0;
+/// The longest simulated time a run accepts (s).
+pub const MAX_DURATION: f64 = 600.0;
 
 /// The settings of one run of the task.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -35,11 +42,17 @@ pub struct RunSettings<const N: usize> {
     pub noise: Option<Noise>,
     /// Window of [`Summary::max_err_window`] (s); `None`: the last second of the run.
     pub window: Option<[f64; 2]>,
+    /// Time constant of the plant's first-order torque loop (s), if any.
+    pub torque_lag: Option<f64>,
+    /// Estimate and compensate a constant unmodelled torque (default gain 0.5 / D).
+    pub disturbance_estimate: bool,
 }
 
 impl<const N: usize> RunSettings<N> {
     /// D = `delay` s with `gains` at the paper's Ts, the default re-simulation predictor, the
-    /// task's 6 s, exact plant, no noise, error window the last second.
+    /// task's 6 s, no torque before D with the plant compensating its gravity with the nominal
+    /// model (the physically faithful mode, as on Baxter), exact plant, no noise, error window
+    /// the last second.
     pub fn new(delay: f64, gains: Gains<N>) -> Self {
         Self {
             delay,
@@ -47,24 +60,47 @@ impl<const N: usize> RunSettings<N> {
             predictor: Some(Scheme::default()),
             gains,
             duration: TASK_DURATION,
-            initial_input: InitialInput::GravityHold,
+            initial_input: InitialInput::Zero,
             mass_scale: 1.0,
             plant_delay: None,
             noise: None,
             window: None,
+            torque_lag: None,
+            disturbance_estimate: false,
         }
     }
 
-    /// The simulator's settings (validates the delay).
+    /// The simulator's settings (validates the delay, and caps it at [`MAX_DELAY`] and the
+    /// duration at [`MAX_DURATION`]).
     pub fn sim_config(&self) -> Result<SimConfig<N>, ControlError> {
+        for (what, v) in [
+            ("delay", self.delay),
+            ("plant delay", self.plant_delay.unwrap_or(0.0)),
+        ] {
+            if v > MAX_DELAY {
+                return Err(ControlError::InvalidConfig(format!(
+                    "{what} {v} s is above the cap of {MAX_DELAY} s"
+                )));
+            }
+        }
+        if self.duration > MAX_DURATION {
+            return Err(ControlError::InvalidConfig(format!(
+                "duration {} s is above the cap of {MAX_DURATION} s",
+                self.duration
+            )));
+        }
         let mut cc = ControllerConfig::new(SampledDelay::new(self.delay, self.ts)?, self.gains);
         cc.predictor = self.predictor;
         cc.initial_input = self.initial_input;
+        if self.disturbance_estimate {
+            cc = cc.with_disturbance_estimate();
+        }
         let mut cfg = SimConfig::new(cc, self.duration);
         cfg.mass_scale = self.mass_scale;
         cfg.plant_delay = self.plant_delay;
         cfg.noise = self.noise;
         cfg.window = self.window;
+        cfg.torque_lag = self.torque_lag;
         Ok(cfg)
     }
 }
@@ -79,6 +115,49 @@ impl RunSettings<7> {
     }
 }
 
+/// What the plant of a run was, as `summary.json` reports it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlantSpec {
+    /// The robot whose dynamics the plant integrates (the controller's own by default).
+    pub model: String,
+    /// Relative error of every link's mass, centre of mass and inertia (0 = exact).
+    pub param_error: f64,
+    /// Seed of the parameter errors, if any.
+    pub seed: Option<u64>,
+    /// Unmodelled point mass at the last link's frame origin (kg).
+    pub payload: f64,
+}
+
+impl PlantSpec {
+    /// The controller's own model, unchanged.
+    pub fn nominal(model: &str) -> Self {
+        Self {
+            model: model.to_string(),
+            param_error: 0.0,
+            seed: None,
+            payload: 0.0,
+        }
+    }
+}
+
+/// The plant options of a run, in its summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PlantReport {
+    /// Where the plant's dynamics come from.
+    #[serde(flatten)]
+    pub spec: PlantSpec,
+    /// Plant masses and inertias relative to the model, on top of the errors above.
+    pub mass_scale: f64,
+    /// The plant's actual delay (s).
+    pub plant_delay: f64,
+    /// Whether the plant compensates its gravity with the controller's nominal model.
+    pub gravity_compensation: bool,
+    /// Time constant of the torque loop (s), if any.
+    pub torque_lag: Option<f64>,
+    /// Whether the controller estimated a constant disturbance.
+    pub disturbance_estimate: bool,
+}
+
 /// One run: its summary (serialized, as `symdyn simulate` prints it) and its time series.
 #[derive(Debug, Clone, Serialize)]
 pub struct Run<const N: usize> {
@@ -88,6 +167,8 @@ pub struct Run<const N: usize> {
     pub ts: f64,
     /// Delay margin of the gains without a predictor (s).
     pub delay_margin_without_predictor: f64,
+    /// The plant.
+    pub plant: PlantReport,
     /// Figures of merit.
     pub summary: Summary,
     /// One sample per control period (not serialized; written as CSV).
@@ -95,19 +176,47 @@ pub struct Run<const N: usize> {
     pub samples: Vec<Sample<N>>,
 }
 
-/// Runs the Baxter pick-and-place task on `robot` with `settings`; validates every setting
-/// before simulating.
+/// Runs the Baxter pick-and-place task on `robot` (as its own plant) with `settings`; validates
+/// every setting before simulating.
 pub fn simulate<R: Robot<7> + ?Sized>(
     robot: &R,
     settings: &RunSettings<7>,
 ) -> Result<Run<7>, ControlError> {
     let traj = baxter_pick_and_place(robot.joint_names(), robot.limits())?;
+    let spec = PlantSpec::nominal(robot.name());
+    simulate_task(robot, robot, spec, &traj, settings)
+}
+
+/// Runs `task` with the controller's model `model` against `plant` (described by `spec`);
+/// refuses a model without finite position, velocity and effort limits, and validates every
+/// setting before simulating.
+pub fn simulate_task<const N: usize, R, P>(
+    model: &R,
+    plant: &P,
+    spec: PlantSpec,
+    task: &QuinticTrajectory<N>,
+    settings: &RunSettings<N>,
+) -> Result<Run<N>, ControlError>
+where
+    R: Robot<N> + ?Sized,
+    P: Robot<N> + ?Sized,
+{
+    crate::task_file::require_limits(model.name(), model.joint_names(), model.limits())?;
+    task.validate(model.joint_names(), model.limits())?;
     let cfg = settings.sim_config()?;
-    let r = symdyn_controller::simulate(robot, &traj, &cfg)?;
+    let r = symdyn_controller::simulate_plant(model, plant, task, &cfg)?;
     Ok(Run {
-        robot: robot.name().to_string(),
+        robot: model.name().to_string(),
         ts: cfg.controller.ts(),
         delay_margin_without_predictor: min_delay_margin(&settings.gains),
+        plant: PlantReport {
+            spec,
+            mass_scale: settings.mass_scale,
+            plant_delay: r.summary.plant_delay,
+            gravity_compensation: settings.initial_input == InitialInput::Zero,
+            torque_lag: settings.torque_lag,
+            disturbance_estimate: settings.disturbance_estimate,
+        },
         summary: r.summary,
         samples: r.samples,
     })

@@ -44,3 +44,25 @@ pub const TASK_DURATION: f64 = 6.0;
 
 /// The window of the paper's error figure, "after 4 s" to the end of the task (s).
 pub const PAPER_WINDOW: [f64; 2] = [4.0, TASK_DURATION];
+
+/// The built-in task of a robot: the paper's pick-and-place for the Baxter arms (7 joints,
+/// names starting `baxter`); any other robot needs a task file.
+pub fn default_task<const N: usize>(
+    robot: &str,
+    names: &'static [&'static str; N],
+    limits: &[JointLimits; N],
+) -> Result<QuinticTrajectory<N>, ControlError> {
+    if N != 7 || !robot.starts_with("baxter") {
+        return Err(ControlError::InvalidTrajectory(format!(
+            "robot `{robot}` has no built-in task; pass --trajectory FILE (examples in \
+             examples/tasks/)"
+        )));
+    }
+    let points: Vec<[f64; N]> = BAXTER_TASK_WAYPOINTS
+        .iter()
+        .map(|w| std::array::from_fn(|j| w[j]))
+        .collect();
+    let traj = QuinticTrajectory::new(BAXTER_TASK_TIMES.to_vec(), points)?;
+    traj.validate(names, limits)?;
+    Ok(traj)
+}
