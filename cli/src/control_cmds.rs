@@ -196,6 +196,7 @@ mod tests {
             payload: 0.0,
             torque_lag: None,
             disturbance_estimate: false,
+            disturbance_filter: 0.5,
             delay,
             no_predictor: true,
             scheme: SchemeArg::Resim,

@@ -19,6 +19,17 @@ pub enum InitialInput {
     /// Zero torque (the arm is stationary only if the plant compensates gravity itself, as the
     /// real Baxter does: "no control torque before t = D").
     Zero,
+    /// Zero control torque while the robot's own position loop holds the initial pose until the
+    /// first command arrives at t = D (then the torque stream takes over); gravity compensated
+    /// by the robot as with [`Zero`](Self::Zero). The plant side is the simulator's.
+    Hold,
+}
+
+impl InitialInput {
+    /// Whether the plant's firmware compensates gravity in this mode.
+    pub fn plant_compensates_gravity(self) -> bool {
+        !matches!(self, InitialInput::GravityHold)
+    }
 }
 
 /// Settings of a [`Controller`].
@@ -35,9 +46,9 @@ pub struct ControllerConfig<const N: usize> {
     /// Torque over `[−D, 0)`.
     pub initial_input: InitialInput,
     /// Estimate a constant unmodelled torque d̂ and add it to the model in the predictor and
-    /// the law ([`crate::disturbance`]): the integrator gain g (1/s), `None` for no estimate.
-    /// Needs the re-simulation predictor and D > 0; stable for `g D < π/2`.
-    pub disturbance_gain: Option<f64>,
+    /// the law ([`crate::disturbance`]): the estimate's filter time constant (s), `None` for no
+    /// estimate. Needs the re-simulation predictor and D > 0.
+    pub disturbance_filter: Option<f64>,
 }
 
 impl<const N: usize> ControllerConfig<N> {
@@ -50,14 +61,14 @@ impl<const N: usize> ControllerConfig<N> {
             gains,
             saturate: true,
             initial_input: InitialInput::GravityHold,
-            disturbance_gain: None,
+            disturbance_filter: None,
         }
     }
 
-    /// Turns on the disturbance estimate with the default gain `g = 0.5 / D`.
+    /// Turns on the disturbance estimate with the default filter
+    /// ([`DEFAULT_FILTER`](crate::disturbance::DEFAULT_FILTER)).
     pub fn with_disturbance_estimate(mut self) -> Self {
-        let d = self.delay.sampled_seconds().max(self.delay.ts());
-        self.disturbance_gain = Some(crate::disturbance::DEFAULT_GAIN_DELAY_PRODUCT / d);
+        self.disturbance_filter = Some(crate::disturbance::DEFAULT_FILTER);
         self
     }
 
@@ -100,7 +111,7 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
         let observer = Self::observer(&config)?;
         let initial_torque = match config.initial_input {
             InitialInput::GravityHold => model.gravity(q0),
-            InitialInput::Zero => [0.0; N],
+            InitialInput::Zero | InitialInput::Hold => [0.0; N],
         };
         Ok(Self {
             model,
@@ -117,19 +128,24 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
     fn observer(
         config: &ControllerConfig<N>,
     ) -> Result<Option<DisturbanceObserver<N>>, ControlError> {
-        let Some(g) = config.disturbance_gain else {
+        let Some(tf) = config.disturbance_filter else {
             return Ok(None);
         };
         let n = config.delay.samples();
         let resim = matches!(config.predictor, Some(Scheme::Resimulation { .. }));
-        let d = config.delay.sampled_seconds();
-        if !resim || n == 0 || !(g.is_finite() && g > 0.0 && g * d < std::f64::consts::FRAC_PI_2) {
+        if !resim || n == 0 || !(tf.is_finite() && tf > 0.0) {
             return Err(ControlError::InvalidConfig(format!(
-                "the disturbance estimate needs the re-simulation predictor, D > 0 and a gain g > 0 \
-                 with g·D < π/2 (got g = {g} 1/s, D = {d} s)"
+                "the disturbance estimate needs the re-simulation predictor, D > 0 and a filter \
+                 time constant > 0 (got {tf} s, D = {} s)",
+                config.delay.sampled_seconds()
             )));
         }
-        Ok(Some(DisturbanceObserver::new(n, config.delay.ts(), g)))
+        let fast = if config.initial_input == InitialInput::Hold {
+            n
+        } else {
+            0
+        };
+        Ok(Some(DisturbanceObserver::new(config.delay.ts(), tf, fast)))
     }
 
     /// The current disturbance estimate d̂ (N·m; zero without the estimate).
@@ -169,21 +185,39 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
     /// One control step at time `t` with the measured joint state: returns the (saturated)
     /// torque to apply now. Allocation-free.
     pub fn step(&mut self, t: f64, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        self.step_with_effort(t, q, qd, None)
+    }
+
+    /// [`step`](Self::step) with the joint torque the robot reports as having acted over the
+    /// last sample beyond its own gravity compensation (used by the disturbance estimate; with
+    /// [`InitialInput::Hold`] it is how the holding effort, and so the disturbance, is seen
+    /// before the first command arrives). Allocation-free.
+    pub fn step_with_effort(
+        &mut self,
+        t: f64,
+        q: &[f64; N],
+        qd: &[f64; N],
+        effort: Option<&[f64; N]>,
+    ) -> [f64; N] {
         let (trajectory, law) = (self.trajectory, &self.law);
         if let Some(o) = self.observer.as_mut() {
-            o.update(self.model, q, qd);
+            o.update(self.model, q, qd, effort);
+            // The torque acting until the next sample was sent D ago: the oldest buffered one.
+            o.record(qd, &self.predictor.acting_torque());
         }
-        let model: Offset<'_, M, N> =
-            Adjusted::with(self.model, TorqueOffset(self.disturbance_estimate()));
+        let dhat = self.disturbance_estimate();
+        if self.config.initial_input == InitialInput::Hold {
+            // Until the first command arrives the robot holds its pose: in the model (which adds
+            // d̂) that is the torque −d̂.
+            self.predictor.initial_override = Some(dhat.map(|x| -x));
+        }
+        let model: Offset<'_, M, N> = Adjusted::with(self.model, TorqueOffset(dhat));
         let (predicted, mut tau) = self.predictor.predict(&model, trajectory, law, t, q, qd);
         if self.config.saturate {
             saturate(&mut tau, self.model.limits());
         }
         self.predictor
             .record(&model, trajectory, law, t, &predicted, &tau);
-        if let Some(o) = self.observer.as_mut() {
-            o.record(&predicted.1);
-        }
         self.predicted = predicted;
         tau
     }

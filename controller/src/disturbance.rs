@@ -1,21 +1,23 @@
 //! An estimate d̂ of a constant unmodelled joint torque (payload, gravity residual), compatible
 //! with the predictor: the plant obeys `M q̈ + C q̇ + G = τ + d`, the controller's model is the
-//! nominal one plus d̂ ([`TorqueOffset`]), inside the predictor and the law alike.
+//! nominal one plus d̂ ([`TorqueOffset`]), inside the predictor and the law alike (the
+//! prediction holds d̂ constant over the horizon).
 //!
-//! The estimate compares, at each sample t ≥ D, the velocity the predictor forecast D ago for
-//! *now* with the velocity measured now. Over the horizon the forecast used d̂(t − D), so for a
-//! constant d the residual is `Δq̇ ≈ M⁻¹ (d − d̂(t − D)) D`, and the update
-//! `d̂ ← d̂ + g Ts M Δq̇ / D` is the delayed integrator `ḋ̂ = g (d − d̂(t − D))`: stable for
-//! `g D < π/2`, well damped at the default `g D = 0.5`, and exact in steady state (no steady
-//! error for a constant disturbance).
+//! The estimate compares the velocity measured now with the one the model predicts for now from
+//! the previous sample under the torque that acted in between (known: it is the oldest entry of
+//! the predictor's buffer): `d_raw = M(q) (q̇ₖ − q̇ₖ₋₁)/Ts + C q̇ + G − τ_acting`, low-pass filtered
+//! with time constant `T_f`. The estimator's own loop has no delay (the torque that acted is
+//! known when the measurement arrives), so it is stable for any `T_f > 0`; a constant d is
+//! estimated exactly in steady state, which removes its steady tracking error. The estimate
+//! also absorbs inertia errors times the acceleration, fed back through the delay: a larger
+//! `T_f` keeps that term small (the cost in delay robustness is measured by the sweep).
 
 use symdyn_runtime::{Dynamics, Robot};
 
-use crate::history::RingBuffer;
 use crate::plant::{Adjusted, Adjustment};
 
-/// Default `g·D` of the estimate's delayed integrator (phase margin ≈ 60°).
-pub const DEFAULT_GAIN_DELAY_PRODUCT: f64 = 0.5;
+/// Default time constant of the estimate's low-pass filter, `T_f` (s).
+pub const DEFAULT_FILTER: f64 = 0.5;
 
 /// A constant extra joint torque d added to every applied torque: `M q̈ + C q̇ + G = τ + d`
 /// (so G and the bias appear reduced by d).
@@ -53,25 +55,35 @@ impl<const N: usize> Adjustment<N> for TorqueOffset<N> {
 /// A robot model with a constant torque offset ([`TorqueOffset`]).
 pub type Offset<'a, R, const N: usize> = Adjusted<'a, R, TorqueOffset<N>>;
 
-/// The estimator's state: the last N predictions (for t, …, t + D − Ts) and d̂.
+/// The estimator's state: the previous measurement, the torque that acted since, and d̂.
 #[derive(Debug, Clone)]
 pub struct DisturbanceObserver<const N: usize> {
-    predictions: RingBuffer<[f64; N]>,
+    previous: Option<[f64; N]>,
+    acting: [f64; N],
     estimate: [f64; N],
+    ts: f64,
+    blend: f64,
+    fast_steps: usize,
     steps: usize,
-    gain_ts_over_d: f64,
 }
 
+/// Time constant of the estimate's filter while the robot holds its pose before the first
+/// command arrives (s): the arm is held, so the estimate can be fast without feeding back the
+/// closed loop's inertia errors.
+pub const HOLD_FILTER: f64 = 0.1;
+
 impl<const N: usize> DisturbanceObserver<N> {
-    /// An observer for a delay of `samples` samples of `ts` seconds with integrator gain
-    /// `gain` (1/s); `samples` must be at least 1.
-    pub fn new(samples: usize, ts: f64, gain: f64) -> Self {
-        let d = samples as f64 * ts;
+    /// An observer sampled every `ts` seconds with filter time constant `filter` (s, > 0),
+    /// [`HOLD_FILTER`] over its first `fast_steps` samples (the robot holding its pose).
+    pub fn new(ts: f64, filter: f64, fast_steps: usize) -> Self {
         Self {
-            predictions: RingBuffer::new(samples, [0.0; N]),
+            previous: None,
+            acting: [0.0; N],
             estimate: [0.0; N],
+            ts,
+            blend: ts / (filter + ts),
+            fast_steps,
             steps: 0,
-            gain_ts_over_d: gain * ts / d,
         }
     }
 
@@ -82,25 +94,42 @@ impl<const N: usize> DisturbanceObserver<N> {
 
     /// Restarts from d̂ = 0.
     pub fn reset(&mut self) {
-        self.predictions.fill([0.0; N]);
+        self.previous = None;
         self.estimate = [0.0; N];
         self.steps = 0;
     }
 
-    /// Updates d̂ from the measured velocity now and the velocity predicted D ago for now
-    /// (only once a full window of real predictions exists). Allocation-free.
-    pub fn update<M: Robot<N> + ?Sized>(&mut self, model: &M, q: &[f64; N], qd: &[f64; N]) {
-        if self.steps < self.predictions.len() {
+    /// Updates d̂ from the measured state now (`model` is the controller's nominal model,
+    /// without d̂); `effort`: the joint torque the robot reports as having acted over the last
+    /// sample beyond its own gravity compensation, if it reports one (else the torque the
+    /// controller knows it sent D earlier). Allocation-free.
+    pub fn update<M: Robot<N> + ?Sized>(
+        &mut self,
+        model: &M,
+        q: &[f64; N],
+        qd: &[f64; N],
+        effort: Option<&[f64; N]>,
+    ) {
+        let Some(prev) = self.previous else {
             return;
+        };
+        if let Some(e) = effort {
+            self.acting = *e;
         }
-        let forecast = self.predictions.get(0);
+        self.steps += 1;
+        let blend = if self.steps <= self.fast_steps {
+            self.ts / (HOLD_FILTER + self.ts)
+        } else {
+            self.blend
+        };
         let m = model.mass_matrix(q);
+        let b = model.bias(q, qd);
         for i in 0..N {
-            let mut r = 0.0;
+            let mut raw = b[i] - self.acting[i];
             for j in 0..N {
-                r += m[i][j] * (qd[j] - forecast[j]);
+                raw += m[i][j] * (qd[j] - prev[j]) / self.ts;
             }
-            let next = self.estimate[i] + self.gain_ts_over_d * r;
+            let next = self.estimate[i] + blend * (raw - self.estimate[i]);
             // A non-finite measurement must not poison the estimate for good.
             if next.is_finite() {
                 self.estimate[i] = next;
@@ -108,9 +137,9 @@ impl<const N: usize> DisturbanceObserver<N> {
         }
     }
 
-    /// Stores the velocity predicted now for t + D.
-    pub fn record(&mut self, predicted_qd: &[f64; N]) {
-        self.predictions.push(*predicted_qd);
-        self.steps += 1;
+    /// Stores the measured velocity and the torque acting on the joints until the next sample.
+    pub fn record(&mut self, qd: &[f64; N], acting: &[f64; N]) {
+        self.previous = Some(*qd);
+        self.acting = *acting;
     }
 }

@@ -80,6 +80,11 @@ pub struct Predictor<const N: usize> {
     torques: RingBuffer<[f64; N]>,
     integrand: RingBuffer<ErrorState<N>>,
     eq9_started: bool,
+    /// Torques recorded so far (saturating at the window length).
+    recorded: usize,
+    /// The torque the initial (not yet overwritten) entries stand for, if not their stored
+    /// value (the robot holding its pose: minus the model's torque offset).
+    pub initial_override: Option<[f64; N]>,
 }
 
 impl<const N: usize> Predictor<N> {
@@ -94,6 +99,8 @@ impl<const N: usize> Predictor<N> {
             torques: RingBuffer::new(n, initial_torque),
             integrand: RingBuffer::new(if eq9 { n } else { 0 }, ErrorState::ZERO),
             eq9_started: false,
+            recorded: 0,
+            initial_override: None,
         }
     }
 
@@ -102,6 +109,7 @@ impl<const N: usize> Predictor<N> {
         self.torques.fill(self.initial_torque);
         self.integrand.fill(ErrorState::ZERO);
         self.eq9_started = false;
+        self.recorded = 0;
     }
 
     /// The predicted joint state `(q, q̇)` at `t + D` from the measured one at `t`, and the
@@ -121,7 +129,13 @@ impl<const N: usize> Predictor<N> {
             Some(Scheme::Resimulation { substeps, midpoint }) => {
                 let (mut pq, mut pqd) = (*q, *qd);
                 let h = ts / substeps as f64;
-                for u in self.torques.iter() {
+                let initial = self.torques.len() - self.recorded;
+                for (i, mut u) in self.torques.iter().enumerate() {
+                    if i < initial
+                        && let Some(hold) = self.initial_override
+                    {
+                        u = hold;
+                    }
                     for _ in 0..substeps {
                         rk4_step(model, &mut pq, &mut pqd, &u, h);
                     }
@@ -151,6 +165,16 @@ impl<const N: usize> Predictor<N> {
         }
     }
 
+    /// The torque acting on the plant over the coming sample: the oldest buffered one, sent D
+    /// ago (the initial torque before any was sent).
+    pub fn acting_torque(&self) -> [f64; N] {
+        if self.torques.is_empty() {
+            self.initial_torque
+        } else {
+            self.torques.get(0)
+        }
+    }
+
     /// Buffers the torque `tau` sent at `t` (and, for Eq. (9), the integrand at the predicted
     /// state).
     pub fn record<M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
@@ -163,6 +187,7 @@ impl<const N: usize> Predictor<N> {
         tau: &[f64; N],
     ) {
         self.torques.push(*tau);
+        self.recorded = (self.recorded + 1).min(self.torques.len());
         if matches!(self.scheme, Some(Scheme::Eq9)) && !self.integrand.is_empty() {
             let des = trajectory.sample(t + self.delay.sampled_seconds());
             let p = law.error_state(&predicted.0, &predicted.1, &des);

@@ -167,6 +167,33 @@ fn measure<const N: usize>(
     (qm, qdm)
 }
 
+/// The robot's own joint position loop that holds the initial pose before the torque stream
+/// arrives ([`InitialInput::Hold`]): per joint `K_p (q₀ − q) − K_d q̇` with `K_p = m_ii ω²`,
+/// `K_d = 2 m_ii ω` (critically damped at [`HOLD_BANDWIDTH`] for the diagonal of the nominal
+/// M(q₀)), undelayed.
+struct HoldLoop<const N: usize> {
+    kp: [f64; N],
+    kd: [f64; N],
+}
+
+/// Bandwidth of the simulated robot's position hold before t = D (rad/s).
+pub const HOLD_BANDWIDTH: f64 = 10.0;
+
+impl<const N: usize> HoldLoop<N> {
+    fn new<R: Robot<N> + ?Sized>(model: &R, q0: &[f64; N]) -> Self {
+        let m = model.mass_matrix(q0);
+        let w = HOLD_BANDWIDTH;
+        Self {
+            kp: std::array::from_fn(|i| m[i][i] * w * w),
+            kd: std::array::from_fn(|i| 2.0 * m[i][i] * w),
+        }
+    }
+
+    fn torque(&self, q0: &[f64; N], q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        std::array::from_fn(|i| self.kp[i] * (q0[i] - q[i]) - self.kd[i] * qd[i])
+    }
+}
+
 /// Simulates the delayed closed loop for `robot` (the controller's model; the plant is the same
 /// robot with masses scaled by `mass_scale`) tracking `trajectory`. Stops early when max |e₁|
 /// reaches the abort threshold or the state or a torque becomes non-finite.
@@ -201,7 +228,7 @@ where
         delay_steps: dp,
         window,
     } = check(config)?;
-    let compensate = cc.initial_input == InitialInput::Zero;
+    let compensate = cc.initial_input.plant_compensates_gravity();
     let scaled = Scaled::new(plant, config.mass_scale);
     let firmware = NominalGravity {
         nominal: robot,
@@ -210,6 +237,7 @@ where
     let plant = Adjusted::with(&scaled, firmware);
     let model = GravityCompensated::new(robot, compensate);
     let q0 = config.q0.unwrap_or_else(|| trajectory.sample(0.0).q);
+    let hold = (cc.initial_input == InitialInput::Hold).then(|| HoldLoop::new(robot, &q0));
     let mut ctrl = Controller::new(&model, trajectory, *cc, &q0)?;
     let initial = ctrl.initial_torque();
     let mut rng = config.noise.map(|n| (n, Rng::new(n.seed)));
@@ -222,11 +250,13 @@ where
     let sub = config.plant_substeps;
     let lag = config.torque_lag.map_or(1.0, |tau| -(-h / tau).exp_m1());
     let mut acting = initial;
+    // The torque the robot reports as having acted over the last sample (mean over its steps).
+    let mut effort = initial;
     let mut aborted = false;
     for k in 0..=steps {
         let t = k as f64 * ts;
         let (qm, qdm) = measure(&mut rng, &q, &qd);
-        let tau_cmd = ctrl.step(t, &qm, &qdm);
+        let tau_cmd = ctrl.step_with_effort(t, &qm, &qdm, Some(&effort));
         commands.push(tau_cmd);
         let input = |j: usize| {
             if j >= dp {
@@ -263,11 +293,18 @@ where
         }
         for s in 0..sub {
             // First-order torque loop, exact for an input held over the plant step.
-            let u = input(k * sub + s);
+            let j = k * sub + s;
+            let u = match &hold {
+                Some(h) if j < dp => h.torque(&q0, &q, &qd),
+                _ => input(j),
+            };
             for i in 0..N {
                 acting[i] += lag * (u[i] - acting[i]);
             }
             rk4_step(&plant, &mut q, &mut qd, &acting, h);
+            for i in 0..N {
+                effort[i] = if s == 0 { 0.0 } else { effort[i] } + acting[i] / sub as f64;
+            }
         }
     }
     let info = RunInfo {

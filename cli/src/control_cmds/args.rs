@@ -26,8 +26,11 @@ pub enum InitialArg {
     /// Gravity-holding torque G(q₀), plant without gravity compensation.
     GravityHold,
     /// Zero torque; the plant compensates its gravity with the controller's nominal model
-    /// (Baxter's torque mode; the default of `simulate`).
+    /// (Baxter's torque mode, the paper's "no control torque before t = D").
     Zero,
+    /// As `zero`, and the robot's own position loop holds the initial pose until the first
+    /// torque command arrives at t = D.
+    Hold,
 }
 
 impl From<InitialArg> for InitialInput {
@@ -35,6 +38,7 @@ impl From<InitialArg> for InitialInput {
         match a {
             InitialArg::GravityHold => InitialInput::GravityHold,
             InitialArg::Zero => InitialInput::Zero,
+            InitialArg::Hold => InitialInput::Hold,
         }
     }
 }
@@ -89,6 +93,9 @@ pub struct SimulateArgs {
     /// Estimate a constant unmodelled torque and compensate it in the predictor and the law.
     #[arg(long)]
     pub disturbance_estimate: bool,
+    /// Time constant of the disturbance estimate's filter (s).
+    #[arg(long, default_value_t = symdyn_controller::disturbance::DEFAULT_FILTER, allow_negative_numbers = true)]
+    pub disturbance_filter: f64,
     /// Plant masses and inertias relative to the model (model mismatch).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub mass_scale: f64,
@@ -210,7 +217,7 @@ impl SimulateArgs {
         s.mass_scale = self.mass_scale;
         s.plant_delay = self.plant_delay;
         s.torque_lag = self.torque_lag;
-        s.disturbance_estimate = self.disturbance_estimate;
+        s.disturbance_estimate = self.disturbance_estimate.then_some(self.disturbance_filter);
         s.noise = (self.noise > 0.0).then_some(Noise {
             q_std: self.noise,
             qd_std: 10.0 * self.noise,

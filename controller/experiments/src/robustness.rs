@@ -34,6 +34,7 @@ pub fn initial_input_label(initial_input: InitialInput) -> &'static str {
     match initial_input {
         InitialInput::GravityHold => "gravity-hold",
         InitialInput::Zero => "zero+compensation",
+        InitialInput::Hold => "hold+compensation",
     }
 }
 

@@ -44,8 +44,9 @@ pub struct RunSettings<const N: usize> {
     pub window: Option<[f64; 2]>,
     /// Time constant of the plant's first-order torque loop (s), if any.
     pub torque_lag: Option<f64>,
-    /// Estimate and compensate a constant unmodelled torque (default gain 0.5 / D).
-    pub disturbance_estimate: bool,
+    /// Estimate and compensate a constant unmodelled torque with this filter time constant (s)
+    /// ([`symdyn_controller::disturbance`]); `None`: no estimate.
+    pub disturbance_estimate: Option<f64>,
 }
 
 impl<const N: usize> RunSettings<N> {
@@ -66,7 +67,7 @@ impl<const N: usize> RunSettings<N> {
             noise: None,
             window: None,
             torque_lag: None,
-            disturbance_estimate: false,
+            disturbance_estimate: None,
         }
     }
 
@@ -92,9 +93,7 @@ impl<const N: usize> RunSettings<N> {
         let mut cc = ControllerConfig::new(SampledDelay::new(self.delay, self.ts)?, self.gains);
         cc.predictor = self.predictor;
         cc.initial_input = self.initial_input;
-        if self.disturbance_estimate {
-            cc = cc.with_disturbance_estimate();
-        }
+        cc.disturbance_filter = self.disturbance_estimate;
         let mut cfg = SimConfig::new(cc, self.duration);
         cfg.mass_scale = self.mass_scale;
         cfg.plant_delay = self.plant_delay;
@@ -154,8 +153,8 @@ pub struct PlantReport {
     pub gravity_compensation: bool,
     /// Time constant of the torque loop (s), if any.
     pub torque_lag: Option<f64>,
-    /// Whether the controller estimated a constant disturbance.
-    pub disturbance_estimate: bool,
+    /// The disturbance estimate's filter time constant (s), if the controller estimated one.
+    pub disturbance_estimate: Option<f64>,
 }
 
 /// One run: its summary (serialized, as `symdyn simulate` prints it) and its time series.
@@ -213,7 +212,7 @@ where
             spec,
             mass_scale: settings.mass_scale,
             plant_delay: r.summary.plant_delay,
-            gravity_compensation: settings.initial_input == InitialInput::Zero,
+            gravity_compensation: settings.initial_input.plant_compensates_gravity(),
             torque_lag: settings.torque_lag,
             disturbance_estimate: settings.disturbance_estimate,
         },
