@@ -61,6 +61,9 @@ pub struct Row {
     pub generated_ns: f64,
     /// Numeric reference, ns per call.
     pub numeric_ns: f64,
+    /// Other figures of the row, printed with `--json` instead of the two timings when not
+    /// empty (e.g. `control_step_latency`: `p50_ns`, `p999_ns`, `max_ns`).
+    pub extra: Vec<(&'static str, f64)>,
 }
 
 /// `STATES` random states of `model` as consecutive `[q, qd, tau]` blocks: angles inside the
@@ -131,7 +134,18 @@ fn print_rows(model: &symdyn_model::Model, rows: &[Row], json: bool) -> Result<(
     if json {
         let list: Vec<serde_json::Value> = rows
             .iter()
-            .map(|r| serde_json::json!({"name": r.name, "generated_ns": r.generated_ns, "numeric_ns": r.numeric_ns}))
+            .map(|r| {
+                if r.extra.is_empty() {
+                    serde_json::json!({"name": r.name, "generated_ns": r.generated_ns, "numeric_ns": r.numeric_ns})
+                } else {
+                    let mut o = serde_json::Map::new();
+                    o.insert("name".into(), r.name.clone().into());
+                    for (k, v) in &r.extra {
+                        o.insert((*k).into(), (*v).into());
+                    }
+                    serde_json::Value::Object(o)
+                }
+            })
             .collect();
         let text =
             serde_json::to_string_pretty(&list).map_err(|e| CliError::Usage(e.to_string()))?;
@@ -178,6 +192,7 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
             name: f.name().to_string(),
             generated_ns,
             numeric_ns: numeric_ns(model, f, &states, budget),
+            extra: Vec::new(),
         });
     }
     rows.extend(crate::extra_bench_rows(robot, budget)?);

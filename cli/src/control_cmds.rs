@@ -129,7 +129,8 @@ pub fn reproduce_cmd<R: Robot<7>>(robot: &R, args: &ReproduceArgs) -> Result<(),
 /// the two prediction schemes compared. Shows a progress bar.
 pub fn sweep_cmd<R: Robot<7>>(robot: &R, args: &SweepArgs) -> Result<(), ControlCmdError> {
     let settings = args.settings()?;
-    // Validate the output location before the long runs.
+    // Validate the output location before the long runs; a signal removes the partial output.
+    output::install_signal_cleanup();
     let dir = StagedDir::new(&args.out)?;
     let bar = if args.quiet {
         indicatif::ProgressBar::hidden()

@@ -18,7 +18,8 @@ use clap::{Parser, Subcommand};
 pub use error::CliError;
 
 /// Benchmark rows beyond the dynamics functions: the controller's `control_step` (D = 1 s,
-/// N = 100, RK4), for the 7-DOF Baxter arm the controller is built for.
+/// N = 100, RK4) for the Baxter arm, and `control_step_latency` (median, 99.9th percentile and
+/// worst case of 100 000 single steps, next to the 10 ms period).
 fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<bench::Row>, CliError> {
     use symdyn_generated::baxter_left::BaxterLeft;
     let sel = source::select(robot)?;
@@ -29,11 +30,31 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
     let iters = ((budget.as_secs_f64() / 4e-4) as usize).max(20);
     let (generated_ns, numeric_ns) = control_cmds::control_step_ns(&BaxterLeft, &sel.model, iters)
         .map_err(|e| CliError::Usage(e.to_string()))?;
-    Ok(vec![bench::Row {
-        name: "control_step".into(),
-        generated_ns,
-        numeric_ns,
-    }])
+    let traj = symdyn_experiments::baxter_pick_and_place(
+        symdyn_generated::Robot::joint_names(&BaxterLeft),
+        symdyn_generated::Robot::limits(&BaxterLeft),
+    )
+    .map_err(|e| CliError::Usage(e.to_string()))?;
+    let l = symdyn_experiments::bench::control_step_latency(&BaxterLeft, &traj, 100_000);
+    Ok(vec![
+        bench::Row {
+            name: "control_step".into(),
+            generated_ns,
+            numeric_ns,
+            extra: Vec::new(),
+        },
+        bench::Row {
+            name: "control_step_latency".into(),
+            generated_ns: l.p50_ns,
+            numeric_ns: f64::NAN,
+            extra: vec![
+                ("p50_ns", l.p50_ns),
+                ("p999_ns", l.p999_ns),
+                ("max_ns", l.max_ns),
+                ("period_ns", l.period_ns),
+            ],
+        },
+    ])
 }
 
 /// Exact symbolic dynamics for serial arms, and predictor-based control through input delay.

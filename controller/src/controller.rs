@@ -203,7 +203,7 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
         if let Some(o) = self.observer.as_mut() {
             o.update(self.model, q, qd, effort);
             // The torque acting until the next sample was sent D ago: the oldest buffered one.
-            o.record(qd, &self.predictor.acting_torque());
+            o.record(q, qd, &self.predictor.acting_torque());
         }
         let dhat = self.disturbance_estimate();
         if self.config.initial_input == InitialInput::Hold {

@@ -58,7 +58,7 @@ pub type Offset<'a, R, const N: usize> = Adjusted<'a, R, TorqueOffset<N>>;
 /// The estimator's state: the previous measurement, the torque that acted since, and d̂.
 #[derive(Debug, Clone)]
 pub struct DisturbanceObserver<const N: usize> {
-    previous: Option<[f64; N]>,
+    previous: Option<([f64; N], [f64; N])>,
     acting: [f64; N],
     estimate: [f64; N],
     ts: f64,
@@ -122,12 +122,15 @@ impl<const N: usize> DisturbanceObserver<N> {
         } else {
             self.blend
         };
-        let m = model.mass_matrix(q);
-        let b = model.bias(q, qd);
+        // M and the bias at the middle of the sample: the raw estimate is then second order.
+        let qm: [f64; N] = std::array::from_fn(|i| 0.5 * (q[i] + prev.0[i]));
+        let vm: [f64; N] = std::array::from_fn(|i| 0.5 * (qd[i] + prev.1[i]));
+        let m = model.mass_matrix(&qm);
+        let b = model.bias(&qm, &vm);
         for i in 0..N {
             let mut raw = b[i] - self.acting[i];
             for j in 0..N {
-                raw += m[i][j] * (qd[j] - prev[j]) / self.ts;
+                raw += m[i][j] * (qd[j] - prev.1[j]) / self.ts;
             }
             let next = self.estimate[i] + blend * (raw - self.estimate[i]);
             // A non-finite measurement must not poison the estimate for good.
@@ -137,9 +140,9 @@ impl<const N: usize> DisturbanceObserver<N> {
         }
     }
 
-    /// Stores the measured velocity and the torque acting on the joints until the next sample.
-    pub fn record(&mut self, qd: &[f64; N], acting: &[f64; N]) {
-        self.previous = Some(*qd);
+    /// Stores the measured state and the torque acting on the joints until the next sample.
+    pub fn record(&mut self, q: &[f64; N], qd: &[f64; N], acting: &[f64; N]) {
+        self.previous = Some((*q, *qd));
         self.acting = *acting;
     }
 }

@@ -18,6 +18,8 @@
 //!   the figures of merit of a run (NaN-aware: a non-finite sample ends the run as diverged).
 //! * `perturb` (feature `numeric`): a plant with inertial-parameter errors or a payload.
 //! * [`margin`]: the delay margin of the linearized loop without a predictor.
+//! * [`stiffness`]: the gravity stiffness of an arm (eigenvalues of M⁻¹∂G/∂q) and the delay
+//!   margin it leaves.
 //! * [`test_arms`]: hand-written arms with closed-form dynamics for tests and benchmarks.
 //!
 //! Everything is generic over [`symdyn_runtime::Robot`], so the same code drives the generated
@@ -44,6 +46,7 @@ pub mod predictor;
 pub mod rng;
 pub mod sample;
 pub mod sim;
+pub mod stiffness;
 pub mod summary;
 pub mod test_arms;
 pub mod trajectory;

@@ -76,7 +76,7 @@ pub struct SimulateArgs {
     #[arg(long, default_value_t = TASK_DURATION, allow_negative_numbers = true)]
     pub duration: f64,
     /// Input over [−D, 0) (and whether the plant compensates its gravity).
-    #[arg(long, value_enum, default_value = "zero")]
+    #[arg(long, value_enum, default_value = "hold")]
     pub initial: InitialArg,
     /// The plant's dynamics: another compiled-in robot or a robot file (default: the model's).
     #[arg(long)]

@@ -41,6 +41,11 @@ pub fn reproduction(rep: &Reproduction) -> String {
         opt(m.simulated_last_stable, 2),
         opt(m.simulated_onset, 2),
     );
+    let _ = writeln!(
+        o,
+        "with the arm's gravity stiffness (eigenvalues of M⁻¹∂G/∂q over the task: {:.1} … {:.1} 1/s²): margin {:.4} s",
+        m.gravity_stiffness[0], m.gravity_stiffness[1], m.delay_margin_with_gravity,
+    );
     o
 }
 

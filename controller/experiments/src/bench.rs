@@ -8,13 +8,25 @@ use symdyn_controller::{Controller, ControllerConfig, Gains, SampledDelay, Schem
 
 use crate::task::PAPER_TS;
 
-/// Mean wall time of one re-simulation control step (D = 1.0 s, Ts = 0.01 s, so N = 100
-/// buffered torques, RK4 at Ts) in nanoseconds, over `iters` steps (after 10 warm-up steps).
-pub fn bench_control_step_ns<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
-    robot: &R,
-    trajectory: &T,
-    iters: usize,
-) -> f64 {
+/// The distribution of one control step's wall time (ns), for the real-time budget (Ts).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Latency {
+    /// Steps timed.
+    pub steps: usize,
+    /// Median.
+    pub p50_ns: f64,
+    /// 99.9th percentile.
+    pub p999_ns: f64,
+    /// Worst case.
+    pub max_ns: f64,
+    /// The sampling period the step must fit in (ns).
+    pub period_ns: f64,
+}
+
+fn benched_controller<'a, const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
+    robot: &'a R,
+    trajectory: &'a T,
+) -> (Controller<'a, N, R, T>, Vec<([f64; N], [f64; N])>) {
     let gains = Gains::uniform(5.0, 5.0).expect("constant gains are valid");
     let delay = SampledDelay::new(1.0, PAPER_TS).expect("1 s is 100 samples");
     let mut cfg = ControllerConfig::new(delay, gains);
@@ -23,15 +35,59 @@ pub fn bench_control_step_ns<const N: usize, R: Robot<N> + ?Sized, T: Trajectory
         midpoint: false,
     });
     let q0 = trajectory.sample(0.0).q;
-    let mut c = Controller::new(robot, trajectory, cfg, &q0).expect("one substep");
+    let c = Controller::new(robot, trajectory, cfg, &q0).expect("one substep");
     // The measured state follows the desired trajectory (a loop that tracks well), cycling
     // through the task so that the prediction never runs away from a frozen measurement.
-    let states: Vec<([f64; N], [f64; N])> = (0..500)
+    let states = (0..500)
         .map(|k| {
             let d = trajectory.sample(k as f64 * PAPER_TS);
             (d.q, d.qd)
         })
         .collect();
+    (c, states)
+}
+
+/// Times `steps` individual control steps (D = 1 s, N = 100, RK4 at Ts, after 100 warm-up
+/// steps) on one thread: median, 99.9th percentile and worst case, next to Ts.
+pub fn control_step_latency<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
+    robot: &R,
+    trajectory: &T,
+    steps: usize,
+) -> Latency {
+    let (mut c, states) = benched_controller(robot, trajectory);
+    let mut times = Vec::with_capacity(steps.max(1));
+    for k in 0..steps.max(1) + 100 {
+        let i = k % states.len();
+        if i == 0 {
+            c.reset();
+        }
+        let (q, qd) = &states[i];
+        let t0 = Instant::now();
+        std::hint::black_box(c.step(i as f64 * PAPER_TS, q, qd));
+        let dt = t0.elapsed().as_nanos() as f64;
+        if k >= 100 {
+            times.push(dt);
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    let at = |p: f64| times[((times.len() - 1) as f64 * p).round() as usize];
+    Latency {
+        steps: times.len(),
+        p50_ns: at(0.5),
+        p999_ns: at(0.999),
+        max_ns: *times.last().expect("at least one step"),
+        period_ns: PAPER_TS * 1e9,
+    }
+}
+
+/// Mean wall time of one re-simulation control step (D = 1.0 s, Ts = 0.01 s, so N = 100
+/// buffered torques, RK4 at Ts) in nanoseconds, over `iters` steps (after 10 warm-up steps).
+pub fn bench_control_step_ns<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
+    robot: &R,
+    trajectory: &T,
+    iters: usize,
+) -> f64 {
+    let (mut c, states) = benched_controller(robot, trajectory);
     for (k, (q, qd)) in states.iter().take(10).enumerate() {
         std::hint::black_box(c.step(k as f64 * PAPER_TS, q, qd));
     }

@@ -7,6 +7,7 @@ use symdyn_runtime::Robot;
 use crate::paper::{CaseResult, NO_PREDICTOR_GAIN, paper_cases, run_case};
 use crate::task::{PAPER_TS, TASK_DURATION, baxter_pick_and_place};
 use symdyn_controller::margin::{DelayMargin, joint_delay_margins, min_delay_margin};
+use symdyn_controller::stiffness::{delay_margin_with_gravity, gravity_stiffness};
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, InitialInput, SampledDelay, SimConfig, Trajectory,
     simulate,
@@ -23,6 +24,13 @@ pub struct MarginReport {
     pub delay_margin: f64,
     /// The margin minus the ZOH's lag of Ts/2, the continuous-time estimate for the sampled loop (s).
     pub delay_margin_minus_half_ts: f64,
+    /// Range of the gravity stiffness, the eigenvalues of M⁻¹∂G/∂q over the task's poses
+    /// (every 0.5 s), `[min, max]` (1/s²; negative: toppling).
+    pub gravity_stiffness: [f64; 2],
+    /// The margin with that gravity stiffness
+    /// ([`delay_margin_with_gravity`](symdyn_controller::stiffness::delay_margin_with_gravity)),
+    /// min over the poses and modes (s).
+    pub delay_margin_with_gravity: f64,
     /// Largest delay on the Ts grid at which the simulated task was stable (s).
     pub simulated_last_stable: Option<f64>,
     /// Smallest delay on the Ts grid at which the simulated task was unstable (diverged or a
@@ -56,8 +64,20 @@ pub fn margin_report<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?S
         }
         last_stable = Some(d);
     }
+    let (mut kmin, mut kmax, mut dg) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY);
+    let poses = (trajectory.end_time() / 0.5).ceil() as usize;
+    for i in 0..=poses {
+        let q = trajectory.sample(i as f64 * 0.5).q;
+        for k in gravity_stiffness(robot, &q) {
+            kmin = kmin.min(k);
+            kmax = kmax.max(k);
+            dg = dg.min(delay_margin_with_gravity(gain, gain, k));
+        }
+    }
     Ok(MarginReport {
         gain,
+        gravity_stiffness: [kmin, kmax],
+        delay_margin_with_gravity: dg,
         joints: joint_delay_margins(&gains).to_vec(),
         delay_margin: dm,
         delay_margin_minus_half_ts: dm - 0.5 * ts,

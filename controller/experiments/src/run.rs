@@ -51,9 +51,9 @@ pub struct RunSettings<const N: usize> {
 
 impl<const N: usize> RunSettings<N> {
     /// D = `delay` s with `gains` at the paper's Ts, the default re-simulation predictor, the
-    /// task's 6 s, no torque before D with the plant compensating its gravity with the nominal
-    /// model (the physically faithful mode, as on Baxter), exact plant, no noise, error window
-    /// the last second.
+    /// task's 6 s, no control torque before D while the robot holds its pose and compensates
+    /// its gravity with the nominal model ([`InitialInput::Hold`], the physically faithful
+    /// mode), exact plant, no noise, error window the last second.
     pub fn new(delay: f64, gains: Gains<N>) -> Self {
         Self {
             delay,
@@ -61,7 +61,7 @@ impl<const N: usize> RunSettings<N> {
             predictor: Some(Scheme::default()),
             gains,
             duration: TASK_DURATION,
-            initial_input: InitialInput::Zero,
+            initial_input: InitialInput::Hold,
             mass_scale: 1.0,
             plant_delay: None,
             noise: None,

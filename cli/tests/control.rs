@@ -1,0 +1,146 @@
+//! The control commands on any arm, against other plants, and their hardening: caps, task-file
+//! errors with nothing written, output folders that hold the user's files, signals.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn symdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_symdyn"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run symdyn")
+}
+
+fn temp(tag: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("symdyn-ctl-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn refused(o: &Output, needles: &[&str]) {
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+    for n in needles {
+        assert!(e.contains(n), "`{n}` not in: {e}");
+    }
+}
+
+fn summary(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn the_nan_reproducer_is_unstable_and_its_summary_has_no_nan() {
+    let o = symdyn(&[
+        "simulate", "--delay", "0.8", "--alpha", "30", "--initial", "zero", "--plant-delay",
+        "0.816",
+    ]);
+    let text = String::from_utf8_lossy(&o.stdout).into_owned();
+    assert!(!text.contains("NaN") && !text.contains("nan"), "{text}");
+    let s = &summary(&o)["summary"];
+    assert_eq!(s["unstable"], true);
+}
+
+#[test]
+fn simulate_summary_carries_the_window_settling_and_plant() {
+    let o = symdyn(&[
+        "simulate", "--robot", "ur5", "--trajectory", "examples/tasks/ur5_task.toml", "--delay",
+        "0.2", "--duration", "2", "--plant-model", "ur5", "--payload", "0.1", "--torque-lag",
+        "0.005",
+    ]);
+    let v = summary(&o);
+    let s = &v["summary"];
+    assert_eq!(s["window"], serde_json::json!([1.0, 2.0]));
+    for k in ["unstable", "max_err_window", "settle_time", "peak_torque"] {
+        assert!(s.get(k).is_some(), "{k}");
+    }
+    assert_eq!(s["peak_torque"].as_array().unwrap().len(), 6);
+    let p = &v["plant"];
+    assert_eq!(p["model"], "ur5");
+    assert_eq!(p["payload"], 0.1);
+    assert_eq!(p["torque_lag"], 0.005);
+    assert_eq!(p["gravity_compensation"], true);
+}
+
+#[test]
+fn caps_and_bad_tasks_are_errors_and_write_nothing() {
+    let d = temp("caps");
+    let out = d.join("a/b/run");
+    let o = out.to_str().unwrap();
+    refused(&symdyn(&["simulate", "--delay", "1000", "--out", o]), &["cap", "10 s"]);
+    refused(
+        &symdyn(&["simulate", "--delay", "0.1", "--duration", "601", "--out", o]),
+        &["600"],
+    );
+    let bad = d.join("bad.toml");
+    std::fs::write(&bad, "[[waypoint]]\nt = 0.0\nq = [0, 0, 0, 0, 0, 0]\n[[waypoint]]\nt = 1.0\nq = [0, 0, 0]\n").unwrap();
+    let b = bad.to_str().unwrap();
+    refused(
+        &symdyn(&["simulate", "--robot", "ur5", "--trajectory", b, "--delay", "0.1", "--out", o]),
+        &["bad.toml", "waypoint 2", "`q`"],
+    );
+    refused(
+        &symdyn(&["simulate", "--robot", "panda", "--delay", "0.1", "--out", o]),
+        &["panda", "--trajectory"],
+    );
+    let entries: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
+    assert_eq!(entries, vec![std::ffi::OsString::from("bad.toml")], "nothing written");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn rerunning_keeps_the_users_files_and_names_them() {
+    let d = temp("manifest");
+    let out = d.join("prev");
+    let o = out.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut a = vec!["simulate", "--delay", "0.01", "--duration", "0.05", "--out", o];
+        a.extend_from_slice(extra);
+        symdyn(&a)
+    };
+    assert!(run(&[]).status.success());
+    let manifest = std::fs::read_to_string(out.join(".symdyn-manifest")).unwrap();
+    assert!(manifest.contains("summary.json") && manifest.contains("simulation.csv"));
+    assert!(run(&[]).status.success(), "a rerun replaces symdyn's own output");
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    refused(&run(&[]), &["notes.txt", "not written by symdyn"]);
+    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    assert!(out.join("summary.json").is_file());
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[cfg(unix)]
+#[test]
+fn a_signalled_sweep_leaves_no_staging_folder_or_created_parent() {
+    for signal in [libc::SIGTERM, libc::SIGINT] {
+        let d = temp(&format!("signal{signal}"));
+        let out = d.join("x/y/sweep");
+        let mut child = Command::new(env!("CARGO_BIN_EXE_symdyn"))
+            .args(["sweep", "--quiet", "--out", out.to_str().unwrap()])
+            .current_dir(root())
+            .spawn()
+            .unwrap();
+        // Wait until the staging folder exists, then signal.
+        let staged = || d.join("x/y").read_dir().map(|mut r| r.next().is_some()).unwrap_or(false);
+        let t0 = std::time::Instant::now();
+        while !staged() && t0.elapsed().as_secs() < 60 {
+            std::thread::sleep(std::time::Duration::from_millis(20));
+        }
+        assert!(staged(), "the sweep never staged its output");
+        // SAFETY: sending a signal to our own child process.
+        unsafe { libc::kill(child.id() as i32, signal) };
+        let status = child.wait().unwrap();
+        assert!(!status.success());
+        let left: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().path()).collect();
+        assert!(left.is_empty(), "left behind: {left:?}");
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}
