@@ -40,7 +40,14 @@ fn summary(o: &Output) -> serde_json::Value {
 #[test]
 fn the_nan_reproducer_is_unstable_and_its_summary_has_no_nan() {
     let o = symdyn(&[
-        "simulate", "--delay", "0.8", "--alpha", "30", "--initial", "zero", "--plant-delay",
+        "simulate",
+        "--delay",
+        "0.8",
+        "--alpha",
+        "30",
+        "--initial",
+        "zero",
+        "--plant-delay",
         "0.816",
     ]);
     let text = String::from_utf8_lossy(&o.stdout).into_owned();
@@ -52,8 +59,20 @@ fn the_nan_reproducer_is_unstable_and_its_summary_has_no_nan() {
 #[test]
 fn simulate_summary_carries_the_window_settling_and_plant() {
     let o = symdyn(&[
-        "simulate", "--robot", "ur5", "--trajectory", "examples/tasks/ur5_task.toml", "--delay",
-        "0.2", "--duration", "2", "--plant-model", "ur5", "--payload", "0.1", "--torque-lag",
+        "simulate",
+        "--robot",
+        "ur5",
+        "--trajectory",
+        "examples/tasks/ur5_task.toml",
+        "--delay",
+        "0.2",
+        "--duration",
+        "2",
+        "--plant-model",
+        "ur5",
+        "--payload",
+        "0.1",
+        "--torque-lag",
         "0.005",
     ]);
     let v = summary(&o);
@@ -75,24 +94,56 @@ fn caps_and_bad_tasks_are_errors_and_write_nothing() {
     let d = temp("caps");
     let out = d.join("a/b/run");
     let o = out.to_str().unwrap();
-    refused(&symdyn(&["simulate", "--delay", "1000", "--out", o]), &["cap", "10 s"]);
     refused(
-        &symdyn(&["simulate", "--delay", "0.1", "--duration", "601", "--out", o]),
+        &symdyn(&["simulate", "--delay", "1000", "--out", o]),
+        &["cap", "10 s"],
+    );
+    refused(
+        &symdyn(&[
+            "simulate",
+            "--delay",
+            "0.1",
+            "--duration",
+            "601",
+            "--out",
+            o,
+        ]),
         &["600"],
     );
     let bad = d.join("bad.toml");
-    std::fs::write(&bad, "[[waypoint]]\nt = 0.0\nq = [0, 0, 0, 0, 0, 0]\n[[waypoint]]\nt = 1.0\nq = [0, 0, 0]\n").unwrap();
+    std::fs::write(
+        &bad,
+        "[[waypoint]]\nt = 0.0\nq = [0, 0, 0, 0, 0, 0]\n[[waypoint]]\nt = 1.0\nq = [0, 0, 0]\n",
+    )
+    .unwrap();
     let b = bad.to_str().unwrap();
     refused(
-        &symdyn(&["simulate", "--robot", "ur5", "--trajectory", b, "--delay", "0.1", "--out", o]),
+        &symdyn(&[
+            "simulate",
+            "--robot",
+            "ur5",
+            "--trajectory",
+            b,
+            "--delay",
+            "0.1",
+            "--out",
+            o,
+        ]),
         &["bad.toml", "waypoint 2", "`q`"],
     );
     refused(
         &symdyn(&["simulate", "--robot", "panda", "--delay", "0.1", "--out", o]),
         &["panda", "--trajectory"],
     );
-    let entries: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name()).collect();
-    assert_eq!(entries, vec![std::ffi::OsString::from("bad.toml")], "nothing written");
+    let entries: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(
+        entries,
+        vec![std::ffi::OsString::from("bad.toml")],
+        "nothing written"
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 
@@ -102,17 +153,31 @@ fn rerunning_keeps_the_users_files_and_names_them() {
     let out = d.join("prev");
     let o = out.to_str().unwrap();
     let run = |extra: &[&str]| {
-        let mut a = vec!["simulate", "--delay", "0.01", "--duration", "0.05", "--out", o];
+        let mut a = vec![
+            "simulate",
+            "--delay",
+            "0.01",
+            "--duration",
+            "0.05",
+            "--out",
+            o,
+        ];
         a.extend_from_slice(extra);
         symdyn(&a)
     };
     assert!(run(&[]).status.success());
     let manifest = std::fs::read_to_string(out.join(".symdyn-manifest")).unwrap();
     assert!(manifest.contains("summary.json") && manifest.contains("simulation.csv"));
-    assert!(run(&[]).status.success(), "a rerun replaces symdyn's own output");
+    assert!(
+        run(&[]).status.success(),
+        "a rerun replaces symdyn's own output"
+    );
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
     refused(&run(&[]), &["notes.txt", "not written by symdyn"]);
-    assert_eq!(std::fs::read_to_string(out.join("notes.txt")).unwrap(), "mine");
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
     assert!(out.join("summary.json").is_file());
     let _ = std::fs::remove_dir_all(&d);
 }
@@ -129,7 +194,12 @@ fn a_signalled_sweep_leaves_no_staging_folder_or_created_parent() {
             .spawn()
             .unwrap();
         // Wait until the staging folder exists, then signal.
-        let staged = || d.join("x/y").read_dir().map(|mut r| r.next().is_some()).unwrap_or(false);
+        let staged = || {
+            d.join("x/y")
+                .read_dir()
+                .map(|mut r| r.next().is_some())
+                .unwrap_or(false)
+        };
         let t0 = std::time::Instant::now();
         while !staged() && t0.elapsed().as_secs() < 60 {
             std::thread::sleep(std::time::Duration::from_millis(20));
@@ -139,7 +209,10 @@ fn a_signalled_sweep_leaves_no_staging_folder_or_created_parent() {
         unsafe { libc::kill(child.id() as i32, signal) };
         let status = child.wait().unwrap();
         assert!(!status.success());
-        let left: Vec<_> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().path()).collect();
+        let left: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
         assert!(left.is_empty(), "left behind: {left:?}");
         let _ = std::fs::remove_dir_all(&d);
     }

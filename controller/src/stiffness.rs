@@ -13,7 +13,10 @@ use symdyn_runtime::Robot;
 
 /// Eigenvalues of `M⁻¹ ∂G/∂q` at `q` (1/s², ascending), with ∂G/∂q by central differences of G
 /// (step 1e-6 rad) and the symmetric-definite problem solved by Cholesky and Jacobi rotations.
-pub fn gravity_stiffness<const N: usize, R: Robot<N> + ?Sized>(robot: &R, q: &[f64; N]) -> [f64; N] {
+pub fn gravity_stiffness<const N: usize, R: Robot<N> + ?Sized>(
+    robot: &R,
+    q: &[f64; N],
+) -> [f64; N] {
     let h = 1e-6;
     let mut k = [[0.0; N]; N];
     for j in 0..N {
@@ -31,11 +34,16 @@ pub fn gravity_stiffness<const N: usize, R: Robot<N> + ?Sized>(robot: &R, q: &[f
     for i in 0..N {
         for j in 0..=i {
             let s: f64 = (0..j).map(|p| l[i][p] * l[j][p]).sum();
-            l[i][j] = if i == j { (m[i][i] - s).max(0.0).sqrt() } else { (m[i][j] - s) / l[j][j] };
+            l[i][j] = if i == j {
+                (m[i][i] - s).max(0.0).sqrt()
+            } else {
+                (m[i][j] - s) / l[j][j]
+            };
         }
     }
     // A = L⁻¹ K_sym L⁻ᵀ by forward substitution on columns, then rows.
-    let ks: [[f64; N]; N] = core::array::from_fn(|i| core::array::from_fn(|j| 0.5 * (k[i][j] + k[j][i])));
+    let ks: [[f64; N]; N] =
+        core::array::from_fn(|i| core::array::from_fn(|j| 0.5 * (k[i][j] + k[j][i])));
     let solve = |b: [f64; N]| -> [f64; N] {
         let mut x = [0.0; N];
         for i in 0..N {
@@ -47,14 +55,18 @@ pub fn gravity_stiffness<const N: usize, R: Robot<N> + ?Sized>(robot: &R, q: &[f
     let y: [[f64; N]; N] = core::array::from_fn(|j| solve(core::array::from_fn(|i| ks[i][j])));
     // y[j] = L⁻¹ K[:, j]; A[i][j] = (L⁻¹ (L⁻¹ K)ᵀ)…: A = L⁻¹ (L⁻¹ K)ᵀ since K is symmetric.
     let a_cols: [[f64; N]; N] = core::array::from_fn(|i| solve(core::array::from_fn(|j| y[j][i])));
-    let mut a: [[f64; N]; N] = core::array::from_fn(|i| core::array::from_fn(|j| 0.5 * (a_cols[i][j] + a_cols[j][i])));
+    let mut a: [[f64; N]; N] =
+        core::array::from_fn(|i| core::array::from_fn(|j| 0.5 * (a_cols[i][j] + a_cols[j][i])));
     jacobi_eigenvalues(&mut a)
 }
 
 /// Eigenvalues of a symmetric matrix (ascending) by cyclic Jacobi rotations; `a` is destroyed.
 pub fn jacobi_eigenvalues<const N: usize>(a: &mut [[f64; N]; N]) -> [f64; N] {
     for _sweep in 0..100 {
-        let off: f64 = (0..N).flat_map(|i| (0..N).filter(move |&j| j != i).map(move |j| (i, j))).map(|(i, j)| a[i][j] * a[i][j]).sum();
+        let off: f64 = (0..N)
+            .flat_map(|i| (0..N).filter(move |&j| j != i).map(move |j| (i, j)))
+            .map(|(i, j)| a[i][j] * a[i][j])
+            .sum();
         if off < 1e-30 {
             break;
         }

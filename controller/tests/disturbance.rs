@@ -11,13 +11,20 @@ use symdyn_controller::{
 
 /// A pure inertia (no gravity) held at rest at q = 0.3 rad.
 fn setup(delay: f64) -> (Pendulum, QuinticTrajectory<1>, ControllerConfig<1>) {
-    let arm = Pendulum { m: 2.0, l: 0.5, g: 0.0 };
+    let arm = Pendulum {
+        m: 2.0,
+        l: 0.5,
+        g: 0.0,
+    };
     let traj = QuinticTrajectory::new(vec![0.0, 1.0], vec![[0.3], [0.3]]).unwrap();
     let mut cc = ControllerConfig::new(
         SampledDelay::new(delay, 0.01).unwrap(),
         Gains::uniform(3.0, 3.0).unwrap(),
     );
-    cc.predictor = Some(Scheme::Resimulation { substeps: 1, midpoint: false });
+    cc.predictor = Some(Scheme::Resimulation {
+        substeps: 1,
+        midpoint: false,
+    });
     cc.initial_input = InitialInput::Hold;
     (arm, traj, cc)
 }
@@ -37,7 +44,10 @@ fn a_constant_torque_leaves_the_predicted_steady_error_and_the_estimate_removes_
     let c = 1.0 + a * b * delay * delay / 2.0 + (a + b) * delay;
     let expected = -c * d / (m * a * b);
     let e = run(cc);
-    assert!((e - expected).abs() < 1e-6 * expected.abs().max(1.0), "{e} vs {expected}");
+    assert!(
+        (e - expected).abs() < 1e-6 * expected.abs().max(1.0),
+        "{e} vs {expected}"
+    );
     let e = run(cc.with_disturbance_estimate());
     assert!(e.abs() < 1e-6, "steady error with the estimate: {e}");
 }

@@ -2,17 +2,26 @@
 //! against the characteristic equation it solves.
 
 use symdyn_controller::margin::delay_margin;
-use symdyn_controller::stiffness::{delay_margin_with_gravity, gravity_stiffness, jacobi_eigenvalues};
+use symdyn_controller::stiffness::{
+    delay_margin_with_gravity, gravity_stiffness, jacobi_eigenvalues,
+};
 use symdyn_controller::test_arms::Pendulum;
 
 #[test]
 fn pendulum_stiffness_is_g_cos_q_over_l() {
-    let p = Pendulum { m: 2.0, l: 0.7, g: 9.81 };
+    let p = Pendulum {
+        m: 2.0,
+        l: 0.7,
+        g: 9.81,
+    };
     for q in [0.0, 0.4, 1.2, 2.5, std::f64::consts::PI] {
         let k = gravity_stiffness(&p, &[q])[0];
         // m g l cos q / (m l²): restoring hanging down, toppling upright (rate √(g/l)).
         let exact = 9.81 * q.cos() / 0.7;
-        assert!((k - exact).abs() < 1e-6 * (1.0 + exact.abs()), "q {q}: {k} vs {exact}");
+        assert!(
+            (k - exact).abs() < 1e-6 * (1.0 + exact.abs()),
+            "q {q}: {k} vs {exact}"
+        );
     }
 }
 
@@ -52,7 +61,9 @@ fn margin_with_gravity_puts_a_root_on_the_imaginary_axis() {
             let (pr, pi) = (br * re - bi * im, br * im + bi * re);
             ((k - w * w + pr).powi(2) + pi.powi(2)).sqrt()
         };
-        let best = (1..200_000).map(|i| residual(i as f64 * 1e-3)).fold(f64::INFINITY, f64::min);
+        let best = (1..200_000)
+            .map(|i| residual(i as f64 * 1e-3))
+            .fold(f64::INFINITY, f64::min);
         assert!(best < 0.5, "k {k}: D {d}, min |char| {best}");
         // Toppling (k < 0) shortens the margin, restoring gravity lengthens it.
         assert_eq!(d < m0.delay, k < 0.0, "k {k}: {d} vs {}", m0.delay);

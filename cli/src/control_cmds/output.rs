@@ -61,7 +61,12 @@ pub fn io(path: &Path, source: std::io::Error) -> ControlCmdError {
 
 fn read_manifest(dir: &Path) -> Option<Vec<String>> {
     let text = fs::read_to_string(dir.join(MANIFEST)).ok()?;
-    Some(text.lines().filter(|l| !l.is_empty()).map(str::to_string).collect())
+    Some(
+        text.lines()
+            .filter(|l| !l.is_empty())
+            .map(str::to_string)
+            .collect(),
+    )
 }
 
 /// Checks that `target` may be written: absent, an empty directory, or a directory whose every

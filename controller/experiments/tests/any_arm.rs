@@ -26,7 +26,11 @@ fn converges<const N: usize, R: Robot<N>>(robot: &R, task: &str) {
     let sm = &run.summary;
     assert!(!sm.unstable, "{}: {sm:?}", robot.name());
     let err = sm.max_err_window.unwrap();
-    assert!(err < 1e-3, "{}: max |e1| over the last second {err}", robot.name());
+    assert!(
+        err < 1e-3,
+        "{}: max |e1| over the last second {err}",
+        robot.name()
+    );
 }
 
 #[test]
@@ -51,21 +55,34 @@ const Q: &str = "[0.0, -1.6, 1.4, -1.4, -1.57, 0.0]";
 #[test]
 fn bad_task_files_name_file_waypoint_and_field() {
     refused("", &["bad.toml", "waypoint", "at least two"]);
-    let unsorted = format!("[[waypoint]]\nt = 0.0\nq = {Q}\n[[waypoint]]\nt = 2.0\nq = {Q}\n[[waypoint]]\nt = 1.0\nq = {Q}\n");
+    let unsorted = format!(
+        "[[waypoint]]\nt = 0.0\nq = {Q}\n[[waypoint]]\nt = 2.0\nq = {Q}\n[[waypoint]]\nt = 1.0\nq = {Q}\n"
+    );
     refused(&unsorted, &["bad.toml", "waypoint 3", "`t`"]);
     let late = format!("[[waypoint]]\nt = 0.5\nq = {Q}\n[[waypoint]]\nt = 2.0\nq = {Q}\n");
     refused(&late, &["waypoint 1", "`t`", "t = 0"]);
     let short = format!("[[waypoint]]\nt = 0.0\nq = {Q}\n[[waypoint]]\nt = 2.0\nq = [0.0, 1.0]\n");
-    refused(&short, &["bad.toml", "waypoint 2", "`q`", "2 values", "6 joints"]);
-    let nan = format!("[[waypoint]]\nt = 0.0\nq = {Q}\n[[waypoint]]\nt = 2.0\nq = [0.0, nan, 1.4, -1.4, -1.57, 0.0]\n");
+    refused(
+        &short,
+        &["bad.toml", "waypoint 2", "`q`", "2 values", "6 joints"],
+    );
+    let nan = format!(
+        "[[waypoint]]\nt = 0.0\nq = {Q}\n[[waypoint]]\nt = 2.0\nq = [0.0, nan, 1.4, -1.4, -1.57, 0.0]\n"
+    );
     refused(&nan, &["waypoint 2", "`q`", "joint 2", "not finite"]);
     // UR5 joints reach ±2π = ±6.283… rad.
-    let far = format!("[[waypoint]]\nt = 0.0\nq = {Q}\n[[waypoint]]\nt = 2.0\nq = [7.0, -1.6, 1.4, -1.4, -1.57, 0.0]\n");
+    let far = format!(
+        "[[waypoint]]\nt = 0.0\nq = {Q}\n[[waypoint]]\nt = 2.0\nq = [7.0, -1.6, 1.4, -1.4, -1.57, 0.0]\n"
+    );
     refused(&far, &["waypoint 2", "`q`", "joint 1", "position limits"]);
-    let fast = format!("[[waypoint]]\nt = 0.0\nq = {Q}\n[[waypoint]]\nt = 2.0\nq = {Q}\nqd = [4.0, 0, 0, 0, 0, 0]\n");
+    let fast = format!(
+        "[[waypoint]]\nt = 0.0\nq = {Q}\n[[waypoint]]\nt = 2.0\nq = {Q}\nqd = [4.0, 0, 0, 0, 0, 0]\n"
+    );
     refused(&fast, &["waypoint 2", "`qd`", "velocity limit"]);
     // 6 rad in 0.5 s peaks at 1.875 · 6 / 0.5 = 22.5 rad/s between the waypoints.
-    let rush = format!("[[waypoint]]\nt = 0.0\nq = {Q}\n[[waypoint]]\nt = 0.5\nq = [6.0, -1.6, 1.4, -1.4, -1.57, 0.0]\n");
+    let rush = format!(
+        "[[waypoint]]\nt = 0.0\nq = {Q}\n[[waypoint]]\nt = 0.5\nq = [6.0, -1.6, 1.4, -1.4, -1.57, 0.0]\n"
+    );
     refused(&rush, &["bad.toml", "between waypoints", "velocity"]);
     refused("[[waypoint]]\nt = 0.0\n", &["bad.toml", "q"]);
 }
