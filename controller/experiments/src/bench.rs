@@ -23,10 +23,13 @@ pub struct Latency {
     pub period_ns: f64,
 }
 
+/// A measured joint state `(q, q̇)`.
+type State<const N: usize> = ([f64; N], [f64; N]);
+
 fn benched_controller<'a, const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
     robot: &'a R,
     trajectory: &'a T,
-) -> (Controller<'a, N, R, T>, Vec<([f64; N], [f64; N])>) {
+) -> (Controller<'a, N, R, T>, Vec<State<N>>) {
     let gains = Gains::uniform(5.0, 5.0).expect("constant gains are valid");
     let delay = SampledDelay::new(1.0, PAPER_TS).expect("1 s is 100 samples");
     let mut cfg = ControllerConfig::new(delay, gains);
