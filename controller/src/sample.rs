@@ -24,6 +24,29 @@ pub struct Sample<const N: usize> {
 }
 
 impl<const N: usize> Sample<N> {
+    /// The sample at `t` of the joint state `(q, q̇)` against the desired `des`, with the torque
+    /// sent (`tau_cmd`), the torque acting (`tau`) and the predicted angles.
+    pub fn at(
+        t: f64,
+        (q, qd): ([f64; N], [f64; N]),
+        des: &crate::DesiredState<N>,
+        tau_cmd: [f64; N],
+        tau: [f64; N],
+        q_pred: [f64; N],
+    ) -> Self {
+        Self {
+            t,
+            q,
+            qd,
+            q_des: des.q,
+            qd_des: des.qd,
+            e1: std::array::from_fn(|i| des.q[i] - q[i]),
+            tau_cmd,
+            tau,
+            q_pred,
+        }
+    }
+
     /// Whether the state, the error and both torques are all finite.
     pub fn is_finite(&self) -> bool {
         use crate::linalg::all_finite;

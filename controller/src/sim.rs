@@ -151,6 +151,25 @@ fn check<const N: usize>(config: &SimConfig<N>) -> Result<PlantSetup, ControlErr
     })
 }
 
+fn summarize<const N: usize>(
+    config: &SimConfig<N>,
+    limits: &[symdyn_runtime::JointLimits; N],
+    setup: &PlantSetup,
+    samples: &[Sample<N>],
+    aborted: bool,
+) -> Summary {
+    let info = RunInfo {
+        controller: &config.controller,
+        limits,
+        plant_delay: setup.plant_delay,
+        mass_scale: config.mass_scale,
+        divergence_threshold: config.divergence_threshold,
+        aborted,
+        window: setup.window,
+    };
+    Summary::from_samples(samples, &info)
+}
+
 /// The joint state the controller sees: the true one plus measurement noise, if any.
 fn measure<const N: usize>(
     rng: &mut Option<(Noise, Rng)>,
@@ -194,6 +213,80 @@ impl<const N: usize> HoldLoop<N> {
     }
 }
 
+/// The plant's input side: the delay line of commands, the robot's hold before the first command
+/// arrives, the first-order torque loop, and the effort the robot reports.
+struct Actuator<const N: usize> {
+    sub: usize,
+    delay_steps: usize,
+    initial: [f64; N],
+    /// `1 − e^(−h/τ)` of the torque loop (1: ideal).
+    lag: f64,
+    acting: [f64; N],
+    /// The torque that acted over the last sample (mean over its plant steps).
+    effort: [f64; N],
+    hold: Option<HoldLoop<N>>,
+    q0: [f64; N],
+}
+
+impl<const N: usize> Actuator<N> {
+    fn new(
+        config: &SimConfig<N>,
+        h: f64,
+        delay_steps: usize,
+        initial: [f64; N],
+        hold: Option<HoldLoop<N>>,
+        q0: [f64; N],
+    ) -> Self {
+        Self {
+            sub: config.plant_substeps,
+            delay_steps,
+            initial,
+            lag: config.torque_lag.map_or(1.0, |tau| -(-h / tau).exp_m1()),
+            acting: initial,
+            effort: initial,
+            hold,
+            q0,
+        }
+    }
+
+    /// The delayed command at plant step `j`.
+    fn input(&self, commands: &[[f64; N]], j: usize) -> [f64; N] {
+        if j >= self.delay_steps {
+            commands[(j - self.delay_steps) / self.sub]
+        } else {
+            self.initial
+        }
+    }
+
+    /// Integrates control period `k` of the plant.
+    fn period<P: Robot<N> + ?Sized>(
+        &mut self,
+        plant: &P,
+        commands: &[[f64; N]],
+        k: usize,
+        q: &mut [f64; N],
+        qd: &mut [f64; N],
+        h: f64,
+    ) {
+        for s in 0..self.sub {
+            let j = k * self.sub + s;
+            let u = match &self.hold {
+                Some(hl) if j < self.delay_steps => hl.torque(&self.q0, q, qd),
+                _ => self.input(commands, j),
+            };
+            // First-order torque loop, exact for an input held over the plant step.
+            for i in 0..N {
+                self.acting[i] += self.lag * (u[i] - self.acting[i]);
+            }
+            rk4_step(plant, q, qd, &self.acting, h);
+            for i in 0..N {
+                let prev = if s == 0 { 0.0 } else { self.effort[i] };
+                self.effort[i] = prev + self.acting[i] / self.sub as f64;
+            }
+        }
+    }
+}
+
 /// Simulates the delayed closed loop for `robot` (the controller's model; the plant is the same
 /// robot with masses scaled by `mass_scale`) tracking `trajectory`. Stops early when max |e₁|
 /// reaches the abort threshold or the state or a torque becomes non-finite.
@@ -207,7 +300,8 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
 
 /// [`simulate`] against a plant that is not the controller's model: `model` is what the
 /// controller knows, `plant` what the joints obey (masses scaled by `mass_scale`). With
-/// [`InitialInput::Zero`] the plant's firmware compensates gravity with the *nominal* model
+/// [`InitialInput::Zero`] or [`InitialInput::Hold`] the plant's firmware compensates gravity
+/// with the *nominal* model
 /// ([`NominalGravity`]), so a plant/model difference leaves a real gravity residual.
 pub fn simulate_plant<const N: usize, R, P, T>(
     model: &R,
@@ -222,12 +316,8 @@ where
 {
     let robot = model;
     let cc = &config.controller;
-    let PlantSetup {
-        h,
-        plant_delay,
-        delay_steps: dp,
-        window,
-    } = check(config)?;
+    let setup = check(config)?;
+    let (h, dp) = (setup.h, setup.delay_steps);
     let compensate = cc.initial_input.plant_compensates_gravity();
     let scaled = Scaled::new(plant, config.mass_scale);
     let firmware = NominalGravity {
@@ -247,41 +337,27 @@ where
     let mut commands: Vec<[f64; N]> = Vec::with_capacity(steps + 1);
     let mut samples = Vec::with_capacity(steps + 1);
     let (mut q, mut qd) = (q0, config.qd0);
-    let sub = config.plant_substeps;
-    let lag = config.torque_lag.map_or(1.0, |tau| -(-h / tau).exp_m1());
-    let mut acting = initial;
-    // The torque the robot reports as having acted over the last sample (mean over its steps).
-    let mut effort = initial;
+    let mut act = Actuator::new(config, h, dp, initial, hold, q0);
     let mut aborted = false;
     for k in 0..=steps {
         let t = k as f64 * ts;
         let (qm, qdm) = measure(&mut rng, &q, &qd);
-        let tau_cmd = ctrl.step_with_effort(t, &qm, &qdm, Some(&effort));
+        let tau_cmd = ctrl.step_with_effort(t, &qm, &qdm, Some(&act.effort));
         commands.push(tau_cmd);
-        let input = |j: usize| {
-            if j >= dp {
-                commands[(j - dp) / sub]
-            } else {
-                initial
-            }
+        let tau = if config.torque_lag.is_some() {
+            act.acting
+        } else {
+            act.input(&commands, k * act.sub)
         };
-        let des = trajectory.sample(t);
-        let e1: [f64; N] = std::array::from_fn(|i| des.q[i] - q[i]);
-        let sample = Sample {
+        let sample = Sample::at(
             t,
-            q,
-            qd,
-            q_des: des.q,
-            qd_des: des.qd,
-            e1,
+            (q, qd),
+            &trajectory.sample(t),
             tau_cmd,
-            tau: if config.torque_lag.is_some() {
-                acting
-            } else {
-                input(k * sub)
-            },
-            q_pred: ctrl.prediction().0,
-        };
+            tau,
+            ctrl.prediction().0,
+        );
+        let e1 = sample.e1;
         samples.push(sample);
         // NaN-aware: a non-finite state or torque stops the run here, like a large error.
         if !sample.is_finite() || max_abs(&e1) > config.abort_threshold {
@@ -291,31 +367,8 @@ where
         if k == steps {
             break;
         }
-        for s in 0..sub {
-            // First-order torque loop, exact for an input held over the plant step.
-            let j = k * sub + s;
-            let u = match &hold {
-                Some(h) if j < dp => h.torque(&q0, &q, &qd),
-                _ => input(j),
-            };
-            for i in 0..N {
-                acting[i] += lag * (u[i] - acting[i]);
-            }
-            rk4_step(&plant, &mut q, &mut qd, &acting, h);
-            for i in 0..N {
-                effort[i] = if s == 0 { 0.0 } else { effort[i] } + acting[i] / sub as f64;
-            }
-        }
+        act.period(&plant, &commands, k, &mut q, &mut qd, h);
     }
-    let info = RunInfo {
-        controller: cc,
-        limits: robot.limits(),
-        plant_delay,
-        mass_scale: config.mass_scale,
-        divergence_threshold: config.divergence_threshold,
-        aborted,
-        window,
-    };
-    let summary = Summary::from_samples(&samples, &info);
+    let summary = summarize(config, robot.limits(), &setup, &samples, aborted);
     Ok(SimResult { samples, summary })
 }

@@ -33,7 +33,8 @@ pub fn default_sweep_delays() -> Vec<f64> {
 }
 
 /// Sweeps the delay: each point runs the task for `duration` s (make it longer than 6 s + the
-/// largest delay to see the final error) without and with the predictor, both with `gains`.
+/// largest delay to see the final error) without and with the predictor, both with `gains` and
+/// neither with the half-sample hold correction (it would favour one side of the comparison).
 /// `progress()` is called after each point.
 pub fn delay_sweep<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
     robot: &R,
@@ -48,7 +49,10 @@ pub fn delay_sweep<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Siz
         let mut cc = ControllerConfig::new(d, gains);
         cc.predictor = None;
         let without = simulate(robot, trajectory, &SimConfig::new(cc, duration))?.summary;
-        cc.predictor = Some(Scheme::default());
+        cc.predictor = Some(Scheme::Resimulation {
+            substeps: 1,
+            midpoint: false,
+        });
         let with = simulate(robot, trajectory, &SimConfig::new(cc, duration))?.summary;
         out.push(SweepPoint {
             delay: d.seconds(),
