@@ -87,12 +87,22 @@ fn baxter_control_step_does_not_allocate() {
     .unwrap();
     traj.validate(robot.joint_names(), robot.limits()).unwrap();
     let q0 = symdyn_controller::Trajectory::sample(&traj, 0.0).q;
-    for scheme in [None, Some(Scheme::default()), Some(Scheme::Eq9)] {
+    let cases = [
+        (None, false),
+        (Some(Scheme::default()), false),
+        (Some(Scheme::Eq9), false),
+        (Some(Scheme::default()), true),
+    ];
+    for (scheme, estimate) in cases {
         let mut cc = ControllerConfig::new(
             symdyn_controller::SampledDelay::new(1.0, 0.01).unwrap(),
             Gains::uniform(3.0, 3.0).unwrap(),
         );
         cc.predictor = scheme;
+        if estimate {
+            cc.initial_input = symdyn_controller::InitialInput::Hold;
+            cc = cc.with_disturbance_estimate();
+        }
         let mut c = Controller::new(&robot, &traj, cc, &q0).unwrap();
         ALLOCS.store(0, Ordering::Relaxed);
         ON.with(|f| f.set(true));
@@ -101,6 +111,9 @@ fn baxter_control_step_does_not_allocate() {
         }
         ON.with(|f| f.set(false));
         let n = ALLOCS.load(Ordering::Relaxed);
-        assert_eq!(n, 0, "{scheme:?}: {n} allocations in 20 steps");
+        assert_eq!(
+            n, 0,
+            "{scheme:?}, estimate {estimate}: {n} allocations in 20 steps"
+        );
     }
 }
