@@ -12,6 +12,7 @@
 //!   prediction schemes (anchored re-simulation, the paper's Eq. (9)) and the allocation-free
 //!   control step.
 //! * [`disturbance`]: the optional estimate d̂ of a constant unmodelled torque.
+//! * [`linear`]: the Smith-predictor-style linearized prediction (a baseline).
 //! * [`delay`]: [`SampledDelay`], a delay as a whole number of sampling periods.
 //! * [`plant`], [`sim`], [`summary`]: the delayed plant (RK4, zero-order hold, model and delay mismatch,
 //!   measurement noise), the closed-loop simulator and
@@ -36,6 +37,7 @@ pub mod gains;
 pub mod history;
 pub mod law;
 pub mod linalg;
+pub mod linear;
 pub mod margin;
 #[cfg(feature = "numeric")]
 pub mod numeric;

@@ -45,6 +45,9 @@ pub enum Scheme {
     },
     /// The paper's Eq. (9) as a discrete sum over stored past predictions.
     Eq9,
+    /// Smith-predictor-style baseline: the model linearized at the measured state
+    /// ([`crate::linear`]), RK4 at Ts over the buffered torques, κ at t + D.
+    Linear,
 }
 
 /// The default: re-simulation, RK4 at Ts, κ at the middle of the hold interval.
@@ -67,6 +70,7 @@ impl Scheme {
             } => "resim",
             Scheme::Resimulation { midpoint: true, .. } => "resim-mid",
             Scheme::Eq9 => "eq9",
+            Scheme::Linear => "linear",
         }
     }
 }
@@ -148,6 +152,15 @@ impl<const N: usize> Predictor<N> {
                 rk4_step(model, &mut pq, &mut pqd, &tau, 0.5 * ts);
                 let des = trajectory.sample(t + d + 0.5 * ts);
                 (predicted, law.torque(model, &pq, &pqd, &des))
+            }
+            Some(Scheme::Linear) => {
+                let lin = crate::linear::Linearized::at(model, q, qd, &self.acting_torque());
+                let (mut pq, mut pqd) = (*q, *qd);
+                for u in self.torques.iter() {
+                    lin.rk4_step(&mut pq, &mut pqd, &u, ts);
+                }
+                let tau = law.torque(model, &pq, &pqd, &trajectory.sample(t + d));
+                ((pq, pqd), tau)
             }
             Some(Scheme::Eq9) => {
                 let e = law.error_state(q, qd, &trajectory.sample(t));

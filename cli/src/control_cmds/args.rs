@@ -18,6 +18,8 @@ pub enum SchemeArg {
     Resim,
     /// The paper's Eq. (9) taken literally (unstable for large D; for comparison).
     Eq9,
+    /// Smith-predictor-style: the model linearized at the measured state (a baseline).
+    Linear,
 }
 
 /// Input over [−D, 0) on the command line.
@@ -213,6 +215,7 @@ impl SimulateArgs {
                 midpoint: !self.no_midpoint,
             }),
             (false, SchemeArg::Eq9) => Some(Scheme::Eq9),
+            (false, SchemeArg::Linear) => Some(Scheme::Linear),
         };
         s.mass_scale = self.mass_scale;
         s.plant_delay = self.plant_delay;

@@ -224,6 +224,11 @@ pub fn sweep(dir: &StagedDir, study: &SweepStudy) -> Result<(), ControlCmdError>
                 PALETTE[0],
                 sw.iter().map(|p| (p.delay, &p.with)),
             ),
+            error_curve(
+                "Smith-style linearized predictor",
+                PALETTE[2],
+                sw.iter().map(|p| (p.delay, &p.linear)),
+            ),
         ],
     )?;
     robustness(dir, study)?;

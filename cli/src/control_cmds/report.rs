@@ -54,7 +54,7 @@ pub fn sweep(study: &SweepStudy) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "α = β = {}: linearized delay margin without predictor {:.4} s; simulated onset without predictor {}, with predictor {}",
+        "α = β = {}: linearized delay margin without predictor {:.4} s; simulated onset without predictor {}, with predictor {}, with the linearized (Smith-style) predictor {}",
         study.gain,
         study.delay_margin_without_predictor,
         study
@@ -62,6 +62,9 @@ pub fn sweep(study: &SweepStudy) -> String {
             .map_or("none".into(), |d| format!("{d} s")),
         study
             .simulated_onset_with_predictor
+            .map_or("none up to the sweep's end".into(), |d| format!("{d} s")),
+        study
+            .simulated_onset_linear
             .map_or("none up to the sweep's end".into(), |d| format!("{d} s")),
     );
     for r in &study.robustness {

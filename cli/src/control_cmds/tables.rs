@@ -79,6 +79,9 @@ pub fn sweep(path: &Path, points: &[SweepPoint]) -> Result<(), ControlCmdError> 
         "with_final_err",
         "with_unstable",
         "with_diverged_at",
+        "linear_final_err",
+        "linear_unstable",
+        "linear_diverged_at",
     ]);
     let rows = points.iter().map(|p| {
         vec![
@@ -89,6 +92,9 @@ pub fn sweep(path: &Path, points: &[SweepPoint]) -> Result<(), ControlCmdError> 
             format!("{:e}", final_err(&p.with)),
             p.with.unstable.to_string(),
             opt(p.with.diverged_at),
+            format!("{:e}", final_err(&p.linear)),
+            p.linear.unstable.to_string(),
+            opt(p.linear.diverged_at),
         ]
     });
     write_csv(path, &head, rows)

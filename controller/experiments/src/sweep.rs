@@ -23,6 +23,8 @@ pub struct SweepPoint {
     pub without: Summary,
     /// With the re-simulation predictor.
     pub with: Summary,
+    /// With the Smith-predictor-style linearized prediction ([`Scheme::Linear`]).
+    pub linear: Summary,
 }
 
 /// The default sweep grid: 0 … 0.1 s every 0.01 s, then to 2 s every 0.05 s.
@@ -54,10 +56,13 @@ pub fn delay_sweep<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Siz
             midpoint: false,
         });
         let with = simulate(robot, trajectory, &SimConfig::new(cc, duration))?.summary;
+        cc.predictor = Some(Scheme::Linear);
+        let linear = simulate(robot, trajectory, &SimConfig::new(cc, duration))?.summary;
         out.push(SweepPoint {
             delay: d.seconds(),
             without,
             with,
+            linear,
         });
         progress();
     }
@@ -120,6 +125,9 @@ pub struct SweepStudy {
     pub simulated_onset_without_predictor: Option<f64>,
     /// Smallest swept delay at which the loop with the predictor was unstable (s).
     pub simulated_onset_with_predictor: Option<f64>,
+    /// Smallest swept delay at which the loop with the linearized (Smith-style) predictor was
+    /// unstable (s).
+    pub simulated_onset_linear: Option<f64>,
     /// The delay sweep.
     pub sweep: Vec<SweepPoint>,
     /// Robustness runs, gravity-holding history first, then zero torque with compensation.
@@ -191,6 +199,7 @@ pub fn sweep<R: Robot<7> + ?Sized>(
             .find(|p| p.without.unstable)
             .map(|p| p.delay),
         simulated_onset_with_predictor: sweep.iter().find(|p| p.with.unstable).map(|p| p.delay),
+        simulated_onset_linear: sweep.iter().find(|p| p.linear.unstable).map(|p| p.delay),
         sweep,
         robustness: robust,
         schemes,
