@@ -19,7 +19,8 @@ use clap::{Parser, Subcommand};
 pub use error::CliError;
 
 /// Benchmark rows beyond the dynamics functions: the controller's `control_step` (D = 1 s,
-/// N = 100, RK4), for the 7-DOF Baxter arm the controller is built for.
+/// N = 100, RK4) for the Baxter arm, and `control_step_latency` (median, 99.9th percentile and
+/// worst case of 100 000 single steps, next to the 10 ms period).
 fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<bench::Row>, CliError> {
     use symdyn_generated::baxter_left::BaxterLeft;
     let sel = source::select(robot)?;
@@ -30,11 +31,31 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
     let iters = ((budget.as_secs_f64() / 4e-4) as usize).max(20);
     let (generated_ns, numeric_ns) = control_cmds::control_step_ns(&BaxterLeft, &sel.model, iters)
         .map_err(|e| CliError::Usage(e.to_string()))?;
-    Ok(vec![bench::Row {
-        name: "control_step".into(),
-        generated_ns,
-        numeric_ns,
-    }])
+    let traj = symdyn_experiments::baxter_pick_and_place(
+        symdyn_generated::Robot::joint_names(&BaxterLeft),
+        symdyn_generated::Robot::limits(&BaxterLeft),
+    )
+    .map_err(|e| CliError::Usage(e.to_string()))?;
+    let l = symdyn_experiments::bench::control_step_latency(&BaxterLeft, &traj, 100_000);
+    Ok(vec![
+        bench::Row {
+            name: "control_step".into(),
+            generated_ns,
+            numeric_ns,
+            extra: Vec::new(),
+        },
+        bench::Row {
+            name: "control_step_latency".into(),
+            generated_ns: l.p50_ns,
+            numeric_ns: f64::NAN,
+            extra: vec![
+                ("p50_ns", l.p50_ns),
+                ("p999_ns", l.p999_ns),
+                ("max_ns", l.max_ns),
+                ("period_ns", l.period_ns),
+            ],
+        },
+    ])
 }
 
 /// Exact symbolic dynamics for serial arms, and predictor-based control through input delay.
@@ -93,7 +114,7 @@ enum Command {
         #[arg(long, default_value_t = 300)]
         millis: u64,
     },
-    /// One closed-loop run of the delayed Baxter arm.
+    /// One closed-loop run of a delayed arm (any compiled-in 6- or 7-joint robot, any task).
     Simulate(control_cmds::SimulateArgs),
     /// The paper's experiments: CSV, SVG figures and summary.json per case.
     Reproduce(control_cmds::ReproduceArgs),
@@ -103,6 +124,35 @@ enum Command {
 
 fn control_error(e: control_cmds::ControlCmdError) -> CliError {
     CliError::Usage(e.to_string())
+}
+
+/// Runs a controller command on the named compiled-in arm of 6 or 7 joints: Baxter through its
+/// own generated type (the fast path), any other arm through the registry, at its DOF.
+macro_rules! with_any_arm {
+    ($name:expr, |$r:ident| $body:expr) => {{
+        let name: &str = $name;
+        if name == "baxter_left" {
+            let $r = &symdyn_generated::baxter_left::BaxterLeft;
+            $body.map_err(control_error)
+        } else {
+            match symdyn_generated::robot(name) {
+                None => Err(CliError::UnknownRobot(name.to_string())),
+                Some(any) => match any.dof() {
+                    6 => erased::Erased::<6>::new(any).and_then(|arm| {
+                        let $r = &arm;
+                        $body.map_err(control_error)
+                    }),
+                    7 => erased::Erased::<7>::new(any).and_then(|arm| {
+                        let $r = &arm;
+                        $body.map_err(control_error)
+                    }),
+                    n => Err(CliError::Usage(format!(
+                        "robot `{name}` has {n} joints; the controller commands drive 6- and 7-joint arms"
+                    ))),
+                },
+            }
+        }
+    }};
 }
 
 /// Runs a controller command on the named 7-joint robot: Baxter through its own generated type
@@ -154,7 +204,7 @@ fn main() -> ExitCode {
             json,
             millis,
         } => bench::bench(&robot, json, millis),
-        Command::Simulate(a) => with_arm!(&a.robot, |r| control_cmds::simulate_cmd(r, &a)),
+        Command::Simulate(a) => with_any_arm!(&a.robot, |r| control_cmds::simulate_cmd(r, &a)),
         Command::Reproduce(a) => with_arm!(&a.robot, |r| control_cmds::reproduce_cmd(r, &a)),
         Command::Sweep(a) => with_arm!(&a.robot, |r| control_cmds::sweep_cmd(r, &a)),
     };

@@ -45,6 +45,9 @@ pub enum Scheme {
     },
     /// The paper's Eq. (9) as a discrete sum over stored past predictions.
     Eq9,
+    /// Smith-predictor-style baseline: the model linearized at the measured state
+    /// ([`crate::linear`]), RK4 at Ts over the buffered torques, κ at t + D.
+    Linear,
 }
 
 /// The default: re-simulation, RK4 at Ts, κ at the middle of the hold interval.
@@ -67,6 +70,7 @@ impl Scheme {
             } => "resim",
             Scheme::Resimulation { midpoint: true, .. } => "resim-mid",
             Scheme::Eq9 => "eq9",
+            Scheme::Linear => "linear",
         }
     }
 }
@@ -80,6 +84,11 @@ pub struct Predictor<const N: usize> {
     torques: RingBuffer<[f64; N]>,
     integrand: RingBuffer<ErrorState<N>>,
     eq9_started: bool,
+    /// Torques recorded so far (saturating at the window length).
+    recorded: usize,
+    /// The torque the initial (not yet overwritten) entries stand for, if not their stored
+    /// value (the robot holding its pose: minus the model's torque offset).
+    pub initial_override: Option<[f64; N]>,
 }
 
 impl<const N: usize> Predictor<N> {
@@ -94,6 +103,8 @@ impl<const N: usize> Predictor<N> {
             torques: RingBuffer::new(n, initial_torque),
             integrand: RingBuffer::new(if eq9 { n } else { 0 }, ErrorState::ZERO),
             eq9_started: false,
+            recorded: 0,
+            initial_override: None,
         }
     }
 
@@ -102,6 +113,7 @@ impl<const N: usize> Predictor<N> {
         self.torques.fill(self.initial_torque);
         self.integrand.fill(ErrorState::ZERO);
         self.eq9_started = false;
+        self.recorded = 0;
     }
 
     /// The predicted joint state `(q, q̇)` at `t + D` from the measured one at `t`, and the
@@ -121,7 +133,13 @@ impl<const N: usize> Predictor<N> {
             Some(Scheme::Resimulation { substeps, midpoint }) => {
                 let (mut pq, mut pqd) = (*q, *qd);
                 let h = ts / substeps as f64;
-                for u in self.torques.iter() {
+                let initial = self.torques.len() - self.recorded;
+                for (i, mut u) in self.torques.iter().enumerate() {
+                    if i < initial
+                        && let Some(hold) = self.initial_override
+                    {
+                        u = hold;
+                    }
                     for _ in 0..substeps {
                         rk4_step(model, &mut pq, &mut pqd, &u, h);
                     }
@@ -134,6 +152,15 @@ impl<const N: usize> Predictor<N> {
                 rk4_step(model, &mut pq, &mut pqd, &tau, 0.5 * ts);
                 let des = trajectory.sample(t + d + 0.5 * ts);
                 (predicted, law.torque(model, &pq, &pqd, &des))
+            }
+            Some(Scheme::Linear) => {
+                let lin = crate::linear::Linearized::at(model, q, qd, &self.acting_torque());
+                let (mut pq, mut pqd) = (*q, *qd);
+                for u in self.torques.iter() {
+                    lin.rk4_step(&mut pq, &mut pqd, &u, ts);
+                }
+                let tau = law.torque(model, &pq, &pqd, &trajectory.sample(t + d));
+                ((pq, pqd), tau)
             }
             Some(Scheme::Eq9) => {
                 let e = law.error_state(q, qd, &trajectory.sample(t));
@@ -151,6 +178,16 @@ impl<const N: usize> Predictor<N> {
         }
     }
 
+    /// The torque acting on the plant over the coming sample: the oldest buffered one, sent D
+    /// ago (the initial torque before any was sent).
+    pub fn acting_torque(&self) -> [f64; N] {
+        if self.torques.is_empty() {
+            self.initial_torque
+        } else {
+            self.torques.get(0)
+        }
+    }
+
     /// Buffers the torque `tau` sent at `t` (and, for Eq. (9), the integrand at the predicted
     /// state).
     pub fn record<M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
@@ -163,6 +200,7 @@ impl<const N: usize> Predictor<N> {
         tau: &[f64; N],
     ) {
         self.torques.push(*tau);
+        self.recorded = (self.recorded + 1).min(self.torques.len());
         if matches!(self.scheme, Some(Scheme::Eq9)) && !self.integrand.is_empty() {
             let des = trajectory.sample(t + self.delay.sampled_seconds());
             let p = law.error_state(&predicted.0, &predicted.1, &des);

@@ -5,7 +5,7 @@ use symdyn_runtime::Robot;
 
 use crate::delay::SampledDelay;
 use crate::linalg::max_abs;
-use crate::plant::{GravityCompensated, Scaled, rk4_step};
+use crate::plant::{Adjusted, GravityCompensated, NominalGravity, Scaled, rk4_step};
 use crate::rng::Rng;
 pub use crate::sample::Sample;
 use crate::summary::{RunInfo, Summary};
@@ -53,6 +53,9 @@ pub struct SimConfig<const N: usize> {
     /// Time window `[t0, t1]` of [`Summary::max_err_window`] (s); `None`: the last second of the
     /// run, `[duration − 1, duration]` (from 0 for shorter runs).
     pub window: Option<[f64; 2]>,
+    /// Time constant of a first-order lag between the delayed torque and the joints (s), the
+    /// robot's torque loop; `None` for an ideal torque source.
+    pub torque_lag: Option<f64>,
 }
 
 impl<const N: usize> SimConfig<N> {
@@ -71,6 +74,7 @@ impl<const N: usize> SimConfig<N> {
             divergence_threshold: 1.0,
             abort_threshold: std::f64::consts::PI,
             window: None,
+            torque_lag: None,
         }
     }
 }
@@ -116,6 +120,13 @@ fn check<const N: usize>(config: &SimConfig<N>) -> Result<PlantSetup, ControlErr
             "plant step Ts / plant_substeps = {h} s: the plant must be integrated at 1 kHz or faster"
         ));
     }
+    if let Some(tau) = config.torque_lag
+        && !(tau.is_finite() && tau >= 0.0)
+    {
+        return bad(format!(
+            "torque lag {tau} s must be finite and non-negative"
+        ));
+    }
     let plant_delay = config.plant_delay.unwrap_or(cc.delay.seconds());
     let dp = SampledDelay::new(plant_delay, h).map_err(|e| match e {
         ControlError::DelayNotMultiple { below, above, .. } => ControlError::InvalidConfig(format!(
@@ -140,6 +151,25 @@ fn check<const N: usize>(config: &SimConfig<N>) -> Result<PlantSetup, ControlErr
     })
 }
 
+fn summarize<const N: usize>(
+    config: &SimConfig<N>,
+    limits: &[symdyn_runtime::JointLimits; N],
+    setup: &PlantSetup,
+    samples: &[Sample<N>],
+    aborted: bool,
+) -> Summary {
+    let info = RunInfo {
+        controller: &config.controller,
+        limits,
+        plant_delay: setup.plant_delay,
+        mass_scale: config.mass_scale,
+        divergence_threshold: config.divergence_threshold,
+        aborted,
+        window: setup.window,
+    };
+    Summary::from_samples(samples, &info)
+}
+
 /// The joint state the controller sees: the true one plus measurement noise, if any.
 fn measure<const N: usize>(
     rng: &mut Option<(Noise, Rng)>,
@@ -156,6 +186,107 @@ fn measure<const N: usize>(
     (qm, qdm)
 }
 
+/// The robot's own joint position loop that holds the initial pose before the torque stream
+/// arrives ([`InitialInput::Hold`]): per joint `K_p (q₀ − q) − K_d q̇` with `K_p = m_ii ω²`,
+/// `K_d = 2 m_ii ω` (critically damped at [`HOLD_BANDWIDTH`] for the diagonal of the nominal
+/// M(q₀)), undelayed.
+struct HoldLoop<const N: usize> {
+    kp: [f64; N],
+    kd: [f64; N],
+}
+
+/// Bandwidth of the simulated robot's position hold before t = D (rad/s).
+pub const HOLD_BANDWIDTH: f64 = 10.0;
+
+impl<const N: usize> HoldLoop<N> {
+    fn new<R: Robot<N> + ?Sized>(model: &R, q0: &[f64; N]) -> Self {
+        let m = model.mass_matrix(q0);
+        let w = HOLD_BANDWIDTH;
+        Self {
+            kp: std::array::from_fn(|i| m[i][i] * w * w),
+            kd: std::array::from_fn(|i| 2.0 * m[i][i] * w),
+        }
+    }
+
+    fn torque(&self, q0: &[f64; N], q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        std::array::from_fn(|i| self.kp[i] * (q0[i] - q[i]) - self.kd[i] * qd[i])
+    }
+}
+
+/// The plant's input side: the delay line of commands, the robot's hold before the first command
+/// arrives, the first-order torque loop, and the effort the robot reports.
+struct Actuator<const N: usize> {
+    sub: usize,
+    delay_steps: usize,
+    initial: [f64; N],
+    /// `1 − e^(−h/τ)` of the torque loop (1: ideal).
+    lag: f64,
+    acting: [f64; N],
+    /// The torque that acted over the last sample (mean over its plant steps).
+    effort: [f64; N],
+    hold: Option<HoldLoop<N>>,
+    q0: [f64; N],
+}
+
+impl<const N: usize> Actuator<N> {
+    fn new(
+        config: &SimConfig<N>,
+        h: f64,
+        delay_steps: usize,
+        initial: [f64; N],
+        hold: Option<HoldLoop<N>>,
+        q0: [f64; N],
+    ) -> Self {
+        Self {
+            sub: config.plant_substeps,
+            delay_steps,
+            initial,
+            lag: config.torque_lag.map_or(1.0, |tau| -(-h / tau).exp_m1()),
+            acting: initial,
+            effort: initial,
+            hold,
+            q0,
+        }
+    }
+
+    /// The delayed command at plant step `j`.
+    fn input(&self, commands: &[[f64; N]], j: usize) -> [f64; N] {
+        if j >= self.delay_steps {
+            commands[(j - self.delay_steps) / self.sub]
+        } else {
+            self.initial
+        }
+    }
+
+    /// Integrates control period `k` of the plant.
+    fn period<P: Robot<N> + ?Sized>(
+        &mut self,
+        plant: &P,
+        commands: &[[f64; N]],
+        k: usize,
+        q: &mut [f64; N],
+        qd: &mut [f64; N],
+        h: f64,
+    ) {
+        for s in 0..self.sub {
+            let j = k * self.sub + s;
+            let u = match &self.hold {
+                Some(hl) if j < self.delay_steps => hl.torque(&self.q0, q, qd),
+                _ => self.input(commands, j),
+            };
+            // First-order torque loop, exact for an input held over the plant step.
+            for i in 0..N {
+                self.acting[i] += self.lag * (u[i] - self.acting[i]);
+            }
+            rk4_step(plant, q, qd, &self.acting, h);
+            for i in 0..N {
+                let prev = if s == 0 { 0.0 } else { self.effort[i] };
+                self.effort[i] = prev + self.acting[i] / self.sub as f64;
+            }
+        }
+    }
+}
+
 /// Simulates the delayed closed loop for `robot` (the controller's model; the plant is the same
 /// robot with masses scaled by `mass_scale`) tracking `trajectory`. Stops early when max |e₁|
 /// reaches the abort threshold or the state or a torque becomes non-finite.
@@ -164,18 +295,39 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
     trajectory: &T,
     config: &SimConfig<N>,
 ) -> Result<SimResult<N>, ControlError> {
+    simulate_plant(robot, robot, trajectory, config)
+}
+
+/// [`simulate`] against a plant that is not the controller's model: `model` is what the
+/// controller knows, `plant` what the joints obey (masses scaled by `mass_scale`). With
+/// [`InitialInput::Zero`] or [`InitialInput::Hold`] the plant's firmware compensates gravity
+/// with the *nominal* model
+/// ([`NominalGravity`]), so a plant/model difference leaves a real gravity residual.
+pub fn simulate_plant<const N: usize, R, P, T>(
+    model: &R,
+    plant: &P,
+    trajectory: &T,
+    config: &SimConfig<N>,
+) -> Result<SimResult<N>, ControlError>
+where
+    R: Robot<N> + ?Sized,
+    P: Robot<N> + ?Sized,
+    T: Trajectory<N> + ?Sized,
+{
+    let robot = model;
     let cc = &config.controller;
-    let PlantSetup {
-        h,
-        plant_delay,
-        delay_steps: dp,
-        window,
-    } = check(config)?;
-    let compensate = cc.initial_input == InitialInput::Zero;
-    let scaled = Scaled::new(robot, config.mass_scale);
-    let plant = GravityCompensated::new(&scaled, compensate);
+    let setup = check(config)?;
+    let (h, dp) = (setup.h, setup.delay_steps);
+    let compensate = cc.initial_input.plant_compensates_gravity();
+    let scaled = Scaled::new(plant, config.mass_scale);
+    let firmware = NominalGravity {
+        nominal: robot,
+        enabled: compensate,
+    };
+    let plant = Adjusted::with(&scaled, firmware);
     let model = GravityCompensated::new(robot, compensate);
     let q0 = config.q0.unwrap_or_else(|| trajectory.sample(0.0).q);
+    let hold = (cc.initial_input == InitialInput::Hold).then(|| HoldLoop::new(robot, &q0));
     let mut ctrl = Controller::new(&model, trajectory, *cc, &q0)?;
     let initial = ctrl.initial_torque();
     let mut rng = config.noise.map(|n| (n, Rng::new(n.seed)));
@@ -185,33 +337,27 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
     let mut commands: Vec<[f64; N]> = Vec::with_capacity(steps + 1);
     let mut samples = Vec::with_capacity(steps + 1);
     let (mut q, mut qd) = (q0, config.qd0);
-    let sub = config.plant_substeps;
+    let mut act = Actuator::new(config, h, dp, initial, hold, q0);
     let mut aborted = false;
     for k in 0..=steps {
         let t = k as f64 * ts;
         let (qm, qdm) = measure(&mut rng, &q, &qd);
-        let tau_cmd = ctrl.step(t, &qm, &qdm);
+        let tau_cmd = ctrl.step_with_effort(t, &qm, &qdm, Some(&act.effort));
         commands.push(tau_cmd);
-        let input = |j: usize| {
-            if j >= dp {
-                commands[(j - dp) / sub]
-            } else {
-                initial
-            }
+        let tau = if config.torque_lag.is_some() {
+            act.acting
+        } else {
+            act.input(&commands, k * act.sub)
         };
-        let des = trajectory.sample(t);
-        let e1: [f64; N] = std::array::from_fn(|i| des.q[i] - q[i]);
-        let sample = Sample {
+        let sample = Sample::at(
             t,
-            q,
-            qd,
-            q_des: des.q,
-            qd_des: des.qd,
-            e1,
+            (q, qd),
+            &trajectory.sample(t),
             tau_cmd,
-            tau: input(k * sub),
-            q_pred: ctrl.prediction().0,
-        };
+            tau,
+            ctrl.prediction().0,
+        );
+        let e1 = sample.e1;
         samples.push(sample);
         // NaN-aware: a non-finite state or torque stops the run here, like a large error.
         if !sample.is_finite() || max_abs(&e1) > config.abort_threshold {
@@ -221,19 +367,8 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
         if k == steps {
             break;
         }
-        for s in 0..sub {
-            rk4_step(&plant, &mut q, &mut qd, &input(k * sub + s), h);
-        }
+        act.period(&plant, &commands, k, &mut q, &mut qd, h);
     }
-    let info = RunInfo {
-        controller: cc,
-        limits: robot.limits(),
-        plant_delay,
-        mass_scale: config.mass_scale,
-        divergence_threshold: config.divergence_threshold,
-        aborted,
-        window,
-    };
-    let summary = Summary::from_samples(&samples, &info);
+    let summary = summarize(config, robot.limits(), &setup, &samples, aborted);
     Ok(SimResult { samples, summary })
 }

@@ -49,10 +49,10 @@ pub fn final_err(s: &Summary) -> f64 {
 }
 
 /// A run: time, then per joint q, q̇, q_des, e₁, τ (acting), τ (commanded), predicted q.
-pub fn samples(
+pub fn samples<const N: usize>(
     path: &Path,
-    names: &[&str; 7],
-    samples: &[Sample<7>],
+    names: &[&str; N],
+    samples: &[Sample<N>],
 ) -> Result<(), ControlCmdError> {
     let cols = ["q", "qd", "q_des", "e1", "tau", "tau_cmd", "q_pred"];
     let mut head = vec!["t".to_string()];
@@ -79,6 +79,9 @@ pub fn sweep(path: &Path, points: &[SweepPoint]) -> Result<(), ControlCmdError> 
         "with_final_err",
         "with_unstable",
         "with_diverged_at",
+        "linear_final_err",
+        "linear_unstable",
+        "linear_diverged_at",
     ]);
     let rows = points.iter().map(|p| {
         vec![
@@ -89,6 +92,9 @@ pub fn sweep(path: &Path, points: &[SweepPoint]) -> Result<(), ControlCmdError> 
             format!("{:e}", final_err(&p.with)),
             p.with.unstable.to_string(),
             opt(p.with.diverged_at),
+            format!("{:e}", final_err(&p.linear)),
+            p.linear.unstable.to_string(),
+            opt(p.linear.diverged_at),
         ]
     });
     write_csv(path, &head, rows)
