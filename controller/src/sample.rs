@@ -50,7 +50,19 @@ impl<const N: usize> Sample<N> {
     /// Whether the state, the error and both torques are all finite.
     pub fn is_finite(&self) -> bool {
         use crate::linalg::all_finite;
-        [self.q, self.qd, self.e1, self.tau, self.tau_cmd]
+        // Every field: a prediction or a desired state gone non-finite is as much a failed
+        // run as a non-finite measurement.
+        self.t.is_finite()
+            && [
+                self.q,
+                self.qd,
+                self.q_des,
+                self.qd_des,
+                self.e1,
+                self.tau,
+                self.tau_cmd,
+                self.q_pred,
+            ]
             .iter()
             .all(|a| all_finite(a))
     }

@@ -154,8 +154,15 @@ impl Summary {
         let good = &samples[..bad.unwrap_or(samples.len())];
         let aborted = info.aborted || bad.is_some();
         let st = Stats::collect(good, info);
-        let diverged_at = st.diverged_at.or(bad.map(|k| samples[k].t));
-        let end = samples.last().map_or(0.0, |s| s.t);
+        // The time of the first bad sample, or of the last good one if its time is what is bad.
+        let last_good_t = good.last().map_or(0.0, |s| s.t);
+        let bad_t = bad.map(|k| {
+            Some(samples[k].t)
+                .filter(|t| t.is_finite())
+                .unwrap_or(last_good_t)
+        });
+        let diverged_at = st.diverged_at.or(bad_t);
+        let end = bad_t.unwrap_or_else(|| samples.last().map_or(0.0, |s| s.t));
         let settle_time = match st.last_outside {
             None if !aborted => good.first().map(|s| s.t),
             Some(k) if k + 1 < good.len() && !aborted => Some(good[k + 1].t),

@@ -157,3 +157,52 @@ fn a_nan_command_stops_the_simulation_when_it_is_sent() {
         assert_eq!(s.rms_err, 0.0);
     }
 }
+
+mod property {
+    //! The NaN-propagation invariant for any run: a non-finite value anywhere in any sample
+    //! makes the run unstable and aborted at that sample's time, and leaves no NaN in the
+    //! summary.
+    use super::{sample, summarize};
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(500))]
+
+        #[test]
+        fn any_non_finite_sample_makes_the_run_unstable(
+            errs in prop::collection::vec(-0.5..0.5f64, 2..200),
+            at in any::<prop::sample::Index>(),
+            field in 0usize..9,
+            bad in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
+        ) {
+            let mut s: Vec<_> = errs
+                .iter()
+                .enumerate()
+                .map(|(k, &e)| sample(k as f64 * 0.01, e, 10.0 * e))
+                .collect();
+            let k = at.index(s.len());
+            let x = &mut s[k];
+            match field {
+                0 => x.q[0] = bad,
+                1 => x.qd[1] = bad,
+                2 => x.q_des[0] = bad,
+                3 => x.qd_des[1] = bad,
+                4 => x.e1[0] = bad,
+                5 => x.tau_cmd[1] = bad,
+                6 => x.tau[0] = bad,
+                7 => x.q_pred[1] = bad,
+                _ => x.t = bad,
+            }
+            let m = summarize(&s, false);
+            prop_assert!(m.unstable && m.aborted && m.diverged, "{m:?}");
+            if field != 8 {
+                prop_assert_eq!(m.diverged_at, Some(k as f64 * 0.01));
+            }
+            prop_assert!(!m.rms_err.is_nan());
+            prop_assert!(m.peak_torque.iter().all(|t| !t.is_nan()));
+            for v in [m.max_err_window, m.settle_time, m.final_err, m.diverged_at].into_iter().flatten() {
+                prop_assert!(!v.is_nan(), "{m:?}");
+            }
+        }
+    }
+}
