@@ -27,7 +27,7 @@ fn check_frac(name: &str, v: f64, max: f64) -> Result<(), ControlError> {
 
 /// One link's inertial parameters with relative error up to `frac`: mass × (1 + δ), each
 /// centre-of-mass coordinate moved by up to `frac` of the centre's distance from the frame origin
-/// (at least [`COM_FLOOR`]), principal moments × (1 + δᵢ) and principal axes rotated by up to
+/// (at least `COM_FLOOR`), principal moments × (1 + δᵢ) and principal axes rotated by up to
 /// `frac` rad; the moments are then clamped to the triangle inequality.
 pub fn perturb_inertial(body: &Inertial, frac: f64, rng: &mut Rng) -> Inertial {
     let mass = body.mass * (1.0 + frac * symmetric(rng));

@@ -28,7 +28,7 @@ pub struct MarginReport {
     /// (every 0.5 s), `[min, max]` (1/s²; negative: toppling).
     pub gravity_stiffness: [f64; 2],
     /// The margin with that gravity stiffness
-    /// ([`delay_margin_with_gravity`](symdyn_controller::stiffness::delay_margin_with_gravity)),
+    /// ([`delay_margin_with_gravity`]),
     /// min over the poses and modes (s).
     pub delay_margin_with_gravity: f64,
     /// Largest delay on the Ts grid at which the simulated task was stable (s).
