@@ -3,7 +3,7 @@
 
 use nalgebra::Vector3;
 
-use super::{Frame, Inertial, Joint, JointKind, Limits};
+use super::{Drive, Frame, Inertial, Joint, JointKind, Limits};
 
 /// Which Denavit–Hartenberg convention a table uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -34,8 +34,10 @@ pub struct DhLink {
     pub theta_offset: f64,
     /// Inertial parameters in DH frame i.
     pub body: Inertial,
-    /// Joint limits.
+    /// Joint limits (infinite where the table gives none).
     pub limits: Limits,
+    /// Armature and friction of the joint's drive.
+    pub drive: Drive,
 }
 
 /// Converts a DH table into canonical joints (joint frame axis = z).
@@ -82,6 +84,7 @@ pub fn dh_to_joints(convention: DhConvention, links: &[DhLink]) -> Vec<Joint> {
             axis: z,
             body: l.body.transformed(&post),
             limits: l.limits,
+            drive: l.drive,
         });
     }
     joints

@@ -58,16 +58,15 @@ pub enum ModelError {
         /// [`crate::MAX_DOF`].
         max: usize,
     },
-    /// A joint moves only massless bodies (or only mass on its own axis), so M(q) is singular.
-    #[error(
-        "{file}: joint `{joint}` moves no mass or inertia about its axis; the mass matrix would be singular"
-    )]
-    SingularMassMatrix {
+    /// No body has mass or rotational inertia: nothing moves, every quantity would be zero.
+    #[error("{file}: no body has mass or rotational inertia; the robot moves nothing")]
+    NoMovingMass {
         /// The file.
         file: String,
-        /// The joint.
-        joint: String,
     },
+    /// A warning, refused because the robot file sets `strict = true`.
+    #[error("{0} (refused: the robot file sets `strict = true`)")]
+    Strict(crate::Warning),
     /// The URDF is malformed or does not describe a usable serial chain.
     #[error("{file}: {element}: {reason}")]
     Urdf {
@@ -113,6 +112,28 @@ pub enum InvalidReason {
     /// A negative mass.
     #[error("must not be negative")]
     NegativeMass,
+    /// A drive term (armature, friction) that is negative.
+    #[error("must not be negative")]
+    Negative,
+    /// A finite number beyond the documented magnitude bound (`docs/LIMITS.md`,
+    /// [`crate::bounds`]).
+    #[error("magnitude {value:e} exceeds the bound {max:e} (see docs/LIMITS.md)")]
+    TooLarge {
+        /// The value in the file.
+        value: f64,
+        /// The bound.
+        max: f64,
+    },
+    /// A number outside its allowed range.
+    #[error("{value:e} is outside [{min:e}, {max:e}] (see docs/LIMITS.md)")]
+    OutOfRange {
+        /// The value in the file.
+        value: f64,
+        /// Smallest allowed value.
+        min: f64,
+        /// Largest allowed value.
+        max: f64,
+    },
     /// A velocity or effort limit that is zero or negative.
     #[error("must be positive")]
     NotPositive,
@@ -149,19 +170,6 @@ pub enum InvalidReason {
         /// The principal moments.
         moments: [f64; 3],
     },
-    /// Principal moments with `a > b + c`.
-    #[error("principal moments {a:.6e} > {b:.6e} + {c:.6e} violate the triangle inequality")]
-    TriangleInequality {
-        /// The largest moment.
-        a: f64,
-        /// Another moment.
-        b: f64,
-        /// The third moment.
-        c: f64,
-    },
-    /// Zero mass but non-zero rotational inertia.
-    #[error("a massless body cannot have rotational inertia")]
-    MasslessWithInertia,
     /// `limits.position` with lower > upper (or NaN).
     #[error("lower limit must not exceed the upper limit")]
     LimitsReversed,
@@ -402,7 +410,7 @@ pub enum UrdfReason {
         /// The mimicked joint.
         target: String,
     },
-    /// A `locked` key naming no joint of the URDF.
+    /// A `locked` or `drives` key naming no joint of the URDF.
     #[error("the URDF {urdf} has no joint named `{joint}`")]
     NoSuchJoint {
         /// The URDF file.
@@ -410,6 +418,9 @@ pub enum UrdfReason {
         /// The missing joint.
         joint: String,
     },
+    /// A `drives` key naming a joint off the chain.
+    #[error("is not a joint of the chain; drive terms apply to chain joints only")]
+    DriveOffChain,
     /// A `locked` key naming a joint of the chain.
     #[error("is a joint of the chain; only joints off the chain can be locked")]
     LockedOnChain,

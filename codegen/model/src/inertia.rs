@@ -2,7 +2,8 @@
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
-use super::{Frame, InvalidReason, ModelError};
+use super::bounds::{self, MAX_INERTIA, MAX_LENGTH, MAX_MASS};
+use super::{Frame, InvalidReason, ModelError, Warning, WarningKind};
 
 /// Mass, centre of mass and rotational inertia of a rigid body.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -12,7 +13,8 @@ pub struct Inertial {
     /// Centre of mass in the body frame (m).
     pub com: Vector3<f64>,
     /// Inertia tensor about the centre of mass, body-frame axes (kg·m²); symmetric positive
-    /// semi-definite with principal moments obeying the triangle inequality.
+    /// semi-definite (principal moments violating the triangle inequality are accepted with a
+    /// [`Warning`]).
     pub inertia: Matrix3<f64>,
 }
 
@@ -59,22 +61,22 @@ impl Inertial {
         }
     }
 
-    pub(crate) fn validate(&self, file: &str, element: &str) -> Result<(), ModelError> {
+    /// Checks the body: errors for impossible figures (non-finite, out of [`crate::bounds`],
+    /// negative mass, non-symmetric inertia, a negative principal moment), warnings for unusual
+    /// ones (triangle inequality, massless with inertia, point mass).
+    pub(crate) fn validate(&self, file: &str, element: &str) -> Result<Vec<Warning>, ModelError> {
         let bad = |field: &str, reason| Err(ModelError::invalid(file, element, field, reason));
-        if !self.mass.is_finite() {
-            return bad("mass", InvalidReason::NotFinite);
-        }
+        bounds::check(file, element, "mass", self.mass, MAX_MASS)?;
         if self.mass < 0.0 {
             return bad("mass", InvalidReason::NegativeMass);
         }
-        if let Some(i) = (0..3).find(|&i| !self.com[i].is_finite()) {
-            return bad(&format!("com[{i}]"), InvalidReason::NotFinite);
+        for i in 0..3 {
+            bounds::check(file, element, &format!("com[{i}]"), self.com[i], MAX_LENGTH)?;
         }
         for r in 0..3 {
             for c in 0..3 {
-                if !self.inertia[(r, c)].is_finite() {
-                    return bad(&format!("inertia[{r}][{c}]"), InvalidReason::NotFinite);
-                }
+                let field = format!("inertia[{r}][{c}]");
+                bounds::check(file, element, &field, self.inertia[(r, c)], MAX_INERTIA)?;
             }
         }
         let scale = self.inertia.abs().max().max(1e-300);
@@ -98,15 +100,25 @@ impl Inertial {
                 InvalidReason::NotPositiveSemiDefinite { moments },
             );
         }
-        for k in 0..3 {
+        let warn = |field: &str, kind| Warning {
+            file: file.to_string(),
+            element: element.to_string(),
+            field: field.to_string(),
+            kind,
+        };
+        let mut warnings = Vec::new();
+        if let Some(k) = (0..3).find(|&k| eig[k] > eig[(k + 1) % 3] + eig[(k + 2) % 3] + tol) {
             let (a, b, c) = (eig[k], eig[(k + 1) % 3], eig[(k + 2) % 3]);
-            if a > b + c + tol {
-                return bad("inertia", InvalidReason::TriangleInequality { a, b, c });
-            }
+            warnings.push(warn("inertia", WarningKind::TriangleInequality { a, b, c }));
         }
-        if self.mass == 0.0 && scale > 1e-300 && eig.iter().any(|&e| e > tol) {
-            return bad("inertia", InvalidReason::MasslessWithInertia);
+        let no_inertia = self.inertia.abs().max() == 0.0;
+        if self.mass == 0.0 && !no_inertia {
+            warnings.push(warn("inertia", WarningKind::MasslessWithInertia));
         }
-        Ok(())
+        if self.mass > 0.0 && no_inertia {
+            let mass = self.mass;
+            warnings.push(warn("inertia", WarningKind::PointMass { mass }));
+        }
+        Ok(warnings)
     }
 }

@@ -21,7 +21,9 @@
 //! A [`Model`] can only be obtained through validation ([`Model::new`] or the robot-file parsers),
 //! so code generators and the numeric reference may rely on its invariants.
 
+pub mod bounds;
 mod dh;
+mod drive;
 mod error;
 mod frame;
 mod inertia;
@@ -29,9 +31,15 @@ mod names;
 pub mod numeric;
 mod provenance;
 mod robot_file;
+pub mod singular;
 pub mod urdf;
+mod validate;
+mod warning;
 
 pub use dh::{DhConvention, DhLink};
+pub use drive::Drive;
+pub use singular::Singularity;
+pub use warning::{Warning, WarningKind};
 pub use error::{Entries, InvalidReason, ModelError, Reserved, UrdfReason};
 pub use frame::Frame;
 pub use inertia::Inertial;
@@ -68,6 +76,10 @@ impl JointKind {
 }
 
 /// Joint limits: position range, velocity and effort bounds.
+///
+/// Every limit is optional in a robot file; a missing one is stored as an infinity
+/// (`lower = −∞`, `upper = velocity = effort = +∞`), which bounds nothing. Code that needs a
+/// limit tests it with `is_finite()`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
     /// Lower position limit (rad or m).
@@ -105,7 +117,32 @@ pub struct Joint {
     pub body: Inertial,
     /// Position, velocity and effort limits.
     pub limits: Limits,
+    /// Armature and friction of the joint's drive ([`Drive::NONE`] if the description has none).
+    pub drive: Drive,
 }
+
+/// How [`Model::new_with`] treats what it finds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModelOptions {
+    /// Turn every [`Warning`] into [`ModelError::Strict`] (robot-file key `strict = true`).
+    pub strict: bool,
+    /// ε of the smooth Coulomb friction `coulomb ⊙ tanh(q̇/ε)` (rad/s or m/s; robot-file key
+    /// `friction_smoothing`).
+    pub friction_smoothing: f64,
+}
+
+impl Default for ModelOptions {
+    fn default() -> Self {
+        ModelOptions {
+            strict: false,
+            friction_smoothing: DEFAULT_FRICTION_SMOOTHING,
+        }
+    }
+}
+
+/// Default ε of the smooth Coulomb friction (rad/s or m/s): friction reaches 76 % of its
+/// Coulomb value at 0.01 rad/s and 99.9 % at 0.04 rad/s.
+pub const DEFAULT_FRICTION_SMOOTHING: f64 = 0.01;
 
 /// A validated serial chain: joints from base to tip, gravity in the base frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -114,10 +151,13 @@ pub struct Model {
     gravity: Vector3<f64>,
     joints: Vec<Joint>,
     provenance: Provenance,
+    warnings: Vec<Warning>,
+    singular: Option<Singularity>,
+    friction_smoothing: f64,
 }
 
 impl Model {
-    /// Validates the parts of a model and assembles it.
+    /// Validates the parts of a model and assembles it, with default [`ModelOptions`].
     ///
     /// `context` names where the parts came from (usually the file) and is used in errors.
     pub fn new(
@@ -127,99 +167,32 @@ impl Model {
         joints: Vec<Joint>,
         provenance: Provenance,
     ) -> Result<Model, ModelError> {
-        names::validate_robot_name(context, "name", name)?;
-        if joints.is_empty() {
-            return Err(ModelError::NoJoints {
-                file: context.to_string(),
-            });
-        }
-        if joints.len() > MAX_DOF {
-            return Err(ModelError::TooManyJoints {
-                file: context.to_string(),
-                count: joints.len(),
-                max: MAX_DOF,
-            });
-        }
-        if let Some(i) = (0..3).find(|&i| !gravity[i].is_finite()) {
-            return Err(ModelError::invalid(
-                context,
-                "model",
-                &format!("gravity[{i}]"),
-                InvalidReason::NotFinite,
-            ));
-        }
-        let mut seen = std::collections::HashSet::new();
-        for (i, j) in joints.iter().enumerate() {
-            let elem = format!("joint {} ({})", i + 1, j.name);
-            if j.name.is_empty() {
-                return Err(ModelError::invalid(
-                    context,
-                    &elem,
-                    "joint",
-                    InvalidReason::EmptyName,
-                ));
-            }
-            if !seen.insert(j.name.clone()) {
-                return Err(ModelError::invalid(
-                    context,
-                    &elem,
-                    "joint",
-                    InvalidReason::DuplicateJoint,
-                ));
-            }
-            j.origin.validate(context, &elem)?;
-            let n = j.axis.norm();
-            if !n.is_finite() || (n - 1.0).abs() > 1e-9 {
-                return Err(ModelError::invalid(
-                    context,
-                    &elem,
-                    "axis",
-                    InvalidReason::NotUnitAxis,
-                ));
-            }
-            j.body.validate(context, &elem)?;
-            let l = &j.limits;
-            if l.lower.is_nan() || l.upper.is_nan() || l.lower > l.upper {
-                return Err(ModelError::invalid(
-                    context,
-                    &elem,
-                    "limits.position",
-                    InvalidReason::LimitsReversed,
-                ));
-            }
-            if l.velocity.is_nan() || l.velocity <= 0.0 {
-                return Err(ModelError::invalid(
-                    context,
-                    &elem,
-                    "limits.velocity",
-                    InvalidReason::NotPositive,
-                ));
-            }
-            if l.effort.is_nan() || l.effort <= 0.0 {
-                return Err(ModelError::invalid(
-                    context,
-                    &elem,
-                    "limits.effort",
-                    InvalidReason::NotPositive,
-                ));
-            }
-        }
-        // A joint whose outboard bodies carry no mass or no inertia about its axis makes M singular;
-        // that is a modelling error, not something to discover as NaN in generated code.
-        for i in 0..joints.len() {
-            if !moves_mass(&joints[i..]) {
-                return Err(ModelError::SingularMassMatrix {
-                    file: context.to_string(),
-                    joint: joints[i].name.clone(),
-                });
-            }
-        }
-        Ok(Model {
+        Model::new_with(context, name, gravity, joints, provenance, &ModelOptions::default())
+    }
+
+    /// Validates the parts of a model and assembles it: impossible figures are errors, unusual
+    /// ones [`warnings`](Self::warnings) (errors with `options.strict`), and a structurally
+    /// singular mass matrix is detected ([`singularity`](Self::singularity)).
+    pub fn new_with(
+        context: &str,
+        name: &str,
+        gravity: Vector3<f64>,
+        joints: Vec<Joint>,
+        provenance: Provenance,
+        options: &ModelOptions,
+    ) -> Result<Model, ModelError> {
+        let warnings = validate::validate(context, name, &gravity, &joints, options)?;
+        let mut model = Model {
             name: name.to_string(),
             gravity,
             joints,
             provenance,
-        })
+            warnings,
+            singular: None,
+            friction_smoothing: options.friction_smoothing,
+        };
+        model.singular = singular::detect(&model);
+        Ok(model)
     }
 
     /// The robot's name (a Rust identifier; generated modules and types are named after it).
@@ -242,14 +215,60 @@ impl Model {
     pub fn provenance(&self) -> &Provenance {
         &self.provenance
     }
+    /// Unusual figures that were accepted (empty with `strict = true`, which refuses them).
+    pub fn warnings(&self) -> &[Warning] {
+        &self.warnings
+    }
+    /// Why M(q) is singular at every configuration, or `None` if it is regular. A singular
+    /// model gets M, C, G, bias and inverse dynamics, but no M⁻¹ or forward dynamics.
+    pub fn singularity(&self) -> Option<&Singularity> {
+        self.singular.as_ref()
+    }
+    /// Whether M(q) is regular, so that M⁻¹ and forward dynamics exist.
+    pub fn has_forward_dynamics(&self) -> bool {
+        self.singular.is_none()
+    }
+    /// ε of the smooth Coulomb friction `coulomb ⊙ tanh(q̇/ε)` (rad/s or m/s).
+    pub fn friction_smoothing(&self) -> f64 {
+        self.friction_smoothing
+    }
+    /// Whether any joint has armature or friction.
+    pub fn has_drive_terms(&self) -> bool {
+        self.joints.iter().any(|j| !j.drive.is_none())
+    }
+
+    /// A copy without armature and friction (for comparisons with rigid-body references).
+    pub fn without_drives(&self) -> Model {
+        let mut m = self.clone();
+        for j in &mut m.joints {
+            j.drive = Drive::NONE;
+        }
+        m.singular = singular::detect(&m);
+        m
+    }
+
+    /// A copy with `drive` on joint `index` (for tests and studies); the singularity is
+    /// re-detected. Panics if `index` is out of range or `drive` has a negative term.
+    pub fn with_drive(&self, index: usize, drive: Drive) -> Model {
+        assert!(
+            drive.armature >= 0.0 && drive.viscous >= 0.0 && drive.coulomb >= 0.0,
+            "drive terms must not be negative"
+        );
+        let mut m = self.clone();
+        m.joints[index].drive = drive;
+        m.singular = singular::detect(&m);
+        m
+    }
 
     /// A copy with every mass, first moment and inertia scaled by `factor` (for model-mismatch
-    /// studies). M, C and G are linear in these parameters, so they scale by the same factor.
+    /// studies), and the armature with them. M, C and G are linear in these parameters, so they
+    /// scale by the same factor.
     pub fn scaled_inertia(&self, factor: f64) -> Model {
         let mut m = self.clone();
         for j in &mut m.joints {
             j.body.mass *= factor;
             j.body.inertia *= factor;
+            j.drive.armature *= factor;
         }
         m
     }
@@ -262,46 +281,3 @@ impl Model {
     }
 }
 
-/// Whether the bodies `chain[0..]` give joint `chain[0]` something to move: mass for a prismatic
-/// joint, and for a revolute joint mass off its axis or rotational inertia about it, checked at
-/// the zero configuration and a generic one.
-fn moves_mass(chain: &[Joint]) -> bool {
-    let total: f64 = chain.iter().map(|j| j.body.mass).sum();
-    match chain[0].kind {
-        JointKind::Prismatic => total > 0.0,
-        JointKind::Revolute => {
-            // Inertia about the joint axis of all outboard bodies, at two configurations.
-            [0.0, 0.7].iter().any(|&q| {
-                let mut rot = nalgebra::Matrix3::identity();
-                let mut pos = Vector3::zeros();
-                let mut about_axis = 0.0;
-                let axis = chain[0].axis;
-                for (k, j) in chain.iter().enumerate() {
-                    let (r, p) = if k == 0 {
-                        (nalgebra::Matrix3::identity(), Vector3::zeros())
-                    } else {
-                        (j.origin.rotation, j.origin.translation)
-                    };
-                    pos += rot * p;
-                    rot *= r;
-                    let qk = q * (k as f64 + 1.0);
-                    match j.kind {
-                        JointKind::Revolute => {
-                            rot *= nalgebra::Rotation3::from_axis_angle(
-                                &nalgebra::Unit::new_unchecked(j.axis),
-                                qk,
-                            )
-                            .into_inner()
-                        }
-                        JointKind::Prismatic => pos += rot * j.axis * qk,
-                    }
-                    let c = pos + rot * j.body.com;
-                    let off = c - axis * axis.dot(&c);
-                    let ia = axis.dot(&(rot * j.body.inertia * rot.transpose() * axis));
-                    about_axis += j.body.mass * off.norm_squared() + ia;
-                }
-                about_axis > 1e-12
-            })
-        }
-    }
-}

@@ -13,8 +13,10 @@ use super::dh::{DhConvention, DhLink, dh_to_joints};
 use super::error::{Entries, InvalidReason};
 use super::urdf::UrdfSpec;
 use super::{
-    Inertial, InputFile, InputKind, JointKind, Limits, Model, ModelError, Provenance, Reduction,
+    Drive, Inertial, InputFile, InputKind, JointKind, Limits, Model, ModelError, ModelOptions,
+    Provenance, Reduction,
 };
+use crate::bounds::{self, MAX_ANGLE, MAX_LENGTH};
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -25,6 +27,12 @@ struct DhFile {
     _description: Option<String>,
     convention: String,
     gravity: Spanned<Vec<f64>>,
+    /// Turn warnings into errors.
+    #[serde(default)]
+    strict: bool,
+    /// ε of the smooth Coulomb friction.
+    #[serde(default)]
+    friction_smoothing: Option<f64>,
     #[serde(default)]
     link: Vec<LinkEntry>,
 }
@@ -44,15 +52,23 @@ struct LinkEntry {
     // arrays silently ignore extra entries.
     com: Spanned<Vec<f64>>,
     inertia: Spanned<Vec<Vec<f64>>>,
+    /// Optional, as is each of its fields: a missing limit is infinite.
+    #[serde(default)]
     limits: LimitsEntry,
+    #[serde(default)]
+    armature: f64,
+    #[serde(default)]
+    viscous: f64,
+    #[serde(default)]
+    coulomb: f64,
 }
 
-#[derive(Deserialize)]
+#[derive(Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 struct LimitsEntry {
-    position: Spanned<Vec<f64>>,
-    velocity: f64,
-    effort: f64,
+    position: Option<Spanned<Vec<f64>>>,
+    velocity: Option<f64>,
+    effort: Option<f64>,
 }
 
 /// Where a fixed-length array sits: file, element and field for errors, and its line.
@@ -167,12 +183,19 @@ pub fn parse_robot_str(context: &str, dir: &Path, text: &str) -> Result<Model, M
             links: links.len(),
         }],
     };
-    Model::new(
+    let options = ModelOptions {
+        strict: file.strict,
+        friction_smoothing: file
+            .friction_smoothing
+            .unwrap_or(crate::DEFAULT_FRICTION_SMOOTHING),
+    };
+    Model::new_with(
         context,
         &file.name,
         Vector3::from(gravity),
         joints,
         provenance,
+        &options,
     )
 }
 
@@ -194,28 +217,30 @@ fn dh_link(context: &str, text: &str, elem: &str, l: &LinkEntry) -> Result<DhLin
         line: line_of(text, span.start),
     };
     let com = exactly::<3, f64>(&site("com", l.com.span()), Entries::Values, l.com.get_ref())?;
-    let position = &l.limits.position;
-    let position = exactly::<2, f64>(
-        &site("limits.position", position.span()),
-        Entries::Values,
-        position.get_ref(),
-    )?;
+    let position = match &l.limits.position {
+        Some(p) => exactly::<2, f64>(
+            &site("limits.position", p.span()),
+            Entries::Values,
+            p.get_ref(),
+        )?,
+        None => [f64::NEG_INFINITY, f64::INFINITY],
+    };
+    let velocity = l.limits.velocity.unwrap_or(f64::INFINITY);
+    let effort = l.limits.effort.unwrap_or(f64::INFINITY);
     let inertia = inertia_rows(&site("inertia", l.inertia.span()), l.inertia.get_ref())?;
-    for (field, v) in [
-        ("a", l.a),
-        ("d", l.d),
-        ("alpha", l.alpha),
-        ("theta_offset", l.theta_offset),
+    for (field, v, max) in [
+        ("a", l.a, MAX_LENGTH),
+        ("d", l.d, MAX_LENGTH),
+        ("alpha", l.alpha, MAX_ANGLE),
+        ("theta_offset", l.theta_offset, MAX_ANGLE),
     ] {
-        if !v.is_finite() {
-            return bad(field, InvalidReason::NotFinite);
-        }
+        bounds::check(context, elem, field, v, max)?;
     }
     for (field, v) in [
         ("limits.position[0]", position[0]),
         ("limits.position[1]", position[1]),
-        ("limits.velocity", l.limits.velocity),
-        ("limits.effort", l.limits.effort),
+        ("limits.velocity", velocity),
+        ("limits.effort", effort),
     ] {
         if v.is_nan() {
             return bad(field, InvalidReason::NotANumber);
@@ -227,7 +252,14 @@ fn dh_link(context: &str, text: &str, elem: &str, l: &LinkEntry) -> Result<DhLin
         inertia,
     };
     // Validate in the DH frame the user wrote, so errors refer to the numbers in the file.
+    // (Its warnings are collected once, by `Model::new_with`.)
     body.validate(context, elem)?;
+    let drive = Drive {
+        armature: l.armature,
+        viscous: l.viscous,
+        coulomb: l.coulomb,
+    };
+    drive.validate(context, elem, "")?;
     Ok(DhLink {
         joint: l.joint.clone(),
         kind,
@@ -239,9 +271,10 @@ fn dh_link(context: &str, text: &str, elem: &str, l: &LinkEntry) -> Result<DhLin
         limits: Limits {
             lower: position[0],
             upper: position[1],
-            velocity: l.limits.velocity,
-            effort: l.limits.effort,
+            velocity,
+            effort,
         },
+        drive,
     })
 }
 

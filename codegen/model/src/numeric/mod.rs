@@ -10,6 +10,8 @@
 //!   RNEA ([`coriolis_matrix`]);
 //! * M⁻¹ and forward dynamics through a Cholesky factorisation of M ([`mass_matrix_inverse`],
 //!   [`forward_dynamics`]);
+//! * joint friction F(q̇) and its smooth variant ([`friction`], [`friction_smooth`]); the
+//!   armature is part of M (CRBA) and of τ (RNEA);
 //! * kinetic and potential energy from the link motion itself, not from M
 //!   ([`kinetic_energy`], [`potential_energy`]), so that energy identities test M and G.
 //!
@@ -52,7 +54,10 @@
 //! Matrices are flat row-major slices of length n², `m[i * n + j]` being row i, column j.
 //! Gravity is [`Model::gravity`]; the `*_without_gravity` variants drop it.
 
+mod drive;
 mod linalg;
+
+pub use drive::{friction, friction_smooth};
 
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
@@ -358,7 +363,8 @@ pub fn mass_matrix_inverse(
     Ok(())
 }
 
-/// Forward dynamics with the model's gravity: q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − G(q)), written to
+/// Forward dynamics with the model's gravity and joint friction F(q̇) ([`friction`]):
+/// q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − G(q) − F(q̇)), written to
 /// `qdd` (solved by Cholesky, not by forming M⁻¹).
 pub fn forward_dynamics(
     model: &Model,
@@ -384,14 +390,16 @@ pub fn forward_dynamics(
     );
     crba(model, &ws.bodies, &mut ws.m);
     linalg::cholesky_in_place(&mut ws.m, n)?;
-    for ((a, t), b) in qdd.iter_mut().zip(tau).zip(&ws.r0) {
-        *a = t - b;
+    drive::friction_into(model, qd, &mut ws.r1);
+    for (((a, t), b), fr) in qdd.iter_mut().zip(tau).zip(&ws.r0).zip(&ws.r1) {
+        *a = t - b - fr;
     }
     linalg::solve_cholesky_in_place(&ws.m, n, qdd);
     Ok(())
 }
 
-/// Kinetic energy Σ ½ mᵢ |v_cᵢ|² + ½ ωᵢᵀ Iᵢ ωᵢ from the link velocities of forward kinematics
+/// Kinetic energy Σ ½ mᵢ |v_cᵢ|² + ½ ωᵢᵀ Iᵢ ωᵢ + ½ armatureᵢ q̇ᵢ² from the link velocities of
+/// forward kinematics and the rotor rates
 /// (independent of [`mass_matrix`], so that ½ q̇ᵀ M q̇ = T is a real check).
 pub fn kinetic_energy(
     model: &Model,
@@ -418,6 +426,8 @@ pub fn kinetic_energy(
         prev = b.pos[i];
         let vc = v + w.cross(&(b.com[i] - b.pos[i]));
         energy += 0.5 * joint.body.mass * vc.norm_squared() + 0.5 * w.dot(&(b.inertia[i] * w));
+        // The rotor spinning at the joint rate times the gear ratio: ½ armature q̇².
+        energy += 0.5 * joint.drive.armature * qd[i] * qd[i];
     }
     Ok(energy)
 }
@@ -549,10 +559,12 @@ fn newton_euler(
         nm += (next - p).cross(&f) + b.moment[i] + (b.com[i] - p).cross(&b.force[i]);
         f += b.force[i];
         next = p;
-        tau[i] = match joints[i].kind {
+        let rigid = match joints[i].kind {
             JointKind::Revolute => b.axis[i].dot(&nm),
             JointKind::Prismatic => b.axis[i].dot(&f),
         };
+        // The rotor's reflected inertia (armature) is driven through the gears, not by the link.
+        tau[i] = rigid + joints[i].drive.armature * qdd.map_or(0.0, |v| v[i]);
     }
 }
 
@@ -597,5 +609,6 @@ fn crba(model: &Model, b: &Bodies, m: &mut [f64]) {
             m[k * n + i] = mki;
             m[i * n + k] = mki;
         }
+        m[i * n + i] += joints[i].drive.armature;
     }
 }

@@ -11,6 +11,7 @@ use super::scan::Scan;
 use super::tree::Tree;
 use super::{UrdfSpec, held, pose_frame, type_name, unit_axis};
 use crate::{
+    Drive,
     Frame, Inertial, Joint, JointKind, Limits, Model, ModelError, Provenance, Reduction, UrdfReason,
 };
 
@@ -80,15 +81,39 @@ pub(super) fn reduce(
     r.note_ignored_locks();
     r.lump(context)?;
     r.note_left_out();
+    r.apply_drives(context)?;
     let gravity = Vector3::from(spec.gravity(context)?);
     let provenance = Provenance {
         inputs: Vec::new(),
         steps: r.steps,
     };
-    Model::new(&r.file, &spec.name, gravity, r.joints, provenance)
+    let options = spec.options();
+    Model::new_with(&r.file, &spec.name, gravity, r.joints, provenance, &options)
 }
 
 impl Reducer<'_> {
+    /// Applies the robot file's `drives` table: every key must name a chain joint, and every
+    /// value must be a valid drive term (errors name the robot file, the joint and the key).
+    fn apply_drives(&mut self, context: &str) -> Result<(), ModelError> {
+        for (name, entry) in &self.spec.drives {
+            let elem = format!("drives \"{name}\"");
+            let Some(j) = self.joints.iter_mut().find(|j| &j.name == name) else {
+                let reason = if self.tree.robot.joints.iter().any(|j| &j.name == name) {
+                    UrdfReason::DriveOffChain
+                } else {
+                    let urdf = self.file.clone();
+                    let joint = name.clone();
+                    UrdfReason::NoSuchJoint { urdf, joint }
+                };
+                return Err(ModelError::urdf(context, &elem, reason));
+            };
+            let drive = entry.apply(j.drive);
+            drive.validate(context, &elem, "")?;
+            j.drive = drive;
+        }
+        Ok(())
+    }
+
     /// Every `locked` key names a joint off the chain, at a finite position within its limits.
     fn check_locked(&self, context: &str) -> Result<(), ModelError> {
         for (name, &q) in &self.spec.locked {
@@ -151,6 +176,7 @@ impl Reducer<'_> {
                 axis: unit_axis(&self.file, j)?,
                 body: Inertial::massless(),
                 limits,
+                drive: urdf_drive(j),
             });
             self.owner[c] = Owner::Body(self.joints.len() - 1);
             self.pose[c] = Frame::identity();
@@ -334,6 +360,15 @@ impl Reducer<'_> {
 }
 
 /// A link's `<inertial>` in its own inertial frame.
+/// The drive terms of a URDF joint's `<dynamics damping friction>` (viscous, Coulomb).
+fn urdf_drive(j: &urdf_rs::Joint) -> Drive {
+    j.dynamics.as_ref().map_or(Drive::NONE, |d| Drive {
+        armature: 0.0,
+        viscous: d.damping,
+        coulomb: d.friction,
+    })
+}
+
 fn local_inertial(i: &urdf_rs::Inertial) -> Inertial {
     let t = &i.inertia;
     Inertial {

@@ -222,6 +222,15 @@ pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
             }
             out.has_limit.insert(name.to_string());
         }
+        if let Some(d) = child(file, &elem, joint, "dynamics")? {
+            // Negative values are refused by the model's drive validation, naming the joint.
+            let del = format!("{elem} <dynamics>");
+            for a in ["damping", "friction"] {
+                if let Some(v) = d.get_attribute(a, None) {
+                    number(file, &del, a, v, true)?;
+                }
+            }
+        }
         if let Some(m) = child(file, &elem, joint, "mimic")? {
             let mel = format!("{elem} <mimic>");
             let target = required(file, &mel, m, "joint")?;

@@ -7,7 +7,7 @@ use serde::Deserialize;
 
 use crate::error::Entries;
 use crate::robot_file::{Site, exactly};
-use crate::{Model, ModelError};
+use crate::{Drive, Model, ModelError, ModelOptions};
 
 /// A robot file that takes its chain from a URDF (`urdf = "…"`).
 #[derive(Debug, Clone, Deserialize)]
@@ -30,12 +30,56 @@ pub struct UrdfSpec {
     /// Positions at which joints outside the chain (gripper fingers, ...) are locked; default 0.
     #[serde(default)]
     pub locked: BTreeMap<String, f64>,
+    /// Turn warnings into errors.
+    #[serde(default)]
+    pub strict: bool,
+    /// ε of the smooth Coulomb friction (rad/s or m/s); default
+    /// [`crate::DEFAULT_FRICTION_SMOOTHING`].
+    #[serde(default)]
+    pub friction_smoothing: Option<f64>,
+    /// Drive terms per chain joint, overriding (key by key) or adding to the URDF's
+    /// `<dynamics damping friction>`.
+    #[serde(default)]
+    pub drives: BTreeMap<String, DriveEntry>,
+}
+
+/// One `drives` entry: each key optional, a given key replaces the URDF's value.
+#[derive(Debug, Clone, Copy, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriveEntry {
+    /// Reflected rotor inertia (kg·m² or kg).
+    pub armature: Option<f64>,
+    /// Viscous friction (N·m·s/rad or N·s/m); replaces `<dynamics damping>`.
+    pub viscous: Option<f64>,
+    /// Coulomb friction (N·m or N); replaces `<dynamics friction>`.
+    pub coulomb: Option<f64>,
+}
+
+impl DriveEntry {
+    /// `base` with the keys this entry gives replaced.
+    pub fn apply(&self, base: Drive) -> Drive {
+        Drive {
+            armature: self.armature.unwrap_or(base.armature),
+            viscous: self.viscous.unwrap_or(base.viscous),
+            coulomb: self.coulomb.unwrap_or(base.coulomb),
+        }
+    }
 }
 
 impl UrdfSpec {
     /// Extracts the chain from the URDF this spec points at (see [`super::load_chain`]).
     pub fn load(&self, context: &str, dir: &Path) -> Result<Model, ModelError> {
         super::load_chain(context, dir, self)
+    }
+
+    /// The model options these keys select.
+    pub(super) fn options(&self) -> ModelOptions {
+        ModelOptions {
+            strict: self.strict,
+            friction_smoothing: self
+                .friction_smoothing
+                .unwrap_or(crate::DEFAULT_FRICTION_SMOOTHING),
+        }
     }
 
     /// Gravity in the base link's frame; `context` names the robot file in errors.
