@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 use crate::dynamics::expand;
 use crate::emit::{EmitOptions, emit_robot};
 use crate::expr::OpCount;
-use crate::model::{Model, ModelError, Provenance, load_robot_file};
+use crate::model::{Model, ModelError, Provenance, Singularity, Warning, load_robot_file};
 
 pub use crate::emit::FunctionStats;
 
@@ -16,6 +16,20 @@ pub enum GenerateError {
     /// The robot description was rejected.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// A constant of the expansion is infinite or NaN, so it cannot be emitted: the figures are
+    /// within their bounds but combine to overflow (see docs/LIMITS.md).
+    #[error(
+        "{robot}: function `{function}` would contain the non-finite constant {value}; the \
+         robot's figures overflow double precision (see docs/LIMITS.md)"
+    )]
+    NonFinite {
+        /// The robot.
+        robot: String,
+        /// The first generated function holding it.
+        function: String,
+        /// The constant.
+        value: f64,
+    },
     /// The emitter produced code that does not parse (a bug in symdyn).
     #[error("internal error: generated code for `{robot}` does not parse: {message}")]
     Emit {
@@ -45,6 +59,10 @@ pub struct Stats {
     pub lines: usize,
     /// The files the model was read from and how it was reduced to the chain.
     pub provenance: Provenance,
+    /// The model's warnings (unusual figures that were accepted), to be shown to the user.
+    pub warnings: Vec<Warning>,
+    /// Why the mass matrix is singular (no M⁻¹ or forward dynamics generated), if it is.
+    pub singularity: Option<Singularity>,
 }
 
 impl Stats {
@@ -75,6 +93,7 @@ pub fn generate(model: &Model, opts: &EmitOptions) -> Result<Generated, Generate
     let t0 = Instant::now();
     let e = expand(model);
     let expand_time = t0.elapsed();
+    check_finite(model, &e)?;
     let t1 = Instant::now();
     let (tokens, functions) = emit_robot(model, &e, opts);
     let file: syn::File = syn::parse2(tokens).map_err(|err| GenerateError::Emit {
@@ -109,6 +128,8 @@ pub fn generate(model: &Model, opts: &EmitOptions) -> Result<Generated, Generate
         emit_time,
         lines: code.lines().count(),
         provenance: model.provenance().clone(),
+        warnings: model.warnings().to_vec(),
+        singularity: model.singularity().cloned(),
     };
     Ok(Generated {
         module: model.name().to_string(),
@@ -116,6 +137,23 @@ pub fn generate(model: &Model, opts: &EmitOptions) -> Result<Generated, Generate
         code,
         stats,
     })
+}
+
+/// An error if any constant reachable from a generated function is not finite (emitting it
+/// would panic in `proc_macro2`, and the code would compute nonsense).
+fn check_finite(model: &Model, e: &crate::dynamics::Expansion) -> Result<(), GenerateError> {
+    for spec in crate::emit::function_specs(e) {
+        for id in e.graph.reachable(&spec.roots) {
+            if let Some(value) = e.graph.constant(id).filter(|v| !v.is_finite()) {
+                return Err(GenerateError::NonFinite {
+                    robot: model.name().to_string(),
+                    function: spec.name.clone(),
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Loads a robot file and generates its module; `source` in the options defaults to the path.

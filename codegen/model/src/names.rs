@@ -26,13 +26,18 @@ pub const BESIDE_MODULES: &[&str] = &[
     "robot",
     "math",
     "Robot",
+    "ForwardDynamics",
+    "InverseDynamics",
     "AnyRobot",
+    "CallError",
     "Dynamics",
     "JointLimits",
     "DimensionError",
     "Function",
     "RobotNalgebra",
     "impl_any_robot",
+    "impl_any_robot_inverse",
+    "__any_robot_common",
 ];
 
 /// Items generated inside a robot's module, beside its type (the `*_partN` helpers of split
@@ -49,6 +54,8 @@ pub const IN_MODULE: &[&str] = &[
     "bias",
     "forward_dynamics",
     "dynamics",
+    "friction",
+    "friction_smooth",
 ];
 
 /// The type generated for robot `name`: `baxter_left` → `BaxterLeft`.

@@ -5,13 +5,17 @@
 //!   ([`mass`]; each entry is that sum, grouped by the bodies outboard of both joints);
 //! - G(q) = ∂V/∂q by symbolic differentiation of the potential energy ([`gravity`]);
 //! - C(q, q̇) from the Christoffel symbols of the first kind ([`coriolis`]);
-//! - M⁻¹ and forward dynamics through an unrolled LDLᵀ factorization ([`ldl`]).
+//! - the armature of each drive added to M's diagonal, joint friction F(q̇) and its smooth
+//!   variant ([`friction`]);
+//! - M⁻¹ and forward dynamics `M⁻¹(τ − C q̇ − G − F)` through an unrolled LDLᵀ factorization
+//!   ([`ldl`]), only for models whose M is regular ([`Model::has_forward_dynamics`]).
 //!
 //! All quantities live in one [`Graph`], so they share subexpressions (sin/cos of each joint,
 //! rotations, composite inertias).
 
 pub mod bias;
 pub mod coriolis;
+pub mod friction;
 pub mod gravity;
 pub mod kinematics;
 pub mod ldl;
@@ -44,12 +48,16 @@ pub struct Expansion {
     pub g: Vec<Id>,
     /// Potential energy V(q).
     pub potential: Id,
-    /// Inverse mass matrix, row-major n×n.
+    /// Inverse mass matrix, row-major n×n; empty when M is structurally singular.
     pub minv: Vec<Id>,
     /// Bias vector C q̇ + G.
     pub bias: Vec<Id>,
-    /// Forward dynamics M⁻¹(τ − C q̇ − G).
+    /// Forward dynamics M⁻¹(τ − C q̇ − G − F); empty when M is structurally singular.
     pub qdd: Vec<Id>,
+    /// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇).
+    pub friction: Vec<Id>,
+    /// Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε).
+    pub friction_smooth: Vec<Id>,
 }
 
 /// Variable of `q_i`.
@@ -75,16 +83,27 @@ pub fn expand(model: &Model) -> Expansion {
 
     let links = kinematics::joint_transforms(&mut g, model, &q);
     let crba = mass::composite(&mut g, model, &links);
-    let m = crba.mass_matrix.clone();
+    let m = friction::with_armature(&mut g, model, &crba.mass_matrix);
     let potential = gravity::potential_energy(&mut g, model, &links, &crba);
     let gvec = gravity::gravity_vector(&mut g, potential, n);
     let c = coriolis::christoffel_matrix(&mut g, &m, &q, &qd, n);
-    let ldl = ldl::Ldl::factor(&mut g, &m, n);
-    let minv = ldl.inverse(&mut g);
-
     let bias = bias::bias_vector(&mut g, model, &links, &crba.own, &qd);
-    let rhs: Vec<Id> = (0..n).map(|i| g.sub(tau[i], bias[i])).collect();
-    let qdd = ldl.solve(&mut g, &rhs);
+    let fr = friction::friction(&mut g, model, &qd);
+    let friction_smooth = friction::friction_smooth(&mut g, model, &qd);
+    // A singular M has no LDLᵀ factors (a zero pivot would fold into 1/0 constants).
+    let (minv, qdd) = if model.has_forward_dynamics() {
+        let ldl = ldl::Ldl::factor(&mut g, &m, n);
+        let minv = ldl.inverse(&mut g);
+        let rhs: Vec<Id> = (0..n)
+            .map(|i| {
+                let t = g.sub(tau[i], bias[i]);
+                g.sub(t, fr[i])
+            })
+            .collect();
+        (minv, ldl.solve(&mut g, &rhs))
+    } else {
+        (Vec::new(), Vec::new())
+    };
 
     Expansion {
         graph: g,
@@ -99,5 +118,7 @@ pub fn expand(model: &Model) -> Expansion {
         minv,
         bias,
         qdd,
+        friction: fr,
+        friction_smooth,
     }
 }

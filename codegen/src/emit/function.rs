@@ -219,6 +219,14 @@ impl<'a> Emitter<'a> {
                     _ => quote!(#rt::math::cos(#arg)),
                 }
             }
+            Node::Sign(a) => {
+                let a = t(a);
+                quote!(#rt::math::sign(#a))
+            }
+            Node::Tanh(a) => {
+                let a = t(a);
+                quote!(#rt::math::tanh(#a))
+            }
             Node::Const(_) | Node::Var(_) => return,
         };
         let name = &self.names[&id];

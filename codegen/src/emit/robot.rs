@@ -63,10 +63,10 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
     all.extend(&e.c);
     all.extend(&e.g);
     all.extend(&e.minv);
-    vec![
+    let mut specs = vec![
         FnSpec {
             name: "mass_matrix".into(),
-            doc: vec!["Mass matrix M(q) (kg·m², symmetric positive definite).".into(), conv.into()],
+            doc: vec!["Mass matrix M(q) (kg·m², symmetric positive semi-definite; the drives' armature is on its diagonal).".into(), conv.into()],
             inputs: vec![q.clone()],
             output: Output::Matrix(n),
             roots: e.m.clone(),
@@ -89,13 +89,6 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
             roots: e.g.clone(),
         },
         FnSpec {
-            name: "mass_matrix_inverse".into(),
-            doc: vec!["Inverse mass matrix M⁻¹(q), through an unrolled LDLᵀ factorization of M.".into(), conv.into()],
-            inputs: vec![q.clone()],
-            output: Output::Matrix(n),
-            roots: e.minv.clone(),
-        },
-        FnSpec {
             name: "bias".into(),
             doc: vec!["Bias vector C(q, q̇) q̇ + G(q): the torque that holds the arm at zero acceleration.".into()],
             inputs: vec![q.clone(), qd.clone()],
@@ -103,8 +96,36 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
             roots: e.bias.clone(),
         },
         FnSpec {
+            name: "friction".into(),
+            doc: vec!["Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), with sign(0) = 0 (N·m or N).".into()],
+            inputs: vec![qd.clone()],
+            output: Output::Vector(n),
+            roots: e.friction.clone(),
+        },
+        FnSpec {
+            name: "friction_smooth".into(),
+            doc: vec!["Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε), for integrators (N·m or N).".into()],
+            inputs: vec![qd.clone()],
+            output: Output::Vector(n),
+            roots: e.friction_smooth.clone(),
+        },
+    ];
+    // A structurally singular M has no inverse: M⁻¹, forward dynamics and `dynamics` (which
+    // includes M⁻¹) are not generated.
+    if e.minv.is_empty() {
+        return specs;
+    }
+    specs.extend([
+        FnSpec {
+            name: "mass_matrix_inverse".into(),
+            doc: vec!["Inverse mass matrix M⁻¹(q), through an unrolled LDLᵀ factorization of M.".into(), conv.into()],
+            inputs: vec![q.clone()],
+            output: Output::Matrix(n),
+            roots: e.minv.clone(),
+        },
+        FnSpec {
             name: "forward_dynamics".into(),
-            doc: vec!["Forward dynamics q̈ = M⁻¹(τ − C q̇ − G), solved through the LDLᵀ factors of M.".into()],
+            doc: vec!["Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F) with joint friction F, solved through the LDLᵀ factors of M.".into()],
             inputs: vec![q.clone(), qd.clone(), tau],
             output: Output::Vector(n),
             roots: e.qdd.clone(),
@@ -116,7 +137,8 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
             output: Output::Dynamics(n),
             roots: all,
         },
-    ]
+    ]);
+    specs
 }
 
 /// Emits the module body for `model` (to be placed in `pub mod <name> { … }`), and the op
@@ -179,6 +201,7 @@ pub fn emit_robot(
     let robot_name = model.name();
     let source = &opts.source;
     let ty_doc = format!(" The `{robot_name}` robot ({n} joints), generated from `{source}`.");
+    let trait_impl = robot_impl(model, &rt, &ty, &nl, source);
     let tokens = quote! {
         /// Degrees of freedom.
         pub const DOF: usize = #nl;
@@ -195,15 +218,45 @@ pub fn emit_robot(
         #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
         pub struct #ty;
 
+        #trait_impl
+    };
+    (tokens, stats)
+}
+
+/// The `Robot` implementation (and `AnyRobot` through `impl_any_robot!`) of a robot with a
+/// regular mass matrix, or the `InverseDynamics` one (`impl_any_robot_inverse!`) of a singular.
+fn robot_impl(
+    model: &Model,
+    rt: &TokenStream,
+    ty: &proc_macro2::Ident,
+    nl: &Literal,
+    source: &str,
+) -> TokenStream {
+    let robot_name = model.name();
+    let common = quote! {
+        fn name(&self) -> &'static str { #robot_name }
+        fn joint_names(&self) -> &'static [&'static str; #nl] { &JOINT_NAMES }
+        fn limits(&self) -> &'static [#rt::JointLimits; #nl] { &LIMITS }
+        fn mass_matrix(&self, q: &[f64; #nl]) -> [[f64; #nl]; #nl] { mass_matrix(q) }
+        fn coriolis_matrix(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [[f64; #nl]; #nl] { coriolis_matrix(q, qd) }
+        fn gravity(&self, q: &[f64; #nl]) -> [f64; #nl] { gravity(q) }
+        fn bias(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [f64; #nl] { bias(q, qd) }
+        fn friction(&self, qd: &[f64; #nl]) -> [f64; #nl] { friction(qd) }
+        fn friction_smooth(&self, qd: &[f64; #nl]) -> [f64; #nl] { friction_smooth(qd) }
+    };
+    if !model.has_forward_dynamics() {
+        return quote! {
+            impl #rt::InverseDynamics<#nl> for #ty {
+                #common
+            }
+
+            #rt::impl_any_robot_inverse!(#ty, #nl, #source);
+        };
+    }
+    quote! {
         impl #rt::Robot<#nl> for #ty {
-            fn name(&self) -> &'static str { #robot_name }
-            fn joint_names(&self) -> &'static [&'static str; #nl] { &JOINT_NAMES }
-            fn limits(&self) -> &'static [#rt::JointLimits; #nl] { &LIMITS }
-            fn mass_matrix(&self, q: &[f64; #nl]) -> [[f64; #nl]; #nl] { mass_matrix(q) }
-            fn coriolis_matrix(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [[f64; #nl]; #nl] { coriolis_matrix(q, qd) }
-            fn gravity(&self, q: &[f64; #nl]) -> [f64; #nl] { gravity(q) }
+            #common
             fn mass_matrix_inverse(&self, q: &[f64; #nl]) -> [[f64; #nl]; #nl] { mass_matrix_inverse(q) }
-            fn bias(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [f64; #nl] { bias(q, qd) }
             fn forward_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl]) -> [f64; #nl] {
                 forward_dynamics(q, qd, tau)
             }
@@ -211,8 +264,7 @@ pub fn emit_robot(
         }
 
         #rt::impl_any_robot!(#ty, #nl, #source);
-    };
-    (tokens, stats)
+    }
 }
 
 /// `baxter_left` → `BaxterLeft` (defined in `symdyn-model`, which also rejects robot names

@@ -14,7 +14,7 @@ pub struct OpCount {
     pub div: usize,
     /// Negations.
     pub neg: usize,
-    /// Sines and cosines.
+    /// Sines and cosines (and the sign and tanh of friction).
     pub trig: usize,
 }
 
@@ -45,7 +45,7 @@ impl Graph {
                 Node::Mul(..) => c.mul += 1,
                 Node::Div(..) => c.div += 1,
                 Node::Neg(_) => c.neg += 1,
-                Node::Sin(_) | Node::Cos(_) => c.trig += 1,
+                Node::Sin(_) | Node::Cos(_) | Node::Sign(_) | Node::Tanh(_) => c.trig += 1,
                 Node::Const(_) | Node::Var(_) => {}
             }
         }

@@ -113,6 +113,16 @@ impl Derivatives {
                 let m = g.mul(s, da);
                 g.neg(m)
             }
+            // Piecewise constant: zero almost everywhere.
+            Node::Sign(_) => g.c(0.0),
+            Node::Tanh(a) => {
+                // d tanh a = (1 − tanh² a) da.
+                let da = d(self, a);
+                let t2 = g.mul(id, id);
+                let one = g.c(1.0);
+                let k = g.sub(one, t2);
+                g.mul(k, da)
+            }
         }
     }
 }

@@ -23,6 +23,8 @@ impl Graph {
                 Node::Neg(a) => -v(a),
                 Node::Sin(a) => v(a).sin(),
                 Node::Cos(a) => v(a).cos(),
+                Node::Sign(a) => super::graph::sign(v(a)),
+                Node::Tanh(a) => v(a).tanh(),
             };
         }
         roots.iter().map(|r| values[r.index()]).collect()

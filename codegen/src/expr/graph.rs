@@ -309,6 +309,22 @@ impl Graph {
         }
     }
 
+    /// `sign a` (sign(0) = 0).
+    pub fn sign(&mut self, a: Id) -> Id {
+        match self.constant(a) {
+            Some(x) => self.c(sign(x)),
+            None => self.intern(Node::Sign(a)),
+        }
+    }
+
+    /// `tanh a`.
+    pub fn tanh(&mut self, a: Id) -> Id {
+        match self.constant(a) {
+            Some(x) => self.c(x.tanh()),
+            None => self.intern(Node::Tanh(a)),
+        }
+    }
+
     /// `cos a`.
     pub fn cos(&mut self, a: Id) -> Id {
         match self.constant(a) {
@@ -362,4 +378,15 @@ impl Graph {
 
 fn var_bit(v: Var) -> u64 {
     1u64 << v.0.min(63)
+}
+
+/// sign(x) with sign(0) = 0, as the runtime's `math::sign`.
+pub(crate) fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        x * 0.0 // 0 for ±0, NaN for NaN
+    }
 }

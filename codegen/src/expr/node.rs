@@ -36,6 +36,10 @@ pub enum Node {
     Sin(Id),
     /// `cos a`.
     Cos(Id),
+    /// `sign a`, with sign(0) = 0 (joint friction).
+    Sign(Id),
+    /// `tanh a` (smooth joint friction).
+    Tanh(Id),
 }
 
 impl Node {
@@ -46,7 +50,9 @@ impl Node {
             Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) | Node::Div(a, b) => {
                 (Some(a), Some(b))
             }
-            Node::Neg(a) | Node::Sin(a) | Node::Cos(a) => (Some(a), None),
+            Node::Neg(a) | Node::Sin(a) | Node::Cos(a) | Node::Sign(a) | Node::Tanh(a) => {
+                (Some(a), None)
+            }
         };
         a.into_iter().chain(b)
     }

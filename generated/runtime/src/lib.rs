@@ -1,8 +1,9 @@
 //! # symdyn-runtime
 //!
 //! What symdyn's generated dynamics and a crate that compiles its own arm need at run time, and
-//! nothing else: the [`Robot`] trait that every generated robot implements, its object-safe face
-//! [`AnyRobot`] for registries, [`JointLimits`], and the [`math`] shim (`sin_cos`) the generated
+//! nothing else: the [`InverseDynamics`] trait that every generated robot implements, the
+//! [`Robot`] (= [`ForwardDynamics`]) trait of those whose mass matrix is regular, their
+//! object-safe face [`AnyRobot`] for registries, [`JointLimits`], and the [`math`] shim (`sin_cos`) the generated
 //! code calls.
 //!
 //! Conventions: `tau = M(q) q̈ + C(q, q̇) q̇ + G(q)`; matrices are row-major nested arrays
@@ -12,12 +13,22 @@
 //! The crate is `no_std` without its default `std` feature (math through the `libm` crate).
 #![cfg_attr(not(feature = "std"), no_std)]
 
+mod any;
+mod inverse;
 pub mod math;
 mod robot;
 
-pub use robot::{AnyRobot, DimensionError, Dynamics, Function, JointLimits, Robot};
+pub use any::{AnyRobot, CallError};
+pub use inverse::InverseDynamics;
+/// The robots with forward dynamics: the same trait as [`Robot`] (see there).
+pub use robot::Robot as ForwardDynamics;
+pub use robot::{DimensionError, Dynamics, Function, JointLimits, Robot};
 #[doc(hidden)]
-pub use robot::{as_array as __as_array, check_len as __check_len, run_states as __run_states};
+pub use any::{as_array as __as_array, check_len as __check_len};
+#[doc(hidden)]
+pub use inverse::run_inverse_states as __run_inverse_states;
+#[doc(hidden)]
+pub use robot::run_states as __run_states;
 
 #[cfg(feature = "nalgebra")]
 pub use robot::RobotNalgebra;

@@ -81,10 +81,44 @@ pub fn cos(x: f64) -> f64 {
     sin_cos(x).1
 }
 
+/// `sign x` with sign(±0) = 0 and sign(NaN) = sign(±∞) = NaN (as the viscous term would be), branch-free (two comparisons turned into
+/// numbers), for the Coulomb friction `coulomb · sign(q̇)` of generated code.
+#[inline(always)]
+pub fn sign(x: f64) -> f64 {
+    // (x > 0) − (x < 0) is 1, −1 or 0; adding x · 0 keeps a NaN a NaN.
+    f64::from(u8::from(x > 0.0)) - f64::from(u8::from(x < 0.0)) + x * 0.0
+}
+
+/// `tanh x`, for the smooth Coulomb friction `coulomb · tanh(q̇ / ε)` of generated code: the
+/// platform's through `std`, the `libm` crate's without it.
+#[inline]
+pub fn tanh(x: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        extern crate std;
+        std::primitive::f64::tanh(x)
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::tanh(x)
+    }
+}
+
 #[cfg(all(test, feature = "std"))]
 mod tests {
     extern crate std;
-    use super::sin_cos;
+    use super::{sign, sin_cos, tanh};
+
+    #[test]
+    fn sign_is_zero_at_zero_and_keeps_nan() {
+        assert_eq!(sign(0.0), 0.0);
+        assert_eq!(sign(-0.0), 0.0);
+        assert_eq!(sign(2.5), 1.0);
+        assert_eq!(sign(-1e-300), -1.0);
+        // An infinite velocity gives NaN (x · 0), as the viscous term does anyway.
+        assert!(sign(f64::NAN).is_nan());
+        assert!((tanh(0.5) - 0.5f64.tanh()).abs() < 1e-16);
+    }
 
     /// Against the platform's libm over joint-angle ranges and a little beyond, including the
     /// quadrant boundaries where reduction is hardest.

@@ -1,6 +1,10 @@
 //! The interface every generated robot implements.
 
 /// Position, velocity and effort limits of one joint (rad or m; rad/s or m/s; N·m or N).
+///
+/// Every limit is optional in a robot file; a missing one is an infinity (`lower = −∞`,
+/// `upper`, `velocity`, `effort` = +∞), which bounds nothing. Code that needs a limit checks it
+/// with [`JointLimits::missing`] or `is_finite()`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct JointLimits {
     /// Lower position limit.
@@ -11,6 +15,21 @@ pub struct JointLimits {
     pub velocity: f64,
     /// Largest torque or force.
     pub effort: f64,
+}
+
+impl JointLimits {
+    /// The names of the limits this joint's description does not give (infinite ones), in the
+    /// order `position`, `velocity`, `effort`.
+    pub fn missing(&self) -> impl Iterator<Item = &'static str> + '_ {
+        [
+            ("position", self.lower.is_finite() && self.upper.is_finite()),
+            ("velocity", self.velocity.is_finite()),
+            ("effort", self.effort.is_finite()),
+        ]
+        .into_iter()
+        .filter(|(_, given)| !given)
+        .map(|(name, _)| name)
+    }
 }
 
 /// M, C, G and M⁻¹ at one state, computed together (shared subexpressions).
@@ -26,7 +45,30 @@ pub struct Dynamics<const N: usize> {
     pub minv: [[f64; N]; N],
 }
 
-/// The dynamics of an N-joint serial arm: `tau = M(q) q̈ + C(q, q̇) q̇ + G(q)`.
+/// The dynamics of an N-joint serial arm with forward dynamics (a regular mass matrix):
+/// `tau = M(q) q̈ + C(q, q̇) q̇ + G(q)`, and `q̈ = M⁻¹(τ − C q̇ − G − F)` with joint friction F.
+///
+/// Also exported as [`ForwardDynamics`](crate::ForwardDynamics). Every `Robot<N>` is an
+/// [`InverseDynamics<N>`](crate::InverseDynamics) (blanket implementation); robots whose mass
+/// matrix is structurally singular implement only the latter, so that M⁻¹ and forward dynamics
+/// cannot be called on them:
+///
+/// ```compile_fail
+/// use symdyn_runtime::{InverseDynamics, JointLimits, Robot};
+/// struct Singular;
+/// impl InverseDynamics<1> for Singular {
+///     fn name(&self) -> &'static str { "singular" }
+///     fn joint_names(&self) -> &'static [&'static str; 1] { &["j"] }
+///     fn limits(&self) -> &'static [JointLimits; 1] {
+///         &[JointLimits { lower: -1.0, upper: 1.0, velocity: 1.0, effort: 1.0 }]
+///     }
+///     fn mass_matrix(&self, _: &[f64; 1]) -> [[f64; 1]; 1] { [[0.0]] }
+///     fn coriolis_matrix(&self, _: &[f64; 1], _: &[f64; 1]) -> [[f64; 1]; 1] { [[0.0]] }
+///     fn gravity(&self, _: &[f64; 1]) -> [f64; 1] { [0.0] }
+/// }
+/// fn simulate<R: Robot<1>>(r: &R) -> [f64; 1] { r.forward_dynamics(&[0.0], &[0.0], &[1.0]) }
+/// simulate(&Singular); // error: `Singular` has no forward dynamics
+/// ```
 ///
 /// The required methods are the names, limits, M, C, G and M⁻¹; [`bias`](Self::bias),
 /// [`forward_dynamics`](Self::forward_dynamics), [`dynamics`](Self::dynamics) and
@@ -63,15 +105,29 @@ pub trait Robot<const N: usize>: Sync {
         }
         b
     }
-    /// Forward dynamics q̈ = M⁻¹(τ − C q̇ − G). Defaults to computing it from
-    /// [`mass_matrix_inverse`](Self::mass_matrix_inverse) and [`bias`](Self::bias).
+    /// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), sign(0) = 0. Defaults to zero
+    /// (no friction).
+    fn friction(&self, qd: &[f64; N]) -> [f64; N] {
+        let _ = qd;
+        [0.0; N]
+    }
+    /// Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε), for integrators. Defaults to
+    /// zero (no friction).
+    fn friction_smooth(&self, qd: &[f64; N]) -> [f64; N] {
+        let _ = qd;
+        [0.0; N]
+    }
+    /// Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F). Defaults to computing it from
+    /// [`mass_matrix_inverse`](Self::mass_matrix_inverse), [`bias`](Self::bias) and
+    /// [`friction`](Self::friction).
     fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
         let minv = self.mass_matrix_inverse(q);
         let b = self.bias(q, qd);
+        let f = self.friction(qd);
         let mut qdd = [0.0; N];
         for i in 0..N {
             for j in 0..N {
-                qdd[i] += minv[i][j] * (tau[j] - b[j]);
+                qdd[i] += minv[i][j] * (tau[j] - b[j] - f[j]);
             }
         }
         qdd
@@ -136,11 +192,13 @@ pub enum Function {
     ForwardDynamics,
     /// [`Robot::dynamics`] (M, C, G and M⁻¹ together).
     All,
+    /// [`Robot::friction`].
+    Friction,
 }
 
 impl Function {
     /// Every function, in report order.
-    pub const ALL: [Function; 7] = [
+    pub const ALL: [Function; 8] = [
         Function::MassMatrix,
         Function::CoriolisMatrix,
         Function::Gravity,
@@ -148,7 +206,16 @@ impl Function {
         Function::Bias,
         Function::ForwardDynamics,
         Function::All,
+        Function::Friction,
     ];
+
+    /// Whether the function needs M⁻¹ (a regular mass matrix).
+    pub fn needs_forward_dynamics(self) -> bool {
+        matches!(
+            self,
+            Function::MassMatrixInverse | Function::ForwardDynamics | Function::All
+        )
+    }
 
     /// The function's name (`all` for [`Function::All`]).
     pub fn name(self) -> &'static str {
@@ -160,6 +227,7 @@ impl Function {
             Function::Bias => "bias",
             Function::ForwardDynamics => "forward_dynamics",
             Function::All => "all",
+            Function::Friction => "friction",
         }
     }
 }
@@ -211,144 +279,10 @@ pub fn run_states<const N: usize, R: Robot<N> + ?Sized>(
             Function::Bias => core::hint::black_box(r.bias(q, qd))[0],
             Function::ForwardDynamics => core::hint::black_box(r.forward_dynamics(q, qd, tau))[0],
             Function::All => core::hint::black_box(r.dynamics(q, qd)).minv[N - 1][0],
+            Function::Friction => core::hint::black_box(r.friction(qd))[0],
         };
     }
     Ok(sum)
-}
-
-/// The object-safe face of a [`Robot`], on slices, for registries and command-line tools that
-/// pick a robot by name at run time. Matrices are flat row-major slices of length n².
-pub trait AnyRobot: Sync {
-    /// The robot's name.
-    fn name(&self) -> &'static str;
-    /// Degrees of freedom.
-    fn dof(&self) -> usize;
-    /// The robot file it was generated from, relative to the generated crate.
-    fn source(&self) -> &'static str;
-    /// Joint names.
-    fn joint_names(&self) -> &'static [&'static str];
-    /// Joint limits.
-    fn limits(&self) -> &'static [JointLimits];
-    /// M, C, G and M⁻¹ into flat row-major outputs.
-    fn dynamics_into(
-        &self,
-        q: &[f64],
-        qd: &[f64],
-        m: &mut [f64],
-        c: &mut [f64],
-        g: &mut [f64],
-        minv: &mut [f64],
-    ) -> Result<(), DimensionError>;
-    /// Forward dynamics into `qdd`.
-    fn forward_dynamics_into(
-        &self,
-        q: &[f64],
-        qd: &[f64],
-        tau: &[f64],
-        qdd: &mut [f64],
-    ) -> Result<(), DimensionError>;
-    /// Runs `function` once per state (consecutive `[q, qd, tau]` blocks); for benchmarks.
-    fn run_states(&self, function: Function, states: &[f64]) -> Result<f64, DimensionError>;
-}
-
-/// Checks a slice length and turns it into an array reference.
-#[doc(hidden)]
-pub fn as_array<'a, const N: usize>(
-    argument: &'static str,
-    s: &'a [f64],
-) -> Result<&'a [f64; N], DimensionError> {
-    s.try_into().map_err(|_| DimensionError {
-        argument,
-        expected: N,
-        found: s.len(),
-    })
-}
-
-#[doc(hidden)]
-pub fn check_len(argument: &'static str, s: &[f64], expected: usize) -> Result<(), DimensionError> {
-    if s.len() == expected {
-        Ok(())
-    } else {
-        Err(DimensionError {
-            argument,
-            expected,
-            found: s.len(),
-        })
-    }
-}
-
-/// Implements [`AnyRobot`] for a type implementing [`Robot<N>`].
-#[doc(hidden)]
-#[macro_export]
-macro_rules! impl_any_robot {
-    ($ty:ty, $n:expr, $source:expr) => {
-        impl $crate::AnyRobot for $ty {
-            fn name(&self) -> &'static str {
-                <$ty as $crate::Robot<$n>>::name(self)
-            }
-            fn dof(&self) -> usize {
-                $n
-            }
-            fn source(&self) -> &'static str {
-                $source
-            }
-            fn joint_names(&self) -> &'static [&'static str] {
-                <$ty as $crate::Robot<$n>>::joint_names(self)
-            }
-            fn limits(&self) -> &'static [$crate::JointLimits] {
-                <$ty as $crate::Robot<$n>>::limits(self)
-            }
-            fn dynamics_into(
-                &self,
-                q: &[f64],
-                qd: &[f64],
-                m: &mut [f64],
-                c: &mut [f64],
-                g: &mut [f64],
-                minv: &mut [f64],
-            ) -> Result<(), $crate::DimensionError> {
-                let q = $crate::__as_array::<$n>("q", q)?;
-                let qd = $crate::__as_array::<$n>("qd", qd)?;
-                $crate::__check_len("m", m, $n * $n)?;
-                $crate::__check_len("c", c, $n * $n)?;
-                $crate::__check_len("g", g, $n)?;
-                $crate::__check_len("minv", minv, $n * $n)?;
-                let d = <$ty as $crate::Robot<$n>>::dynamics(self, q, qd);
-                for i in 0..$n {
-                    g[i] = d.g[i];
-                    for j in 0..$n {
-                        m[i * $n + j] = d.m[i][j];
-                        c[i * $n + j] = d.c[i][j];
-                        minv[i * $n + j] = d.minv[i][j];
-                    }
-                }
-                Ok(())
-            }
-            fn forward_dynamics_into(
-                &self,
-                q: &[f64],
-                qd: &[f64],
-                tau: &[f64],
-                qdd: &mut [f64],
-            ) -> Result<(), $crate::DimensionError> {
-                let q = $crate::__as_array::<$n>("q", q)?;
-                let qd = $crate::__as_array::<$n>("qd", qd)?;
-                let tau = $crate::__as_array::<$n>("tau", tau)?;
-                $crate::__check_len("qdd", qdd, $n)?;
-                qdd.copy_from_slice(&<$ty as $crate::Robot<$n>>::forward_dynamics(
-                    self, q, qd, tau,
-                ));
-                Ok(())
-            }
-            fn run_states(
-                &self,
-                function: $crate::Function,
-                states: &[f64],
-            ) -> Result<f64, $crate::DimensionError> {
-                $crate::__run_states::<$n, $ty>(self, function, states)
-            }
-        }
-    };
 }
 
 /// nalgebra wrappers (column-major `SMatrix`/`SVector`) around the plain-array functions.

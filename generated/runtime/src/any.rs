@@ -1,0 +1,282 @@
+//! The object-safe face of the robots, on slices, for registries and command-line tools.
+
+use crate::robot::{DimensionError, Function, JointLimits};
+
+/// Why a call through [`AnyRobot`] was refused.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CallError {
+    /// A state or output slice had the wrong length.
+    Dimension(DimensionError),
+    /// M⁻¹ or forward dynamics of a robot whose mass matrix is structurally singular.
+    NoForwardDynamics {
+        /// The robot.
+        robot: &'static str,
+    },
+}
+
+impl CallError {
+    /// The length error, if that is what this is.
+    pub fn dimension(self) -> Option<DimensionError> {
+        match self {
+            CallError::Dimension(d) => Some(d),
+            CallError::NoForwardDynamics { .. } => None,
+        }
+    }
+}
+
+impl From<DimensionError> for CallError {
+    fn from(e: DimensionError) -> Self {
+        CallError::Dimension(e)
+    }
+}
+
+impl core::fmt::Display for CallError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            CallError::Dimension(d) => d.fmt(f),
+            CallError::NoForwardDynamics { robot } => write!(
+                f,
+                "robot `{robot}` has no M⁻¹ or forward dynamics: its mass matrix is singular at \
+                 every configuration (add armature to the joints that move no inertia)"
+            ),
+        }
+    }
+}
+
+/// The object-safe face of a [`Robot`](crate::Robot) or an
+/// [`InverseDynamics`](crate::InverseDynamics)-only robot, on slices, for registries and
+/// command-line tools that pick a robot by name at run time. Matrices are flat row-major slices
+/// of length n².
+pub trait AnyRobot: Sync {
+    /// The robot's name.
+    fn name(&self) -> &'static str;
+    /// Degrees of freedom.
+    fn dof(&self) -> usize;
+    /// The robot file it was generated from, relative to the generated crate.
+    fn source(&self) -> &'static str;
+    /// Joint names.
+    fn joint_names(&self) -> &'static [&'static str];
+    /// Joint limits (infinite where the description gives none).
+    fn limits(&self) -> &'static [JointLimits];
+    /// Whether the robot has M⁻¹ and forward dynamics (its mass matrix is regular). Without
+    /// them, [`dynamics_into`](Self::dynamics_into) and
+    /// [`forward_dynamics_into`](Self::forward_dynamics_into) return
+    /// [`CallError::NoForwardDynamics`].
+    fn has_forward_dynamics(&self) -> bool;
+    /// M, C, G and M⁻¹ into flat row-major outputs.
+    fn dynamics_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        m: &mut [f64],
+        c: &mut [f64],
+        g: &mut [f64],
+        minv: &mut [f64],
+    ) -> Result<(), CallError>;
+    /// M, C and G into flat row-major outputs (every robot has them).
+    fn inverse_dynamics_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        m: &mut [f64],
+        c: &mut [f64],
+        g: &mut [f64],
+    ) -> Result<(), CallError>;
+    /// Joint friction F(q̇) into `f`.
+    fn friction_into(&self, qd: &[f64], f: &mut [f64]) -> Result<(), CallError>;
+    /// Forward dynamics into `qdd`.
+    fn forward_dynamics_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<(), CallError>;
+    /// Runs `function` once per state (consecutive `[q, qd, tau]` blocks); for benchmarks.
+    fn run_states(&self, function: Function, states: &[f64]) -> Result<f64, CallError>;
+}
+
+/// Checks a slice length and turns it into an array reference.
+#[doc(hidden)]
+pub fn as_array<'a, const N: usize>(
+    argument: &'static str,
+    s: &'a [f64],
+) -> Result<&'a [f64; N], DimensionError> {
+    s.try_into().map_err(|_| DimensionError {
+        argument,
+        expected: N,
+        found: s.len(),
+    })
+}
+
+#[doc(hidden)]
+pub fn check_len(argument: &'static str, s: &[f64], expected: usize) -> Result<(), DimensionError> {
+    if s.len() == expected {
+        Ok(())
+    } else {
+        Err(DimensionError {
+            argument,
+            expected,
+            found: s.len(),
+        })
+    }
+}
+
+/// The [`AnyRobot`] methods every robot has, through its [`InverseDynamics`](crate::InverseDynamics).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __any_robot_common {
+    ($ty:ty, $n:expr, $source:expr) => {
+        fn name(&self) -> &'static str {
+            <$ty as $crate::InverseDynamics<$n>>::name(self)
+        }
+        fn dof(&self) -> usize {
+            $n
+        }
+        fn source(&self) -> &'static str {
+            $source
+        }
+        fn joint_names(&self) -> &'static [&'static str] {
+            <$ty as $crate::InverseDynamics<$n>>::joint_names(self)
+        }
+        fn limits(&self) -> &'static [$crate::JointLimits] {
+            <$ty as $crate::InverseDynamics<$n>>::limits(self)
+        }
+        fn inverse_dynamics_into(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            m: &mut [f64],
+            c: &mut [f64],
+            g: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            let qd = $crate::__as_array::<$n>("qd", qd)?;
+            $crate::__check_len("m", m, $n * $n)?;
+            $crate::__check_len("c", c, $n * $n)?;
+            $crate::__check_len("g", g, $n)?;
+            let mm = <$ty as $crate::InverseDynamics<$n>>::mass_matrix(self, q);
+            let cc = <$ty as $crate::InverseDynamics<$n>>::coriolis_matrix(self, q, qd);
+            g.copy_from_slice(&<$ty as $crate::InverseDynamics<$n>>::gravity(self, q));
+            m.copy_from_slice(mm.as_flattened());
+            c.copy_from_slice(cc.as_flattened());
+            Ok(())
+        }
+        fn friction_into(&self, qd: &[f64], f: &mut [f64]) -> Result<(), $crate::CallError> {
+            let qd = $crate::__as_array::<$n>("qd", qd)?;
+            $crate::__check_len("f", f, $n)?;
+            f.copy_from_slice(&<$ty as $crate::InverseDynamics<$n>>::friction(self, qd));
+            Ok(())
+        }
+    };
+}
+
+/// Implements [`AnyRobot`] for a type implementing [`Robot<N>`](crate::Robot).
+#[doc(hidden)]
+#[macro_export]
+macro_rules! impl_any_robot {
+    ($ty:ty, $n:expr, $source:expr) => {
+        impl $crate::AnyRobot for $ty {
+            $crate::__any_robot_common!($ty, $n, $source);
+            fn has_forward_dynamics(&self) -> bool {
+                true
+            }
+            fn dynamics_into(
+                &self,
+                q: &[f64],
+                qd: &[f64],
+                m: &mut [f64],
+                c: &mut [f64],
+                g: &mut [f64],
+                minv: &mut [f64],
+            ) -> Result<(), $crate::CallError> {
+                let q = $crate::__as_array::<$n>("q", q)?;
+                let qd = $crate::__as_array::<$n>("qd", qd)?;
+                $crate::__check_len("m", m, $n * $n)?;
+                $crate::__check_len("c", c, $n * $n)?;
+                $crate::__check_len("g", g, $n)?;
+                $crate::__check_len("minv", minv, $n * $n)?;
+                let d = <$ty as $crate::Robot<$n>>::dynamics(self, q, qd);
+                for i in 0..$n {
+                    g[i] = d.g[i];
+                    for j in 0..$n {
+                        m[i * $n + j] = d.m[i][j];
+                        c[i * $n + j] = d.c[i][j];
+                        minv[i * $n + j] = d.minv[i][j];
+                    }
+                }
+                Ok(())
+            }
+            fn forward_dynamics_into(
+                &self,
+                q: &[f64],
+                qd: &[f64],
+                tau: &[f64],
+                qdd: &mut [f64],
+            ) -> Result<(), $crate::CallError> {
+                let q = $crate::__as_array::<$n>("q", q)?;
+                let qd = $crate::__as_array::<$n>("qd", qd)?;
+                let tau = $crate::__as_array::<$n>("tau", tau)?;
+                $crate::__check_len("qdd", qdd, $n)?;
+                qdd.copy_from_slice(&<$ty as $crate::Robot<$n>>::forward_dynamics(
+                    self, q, qd, tau,
+                ));
+                Ok(())
+            }
+            fn run_states(
+                &self,
+                function: $crate::Function,
+                states: &[f64],
+            ) -> Result<f64, $crate::CallError> {
+                Ok($crate::__run_states::<$n, $ty>(self, function, states)?)
+            }
+        }
+    };
+}
+
+/// Implements [`AnyRobot`] for a type implementing only
+/// [`InverseDynamics<N>`](crate::InverseDynamics) (a singular mass matrix): M⁻¹ and forward
+/// dynamics return [`CallError::NoForwardDynamics`].
+#[doc(hidden)]
+#[macro_export]
+macro_rules! impl_any_robot_inverse {
+    ($ty:ty, $n:expr, $source:expr) => {
+        impl $crate::AnyRobot for $ty {
+            $crate::__any_robot_common!($ty, $n, $source);
+            fn has_forward_dynamics(&self) -> bool {
+                false
+            }
+            fn dynamics_into(
+                &self,
+                _q: &[f64],
+                _qd: &[f64],
+                _m: &mut [f64],
+                _c: &mut [f64],
+                _g: &mut [f64],
+                _minv: &mut [f64],
+            ) -> Result<(), $crate::CallError> {
+                Err($crate::CallError::NoForwardDynamics {
+                    robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+                })
+            }
+            fn forward_dynamics_into(
+                &self,
+                _q: &[f64],
+                _qd: &[f64],
+                _tau: &[f64],
+                _qdd: &mut [f64],
+            ) -> Result<(), $crate::CallError> {
+                Err($crate::CallError::NoForwardDynamics {
+                    robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+                })
+            }
+            fn run_states(
+                &self,
+                function: $crate::Function,
+                states: &[f64],
+            ) -> Result<f64, $crate::CallError> {
+                $crate::__run_inverse_states::<$n, $ty>(self, function, states)
+            }
+        }
+    };
+}
