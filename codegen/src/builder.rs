@@ -175,6 +175,13 @@ impl Builder {
                 for input in g.stats.provenance.inputs.iter().filter(|i| &i.path != path) {
                     println!("cargo::rerun-if-changed={}", input.path.display());
                 }
+                // Warnings are never silent: cargo shows them for every build of the crate.
+                for w in &g.stats.warnings {
+                    println!("cargo::warning={w}");
+                }
+                if let Some(why) = &g.stats.singularity {
+                    println!("cargo::warning={shown}: {why}");
+                }
             }
             generated.push((g, shown));
         }
