@@ -1,4 +1,5 @@
-//! 1. Generates `robots/planar_two_link.toml` into OUT_DIR through the downstream `Builder`
+//! 1. Generates `robots/planar_two_link.toml` and the point-mass UR5 fixtures (singular, and
+//!    regular with armature) into OUT_DIR through the downstream `Builder`
 //!    flow (runtime `::symdyn_runtime`), so the tests can `include!` and call the compiled
 //!    functions (`symdyn_tests::planar`).
 //! 2. Writes `OUT_DIR/for_each_robot.rs`: a macro `for_each_robot!(m)` that expands to
@@ -15,6 +16,8 @@ fn main() {
         .runtime("::symdyn_runtime")
         .source_base(&manifest)
         .robot(manifest.join("robots/planar_two_link.toml"))
+        .robot(manifest.join("robots/ur5_point_mass.toml"))
+        .robot(manifest.join("robots/ur5_point_mass_armature.toml"))
         .generate();
     if let Err(e) = result {
         for line in e.to_string().lines() {

@@ -119,6 +119,7 @@ fn numeric_ns(model: &symdyn_model::Model, f: Function, states: &[f64], budget: 
                     .and_then(|_| numeric::coriolis_matrix(model, &mut ws, q, qd, &mut c))
                     .and_then(|_| numeric::gravity(model, &mut ws, q, &mut g))
                     .and_then(|_| numeric::mass_matrix_inverse(model, &mut ws, q, &mut minv)),
+                Function::Friction => numeric::friction(model, qd, &mut out),
             };
             sum += m[0] + c[0] + g[0] + minv[0] + out[0];
         }
@@ -171,6 +172,10 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
     let states = random_states(model);
     let mut rows = Vec::new();
     for f in Function::ALL {
+        // A singular robot has no M⁻¹ or forward dynamics to time.
+        if f.needs_forward_dynamics() && !r.has_forward_dynamics() {
+            continue;
+        }
         let generated_ns = time_per_call(STATES, budget, || {
             r.run_states(f, &states).unwrap_or(f64::NAN)
         });
