@@ -1,4 +1,7 @@
-//! `symdyn eval`: M, C, G, M⁻¹ and τ on states from a JSON file.
+//! `symdyn eval`: M, C, G, M⁻¹, friction F and τ on states from a JSON file.
+//!
+//! A robot whose mass matrix is structurally singular has no M⁻¹: `"Minv"` is `null` and M is
+//! not required to be positive definite.
 //!
 //! States are streamed (memory does not grow with their number) in two passes: the first reads,
 //! evaluates and checks every state and writes nothing, so that a bad state or a result that is
@@ -25,8 +28,10 @@ pub struct Evaluated {
     pub c: Vec<f64>,
     /// Gravity vector.
     pub g: Vec<f64>,
-    /// Inverse mass matrix.
-    pub minv: Vec<f64>,
+    /// Inverse mass matrix; `None` for a singular robot.
+    pub minv: Option<Vec<f64>>,
+    /// Joint friction F(q̇).
+    pub f: Vec<f64>,
 }
 
 /// Which implementation evaluates.
@@ -46,13 +51,24 @@ impl Evaluator<'_> {
             m: vec![0.0; n * n],
             c: vec![0.0; n * n],
             g: vec![0.0; n],
-            minv: vec![0.0; n * n],
+            minv: None,
+            f: vec![0.0; n],
         };
+        let mut minv = vec![0.0; n * n];
         let fail = |e: String| CliError::Usage(format!("evaluation failed: {e}"));
         match self {
-            Evaluator::Compiled(r) => r
-                .dynamics_into(q, qd, &mut out.m, &mut out.c, &mut out.g, &mut out.minv)
-                .map_err(|e| fail(e.to_string()))?,
+            Evaluator::Compiled(r) => {
+                let f = |e: symdyn_generated::CallError| fail(e.to_string());
+                if r.has_forward_dynamics() {
+                    r.dynamics_into(q, qd, &mut out.m, &mut out.c, &mut out.g, &mut minv)
+                        .map_err(f)?;
+                    out.minv = Some(minv);
+                } else {
+                    r.inverse_dynamics_into(q, qd, &mut out.m, &mut out.c, &mut out.g)
+                        .map_err(f)?;
+                }
+                r.friction_into(qd, &mut out.f).map_err(f)?;
+            }
             Evaluator::Interpreted(e) => {
                 let mut inputs = q.to_vec();
                 inputs.extend_from_slice(qd);
@@ -60,17 +76,23 @@ impl Evaluator<'_> {
                 out.m = e.graph.eval(&e.m, &inputs);
                 out.c = e.graph.eval(&e.c, &inputs);
                 out.g = e.graph.eval(&e.g, &inputs);
-                out.minv = e.graph.eval(&e.minv, &inputs);
+                out.f = e.graph.eval(&e.friction, &inputs);
+                // Empty for a singular model (no M⁻¹ expanded).
+                out.minv = Some(e.graph.eval(&e.minv, &inputs)).filter(|m| !m.is_empty());
             }
             Evaluator::Numeric(model, ws) => {
                 let f = |e: numeric::NumericError| fail(e.to_string());
                 numeric::mass_matrix(model, ws, q, &mut out.m).map_err(f)?;
                 numeric::coriolis_matrix(model, ws, q, qd, &mut out.c).map_err(f)?;
                 numeric::gravity(model, ws, q, &mut out.g).map_err(f)?;
+                numeric::friction(model, qd, &mut out.f).map_err(f)?;
                 // A factorization failure is reported by the checks on M (not finite, or not
                 // positive definite), which name the cause; here it only leaves M⁻¹ undefined.
-                if numeric::mass_matrix_inverse(model, ws, q, &mut out.minv).is_err() {
-                    out.minv.fill(f64::NAN);
+                if model.has_forward_dynamics() {
+                    if numeric::mass_matrix_inverse(model, ws, q, &mut minv).is_err() {
+                        minv.fill(f64::NAN);
+                    }
+                    out.minv = Some(minv);
                 }
             }
         }
@@ -129,7 +151,8 @@ fn check_results(e: &Evaluated, tau: &[f64], n: usize) -> Result<(), String> {
         None => Ok(()),
     };
     overflow("M", &e.m)?;
-    if !positive_definite(&e.m, n) {
+    // A singular robot's M is only semi-definite (it has no M⁻¹ to check either).
+    if e.minv.is_some() && !positive_definite(&e.m, n) {
         return Err(
             "M is not positive definite at this state (the model degenerates here, or \
                     its figures are too large for double precision)"
@@ -138,7 +161,10 @@ fn check_results(e: &Evaluated, tau: &[f64], n: usize) -> Result<(), String> {
     }
     overflow("C", &e.c)?;
     overflow("G", &e.g)?;
-    overflow("Minv", &e.minv)?;
+    if let Some(minv) = &e.minv {
+        overflow("Minv", minv)?;
+    }
+    overflow("F", &e.f)?;
     overflow("tau", tau)
 }
 
@@ -221,7 +247,9 @@ fn pass(
                 obj.insert("M".into(), matrix(&e.m, n));
                 obj.insert("C".into(), matrix(&e.c, n));
                 obj.insert("G".into(), json!(e.g));
-                obj.insert("Minv".into(), matrix(&e.minv, n));
+                let minv = e.minv.as_ref().map_or(Value::Null, |m| matrix(m, n));
+                obj.insert("Minv".into(), minv);
+                obj.insert("F".into(), json!(e.f));
                 obj.insert("tau".into(), json!(tau));
                 Some(obj)
             }

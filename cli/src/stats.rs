@@ -16,6 +16,10 @@ pub fn generate(file: &Path, out: Option<&Path>, runtime: &str) -> Result<(), Cl
         ..EmitOptions::default()
     };
     let g = symdyn_codegen::generate_file(file, &opts)?;
+    // Never silent, and never mixed into the code on standard output.
+    for line in notices(&g.stats) {
+        eprintln!("symdyn: {line}");
+    }
     match out {
         None => crate::stdout::print(&g.code),
         Some(path) => {
@@ -99,6 +103,15 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     })
 }
 
+/// The warnings and the singularity of a generation run, one line each.
+fn notices(s: &symdyn_codegen::Stats) -> Vec<String> {
+    let mut out: Vec<String> = s.warnings.iter().map(|w| w.to_string()).collect();
+    if let Some(why) = &s.singularity {
+        out.push(format!("{}: {why}", s.robot));
+    }
+    out
+}
+
 /// `symdyn stats`.
 pub fn stats(robot: &str) -> Result<(), CliError> {
     let sel = select(robot)?;
@@ -129,6 +142,20 @@ pub fn stats(robot: &str) -> Result<(), CliError> {
         s.emit_time.as_secs_f64() * 1e3
     );
     let _ = writeln!(o, "lines        {}", s.lines);
+    let fd = match &s.singularity {
+        None => "yes".to_string(),
+        Some(why) => format!("no: {why}"),
+    };
+    let _ = writeln!(o, "forward dyn  {fd}");
+    let drives = sel.model.joints().iter().filter(|j| !j.drive.is_none()).count();
+    let _ = writeln!(o, "drive terms  {drives} of {} joints", s.dof);
+    if !s.warnings.is_empty() {
+        o.push('\n');
+        let _ = writeln!(o, "warnings:");
+        for w in &s.warnings {
+            let _ = writeln!(o, "  {w}");
+        }
+    }
     o.push('\n');
     let _ = writeln!(
         o,
