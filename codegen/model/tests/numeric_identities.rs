@@ -31,6 +31,7 @@ fn irregular() -> Model {
         axis: Vector3::from(axis).normalize(),
         body,
         limits: Limits::UNBOUNDED,
+        drive: symdyn_model::Drive::NONE,
     };
     let joints = vec![
         joint(

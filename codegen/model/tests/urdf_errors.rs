@@ -396,26 +396,40 @@ fn physically_invalid_inertial() {
         "",
         &["robot.urdf", "link \"a\"", "negative"],
     );
+    // Unusual, not impossible: a warning naming the chain body, an error with `strict`.
     let u = robot("").replacen("izz=\"0.01\"", "izz=\"0.5\"", 1);
+    let m = load_urdf_str("triangle", &u, "base", "b", "").unwrap();
+    let w = m.warnings().iter().map(|w| w.to_string()).collect::<Vec<_>>();
+    assert!(
+        w.iter().any(|w| w.contains("robot.urdf") && w.contains("j1") && w.contains("triangle")),
+        "{w:?}"
+    );
     expect_err(
         "triangle",
         &u,
         "b",
-        "",
-        &["robot.urdf", "link \"a\"", "triangle"],
+        "strict = true",
+        &["robot.urdf", "j1", "triangle", "strict = true"],
     );
 }
 
 #[test]
 fn joint_moving_only_massless_links() {
-    // `c` has no <inertial>: j3 moves nothing, M would be singular.
+    // `c` has no <inertial>: j3 moves nothing, so M is singular at every q. The model loads,
+    // without forward dynamics, and says which joint.
     let u = robot(&format!(
         "<link name=\"c\"/><link name=\"d\"/>{}{}",
         joint("j3", "revolute", "b", "c", ""),
         joint("j4", "fixed", "c", "d", "")
     ));
-    let e = expect_err("singular", &u, "c", "", &["robot.urdf", "j3", "singular"]);
-    assert!(matches!(e, ModelError::SingularMassMatrix { .. }));
+    let m = load_urdf_str("singular", &u, "base", "c", "").unwrap();
+    let why = m.singularity().expect("singular");
+    assert_eq!(why.joints, ["j3"]);
+    assert!(why.to_string().contains("armature"), "{why}");
+    // Armature on j3 makes it regular.
+    let extra = "[drives.j3]\narmature = 0.01";
+    let m = load_urdf_str("singular_armature", &u, "base", "c", extra).unwrap();
+    assert!(m.has_forward_dynamics());
 }
 
 #[test]

@@ -311,6 +311,8 @@ impl Reducer<'_> {
                 continue;
             }
             let local = local_inertial(&link.inertial);
+            // Errors name the URDF link; warnings are those of the lumped chain body, which
+            // `Model::new_with` reports (a point-mass sensor inside a body is not unusual).
             local.validate(&self.file, &format!("link \"{}\" <inertial>", link.name))?;
             let in_body =
                 local.transformed(&self.pose[li].then(&pose_frame(&link.inertial.origin)));
