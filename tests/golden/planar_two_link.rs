@@ -8,6 +8,8 @@
 //   bias                 30 mul, 13 add, 0 div, 0 neg, 4 trig
 //   forward_dynamics     38 mul, 20 add, 2 div, 0 neg, 4 trig
 //   dynamics             20 mul, 10 add, 2 div, 1 neg, 4 trig
+//   friction             0 mul, 0 add, 0 div, 0 neg, 0 trig
+//   friction_smooth      0 mul, 0 add, 0 div, 0 neg, 0 trig
 
 /// Degrees of freedom.
 pub const DOF: usize = 2;
@@ -30,7 +32,7 @@ pub static LIMITS: [::symdyn_runtime::JointLimits; 2] = [
 ];
 /// Gravity acceleration in the base frame (m/s²).
 pub const GRAVITY: [f64; 3] = [0.0, -9.81, 0.0];
-/// Mass matrix M(q) (kg·m², symmetric positive definite).
+/// Mass matrix M(q) (kg·m², symmetric positive semi-definite; the drives' armature is on its diagonal).
 /// Matrices are row-major: `m[i][j]` is row i, column j.
 ///
 /// Operations: 2 mul, 2 add, 0 div, 0 neg, 1 trig.
@@ -155,7 +157,7 @@ pub fn bias(q: &[f64; 2], qd: &[f64; 2]) -> [f64; 2] {
     let x43 = x1 + x42;
     [x43, x22]
 }
-/// Forward dynamics q̈ = M⁻¹(τ − C q̇ − G), solved through the LDLᵀ factors of M.
+/// Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F) with joint friction F, solved through the LDLᵀ factors of M.
 ///
 /// Operations: 38 mul, 20 add, 2 div, 0 neg, 4 trig.
 #[inline]
@@ -271,6 +273,22 @@ pub fn dynamics(q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_runtime::Dynamics<2> {
         minv: [[x32, x33], [x33, x29]],
     }
 }
+/// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), with sign(0) = 0 (N·m or N).
+///
+/// Operations: 0 mul, 0 add, 0 div, 0 neg, 0 trig.
+#[inline]
+pub fn friction(qd: &[f64; 2]) -> [f64; 2] {
+    let _ = qd;
+    [0.0, 0.0]
+}
+/// Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε), for integrators (N·m or N).
+///
+/// Operations: 0 mul, 0 add, 0 div, 0 neg, 0 trig.
+#[inline]
+pub fn friction_smooth(qd: &[f64; 2]) -> [f64; 2] {
+    let _ = qd;
+    [0.0, 0.0]
+}
 /// The `planar_two_link` robot (2 joints), generated from `robots/planar_two_link.toml`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct PlanarTwoLink;
@@ -304,6 +322,12 @@ impl ::symdyn_runtime::Robot<2> for PlanarTwoLink {
     }
     fn dynamics(&self, q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_runtime::Dynamics<2> {
         dynamics(q, qd)
+    }
+    fn friction(&self, qd: &[f64; 2]) -> [f64; 2] {
+        friction(qd)
+    }
+    fn friction_smooth(&self, qd: &[f64; 2]) -> [f64; 2] {
+        friction_smooth(qd)
     }
 }
 ::symdyn_runtime::impl_any_robot!(PlanarTwoLink, 2, "robots/planar_two_link.toml");

@@ -2,7 +2,8 @@
 //! implementation, sharing nothing with the symbolic expansion or the numeric Newton–Euler but
 //! the validated model.
 //!
-//! L(q, q̇) = T − V with T = Σᵢ ½ mᵢ |v_cᵢ|² + ½ ωᵢᵀ Iᵢ ωᵢ and V = −Σᵢ mᵢ gᵀ cᵢ, where the centre of
+//! L(q, q̇) = T − V with T = Σᵢ ½ mᵢ |v_cᵢ|² + ½ ωᵢᵀ Iᵢ ωᵢ + ½ armatureᵢ q̇ᵢ² (the drives'
+//! rotors) and V = −Σᵢ mᵢ gᵀ cᵢ, where the centre of
 //! mass velocity and the angular velocity of each body come from the product rule applied to
 //! the chain of poses (no Jacobians, no spatial algebra), ∂L/∂q̇ exactly by polarization of the
 //! quadratic T, and τ = d/dt ∂L/∂q̇ − ∂L/∂q by central differences with steps of 1e-5. The
@@ -61,7 +62,7 @@ fn axpy(a: f64, x: &[f64], y: &[f64]) -> Vec<f64> {
 fn energies(model: &Model, q: &[f64], qd: &[f64]) -> (f64, f64) {
     let g = model.gravity();
     let (mut t, mut v) = (0.0, 0.0);
-    for (j, m) in model.joints().iter().zip(motions(model, q, qd)) {
+    for ((j, m), rate) in model.joints().iter().zip(motions(model, q, qd)).zip(qd) {
         let b = &j.body;
         // ω× = Ṙ Rᵀ.
         let w = m.rot_dot * m.rot.transpose();
@@ -69,6 +70,8 @@ fn energies(model: &Model, q: &[f64], qd: &[f64]) -> (f64, f64) {
         let inertia = m.rot * b.inertia * m.rot.transpose();
         t += 0.5 * b.mass * m.com_dot.norm_squared() + 0.5 * omega.dot(&(inertia * omega));
         v -= b.mass * g.dot(&m.com);
+        // The drive's rotor, spinning at the joint rate times the gear ratio: ½ armature q̇².
+        t += 0.5 * j.drive.armature * rate * rate;
     }
     (t, v)
 }

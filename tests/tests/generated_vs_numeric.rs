@@ -185,16 +185,22 @@ fn any_robot_rejects_wrong_lengths() {
         );
         let e = r
             .dynamics_into(&short, &ok, &mut m, &mut c, &mut g, &mut minv)
-            .unwrap_err();
+            .unwrap_err()
+            .dimension()
+            .expect("a length error");
         assert_eq!((e.argument, e.expected, e.found), ("q", n, n - 1));
         let e = r
             .dynamics_into(&ok, &ok, &mut m, &mut c, &mut g, &mut vec![0.0; n])
-            .unwrap_err();
+            .unwrap_err()
+            .dimension()
+            .expect("a length error");
         assert_eq!((e.argument, e.expected, e.found), ("minv", n * n, n));
         let mut qdd = vec![0.0; n + 1];
         let e = r
             .forward_dynamics_into(&ok, &ok, &ok, &mut qdd)
-            .unwrap_err();
+            .unwrap_err()
+            .dimension()
+            .expect("a length error");
         assert_eq!((e.argument, e.expected, e.found), ("qdd", n, n + 1));
         assert!(qdd.iter().all(|&x| x == 0.0), "nothing written on error");
     }

@@ -110,9 +110,15 @@ fn identities<const N: usize, R: Robot<N>>(robot: &R, seed: u64) {
         let b = robot.bias(&q, &qd);
         assert_close(&ctx("bias = C qd + G"), &b, &b_cg, 1e-12, 1e-3);
 
-        // Round trips: forward ∘ inverse dynamics and inverse ∘ forward.
+        // Round trips: forward ∘ inverse dynamics and inverse ∘ forward. Forward dynamics
+        // subtracts the joint friction F(q̇), which inverse dynamics leaves out (τ = M q̈ + C q̇
+        // + G is the torque on the rigid bodies), so the drive torque is τ + F.
+        let fr = robot.friction(&qd);
         let qdd_in = tau; // reuse the random vector as an acceleration
-        let t = robot.inverse_dynamics(&q, &qd, &qdd_in);
+        let mut t = robot.inverse_dynamics(&q, &qd, &qdd_in);
+        for i in 0..N {
+            t[i] += fr[i];
+        }
         let qdd_out = robot.forward_dynamics(&q, &qd, &t);
         assert_close(
             &ctx("forward(inverse(qdd)) = qdd"),
@@ -122,8 +128,11 @@ fn identities<const N: usize, R: Robot<N>>(robot: &R, seed: u64) {
             1e-3,
         );
         let qdd = robot.forward_dynamics(&q, &qd, &tau);
-        let t2 = robot.inverse_dynamics(&q, &qd, &qdd);
-        assert_close(&ctx("inverse(forward(tau)) = tau"), &t2, &tau, 1e-9, 1e-3);
+        let mut t2 = robot.inverse_dynamics(&q, &qd, &qdd);
+        for i in 0..N {
+            t2[i] += fr[i];
+        }
+        assert_close(&ctx("inverse(forward(tau)) + F = tau"), &t2, &tau, 1e-9, 1e-3);
 
         // nalgebra wrappers agree with the array functions (column-major vs row-major).
         let (qv, qdv, tv) = (

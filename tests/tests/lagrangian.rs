@@ -38,3 +38,28 @@ fn generated_inverse_dynamics_match_the_lagrangian() {
         );
     }
 }
+
+/// The Puma 560's rigid-body dynamics (its generated τ without the armature term) agree with the
+/// Lagrangian of the model without drive terms: the textbook figures load and mean what they say.
+#[test]
+fn puma560_without_drive_terms_matches_the_lagrangian() {
+    use symdyn_generated::Robot;
+    use symdyn_generated::puma560::Puma560;
+    let model = symdyn_tests::load_model(&Puma560);
+    let rigid = model.without_drives();
+    assert!(model.has_drive_terms() && !rigid.has_drive_terms());
+    let mut rng = Rng::new(560);
+    for _ in 0..20 {
+        let s = random_state(&mut rng, symdyn_generated::AnyRobot::limits(&Puma560));
+        let q: [f64; 6] = s.q.clone().try_into().unwrap();
+        let qd: [f64; 6] = s.qd.clone().try_into().unwrap();
+        let qdd: [f64; 6] = std::array::from_fn(|_| rng.uniform(-3.0, 3.0));
+        let mut tau = Puma560.inverse_dynamics(&q, &qd, &qdd);
+        for (i, j) in model.joints().iter().enumerate() {
+            tau[i] -= j.drive.armature * qdd[i];
+        }
+        let want = lagrangian::inverse_dynamics(&rigid, &q, &qd, &qdd);
+        let err = rel_err(&tau, &want, 1.0);
+        assert!(err < 1e-8, "Puma 560 rigid τ vs Lagrangian: {err:e}");
+    }
+}

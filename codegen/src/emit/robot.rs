@@ -63,6 +63,9 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
     all.extend(&e.c);
     all.extend(&e.g);
     all.extend(&e.minv);
+    // A structurally singular M has no inverse: M⁻¹, forward dynamics and `dynamics` (which
+    // includes M⁻¹) are not generated for it.
+    let regular = !e.minv.is_empty();
     let mut specs = vec![
         FnSpec {
             name: "mass_matrix".into(),
@@ -88,13 +91,55 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
             output: Output::Vector(n),
             roots: e.g.clone(),
         },
+    ];
+    if regular {
+        specs.push(FnSpec {
+            name: "mass_matrix_inverse".into(),
+            doc: vec![
+                "Inverse mass matrix M⁻¹(q), through an unrolled LDLᵀ factorization of M.".into(),
+                conv.into(),
+            ],
+            inputs: vec![q.clone()],
+            output: Output::Matrix(n),
+            roots: e.minv.clone(),
+        });
+    }
+    specs.push(FnSpec {
+        name: "bias".into(),
+        doc: vec![
+            "Bias vector C(q, q̇) q̇ + G(q): the torque that holds the arm at zero acceleration."
+                .into(),
+        ],
+        inputs: vec![q.clone(), qd.clone()],
+        output: Output::Vector(n),
+        roots: e.bias.clone(),
+    });
+    if regular {
+        specs.extend([
         FnSpec {
-            name: "bias".into(),
-            doc: vec!["Bias vector C(q, q̇) q̇ + G(q): the torque that holds the arm at zero acceleration.".into()],
-            inputs: vec![q.clone(), qd.clone()],
+            name: "forward_dynamics".into(),
+            doc: vec!["Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F) with joint friction F, solved through the LDLᵀ factors of M.".into()],
+            inputs: vec![q.clone(), qd.clone(), tau],
             output: Output::Vector(n),
-            roots: e.bias.clone(),
+            roots: e.qdd.clone(),
         },
+        FnSpec {
+            name: "dynamics".into(),
+            doc: vec!["M, C, G and M⁻¹ together, sharing their common subexpressions.".into()],
+            inputs: vec![q.clone(), qd.clone()],
+            output: Output::Dynamics(n),
+            roots: all,
+        },
+        ]);
+    }
+    specs.extend(friction_specs(e, &qd));
+    specs
+}
+
+/// The friction functions (every robot has them, zero for joints without friction).
+fn friction_specs(e: &Expansion, qd: &Input) -> [FnSpec; 2] {
+    let n = e.n;
+    [
         FnSpec {
             name: "friction".into(),
             doc: vec!["Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), with sign(0) = 0 (N·m or N).".into()],
@@ -109,36 +154,7 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
             output: Output::Vector(n),
             roots: e.friction_smooth.clone(),
         },
-    ];
-    // A structurally singular M has no inverse: M⁻¹, forward dynamics and `dynamics` (which
-    // includes M⁻¹) are not generated.
-    if e.minv.is_empty() {
-        return specs;
-    }
-    specs.extend([
-        FnSpec {
-            name: "mass_matrix_inverse".into(),
-            doc: vec!["Inverse mass matrix M⁻¹(q), through an unrolled LDLᵀ factorization of M.".into(), conv.into()],
-            inputs: vec![q.clone()],
-            output: Output::Matrix(n),
-            roots: e.minv.clone(),
-        },
-        FnSpec {
-            name: "forward_dynamics".into(),
-            doc: vec!["Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F) with joint friction F, solved through the LDLᵀ factors of M.".into()],
-            inputs: vec![q.clone(), qd.clone(), tau],
-            output: Output::Vector(n),
-            roots: e.qdd.clone(),
-        },
-        FnSpec {
-            name: "dynamics".into(),
-            doc: vec!["M, C, G and M⁻¹ together, sharing their common subexpressions.".into()],
-            inputs: vec![q, qd],
-            output: Output::Dynamics(n),
-            roots: all,
-        },
-    ]);
-    specs
+    ]
 }
 
 /// Emits the module body for `model` (to be placed in `pub mod <name> { … }`), and the op
@@ -240,7 +256,11 @@ fn robot_impl(
         fn mass_matrix(&self, q: &[f64; #nl]) -> [[f64; #nl]; #nl] { mass_matrix(q) }
         fn coriolis_matrix(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [[f64; #nl]; #nl] { coriolis_matrix(q, qd) }
         fn gravity(&self, q: &[f64; #nl]) -> [f64; #nl] { gravity(q) }
+    };
+    let bias = quote! {
         fn bias(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [f64; #nl] { bias(q, qd) }
+    };
+    let friction = quote! {
         fn friction(&self, qd: &[f64; #nl]) -> [f64; #nl] { friction(qd) }
         fn friction_smooth(&self, qd: &[f64; #nl]) -> [f64; #nl] { friction_smooth(qd) }
     };
@@ -248,6 +268,8 @@ fn robot_impl(
         return quote! {
             impl #rt::InverseDynamics<#nl> for #ty {
                 #common
+                #bias
+                #friction
             }
 
             #rt::impl_any_robot_inverse!(#ty, #nl, #source);
@@ -257,10 +279,12 @@ fn robot_impl(
         impl #rt::Robot<#nl> for #ty {
             #common
             fn mass_matrix_inverse(&self, q: &[f64; #nl]) -> [[f64; #nl]; #nl] { mass_matrix_inverse(q) }
+            #bias
             fn forward_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl]) -> [f64; #nl] {
                 forward_dynamics(q, qd, tau)
             }
             fn dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> #rt::Dynamics<#nl> { dynamics(q, qd) }
+            #friction
         }
 
         #rt::impl_any_robot!(#ty, #nl, #source);
