@@ -210,13 +210,17 @@ fn bad_inertial_parameters() {
         ),
         &["inertia", "link 2", "elbow", "positive semi-definite"],
     );
+    // Unusual but possible: a warning, and an error only with `strict = true`.
+    let triangle = with_link2(
+        "inertia",
+        Some("inertia = [[0.2, 0.0, 0.0], [0.0, 0.05, 0.0], [0.0, 0.0, 0.05]]"),
+    );
+    let m = parse(&triangle).expect("a warning, not an error");
+    assert!(m.warnings()[0].to_string().contains("triangle"));
     expect_err(
-        "triangle inequality",
-        &with_link2(
-            "inertia",
-            Some("inertia = [[0.2, 0.0, 0.0], [0.0, 0.05, 0.0], [0.0, 0.0, 0.05]]"),
-        ),
-        &["inertia", "link 2", "elbow", "triangle"],
+        "triangle inequality with strict",
+        &format!("strict = true\n{triangle}"),
+        &["inertia", "elbow", "triangle", "strict = true"],
     );
 }
 
@@ -266,12 +270,15 @@ fn too_many_joints() {
 
 #[test]
 fn massless_tail_is_a_singular_mass_matrix() {
+    // Loads (M, C, G and inverse dynamics exist) without forward dynamics, naming the joint.
     let t = with_link2("mass", Some("mass = 0.0"));
     let t = t.replace(
         "inertia = [[0.005, 0.0, 0.0], [0.0, 0.05, 0.0], [0.0, 0.0, 0.05]]",
         "inertia = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]",
     );
-    expect_err("massless tail", &t, &["elbow", "singular"]);
+    let m = parse(&t).expect("singular, not invalid");
+    let why = m.singularity().expect("no forward dynamics").to_string();
+    assert!(why.contains("elbow") && why.contains("armature"), "{why}");
 }
 
 #[test]
