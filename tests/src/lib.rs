@@ -10,6 +10,27 @@ use symdyn_model::{Model, load_robot_file};
 
 pub mod lagrangian;
 
+/// The robots compiled by `tests/build.rs` through `symdyn_codegen::Builder`: the planar
+/// two-link arm and the point-mass UR5 fixtures.
+///
+/// The point-mass UR5 has a singular mass matrix: it implements `InverseDynamics<6>` but not
+/// `Robot<6>`, so it cannot be given to anything that needs forward dynamics:
+///
+/// ```compile_fail
+/// fn simulate<R: symdyn_runtime::Robot<6>>(_: &R) {}
+/// simulate(&symdyn_tests::planar::ur5_point_mass::Ur5PointMass);
+/// ```
+///
+/// while the same arm with armature can (and both have inverse dynamics):
+///
+/// ```
+/// fn simulate<R: symdyn_runtime::Robot<6>>(_: &R) {}
+/// fn control<R: symdyn_runtime::InverseDynamics<6>>(_: &R) {}
+/// simulate(&symdyn_tests::planar::ur5_point_mass_armature::Ur5PointMassArmature);
+/// control(&symdyn_tests::planar::ur5_point_mass_armature::Ur5PointMassArmature);
+/// control(&symdyn_tests::planar::ur5_point_mass::Ur5PointMass);
+/// ```
+///
 /// The planar two-link arm compiled by `tests/build.rs` through `symdyn_codegen::Builder`
 /// (runtime `::symdyn_generated`): `planar::planar_two_link::mass_matrix`, `planar::ROBOTS`, ...
 pub mod planar {

@@ -107,3 +107,40 @@ fn provenance_lists_the_robot_file_and_the_urdf() {
         }]
     );
 }
+
+/// Warnings are never silent in a build script: `Builder` prints each model warning, and why a
+/// mass matrix is singular, as `cargo::warning=` (what build.rs of symdyn-generated runs).
+#[test]
+fn builder_prints_model_warnings_for_cargo() {
+    const TEST: &str = "builder_prints_model_warnings_for_cargo";
+    if let Some(robot) = std::env::var_os(CHILD) {
+        return child(Path::new(&robot));
+    }
+    let dir = std::env::temp_dir().join(format!("symdyn-builder-warn-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let robot = dir.join("ur5_point_mass.toml");
+    let fixture = symdyn_tests::workspace_root().join("tests/robots/ur5_point_mass.toml");
+    std::fs::copy(&fixture, &robot).unwrap();
+    let out = Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", TEST, "--nocapture", "--test-threads=1"])
+        .env(CHILD, &robot)
+        .output()
+        .expect("run the child");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(out.status.success(), "child failed:\n{stdout}");
+    let warnings: Vec<&str> = stdout
+        .lines()
+        .filter_map(|l| l.find("cargo::warning=").map(|at| &l[at..]))
+        .collect();
+    // Six point masses (one per link) and the singular mass matrix.
+    let points = warnings.iter().filter(|w| w.contains("point mass")).count();
+    assert_eq!(points, 6, "{stdout}");
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.contains("singular") && w.contains("wrist_3") && w.contains("armature")),
+        "{stdout}"
+    );
+}
