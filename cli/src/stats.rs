@@ -147,7 +147,12 @@ pub fn stats(robot: &str) -> Result<(), CliError> {
         Some(why) => format!("no: {why}"),
     };
     let _ = writeln!(o, "forward dyn  {fd}");
-    let drives = sel.model.joints().iter().filter(|j| !j.drive.is_none()).count();
+    let drives = sel
+        .model
+        .joints()
+        .iter()
+        .filter(|j| !j.drive.is_none())
+        .count();
     let _ = writeln!(o, "drive terms  {drives} of {} joints", s.dof);
     if !s.warnings.is_empty() {
         o.push('\n');

@@ -43,15 +43,27 @@ fn stats_and_generate_print_the_warnings() {
     let o = symdyn(&["stats", "puma560"]);
     let out = text(&o.stdout);
     assert!(o.status.success(), "{}", text(&o.stderr));
-    assert!(out.contains("warnings:") && out.contains("zero mass"), "{out}");
-    assert!(out.contains("triangle inequality") && out.contains("j1"), "{out}");
+    assert!(
+        out.contains("warnings:") && out.contains("zero mass"),
+        "{out}"
+    );
+    assert!(
+        out.contains("triangle inequality") && out.contains("j1"),
+        "{out}"
+    );
     assert!(out.contains("forward dyn  yes"), "{out}");
     assert!(out.contains("friction"), "{out}");
     let o = symdyn(&["generate", "generated/robots/puma560.toml"]);
     assert!(o.status.success());
     let err = text(&o.stderr);
-    assert!(err.contains("warning") && err.contains("zero mass"), "{err}");
-    assert!(!text(&o.stdout).contains("warning:"), "warnings stay off the code");
+    assert!(
+        err.contains("warning") && err.contains("zero mass"),
+        "{err}"
+    );
+    assert!(
+        !text(&o.stdout).contains("warning:"),
+        "warnings stay off the code"
+    );
 }
 
 #[test]
@@ -59,11 +71,18 @@ fn strict_refuses_what_would_be_a_warning() {
     let dir = temp("strict");
     let src = std::fs::read_to_string(root().join("generated/robots/puma560.toml")).unwrap();
     let file = dir.join("puma_strict.toml");
-    std::fs::write(&file, src.replacen("\n[[link]]", "\nstrict = true\n[[link]]", 1)).unwrap();
+    std::fs::write(
+        &file,
+        src.replacen("\n[[link]]", "\nstrict = true\n[[link]]", 1),
+    )
+    .unwrap();
     let o = symdyn(&["stats", file.to_str().unwrap()]);
     let err = text(&o.stderr);
     assert!(!o.status.success());
-    assert!(err.contains("puma_strict.toml") && err.contains("j1"), "{err}");
+    assert!(
+        err.contains("puma_strict.toml") && err.contains("j1"),
+        "{err}"
+    );
     assert!(err.contains("strict = true"), "{err}");
 }
 
@@ -73,7 +92,10 @@ fn a_singular_robot_has_no_minv_in_stats_and_eval() {
     let o = symdyn(&["stats", robot]);
     let out = text(&o.stdout);
     assert!(o.status.success(), "{}", text(&o.stderr));
-    assert!(out.contains("forward dyn  no") && out.contains("wrist_3"), "{out}");
+    assert!(
+        out.contains("forward dyn  no") && out.contains("wrist_3"),
+        "{out}"
+    );
     assert!(out.contains("armature"), "{out}");
     assert!(!out.contains("mass_matrix_inverse"), "{out}");
     let dir = temp("singular");
@@ -104,10 +126,19 @@ fn eval_prints_friction_and_agrees_with_the_numeric_reference() {
         doc["states"][0].clone()
     };
     let (g, n) = (get(&[]), get(&["--numeric"]));
-    let f = |v: &Value| -> Vec<f64> { v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect() };
+    let f = |v: &Value| -> Vec<f64> {
+        v.as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    };
     let (fg, fn_) = (f(&g["F"]), f(&n["F"]));
     // Joint 1 of the Puma: viscous B G² = 5.8018 N m s/rad, Coulomb 25.98 N m, at q̇ = 0.3.
-    assert!((fg[0] - (5.801821767950799 * 0.3 + 25.983606500000004)).abs() < 1e-9, "{fg:?}");
+    assert!(
+        (fg[0] - (5.801821767950799 * 0.3 + 25.983606500000004)).abs() < 1e-9,
+        "{fg:?}"
+    );
     for (a, b) in fg.iter().zip(&fn_) {
         assert!((a - b).abs() < 1e-9, "{fg:?} vs {fn_:?}");
     }
@@ -131,7 +162,10 @@ fn huge_figures_are_errors_not_panics() {
             let err = text(&o.stderr);
             assert_eq!(o.status.code(), Some(2), "{cmd} {tag}: {err}");
             assert!(!err.contains("panicked"), "{err}");
-            assert!(err.contains("bound") && err.contains("shoulder"), "{cmd} {tag}: {err}");
+            assert!(
+                err.contains("bound") && err.contains("shoulder"),
+                "{cmd} {tag}: {err}"
+            );
         }
     }
 }

@@ -175,13 +175,7 @@ impl Builder {
                 for input in g.stats.provenance.inputs.iter().filter(|i| &i.path != path) {
                     println!("cargo::rerun-if-changed={}", input.path.display());
                 }
-                // Warnings are never silent: cargo shows them for every build of the crate.
-                for w in &g.stats.warnings {
-                    println!("cargo::warning={w}");
-                }
-                if let Some(why) = &g.stats.singularity {
-                    println!("cargo::warning={shown}: {why}");
-                }
+                print_warnings(&g, &shown);
             }
             generated.push((g, shown));
         }
@@ -215,5 +209,16 @@ impl Builder {
         }
         write(out.join("robots.rs"), &index)?;
         Ok(generated.into_iter().map(|(g, _)| g).collect())
+    }
+}
+
+/// Prints a robot's warnings and why its mass matrix is singular as `cargo::warning=` lines:
+/// warnings are never silent, cargo shows them for every build of the crate.
+fn print_warnings(g: &Generated, shown: &str) {
+    for w in &g.stats.warnings {
+        println!("cargo::warning={w}");
+    }
+    if let Some(why) = &g.stats.singularity {
+        println!("cargo::warning={shown}: {why}");
     }
 }

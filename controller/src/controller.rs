@@ -70,7 +70,8 @@ pub struct Controller<'a, const N: usize, M: ?Sized, T: ?Sized> {
 
 impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Controller<'a, N, M, T> {
     /// A controller for `model` tracking `trajectory`; `q0` is the pose over `[−D, 0)` (used for
-    /// the gravity-holding initial input). Errors if the re-simulation has no substeps.
+    /// the gravity-holding initial input). Errors if the re-simulation has no substeps, or if
+    /// saturation is on and a joint has no (finite) effort limit, naming the joint.
     pub fn new(
         model: &'a M,
         trajectory: &'a T,
@@ -81,6 +82,18 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             return Err(ControlError::InvalidConfig(
                 "the re-simulation predictor needs at least one RK4 substep".into(),
             ));
+        }
+        // Saturation clamps at ±effort: a robot file without an effort limit cannot be saturated.
+        if config.saturate
+            && let Some((j, name)) = (model.limits().iter().zip(model.joint_names()))
+                .find(|(l, _)| !l.effort.is_finite())
+        {
+            return Err(ControlError::InvalidConfig(format!(
+                "robot `{}`: joint `{name}` has no effort limit (`limits.effort`), which torque \
+                 saturation needs; add it to the robot file or turn saturation off (joint limits \
+                 {j:?})",
+                model.name()
+            )));
         }
         let initial_torque = match config.initial_input {
             InitialInput::GravityHold => model.gravity(q0),

@@ -55,8 +55,16 @@ fn pendulum_with_armature_and_friction_matches_its_closed_form() {
     let (ja, b, c, eps) = (0.4, 0.3, 0.7, 0.05);
     // The planar arm's first link alone: a pendulum, with a smoothing ε for the smooth friction.
     let text = PLANAR_TOML[..PLANAR_TOML.rfind("\n[[link]]").unwrap()]
-        .replacen("\n[[link]]", &format!("\nfriction_smoothing = {eps}\n[[link]]"), 1)
-        .replacen("\nlimits", &format!("\narmature = {ja}\nviscous = {b}\ncoulomb = {c}\nlimits"), 1);
+        .replacen(
+            "\n[[link]]",
+            &format!("\nfriction_smoothing = {eps}\n[[link]]"),
+            1,
+        )
+        .replacen(
+            "\nlimits",
+            &format!("\narmature = {ja}\nviscous = {b}\ncoulomb = {c}\nlimits"),
+            1,
+        );
     let model = parse_robot_str("pendulum.toml", std::path::Path::new("."), &text).unwrap();
     // Closed form: M = I_zz + m l_c² + J_a, G = m g l_c cos q, F = b q̇ + c sign q̇.
     let (m, lc, izz, g) = (two_link::M1, two_link::L1 - 0.45, two_link::I1, two_link::G);
@@ -93,8 +101,14 @@ fn two_link_arm_with_drive_terms_matches_its_closed_form() {
     let (ja, b, c) = ([0.3, 0.05], [0.2, 0.1], [0.5, 0.25]);
     let model = planar_with(
         [
-            &format!("armature = {}\nviscous = {}\ncoulomb = {}", ja[0], b[0], c[0]),
-            &format!("armature = {}\nviscous = {}\ncoulomb = {}", ja[1], b[1], c[1]),
+            &format!(
+                "armature = {}\nviscous = {}\ncoulomb = {}",
+                ja[0], b[0], c[0]
+            ),
+            &format!(
+                "armature = {}\nviscous = {}\ncoulomb = {}",
+                ja[1], b[1], c[1]
+            ),
         ],
         "",
     );
@@ -110,12 +124,18 @@ fn two_link_arm_with_drive_terms_matches_its_closed_form() {
         m[3] += ja[1];
         let cm = two_link::coriolis(&q, &qd);
         let gq = two_link::gravity(&q);
-        let fr = [b[0] * qd[0] + c[0] * sign(qd[0]), b[1] * qd[1] + c[1] * sign(qd[1])];
+        let fr = [
+            b[0] * qd[0] + c[0] * sign(qd[0]),
+            b[1] * qd[1] + c[1] * sign(qd[1]),
+        ];
         let r: Vec<f64> = (0..2)
             .map(|i| tau[i] - cm[2 * i] * qd[0] - cm[2 * i + 1] * qd[1] - gq[i] - fr[i])
             .collect();
         let det = m[0] * m[3] - m[1] * m[2];
-        let qdd = [(m[3] * r[0] - m[1] * r[1]) / det, (m[0] * r[1] - m[2] * r[0]) / det];
+        let qdd = [
+            (m[3] * r[0] - m[1] * r[1]) / det,
+            (m[0] * r[1] - m[2] * r[0]) / det,
+        ];
         let e = generated(&model, &q, &qd, &tau);
         assert_close("generated M", &e.m, &m, 1e-13, 1e-9);
         assert_close("generated F", &e.f, &fr, 1e-14, 1e-9);
@@ -157,19 +177,37 @@ fn the_point_mass_ur5_has_inverse_but_no_forward_dynamics() {
     let r = &Ur5PointMass;
     assert!(!AnyRobot::has_forward_dynamics(r));
     let n = 6;
-    let (q, qd) = ([0.1, -0.5, 0.8, 0.2, -0.3, 0.4], [0.2, 0.1, -0.3, 0.5, 0.2, -0.1]);
-    let (mut m, mut c, mut g, mut minv) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n], vec![0.0; n * n]);
-    let e = r.dynamics_into(&q, &qd, &mut m, &mut c, &mut g, &mut minv).unwrap_err();
-    assert_eq!(e, CallError::NoForwardDynamics { robot: "ur5_point_mass" });
+    let (q, qd) = (
+        [0.1, -0.5, 0.8, 0.2, -0.3, 0.4],
+        [0.2, 0.1, -0.3, 0.5, 0.2, -0.1],
+    );
+    let (mut m, mut c, mut g, mut minv) = (
+        vec![0.0; n * n],
+        vec![0.0; n * n],
+        vec![0.0; n],
+        vec![0.0; n * n],
+    );
+    let e = r
+        .dynamics_into(&q, &qd, &mut m, &mut c, &mut g, &mut minv)
+        .unwrap_err();
+    assert_eq!(
+        e,
+        CallError::NoForwardDynamics {
+            robot: "ur5_point_mass"
+        }
+    );
     assert!(e.to_string().contains("armature"), "{e}");
-    let e = r.forward_dynamics_into(&q, &qd, &[0.0; 6], &mut [0.0; 6]).unwrap_err();
+    let e = r
+        .forward_dynamics_into(&q, &qd, &[0.0; 6], &mut [0.0; 6])
+        .unwrap_err();
     assert!(matches!(e, CallError::NoForwardDynamics { .. }));
     // M, C, G and τ exist and agree with the numeric reference.
     let path = symdyn_tests::workspace_root().join("tests/robots/ur5_point_mass.toml");
     let model = symdyn_model::load_robot_file(&path).unwrap();
     assert!(model.singularity().is_some());
     let mut ws = numeric::Workspace::new(&model);
-    r.inverse_dynamics_into(&q, &qd, &mut m, &mut c, &mut g).unwrap();
+    r.inverse_dynamics_into(&q, &qd, &mut m, &mut c, &mut g)
+        .unwrap();
     let mut want = vec![0.0; n * n];
     numeric::mass_matrix(&model, &mut ws, &q, &mut want).unwrap();
     assert_close("singular M", &m, &want, 1e-12, 1e-9);
@@ -192,7 +230,11 @@ fn armature_makes_the_point_mass_ur5_regular() {
     let path = symdyn_tests::workspace_root().join("tests/robots/ur5_point_mass_armature.toml");
     let model = symdyn_model::load_robot_file(&path).unwrap();
     let mut ws = numeric::Workspace::new(&model);
-    let (q, qd, tau) = ([0.1, -0.5, 0.8, 0.2, -0.3, 0.4], [0.2, 0.1, -0.3, 0.5, 0.2, -0.1], [1.0, -2.0, 0.5, 0.1, 0.2, -0.1]);
+    let (q, qd, tau) = (
+        [0.1, -0.5, 0.8, 0.2, -0.3, 0.4],
+        [0.2, 0.1, -0.3, 0.5, 0.2, -0.1],
+        [1.0, -2.0, 0.5, 0.1, 0.2, -0.1],
+    );
     let got = Robot::forward_dynamics(r, &q, &qd, &tau);
     let mut want = [0.0; 6];
     numeric::forward_dynamics(&model, &mut ws, &q, &qd, &tau, &mut want).unwrap();

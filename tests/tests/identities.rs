@@ -132,7 +132,13 @@ fn identities<const N: usize, R: Robot<N>>(robot: &R, seed: u64) {
         for i in 0..N {
             t2[i] += fr[i];
         }
-        assert_close(&ctx("inverse(forward(tau)) + F = tau"), &t2, &tau, 1e-9, 1e-3);
+        assert_close(
+            &ctx("inverse(forward(tau)) + F = tau"),
+            &t2,
+            &tau,
+            1e-9,
+            1e-3,
+        );
 
         // nalgebra wrappers agree with the array functions (column-major vs row-major).
         let (qv, qdv, tv) = (

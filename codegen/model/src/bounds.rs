@@ -37,7 +37,12 @@ pub(crate) fn check(
     max: f64,
 ) -> Result<(), ModelError> {
     if !value.is_finite() {
-        return Err(ModelError::invalid(file, element, field, InvalidReason::NotFinite));
+        return Err(ModelError::invalid(
+            file,
+            element,
+            field,
+            InvalidReason::NotFinite,
+        ));
     }
     if value.abs() > max {
         let reason = InvalidReason::TooLarge { value, max };

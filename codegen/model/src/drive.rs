@@ -35,7 +35,12 @@ impl Drive {
 
     /// Checks every term: finite, non-negative and within [`crate::bounds`]. `prefix` is put
     /// before the key in the field an error names (`""` or `"drives.<joint>."`).
-    pub(crate) fn validate(&self, file: &str, element: &str, prefix: &str) -> Result<(), ModelError> {
+    pub(crate) fn validate(
+        &self,
+        file: &str,
+        element: &str,
+        prefix: &str,
+    ) -> Result<(), ModelError> {
         for (key, v, max) in [
             ("armature", self.armature, MAX_ARMATURE),
             ("viscous", self.viscous, MAX_VISCOUS),
@@ -44,7 +49,12 @@ impl Drive {
             let field = format!("{prefix}{key}");
             bounds::check(file, element, &field, v, max)?;
             if v < 0.0 {
-                return Err(ModelError::invalid(file, element, &field, InvalidReason::Negative));
+                return Err(ModelError::invalid(
+                    file,
+                    element,
+                    &field,
+                    InvalidReason::Negative,
+                ));
             }
         }
         Ok(())

@@ -38,14 +38,14 @@ mod warning;
 
 pub use dh::{DhConvention, DhLink};
 pub use drive::Drive;
-pub use singular::Singularity;
-pub use warning::{Warning, WarningKind};
 pub use error::{Entries, InvalidReason, ModelError, Reserved, UrdfReason};
 pub use frame::Frame;
 pub use inertia::Inertial;
 pub use names::{BESIDE_MODULES, IN_MODULE, KEYWORDS, PRIMITIVES, type_name};
 pub use provenance::{InputFile, InputKind, Provenance, Reduction};
 pub use robot_file::{load_robot_file, parse_robot_str};
+pub use singular::Singularity;
+pub use warning::{Warning, WarningKind};
 
 use nalgebra::Vector3;
 
@@ -167,7 +167,14 @@ impl Model {
         joints: Vec<Joint>,
         provenance: Provenance,
     ) -> Result<Model, ModelError> {
-        Model::new_with(context, name, gravity, joints, provenance, &ModelOptions::default())
+        Model::new_with(
+            context,
+            name,
+            gravity,
+            joints,
+            provenance,
+            &ModelOptions::default(),
+        )
     }
 
     /// Validates the parts of a model and assembles it: impossible figures are errors, unusual
@@ -280,4 +287,3 @@ impl Model {
         m
     }
 }
-

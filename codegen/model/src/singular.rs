@@ -98,7 +98,10 @@ pub(crate) fn detect(model: &Model) -> Option<Singularity> {
     let mut order: Vec<usize> = (0..n).filter(|&k| null[k].abs() >= 0.1).collect();
     order.sort_by(|&a, &b| null[b].abs().total_cmp(&null[a].abs()));
     Some(Singularity {
-        joints: order.iter().map(|&k| model.joints()[k].name.clone()).collect(),
+        joints: order
+            .iter()
+            .map(|&k| model.joints()[k].name.clone())
+            .collect(),
         ratio: worst,
     })
 }

@@ -28,24 +28,44 @@ pub(crate) fn validate(
         });
     }
     for i in 0..3 {
-        bounds::check(context, "model", &format!("gravity[{i}]"), gravity[i], MAX_GRAVITY)?;
+        bounds::check(
+            context,
+            "model",
+            &format!("gravity[{i}]"),
+            gravity[i],
+            MAX_GRAVITY,
+        )?;
     }
     let eps = options.friction_smoothing;
     if !(SMOOTHING_RANGE.0..=SMOOTHING_RANGE.1).contains(&eps) {
         let (min, max) = SMOOTHING_RANGE;
         let reason = if eps.is_finite() {
-            InvalidReason::OutOfRange { value: eps, min, max }
+            InvalidReason::OutOfRange {
+                value: eps,
+                min,
+                max,
+            }
         } else {
             InvalidReason::NotFinite
         };
-        return Err(ModelError::invalid(context, "robot", "friction_smoothing", reason));
+        return Err(ModelError::invalid(
+            context,
+            "robot",
+            "friction_smoothing",
+            reason,
+        ));
     }
     let mut seen = std::collections::HashSet::new();
     let mut warnings = Vec::new();
     for (i, j) in joints.iter().enumerate() {
         let elem = format!("joint {} ({})", i + 1, j.name);
         if j.name.is_empty() {
-            return Err(ModelError::invalid(context, &elem, "joint", InvalidReason::EmptyName));
+            return Err(ModelError::invalid(
+                context,
+                &elem,
+                "joint",
+                InvalidReason::EmptyName,
+            ));
         }
         if !seen.insert(j.name.clone()) {
             let reason = InvalidReason::DuplicateJoint;

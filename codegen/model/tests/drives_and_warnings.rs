@@ -61,14 +61,18 @@ fn every_bad_drive_value_names_file_link_and_key() {
             );
             assert!(matches!(e, ModelError::Invalid { .. }), "{e}");
         }
-        rejects(&arm("", &format!("{key} = 1e300")), &["arm.toml", "elbow", key, "bound"]);
+        rejects(
+            &arm("", &format!("{key} = 1e300")),
+            &["arm.toml", "elbow", key, "bound"],
+        );
     }
 }
 
 #[test]
 fn huge_finite_figures_are_errors_not_panics() {
     for (key, value) in [("mass", "1e300"), ("a", "1e200")] {
-        let text = arm("", "").replacen(&format!("\n{key} = "), &format!("\n{key} = {value}\n#"), 2);
+        let text =
+            arm("", "").replacen(&format!("\n{key} = "), &format!("\n{key} = {value}\n#"), 2);
         let e = rejects(&text, &["arm.toml", key]);
         let ModelError::Invalid { reason, .. } = e else {
             panic!("{e}")
@@ -79,8 +83,14 @@ fn huge_finite_figures_are_errors_not_panics() {
     rejects(&text, &["arm.toml", "elbow", "com[0]", "bound"]);
     let text = arm("", "").replace("gravity = [0.0, 0.0, -9.81]", "gravity = [0.0, 0.0, -1e9]");
     rejects(&text, &["arm.toml", "gravity[2]", "bound"]);
-    rejects(&arm("friction_smoothing = 0.0", ""), &["friction_smoothing", "outside"]);
-    rejects(&arm("friction_smoothing = nan", ""), &["friction_smoothing", "finite"]);
+    rejects(
+        &arm("friction_smoothing = 0.0", ""),
+        &["friction_smoothing", "outside"],
+    );
+    rejects(
+        &arm("friction_smoothing = nan", ""),
+        &["friction_smoothing", "finite"],
+    );
 }
 
 #[test]
@@ -108,13 +118,19 @@ fn unusual_inertias_are_warnings_and_strict_refuses_them() {
         let m = load(&text).unwrap_or_else(|e| panic!("{what}: {e}"));
         let w: Vec<String> = m.warnings().iter().map(|w| w.to_string()).collect();
         assert!(
-            w.iter().any(|w| w.contains("arm.toml") && w.contains("elbow") && w.contains(what)),
+            w.iter()
+                .any(|w| w.contains("arm.toml") && w.contains("elbow") && w.contains(what)),
             "{what}: {w:?}"
         );
         let strict = text.replacen("\n[[link]]", "strict = true\n[[link]]", 1);
         rejects(&strict, &["arm.toml", "elbow", what, "strict = true"]);
     }
-    assert!(load(&arm("strict = true", "")).unwrap().warnings().is_empty());
+    assert!(
+        load(&arm("strict = true", ""))
+            .unwrap()
+            .warnings()
+            .is_empty()
+    );
 }
 
 #[test]
@@ -131,9 +147,10 @@ fn point_mass_warning_is_typed() {
 
 #[test]
 fn a_robot_without_moving_mass_is_an_error() {
-    let text = arm("", "")
-        .replace("mass = 1.0", "mass = 0.0")
-        .replace("[[0.01, 0.0, 0.0], [0.0, 0.02, 0.0], [0.0, 0.0, 0.02]]", "[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]");
+    let text = arm("", "").replace("mass = 1.0", "mass = 0.0").replace(
+        "[[0.01, 0.0, 0.0], [0.0, 0.02, 0.0], [0.0, 0.0, 0.02]]",
+        "[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]",
+    );
     let e = rejects(&text, &["arm.toml", "moves nothing"]);
     assert!(matches!(e, ModelError::NoMovingMass { .. }));
 }
@@ -154,7 +171,10 @@ fn singular_mass_matrices_are_detected_and_armature_fixes_them() {
     let subnormal = point_on_axis.replace("com = [-0.4, 0.0, 0.0]", "com = [0.2, 0.0, 0.0]");
     let subnormal = subnormal.replacen("mass = 1.0\ncom = [0.2", "mass = 1e-310\ncom = [0.2", 2);
     let subnormal = subnormal.replacen("mass = 1e-310", "mass = 1.0", 1);
-    assert!(load(&subnormal).unwrap().singularity().is_some(), "subnormal mass");
+    assert!(
+        load(&subnormal).unwrap().singularity().is_some(),
+        "subnormal mass"
+    );
     // A regular arm is regular.
     assert!(load(&arm("", "")).unwrap().has_forward_dynamics());
 }
@@ -166,7 +186,11 @@ fn coaxial_joints_with_a_massless_first_body_are_singular() {
         .replacen("a = 0.5", "a = 0.0", 1)
         .replacen("mass = 1.0\ncom = [0.25, 0.0, 0.0]\ninertia = [[0.01, 0.0, 0.0], [0.0, 0.02, 0.0], [0.0, 0.0, 0.02]]",
             "mass = 0.0\ncom = [0.0, 0.0, 0.0]\ninertia = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]", 1);
-    let why = load(&text).unwrap().singularity().cloned().expect("singular");
+    let why = load(&text)
+        .unwrap()
+        .singularity()
+        .cloned()
+        .expect("singular");
     assert_eq!(why.joints.len(), 2, "{why}");
 }
 
@@ -190,12 +214,26 @@ fn urdf(dynamics: &str) -> String {
 
 #[test]
 fn urdf_dynamics_and_the_drives_table() {
-    let m = load_urdf_str("dyn", &urdf("<dynamics damping=\"0.7\" friction=\"0.2\"/>"), "base", "b", "").unwrap();
+    let m = load_urdf_str(
+        "dyn",
+        &urdf("<dynamics damping=\"0.7\" friction=\"0.2\"/>"),
+        "base",
+        "b",
+        "",
+    )
+    .unwrap();
     let d = m.joints()[0].drive;
     assert_eq!((d.armature, d.viscous, d.coulomb), (0.0, 0.7, 0.2));
     // `drives` overrides key by key and adds.
     let extra = "[drives.j1]\nviscous = 0.5\n[drives.j2]\narmature = 0.05\ncoulomb = 0.3";
-    let m = load_urdf_str("drives", &urdf("<dynamics damping=\"0.7\" friction=\"0.2\"/>"), "base", "b", extra).unwrap();
+    let m = load_urdf_str(
+        "drives",
+        &urdf("<dynamics damping=\"0.7\" friction=\"0.2\"/>"),
+        "base",
+        "b",
+        extra,
+    )
+    .unwrap();
     let (d1, d2) = (m.joints()[0].drive, m.joints()[1].drive);
     assert_eq!((d1.armature, d1.viscous, d1.coulomb), (0.0, 0.5, 0.2));
     assert_eq!((d2.armature, d2.viscous, d2.coulomb), (0.05, 0.0, 0.3));
@@ -205,11 +243,26 @@ fn urdf_dynamics_and_the_drives_table() {
 fn every_bad_drives_entry_names_file_joint_and_key() {
     let u = urdf("");
     let cases: [(&str, &[&str]); 6] = [
-        ("[drives.nope]\narmature = 0.1", &["robot.toml", "drives \"nope\"", "no joint named `nope`"]),
-        ("[drives.off]\narmature = 0.1", &["robot.toml", "drives \"off\"", "not a joint of the chain"]),
-        ("[drives.j2]\narmature = -0.1", &["robot.toml", "drives \"j2\"", "armature", "negative"]),
-        ("[drives.j2]\nviscous = nan", &["robot.toml", "drives \"j2\"", "viscous", "finite"]),
-        ("[drives.j2]\ncoulomb = -1.0", &["robot.toml", "drives \"j2\"", "coulomb", "negative"]),
+        (
+            "[drives.nope]\narmature = 0.1",
+            &["robot.toml", "drives \"nope\"", "no joint named `nope`"],
+        ),
+        (
+            "[drives.off]\narmature = 0.1",
+            &["robot.toml", "drives \"off\"", "not a joint of the chain"],
+        ),
+        (
+            "[drives.j2]\narmature = -0.1",
+            &["robot.toml", "drives \"j2\"", "armature", "negative"],
+        ),
+        (
+            "[drives.j2]\nviscous = nan",
+            &["robot.toml", "drives \"j2\"", "viscous", "finite"],
+        ),
+        (
+            "[drives.j2]\ncoulomb = -1.0",
+            &["robot.toml", "drives \"j2\"", "coulomb", "negative"],
+        ),
         ("[drives.j2]\nstiffness = 1.0", &["robot.toml", "stiffness"]),
     ];
     for (extra, needles) in cases {
@@ -220,8 +273,28 @@ fn every_bad_drives_entry_names_file_joint_and_key() {
         }
     }
     // Negative or non-numeric <dynamics> in the URDF itself.
-    let e = load_urdf_str("neg_dyn", &urdf("<dynamics damping=\"-1\"/>"), "base", "b", "").unwrap_err();
-    assert!(e.to_string().contains("j1") && e.to_string().contains("viscous"), "{e}");
-    let e = load_urdf_str("nan_dyn", &urdf("<dynamics friction=\"x\"/>"), "base", "b", "").unwrap_err();
-    assert!(e.to_string().contains("j1") && e.to_string().contains("friction"), "{e}");
+    let e = load_urdf_str(
+        "neg_dyn",
+        &urdf("<dynamics damping=\"-1\"/>"),
+        "base",
+        "b",
+        "",
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("j1") && e.to_string().contains("viscous"),
+        "{e}"
+    );
+    let e = load_urdf_str(
+        "nan_dyn",
+        &urdf("<dynamics friction=\"x\"/>"),
+        "base",
+        "b",
+        "",
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("j1") && e.to_string().contains("friction"),
+        "{e}"
+    );
 }

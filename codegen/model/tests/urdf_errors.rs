@@ -399,9 +399,14 @@ fn physically_invalid_inertial() {
     // Unusual, not impossible: a warning naming the chain body, an error with `strict`.
     let u = robot("").replacen("izz=\"0.01\"", "izz=\"0.5\"", 1);
     let m = load_urdf_str("triangle", &u, "base", "b", "").unwrap();
-    let w = m.warnings().iter().map(|w| w.to_string()).collect::<Vec<_>>();
+    let w = m
+        .warnings()
+        .iter()
+        .map(|w| w.to_string())
+        .collect::<Vec<_>>();
     assert!(
-        w.iter().any(|w| w.contains("robot.urdf") && w.contains("j1") && w.contains("triangle")),
+        w.iter()
+            .any(|w| w.contains("robot.urdf") && w.contains("j1") && w.contains("triangle")),
         "{w:?}"
     );
     expect_err(

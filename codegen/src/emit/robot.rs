@@ -59,10 +59,6 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
         len: n,
     };
     let conv = "Matrices are row-major: `m[i][j]` is row i, column j.";
-    let mut all = e.m.clone();
-    all.extend(&e.c);
-    all.extend(&e.g);
-    all.extend(&e.minv);
     // A structurally singular M has no inverse: M⁻¹, forward dynamics and `dynamics` (which
     // includes M⁻¹) are not generated for it.
     let regular = !e.minv.is_empty();
@@ -92,18 +88,6 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
             roots: e.g.clone(),
         },
     ];
-    if regular {
-        specs.push(FnSpec {
-            name: "mass_matrix_inverse".into(),
-            doc: vec![
-                "Inverse mass matrix M⁻¹(q), through an unrolled LDLᵀ factorization of M.".into(),
-                conv.into(),
-            ],
-            inputs: vec![q.clone()],
-            output: Output::Matrix(n),
-            roots: e.minv.clone(),
-        });
-    }
     specs.push(FnSpec {
         name: "bias".into(),
         doc: vec![
@@ -115,7 +99,34 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
         roots: e.bias.clone(),
     });
     if regular {
-        specs.extend([
+        let [minv, fd, together] = forward_specs(e, &q, &qd, tau);
+        specs.insert(3, minv);
+        specs.extend([fd, together]);
+    }
+    specs.extend(friction_specs(e, &qd));
+    specs
+}
+
+/// M⁻¹, forward dynamics and `dynamics` (M, C, G and M⁻¹ together): the functions that only a
+/// robot with a regular mass matrix has.
+fn forward_specs(e: &Expansion, q: &Input, qd: &Input, tau: Input) -> [FnSpec; 3] {
+    let n = e.n;
+    let conv = "Matrices are row-major: `m[i][j]` is row i, column j.";
+    let mut all = e.m.clone();
+    all.extend(&e.c);
+    all.extend(&e.g);
+    all.extend(&e.minv);
+    [
+        FnSpec {
+            name: "mass_matrix_inverse".into(),
+            doc: vec![
+                "Inverse mass matrix M⁻¹(q), through an unrolled LDLᵀ factorization of M.".into(),
+                conv.into(),
+            ],
+            inputs: vec![q.clone()],
+            output: Output::Matrix(n),
+            roots: e.minv.clone(),
+        },
         FnSpec {
             name: "forward_dynamics".into(),
             doc: vec!["Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F) with joint friction F, solved through the LDLᵀ factors of M.".into()],
@@ -130,10 +141,7 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
             output: Output::Dynamics(n),
             roots: all,
         },
-        ]);
-    }
-    specs.extend(friction_specs(e, &qd));
-    specs
+    ]
 }
 
 /// The friction functions (every robot has them, zero for joints without friction).

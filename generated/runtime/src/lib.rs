@@ -19,16 +19,16 @@ pub mod math;
 mod robot;
 
 pub use any::{AnyRobot, CallError};
-pub use inverse::InverseDynamics;
-/// The robots with forward dynamics: the same trait as [`Robot`] (see there).
-pub use robot::Robot as ForwardDynamics;
-pub use robot::{DimensionError, Dynamics, Function, JointLimits, Robot};
 #[doc(hidden)]
 pub use any::{as_array as __as_array, check_len as __check_len};
+pub use inverse::InverseDynamics;
 #[doc(hidden)]
 pub use inverse::run_inverse_states as __run_inverse_states;
+/// The robots with forward dynamics: the same trait as [`Robot`] (see there).
+pub use robot::Robot as ForwardDynamics;
 #[doc(hidden)]
 pub use robot::run_states as __run_states;
+pub use robot::{DimensionError, Dynamics, Function, JointLimits, Robot};
 
 #[cfg(feature = "nalgebra")]
 pub use robot::RobotNalgebra;

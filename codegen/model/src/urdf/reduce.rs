@@ -11,8 +11,8 @@ use super::scan::Scan;
 use super::tree::Tree;
 use super::{UrdfSpec, held, pose_frame, type_name, unit_axis};
 use crate::{
-    Drive,
-    Frame, Inertial, Joint, JointKind, Limits, Model, ModelError, Provenance, Reduction, UrdfReason,
+    Drive, Frame, Inertial, Joint, JointKind, Limits, Model, ModelError, Provenance, Reduction,
+    UrdfReason,
 };
 
 /// Which body a link moves with.

@@ -127,6 +127,20 @@ fn version(root: &Element) -> (u32, u32) {
         .unwrap_or((1, 0))
 }
 
+/// A joint's optional `<dynamics damping friction>`: finite numbers (negative values are
+/// refused by the model's drive validation, naming the joint and the key).
+fn dynamics(file: &str, elem: &str, joint: &Element) -> Result<(), ModelError> {
+    if let Some(d) = child(file, elem, joint, "dynamics")? {
+        let del = format!("{elem} <dynamics>");
+        for a in ["damping", "friction"] {
+            if let Some(v) = d.get_attribute(a, None) {
+                number(file, &del, a, v, true)?;
+            }
+        }
+    }
+    Ok(())
+}
+
 /// Checks the XML structure of a URDF; `file` names it in errors.
 pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
     // Expanded xacro output often keeps the `xmlns:xacro` declaration, so only xacro elements
@@ -222,15 +236,7 @@ pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
             }
             out.has_limit.insert(name.to_string());
         }
-        if let Some(d) = child(file, &elem, joint, "dynamics")? {
-            // Negative values are refused by the model's drive validation, naming the joint.
-            let del = format!("{elem} <dynamics>");
-            for a in ["damping", "friction"] {
-                if let Some(v) = d.get_attribute(a, None) {
-                    number(file, &del, a, v, true)?;
-                }
-            }
-        }
+        dynamics(file, &elem, joint)?;
         if let Some(m) = child(file, &elem, joint, "mimic")? {
             let mel = format!("{elem} <mimic>");
             let target = required(file, &mel, m, "joint")?;
