@@ -83,7 +83,7 @@ pub(crate) fn detect(model: &Model) -> Option<Singularity> {
             }
         }
         let (lmin, lmax) = (eig.eigenvalues[kmin], eig.eigenvalues[kmax]);
-        if !(lmax > 0.0) || !lmin.is_finite() {
+        if lmax.is_nan() || lmax <= 0.0 || !lmin.is_finite() {
             return None; // not finite: validation's business, not a structural singularity
         }
         let ratio = lmin / lmax;
