@@ -165,3 +165,25 @@ pub fn generate_file(path: &Path, opts: &EmitOptions) -> Result<Generated, Gener
     }
     generate(&model, &opts)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Validation bounds every figure, but a model changed after validation (`with_gravity`
+    /// does not re-validate) can still overflow: generation is then an error naming the robot
+    /// and the function, never a panic in `proc_macro2`.
+    #[test]
+    fn a_non_finite_constant_is_an_error_not_a_panic() {
+        let text = "name = \"arm\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n\
+            [[link]]\njoint = \"j1\"\ntype = \"revolute\"\na = 0.5\nd = 0.0\nalpha = 1.0\n\
+            theta_offset = 0.0\nmass = 1000.0\ncom = [0.1, 0.0, 0.0]\n\
+            inertia = [[0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]]\n";
+        let model = crate::model::parse_robot_str("arm.toml", Path::new("."), text).unwrap();
+        let huge = model.with_gravity(nalgebra::Vector3::new(0.0, 1e307, -1e307));
+        let err = generate(&huge, &EmitOptions::default()).unwrap_err();
+        assert!(matches!(err, GenerateError::NonFinite { .. }), "{err}");
+        assert!(err.to_string().contains("arm"), "{err}");
+        assert!(generate(&model, &EmitOptions::default()).is_ok());
+    }
+}
