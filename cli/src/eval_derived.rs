@@ -8,12 +8,17 @@ use symdyn_model::numeric;
 use crate::CliError;
 use crate::eval::{Evaluated, Evaluator};
 
-/// Every field `eval` can write, in output order; the first five are the dynamics.
-pub const FIELDS: [&str; 12] = [
+/// The index in [`FIELDS`] of the first field that needs kinematics or derivatives (which cost
+/// more than M, C, G and are computed only when asked for).
+pub const DERIVED_FROM: usize = 6;
+
+/// Every field `eval` can write, in output order; the first six are the dynamics.
+pub const FIELDS: [&str; 13] = [
     "M",
     "C",
     "G",
     "Minv",
+    "F",
     "tau",
     "T_tip",
     "J_tip",
@@ -112,7 +117,7 @@ impl Evaluator<'_> {
         let fail = |e: String| CliError::Usage(format!("evaluation failed: {e}"));
         match self {
             Evaluator::Compiled(r) => compiled(*r, q, qd, qdd, tau, &mut d)
-                .map_err(|e: symdyn_generated::DimensionError| fail(e.to_string()))?,
+                .map_err(|e: symdyn_generated::CallError| fail(e.to_string()))?,
             Evaluator::Interpreted(e) => interpreted(e, q, qd, qdd, tau, &mut d),
             Evaluator::Numeric(model, ws) => {
                 let f = |e: numeric::NumericError| fail(e.to_string());
@@ -164,7 +169,7 @@ fn compiled(
     qdd: &[f64],
     tau: &[f64],
     d: &mut Derived,
-) -> Result<(), symdyn_generated::DimensionError> {
+) -> Result<(), symdyn_generated::CallError> {
     r.tool_pose_into(q, &mut d.t_tip)?;
     r.tool_jacobian_into(q, &mut d.j_tip)?;
     r.inverse_dynamics_derivatives_into(q, qd, qdd, &mut d.dtau_dq, &mut d.dtau_dqd)?;
@@ -223,7 +228,9 @@ pub fn insert(
             "M" => matrix(&e.m, n),
             "C" => matrix(&e.c, n),
             "G" => json!(e.g),
-            "Minv" => matrix(&e.minv, n),
+            // A structurally singular robot has no M⁻¹.
+            "Minv" => e.minv.as_ref().map_or(Value::Null, |m| matrix(m, n)),
+            "F" => json!(e.f),
             "tau" => json!(tau),
             _ => match d.and_then(|d| d.fields().into_iter().find(|(k, _)| *k == f)) {
                 Some(("T_tip", v)) => matrix(v, 4),

@@ -6,7 +6,9 @@ use std::time::{Duration, Instant};
 use crate::dynamics::expand;
 use crate::emit::{EmitOptions, emit_robot};
 use crate::expr::OpCount;
-use crate::model::{Disk, Files, Model, ModelError, Provenance, load_robot_file};
+use crate::model::{
+    Disk, Files, Model, ModelError, Provenance, Singularity, Warning, load_robot_file,
+};
 
 pub use crate::emit::FunctionStats;
 
@@ -16,6 +18,20 @@ pub enum GenerateError {
     /// The robot description was rejected.
     #[error(transparent)]
     Model(#[from] ModelError),
+    /// A constant of the expansion is infinite or NaN, so it cannot be emitted: the figures are
+    /// within their bounds but combine to overflow (see docs/LIMITS.md).
+    #[error(
+        "{robot}: function `{function}` would contain the non-finite constant {value}; the \
+         robot's figures overflow double precision (see docs/LIMITS.md)"
+    )]
+    NonFinite {
+        /// The robot.
+        robot: String,
+        /// The first generated function holding it.
+        function: String,
+        /// The constant.
+        value: f64,
+    },
     /// The emitter produced code that does not parse (a bug in symdyn).
     #[error("internal error: generated code for `{robot}` does not parse: {message}")]
     Emit {
@@ -45,6 +61,10 @@ pub struct Stats {
     pub lines: usize,
     /// The files the model was read from and how it was reduced to the chain.
     pub provenance: Provenance,
+    /// The model's warnings (unusual figures that were accepted), to be shown to the user.
+    pub warnings: Vec<Warning>,
+    /// Why the mass matrix is singular (no M⁻¹ or forward dynamics generated), if it is.
+    pub singularity: Option<Singularity>,
 }
 
 impl Stats {
@@ -75,6 +95,7 @@ pub fn generate(model: &Model, opts: &EmitOptions) -> Result<Generated, Generate
     let t0 = Instant::now();
     let e = expand(model);
     let expand_time = t0.elapsed();
+    check_finite(model, &e)?;
     let t1 = Instant::now();
     let (tokens, functions) = emit_robot(model, &e, opts);
     let file: syn::File = syn::parse2(tokens).map_err(|err| GenerateError::Emit {
@@ -109,6 +130,8 @@ pub fn generate(model: &Model, opts: &EmitOptions) -> Result<Generated, Generate
         emit_time,
         lines: code.lines().count(),
         provenance: model.provenance().clone(),
+        warnings: model.warnings().to_vec(),
+        singularity: model.singularity().cloned(),
     };
     Ok(Generated {
         module: model.name().to_string(),
@@ -116,6 +139,23 @@ pub fn generate(model: &Model, opts: &EmitOptions) -> Result<Generated, Generate
         code,
         stats,
     })
+}
+
+/// An error if any constant reachable from a generated function is not finite (emitting it
+/// would panic in `proc_macro2`, and the code would compute nonsense).
+fn check_finite(model: &Model, e: &crate::dynamics::Expansion) -> Result<(), GenerateError> {
+    for spec in crate::emit::function_specs(e) {
+        for id in e.graph.reachable(&spec.roots) {
+            if let Some(value) = e.graph.constant(id).filter(|v| !v.is_finite()) {
+                return Err(GenerateError::NonFinite {
+                    robot: model.name().to_string(),
+                    function: spec.name.clone(),
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Loads a robot file and generates its module; `source` in the options defaults to the path.
@@ -154,4 +194,26 @@ fn embedded_inputs(
         out.push((label, Disk.read(&input.path)?));
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Validation bounds every figure, but a model changed after validation (`with_gravity`
+    /// does not re-validate) can still overflow: generation is then an error naming the robot
+    /// and the function, never a panic in `proc_macro2`.
+    #[test]
+    fn a_non_finite_constant_is_an_error_not_a_panic() {
+        let text = "name = \"arm\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n\
+            [[link]]\njoint = \"j1\"\ntype = \"revolute\"\na = 0.5\nd = 0.0\nalpha = 1.0\n\
+            theta_offset = 0.0\nmass = 1000.0\ncom = [0.1, 0.0, 0.0]\n\
+            inertia = [[0.01, 0.0, 0.0], [0.0, 0.01, 0.0], [0.0, 0.0, 0.01]]\n";
+        let model = crate::model::parse_robot_str("arm.toml", Path::new("."), text).unwrap();
+        let huge = model.with_gravity(nalgebra::Vector3::new(0.0, 1e307, -1e307));
+        let err = generate(&huge, &EmitOptions::default()).unwrap_err();
+        assert!(matches!(err, GenerateError::NonFinite { .. }), "{err}");
+        assert!(err.to_string().contains("arm"), "{err}");
+        assert!(generate(&model, &EmitOptions::default()).is_ok());
+    }
 }

@@ -8,6 +8,8 @@
 //   bias                 30 mul, 13 add, 0 div, 0 neg, 4 trig
 //   forward_dynamics     38 mul, 20 add, 2 div, 0 neg, 4 trig
 //   dynamics             20 mul, 10 add, 2 div, 1 neg, 4 trig
+//   friction             0 mul, 0 add, 0 div, 0 neg, 0 trig
+//   friction_smooth      0 mul, 0 add, 0 div, 0 neg, 0 trig
 //   tool_pose            8 mul, 4 add, 0 div, 1 neg, 4 trig
 //   link_poses           6 mul, 2 add, 0 div, 2 neg, 4 trig
 //   tool_jacobian        8 mul, 6 add, 0 div, 1 neg, 4 trig
@@ -46,7 +48,7 @@ pub static SOURCE_FILES: [::symdyn_runtime::SourceFile; 1] = [
         text: "# A planar two-link arm in a vertical plane, for closed-form and golden-file tests.\n#\n# Standard DH: both joints rotate about parallel z axes; DH frame i sits at the distal end of\n# link i with x along the link, so a centre of mass lc from the proximal joint is at\n# x = lc - l in frame i. Gravity acts along -y of the base frame, so q = 0 is horizontal.\n# l1 = 0.8, l2 = 0.6, lc1 = 0.35, lc2 = 0.25, m1 = 2.5, m2 = 1.5, I1 = 0.12, I2 = 0.05\n# (I about the centre of mass, about z).\n\nname = \"planar_two_link\"\ndescription = \"Planar 2R arm (tests)\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n\n[[link]]\njoint = \"shoulder\"\ntype = \"revolute\"\na = 0.8\nd = 0.0\nalpha = 0.0\ntheta_offset = 0.0\nmass = 2.5\ncom = [-0.45, 0.0, 0.0]\ninertia = [[0.01, 0.0, 0.0], [0.0, 0.12, 0.0], [0.0, 0.0, 0.12]]\nlimits = { position = [-3.0, 3.0], velocity = 2.0, effort = 40.0 }\n\n[[link]]\njoint = \"elbow\"\ntype = \"revolute\"\na = 0.6\nd = 0.0\nalpha = 0.0\ntheta_offset = 0.0\nmass = 1.5\ncom = [-0.35, 0.0, 0.0]\ninertia = [[0.005, 0.0, 0.0], [0.0, 0.05, 0.0], [0.0, 0.0, 0.05]]\nlimits = { position = [-2.5, 2.5], velocity = 2.0, effort = 20.0 }\n",
     },
 ];
-/// Mass matrix M(q) (kg·m², symmetric positive definite).
+/// Mass matrix M(q) (kg·m², symmetric positive semi-definite; the drives' armature is on its diagonal).
 /// Matrices are row-major: `m[i][j]` is row i, column j.
 ///
 /// Operations: 2 mul, 2 add, 0 div, 0 neg, 1 trig.
@@ -171,7 +173,7 @@ pub fn bias(q: &[f64; 2], qd: &[f64; 2]) -> [f64; 2] {
     let x43 = x1 + x42;
     [x43, x22]
 }
-/// Forward dynamics q̈ = M⁻¹(τ − C q̇ − G), solved through the LDLᵀ factors of M.
+/// Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F) with joint friction F, solved through the LDLᵀ factors of M.
 ///
 /// Operations: 38 mul, 20 add, 2 div, 0 neg, 4 trig.
 #[inline]
@@ -286,6 +288,22 @@ pub fn dynamics(q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_runtime::Dynamics<2> {
         g: [x20, x24],
         minv: [[x32, x33], [x33, x29]],
     }
+}
+/// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), with sign(0) = 0 (N·m or N).
+///
+/// Operations: 0 mul, 0 add, 0 div, 0 neg, 0 trig.
+#[inline]
+pub fn friction(qd: &[f64; 2]) -> [f64; 2] {
+    let _ = qd;
+    [0.0, 0.0]
+}
+/// Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε), for integrators (N·m or N).
+///
+/// Operations: 0 mul, 0 add, 0 div, 0 neg, 0 trig.
+#[inline]
+pub fn friction_smooth(qd: &[f64; 2]) -> [f64; 2] {
+    let _ = qd;
+    [0.0, 0.0]
 }
 /// Pose of the tool frame in the base frame, homogeneous 4×4, row-major.
 ///
@@ -868,7 +886,16 @@ impl ::symdyn_runtime::Robot<2> for PlanarTwoLink {
     fn inverse_dynamics(&self, q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 2] {
         inverse_dynamics(q, qd, qdd)
     }
+    fn friction(&self, qd: &[f64; 2]) -> [f64; 2] {
+        friction(qd)
+    }
+    fn friction_smooth(&self, qd: &[f64; 2]) -> [f64; 2] {
+        friction_smooth(qd)
+    }
 }
+::symdyn_runtime::impl_any_robot!(
+    PlanarTwoLink, 2, "robots/planar_two_link.toml", & SOURCE_FILES
+);
 impl ::symdyn_runtime::Kinematics<2> for PlanarTwoLink {
     fn tool_pose(&self, q: &[f64; 2]) -> ::symdyn_runtime::Pose {
         tool_pose(q)
@@ -907,6 +934,3 @@ impl ::symdyn_runtime::Derivatives<2> for PlanarTwoLink {
         forward_dynamics_derivatives(q, qd, tau)
     }
 }
-::symdyn_runtime::impl_any_robot!(
-    PlanarTwoLink, 2, "robots/planar_two_link.toml", & SOURCE_FILES
-);

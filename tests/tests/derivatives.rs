@@ -123,7 +123,7 @@ fn forward_dynamics_derivatives_match_differences_and_numeric() {
         let (mut d, mut nd) = ([z(), z(), z()], [z(), z(), z()]);
         let (mut m, mut c, mut g, mut minv) = (z(), z(), vec![0.0; n], z());
         for _ in 0..STATES {
-            let s = random_state(&mut rng, r.limits());
+            let s = away_from_rest(random_state(&mut rng, r.limits()));
             let ctx = |w: &str| format!("{}: {w} at q = {:?}, qd = {:?}", r.name(), s.q, s.qd);
             let [a, b, e] = &mut d;
             r.forward_dynamics_derivatives_into(&s.q, &s.qd, &s.tau, a, b, e)
@@ -148,9 +148,11 @@ fn forward_dynamics_derivatives_match_differences_and_numeric() {
 /// `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = FD(q, q̇, τ)`: the two generated derivatives agree.
 #[test]
 fn forward_derivatives_are_minus_minv_times_inverse_derivatives() {
-    for (r, _) in robots() {
+    for (r, model) in robots() {
         let n = r.dof();
         let mut rng = Rng::new(0x31);
+        // Forward dynamics sees τ − F: ∂q̈/∂q̇ = −M⁻¹ (∂τ/∂q̇ + diag(viscous)).
+        let viscous: Vec<f64> = model.joints().iter().map(|j| j.drive.viscous).collect();
         let z = || vec![0.0; n * n];
         let (mut dq, mut dqd, mut fq, mut fqd, mut ft) = (z(), z(), z(), z(), z());
         for _ in 0..STATES {
@@ -158,6 +160,9 @@ fn forward_derivatives_are_minus_minv_times_inverse_derivatives() {
             let qdd = fd(r, &s.q, &s.qd, &s.tau);
             r.inverse_dynamics_derivatives_into(&s.q, &s.qd, &qdd, &mut dq, &mut dqd)
                 .unwrap();
+            for (i, b) in viscous.iter().enumerate() {
+                dqd[i * n + i] += b;
+            }
             r.forward_dynamics_derivatives_into(&s.q, &s.qd, &s.tau, &mut fq, &mut fqd, &mut ft)
                 .unwrap();
             for (inv, fwd) in [(&dq, &fq), (&dqd, &fqd)] {
@@ -172,4 +177,15 @@ fn forward_derivatives_are_minus_minv_times_inverse_derivatives() {
             }
         }
     }
+}
+
+/// A state whose joint speeds are at least 0.05 rad/s in magnitude: central differences in q̇
+/// must not straddle Coulomb friction's jump at q̇ = 0 (its derivative there is not defined).
+fn away_from_rest(mut s: symdyn_tests::State) -> symdyn_tests::State {
+    for v in &mut s.qd {
+        if v.abs() < 0.05 {
+            *v = 0.05f64.copysign(*v);
+        }
+    }
+    s
 }

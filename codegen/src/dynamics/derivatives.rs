@@ -39,6 +39,20 @@ pub struct DynamicsDerivatives {
 }
 
 /// The n×n Jacobian of `f` with respect to the variables `vars`, row-major.
+impl DynamicsDerivatives {
+    /// For a robot without forward dynamics: inverse dynamics only, no derivatives.
+    pub fn only_inverse(tau: Vec<Id>) -> DynamicsDerivatives {
+        DynamicsDerivatives {
+            inverse_dynamics: tau,
+            dtau_dq: Vec::new(),
+            dtau_dqd: Vec::new(),
+            ldl_factor: Vec::new(),
+            fd_dtau_dq: Vec::new(),
+            fd_dtau_dqd: Vec::new(),
+        }
+    }
+}
+
 fn jacobian(g: &mut Graph, f: &[Id], vars: &[Var]) -> Vec<Id> {
     let n = f.len();
     let zero = g.zero();

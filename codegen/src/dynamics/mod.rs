@@ -5,7 +5,10 @@
 //!   ([`mass`]; each entry is that sum, grouped by the bodies outboard of both joints);
 //! - G(q) = ∂V/∂q by symbolic differentiation of the potential energy ([`gravity`]);
 //! - C(q, q̇) from the Christoffel symbols of the first kind ([`coriolis`]);
-//! - M⁻¹ and forward dynamics through an unrolled LDLᵀ factorization ([`ldl`]).
+//! - the armature of each drive added to M's diagonal, joint friction F(q̇) and its smooth
+//!   variant ([`friction`]);
+//! - M⁻¹ and forward dynamics `M⁻¹(τ − C q̇ − G − F)` through an unrolled LDLᵀ factorization
+//!   ([`ldl`]), only for models whose M is regular ([`Model::has_forward_dynamics`]).
 //!
 //! All quantities live in one [`Graph`], so they share subexpressions (sin/cos of each joint,
 //! rotations, composite inertias).
@@ -14,6 +17,7 @@ pub mod bias;
 pub mod coriolis;
 pub mod derivatives;
 pub mod frames;
+pub mod friction;
 pub mod gravity;
 pub mod kinematics;
 pub mod ldl;
@@ -47,11 +51,11 @@ pub struct Expansion {
     pub g: Vec<Id>,
     /// Potential energy V(q).
     pub potential: Id,
-    /// Inverse mass matrix, row-major n×n.
+    /// Inverse mass matrix, row-major n×n; empty when M is structurally singular.
     pub minv: Vec<Id>,
     /// Bias vector C q̇ + G.
     pub bias: Vec<Id>,
-    /// Forward dynamics M⁻¹(τ − C q̇ − G).
+    /// Forward dynamics M⁻¹(τ − C q̇ − G − F); empty when M is structurally singular.
     pub qdd: Vec<Id>,
     /// Joint accelerations (inputs of inverse dynamics and its derivatives).
     pub qdd_in: Vec<Id>,
@@ -59,6 +63,10 @@ pub struct Expansion {
     pub kinematics: frames::ToolKinematics,
     /// Inverse dynamics, its derivatives, and the parts of the forward-dynamics derivatives.
     pub derivatives: derivatives::DynamicsDerivatives,
+    /// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇).
+    pub friction: Vec<Id>,
+    /// Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε).
+    pub friction_smooth: Vec<Id>,
 }
 
 /// Variable of `q_i`.
@@ -89,21 +97,42 @@ pub fn expand(model: &Model) -> Expansion {
 
     let links = kinematics::joint_transforms(&mut g, model, &q);
     let crba = mass::composite(&mut g, model, &links);
-    let m = crba.mass_matrix.clone();
+    let m = friction::with_armature(&mut g, model, &crba.mass_matrix);
     let potential = gravity::potential_energy(&mut g, model, &links, &crba);
     let gvec = gravity::gravity_vector(&mut g, potential, n);
     let c = coriolis::christoffel_matrix(&mut g, &m, &q, &qd, n);
-    let ldl = ldl::Ldl::factor(&mut g, &m, n);
-    let minv = ldl.inverse(&mut g);
-
     let bias = bias::bias_vector(&mut g, model, &links, &crba.own, &qd);
-    let rhs: Vec<Id> = (0..n).map(|i| g.sub(tau[i], bias[i])).collect();
-    let qdd = ldl.solve(&mut g, &rhs);
-
+    let fr = friction::friction(&mut g, model, &qd);
+    let friction_smooth = friction::friction_smooth(&mut g, model, &qd);
     let qdd_in: Vec<Id> = (0..n).map(|i| g.var(qdd_var(n, i))).collect();
     let kin = frames::tool_kinematics(&mut g, model, &links, &qd);
-    let tau_id = bias::inverse_dynamics(&mut g, model, &links, &crba.own, &qd, &qdd_in);
-    let derivs = derivatives::dynamics_derivatives(&mut g, n, tau_id, &c, &ldl, &qdd);
+    // τ = M q̈ + C q̇ + G with the armature on M's diagonal (friction is separate, F(q̇)).
+    let rigid = bias::inverse_dynamics(&mut g, model, &links, &crba.own, &qd, &qdd_in);
+    let tau_id = friction::plus_armature(&mut g, model, &rigid, &qdd_in);
+    // A singular M has no LDLᵀ factors (a zero pivot would fold into 1/0 constants), so it
+    // has no M⁻¹, forward dynamics or their derivatives.
+    let (minv, qdd, derivs) = if model.has_forward_dynamics() {
+        let ldl = ldl::Ldl::factor(&mut g, &m, n);
+        let minv = ldl.inverse(&mut g);
+        let rhs: Vec<Id> = (0..n)
+            .map(|i| {
+                let t = g.sub(tau[i], bias[i]);
+                g.sub(t, fr[i])
+            })
+            .collect();
+        let qdd = ldl.solve(&mut g, &rhs);
+        let mut d = derivatives::dynamics_derivatives(&mut g, n, tau_id, &c, &ldl, &qdd);
+        // Forward dynamics sees τ − F: ∂F/∂q̇ = diag(viscous) (Coulomb friction's derivative
+        // is zero away from q̇ = 0) joins ∂τ/∂q̇ there.
+        friction::add_viscous_diagonal(&mut g, model, &mut d.fd_dtau_dqd);
+        (minv, qdd, d)
+    } else {
+        (
+            Vec::new(),
+            Vec::new(),
+            derivatives::DynamicsDerivatives::only_inverse(tau_id),
+        )
+    };
 
     Expansion {
         graph: g,
@@ -121,5 +150,7 @@ pub fn expand(model: &Model) -> Expansion {
         qdd_in,
         kinematics: kin,
         derivatives: derivs,
+        friction: fr,
+        friction_smooth,
     }
 }

@@ -64,16 +64,13 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
         len: n,
     };
     let conv = "Matrices are row-major: `m[i][j]` is row i, column j.";
-    let mut derived = super::derived::kinematics_specs(e);
-    derived.extend(super::derived::derivative_specs(e));
-    let mut all = e.m.clone();
-    all.extend(&e.c);
-    all.extend(&e.g);
-    all.extend(&e.minv);
+    // A structurally singular M has no inverse: M⁻¹, forward dynamics and `dynamics` (which
+    // includes M⁻¹) are not generated for it.
+    let regular = !e.minv.is_empty();
     let mut specs = vec![
         FnSpec {
             name: "mass_matrix".into(),
-            doc: vec!["Mass matrix M(q) (kg·m², symmetric positive definite).".into(), conv.into()],
+            doc: vec!["Mass matrix M(q) (kg·m², symmetric positive semi-definite; the drives' armature is on its diagonal).".into(), conv.into()],
             inputs: vec![q.clone()],
             output: Output::Matrix(n),
             roots: e.m.clone(),
@@ -95,23 +92,55 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
             output: Output::Vector(n),
             roots: e.g.clone(),
         },
+    ];
+    specs.push(FnSpec {
+        name: "bias".into(),
+        doc: vec![
+            "Bias vector C(q, q̇) q̇ + G(q): the torque that holds the arm at zero acceleration."
+                .into(),
+        ],
+        inputs: vec![q.clone(), qd.clone()],
+        output: Output::Vector(n),
+        roots: e.bias.clone(),
+    });
+    if regular {
+        let [minv, fd, together] = forward_specs(e, &q, &qd, tau);
+        specs.insert(3, minv);
+        specs.extend([fd, together]);
+    }
+    specs.extend(friction_specs(e, &qd));
+    // Kinematics and derivatives (`Kinematics`, `Derivatives`) are generated for robots with
+    // forward dynamics: the forward-dynamics derivatives need the LDLᵀ of a regular M.
+    if regular {
+        specs.extend(super::derived::kinematics_specs(e));
+        specs.extend(super::derived::derivative_specs(e));
+    }
+    specs
+}
+
+/// M⁻¹, forward dynamics and `dynamics` (M, C, G and M⁻¹ together): the functions that only a
+/// robot with a regular mass matrix has.
+fn forward_specs(e: &Expansion, q: &Input, qd: &Input, tau: Input) -> [FnSpec; 3] {
+    let n = e.n;
+    let conv = "Matrices are row-major: `m[i][j]` is row i, column j.";
+    let mut all = e.m.clone();
+    all.extend(&e.c);
+    all.extend(&e.g);
+    all.extend(&e.minv);
+    [
         FnSpec {
             name: "mass_matrix_inverse".into(),
-            doc: vec!["Inverse mass matrix M⁻¹(q), through an unrolled LDLᵀ factorization of M.".into(), conv.into()],
+            doc: vec![
+                "Inverse mass matrix M⁻¹(q), through an unrolled LDLᵀ factorization of M.".into(),
+                conv.into(),
+            ],
             inputs: vec![q.clone()],
             output: Output::Matrix(n),
             roots: e.minv.clone(),
         },
         FnSpec {
-            name: "bias".into(),
-            doc: vec!["Bias vector C(q, q̇) q̇ + G(q): the torque that holds the arm at zero acceleration.".into()],
-            inputs: vec![q.clone(), qd.clone()],
-            output: Output::Vector(n),
-            roots: e.bias.clone(),
-        },
-        FnSpec {
             name: "forward_dynamics".into(),
-            doc: vec!["Forward dynamics q̈ = M⁻¹(τ − C q̇ − G), solved through the LDLᵀ factors of M.".into()],
+            doc: vec!["Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F) with joint friction F, solved through the LDLᵀ factors of M.".into()],
             inputs: vec![q.clone(), qd.clone(), tau],
             output: Output::Vector(n),
             roots: e.qdd.clone(),
@@ -119,13 +148,32 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
         FnSpec {
             name: "dynamics".into(),
             doc: vec!["M, C, G and M⁻¹ together, sharing their common subexpressions.".into()],
-            inputs: vec![q, qd],
+            inputs: vec![q.clone(), qd.clone()],
             output: Output::Dynamics(n),
             roots: all,
         },
-    ];
-    specs.extend(derived);
-    specs
+    ]
+}
+
+/// The friction functions (every robot has them, zero for joints without friction).
+fn friction_specs(e: &Expansion, qd: &Input) -> [FnSpec; 2] {
+    let n = e.n;
+    [
+        FnSpec {
+            name: "friction".into(),
+            doc: vec!["Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), with sign(0) = 0 (N·m or N).".into()],
+            inputs: vec![qd.clone()],
+            output: Output::Vector(n),
+            roots: e.friction.clone(),
+        },
+        FnSpec {
+            name: "friction_smooth".into(),
+            doc: vec!["Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε), for integrators (N·m or N).".into()],
+            inputs: vec![qd.clone()],
+            output: Output::Vector(n),
+            roots: e.friction_smooth.clone(),
+        },
+    ]
 }
 
 /// Emits the module body for `model` (to be placed in `pub mod <name> { … }`), and the op
@@ -189,13 +237,20 @@ pub fn emit_robot(
     let robot_name = model.name();
     let source = &opts.source;
     let ty_doc = format!(" The `{robot_name}` robot ({n} joints), generated from `{source}`.");
+    let trait_impl = robot_impl(model, &rt, &ty, &nl, source);
     let files = opts
         .embedded
         .iter()
         .map(|(path, text)| quote!(#rt::SourceFile { path: #path, text: #text }));
     let n_files = Literal::usize_unsuffixed(opts.embedded.len());
-    let wrappers = super::derived::wrappers(n, &rt);
-    let derived_impls = super::derived::impls(&ty, n, &rt);
+    let (wrappers, derived_impls) = if model.has_forward_dynamics() {
+        (
+            super::derived::wrappers(n, &rt),
+            super::derived::impls(&ty, n, &rt),
+        )
+    } else {
+        (TokenStream::new(), TokenStream::new())
+    };
     let tokens = quote! {
         /// Degrees of freedom.
         pub const DOF: usize = #nl;
@@ -216,15 +271,54 @@ pub fn emit_robot(
         #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
         pub struct #ty;
 
+        #trait_impl
+
+        #derived_impls
+    };
+    (tokens, stats)
+}
+
+/// The `Robot` implementation (and `AnyRobot` through `impl_any_robot!`) of a robot with a
+/// regular mass matrix, or the `InverseDynamics` one (`impl_any_robot_inverse!`) of a singular.
+fn robot_impl(
+    model: &Model,
+    rt: &TokenStream,
+    ty: &proc_macro2::Ident,
+    nl: &Literal,
+    source: &str,
+) -> TokenStream {
+    let robot_name = model.name();
+    let common = quote! {
+        fn name(&self) -> &'static str { #robot_name }
+        fn joint_names(&self) -> &'static [&'static str; #nl] { &JOINT_NAMES }
+        fn limits(&self) -> &'static [#rt::JointLimits; #nl] { &LIMITS }
+        fn mass_matrix(&self, q: &[f64; #nl]) -> [[f64; #nl]; #nl] { mass_matrix(q) }
+        fn coriolis_matrix(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [[f64; #nl]; #nl] { coriolis_matrix(q, qd) }
+        fn gravity(&self, q: &[f64; #nl]) -> [f64; #nl] { gravity(q) }
+    };
+    let bias = quote! {
+        fn bias(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [f64; #nl] { bias(q, qd) }
+    };
+    let friction = quote! {
+        fn friction(&self, qd: &[f64; #nl]) -> [f64; #nl] { friction(qd) }
+        fn friction_smooth(&self, qd: &[f64; #nl]) -> [f64; #nl] { friction_smooth(qd) }
+    };
+    if !model.has_forward_dynamics() {
+        return quote! {
+            impl #rt::InverseDynamics<#nl> for #ty {
+                #common
+                #bias
+                #friction
+            }
+
+            #rt::impl_any_robot_inverse!(#ty, #nl, #source, &SOURCE_FILES);
+        };
+    }
+    quote! {
         impl #rt::Robot<#nl> for #ty {
-            fn name(&self) -> &'static str { #robot_name }
-            fn joint_names(&self) -> &'static [&'static str; #nl] { &JOINT_NAMES }
-            fn limits(&self) -> &'static [#rt::JointLimits; #nl] { &LIMITS }
-            fn mass_matrix(&self, q: &[f64; #nl]) -> [[f64; #nl]; #nl] { mass_matrix(q) }
-            fn coriolis_matrix(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [[f64; #nl]; #nl] { coriolis_matrix(q, qd) }
-            fn gravity(&self, q: &[f64; #nl]) -> [f64; #nl] { gravity(q) }
+            #common
             fn mass_matrix_inverse(&self, q: &[f64; #nl]) -> [[f64; #nl]; #nl] { mass_matrix_inverse(q) }
-            fn bias(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [f64; #nl] { bias(q, qd) }
+            #bias
             fn forward_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl]) -> [f64; #nl] {
                 forward_dynamics(q, qd, tau)
             }
@@ -232,13 +326,11 @@ pub fn emit_robot(
             fn inverse_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], qdd: &[f64; #nl]) -> [f64; #nl] {
                 inverse_dynamics(q, qd, qdd)
             }
+            #friction
         }
 
-        #derived_impls
-
         #rt::impl_any_robot!(#ty, #nl, #source, &SOURCE_FILES);
-    };
-    (tokens, stats)
+    }
 }
 
 /// `baxter_left` → `BaxterLeft` (defined in `symdyn-model`, which also rejects robot names

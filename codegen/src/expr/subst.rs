@@ -25,6 +25,8 @@ impl Graph {
                 Node::Neg(a) => self.neg(r(a)),
                 Node::Sin(a) => self.sin(r(a)),
                 Node::Cos(a) => self.cos(r(a)),
+                Node::Sign(a) => self.sign(r(a)),
+                Node::Tanh(a) => self.tanh(r(a)),
             };
             new.insert(id, out);
         }

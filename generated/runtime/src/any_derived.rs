@@ -49,21 +49,13 @@ pub fn copy_rows<const R: usize, const C: usize>(m: &[[f64; C]; R], out: &mut [f
 #[macro_export]
 macro_rules! __impl_any_robot_derived {
     ($ty:ty, $n:expr) => {
-        fn tool_pose_into(
-            &self,
-            q: &[f64],
-            pose: &mut [f64],
-        ) -> Result<(), $crate::DimensionError> {
+        fn tool_pose_into(&self, q: &[f64], pose: &mut [f64]) -> Result<(), $crate::CallError> {
             let q = $crate::__as_array::<$n>("q", q)?;
             $crate::__check_len("pose", pose, 16)?;
             $crate::__copy_rows(&<$ty as $crate::Kinematics<$n>>::tool_pose(self, q), pose);
             Ok(())
         }
-        fn link_poses_into(
-            &self,
-            q: &[f64],
-            poses: &mut [f64],
-        ) -> Result<(), $crate::DimensionError> {
+        fn link_poses_into(&self, q: &[f64], poses: &mut [f64]) -> Result<(), $crate::CallError> {
             let q = $crate::__as_array::<$n>("q", q)?;
             $crate::__check_len("poses", poses, 16 * $n)?;
             let p = <$ty as $crate::Kinematics<$n>>::link_poses(self, q);
@@ -76,7 +68,7 @@ macro_rules! __impl_any_robot_derived {
             &self,
             q: &[f64],
             jacobian: &mut [f64],
-        ) -> Result<(), $crate::DimensionError> {
+        ) -> Result<(), $crate::CallError> {
             let q = $crate::__as_array::<$n>("q", q)?;
             $crate::__check_len("jacobian", jacobian, 6 * $n)?;
             $crate::__copy_rows(
@@ -90,7 +82,7 @@ macro_rules! __impl_any_robot_derived {
             q: &[f64],
             qd: &[f64],
             out: &mut [f64],
-        ) -> Result<(), $crate::DimensionError> {
+        ) -> Result<(), $crate::CallError> {
             let q = $crate::__as_array::<$n>("q", q)?;
             let qd = $crate::__as_array::<$n>("qd", qd)?;
             $crate::__check_len("out", out, 6)?;
@@ -105,7 +97,7 @@ macro_rules! __impl_any_robot_derived {
             qd: &[f64],
             qdd: &[f64],
             tau: &mut [f64],
-        ) -> Result<(), $crate::DimensionError> {
+        ) -> Result<(), $crate::CallError> {
             let q = $crate::__as_array::<$n>("q", q)?;
             let qd = $crate::__as_array::<$n>("qd", qd)?;
             let qdd = $crate::__as_array::<$n>("qdd", qdd)?;
@@ -122,7 +114,7 @@ macro_rules! __impl_any_robot_derived {
             qdd: &[f64],
             dtau_dq: &mut [f64],
             dtau_dqd: &mut [f64],
-        ) -> Result<(), $crate::DimensionError> {
+        ) -> Result<(), $crate::CallError> {
             let q = $crate::__as_array::<$n>("q", q)?;
             let qd = $crate::__as_array::<$n>("qd", qd)?;
             let qdd = $crate::__as_array::<$n>("qdd", qdd)?;
@@ -142,7 +134,7 @@ macro_rules! __impl_any_robot_derived {
             dqdd_dq: &mut [f64],
             dqdd_dqd: &mut [f64],
             dqdd_dtau: &mut [f64],
-        ) -> Result<(), $crate::DimensionError> {
+        ) -> Result<(), $crate::CallError> {
             let q = $crate::__as_array::<$n>("q", q)?;
             let qd = $crate::__as_array::<$n>("qd", qd)?;
             let tau = $crate::__as_array::<$n>("tau", tau)?;
@@ -155,6 +147,83 @@ macro_rules! __impl_any_robot_derived {
             $crate::__copy_rows(&d.dqdd_dqd, dqdd_dqd);
             $crate::__copy_rows(&d.dqdd_dtau, dqdd_dtau);
             Ok(())
+        }
+    };
+}
+
+/// The kinematics and derivative methods of [`AnyRobot`](crate::AnyRobot) for a robot without
+/// forward dynamics (no generated kinematics or derivatives): each is
+/// [`CallError::NoForwardDynamics`](crate::CallError::NoForwardDynamics), except inverse
+/// dynamics, which every robot has.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __impl_any_robot_no_derived {
+    ($ty:ty, $n:expr) => {
+        fn tool_pose_into(&self, _q: &[f64], _p: &mut [f64]) -> Result<(), $crate::CallError> {
+            Err($crate::CallError::NoForwardDynamics {
+                robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+            })
+        }
+        fn link_poses_into(&self, _q: &[f64], _p: &mut [f64]) -> Result<(), $crate::CallError> {
+            Err($crate::CallError::NoForwardDynamics {
+                robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+            })
+        }
+        fn tool_jacobian_into(&self, _q: &[f64], _j: &mut [f64]) -> Result<(), $crate::CallError> {
+            Err($crate::CallError::NoForwardDynamics {
+                robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+            })
+        }
+        fn tool_jacobian_dot_qd_into(
+            &self,
+            _q: &[f64],
+            _qd: &[f64],
+            _o: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            Err($crate::CallError::NoForwardDynamics {
+                robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+            })
+        }
+        fn inverse_dynamics_into(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            tau: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            let qd = $crate::__as_array::<$n>("qd", qd)?;
+            let qdd = $crate::__as_array::<$n>("qdd", qdd)?;
+            $crate::__check_len("tau", tau, $n)?;
+            tau.copy_from_slice(&<$ty as $crate::InverseDynamics<$n>>::inverse_dynamics(
+                self, q, qd, qdd,
+            ));
+            Ok(())
+        }
+        fn inverse_dynamics_derivatives_into(
+            &self,
+            _q: &[f64],
+            _qd: &[f64],
+            _qdd: &[f64],
+            _a: &mut [f64],
+            _b: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            Err($crate::CallError::NoForwardDynamics {
+                robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+            })
+        }
+        fn forward_dynamics_derivatives_into(
+            &self,
+            _q: &[f64],
+            _qd: &[f64],
+            _tau: &[f64],
+            _a: &mut [f64],
+            _b: &mut [f64],
+            _c: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            Err($crate::CallError::NoForwardDynamics {
+                robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+            })
         }
     };
 }

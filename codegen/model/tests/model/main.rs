@@ -11,6 +11,7 @@ mod common;
 
 mod dh_equivalence;
 mod dh_urdf_property;
+mod drives_and_warnings;
 mod numeric_alloc;
 mod numeric_baxter;
 mod numeric_closed_form;
