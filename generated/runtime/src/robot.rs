@@ -324,7 +324,7 @@ pub fn run_states<
 /// One input file of a generated robot, embedded in the generated code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct SourceFile {
-    /// Its path, relative to the generated crate (as [`AnyRobot::source`]).
+    /// Its path, relative to the generated crate (as [`AnyRobot::source`](crate::AnyRobot::source)).
     pub path: &'static str,
     /// Its text when the code was generated.
     pub text: &'static str,
