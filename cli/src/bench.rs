@@ -200,17 +200,23 @@ fn print_rows(model: &symdyn_model::Model, rows: &[Row], json: bool) -> Result<(
     );
     let _ = writeln!(
         o,
-        "{:<22} {:>12} {:>12} {:>9}",
+        "{:<30} {:>12} {:>12} {:>9}",
         "function", "generated", "numeric", "speed-up"
     );
     for r in rows {
+        // Rows without a numeric counterpart (the latency percentiles) show none, not NaN.
+        let (numeric, ratio) = if r.numeric_ns.is_finite() {
+            (
+                format!("{:.1}", r.numeric_ns),
+                format!("{:.1}x", r.numeric_ns / r.generated_ns),
+            )
+        } else {
+            ("-".to_string(), "-".to_string())
+        };
         let _ = writeln!(
             o,
-            "{:<22} {:>12.1} {:>12.1} {:>8.1}x",
-            r.name,
-            r.generated_ns,
-            r.numeric_ns,
-            r.numeric_ns / r.generated_ns
+            "{:<30} {:>12.1} {:>12} {:>9}",
+            r.name, r.generated_ns, numeric, ratio
         );
     }
     crate::stdout::print(&o)
