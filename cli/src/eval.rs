@@ -11,7 +11,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use serde_json::{Map, Value};
+use serde_json::Value;
 use symdyn_codegen::dynamics::{Expansion, expand};
 use symdyn_model::Model;
 use symdyn_model::numeric;
@@ -167,7 +167,17 @@ impl JsonLines<'_> {
         self.fields += 1;
         write!(self.out, "{sep}  {}: ", Value::String(k.into())).map_err(Self::io)
     }
-    fn item(&mut self, item: &Item, evaluated: Option<Map<String, Value>>) -> Result<(), CliError> {
+    /// Starts the next state's line (the state itself is written by `write_state`).
+    fn state_separator(&mut self) -> Result<(), CliError> {
+        let sep = if self.states == 0 {
+            "\n    "
+        } else {
+            ",\n    "
+        };
+        self.states += 1;
+        self.out.write_all(sep.as_bytes()).map_err(Self::io)
+    }
+    fn item(&mut self, item: &Item) -> Result<(), CliError> {
         match item {
             Item::Field(k, v) => {
                 self.key(k)?;
@@ -177,17 +187,8 @@ impl JsonLines<'_> {
                 self.key("states")?;
                 self.out.write_all(b"[").map_err(Self::io)
             }
-            Item::State(..) => {
-                let sep = if self.states == 0 {
-                    "\n    "
-                } else {
-                    ",\n    "
-                };
-                self.states += 1;
-                self.out.write_all(sep.as_bytes()).map_err(Self::io)?;
-                serde_json::to_writer(&mut *self.out, &evaluated.unwrap_or_default())
-                    .map_err(|e| Self::io(e.into()))
-            }
+            // Written by `write_state` after `state_separator`.
+            Item::State(..) => Ok(()),
             Item::StatesEnd => self.out.write_all(b"\n  ]").map_err(Self::io),
         }
     }
@@ -229,32 +230,29 @@ fn pass(
         states: 0,
     };
     stream_states(path, n, &mut |item| {
-        let evaluated = match &item {
-            Item::State(i, s, obj) => {
-                let e = ev.eval(n, &s.q, &s.qd)?;
-                let tau = inverse_dynamics(&e, s, n);
-                let state_error = |what: String| CliError::States {
-                    path: path.to_path_buf(),
-                    what: format!("states[{i}]: {what}"),
-                };
-                check_results(&e, &tau, n).map_err(state_error)?;
-                let d = if derived {
-                    let d = ev.eval_derived(n, &s.q, &s.qd, &s.qdd, &tau)?;
-                    check_derived(&d).map_err(state_error)?;
-                    Some(d)
-                } else {
-                    None
-                };
-                if !writing {
-                    return Ok(());
-                }
-                let mut obj = obj.clone();
-                crate::eval_derived::insert(&mut obj, only, &e, &tau, d.as_ref(), n);
-                Some(obj)
-            }
-            _ => None,
+        let Item::State(i, s, obj) = &item else {
+            return w.item(&item);
         };
-        w.item(&item, evaluated)
+        let e = ev.eval(n, &s.q, &s.qd)?;
+        let tau = inverse_dynamics(&e, s, n);
+        let state_error = |what: String| CliError::States {
+            path: path.to_path_buf(),
+            what: format!("states[{i}]: {what}"),
+        };
+        check_results(&e, &tau, n).map_err(state_error)?;
+        let d = if derived {
+            let d = ev.eval_derived(n, &s.q, &s.qd, &s.qdd, &tau)?;
+            check_derived(&d).map_err(state_error)?;
+            Some(d)
+        } else {
+            None
+        };
+        if writing {
+            w.state_separator()?;
+            crate::eval_derived::write_state(w.out, obj, only, &e, &tau, d.as_ref(), n)
+                .map_err(JsonLines::io)?;
+        }
+        Ok(())
     })?;
     w.finish()
 }

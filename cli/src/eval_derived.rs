@@ -2,7 +2,7 @@
 //! `dqdd_*`), on the same three paths as M, C, G: compiled-in code, the interpreted symbolic
 //! expansion, and the numeric reference.
 
-use serde_json::{Map, Value, json};
+use serde_json::{Map, Value};
 use symdyn_model::numeric;
 
 use crate::CliError;
@@ -211,33 +211,68 @@ fn interpreted(
     symdyn_generated::ldl_solve_flat(n, &factor, &mut d.dqdd_dtau);
 }
 
-/// Inserts the fields of `only` that `e` and `d` hold into a state's object.
-pub fn insert(
-    obj: &mut Map<String, Value>,
+/// Writes one state's JSON object to `out`: its own fields (less those `only` recomputes),
+/// then the fields of `only`, straight from the numbers (no `serde_json::Value` per entry:
+/// `eval` of a million states spends its time here).
+pub fn write_state(
+    out: &mut dyn std::io::Write,
+    obj: &Map<String, Value>,
     only: &[&str],
     e: &Evaluated,
     tau: &[f64],
     d: Option<&Derived>,
     n: usize,
-) {
-    let matrix = |flat: &[f64], cols: usize| -> Value {
-        Value::Array(flat.chunks(cols).map(|r| json!(r)).collect())
-    };
-    for &f in only {
-        let v = match f {
-            "M" => matrix(&e.m, n),
-            "C" => matrix(&e.c, n),
-            "G" => json!(e.g),
-            // A structurally singular robot has no M⁻¹.
-            "Minv" => e.minv.as_ref().map_or(Value::Null, |m| matrix(m, n)),
-            "F" => json!(e.f),
-            "tau" => json!(tau),
-            _ => match d.and_then(|d| d.fields().into_iter().find(|(k, _)| *k == f)) {
-                Some(("T_tip", v)) => matrix(v, 4),
-                Some((_, v)) => matrix(v, n),
-                None => continue,
-            },
-        };
-        obj.insert(f.into(), v);
+) -> std::io::Result<()> {
+    fn numbers(out: &mut dyn std::io::Write, v: &[f64]) -> std::io::Result<()> {
+        serde_json::to_writer(&mut *out, v).map_err(std::io::Error::from)
     }
+    fn matrix(out: &mut dyn std::io::Write, flat: &[f64], cols: usize) -> std::io::Result<()> {
+        out.write_all(b"[")?;
+        for (i, row) in flat.chunks(cols).enumerate() {
+            if i > 0 {
+                out.write_all(b",")?;
+            }
+            numbers(out, row)?;
+        }
+        out.write_all(b"]")
+    }
+    let mut first = true;
+    let mut key = |out: &mut dyn std::io::Write, k: &str| -> std::io::Result<()> {
+        if !first {
+            out.write_all(b",")?;
+        }
+        first = false;
+        serde_json::to_writer(&mut *out, k).map_err(std::io::Error::from)?;
+        out.write_all(b":")
+    };
+    out.write_all(b"{")?;
+    for (k, v) in obj.iter().filter(|(k, _)| !only.contains(&k.as_str())) {
+        key(out, k)?;
+        serde_json::to_writer(&mut *out, v).map_err(std::io::Error::from)?;
+    }
+    for &f in only {
+        let derived = d.and_then(|d| d.fields().into_iter().find(|(k, _)| *k == f));
+        if FIELDS[DERIVED_FROM..].contains(&f) && derived.is_none() {
+            continue;
+        }
+        key(out, f)?;
+        match f {
+            "M" => matrix(out, &e.m, n)?,
+            "C" => matrix(out, &e.c, n)?,
+            "G" => numbers(out, &e.g)?,
+            // A structurally singular robot has no M⁻¹.
+            "Minv" => match &e.minv {
+                Some(m) => matrix(out, m, n)?,
+                None => out.write_all(b"null")?,
+            },
+            "F" => numbers(out, &e.f)?,
+            "tau" => numbers(out, tau)?,
+            _ => match derived {
+                Some(("T_tip", v)) => matrix(out, v, 4)?,
+                Some((_, v)) => matrix(out, v, n)?,
+                None => {}
+            },
+        }
+    }
+    out.write_all(b"}")
 }
