@@ -223,56 +223,73 @@ pub fn write_state(
     d: Option<&Derived>,
     n: usize,
 ) -> std::io::Result<()> {
-    fn numbers(out: &mut dyn std::io::Write, v: &[f64]) -> std::io::Result<()> {
-        serde_json::to_writer(&mut *out, v).map_err(std::io::Error::from)
+    // The state is formatted into one buffer and written at once; numbers go through `ryu`
+    // exactly as serde_json formats them (results were checked finite; `null` otherwise).
+    fn numbers(buf: &mut Vec<u8>, v: &[f64]) {
+        buf.push(b'[');
+        let mut r = ryu::Buffer::new();
+        for (i, x) in v.iter().enumerate() {
+            if i > 0 {
+                buf.push(b',');
+            }
+            if x.is_finite() {
+                buf.extend_from_slice(r.format_finite(*x).as_bytes());
+            } else {
+                buf.extend_from_slice(b"null");
+            }
+        }
+        buf.push(b']');
     }
-    fn matrix(out: &mut dyn std::io::Write, flat: &[f64], cols: usize) -> std::io::Result<()> {
-        out.write_all(b"[")?;
+    fn matrix(buf: &mut Vec<u8>, flat: &[f64], cols: usize) {
+        buf.push(b'[');
         for (i, row) in flat.chunks(cols).enumerate() {
             if i > 0 {
-                out.write_all(b",")?;
+                buf.push(b',');
             }
-            numbers(out, row)?;
+            numbers(buf, row);
         }
-        out.write_all(b"]")
+        buf.push(b']');
     }
+    let mut buf: Vec<u8> = Vec::with_capacity(4096);
     let mut first = true;
-    let mut key = |out: &mut dyn std::io::Write, k: &str| -> std::io::Result<()> {
+    let mut key = |buf: &mut Vec<u8>, k: &str| -> std::io::Result<()> {
         if !first {
-            out.write_all(b",")?;
+            buf.push(b',');
         }
         first = false;
-        serde_json::to_writer(&mut *out, k).map_err(std::io::Error::from)?;
-        out.write_all(b":")
+        serde_json::to_writer(&mut *buf, k).map_err(std::io::Error::from)?;
+        buf.push(b':');
+        Ok(())
     };
-    out.write_all(b"{")?;
+    buf.push(b'{');
     for (k, v) in obj.iter().filter(|(k, _)| !only.contains(&k.as_str())) {
-        key(out, k)?;
-        serde_json::to_writer(&mut *out, v).map_err(std::io::Error::from)?;
+        key(&mut buf, k)?;
+        serde_json::to_writer(&mut buf, v).map_err(std::io::Error::from)?;
     }
     for &f in only {
         let derived = d.and_then(|d| d.fields().into_iter().find(|(k, _)| *k == f));
         if FIELDS[DERIVED_FROM..].contains(&f) && derived.is_none() {
             continue;
         }
-        key(out, f)?;
+        key(&mut buf, f)?;
         match f {
-            "M" => matrix(out, &e.m, n)?,
-            "C" => matrix(out, &e.c, n)?,
-            "G" => numbers(out, &e.g)?,
+            "M" => matrix(&mut buf, &e.m, n),
+            "C" => matrix(&mut buf, &e.c, n),
+            "G" => numbers(&mut buf, &e.g),
             // A structurally singular robot has no M⁻¹.
             "Minv" => match &e.minv {
-                Some(m) => matrix(out, m, n)?,
-                None => out.write_all(b"null")?,
+                Some(m) => matrix(&mut buf, m, n),
+                None => buf.extend_from_slice(b"null"),
             },
-            "F" => numbers(out, &e.f)?,
-            "tau" => numbers(out, tau)?,
+            "F" => numbers(&mut buf, &e.f),
+            "tau" => numbers(&mut buf, tau),
             _ => match derived {
-                Some(("T_tip", v)) => matrix(out, v, 4)?,
-                Some((_, v)) => matrix(out, v, n)?,
+                Some(("T_tip", v)) => matrix(&mut buf, v, 4),
+                Some((_, v)) => matrix(&mut buf, v, n),
                 None => {}
             },
         }
     }
-    out.write_all(b"}")
+    buf.push(b'}');
+    out.write_all(&buf)
 }
