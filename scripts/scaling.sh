@@ -18,7 +18,7 @@ edition = "2024"
 publish = false
 [workspace]
 [dependencies]
-symdyn-generated = { path = "$root/generated", default-features = false, features = ["std"] }
+symdyn-runtime = { path = "$root/generated/runtime", features = ["std"] }
 [build-dependencies]
 symdyn-codegen = { path = "$root/codegen" }
 [profile.release.package.symdyn-codegen]
