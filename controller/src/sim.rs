@@ -108,6 +108,24 @@ fn check<const N: usize>(config: &SimConfig<N>) -> Result<PlantSetup, ControlErr
     if config.plant_substeps == 0 {
         return bad("plant_substeps must be at least 1".into());
     }
+    // The run's cost is known before it starts: refuse runs that would take minutes or fill
+    // memory (a sampling period of nanoseconds, or a long run with a long delay).
+    let ts = cc.ts();
+    if !(MIN_SAMPLING_PERIOD..=MAX_SAMPLING_PERIOD).contains(&ts) {
+        return bad(format!(
+            "sampling period {ts} s must lie in [{MIN_SAMPLING_PERIOD}, {MAX_SAMPLING_PERIOD}] s"
+        ));
+    }
+    let samples = config.duration / ts;
+    let plant_steps = samples * config.plant_substeps as f64;
+    let prediction_steps = samples * cc.delay.samples().max(1) as f64;
+    if plant_steps > MAX_STEPS || prediction_steps > MAX_STEPS {
+        return bad(format!(
+            "the run would take {plant_steps:.3e} plant steps and {prediction_steps:.3e} \
+             prediction steps (duration / Ts × substeps, duration / Ts × D / Ts); at most \
+             {MAX_STEPS:e} each: shorten the run or the delay, or sample less often"
+        ));
+    }
     if !(config.mass_scale.is_finite() && config.mass_scale > 0.0) {
         return bad(format!(
             "mass scale {} must be positive and finite",
@@ -197,6 +215,14 @@ struct HoldLoop<const N: usize> {
 
 /// Bandwidth of the simulated robot's position hold before t = D (rad/s).
 pub const HOLD_BANDWIDTH: f64 = 10.0;
+
+/// The shortest sampling period a controller may have (s): 10 kHz, beyond any delayed loop.
+pub const MIN_SAMPLING_PERIOD: f64 = 1e-4;
+/// The longest sampling period (s).
+pub const MAX_SAMPLING_PERIOD: f64 = 1.0;
+/// The most plant steps, and the most predictor steps (samples × delay in samples), of one
+/// run: about two minutes of RK4 on a 7-joint arm, and a bound on its memory.
+pub const MAX_STEPS: f64 = 1e8;
 
 impl<const N: usize> HoldLoop<N> {
     fn new<R: Robot<N> + ?Sized>(model: &R, q0: &[f64; N]) -> Self {

@@ -69,3 +69,27 @@ fn gains_must_be_positive_definite() {
     assert!(Gains::<2>::uniform(f64::INFINITY, 1.0).is_err());
     assert!(Gains::<2>::uniform(0.5, 2.0).is_ok());
 }
+
+/// A run whose cost would be unbounded is refused before it starts: a sampling period of a
+/// nanosecond (10⁸ samples in 0.1 s), or a long run with a long delay.
+#[test]
+fn runs_of_unbounded_cost_are_refused() {
+    use symdyn_controller::{SimConfig, simulate};
+    let arm = TwoLinkArm::STANDARD;
+    let traj = QuinticTrajectory::new(vec![0.0, 1.0], vec![[0.0, 0.0], [0.5, 0.5]]).unwrap();
+    let run = |delay: f64, ts: f64, duration: f64| {
+        let cc = ControllerConfig::new(
+            symdyn_controller::SampledDelay::new(delay, ts).unwrap(),
+            Gains::uniform(3.0, 3.0).unwrap(),
+        );
+        simulate(&arm, &traj, &SimConfig::new(cc, duration))
+    };
+    let e = run(0.0, 1e-9, 0.1).unwrap_err().to_string();
+    assert!(e.contains("sampling period"), "{e}");
+    let e = run(10.0, 1e-3, 20_000.0).unwrap_err().to_string();
+    assert!(
+        e.contains("prediction steps") && e.contains("at most"),
+        "{e}"
+    );
+    assert!(run(0.1, 0.01, 0.5).is_ok());
+}

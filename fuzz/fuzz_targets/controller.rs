@@ -53,6 +53,12 @@ fuzz_target!(|data: &[u8]| {
     } else if flags & 128 != 0 {
         s.predictor = Some(Scheme::Eq9);
     }
+    // The product refuses runs beyond `symdyn_controller::sim::MAX_STEPS`; the harness keeps
+    // to small ones so that the fuzzer explores settings, not long simulations.
+    let samples = s.duration / s.ts;
+    if !(samples * (s.delay / s.ts).max(1.0) <= 2e4) {
+        return;
+    }
     let Ok(run) = symdyn_experiments::simulate(&BaxterLeft, &s) else {
         return;
     };
