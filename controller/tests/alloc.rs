@@ -1,39 +1,17 @@
-//! The control step makes no heap allocation after construction (counting global allocator,
-//! counting only on the test's own thread).
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
+//! The control step makes no heap allocation after construction (the counting global allocator
+//! of symdyn-test-support, counting per thread).
 
 use symdyn_controller::test_arms::TwoLinkArm;
 use symdyn_controller::{Controller, ControllerConfig, Gains, QuinticTrajectory, Scheme};
-
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-thread_local! {
-    static ON: Cell<bool> = const { Cell::new(false) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        if ON.with(|c| c.get()) {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-    unsafe fn realloc(&self, p: *mut u8, l: Layout, n: usize) -> *mut u8 {
-        if ON.with(|c| c.get()) {
-            ALLOCS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.realloc(p, l, n) }
-    }
-}
+use symdyn_test_support::{CountingAlloc, allocations};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: CountingAlloc = CountingAlloc;
+
+#[test]
+fn the_counter_sees_allocations() {
+    assert!(allocations(|| drop(std::hint::black_box(vec![1u8; 8]))) > 0);
+}
 
 #[test]
 fn control_step_does_not_allocate() {
@@ -57,16 +35,14 @@ fn control_step_does_not_allocate() {
         );
         cc.predictor = scheme;
         let mut c = Controller::new(&arm, &traj, cc, &[0.0, 0.5]).unwrap();
-        ALLOCS.store(0, Ordering::Relaxed);
-        ON.with(|f| f.set(true));
         let mut sum = 0.0;
-        for k in 0..300 {
-            let t = k as f64 * 0.01;
-            let tau = c.step(t, &[0.01 * t, 0.5], &[0.01, 0.0]);
-            sum += tau[0];
-        }
-        ON.with(|f| f.set(false));
-        let n = ALLOCS.load(Ordering::Relaxed);
+        let n = allocations(|| {
+            for k in 0..300 {
+                let t = k as f64 * 0.01;
+                let tau = c.step(t, &[0.01 * t, 0.5], &[0.01, 0.0]);
+                sum += tau[0];
+            }
+        });
         std::hint::black_box(sum);
         assert_eq!(n, 0, "{scheme:?}: {n} allocations in 300 steps");
     }
@@ -104,13 +80,11 @@ fn baxter_control_step_does_not_allocate() {
             cc = cc.with_disturbance_estimate();
         }
         let mut c = Controller::new(&robot, &traj, cc, &q0).unwrap();
-        ALLOCS.store(0, Ordering::Relaxed);
-        ON.with(|f| f.set(true));
-        for k in 0..20 {
-            std::hint::black_box(c.step(k as f64 * 0.01, &q0, &[0.0; 7]));
-        }
-        ON.with(|f| f.set(false));
-        let n = ALLOCS.load(Ordering::Relaxed);
+        let n = allocations(|| {
+            for k in 0..20 {
+                std::hint::black_box(c.step(k as f64 * 0.01, &q0, &[0.0; 7]));
+            }
+        });
         assert_eq!(
             n, 0,
             "{scheme:?}, estimate {estimate}: {n} allocations in 20 steps"
