@@ -216,8 +216,9 @@ struct HoldLoop<const N: usize> {
 /// Bandwidth of the simulated robot's position hold before t = D (rad/s).
 pub const HOLD_BANDWIDTH: f64 = 10.0;
 
-/// The shortest sampling period a controller may have (s): 10 kHz, beyond any delayed loop.
-pub const MIN_SAMPLING_PERIOD: f64 = 1e-4;
+/// The shortest sampling period a controller may have (s): 100 kHz, beyond any delayed loop
+/// (tests use short periods to approach the continuous-time loop).
+pub const MIN_SAMPLING_PERIOD: f64 = 1e-5;
 /// The longest sampling period (s).
 pub const MAX_SAMPLING_PERIOD: f64 = 1.0;
 /// The most plant steps, and the most predictor steps (samples × delay in samples), of one
