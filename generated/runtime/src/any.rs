@@ -210,6 +210,22 @@ macro_rules! __any_robot_common {
             c.copy_from_slice(cc.as_flattened());
             Ok(())
         }
+        fn inverse_dynamics_into(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            tau: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            let qd = $crate::__as_array::<$n>("qd", qd)?;
+            let qdd = $crate::__as_array::<$n>("qdd", qdd)?;
+            $crate::__check_len("tau", tau, $n)?;
+            tau.copy_from_slice(&<$ty as $crate::InverseDynamics<$n>>::inverse_dynamics(
+                self, q, qd, qdd,
+            ));
+            Ok(())
+        }
         fn friction_into(&self, qd: &[f64], f: &mut [f64]) -> Result<(), $crate::CallError> {
             let qd = $crate::__as_array::<$n>("qd", qd)?;
             $crate::__check_len("f", f, $n)?;

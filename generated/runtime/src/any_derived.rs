@@ -91,22 +91,6 @@ macro_rules! __impl_any_robot_derived {
             ));
             Ok(())
         }
-        fn inverse_dynamics_into(
-            &self,
-            q: &[f64],
-            qd: &[f64],
-            qdd: &[f64],
-            tau: &mut [f64],
-        ) -> Result<(), $crate::CallError> {
-            let q = $crate::__as_array::<$n>("q", q)?;
-            let qd = $crate::__as_array::<$n>("qd", qd)?;
-            let qdd = $crate::__as_array::<$n>("qdd", qdd)?;
-            $crate::__check_len("tau", tau, $n)?;
-            tau.copy_from_slice(&<$ty as $crate::Robot<$n>>::inverse_dynamics(
-                self, q, qd, qdd,
-            ));
-            Ok(())
-        }
         fn inverse_dynamics_derivatives_into(
             &self,
             q: &[f64],
@@ -153,8 +137,8 @@ macro_rules! __impl_any_robot_derived {
 
 /// The kinematics and derivative methods of [`AnyRobot`](crate::AnyRobot) for a robot without
 /// forward dynamics (no generated kinematics or derivatives): each is
-/// [`CallError::NoForwardDynamics`](crate::CallError::NoForwardDynamics), except inverse
-/// dynamics, which every robot has.
+/// [`CallError::NoForwardDynamics`](crate::CallError::NoForwardDynamics) (inverse dynamics,
+/// which every robot has, is in the common part).
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __impl_any_robot_no_derived {
@@ -183,22 +167,6 @@ macro_rules! __impl_any_robot_no_derived {
             Err($crate::CallError::NoForwardDynamics {
                 robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
             })
-        }
-        fn inverse_dynamics_into(
-            &self,
-            q: &[f64],
-            qd: &[f64],
-            qdd: &[f64],
-            tau: &mut [f64],
-        ) -> Result<(), $crate::CallError> {
-            let q = $crate::__as_array::<$n>("q", q)?;
-            let qd = $crate::__as_array::<$n>("qd", qd)?;
-            let qdd = $crate::__as_array::<$n>("qdd", qdd)?;
-            $crate::__check_len("tau", tau, $n)?;
-            tau.copy_from_slice(&<$ty as $crate::InverseDynamics<$n>>::inverse_dynamics(
-                self, q, qd, qdd,
-            ));
-            Ok(())
         }
         fn inverse_dynamics_derivatives_into(
             &self,
