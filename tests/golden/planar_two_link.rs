@@ -10,6 +10,8 @@
 //   dynamics             20 mul, 10 add, 2 div, 1 neg, 4 trig
 //   friction             0 mul, 0 add, 0 div, 0 neg, 0 trig
 //   friction_smooth      0 mul, 0 add, 0 div, 0 neg, 0 trig
+//   regressor            30 mul, 15 add, 0 div, 0 neg, 4 trig
+//   base_regressor       26 mul, 13 add, 0 div, 0 neg, 4 trig
 //   tool_pose            8 mul, 4 add, 0 div, 1 neg, 4 trig
 //   link_poses           6 mul, 2 add, 0 div, 2 neg, 4 trig
 //   tool_jacobian        8 mul, 6 add, 0 div, 1 neg, 4 trig
@@ -304,6 +306,149 @@ pub fn friction(qd: &[f64; 2]) -> [f64; 2] {
 pub fn friction_smooth(qd: &[f64; 2]) -> [f64; 2] {
     let _ = qd;
     [0.0, 0.0]
+}
+/// Regressor Y(q, q̇, q̈), row-major n × 10n (see `regressor`).
+///
+/// Operations: 30 mul, 15 add, 0 div, 0 neg, 4 trig.
+#[inline]
+pub fn regressor_flat(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 40] {
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let x1 = 9.81 * c0;
+    let x2 = -9.81 * s0;
+    let x3 = qd[0] * c1;
+    let x4 = qd[1] * x3;
+    let x5 = 0.8 * x4;
+    let x6 = s0 * c1;
+    let x7 = 9.81 * x6;
+    let x8 = -0.8 * qdd[0];
+    let x9 = x1 - x8;
+    let x10 = s1 * x9;
+    let x11 = x7 + x10;
+    let x12 = x5 + x11;
+    let x13 = qd[0] + qd[1];
+    let x14 = x3 * x13;
+    let x15 = -0.8 * x14;
+    let x16 = x12 + x15;
+    let x17 = s1 * x16;
+    let x18 = qd[0] * s1;
+    let x19 = qd[1] * x18;
+    let x20 = -0.8 * x19;
+    let x21 = s0 * s1;
+    let x22 = -9.81 * x21;
+    let x23 = c1 * x9;
+    let x24 = x22 + x23;
+    let x25 = x20 + x24;
+    let x26 = x18 * x13;
+    let x27 = 0.8 * x26;
+    let x28 = x25 + x27;
+    let x29 = c1 * x28;
+    let x30 = x17 + x29;
+    let x31 = 0.8 * x30;
+    let x32 = qdd[0] + qdd[1];
+    let x33 = c1 * x32;
+    let x34 = x13 * x13;
+    let x35 = s1 * x34;
+    let x36 = x33 - x35;
+    let x37 = 0.8 * x36;
+    let x38 = x28 + x37;
+    let x39 = 0.8 * x14;
+    let x40 = x39 - x12;
+    let x41 = c1 * x34;
+    let x42 = s1 * x32;
+    let x43 = x41 + x42;
+    let x44 = -0.8 * x43;
+    let x45 = x40 + x44;
+    [
+        0.0,
+        x1,
+        x2,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        qdd[0],
+        x31,
+        x38,
+        x45,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        x32,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        x28,
+        x40,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        x32,
+    ]
+}
+/// Base regressor Y_b(q, q̇, q̈), row-major n × b (see `base_regressor`).
+///
+/// Operations: 26 mul, 13 add, 0 div, 0 neg, 4 trig.
+#[inline]
+pub fn base_regressor_flat(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 12] {
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let x1 = 9.81 * c0;
+    let x2 = -9.81 * s0;
+    let x3 = qd[0] * s1;
+    let x4 = qd[1] * x3;
+    let x5 = -0.8 * x4;
+    let x6 = s0 * s1;
+    let x7 = -9.81 * x6;
+    let x8 = -0.8 * qdd[0];
+    let x9 = x1 - x8;
+    let x10 = c1 * x9;
+    let x11 = x7 + x10;
+    let x12 = x5 + x11;
+    let x13 = qd[0] + qd[1];
+    let x14 = x3 * x13;
+    let x15 = 0.8 * x14;
+    let x16 = x12 + x15;
+    let x17 = qdd[0] + qdd[1];
+    let x18 = c1 * x17;
+    let x19 = x13 * x13;
+    let x20 = s1 * x19;
+    let x21 = x18 - x20;
+    let x22 = 0.8 * x21;
+    let x23 = x16 + x22;
+    let x24 = qd[0] * c1;
+    let x25 = x24 * x13;
+    let x26 = 0.8 * x25;
+    let x27 = qd[1] * x24;
+    let x28 = 0.8 * x27;
+    let x29 = s0 * c1;
+    let x30 = 9.81 * x29;
+    let x31 = s1 * x9;
+    let x32 = x30 + x31;
+    let x33 = x28 + x32;
+    let x34 = x26 - x33;
+    let x35 = c1 * x19;
+    let x36 = s1 * x17;
+    let x37 = x35 + x36;
+    let x38 = -0.8 * x37;
+    let x39 = x34 + x38;
+    [x1, x2, qdd[0], x23, x39, x17, 0.0, 0.0, 0.0, x16, x34, x17]
 }
 /// Pose of the tool frame in the base frame, homogeneous 4×4, row-major.
 ///
@@ -849,6 +994,180 @@ pub fn forward_dynamics_derivatives(
         ::symdyn_runtime::__reshape::<2, 2>(&f[10..]),
     )
 }
+/// Number of base parameters b: the combinations of the inertial parameters that the
+/// joint torques determine.
+pub const BASE_PARAMETER_COUNT: usize = 6;
+/// The robot file's inertial parameters π (ten per body: `m, m·cx, m·cy, m·cz, Ixx, Ixy,
+/// Iyy, Ixz, Iyz, Izz`, about the body frame's origin), its base parameters
+/// `π_b = K π`, their names and K.
+pub static INERTIAL_PARAMETERS: ::symdyn_runtime::InertialParameters = ::symdyn_runtime::InertialParameters {
+    standard: &[
+        2.5,
+        0.8750000000000001,
+        0.0,
+        0.0,
+        0.01,
+        0.0,
+        0.4262500000000001,
+        0.0,
+        0.0,
+        0.4262500000000001,
+        1.5,
+        0.375,
+        0.0,
+        0.0,
+        0.005,
+        0.0,
+        0.14375,
+        0.0,
+        0.0,
+        0.14375,
+    ],
+    base: &[2.0750000000000006, 0.0, 1.3862500000000006, 0.375, 0.0, 0.14375],
+    base_names: &[
+        "m1·cx1 + 0.8·m2",
+        "m1·cy1",
+        "Izz1 + 0.64·m2",
+        "m2·cx2",
+        "m2·cy2",
+        "Izz2",
+    ],
+    base_map: &[
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.8000000000000003,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        0.6400000000000003,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        1.0,
+    ],
+    base_columns: &[1, 2, 9, 11, 12, 19],
+};
+/// Regressor Y(q, q̇, q̈) of the rigid-body torques: `τ − armature ⊙ q̈ = Y π` with π
+/// `INERTIAL_PARAMETERS.standard`; `[j][10i + k]` is ∂τⱼ/∂πᵢₖ.
+#[inline]
+pub fn regressor(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [[f64; 20]; 2] {
+    ::symdyn_runtime::__reshape::<2, 20>(&regressor_flat(q, qd, qdd))
+}
+/// Base regressor Y_b(q, q̇, q̈): the columns `INERTIAL_PARAMETERS.base_columns` of Y,
+/// with `Y π = Y_b π_b`.
+#[inline]
+pub fn base_regressor(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [[f64; 6]; 2] {
+    ::symdyn_runtime::__reshape::<2, 6>(&base_regressor_flat(q, qd, qdd))
+}
 /// The `planar_two_link` robot (2 joints), generated from `robots/planar_two_link.toml`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct PlanarTwoLink;
@@ -894,7 +1213,8 @@ impl ::symdyn_runtime::Robot<2> for PlanarTwoLink {
     }
 }
 ::symdyn_runtime::impl_any_robot!(
-    PlanarTwoLink, 2, "robots/planar_two_link.toml", & SOURCE_FILES
+    PlanarTwoLink, 2, "robots/planar_two_link.toml", & SOURCE_FILES, &
+    INERTIAL_PARAMETERS, regressor_flat, base_regressor_flat
 );
 impl ::symdyn_runtime::Kinematics<2> for PlanarTwoLink {
     fn tool_pose(&self, q: &[f64; 2]) -> ::symdyn_runtime::Pose {

@@ -160,6 +160,20 @@ pub fn matvec(a: &[f64], x: &[f64]) -> Vec<f64> {
         .collect()
 }
 
+/// Row-major matrix (`a.len() / x.len()` rows) times vector.
+pub fn rect_matvec(a: &[f64], x: &[f64]) -> Vec<f64> {
+    assert_eq!(
+        a.len() % x.len(),
+        0,
+        "matrix of {} entries times a {}-vector",
+        a.len(),
+        x.len()
+    );
+    a.chunks(x.len())
+        .map(|row| row.iter().zip(x).map(|(a, b)| a * b).sum())
+        .collect()
+}
+
 /// One state of the Pinocchio fixture.
 #[derive(Debug, Clone, serde::Deserialize)]
 pub struct FixtureState {

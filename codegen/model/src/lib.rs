@@ -30,6 +30,7 @@ mod frame;
 mod inertia;
 mod names;
 pub mod numeric;
+pub mod parameters;
 mod provenance;
 mod robot_file;
 pub mod singular;

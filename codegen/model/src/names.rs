@@ -38,6 +38,7 @@ pub const BESIDE_MODULES: &[&str] = &[
     "impl_any_robot",
     "impl_any_robot_inverse",
     "__any_robot_common",
+    "InertialParameters",
 ];
 
 /// Items generated inside a robot's module, beside its type (the `*_partN` helpers of split
@@ -70,6 +71,12 @@ pub const IN_MODULE: &[&str] = &[
     "dynamics",
     "friction",
     "friction_smooth",
+    "BASE_PARAMETER_COUNT",
+    "INERTIAL_PARAMETERS",
+    "regressor",
+    "regressor_flat",
+    "base_regressor",
+    "base_regressor_flat",
 ];
 
 /// The type generated for robot `name`: `baxter_left` → `BaxterLeft`.

@@ -13,6 +13,7 @@
 //! All quantities live in one [`Graph`], so they share subexpressions (sin/cos of each joint,
 //! rotations, composite inertias).
 
+pub mod base;
 pub mod bias;
 pub mod coriolis;
 pub mod derivatives;
@@ -22,6 +23,7 @@ pub mod gravity;
 pub mod kinematics;
 pub mod ldl;
 pub mod mass;
+pub mod regressor;
 pub mod sym;
 
 use crate::expr::{Graph, Id, Var};
@@ -67,6 +69,11 @@ pub struct Expansion {
     pub friction: Vec<Id>,
     /// Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε).
     pub friction_smooth: Vec<Id>,
+    /// Regressor Y(q, q̇, q̈) of the rigid-body torques, row-major n × 10n (`τ − armature ⊙ q̈
+    /// = Y π`).
+    pub regressor: Vec<Id>,
+    /// The base parameters: Y_b is the columns `base.columns` of Y.
+    pub base: base::BaseParameters,
 }
 
 /// Variable of `q_i`.
@@ -109,6 +116,8 @@ pub fn expand(model: &Model) -> Expansion {
     // τ = M q̈ + C q̇ + G with the armature on M's diagonal (friction is separate, F(q̇)).
     let rigid = bias::inverse_dynamics(&mut g, model, &links, &crba.own, &qd, &qdd_in);
     let tau_id = friction::plus_armature(&mut g, model, &rigid, &qdd_in);
+    let regressor = regressor::regressor(&mut g, model, &links, &qd, &qdd_in);
+    let base = base::base_parameters(&g, model, &regressor);
     // A singular M has no LDLᵀ factors (a zero pivot would fold into 1/0 constants), so it
     // has no M⁻¹, forward dynamics or their derivatives.
     let (minv, qdd, derivs) = if model.has_forward_dynamics() {
@@ -152,5 +161,7 @@ pub fn expand(model: &Model) -> Expansion {
         derivatives: derivs,
         friction: fr,
         friction_smooth,
+        regressor,
+        base,
     }
 }

@@ -9,6 +9,7 @@
 
 mod derived;
 mod function;
+mod regressor;
 mod robot;
 mod schedule;
 

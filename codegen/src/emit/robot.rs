@@ -109,6 +109,7 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
         specs.extend([fd, together]);
     }
     specs.extend(friction_specs(e, &qd));
+    specs.extend(super::regressor::specs(e));
     // Kinematics and derivatives (`Kinematics`, `Derivatives`) are generated for robots with
     // forward dynamics: the forward-dynamics derivatives need the LDLᵀ of a regular M.
     if regular {
@@ -251,6 +252,7 @@ pub fn emit_robot(
     } else {
         (TokenStream::new(), TokenStream::new())
     };
+    let identification = super::regressor::items(model, e, &rt);
     let tokens = quote! {
         /// Degrees of freedom.
         pub const DOF: usize = #nl;
@@ -266,6 +268,7 @@ pub fn emit_robot(
 
         #(#fns)*
         #wrappers
+        #identification
 
         #[doc = #ty_doc]
         #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -311,7 +314,9 @@ fn robot_impl(
                 #friction
             }
 
-            #rt::impl_any_robot_inverse!(#ty, #nl, #source, &SOURCE_FILES);
+            #rt::impl_any_robot_inverse!(
+                #ty, #nl, #source, &SOURCE_FILES, &INERTIAL_PARAMETERS, regressor_flat, base_regressor_flat
+            );
         };
     }
     quote! {
@@ -329,7 +334,9 @@ fn robot_impl(
             #friction
         }
 
-        #rt::impl_any_robot!(#ty, #nl, #source, &SOURCE_FILES);
+        #rt::impl_any_robot!(
+            #ty, #nl, #source, &SOURCE_FILES, &INERTIAL_PARAMETERS, regressor_flat, base_regressor_flat
+        );
     }
 }
 

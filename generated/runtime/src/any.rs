@@ -66,6 +66,24 @@ pub trait AnyRobot: Sync {
     /// [`forward_dynamics_into`](Self::forward_dynamics_into) return
     /// [`CallError::NoForwardDynamics`].
     fn has_forward_dynamics(&self) -> bool;
+    /// The robot file's standard and base inertial parameters.
+    fn inertial_parameters(&self) -> &'static crate::InertialParameters;
+    /// The regressor Y(q, q̇, q̈), flat row-major n × 10n: `τ − armature ⊙ q̈ = Y π`.
+    fn regressor_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        y: &mut [f64],
+    ) -> Result<(), CallError>;
+    /// The base regressor Y_b(q, q̇, q̈), flat row-major n × b: `Y π = Y_b π_b`.
+    fn base_regressor_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        yb: &mut [f64],
+    ) -> Result<(), CallError>;
     /// M, C, G and M⁻¹ into flat row-major outputs.
     fn dynamics_into(
         &self,
@@ -171,7 +189,38 @@ pub fn check_len(argument: &'static str, s: &[f64], expected: usize) -> Result<(
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __any_robot_common {
-    ($ty:ty, $n:expr, $source:expr, $files:expr) => {
+    ($ty:ty, $n:expr, $source:expr, $files:expr, $params:expr, $regressor:path, $base_regressor:path) => {
+        fn inertial_parameters(&self) -> &'static $crate::InertialParameters {
+            $params
+        }
+        fn regressor_into(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            y: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            let qd = $crate::__as_array::<$n>("qd", qd)?;
+            let qdd = $crate::__as_array::<$n>("qdd", qdd)?;
+            $crate::__check_len("y", y, 10 * $n * $n)?;
+            y.copy_from_slice(&$regressor(q, qd, qdd));
+            Ok(())
+        }
+        fn base_regressor_into(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            qdd: &[f64],
+            yb: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            let qd = $crate::__as_array::<$n>("qd", qd)?;
+            let qdd = $crate::__as_array::<$n>("qdd", qdd)?;
+            $crate::__check_len("yb", yb, $n * ($params).base_count())?;
+            yb.copy_from_slice(&$base_regressor(q, qd, qdd));
+            Ok(())
+        }
         fn name(&self) -> &'static str {
             <$ty as $crate::InverseDynamics<$n>>::name(self)
         }
@@ -239,9 +288,17 @@ macro_rules! __any_robot_common {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! impl_any_robot {
-    ($ty:ty, $n:expr, $source:expr, $files:expr) => {
+    ($ty:ty, $n:expr, $source:expr, $files:expr, $params:expr, $regressor:path, $base_regressor:path) => {
         impl $crate::AnyRobot for $ty {
-            $crate::__any_robot_common!($ty, $n, $source, $files);
+            $crate::__any_robot_common!(
+                $ty,
+                $n,
+                $source,
+                $files,
+                $params,
+                $regressor,
+                $base_regressor
+            );
             $crate::__impl_any_robot_derived!($ty, $n);
             fn has_forward_dynamics(&self) -> bool {
                 true
@@ -305,9 +362,17 @@ macro_rules! impl_any_robot {
 #[doc(hidden)]
 #[macro_export]
 macro_rules! impl_any_robot_inverse {
-    ($ty:ty, $n:expr, $source:expr, $files:expr) => {
+    ($ty:ty, $n:expr, $source:expr, $files:expr, $params:expr, $regressor:path, $base_regressor:path) => {
         impl $crate::AnyRobot for $ty {
-            $crate::__any_robot_common!($ty, $n, $source, $files);
+            $crate::__any_robot_common!(
+                $ty,
+                $n,
+                $source,
+                $files,
+                $params,
+                $regressor,
+                $base_regressor
+            );
             $crate::__impl_any_robot_no_derived!($ty, $n);
             fn has_forward_dynamics(&self) -> bool {
                 false

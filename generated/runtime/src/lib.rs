@@ -21,6 +21,7 @@ mod derivatives;
 mod inverse;
 mod kinematics;
 pub mod math;
+mod parameters;
 mod robot;
 
 pub use any::{AnyRobot, CallError};
@@ -38,6 +39,7 @@ pub use inverse::run_inverse_states as __run_inverse_states;
 pub use kinematics::{Kinematics, Pose};
 #[doc(hidden)]
 pub use kinematics::{reshape as __reshape, reshape_poses as __reshape_poses};
+pub use parameters::InertialParameters;
 /// The robots with forward dynamics: the same trait as [`Robot`] (see there).
 pub use robot::Robot as ForwardDynamics;
 #[doc(hidden)]
