@@ -18,6 +18,7 @@ use symdyn_model::numeric;
 
 use crate::CliError;
 use crate::eval_derived::{DERIVED_FROM, Derived, FIELDS, parse_only};
+use crate::eval_regressor::REGRESSOR_FROM;
 use crate::source::select;
 use crate::states::{Item, State, stream_states};
 use crate::stdout::Stdout;
@@ -200,7 +201,14 @@ impl JsonLines<'_> {
 
 /// Non-finite kinematics or derivative results, naming the quantity.
 fn check_derived(d: &Derived) -> Result<(), String> {
-    for (name, v) in d.fields() {
+    check_finite(d.fields())
+}
+
+/// The first non-finite value of `fields`, naming the quantity.
+fn check_finite<'a>(
+    fields: impl IntoIterator<Item = (&'static str, &'a [f64])>,
+) -> Result<(), String> {
+    for (name, v) in fields {
         if let Some(k) = v.iter().position(|x| !x.is_finite()) {
             return Err(format!(
                 "{name}[{k}] is not finite: the state or the robot's figures are so large that \
@@ -215,13 +223,17 @@ fn check_derived(d: &Derived) -> Result<(), String> {
 /// when `out` is given.
 fn pass(
     ev: &mut Evaluator,
+    model: &Model,
     path: &Path,
     n: usize,
     only: &[&str],
     out: Option<&mut dyn Write>,
 ) -> Result<(), CliError> {
-    // Kinematics and derivatives cost more than M, C, G: only when asked for.
-    let derived = only.iter().any(|f| FIELDS[DERIVED_FROM..].contains(f));
+    // Kinematics, derivatives and regressors cost more than M, C, G: only when asked for.
+    let derived = only
+        .iter()
+        .any(|f| FIELDS[DERIVED_FROM..REGRESSOR_FROM].contains(f));
+    let regressors = only.iter().any(|f| FIELDS[REGRESSOR_FROM..].contains(f));
     let mut sink = std::io::sink();
     let writing = out.is_some();
     let mut w = JsonLines {
@@ -247,10 +259,28 @@ fn pass(
         } else {
             None
         };
+        let reg = if regressors {
+            let r = ev.eval_regressor(model, &s.q, &s.qd, &s.qdd)?;
+            if let Some(r) = &r {
+                check_finite(r.fields(n).map(|(k, v, _)| (k, v))).map_err(state_error)?;
+            }
+            r
+        } else {
+            None
+        };
         if writing {
             w.state_separator()?;
-            crate::eval_derived::write_state(w.out, obj, only, &e, &tau, d.as_ref(), n)
-                .map_err(JsonLines::io)?;
+            crate::eval_derived::write_state(
+                w.out,
+                obj,
+                only,
+                &e,
+                &tau,
+                d.as_ref(),
+                reg.as_ref(),
+                n,
+            )
+            .map_err(JsonLines::io)?;
         }
         Ok(())
     })?;
@@ -269,7 +299,7 @@ pub fn eval(
     // Kinematics and derivatives are generated for robots with forward dynamics only (the
     // forward-dynamics derivatives need a regular M): a singular robot's output leaves them out.
     if !sel.model.has_forward_dynamics() {
-        only.retain(|f| !FIELDS[DERIVED_FROM..].contains(f));
+        only.retain(|f| !FIELDS[DERIVED_FROM..REGRESSOR_FROM].contains(f));
     }
     let n = sel.model.dof();
     let mut ev = if use_numeric {
@@ -279,8 +309,8 @@ pub fn eval(
     } else {
         Evaluator::Interpreted(Box::new(expand(&sel.model)))
     };
-    pass(&mut ev, states_path, n, &only, None)?;
+    pass(&mut ev, &sel.model, states_path, n, &only, None)?;
     let mut out = Stdout::new();
-    pass(&mut ev, states_path, n, &only, Some(&mut out))?;
+    pass(&mut ev, &sel.model, states_path, n, &only, Some(&mut out))?;
     out.finish()
 }

@@ -7,13 +7,16 @@ use symdyn_model::numeric;
 
 use crate::CliError;
 use crate::eval::{Evaluated, Evaluator};
+use crate::eval_regressor::REGRESSOR_FROM;
 
 /// The index in [`FIELDS`] of the first field that needs kinematics or derivatives (which cost
 /// more than M, C, G and are computed only when asked for).
 pub const DERIVED_FROM: usize = 6;
 
-/// Every field `eval` can write, in output order; the first six are the dynamics.
-pub const FIELDS: [&str; 13] = [
+/// Every field `eval` can write, in output order: the dynamics, then (from [`DERIVED_FROM`])
+/// kinematics and derivatives, then (from
+/// [`REGRESSOR_FROM`](crate::eval_regressor::REGRESSOR_FROM)) the identification fields.
+pub const FIELDS: [&str; 17] = [
     "M",
     "C",
     "G",
@@ -27,6 +30,10 @@ pub const FIELDS: [&str; 13] = [
     "dqdd_dq",
     "dqdd_dqd",
     "dqdd_dtau",
+    "Y",
+    "pi",
+    "Yb",
+    "pib",
 ];
 
 /// The fields of `--only a,b,...` (all when `None`), or a usage error naming the known ones.
@@ -221,6 +228,7 @@ pub fn write_state(
     e: &Evaluated,
     tau: &[f64],
     d: Option<&Derived>,
+    reg: Option<&crate::eval_regressor::Regressors>,
     n: usize,
 ) -> std::io::Result<()> {
     // The state is formatted into one buffer and written at once; numbers go through `ryu`
@@ -268,7 +276,20 @@ pub fn write_state(
     }
     for &f in only {
         let derived = d.and_then(|d| d.fields().into_iter().find(|(k, _)| *k == f));
-        if FIELDS[DERIVED_FROM..].contains(&f) && derived.is_none() {
+        if FIELDS[DERIVED_FROM..REGRESSOR_FROM].contains(&f) && derived.is_none() {
+            continue;
+        }
+        if FIELDS[REGRESSOR_FROM..].contains(&f) {
+            // Absent (the numeric reference has no regressor): the field is left out.
+            if let Some((_, v, cols)) = reg.and_then(|r| r.fields(n).into_iter().find(|x| x.0 == f))
+            {
+                key(&mut buf, f)?;
+                if cols == 0 {
+                    numbers(&mut buf, v);
+                } else {
+                    matrix(&mut buf, v, cols);
+                }
+            }
             continue;
         }
         key(&mut buf, f)?;

@@ -11,6 +11,8 @@ mod erased;
 mod error;
 mod eval;
 mod eval_derived;
+mod eval_regressor;
+pub mod regressor;
 mod source;
 pub mod states;
 mod stats;
@@ -103,8 +105,8 @@ enum Command {
         /// Use the numeric reference (recursive Newton–Euler) instead of the generated code.
         #[arg(long)]
         numeric: bool,
-        /// Write only these comma-separated fields: M, C, G, Minv, tau, T_tip, J_tip, dtau_dq,
-        /// dtau_dqd, dqdd_dq, dqdd_dqd, dqdd_dtau (default: all).
+        /// Write only these comma-separated fields: M, C, G, Minv, F, tau, T_tip, J_tip, dtau_dq,
+        /// dtau_dqd, dqdd_dq, dqdd_dqd, dqdd_dtau, Y, pi, Yb, pib (default: all).
         #[arg(long)]
         only: Option<String>,
     },

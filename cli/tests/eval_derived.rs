@@ -130,3 +130,69 @@ fn only_limits_fields_and_rejects_unknown_ones() {
     );
     assert!(o.stdout.is_empty());
 }
+
+/// `Y·pi` and `Yb·pib` against the state's `tau` less the armature's share, compiled in and
+/// interpreted (a renamed copy, which no compiled robot matches); `--numeric` has no regressor.
+#[test]
+fn regressor_fields_reproduce_tau() {
+    let text =
+        std::fs::read_to_string(root().join("generated/robots/baxter_left_armature.toml")).unwrap();
+    let armature: Vec<f64> = text
+        .lines()
+        .filter_map(|l| l.split_once("{ armature = "))
+        .map(|(_, v)| v.trim_end_matches('}').trim().parse().unwrap())
+        .collect();
+    assert_eq!(armature.len(), 7, "armature of every joint");
+    let dir = std::env::temp_dir().join(format!("symdyn-regressor-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let copy = dir.join("renamed.toml");
+    std::fs::copy(
+        root().join("generated/robots/baxter_left.urdf"),
+        dir.join("baxter_left.urdf"),
+    )
+    .unwrap();
+    std::fs::write(
+        &copy,
+        text.replace("name = \"baxter_left_armature\"", "name = \"renamed\""),
+    )
+    .unwrap();
+    let only = "--only=tau,Y,pi,Yb,pib";
+    let mut pib_of = Vec::new();
+    for robot in ["baxter_left_armature", copy.to_str().unwrap()] {
+        let states = eval(robot, &[only]);
+        for (k, s) in states.iter().enumerate() {
+            let y = s["Y"].as_array().unwrap();
+            let yb = s["Yb"].as_array().unwrap();
+            let (pi, pib) = (flat(&s["pi"]), flat(&s["pib"]));
+            assert_eq!((y.len(), pi.len()), (7, 70));
+            let qdd = flat(&s["qdd"]);
+            let want: Vec<f64> = flat(&s["tau"])
+                .iter()
+                .zip(armature.iter().zip(&qdd))
+                .map(|(t, (a, a_qdd))| t - a * a_qdd)
+                .collect();
+            let times = |rows: &[Value], p: &[f64]| -> Vec<f64> {
+                rows.iter()
+                    .map(|r| flat(r).iter().zip(p).map(|(a, b)| a * b).sum())
+                    .collect()
+            };
+            let want = Value::from(want);
+            close(
+                &format!("{robot} state {k}: Y·pi"),
+                &times(y, &pi).into(),
+                &want,
+                1e-12,
+            );
+            close(
+                &format!("{robot} state {k}: Yb·pib"),
+                &times(yb, &pib).into(),
+                &want,
+                1e-12,
+            );
+            pib_of.push(pib);
+        }
+    }
+    assert_eq!(pib_of[0].len(), 43);
+    let numeric = eval("baxter_left", &[only, "--numeric"]);
+    assert!(numeric[0].get("Y").is_none() && numeric[0].get("tau").is_some());
+}

@@ -7,6 +7,10 @@
 //! generated `Y_b`, or the symbolic expansion interpreted) and never reads files: the command
 //! line reads the data and writes the results.
 
+mod compiled;
+
+pub use compiled::Compiled;
+
 use symdyn_runtime::JointLimits;
 
 /// What identification needs from a robot: its base regressor and the bookkeeping between the

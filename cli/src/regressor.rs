@@ -1,0 +1,92 @@
+//! The [`BaseRegressor`] of a selected robot: the generated code of a compiled-in robot, or
+//! the symbolic expansion interpreted for a robot file that is not compiled in (the same
+//! regressor and base parameters, slower).
+
+use symdyn_codegen::dynamics::{Expansion, expand};
+use symdyn_codegen::expr::Id;
+use symdyn_identify::{BaseRegressor, Compiled};
+use symdyn_runtime::JointLimits;
+
+use crate::CliError;
+use crate::source::Selected;
+
+/// A robot file's base regressor, interpreted from its symbolic expansion.
+pub struct Interpreted {
+    expansion: Expansion,
+    /// Y_b's roots, row-major n × b.
+    roots: Vec<Id>,
+    standard: Vec<f64>,
+    limits: Vec<JointLimits>,
+}
+
+impl Interpreted {
+    /// Expands `sel`'s model.
+    pub fn new(sel: &Selected) -> Interpreted {
+        let expansion = expand(&sel.model);
+        let n = expansion.n;
+        let roots = (0..n)
+            .flat_map(|j| {
+                let e = &expansion;
+                e.base
+                    .columns
+                    .iter()
+                    .map(move |&c| e.regressor[j * 10 * n + c])
+            })
+            .collect();
+        let limits = sel
+            .model
+            .joints()
+            .iter()
+            .map(|j| JointLimits {
+                lower: j.limits.lower,
+                upper: j.limits.upper,
+                velocity: j.limits.velocity,
+                effort: j.limits.effort,
+            })
+            .collect();
+        Interpreted {
+            roots,
+            standard: sel.model.standard_parameters(),
+            limits,
+            expansion,
+        }
+    }
+}
+
+impl BaseRegressor for Interpreted {
+    fn dof(&self) -> usize {
+        self.expansion.n
+    }
+    fn base_count(&self) -> usize {
+        self.expansion.base.count()
+    }
+    fn base_name(&self, k: usize) -> String {
+        self.expansion.base.names[k].clone()
+    }
+    fn base_regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
+        let n = self.expansion.n;
+        // Variables: q, q̇, τ (unused here), q̈.
+        let mut inputs = vec![0.0; 4 * n];
+        inputs[..n].copy_from_slice(q);
+        inputs[n..2 * n].copy_from_slice(qd);
+        inputs[3 * n..].copy_from_slice(qdd);
+        out.copy_from_slice(&self.expansion.graph.eval(&self.roots, &inputs));
+    }
+    fn parameters(&self) -> &[f64] {
+        &self.standard
+    }
+    fn base_map(&self) -> &[f64] {
+        &self.expansion.base.map
+    }
+    fn limits(&self) -> &[JointLimits] {
+        &self.limits
+    }
+}
+
+/// The base regressor of `sel`: generated code if it is compiled in, else interpreted.
+pub fn select_regressor(sel: &Selected) -> Result<Box<dyn BaseRegressor>, CliError> {
+    Ok(match sel.compiled {
+        Some(r) => Box::new(Compiled(r)),
+        None => Box::new(Interpreted::new(sel)),
+    })
+}
