@@ -181,6 +181,18 @@ pub fn stats(robot: &str) -> Result<(), CliError> {
             c.total()
         );
     }
+    let base = &s.base_parameters;
+    o.push('\n');
+    let _ = writeln!(
+        o,
+        "base parameters: {} of {} (Y_b = columns {:?} of Y; π_b = K π):",
+        base.count(),
+        base.standard,
+        base.columns
+    );
+    for (k, name) in base.names.iter().enumerate() {
+        let _ = writeln!(o, "  {:>3}  {name}", k + 1);
+    }
     if !s.provenance.steps.is_empty() {
         o.push('\n');
         let _ = writeln!(o, "notes:");

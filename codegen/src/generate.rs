@@ -65,6 +65,8 @@ pub struct Stats {
     pub warnings: Vec<Warning>,
     /// Why the mass matrix is singular (no M⁻¹ or forward dynamics generated), if it is.
     pub singularity: Option<Singularity>,
+    /// The base parameters: `Y_b`'s columns of Y, K and each combination's name.
+    pub base_parameters: crate::dynamics::base::BaseParameters,
 }
 
 impl Stats {
@@ -132,6 +134,7 @@ pub fn generate(model: &Model, opts: &EmitOptions) -> Result<Generated, Generate
         provenance: model.provenance().clone(),
         warnings: model.warnings().to_vec(),
         singularity: model.singularity().cloned(),
+        base_parameters: e.base.clone(),
     };
     Ok(Generated {
         module: model.name().to_string(),
