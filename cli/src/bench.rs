@@ -8,6 +8,7 @@ use symdyn_model::numeric::{self, Workspace};
 
 use crate::CliError;
 use crate::source::select;
+use symdyn_generated::AnyRobot;
 
 /// States per timed batch; several, so that branch predictors cannot learn one input.
 const STATES: usize = 16;
@@ -247,6 +248,38 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
             extra: Vec::new(),
         });
     }
+    rows.extend(regressor_rows(r, &states, budget));
     rows.extend(crate::extra_bench_rows(robot, budget)?);
     print_rows(model, &rows, json)
+}
+
+/// The regressor and the base regressor through `AnyRobot` (the state's third block taken as
+/// q̈). The numeric reference has no regressor: no numeric timing.
+fn regressor_rows(r: &dyn AnyRobot, states: &[f64], budget: Duration) -> Vec<Row> {
+    let n = r.dof();
+    let b = r.inertial_parameters().base_count();
+    let mut y = vec![0.0; 10 * n * n];
+    let mut rows = Vec::new();
+    for (name, base) in [("regressor", false), ("base_regressor", true)] {
+        let generated_ns = time_per_call(STATES, budget, || {
+            let mut sum = 0.0;
+            for s in states.chunks_exact(3 * n) {
+                let (q, qd, qdd) = (&s[..n], &s[n..2 * n], &s[2 * n..]);
+                let done = if base {
+                    r.base_regressor_into(q, qd, qdd, &mut y[..n * b])
+                } else {
+                    r.regressor_into(q, qd, qdd, &mut y)
+                };
+                sum += if done.is_ok() { y[n] } else { f64::NAN };
+            }
+            sum
+        });
+        rows.push(Row {
+            name: name.into(),
+            generated_ns,
+            numeric_ns: f64::NAN,
+            extra: Vec::new(),
+        });
+    }
+    rows
 }
