@@ -20,9 +20,12 @@ mod any_derived;
 mod derivatives;
 mod inverse;
 mod kinematics;
+pub mod lanes;
 pub mod math;
+mod math32;
 mod parameters;
 mod robot;
+mod scalar;
 
 pub use any::{AnyRobot, CallError};
 #[doc(hidden)]
@@ -39,12 +42,14 @@ pub use inverse::run_inverse_states as __run_inverse_states;
 pub use kinematics::{Kinematics, Pose};
 #[doc(hidden)]
 pub use kinematics::{reshape as __reshape, reshape_poses as __reshape_poses};
+pub use math32::sin_cos_f32;
 pub use parameters::InertialParameters;
 /// The robots with forward dynamics: the same trait as [`Robot`] (see there).
 pub use robot::Robot as ForwardDynamics;
 #[doc(hidden)]
 pub use robot::run_states as __run_states;
 pub use robot::{DimensionError, Dynamics, Function, JointLimits, Robot, SourceFile};
+pub use scalar::Scalar;
 
 #[cfg(feature = "nalgebra")]
 pub use robot::RobotNalgebra;

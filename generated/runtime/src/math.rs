@@ -23,7 +23,15 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= 1.0e5 {
         return sin_cos_libm(x);
     }
-    let k = (x * FRAC_2_PI + ROUND) - ROUND;
+    sin_cos_reduced(x)
+}
+
+/// `(sin x, cos x)` for |x| < 10⁵, without branches (lane types apply it lane by lane and fix
+/// the rare other lanes afterwards).
+#[inline(always)]
+pub(crate) fn sin_cos_reduced(x: f64) -> (f64, f64) {
+    let shifted = x * FRAC_2_PI + ROUND;
+    let k = shifted - ROUND;
     let r = ((x - k * P1) - k * P2) - k * P3;
     let r2 = r * r;
     // Taylor series of sin (to r¹⁷) and cos (to r¹⁶); truncation error < 1e-18 on [−π/4, π/4].
@@ -45,8 +53,9 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
                             + r2 * (2.08767569878681e-9
                                 + r2 * (-1.1470745597729725e-11 + r2 * 4.779477332387385e-14)))))));
     // Quadrant fix-up without branches (joint angles land in unpredictable quadrants):
-    // odd quadrants swap sin and cos; sin flips sign in quadrants 2, 3 and cos in 1, 2.
-    let q = (k as i64) as u64;
+    // odd quadrants swap sin and cos; sin flips sign in quadrants 2, 3 and cos in 1, 2. The
+    // quadrant is in the low bits of `shifted` (1.5·2⁵² + k), which needs no conversion.
+    let q = shifted.to_bits();
     let swap = 0u64.wrapping_sub(q & 1);
     let (sb, cb) = (s.to_bits(), c.to_bits());
     let s1 = (sb & !swap) | (cb & swap);
@@ -57,7 +66,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
 }
 
 #[cold]
-fn sin_cos_libm(x: f64) -> (f64, f64) {
+pub(crate) fn sin_cos_libm(x: f64) -> (f64, f64) {
     #[cfg(feature = "std")]
     {
         extern crate std;
