@@ -22,6 +22,8 @@ fn main() {
     let builder = symdyn_codegen::Builder::new()
         .runtime("::symdyn_runtime")
         .source_base(&manifest)
+        // Batched lanes for the arm the experiments and identification evaluate in bulk.
+        .batched(["baxter_left"])
         .out_dir(&out);
     let builder = match builder.robot_dir(&robots) {
         Ok(b) => b,

@@ -44,12 +44,14 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
     )
     .map_err(|e| CliError::Usage(e.to_string()))?;
     let l = symdyn_experiments::bench::control_step_latency(&BaxterLeft, &traj, 100_000);
-    Ok(vec![
+    let mut rows = bench::baxter_batch_rows(budget);
+    rows.extend([
         bench::Row {
             name: "control_step".into(),
             generated_ns,
             numeric_ns,
             extra: Vec::new(),
+            instruction_set: None,
         },
         bench::Row {
             name: "control_step_latency".into(),
@@ -61,8 +63,10 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
                 ("max_ns", l.max_ns),
                 ("period_ns", l.period_ns),
             ],
+            instruction_set: None,
         },
-    ])
+    ]);
+    Ok(rows)
 }
 
 /// Exact symbolic dynamics for serial arms, and predictor-based control through input delay.

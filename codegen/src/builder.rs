@@ -65,6 +65,7 @@ pub struct Builder {
     max_ops: Option<usize>,
     cargo_directives: bool,
     source_base: Option<PathBuf>,
+    batched: Vec<String>,
 }
 
 impl Builder {
@@ -126,6 +127,14 @@ impl Builder {
         self
     }
 
+    /// Also generates the batched (lanes, runtime-dispatched) and single-precision functions for
+    /// the robot files with these stems (`baxter_left` for `robots/baxter_left.toml`). They cost
+    /// compile time, so only the robots that are evaluated in bulk should have them.
+    pub fn batched<'a>(mut self, stems: impl IntoIterator<Item = &'a str>) -> Builder {
+        self.batched.extend(stems.into_iter().map(str::to_string));
+        self
+    }
+
     /// Records robot-file paths relative to this folder in headers and `AnyRobot::source`.
     pub fn source_base(mut self, dir: impl AsRef<Path>) -> Builder {
         self.source_base = Some(dir.as_ref().to_path_buf());
@@ -162,6 +171,9 @@ impl Builder {
             };
             let mut o = opts.clone();
             o.source = shown.clone();
+            o.batch = path
+                .file_stem()
+                .is_some_and(|s| self.batched.iter().any(|b| s == b.as_str()));
             let g = generate_file(path, &o)?;
             if let Some((_, first)) = generated.iter().find(|(x, _)| x.module == g.module) {
                 return Err(BuildError::DuplicateRobot {

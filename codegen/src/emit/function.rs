@@ -74,9 +74,40 @@ impl Atom {
 /// the runtime crate (`::symdyn_runtime` unless the user re-exports it elsewhere);
 /// `max_ops` bounds the operations per emitted function body.
 pub fn emit_function(g: &Graph, spec: &FnSpec, rt: &TokenStream, max_ops: usize) -> TokenStream {
-    let e = Emitter::new(g, spec, rt);
+    emit_with(g, spec, rt, max_ops, None)
+}
+
+/// How a function generic over the scalar is emitted: `fn name<S: Scalar>(q: &[S; n]) -> [S; k]`,
+/// its parts generic too, and all of them compiled for `target_feature` if given (so that a
+/// batched caller gets code for the instruction set it dispatched to, parts included).
+#[derive(Debug, Clone, Default)]
+pub struct Generic {
+    /// `#[target_feature(enable = …)]` of the function and its parts, e.g. `"avx2,fma"`.
+    pub target_feature: Option<String>,
+}
+
+/// Emits `spec` generic over the runtime's `Scalar` (vector and matrix results only).
+pub fn emit_generic(
+    g: &Graph,
+    spec: &FnSpec,
+    rt: &TokenStream,
+    max_ops: usize,
+    generic: &Generic,
+) -> TokenStream {
+    emit_with(g, spec, rt, max_ops, Some(generic))
+}
+
+fn emit_with(
+    g: &Graph,
+    spec: &FnSpec,
+    rt: &TokenStream,
+    max_ops: usize,
+    generic: Option<&Generic>,
+) -> TokenStream {
+    let mut e = Emitter::new(g, spec, rt);
+    e.generic = generic.cloned();
     let parts = Parts::split(g, spec, &e.order, max_ops);
-    let sig = Signature::of(spec, rt);
+    let sig = Signature::of(spec, rt, generic.is_some());
     if parts.ids.len() == 1 {
         e.single(&sig)
     } else {
@@ -95,6 +126,8 @@ struct Emitter<'a> {
     order: Vec<Id>,
     /// The local each operation binds.
     names: HashMap<Id, Ident>,
+    /// Generic over the scalar (`None`: plain f64).
+    generic: Option<Generic>,
 }
 
 /// The public signature: name, docs, arguments and result type.
@@ -126,6 +159,7 @@ impl<'a> Emitter<'a> {
             var_of,
             order,
             names: HashMap::new(),
+            generic: None,
         };
         e.names = e.local_names();
         e
@@ -181,11 +215,52 @@ impl<'a> Emitter<'a> {
         }
     }
 
+    /// A literal: itself in f64 code, `S::c(v)` in generic code.
+    fn lit(&self, v: f64) -> TokenStream {
+        let t = Atom::Lit(v).tokens();
+        if self.generic.is_some() {
+            quote!(S::c(#t))
+        } else {
+            t
+        }
+    }
+
+    /// How `id` is written.
+    fn tok(&self, id: Id) -> TokenStream {
+        match self.atom(id) {
+            Atom::Lit(v) => self.lit(v),
+            a => a.tokens(),
+        }
+    }
+
+    /// The attributes every emitted function of this mode carries (target features).
+    fn features(&self) -> TokenStream {
+        match self
+            .generic
+            .as_ref()
+            .and_then(|g| g.target_feature.as_deref())
+        {
+            Some(f) => quote!(#[target_feature(enable = #f)]),
+            None => TokenStream::new(),
+        }
+    }
+
+    /// `<S: Scalar>` in generic code.
+    fn type_params(&self) -> TokenStream {
+        let rt = self.rt;
+        if self.generic.is_some() {
+            quote!(<S: #rt::Scalar>)
+        } else {
+            TokenStream::new()
+        }
+    }
+
     /// Appends the `let` binding of `id` to `out`; a sin/cos pair of one argument becomes a
     /// single `sin_cos` call (`pairs` records the arguments already done).
     fn bind(&self, id: Id, out: &mut Vec<TokenStream>, pairs: &mut HashSet<Id>) {
-        let t = |x: Id| self.atom(x).tokens();
+        let t = |x: Id| self.tok(x);
         let rt = self.rt;
+        let generic = self.generic.is_some();
         let expr = match self.g.node(id) {
             Node::Add(a, b) => self.add(a, b),
             Node::Sub(a, b) => {
@@ -211,13 +286,29 @@ impl<'a> Emitter<'a> {
                 match (sin, cos) {
                     (Some(sn), Some(cn)) => {
                         if pairs.insert(a) {
-                            out.push(quote!(let (#sn, #cn) = #rt::math::sin_cos(#arg);));
+                            out.push(if generic {
+                                quote!(let (#sn, #cn) = #rt::Scalar::sin_cos(#arg);)
+                            } else {
+                                quote!(let (#sn, #cn) = #rt::math::sin_cos(#arg);)
+                            });
                         }
                         return;
                     }
+                    _ if generic && matches!(self.g.node(id), Node::Sin(_)) => {
+                        quote!(#rt::Scalar::sin_cos(#arg).0)
+                    }
+                    _ if generic => quote!(#rt::Scalar::sin_cos(#arg).1),
                     _ if matches!(self.g.node(id), Node::Sin(_)) => quote!(#rt::math::sin(#arg)),
                     _ => quote!(#rt::math::cos(#arg)),
                 }
+            }
+            Node::Sign(a) if generic => {
+                let a = t(a);
+                quote!(#rt::Scalar::sign(#a))
+            }
+            Node::Tanh(a) if generic => {
+                let a = t(a);
+                quote!(#rt::Scalar::tanh(#a))
             }
             Node::Sign(a) => {
                 let a = t(a);
@@ -240,11 +331,11 @@ impl<'a> Emitter<'a> {
             (None, Some(k)) => (a, k),
             (Some(k), None) => (b, k),
             _ => {
-                let (a, b) = (self.atom(a).tokens(), self.atom(b).tokens());
+                let (a, b) = (self.tok(a), self.tok(b));
                 return quote!(#a + #b);
             }
         };
-        let (x, k) = (self.atom(x).tokens(), Atom::Lit(-k).tokens());
+        let (x, k) = (self.tok(x), self.lit(-k));
         quote!(#x - #k)
     }
 
@@ -274,7 +365,7 @@ impl<'a> Emitter<'a> {
             self.bind(id, &mut body, &mut pairs);
         }
         let unused = self.unused_args(sig, &self.order, &self.spec.roots);
-        let result = shape_result(self.spec, &|id| self.atom(id).tokens(), self.rt);
+        let result = shape_result(self.spec, &|id| self.tok(id), self.rt);
         let Signature {
             name,
             docs,
@@ -282,10 +373,12 @@ impl<'a> Emitter<'a> {
             ret_ty,
             ..
         } = sig;
+        let (features, tp) = (self.features(), self.type_params());
         quote! {
             #(#docs)*
             #[inline]
-            pub fn #name(#(#args),*) -> #ret_ty {
+            #features
+            pub fn #name #tp (#(#args),*) -> #ret_ty {
                 #(#unused)*
                 #(#body)*
                 #result
@@ -309,7 +402,7 @@ impl<'a> Emitter<'a> {
                 let k = Literal::usize_unsuffixed(k);
                 quote!(t[#k])
             }
-            None => self.atom(id).tokens(),
+            None => self.tok(id),
         };
         let result = shape_result(self.spec, &result_atom, self.rt);
         let Signature {
@@ -319,10 +412,17 @@ impl<'a> Emitter<'a> {
             ret_ty,
             ..
         } = sig;
+        let (features, tp) = (self.features(), self.type_params());
+        let zero = if self.generic.is_some() {
+            quote!(S::c(0.0))
+        } else {
+            quote!(0.0f64)
+        };
         quote! {
             #(#docs)*
-            pub fn #name(#(#args),*) -> #ret_ty {
-                let mut t = [0.0f64; #nslots];
+            #features
+            pub fn #name #tp (#(#args),*) -> #ret_ty {
+                let mut t = [#zero; #nslots];
                 #(#calls)*
                 #result
             }
@@ -371,10 +471,17 @@ impl<'a> Emitter<'a> {
         );
         let unused = self.unused_args(sig, ids, &[]);
         let args = &sig.args;
+        let (features, tp) = (self.features(), self.type_params());
+        let slot_ty = if self.generic.is_some() {
+            quote!(S)
+        } else {
+            quote!(f64)
+        };
         quote! {
             #[doc = #doc]
             #[inline(never)]
-            fn #part_name(#(#args,)* t: &mut [f64; #nslots]) {
+            #features
+            fn #part_name #tp (#(#args,)* t: &mut [#slot_ty; #nslots]) {
                 #(#unused)*
                 #(#body)*
             }
@@ -383,14 +490,15 @@ impl<'a> Emitter<'a> {
 }
 
 impl Signature {
-    fn of(spec: &FnSpec, rt: &TokenStream) -> Signature {
+    fn of(spec: &FnSpec, rt: &TokenStream, generic: bool) -> Signature {
+        let scalar = if generic { quote!(S) } else { quote!(f64) };
         let args = spec
             .inputs
             .iter()
             .map(|inp| {
                 let name = format_ident!("{}", inp.name);
                 let len = Literal::usize_unsuffixed(inp.len);
-                quote!(#name: &[f64; #len])
+                quote!(#name: &[#scalar; #len])
             })
             .collect();
         let arg_names = spec
@@ -401,11 +509,11 @@ impl Signature {
         let ret_ty = match spec.output {
             Output::Vector(n) => {
                 let n = Literal::usize_unsuffixed(n);
-                quote!([f64; #n])
+                quote!([#scalar; #n])
             }
             Output::Matrix(n) => {
                 let n = Literal::usize_unsuffixed(n);
-                quote!([[f64; #n]; #n])
+                quote!([[#scalar; #n]; #n])
             }
             Output::Dynamics(n) => {
                 let n = Literal::usize_unsuffixed(n);

@@ -7,11 +7,12 @@
 //! through a stack array, so that no single function overwhelms LLVM (compile time grows
 //! super-linearly with function size).
 
+mod batch;
 mod derived;
 mod function;
 mod regressor;
 mod robot;
 mod schedule;
 
-pub use function::{FnSpec, Input, Output, emit_function};
+pub use function::{FnSpec, Generic, Input, Output, emit_function, emit_generic};
 pub use robot::{EmitOptions, FunctionStats, emit_robot, function_specs, type_name};

@@ -23,6 +23,9 @@ pub struct EmitOptions {
     /// same path as `source`), so that a binary can rebuild the model it was generated from
     /// without the files ([`crate::generate_file`] fills this in).
     pub embedded: Vec<(String, String)>,
+    /// Generate the batched lanes and single-precision functions (`emit::batch`); robots
+    /// without forward dynamics have none.
+    pub batch: bool,
 }
 
 impl Default for EmitOptions {
@@ -32,6 +35,7 @@ impl Default for EmitOptions {
             max_ops_per_function: 1500,
             source: String::new(),
             embedded: Vec::new(),
+            batch: false,
         }
     }
 }
@@ -253,6 +257,11 @@ pub fn emit_robot(
         (TokenStream::new(), TokenStream::new())
     };
     let identification = super::regressor::items(model, e, &rt);
+    let batch = if opts.batch && model.has_forward_dynamics() {
+        super::batch::items(e, &rt, opts.max_ops_per_function)
+    } else {
+        TokenStream::new()
+    };
     let tokens = quote! {
         /// Degrees of freedom.
         pub const DOF: usize = #nl;
@@ -269,6 +278,7 @@ pub fn emit_robot(
         #(#fns)*
         #wrappers
         #identification
+        #batch
 
         #[doc = #ty_doc]
         #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]

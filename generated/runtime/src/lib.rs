@@ -17,6 +17,7 @@
 
 mod any;
 mod any_derived;
+pub mod batch;
 mod derivatives;
 mod inverse;
 mod kinematics;

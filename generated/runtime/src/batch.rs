@@ -1,0 +1,197 @@
+//! Batched evaluation: many states through one lane-typed copy of the generated code, with the
+//! instruction set chosen at run time.
+//!
+//! Each robot generated with batches has `dynamics_batch` and `forward_dynamics_batch` (and
+//! their f32 twins); they call [`instruction_set`] once per call (a cached atomic load) and run
+//! the copy of the generic code compiled for it:
+//!
+//! | [`InstructionSet`] | target features | f64 lanes | f32 lanes |
+//! |---|---|---|---|
+//! | `Sse2` (any x86-64, and every other architecture) | baseline | 2 | 4 |
+//! | `Avx2` | `avx2,fma` | 4 | 8 |
+//! | `Avx512` | `avx512f` | 8 | 16 |
+//!
+//! The widest set the CPU supports is used, unless the environment variable `SYMDYN_ISA`
+//! (`sse2`, `avx2` or `avx512`, read once, `std` builds) or [`force_instruction_set`] asks for
+//! a narrower one (a wider one than the CPU has is refused: it would fault). A batch of any
+//! length works: the last, partial group of lanes is padded with copies of its first state and
+//! only the real states are written back. Lanes never mix: a NaN state gives NaN only in its
+//! own outputs.
+
+use core::sync::atomic::{AtomicU8, Ordering};
+
+use crate::lanes::Lanes;
+
+/// The instruction sets the batched code is compiled for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum InstructionSet {
+    /// SSE2: two f64 or four f32 lanes (every x86-64 CPU; the portable path elsewhere).
+    Sse2,
+    /// AVX2 with FMA: four f64 or eight f32 lanes.
+    Avx2,
+    /// AVX-512F: eight f64 or sixteen f32 lanes.
+    Avx512,
+}
+
+impl InstructionSet {
+    /// The name used by `SYMDYN_ISA` and reports: `sse2`, `avx2`, `avx512`.
+    pub fn name(self) -> &'static str {
+        match self {
+            InstructionSet::Sse2 => "sse2",
+            InstructionSet::Avx2 => "avx2",
+            InstructionSet::Avx512 => "avx512",
+        }
+    }
+
+    fn from_u8(v: u8) -> Option<InstructionSet> {
+        match v {
+            1 => Some(InstructionSet::Sse2),
+            2 => Some(InstructionSet::Avx2),
+            3 => Some(InstructionSet::Avx512),
+            _ => None,
+        }
+    }
+
+    fn to_u8(self) -> u8 {
+        match self {
+            InstructionSet::Sse2 => 1,
+            InstructionSet::Avx2 => 2,
+            InstructionSet::Avx512 => 3,
+        }
+    }
+}
+
+/// 0: not chosen yet.
+static CHOSEN: AtomicU8 = AtomicU8::new(0);
+
+/// The widest instruction set this CPU supports.
+pub fn supported() -> InstructionSet {
+    #[cfg(all(feature = "std", any(target_arch = "x86_64", target_arch = "x86")))]
+    {
+        extern crate std;
+        if std::is_x86_feature_detected!("avx512f") {
+            return InstructionSet::Avx512;
+        }
+        if std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma") {
+            return InstructionSet::Avx2;
+        }
+    }
+    #[cfg(all(not(feature = "std"), any(target_arch = "x86_64", target_arch = "x86")))]
+    {
+        if cfg!(target_feature = "avx512f") {
+            return InstructionSet::Avx512;
+        }
+        if cfg!(all(target_feature = "avx2", target_feature = "fma")) {
+            return InstructionSet::Avx2;
+        }
+    }
+    InstructionSet::Sse2
+}
+
+/// The instruction set batched calls use: the widest supported, or `SYMDYN_ISA`'s if it names
+/// a supported one, or the one [`force_instruction_set`] chose. Decided once per process.
+pub fn instruction_set() -> InstructionSet {
+    if let Some(isa) = InstructionSet::from_u8(CHOSEN.load(Ordering::Relaxed)) {
+        return isa;
+    }
+    let best = supported();
+    let mut isa = best;
+    #[cfg(feature = "std")]
+    {
+        extern crate std;
+        if let Ok(v) = std::env::var("SYMDYN_ISA") {
+            let asked = [
+                InstructionSet::Sse2,
+                InstructionSet::Avx2,
+                InstructionSet::Avx512,
+            ]
+            .into_iter()
+            .find(|i| i.name() == v.trim());
+            if let Some(a) = asked.filter(|a| *a <= best) {
+                isa = a;
+            }
+        }
+    }
+    CHOSEN.store(isa.to_u8(), Ordering::Relaxed);
+    isa
+}
+
+/// Makes batched calls use `isa` from now on; refused (returns the one in use) if the CPU
+/// does not support it.
+pub fn force_instruction_set(isa: InstructionSet) -> InstructionSet {
+    if isa <= supported() {
+        CHOSEN.store(isa.to_u8(), Ordering::Relaxed);
+        isa
+    } else {
+        instruction_set()
+    }
+}
+
+/// Batch lengths that disagree.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BatchLengthError {
+    /// The argument.
+    pub argument: &'static str,
+    /// States in the first argument.
+    pub expected: usize,
+    /// States in this one.
+    pub found: usize,
+}
+
+impl core::fmt::Display for BatchLengthError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(
+            f,
+            "batch argument `{}` has {} states, expected {}",
+            self.argument, self.found, self.expected
+        )
+    }
+}
+
+/// Checks that every batch argument has `expected` states.
+#[doc(hidden)]
+pub fn check_batch(lengths: &[(&'static str, usize)]) -> Result<(), BatchLengthError> {
+    let expected = lengths.first().map_or(0, |l| l.1);
+    match lengths.iter().find(|l| l.1 != expected) {
+        Some(&(argument, found)) => Err(BatchLengthError {
+            argument,
+            expected,
+            found,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Runs `f` over the states in groups of `L` lanes: inputs `a`, `b`, `c` (each one array of
+/// `N` per state; `c` may be empty when `f` takes two), outputs written to `out` (`K` per
+/// state). The partial last group is padded with its first state.
+#[doc(hidden)]
+#[inline(always)]
+pub fn run_lanes<T: Copy + Default, const L: usize, const N: usize, const K: usize>(
+    a: &[[T; N]],
+    b: &[[T; N]],
+    c: &[[T; N]],
+    out: &mut [[T; K]],
+    mut f: impl FnMut(&[Lanes<T, L>; N], &[Lanes<T, L>; N], &[Lanes<T, L>; N]) -> [Lanes<T, L>; K],
+) {
+    let states = a.len();
+    let mut start = 0;
+    while start < states {
+        let count = L.min(states - start);
+        let pick = |lane: usize| -> usize { start + if lane < count { lane } else { 0 } };
+        let gather = |x: &[[T; N]]| -> [Lanes<T, L>; N] {
+            if x.is_empty() {
+                return [Lanes([T::default(); L]); N];
+            }
+            core::array::from_fn(|j| Lanes(core::array::from_fn(|lane| x[pick(lane)][j])))
+        };
+        let r = f(&gather(a), &gather(b), &gather(c));
+        for lane in 0..count {
+            let o = &mut out[start + lane];
+            for k in 0..K {
+                o[k] = r[k].0[lane];
+            }
+        }
+        start += count;
+    }
+}
