@@ -14,6 +14,7 @@ use quote::{format_ident, quote};
 use crate::dynamics::Expansion;
 
 use super::function::{FnSpec, Generic, Input, Output, emit_generic};
+use super::soa::{Soa, emit_soa};
 
 fn specs(e: &Expansion) -> [FnSpec; 2] {
     let n = e.n;
@@ -44,103 +45,170 @@ fn specs(e: &Expansion) -> [FnSpec; 2] {
     ]
 }
 
-/// The generic functions, compiled for `feature` if given.
-fn module(e: &Expansion, rt: &TokenStream, max_ops: usize, feature: Option<&str>) -> TokenStream {
-    let generic = Generic {
-        target_feature: feature.map(str::to_string),
-    };
-    let fns = specs(e).map(|s| emit_generic(&e.graph, &s, rt, max_ops, &generic));
+/// The generic functions (any `Scalar`).
+fn generic_module(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
+    let fns = specs(e).map(|s| emit_generic(&e.graph, &s, rt, max_ops, &Generic::default()));
     quote!(#(#fns)*)
 }
+
+/// The lane loops of one instruction set: `dynamics_f64`, `forward_dynamics_f64` and their
+/// f32 twins on `lanes` = (f64, f32) lanes.
+fn lanes_module(
+    e: &Expansion,
+    rt: &TokenStream,
+    max_ops: usize,
+    lanes: (usize, usize),
+    feature: Option<&str>,
+) -> TokenStream {
+    let mut fns = Vec::new();
+    for (single, l) in [(false, lanes.0), (true, lanes.1)] {
+        for mut spec in specs(e) {
+            let base = if spec.name == "dynamics_flat" {
+                "dynamics"
+            } else {
+                "forward_dynamics"
+            };
+            spec.name = format!("{base}_{}", if single { "f32" } else { "f64" });
+            let soa = Soa { lanes: l, single };
+            fns.push(emit_soa(&e.graph, &spec, rt, max_ops, soa, feature));
+        }
+    }
+    quote!(#(#fns)*)
+}
+
+/// The instruction sets: module, `InstructionSet` variant, target features, (f64, f32) lanes.
+const SETS: [(&str, &str, Option<&str>, (usize, usize)); 3] = [
+    ("sse2", "Sse2", None, (2, 4)),
+    ("avx2", "Avx2", Some("avx2,fma"), (4, 8)),
+    ("avx512", "Avx512", Some("avx512f"), (8, 16)),
+];
 
 /// One batched entry point: its dispatch and the per-instruction-set runners.
 fn entry(
     name: &str,
-    scalar: &TokenStream,
-    lanes: [usize; 3],
+    single: bool,
     inputs: &[&str],
     k: &Literal,
     n: &Literal,
     rt: &TokenStream,
 ) -> TokenStream {
     let f = format_ident!("{name}");
-    let target = format_ident!(
+    let dynamics = name.starts_with("dynamics");
+    let scalar = if single { quote!(f32) } else { quote!(f64) };
+    let suffix = if single { "f32" } else { "f64" };
+    let lane_fn = format_ident!(
+        "{}_{suffix}",
+        if dynamics {
+            "dynamics"
+        } else {
+            "forward_dynamics"
+        }
+    );
+    let generic_fn = format_ident!(
         "{}",
-        if name.starts_with("dynamics") {
+        if dynamics {
             "dynamics_flat"
         } else {
             "forward_dynamics"
         }
     );
     let args: Vec<Ident> = inputs.iter().map(|i| format_ident!("{i}")).collect();
+    let (a0, a1) = (&args[0], &args[1]);
     let third = if args.len() == 3 {
         let t = &args[2];
         quote!(#t)
     } else {
         quote!(&[])
     };
-    let call = |module: TokenStream| {
-        if args.len() == 3 {
-            quote!(#module::#target(a, b, c))
-        } else {
-            quote!(#module::#target(a, b))
-        }
+    let (lane_call, scalar_call) = if args.len() == 3 {
+        (
+            quote!(a, b, c, o),
+            quote!(generic::#generic_fn::<#scalar>(a, b, c)),
+        )
+    } else {
+        (
+            quote!(a, b, o),
+            quote!(generic::#generic_fn::<#scalar>(a, b)),
+        )
     };
-    let (a0, a1) = (&args[0], &args[1]);
-    let [sse, avx2, avx512] = lanes.map(Literal::usize_unsuffixed);
-    let generic_call = call(quote!(generic));
-    let avx2_call = call(quote!(avx2));
-    let avx512_call = call(quote!(avx512));
-    let run_avx2 = format_ident!("{name}_avx2");
-    let run_avx512 = format_ident!("{name}_avx512");
+    // The lane sin_cos is exact below these (the scalar one's reduction limits).
+    let limit = if single {
+        quote!(1.0e4f32)
+    } else {
+        quote!(1.0e5f64)
+    };
+    let params: Vec<TokenStream> = args.iter().map(|a| quote!(#a: &[[#scalar; #n]])).collect();
     let checks = args.iter().map(|a| {
         let s = a.to_string();
         quote!((#s, #a.len()))
     });
-    let params = args.iter().map(|a| quote!(#a: &[[#scalar; #n]]));
-    let params2: Vec<TokenStream> = args.iter().map(|a| quote!(#a: &[[#scalar; #n]])).collect();
+    let mut arms = Vec::new();
+    let mut runners = Vec::new();
+    for (module, variant, feature, lanes) in SETS {
+        let m = format_ident!("{module}");
+        let v = format_ident!("{variant}");
+        let l = Literal::usize_unsuffixed(if single { lanes.1 } else { lanes.0 });
+        let runner = format_ident!("{name}_{module}");
+        let (attr, cfg, call) = match feature {
+            Some(feat) => (
+                quote!(#[target_feature(enable = #feat)]),
+                quote!(#[cfg(any(target_arch = "x86_64", target_arch = "x86"))]),
+                // SAFETY: `instruction_set` only returns sets this CPU supports.
+                quote!(unsafe { #runner(#(#args,)* out) }),
+            ),
+            None => (
+                TokenStream::new(),
+                TokenStream::new(),
+                quote!(#runner(#(#args,)* out)),
+            ),
+        };
+        if feature.is_some() {
+            arms.push(quote!(#cfg #rt::batch::InstructionSet::#v => #call,));
+        }
+        runners.push(quote! {
+            #cfg
+            #attr
+            fn #runner(#(#params,)* out: &mut [[#scalar; #k]]) {
+                #rt::batch::run_soa::<#scalar, #l, #n, #k>(
+                    #a0, #a1, #third, out, #limit,
+                    |a, b, c, o| {
+                        let _ = c;
+                        #m::#lane_fn(#lane_call)
+                    },
+                    |a, b, c| {
+                        let _ = c;
+                        #scalar_call
+                    },
+                )
+            }
+        });
+        if feature.is_none() {
+            arms.push(quote!(_ => #call,));
+        }
+    }
+    // The portable arm last: a match arm per x86 set first.
+    let fallback = arms.remove(0);
+    arms.push(fallback);
     let doc = format!(
-        " `{}` of every state, into `out` (one entry per state), on the widest lanes the CPU has \
-         (see `{}::batch`). Every argument must hold the same number of states.",
-        target, "symdyn_runtime"
+        " `{generic_fn}` of every state ({}), into `out` (one entry per state), on the widest lanes \
+         the CPU has (see `symdyn_runtime::batch`). Every argument must hold the same number of \
+         states; a state with a NaN or huge angle is computed by the scalar code.",
+        if single {
+            "single precision"
+        } else {
+            "double precision, bit-identical to the scalar functions"
+        }
     );
     quote! {
         #[doc = #doc]
         pub fn #f(#(#params,)* out: &mut [[#scalar; #k]]) -> Result<(), #rt::batch::BatchLengthError> {
             #rt::batch::check_batch(&[#(#checks,)* ("out", out.len())])?;
             match #rt::batch::instruction_set() {
-                #[cfg(any(target_arch = "x86_64", target_arch = "x86"))]
-                // SAFETY: `instruction_set` only returns sets this CPU supports.
-                #rt::batch::InstructionSet::Avx512 => unsafe { #run_avx512(#(#args,)* out) },
-                #[cfg(any(target_arch = "x86_64", target_arch = "x86"))]
-                // SAFETY: as above.
-                #rt::batch::InstructionSet::Avx2 => unsafe { #run_avx2(#(#args,)* out) },
-                _ => #rt::batch::run_lanes::<#scalar, #sse, #n, #k>(#a0, #a1, #third, out, |a, b, c| {
-                    let _ = c;
-                    #generic_call
-                }),
+                #(#arms)*
             }
             Ok(())
         }
-
-        #[cfg(any(target_arch = "x86_64", target_arch = "x86"))]
-        #[target_feature(enable = "avx2,fma")]
-        fn #run_avx2(#(#params2,)* out: &mut [[#scalar; #k]]) {
-            #rt::batch::run_lanes::<#scalar, #avx2, #n, #k>(#a0, #a1, #third, out, |a, b, c| {
-                let _ = c;
-                // The closure inherits the runner's target features: a safe call.
-                #avx2_call
-            })
-        }
-
-        #[cfg(any(target_arch = "x86_64", target_arch = "x86"))]
-        #[target_feature(enable = "avx512f")]
-        fn #run_avx512(#(#params2,)* out: &mut [[#scalar; #k]]) {
-            #rt::batch::run_lanes::<#scalar, #avx512, #n, #k>(#a0, #a1, #third, out, |a, b, c| {
-                let _ = c;
-                #avx512_call
-            })
-        }
+        #(#runners)*
     }
 }
 
@@ -151,43 +219,41 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
         Literal::usize_unsuffixed(n),
         Literal::usize_unsuffixed(3 * n * n + n),
     );
-    let generic = module(e, rt, max_ops, None);
-    let avx2 = module(e, rt, max_ops, Some("avx2,fma"));
-    let avx512 = module(e, rt, max_ops, Some("avx512f"));
-    let f64_ = quote!(f64);
-    let f32_ = quote!(f32);
+    let generic = generic_module(e, rt, max_ops);
+    let modules = SETS.map(|(module, _, feature, lanes)| {
+        let m = format_ident!("{module}");
+        let body = lanes_module(e, rt, max_ops, lanes, feature);
+        let doc = format!(
+            " Lane loops compiled for {}.",
+            feature.unwrap_or("the baseline target")
+        );
+        let cfg = if feature.is_some() {
+            quote!(#[cfg(any(target_arch = "x86_64", target_arch = "x86"))])
+        } else {
+            TokenStream::new()
+        };
+        quote! {
+            #[doc = #doc]
+            #cfg
+            mod #m {
+                #body
+            }
+        }
+    });
     let entries = [
-        entry(
-            "dynamics_batch",
-            &f64_,
-            [2, 4, 8],
-            &["q", "qd"],
-            &kl,
-            &nl,
-            rt,
-        ),
+        entry("dynamics_batch", false, &["q", "qd"], &kl, &nl, rt),
         entry(
             "forward_dynamics_batch",
-            &f64_,
-            [2, 4, 8],
+            false,
             &["q", "qd", "tau"],
             &nl,
             &nl,
             rt,
         ),
-        entry(
-            "dynamics_batch_f32",
-            &f32_,
-            [4, 8, 16],
-            &["q", "qd"],
-            &kl,
-            &nl,
-            rt,
-        ),
+        entry("dynamics_batch_f32", true, &["q", "qd"], &kl, &nl, rt),
         entry(
             "forward_dynamics_batch_f32",
-            &f32_,
-            [4, 8, 16],
+            true,
             &["q", "qd", "tau"],
             &nl,
             &nl,
@@ -198,23 +264,13 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
         /// Values per state of `dynamics_batch`: M (n²), C (n²), G (n), M⁻¹ (n²), row-major.
         pub const DYNAMICS_LEN: usize = #kl;
 
-        /// M, C, G, M⁻¹ and forward dynamics generic over the scalar (`f32`, lane types, dual
-        /// numbers: anything implementing `Scalar`).
+        /// M, C, G, M⁻¹ and forward dynamics generic over the scalar (`f32`, dual numbers,
+        /// anything implementing `Scalar`).
         pub mod generic {
             #generic
         }
 
-        /// The generic functions compiled for AVX2 and FMA.
-        #[cfg(any(target_arch = "x86_64", target_arch = "x86"))]
-        mod avx2 {
-            #avx2
-        }
-
-        /// The generic functions compiled for AVX-512F.
-        #[cfg(any(target_arch = "x86_64", target_arch = "x86"))]
-        mod avx512 {
-            #avx512
-        }
+        #(#modules)*
 
         #(#entries)*
     }

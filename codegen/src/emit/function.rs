@@ -116,7 +116,7 @@ fn emit_with(
 }
 
 /// One function's schedule and local names.
-struct Emitter<'a> {
+pub(super) struct Emitter<'a> {
     g: &'a Graph,
     spec: &'a FnSpec,
     rt: &'a TokenStream,
@@ -128,6 +128,9 @@ struct Emitter<'a> {
     names: HashMap<Id, Ident>,
     /// Generic over the scalar (`None`: plain f64).
     generic: Option<Generic>,
+    /// Lanes of a structure-of-arrays loop (`emit::soa`): inputs are read as `q[i][l]` and
+    /// `sin_cos` is the branch-free lane version.
+    pub(super) soa: Option<super::soa::Soa>,
 }
 
 /// The public signature: name, docs, arguments and result type.
@@ -140,7 +143,7 @@ struct Signature {
 }
 
 impl<'a> Emitter<'a> {
-    fn new(g: &'a Graph, spec: &'a FnSpec, rt: &'a TokenStream) -> Emitter<'a> {
+    pub(super) fn new(g: &'a Graph, spec: &'a FnSpec, rt: &'a TokenStream) -> Emitter<'a> {
         let var_of = spec
             .inputs
             .iter()
@@ -160,6 +163,7 @@ impl<'a> Emitter<'a> {
             order,
             names: HashMap::new(),
             generic: None,
+            soa: None,
         };
         e.names = e.local_names();
         e
@@ -215,6 +219,21 @@ impl<'a> Emitter<'a> {
         }
     }
 
+    /// The operations in emission order.
+    pub(super) fn order(&self) -> &[Id] {
+        &self.order
+    }
+
+    /// The local bound to operation `id`.
+    pub(super) fn name(&self, id: Id) -> &Ident {
+        &self.names[&id]
+    }
+
+    /// Whether the operations `ids` or the results `roots` read argument `arg`.
+    pub(super) fn reads(&self, ids: &[Id], roots: &[Id], arg: &Ident) -> bool {
+        uses_input(ids, roots, self.g, &self.var_of, arg)
+    }
+
     /// A literal: itself in f64 code, `S::c(v)` in generic code.
     fn lit(&self, v: f64) -> TokenStream {
         let t = Atom::Lit(v).tokens();
@@ -226,9 +245,13 @@ impl<'a> Emitter<'a> {
     }
 
     /// How `id` is written.
-    fn tok(&self, id: Id) -> TokenStream {
+    pub(super) fn tok(&self, id: Id) -> TokenStream {
         match self.atom(id) {
             Atom::Lit(v) => self.lit(v),
+            Atom::Input(arr, i) if self.soa.is_some() => {
+                let i = Literal::usize_unsuffixed(i);
+                quote!(#arr[#i][l])
+            }
             a => a.tokens(),
         }
     }
@@ -257,7 +280,7 @@ impl<'a> Emitter<'a> {
 
     /// Appends the `let` binding of `id` to `out`; a sin/cos pair of one argument becomes a
     /// single `sin_cos` call (`pairs` records the arguments already done).
-    fn bind(&self, id: Id, out: &mut Vec<TokenStream>, pairs: &mut HashSet<Id>) {
+    pub(super) fn bind(&self, id: Id, out: &mut Vec<TokenStream>, pairs: &mut HashSet<Id>) {
         let t = |x: Id| self.tok(x);
         let rt = self.rt;
         let generic = self.generic.is_some();
@@ -286,13 +309,25 @@ impl<'a> Emitter<'a> {
                 match (sin, cos) {
                     (Some(sn), Some(cn)) => {
                         if pairs.insert(a) {
-                            out.push(if generic {
+                            out.push(if let Some(soa) = &self.soa {
+                                let f = soa.sin_cos(rt);
+                                quote!(let (#sn, #cn) = #f(#arg);)
+                            } else if generic {
                                 quote!(let (#sn, #cn) = #rt::Scalar::sin_cos(#arg);)
                             } else {
                                 quote!(let (#sn, #cn) = #rt::math::sin_cos(#arg);)
                             });
                         }
                         return;
+                    }
+                    // A lone sin or cos (its sibling unused): the pair's half.
+                    _ if self.soa.is_some() => {
+                        let f = self.soa.as_ref().map(|s| s.sin_cos(rt));
+                        if matches!(self.g.node(id), Node::Sin(_)) {
+                            quote!(#f(#arg).0)
+                        } else {
+                            quote!(#f(#arg).1)
+                        }
                     }
                     _ if generic && matches!(self.g.node(id), Node::Sin(_)) => {
                         quote!(#rt::Scalar::sin_cos(#arg).0)
@@ -301,6 +336,10 @@ impl<'a> Emitter<'a> {
                     _ if matches!(self.g.node(id), Node::Sin(_)) => quote!(#rt::math::sin(#arg)),
                     _ => quote!(#rt::math::cos(#arg)),
                 }
+            }
+            Node::Sign(a) if self.soa.as_ref().is_some_and(|s| s.single) => {
+                let a = t(a);
+                quote!(#rt::__sign_f32(#a))
             }
             Node::Sign(a) if generic => {
                 let a = t(a);

@@ -13,6 +13,7 @@ mod function;
 mod regressor;
 mod robot;
 mod schedule;
+mod soa;
 
 pub use function::{FnSpec, Generic, Input, Output, emit_function, emit_generic};
 pub use robot::{EmitOptions, FunctionStats, emit_robot, function_specs, type_name};

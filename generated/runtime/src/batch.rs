@@ -195,3 +195,58 @@ pub fn run_lanes<T: Copy + Default, const L: usize, const N: usize, const K: usi
         start += count;
     }
 }
+
+/// Runs the states in groups of `L` through a structure-of-arrays lane function `soa`
+/// (inputs `a`, `b`, `c` transposed to `[[T; L]; N]`; `c` may be empty), or through `scalar`
+/// state by state for a group whose first input (the joint positions) has an entry that is
+/// NaN or not below `limit` in magnitude (the lane `sin_cos` has no fallback). The partial last
+/// group is padded with its first state.
+#[doc(hidden)]
+#[inline(always)]
+pub fn run_soa<
+    T: Copy + Default + PartialOrd + core::ops::Neg<Output = T>,
+    const L: usize,
+    const N: usize,
+    const K: usize,
+>(
+    a: &[[T; N]],
+    b: &[[T; N]],
+    c: &[[T; N]],
+    out: &mut [[T; K]],
+    limit: T,
+    mut soa: impl FnMut(&[[T; L]; N], &[[T; L]; N], &[[T; L]; N], &mut [[T; L]; K]),
+    mut scalar: impl FnMut(&[T; N], &[T; N], &[T; N]) -> [T; K],
+) {
+    let zero = [T::default(); N];
+    let states = a.len();
+    let mut lanes_out = [[T::default(); L]; K];
+    let mut start = 0;
+    while start < states {
+        let count = L.min(states - start);
+        let in_range = a[start..start + count]
+            .iter()
+            .all(|s| s.iter().all(|&x| x < limit && x > -limit));
+        if !in_range {
+            for i in start..start + count {
+                out[i] = scalar(&a[i], &b[i], c.get(i).unwrap_or(&zero));
+            }
+            start += count;
+            continue;
+        }
+        let pick = |lane: usize| start + if lane < count { lane } else { 0 };
+        let gather = |x: &[[T; N]]| -> [[T; L]; N] {
+            if x.is_empty() {
+                return [[T::default(); L]; N];
+            }
+            core::array::from_fn(|j| core::array::from_fn(|lane| x[pick(lane)][j]))
+        };
+        soa(&gather(a), &gather(b), &gather(c), &mut lanes_out);
+        for lane in 0..count {
+            let o = &mut out[start + lane];
+            for k in 0..K {
+                o[k] = lanes_out[k][lane];
+            }
+        }
+        start += count;
+    }
+}

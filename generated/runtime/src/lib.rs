@@ -44,6 +44,11 @@ pub use kinematics::{Kinematics, Pose};
 #[doc(hidden)]
 pub use kinematics::{reshape as __reshape, reshape_poses as __reshape_poses};
 pub use math32::sin_cos_f32;
+#[doc(hidden)]
+pub use math32::{
+    sign_f32 as __sign_f32, sin_cos_f32_core as __sin_cos_f32_lane,
+    sin_cos_f64_core as __sin_cos_f64_lane,
+};
 pub use parameters::InertialParameters;
 /// The robots with forward dynamics: the same trait as [`Robot`] (see there).
 pub use robot::Robot as ForwardDynamics;

@@ -19,7 +19,7 @@ pub(crate) const F32_LIMIT: f32 = 1.0e4;
 
 /// `(sin x, cos x)` for |x| < [`F32_LIMIT`], without branches.
 #[inline(always)]
-pub(crate) fn sin_cos_f32_core(x: f32) -> (f32, f32) {
+pub fn sin_cos_f32_core(x: f32) -> (f32, f32) {
     let shifted = x * core::f32::consts::FRAC_2_PI + ROUND;
     let k = shifted - ROUND;
     let q = shifted.to_bits();
@@ -37,6 +37,12 @@ pub(crate) fn sin_cos_f32_core(x: f32) -> (f32, f32) {
     (f32::from_bits(s1 ^ sin_sign), f32::from_bits(c1 ^ cos_sign))
 }
 
+/// sign with sign(±0) = 0, branch-free, in single precision.
+#[inline(always)]
+pub fn sign_f32(x: f32) -> f32 {
+    f32::from(u8::from(x > 0.0)) - f32::from(u8::from(x < 0.0)) + x * 0.0
+}
+
 /// `(sin x, cos x)` in single precision: within 2 ulp of the correctly rounded values for
 /// |x| < 10⁴ (joint angles), through the f64 routine beyond and for NaN.
 #[inline(always)]
@@ -51,7 +57,7 @@ pub fn sin_cos_f32(x: f32) -> (f32, f32) {
 /// `(sin x, cos x)` in double precision for |x| < 10⁵, without branches: the f64 routine's
 /// reduction and polynomials with the quadrant taken from the bits of the rounded multiple.
 #[inline(always)]
-pub(crate) fn sin_cos_f64_core(x: f64) -> (f64, f64) {
+pub fn sin_cos_f64_core(x: f64) -> (f64, f64) {
     crate::math::sin_cos_reduced(x)
 }
 

@@ -56,7 +56,7 @@ impl Scalar for f32 {
     }
     #[inline(always)]
     fn sign(self) -> f32 {
-        f32::from(u8::from(self > 0.0)) - f32::from(u8::from(self < 0.0)) + self * 0.0
+        crate::math32::sign_f32(self)
     }
     #[inline(always)]
     fn tanh(self) -> f32 {
