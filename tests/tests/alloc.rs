@@ -172,3 +172,23 @@ fn baxter_kinematics_free_functions_do_not_allocate() {
     });
     assert_eq!(count, 0);
 }
+
+#[test]
+fn batched_calls_do_not_allocate() {
+    use symdyn_generated::baxter_left as bl;
+    // The instruction set is chosen (and `SYMDYN_ISA` read) on the first call, once.
+    symdyn_generated::batch::instruction_set();
+    let q = vec![[0.3; 7]; 37];
+    let qd = vec![[0.1; 7]; 37];
+    let q32 = vec![[0.3f32; 7]; 37];
+    let mut out = vec![[0.0; bl::DYNAMICS_LEN]; 37];
+    let mut out32 = vec![[0.0f32; bl::DYNAMICS_LEN]; 37];
+    let mut qdd = vec![[0.0; 7]; 37];
+    let count = allocations(|| {
+        bl::dynamics_batch(&q, &qd, &mut out).unwrap();
+        bl::dynamics_batch_f32(&q32, &q32, &mut out32).unwrap();
+        bl::forward_dynamics_batch(&q, &qd, &qd, &mut qdd).unwrap();
+        std::hint::black_box(bl::dynamics_batch(&q, &qd[1..], &mut out).unwrap_err());
+    });
+    assert_eq!(count, 0, "batched calls allocated {count} times");
+}

@@ -62,6 +62,9 @@ fn lanes_module(
 ) -> TokenStream {
     let mut fns = Vec::new();
     for (single, l) in [(false, lanes.0), (true, lanes.1)] {
+        if scalar_path(feature, single) {
+            continue;
+        }
         for mut spec in specs(e) {
             let base = if spec.name == "dynamics_flat" {
                 "dynamics"
@@ -74,6 +77,13 @@ fn lanes_module(
         }
     }
     quote!(#(#fns)*)
+}
+
+/// Whether a set and precision run the scalar code state by state: LLVM does not widen the f64
+/// lane loops to SSE2's two lanes (it judges them unprofitable), so they would only add the
+/// transposition.
+fn scalar_path(feature: Option<&str>, single: bool) -> bool {
+    feature.is_none() && !single
 }
 
 /// The instruction sets: module, `InstructionSet` variant, target features, (f64, f32) lanes.
@@ -162,8 +172,32 @@ fn entry(
                 quote!(#runner(#(#args,)* out)),
             ),
         };
+        let call_any = call.clone();
         if feature.is_some() {
             arms.push(quote!(#cfg #rt::batch::InstructionSet::#v => #call,));
+        }
+        if scalar_path(feature, single) {
+            let c = if args.len() == 3 {
+                quote!(&#third[i])
+            } else {
+                TokenStream::new()
+            };
+            let call = if args.len() == 3 {
+                quote!(generic::#generic_fn::<#scalar>(&#a0[i], &#a1[i], #c))
+            } else {
+                quote!(generic::#generic_fn::<#scalar>(&#a0[i], &#a1[i]))
+            };
+            runners.push(quote! {
+                fn #runner(#(#params,)* out: &mut [[#scalar; #k]]) {
+                    for (i, o) in out.iter_mut().enumerate() {
+                        *o = #call;
+                    }
+                }
+            });
+            if feature.is_none() {
+                arms.push(quote!(_ => #call_any,));
+            }
+            continue;
         }
         runners.push(quote! {
             #cfg
