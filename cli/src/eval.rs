@@ -270,17 +270,14 @@ fn pass(
         };
         if writing {
             w.state_separator()?;
-            crate::eval_derived::write_state(
-                w.out,
-                obj,
-                only,
-                &e,
-                &tau,
-                d.as_ref(),
-                reg.as_ref(),
-                n,
-            )
-            .map_err(JsonLines::io)?;
+            let results = crate::eval_derived::StateResults {
+                evaluated: &e,
+                tau: &tau,
+                derived: d.as_ref(),
+                regressors: reg.as_ref(),
+            };
+            crate::eval_derived::write_state(w.out, obj, only, &results, n)
+                .map_err(JsonLines::io)?;
         }
         Ok(())
     })?;

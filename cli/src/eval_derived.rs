@@ -218,6 +218,19 @@ fn interpreted(
     symdyn_generated::ldl_solve_flat(n, &factor, &mut d.dqdd_dtau);
 }
 
+/// Everything `eval` computed at one state.
+#[derive(Clone, Copy)]
+pub struct StateResults<'a> {
+    /// M, C, G, M⁻¹, F.
+    pub evaluated: &'a Evaluated,
+    /// τ = M q̈ + C q̇ + G.
+    pub tau: &'a [f64],
+    /// Kinematics and derivatives, when asked for.
+    pub derived: Option<&'a Derived>,
+    /// Regressors and parameters, when asked for (and not `--numeric`).
+    pub regressors: Option<&'a crate::eval_regressor::Regressors>,
+}
+
 /// Writes one state's JSON object to `out`: its own fields (less those `only` recomputes),
 /// then the fields of `only`, straight from the numbers (no `serde_json::Value` per entry:
 /// `eval` of a million states spends its time here).
@@ -225,12 +238,15 @@ pub fn write_state(
     out: &mut dyn std::io::Write,
     obj: &Map<String, Value>,
     only: &[&str],
-    e: &Evaluated,
-    tau: &[f64],
-    d: Option<&Derived>,
-    reg: Option<&crate::eval_regressor::Regressors>,
+    r: &StateResults,
     n: usize,
 ) -> std::io::Result<()> {
+    let StateResults {
+        evaluated: e,
+        tau,
+        derived: d,
+        regressors: reg,
+    } = *r;
     // The state is formatted into one buffer and written at once; numbers go through `ryu`
     // exactly as serde_json formats them (results were checked finite; `null` otherwise).
     fn numbers(buf: &mut Vec<u8>, v: &[f64]) {

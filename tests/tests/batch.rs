@@ -180,3 +180,29 @@ fn generic_f64_is_the_scalar_code_and_f32_sin_cos_is_accurate() {
         (f64::from(s) - 0.5f64.sin()).abs() < 1e-7 && (f64::from(c) - 0.5f64.cos()).abs() < 1e-7
     );
 }
+
+/// Dual numbers through the generic forward dynamics give each column of ∂q̈/∂q, ∂q̈/∂q̇ and
+/// ∂q̈/∂τ: against the generated symbolic derivatives.
+#[test]
+#[allow(clippy::needless_range_loop)] // j seeds a direction and picks a column
+fn dual_numbers_differentiate_the_generic_code() {
+    use symdyn_generated::Derivatives;
+    use symdyn_runtime::num_dual::Dual64;
+    for (q, qd, tau) in states(20, 5) {
+        let d = BaxterLeft.forward_dynamics_derivatives(&q, &qd, &tau);
+        for (block, want) in [(0, &d.dqdd_dq), (1, &d.dqdd_dqd), (2, &d.dqdd_dtau)] {
+            for j in 0..N {
+                let seed = |x: &[f64; N], b: usize| -> [Dual64; N] {
+                    std::array::from_fn(|i| Dual64::new(x[i], f64::from(b == block && i == j)))
+                };
+                let qdd =
+                    bl::generic::forward_dynamics(&seed(&q, 0), &seed(&qd, 1), &seed(&tau, 2));
+                let got: Vec<f64> = qdd.iter().map(|v| v.eps).collect();
+                let col: Vec<f64> = (0..N).map(|i| want[i][j]).collect();
+                assert_close(&format!("block {block} column {j}"), &got, &col, 1e-9, 1.0);
+                let re: Vec<f64> = qdd.iter().map(|v| v.re).collect();
+                assert_eq!(re, d.qdd.to_vec(), "the real parts are the f64 code's");
+            }
+        }
+    }
+}

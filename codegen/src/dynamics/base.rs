@@ -79,7 +79,7 @@ impl SplitMix {
 fn stacked(g: &Graph, model: &Model, y: &[Id]) -> DMatrix<f64> {
     let n = model.dof();
     let cols = PER_BODY * n;
-    let mut rng = SplitMix(0x5EED_0F_BA5E);
+    let mut rng = SplitMix(0x005E_ED0F_BA5E);
     let mut w = DMatrix::zeros(n * STATES, cols);
     let mut inputs = vec![0.0; 4 * n];
     for s in 0..STATES {

@@ -86,8 +86,16 @@ fn scalar_path(feature: Option<&str>, single: bool) -> bool {
     feature.is_none() && !single
 }
 
-/// The instruction sets: module, `InstructionSet` variant, target features, (f64, f32) lanes.
-const SETS: [(&str, &str, Option<&str>, (usize, usize)); 3] = [
+/// An instruction set's module, `InstructionSet` variant, target features and (f64, f32) lanes.
+type Set = (
+    &'static str,
+    &'static str,
+    Option<&'static str>,
+    (usize, usize),
+);
+
+/// The instruction sets.
+const SETS: [Set; 3] = [
     ("sse2", "Sse2", None, (2, 4)),
     ("avx2", "Avx2", Some("avx2,fma"), (4, 8)),
     ("avx512", "Avx512", Some("avx512f"), (8, 16)),

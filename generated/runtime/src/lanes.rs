@@ -69,8 +69,7 @@ impl<const L: usize> Scalar for Lanes<f64, L> {
         for i in 0..L {
             (s[i], c[i]) = crate::math32::sin_cos_f64_core(self.0[i]);
         }
-        // `!(|x| < limit)` is also true for NaN.
-        if self.0.iter().any(|x| !(x.abs() < 1.0e5)) {
+        if self.0.iter().any(|x| x.is_nan() || x.abs() >= 1.0e5) {
             for i in 0..L {
                 (s[i], c[i]) = crate::math::sin_cos(self.0[i]);
             }
@@ -99,7 +98,11 @@ impl<const L: usize> Scalar for Lanes<f32, L> {
         for i in 0..L {
             (s[i], c[i]) = crate::math32::sin_cos_f32_core(self.0[i]);
         }
-        if self.0.iter().any(|x| !(x.abs() < crate::math32::F32_LIMIT)) {
+        if self
+            .0
+            .iter()
+            .any(|x| x.is_nan() || x.abs() >= crate::math32::F32_LIMIT)
+        {
             for i in 0..L {
                 (s[i], c[i]) = crate::math32::sin_cos_f32(self.0[i]);
             }

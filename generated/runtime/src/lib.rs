@@ -19,6 +19,11 @@ mod any;
 mod any_derived;
 pub mod batch;
 mod derivatives;
+#[cfg(feature = "dual")]
+mod dual;
+/// The dual-number crate whose `Dual64` is a [`Scalar`] (feature `dual`).
+#[cfg(feature = "dual")]
+pub use num_dual;
 mod inverse;
 mod kinematics;
 pub mod lanes;
