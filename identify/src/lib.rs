@@ -7,6 +7,14 @@
 //! generated `Y_b`, or the symbolic expansion interpreted) and never reads files: the command
 //! line reads the data and writes the results.
 
+pub mod data;
+pub mod report;
+pub mod solve;
+
+pub use data::Sample;
+pub use report::Identification;
+pub use solve::{Friction, IdentifyError, Options, identify};
+
 use symdyn_runtime::JointLimits;
 
 /// What identification needs from a robot: its base regressor and the bookkeeping between the
