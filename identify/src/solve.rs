@@ -40,9 +40,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::BaseRegressor;
 use crate::data::{DataError, Sample, validate};
-use crate::report::{
-    Coefficient, Identification, JointFriction, Parameter, Residuals, Warning,
-};
+use crate::report::{Coefficient, Identification, JointFriction, Parameter, Residuals, Warning};
 use layout::Layout;
 
 /// The friction columns to identify with the base parameters.
@@ -185,7 +183,15 @@ pub fn identify(
     if sol.x.iter().any(|x| !x.is_finite()) {
         return Err(IdentifyError::NotFinite);
     }
-    let train_res = residuals(robot, &layout, train, &sol.x, DataSet::Train, &done, progress)?;
+    let train_res = residuals(
+        robot,
+        &layout,
+        train,
+        &sol.x,
+        DataSet::Train,
+        &done,
+        progress,
+    )?;
     let validate_res = (!validate_set.is_empty())
         .then(|| {
             residuals(
@@ -413,7 +419,11 @@ fn warnings(sol: &lstsq::Solution, names: &[String], m: usize, options: &Options
         .filter(|&c| c > options.condition_warning)
     {
         let mut by_size: Vec<usize> = (0..sol.least_excited.len()).collect();
-        by_size.sort_by(|&a, &b| sol.least_excited[b].abs().total_cmp(&sol.least_excited[a].abs()));
+        by_size.sort_by(|&a, &b| {
+            sol.least_excited[b]
+                .abs()
+                .total_cmp(&sol.least_excited[a].abs())
+        });
         let worst = by_size
             .iter()
             .enumerate()
