@@ -39,6 +39,9 @@ pub enum CliError {
         /// Which element is wrong and how.
         what: String,
     },
+    /// Identification failed for a reason other than a bad sample.
+    #[error(transparent)]
+    Identify(#[from] symdyn_identify::IdentifyError),
     /// A bad argument combination or value.
     #[error("{0}")]
     Usage(String),

@@ -2,8 +2,8 @@
 //!
 //! The command is a thin shell over the library crates: each command parses its arguments,
 //! makes one library call and writes the result. This library holds the commands; `main.rs`
-//! only calls [`run`]. [`states`] (the streaming states-file reader) is public for the fuzz
-//! targets.
+//! only calls [`run`]. [`states`] (the streaming states-file reader) and [`measured`] (the
+//! readers of measured samples) are public for the fuzz targets.
 
 mod bench;
 mod control_cmds;
@@ -11,6 +11,8 @@ mod erased;
 mod error;
 mod eval;
 mod eval_derived;
+mod identify_cmd;
+pub mod measured;
 mod source;
 pub mod states;
 mod stats;
@@ -125,6 +127,9 @@ enum Command {
     Reproduce(control_cmds::ReproduceArgs),
     /// Tracking error against delay, robustness to mismatch, and the two predictor schemes.
     Sweep(control_cmds::SweepArgs),
+    /// Identify the base parameters (and friction) from measured torques: least squares on
+    /// the base regressor, with standard deviations, condition number and validation RMS.
+    Identify(identify_cmd::IdentifyArgs),
 }
 
 fn control_error(e: control_cmds::ControlCmdError) -> CliError {
@@ -214,6 +219,7 @@ pub fn run() -> ExitCode {
         Command::Simulate(a) => with_any_arm!(&a.robot, |r| control_cmds::simulate_cmd(r, &a)),
         Command::Reproduce(a) => with_arm!(&a.robot, |r| control_cmds::reproduce_cmd(r, &a)),
         Command::Sweep(a) => with_arm!(&a.robot, |r| control_cmds::sweep_cmd(r, &a)),
+        Command::Identify(a) => identify_cmd::identify_cmd(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,0 +1,215 @@
+//! `symdyn identify`: base parameters (and friction) from measured torques.
+//!
+//! Parses the arguments, reads the two sample files ([`crate::measured`]), makes the one
+//! library call [`symdyn_identify::identify`] and writes the result: `--out` as JSON (staged
+//! and renamed into place, after every input has been read and the identification has
+//! succeeded, so that a failure writes nothing), a table on standard output and the warnings
+//! on standard error.
+
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use symdyn_identify::solve::{DataSet, work};
+use symdyn_identify::{BaseRegressor, Friction, Identification, IdentifyError, Options, identify};
+
+use crate::CliError;
+use crate::measured::read_samples;
+use crate::source::{Selected, select};
+use crate::stats::{check_output_path, write_atomically};
+
+/// A friction term to identify with the base parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum FrictionTerm {
+    /// Viscous: a coefficient per joint times q̇.
+    Viscous,
+    /// Coulomb: a coefficient per joint times sign(q̇).
+    Coulomb,
+}
+
+/// Arguments of `symdyn identify`.
+#[derive(Debug, clap::Args)]
+pub struct IdentifyArgs {
+    /// A compiled-in robot name or a robot file path.
+    pub robot: String,
+    /// Training samples: the `eval` states schema with a `tau` per state (JSON), or CSV with
+    /// the columns q1…qn, qd1…qn, qdd1…qn, tau1…taun (any order; `t` allowed).
+    #[arg(long)]
+    pub data: PathBuf,
+    /// Validation samples, in either format: the RMS torque error of the identified model on
+    /// data it was not fitted to.
+    #[arg(long)]
+    pub validate: PathBuf,
+    /// Friction terms to identify too, comma-separated: viscous, coulomb.
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub friction: Vec<FrictionTerm>,
+    /// Write the identification (JSON) to this file.
+    #[arg(long)]
+    pub out: PathBuf,
+    // `--robot-file OUT.toml` (a physically consistent robot file from the identified π_b) is
+    // wired by the lead: `symdyn_identify::physical::physical_parameters` and its writer.
+}
+
+/// The robot's base regressor.
+// INTEGRATION (lead): replace the body by `crate::regressor::select_regressor(sel)` once it is
+// on main; until then every identification stops here, after the inputs were checked.
+fn base_regressor(sel: &Selected) -> Result<Box<dyn BaseRegressor>, CliError> {
+    Err(CliError::Usage(format!(
+        "{}: this build has no base regressor for identification yet",
+        sel.path.display()
+    )))
+}
+
+/// `symdyn identify`.
+pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
+    let sel = select(&args.robot)?;
+    check_output_path(&args.out, &[&args.data, &args.validate, &sel.path])?;
+    let n = sel.model.dof();
+    let train = read_samples(&args.data, n)?;
+    let validate = read_samples(&args.validate, n)?;
+    let robot = base_regressor(&sel)?;
+    let options = Options {
+        friction: Friction {
+            viscous: args.friction.contains(&FrictionTerm::Viscous),
+            coulomb: args.friction.contains(&FrictionTerm::Coulomb),
+        },
+        ..Options::default()
+    };
+    let bar = progress_bar(work(&train, &validate));
+    let id = identify(robot.as_ref(), &train, &validate, &options, &mut |k| {
+        bar.set_position(k as u64)
+    })
+    .map_err(|e| identify_error(e, args))?;
+    bar.finish_and_clear();
+    let mut json = serde_json::to_string_pretty(&id).map_err(|e| CliError::Output {
+        path: args.out.clone(),
+        why: e.to_string(),
+    })?;
+    json.push('\n');
+    write_atomically(&args.out, json.as_bytes())?;
+    for w in &id.warnings {
+        eprintln!("warning: {w}");
+    }
+    crate::stdout::print(&table(&id, &options))?;
+    eprintln!("wrote {}", args.out.display());
+    Ok(())
+}
+
+/// A progress bar on standard error for runs long enough to want one, and only on a terminal.
+fn progress_bar(total: usize) -> indicatif::ProgressBar {
+    if total < 20_000 || !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(total as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} ({eta})")
+            .expect("valid template")
+            .progress_chars("=> "),
+    );
+    bar.set_message("identify");
+    bar
+}
+
+/// Errors about a sample name the file it came from.
+fn identify_error(e: IdentifyError, args: &IdentifyArgs) -> CliError {
+    let file = |set: DataSet| match set {
+        DataSet::Train => &args.data,
+        DataSet::Validate => &args.validate,
+    };
+    match &e {
+        IdentifyError::Data { set, source } => CliError::States {
+            path: file(*set).clone(),
+            what: source.to_string(),
+        },
+        IdentifyError::RegressorNotFinite { set, index } => CliError::States {
+            path: file(*set).clone(),
+            what: format!("sample {index}: the robot's base regressor is not finite there"),
+        },
+        _ => CliError::Identify(e),
+    }
+}
+
+/// Longest parameter name printed in full in the table.
+const NAME_WIDTH: usize = 40;
+
+fn name_cell(name: &str) -> String {
+    if name.chars().count() <= NAME_WIDTH {
+        return name.to_string();
+    }
+    let mut s: String = name.chars().take(NAME_WIDTH - 1).collect();
+    s.push('…');
+    s
+}
+
+fn number(x: Option<f64>) -> String {
+    x.map_or_else(|| "-".into(), |x| format!("{x:.6e}"))
+}
+
+/// The short table: name, identified value, standard deviation, the robot file's value.
+fn table(id: &Identification, options: &Options) -> String {
+    let width = id
+        .base_parameters
+        .iter()
+        .map(|p| name_cell(&p.name).chars().count())
+        .max()
+        .unwrap_or(4)
+        .max(9);
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "{:<width$}  {:>14}  {:>13}  {:>14}",
+        "parameter", "identified", "std dev", "nominal"
+    );
+    for p in &id.base_parameters {
+        let value = if p.identified {
+            number(Some(p.value))
+        } else {
+            "not identified".into()
+        };
+        let _ = writeln!(
+            o,
+            "{:<width$}  {:>14}  {:>13}  {:>14}",
+            name_cell(&p.name),
+            value,
+            number(p.std_dev),
+            number(Some(p.nominal))
+        );
+    }
+    if options.friction.viscous || options.friction.coulomb {
+        for f in &id.friction {
+            for (label, c) in [("fv", &f.viscous), ("fc", &f.coulomb)] {
+                let Some(c) = c else { continue };
+                let value = if c.identified {
+                    number(Some(c.value))
+                } else {
+                    "not identified".into()
+                };
+                let _ = writeln!(
+                    o,
+                    "{:<width$}  {:>14}  {:>13}  {:>14}",
+                    format!("{label}{}", f.joint),
+                    value,
+                    number(c.std_dev),
+                    "-"
+                );
+            }
+        }
+    }
+    let _ = writeln!(o);
+    let _ = writeln!(
+        o,
+        "unknowns {}  rank {}  condition number {}",
+        id.n_base_parameters,
+        id.rank,
+        number(id.condition_number)
+    );
+    let _ = writeln!(
+        o,
+        "rms train {} N·m ({} samples)  rms validate {} N·m ({} samples)",
+        number(Some(id.rms_train)),
+        id.samples_train,
+        number(id.rms_validate),
+        id.samples_validate
+    );
+    o
+}

@@ -1,0 +1,142 @@
+//! Identification of 10 000 states of a 7-joint arm with viscous and Coulomb friction, next to
+//! the regressor evaluations alone.
+//!
+//! The arm is synthetic: a 7 × 50 base regressor of the shape real arms have (inertial
+//! columns linear in q̈, centrifugal/Coriolis columns quadratic in q̇, gravity columns in
+//! cos/sin of q) and a comparable cost per evaluation, so the solver's figures do not depend on
+//! a compiled-in robot. Run: `cargo bench -p symdyn-identify --bench solve`.
+
+use divan::Bencher;
+use symdyn_identify::{BaseRegressor, Friction, Options, Sample, identify};
+use symdyn_runtime::JointLimits;
+use symdyn_test_support::Rng;
+
+fn main() {
+    divan::main();
+}
+
+const N: usize = 7;
+const B: usize = 50;
+const STATES: usize = 10_000;
+
+struct Synthetic {
+    pi: Vec<f64>,
+    k: Vec<f64>,
+    limits: Vec<JointLimits>,
+}
+
+impl Synthetic {
+    fn new() -> Synthetic {
+        let mut k = vec![0.0; B * 10 * N];
+        for i in 0..B {
+            k[i * 10 * N + i] = 1.0;
+        }
+        let mut rng = Rng::new(1);
+        Synthetic {
+            pi: rng.vec(10 * N, 0.1, 2.0),
+            k,
+            limits: vec![
+                JointLimits {
+                    lower: -3.0,
+                    upper: 3.0,
+                    velocity: 2.0,
+                    effort: 100.0
+                };
+                N
+            ],
+        }
+    }
+}
+
+impl BaseRegressor for Synthetic {
+    fn dof(&self) -> usize {
+        N
+    }
+    fn base_count(&self) -> usize {
+        B
+    }
+    fn base_name(&self, k: usize) -> String {
+        format!("p{k}")
+    }
+    fn base_regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
+        let (s, c): (Vec<f64>, Vec<f64>) = q.iter().map(|x| x.sin_cos()).unzip();
+        for i in 0..N {
+            for k in 0..B {
+                let a = k % N;
+                let bj = (k / N + i) % N;
+                out[i * B + k] = match k % 3 {
+                    0 => qdd[a] * c[bj] + qdd[bj] * s[a],
+                    1 => qd[a] * qd[bj] * s[(a + i) % N],
+                    _ => 9.81 * (c[a] * s[bj] + 0.1 * (k as f64) * c[i]),
+                };
+            }
+        }
+    }
+    fn parameters(&self) -> &[f64] {
+        &self.pi
+    }
+    fn base_map(&self) -> &[f64] {
+        &self.k
+    }
+    fn limits(&self) -> &[JointLimits] {
+        &self.limits
+    }
+}
+
+fn samples(robot: &Synthetic) -> Vec<Sample> {
+    let mut rng = Rng::new(2);
+    let truth = rng.vec(B, -1.0, 1.0);
+    let mut yb = vec![0.0; N * B];
+    (0..STATES)
+        .map(|_| {
+            let q = rng.vec(N, -3.0, 3.0);
+            let qd = rng.vec(N, -2.0, 2.0);
+            let qdd = rng.vec(N, -5.0, 5.0);
+            robot.base_regressor(&q, &qd, &qdd, &mut yb);
+            let tau = (0..N)
+                .map(|i| {
+                    let r: f64 = (0..B).map(|k| yb[i * B + k] * truth[k]).sum();
+                    r + 0.5 * qd[i] + 0.3 * qd[i].signum() + 1e-3 * rng.uniform(-1.0, 1.0)
+                })
+                .collect();
+            Sample { q, qd, qdd, tau }
+        })
+        .collect()
+}
+
+#[divan::bench(sample_count = 5)]
+fn identify_10k_states_7_joints_friction(bencher: Bencher) {
+    let robot = Synthetic::new();
+    let data = samples(&robot);
+    let (train, validate) = data.split_at(STATES / 2);
+    // The same 10 000 samples fitted (training) and checked (validation) as two sets would be
+    // half the work: identify all of them and validate on the second half, the CLI's heaviest
+    // realistic case.
+    let _ = train;
+    let opts = Options {
+        friction: Friction {
+            viscous: true,
+            coulomb: true,
+        },
+        ..Options::default()
+    };
+    let id = identify(&robot, &data, validate, &opts, &mut |_| {}).unwrap();
+    eprintln!(
+        "rank {} of {}, condition {:?}, rms_validate {:?}",
+        id.rank, id.n_base_parameters, id.condition_number, id.rms_validate
+    );
+    bencher.bench(|| identify(&robot, &data, validate, &opts, &mut |_| {}).unwrap());
+}
+
+#[divan::bench(sample_count = 5)]
+fn regressor_only_10k_states(bencher: Bencher) {
+    let robot = Synthetic::new();
+    let data = samples(&robot);
+    let mut yb = vec![0.0; N * B];
+    bencher.bench_local(|| {
+        for s in &data {
+            robot.base_regressor(&s.q, &s.qd, &s.qdd, &mut yb);
+            divan::black_box(&yb);
+        }
+    });
+}
