@@ -11,11 +11,12 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use symdyn_identify::solve::{DataSet, work};
-use symdyn_identify::{BaseRegressor, Friction, Identification, IdentifyError, Options, identify};
+use symdyn_identify::{Friction, Identification, IdentifyError, Options, identify};
 
 use crate::CliError;
 use crate::measured::read_samples;
-use crate::source::{Selected, select};
+use crate::regressor::select_regressor;
+use crate::source::select;
 use crate::stats::{check_output_path, write_atomically};
 
 /// A friction term to identify with the base parameters.
@@ -50,16 +51,6 @@ pub struct IdentifyArgs {
     // wired by the lead: `symdyn_identify::physical::physical_parameters` and its writer.
 }
 
-/// The robot's base regressor.
-// INTEGRATION (lead): replace the body by `crate::regressor::select_regressor(sel)` once it is
-// on main; until then every identification stops here, after the inputs were checked.
-fn base_regressor(sel: &Selected) -> Result<Box<dyn BaseRegressor>, CliError> {
-    Err(CliError::Usage(format!(
-        "{}: this build has no base regressor for identification yet",
-        sel.path.display()
-    )))
-}
-
 /// `symdyn identify`.
 pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
     let sel = select(&args.robot)?;
@@ -67,7 +58,7 @@ pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
     let n = sel.model.dof();
     let train = read_samples(&args.data, n)?;
     let validate = read_samples(&args.validate, n)?;
-    let robot = base_regressor(&sel)?;
+    let robot = select_regressor(&sel)?;
     let options = Options {
         friction: Friction {
             viscous: args.friction.contains(&FrictionTerm::Viscous),

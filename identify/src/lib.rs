@@ -7,10 +7,12 @@
 //! generated `Y_b`, or the symbolic expansion interpreted) and never reads files: the command
 //! line reads the data and writes the results.
 
+mod compiled;
 pub mod data;
 pub mod report;
 pub mod solve;
 
+pub use compiled::Compiled;
 pub use data::Sample;
 pub use report::Identification;
 pub use solve::{Friction, IdentifyError, Options, identify};
