@@ -26,6 +26,8 @@ pub enum FrictionTerm {
     Viscous,
     /// Coulomb: a coefficient per joint times sign(q̇).
     Coulomb,
+    /// Armature: a reflected rotor inertia per joint times q̈.
+    Armature,
 }
 
 /// Arguments of `symdyn identify`.
@@ -41,7 +43,7 @@ pub struct IdentifyArgs {
     /// data it was not fitted to.
     #[arg(long)]
     pub validate: PathBuf,
-    /// Friction terms to identify too, comma-separated: viscous, coulomb.
+    /// Drive terms to identify too, comma-separated: viscous, coulomb, armature.
     #[arg(long, value_enum, value_delimiter = ',')]
     pub friction: Vec<FrictionTerm>,
     /// Write the identification (JSON) to this file.
@@ -63,6 +65,7 @@ pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
         friction: Friction {
             viscous: args.friction.contains(&FrictionTerm::Viscous),
             coulomb: args.friction.contains(&FrictionTerm::Coulomb),
+            armature: args.friction.contains(&FrictionTerm::Armature),
         },
         ..Options::default()
     };
@@ -81,7 +84,7 @@ pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
     for w in &id.warnings {
         eprintln!("warning: {w}");
     }
-    crate::stdout::print(&table(&id, &options))?;
+    crate::stdout::print(&table(&id))?;
     eprintln!("wrote {}", args.out.display());
     Ok(())
 }
@@ -137,7 +140,7 @@ fn number(x: Option<f64>) -> String {
 }
 
 /// The short table: name, identified value, standard deviation, the robot file's value.
-fn table(id: &Identification, options: &Options) -> String {
+fn table(id: &Identification) -> String {
     let width = id
         .base_parameters
         .iter()
@@ -166,9 +169,9 @@ fn table(id: &Identification, options: &Options) -> String {
             number(Some(p.nominal))
         );
     }
-    if options.friction.viscous || options.friction.coulomb {
+    if !id.friction.is_empty() {
         for f in &id.friction {
-            for (label, c) in [("fv", &f.viscous), ("fc", &f.coulomb)] {
+            for (label, c) in [("fv", &f.viscous), ("fc", &f.coulomb), ("ia", &f.armature)] {
                 let Some(c) = c else { continue };
                 let value = if c.identified {
                     number(Some(c.value))

@@ -117,6 +117,7 @@ fn identify_10k_states_7_joints_friction(bencher: Bencher) {
         friction: Friction {
             viscous: true,
             coulomb: true,
+            armature: false,
         },
         ..Options::default()
     };

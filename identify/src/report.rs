@@ -11,7 +11,10 @@ use serde::{Deserialize, Serialize};
 pub struct Parameter {
     /// The base parameter's name, e.g. `Izz1 + m2·l1²`-style combinations from the robot.
     pub name: String,
-    /// The identified value (the nominal value where `identified` is false).
+    /// The identified value. Where `identified` is false, the least-squares value closest to
+    /// the robot file's (in the column-scaled coordinates): a parameter the data do not see
+    /// at all keeps its nominal value; parameters the data see only in combination share the
+    /// correction of the combination.
     pub value: f64,
     /// Standard deviation from the residual covariance σ̂² (AᵀA)⁻¹; `None` when not identified
     /// or when there are no residual degrees of freedom.
@@ -26,7 +29,8 @@ pub struct Parameter {
 /// An identified friction coefficient.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Coefficient {
-    /// The identified value (0, the nominal, where `identified` is false).
+    /// The identified value; where `identified` is false, as for [`Parameter::value`] with
+    /// a nominal value of 0 (a joint that never moves keeps 0).
     pub value: f64,
     /// Standard deviation; `None` when not identified or without residual degrees of freedom.
     pub std_dev: Option<f64>,
@@ -34,7 +38,7 @@ pub struct Coefficient {
     pub identified: bool,
 }
 
-/// The friction identified at one joint.
+/// The drive terms (friction, armature) identified at one joint.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct JointFriction {
     /// The joint, numbered from 1 like the CSV columns `q1…qn`.
@@ -43,6 +47,8 @@ pub struct JointFriction {
     pub viscous: Option<Coefficient>,
     /// Coulomb coefficient (τ times sign(q̇)), when asked for.
     pub coulomb: Option<Coefficient>,
+    /// Armature (reflected rotor inertia, τ per unit of q̈), when asked for.
+    pub armature: Option<Coefficient>,
 }
 
 /// Torque residuals of the identified model on one data set.
@@ -122,7 +128,7 @@ pub struct Identification {
     pub sigma: Option<f64>,
     /// The base parameters, in the robot's order.
     pub base_parameters: Vec<Parameter>,
-    /// Per-joint friction, empty unless friction was asked for.
+    /// Per-joint friction and armature, empty unless asked for.
     pub friction: Vec<JointFriction>,
     /// RMS torque residual on the training data (N·m).
     pub rms_train: f64,

@@ -1,8 +1,8 @@
 //! Least-squares identification of the base parameters (and friction) from measured torques.
 //!
 //! The unknowns are the robot's b base parameters π_b, then, when asked for, a viscous
-//! coefficient per joint (column q̇ᵢ) and a Coulomb coefficient per joint (column sign(q̇ᵢ),
-//! sign(0) = 0). Each sample contributes n rows of the stacked system `A x = τ`.
+//! coefficient per joint (column q̇ᵢ), a Coulomb coefficient per joint (column sign(q̇ᵢ),
+//! sign(0) = 0) and an armature per joint (column q̈ᵢ). Each sample contributes n rows of the stacked system `A x = τ`.
 //!
 //! **Solve.** The stacked `[A | τ]` is never formed: a streaming QR ([`tsqr`]) folds blocks of
 //! rows into its `(p+1) × (p+1)` triangular factor, in parallel over chunks of samples. The
@@ -19,9 +19,12 @@
 //! **Rank deficiency** (samples all at rest, a joint that never moves): singular values below
 //! [`Options::rank_tolerance`] × the largest are treated as zero. The solution is the one
 //! closest to the robot file's values (in the scaled coordinates) among the least-squares
-//! solutions: the undetermined directions stay at the nominal values (friction: 0), and every
-//! unknown with a component along them is reported `identified: false` with no standard
-//! deviation, with a [`Warning::RankDeficient`] naming them. The default tolerance 10⁻⁸ keeps
+//! solutions: the undetermined directions stay at the nominal values (drive terms: 0), so an
+//! unknown the data do not see at all keeps its nominal value and unknowns seen only in
+//! combination (an armature and the link inertia about the same first axis) share the
+//! correction that fits the combination. Every unknown with a component along an undetermined
+//! direction is reported `identified: false` with no standard deviation, with a
+//! [`Warning::RankDeficient`] naming them: never NaN, never an arbitrary split. The default tolerance 10⁻⁸ keeps
 //! every direction that noise-free data determine to better than ~10⁻⁸ relative (the
 //! rounding of the torques, ~10⁻¹⁶, amplified by the condition number) and drops the
 //! directions that exist only through rounding.
@@ -41,15 +44,20 @@ use serde::{Deserialize, Serialize};
 use crate::BaseRegressor;
 use crate::data::{DataError, Sample, validate};
 use crate::report::{Coefficient, Identification, JointFriction, Parameter, Residuals, Warning};
-use layout::Layout;
+use layout::{Layout, Term};
 
-/// The friction columns to identify with the base parameters.
+/// The drive terms to identify with the base parameters, per joint (the columns the issue
+/// calls friction columns; the armature is the motor's reflected rotor inertia, outside Y π).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Friction {
     /// A viscous coefficient per joint (torque `f_v q̇`).
     pub viscous: bool,
     /// A Coulomb coefficient per joint (torque `f_c sign(q̇)`).
     pub coulomb: bool,
+    /// An armature per joint (torque `I_a q̈`). Where a joint's armature column equals a
+    /// base-parameter column (the first joint about a vertical axis: `ZZ1` multiplies q̈₁
+    /// alone), the two are reported as not identified (only their sum is).
+    pub armature: bool,
 }
 
 /// How to identify.
@@ -233,8 +241,8 @@ fn check_inputs(layout: &Layout, train: &[Sample], v: &[Sample]) -> Result<(), I
     })
 }
 
-/// The robot file's values of the unknowns: `K π`, then 0 for the friction coefficients (the
-/// base regressor carries no drive terms).
+/// The robot file's values of the unknowns: `K π`, then 0 for the drive terms (the base
+/// regressor carries none).
 fn nominal(robot: &dyn BaseRegressor, layout: &Layout) -> Result<Vec<f64>, IdentifyError> {
     let (b, full) = (layout.b, 10 * layout.n);
     let pi = robot.parameters();
@@ -464,12 +472,13 @@ fn report(
             identified: sol.identified[k],
         })
     };
-    let friction = if layout.friction.viscous || layout.friction.coulomb {
+    let friction = if layout.unknowns() > layout.b {
         (0..layout.n)
             .map(|j| JointFriction {
                 joint: j + 1,
-                viscous: coefficient(layout.viscous_column(j)),
-                coulomb: coefficient(layout.coulomb_column(j)),
+                viscous: coefficient(layout.column(Term::Viscous, j)),
+                coulomb: coefficient(layout.column(Term::Coulomb, j)),
+                armature: coefficient(layout.column(Term::Armature, j)),
             })
             .collect()
     } else {

@@ -11,6 +11,7 @@ use symdyn_test_support::Rng;
 const BOTH: Friction = Friction {
     viscous: true,
     coulomb: true,
+    armature: false,
 };
 
 fn truth_2r(robot: &Planar2R) -> Truth {

@@ -14,6 +14,17 @@ pub(crate) struct Layout {
     pub friction: Friction,
 }
 
+/// A per-joint drive term.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Term {
+    /// f_v q̇.
+    Viscous,
+    /// f_c sign(q̇).
+    Coulomb,
+    /// I_a q̈.
+    Armature,
+}
+
 /// sign(x) with sign(0) = 0: a joint at rest carries no Coulomb torque in the model, so a joint
 /// that never moves leaves its Coulomb column zero (undetermined) instead of a constant.
 pub(crate) fn sign(x: f64) -> f64 {
@@ -29,32 +40,43 @@ pub(crate) fn sign(x: f64) -> f64 {
 impl Layout {
     /// Number of unknowns p.
     pub fn unknowns(&self) -> usize {
-        self.b + self.n * (usize::from(self.friction.viscous) + usize::from(self.friction.coulomb))
+        self.b + self.n * self.terms().count()
     }
 
-    /// Column of joint `j`'s viscous coefficient.
-    pub fn viscous_column(&self, j: usize) -> Option<usize> {
-        self.friction.viscous.then_some(self.b + j)
+    /// The drive terms asked for, in column order.
+    fn terms(&self) -> impl Iterator<Item = Term> + '_ {
+        let f = self.friction;
+        [
+            (Term::Viscous, f.viscous),
+            (Term::Coulomb, f.coulomb),
+            (Term::Armature, f.armature),
+        ]
+        .into_iter()
+        .filter(|(_, on)| *on)
+        .map(|(t, _)| t)
     }
 
-    /// Column of joint `j`'s Coulomb coefficient.
-    pub fn coulomb_column(&self, j: usize) -> Option<usize> {
-        let offset = if self.friction.viscous { self.n } else { 0 };
-        self.friction.coulomb.then_some(self.b + offset + j)
+    /// Column of joint `j`'s coefficient of `term` (its block of n columns after the base
+    /// parameters), if asked for.
+    pub fn column(&self, term: Term, j: usize) -> Option<usize> {
+        self.terms()
+            .position(|t| t == term)
+            .map(|block| self.b + block * self.n + j)
     }
 
-    /// The name of unknown `k`: the robot's base-parameter name, or `fv3` / `fc3` for the
-    /// viscous / Coulomb coefficient of joint 3.
+    /// The name of unknown `k`: the robot's base-parameter name, or `fv3` / `fc3` / `ia3`
+    /// for the viscous / Coulomb / armature coefficient of joint 3.
     pub fn name(&self, robot: &dyn BaseRegressor, k: usize) -> String {
         if k < self.b {
             return robot.base_name(k);
         }
-        let j = k - self.b;
-        match self.friction.viscous {
-            true if j < self.n => format!("fv{}", j + 1),
-            true => format!("fc{}", j - self.n + 1),
-            false => format!("fc{}", j + 1),
-        }
+        let (block, j) = ((k - self.b) / self.n, (k - self.b) % self.n);
+        let prefix = match self.terms().nth(block) {
+            Some(Term::Viscous) => "fv",
+            Some(Term::Coulomb) => "fc",
+            _ => "ia",
+        };
+        format!("{prefix}{}", j + 1)
     }
 
     /// Fills `rows` (n rows of p + 1 numbers, row-major: the unknowns' columns, then τ) for
@@ -73,11 +95,14 @@ impl Layout {
         for i in 0..n {
             let row = &mut rows[i * w..(i + 1) * w];
             row[..b].copy_from_slice(&yb[i * b..(i + 1) * b]);
-            if let Some(c) = self.viscous_column(i) {
+            if let Some(c) = self.column(Term::Viscous, i) {
                 row[c] = sample.qd[i];
             }
-            if let Some(c) = self.coulomb_column(i) {
+            if let Some(c) = self.column(Term::Coulomb, i) {
                 row[c] = sign(sample.qd[i]);
+            }
+            if let Some(c) = self.column(Term::Armature, i) {
+                row[c] = sample.qdd[i];
             }
             row[w - 1] = sample.tau[i];
         }
