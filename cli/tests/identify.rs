@@ -264,3 +264,220 @@ fn unknown_friction_terms_are_usage_errors() {
     assert!(stderr(&o).contains("stiction"), "{}", stderr(&o));
     assert!(!d.join("r.json").exists());
 }
+
+/// Random states of `robot` with torques from its generated inverse dynamics plus viscous
+/// (0.4) and Coulomb (0.25) friction per joint.
+fn measured(
+    robot: &dyn symdyn_generated::AnyRobot,
+    count: usize,
+    seed: u64,
+    at_rest: bool,
+) -> Vec<[Vec<f64>; 4]> {
+    let n = robot.dof();
+    let mut rng = symdyn_test_support::Rng::new(seed);
+    (0..count)
+        .map(|_| {
+            let q = rng.vec(n, -3.0, 3.0);
+            let (qd, qdd) = if at_rest {
+                (vec![0.0; n], vec![0.0; n])
+            } else {
+                (rng.vec(n, -1.5, 1.5), rng.vec(n, -4.0, 4.0))
+            };
+            let mut tau = vec![0.0; n];
+            robot
+                .inverse_dynamics_into(&q, &qd, &qdd, &mut tau)
+                .unwrap();
+            for j in 0..n {
+                let sign = if qd[j] == 0.0 { 0.0 } else { qd[j].signum() };
+                tau[j] += 0.4 * qd[j] + 0.25 * sign;
+            }
+            [q, qd, qdd, tau]
+        })
+        .collect()
+}
+
+fn write_json(path: &Path, rows: &[[Vec<f64>; 4]]) {
+    let states: Vec<Value> = rows
+        .iter()
+        .map(|[q, qd, qdd, tau]| json!({"q": q, "qd": qd, "qdd": qdd, "tau": tau, "note": "extra fields are ignored"}))
+        .collect();
+    std::fs::write(
+        path,
+        serde_json::to_string(&json!({"states": states})).unwrap(),
+    )
+    .unwrap();
+}
+
+/// CSV with the columns in a shuffled order (tau first) and a time column.
+fn write_csv(path: &Path, rows: &[[Vec<f64>; 4]]) {
+    let n = rows[0][0].len();
+    let order = [3usize, 0, 2, 1];
+    let names = ["q", "qd", "qdd", "tau"];
+    let mut s = String::from("t");
+    for &f in &order {
+        for j in 1..=n {
+            s += &format!(",{}{j}", names[f]);
+        }
+    }
+    s += "\n";
+    for (i, r) in rows.iter().enumerate() {
+        s += &format!("{}", i as f64 * 0.002);
+        for &f in &order {
+            for x in &r[f] {
+                s += &format!(",{x:e}");
+            }
+        }
+        s += "\n";
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+#[test]
+fn ur5_from_json_and_csv_recovers_its_base_parameters_and_friction() {
+    let d = temp("id-ur5");
+    let robot = symdyn_generated::robot("ur5").unwrap();
+    write_json(&d.join("train.json"), &measured(robot, 800, 1, false));
+    write_csv(&d.join("test.csv"), &measured(robot, 200, 2, false));
+    let out = d.join("result.json");
+    let o = symdyn(&[
+        "identify",
+        "ur5",
+        "--data",
+        d.join("train.json").to_str().unwrap(),
+        "--validate",
+        d.join("test.csv").to_str().unwrap(),
+        "--friction",
+        "viscous,coulomb",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let base = robot.inertial_parameters().base;
+    assert_eq!(r["n_base_parameters"], base.len() + 12);
+    assert!(
+        r["warnings"].as_array().unwrap().is_empty(),
+        "{}",
+        r["warnings"]
+    );
+    let params = r["base_parameters"].as_array().unwrap();
+    let names = robot.inertial_parameters().base_names;
+    for ((p, t), name) in params.iter().zip(base).zip(names) {
+        assert_eq!(p["name"], *name);
+        // K π as the solver forms it, against the generated π_b: equal up to rounding.
+        assert!((p["nominal"].as_f64().unwrap() - t).abs() < 1e-12 * t.abs().max(1.0), "{name}");
+        let v = p["value"].as_f64().unwrap();
+        assert!(
+            (v - t).abs() < 1e-8 * t.abs().max(1e-3),
+            "{name}: {v} vs {t}"
+        );
+        assert!(p["std_dev"].as_f64().is_some());
+    }
+    for f in r["friction"].as_array().unwrap() {
+        assert!(
+            (f["viscous"]["value"].as_f64().unwrap() - 0.4).abs() < 1e-8,
+            "{f}"
+        );
+        assert!(
+            (f["coulomb"]["value"].as_f64().unwrap() - 0.25).abs() < 1e-8,
+            "{f}"
+        );
+    }
+    assert!(
+        r["rms_validate"].as_f64().unwrap() < 1e-8,
+        "{}",
+        r["rms_validate"]
+    );
+    assert_eq!(r["validate"]["per_joint"].as_array().unwrap().len(), 6);
+    let table = stdout(&o);
+    assert!(table.starts_with("parameter"), "{table}");
+    assert!(
+        table.contains("fc6") && table.contains("rms validate"),
+        "{table}"
+    );
+}
+
+#[test]
+fn samples_at_rest_warn_and_leave_the_inertias_at_the_robot_files_values() {
+    let d = temp("id-rest");
+    let robot = symdyn_generated::robot("ur5").unwrap();
+    write_json(&d.join("train.json"), &measured(robot, 300, 3, true));
+    write_json(&d.join("test.json"), &measured(robot, 50, 4, true));
+    let out = d.join("result.json");
+    let o = symdyn(&[
+        "identify",
+        "ur5",
+        "--data",
+        d.join("train.json").to_str().unwrap(),
+        "--validate",
+        d.join("test.json").to_str().unwrap(),
+        "--friction",
+        "viscous",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("warning: rank-deficient data"),
+        "{}",
+        stderr(&o)
+    );
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert!(r["condition_number"].is_null());
+    let params = r["base_parameters"].as_array().unwrap();
+    let not_identified: Vec<&Value> = params.iter().filter(|p| p["identified"] == false).collect();
+    assert!(!not_identified.is_empty());
+    for p in not_identified {
+        assert!(p["std_dev"].is_null());
+    }
+    assert!(stdout(&o).contains("not identified"));
+    // Still a model of the data: the gravity torques are reproduced.
+    assert!(
+        r["rms_validate"].as_f64().unwrap() < 1e-8,
+        "{}",
+        r["rms_validate"]
+    );
+}
+
+/// A robot file that is not compiled in (an edited copy of ur5.toml: link 6 heavier) is
+/// interpreted; its nominal values are the edited file's, the identified ones the data's.
+#[test]
+fn an_interpreted_robot_file_reports_its_own_nominal_values() {
+    let d = temp("id-interp");
+    let text = std::fs::read_to_string(root().join("generated/robots/ur5.toml")).unwrap();
+    let edited = text.replacen("mass = 0.1879", "mass = 0.25", 1);
+    assert_ne!(edited, text);
+    std::fs::write(d.join("ur5_edit.toml"), &edited).unwrap();
+    let robot = symdyn_generated::robot("ur5").unwrap();
+    write_json(&d.join("train.json"), &measured(robot, 200, 5, false));
+    write_json(&d.join("test.json"), &measured(robot, 50, 6, false));
+    let out = d.join("result.json");
+    let o = symdyn(&[
+        "identify",
+        d.join("ur5_edit.toml").to_str().unwrap(),
+        "--data",
+        d.join("train.json").to_str().unwrap(),
+        "--validate",
+        d.join("test.json").to_str().unwrap(),
+        "--friction",
+        "viscous,coulomb",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let r: Value = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let base = robot.inertial_parameters().base;
+    let params = r["base_parameters"].as_array().unwrap();
+    assert_eq!(params.len(), base.len());
+    let mut differ = 0;
+    for (p, t) in params.iter().zip(base) {
+        let v = p["value"].as_f64().unwrap();
+        assert!(
+            (v - t).abs() < 1e-8 * t.abs().max(1e-3),
+            "{}: {v} vs {t}",
+            p["name"]
+        );
+        differ += usize::from((p["nominal"].as_f64().unwrap() - t).abs() > 1e-6);
+    }
+    assert!(differ > 0, "the edited file's nominal values should differ");
+}
