@@ -365,7 +365,10 @@ fn ur5_from_json_and_csv_recovers_its_base_parameters_and_friction() {
     for ((p, t), name) in params.iter().zip(base).zip(names) {
         assert_eq!(p["name"], *name);
         // K π as the solver forms it, against the generated π_b: equal up to rounding.
-        assert!((p["nominal"].as_f64().unwrap() - t).abs() < 1e-12 * t.abs().max(1.0), "{name}");
+        assert!(
+            (p["nominal"].as_f64().unwrap() - t).abs() < 1e-12 * t.abs().max(1.0),
+            "{name}"
+        );
         let v = p["value"].as_f64().unwrap();
         assert!(
             (v - t).abs() < 1e-8 * t.abs().max(1e-3),

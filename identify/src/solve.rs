@@ -4,7 +4,7 @@
 //! coefficient per joint (column q̇ᵢ), a Coulomb coefficient per joint (column sign(q̇ᵢ),
 //! sign(0) = 0) and an armature per joint (column q̈ᵢ). Each sample contributes n rows of the stacked system `A x = τ`.
 //!
-//! **Solve.** The stacked `[A | τ]` is never formed: a streaming QR ([`tsqr`]) folds blocks of
+//! **Solve.** The stacked `[A | τ]` is never formed: a streaming (tall-skinny) QR folds blocks of
 //! rows into its `(p+1) × (p+1)` triangular factor, in parallel over chunks of samples. The
 //! columns are scaled to unit norm over the data, and the scaled triangular factor is solved
 //! through its SVD: the condition number of the scaled regressor is its singular-value
@@ -215,16 +215,12 @@ pub fn identify(
         .transpose()?;
     let names: Vec<String> = (0..p).map(|k| layout.name(robot, k)).collect();
     let warnings = warnings(&sol, &names, m, options);
-    Ok(report(
-        &layout,
-        &sol,
-        names,
-        &nominal,
-        (train.len(), validate_set.len()),
-        train_res,
-        validate_res,
-        warnings,
-    ))
+    let fit = Fit {
+        samples: (train.len(), validate_set.len()),
+        train: train_res,
+        validate: validate_res,
+    };
+    Ok(report(&layout, &sol, names, &nominal, fit, warnings))
 }
 
 fn check_inputs(layout: &Layout, train: &[Sample], v: &[Sample]) -> Result<(), IdentifyError> {
@@ -454,17 +450,26 @@ fn warnings(sol: &lstsq::Solution, names: &[String], m: usize, options: &Options
     out
 }
 
-#[allow(clippy::too_many_arguments)]
+/// The sample counts and residuals of both data sets.
+struct Fit {
+    samples: (usize, usize),
+    train: Residuals,
+    validate: Option<Residuals>,
+}
+
 fn report(
     layout: &Layout,
     sol: &lstsq::Solution,
     names: Vec<String>,
     nominal: &[f64],
-    (samples_train, samples_validate): (usize, usize),
-    train: Residuals,
-    validate: Option<Residuals>,
+    fit: Fit,
     warnings: Vec<Warning>,
 ) -> Identification {
+    let Fit {
+        samples: (samples_train, samples_validate),
+        train,
+        validate,
+    } = fit;
     let coefficient = |c: Option<usize>| {
         c.map(|k| Coefficient {
             value: sol.x[k],

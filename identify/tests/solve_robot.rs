@@ -27,7 +27,7 @@ fn samples(
                     let (lo, hi) = if l.lower.is_finite() && l.upper.is_finite() {
                         (l.lower, l.upper)
                     } else {
-                        (-3.14, 3.14)
+                        (-std::f64::consts::PI, std::f64::consts::PI)
                     };
                     rng.uniform(lo, hi)
                 })
