@@ -1,13 +1,10 @@
 //! Identification of 10 000 states of a 7-joint arm with viscous and Coulomb friction, next to
-//! the regressor evaluations alone.
-//!
-//! The arm is synthetic: a 7 × 50 base regressor of the shape real arms have (inertial
-//! columns linear in q̈, centrifugal/Coriolis columns quadratic in q̇, gravity columns in
-//! cos/sin of q) and a comparable cost per evaluation, so the solver's figures do not depend on
-//! a compiled-in robot. Run: `cargo bench -p symdyn-identify --bench solve`.
+//! the regressor evaluations alone: Baxter's generated base regressor, and a synthetic 7 × 50
+//! one (inertial columns linear in q̈, centrifugal/Coriolis columns quadratic in q̇, gravity
+//! columns in cos/sin of q) with more columns than Baxter's 43. Run: `cargo bench -p symdyn-identify --bench solve`.
 
 use divan::Bencher;
-use symdyn_identify::{BaseRegressor, Friction, Options, Sample, identify};
+use symdyn_identify::{BaseRegressor, Compiled, Friction, Options, Sample, identify};
 use symdyn_runtime::JointLimits;
 use symdyn_test_support::Rng;
 
@@ -83,11 +80,11 @@ impl BaseRegressor for Synthetic {
     }
 }
 
-fn samples(robot: &Synthetic) -> Vec<Sample> {
+fn samples(robot: &Synthetic, count: usize) -> Vec<Sample> {
     let mut rng = Rng::new(2);
     let truth = rng.vec(B, -1.0, 1.0);
     let mut yb = vec![0.0; N * B];
-    (0..STATES)
+    (0..count)
         .map(|_| {
             let q = rng.vec(N, -3.0, 3.0);
             let qd = rng.vec(N, -2.0, 2.0);
@@ -104,40 +101,98 @@ fn samples(robot: &Synthetic) -> Vec<Sample> {
         .collect()
 }
 
-#[divan::bench(sample_count = 5)]
-fn identify_10k_states_7_joints_friction(bencher: Bencher) {
-    let robot = Synthetic::new();
-    let data = samples(&robot);
-    let (train, validate) = data.split_at(STATES / 2);
-    // The same 10 000 samples fitted (training) and checked (validation) as two sets would be
-    // half the work: identify all of them and validate on the second half, the CLI's heaviest
-    // realistic case.
-    let _ = train;
-    let opts = Options {
+const VALIDATE: usize = 2_000;
+
+fn options() -> Options {
+    Options {
         friction: Friction {
             viscous: true,
             coulomb: true,
             armature: false,
         },
         ..Options::default()
-    };
-    let id = identify(&robot, &data, validate, &opts, &mut |_| {}).unwrap();
-    eprintln!(
-        "rank {} of {}, condition {:?}, rms_validate {:?}",
-        id.rank, id.n_base_parameters, id.condition_number, id.rms_validate
-    );
-    bencher.bench(|| identify(&robot, &data, validate, &opts, &mut |_| {}).unwrap());
+    }
 }
 
+fn report(label: &str, id: &symdyn_identify::Identification) {
+    eprintln!(
+        "{label}: rank {} of {}, condition {:?}, rms_validate {:?}",
+        id.rank, id.n_base_parameters, id.condition_number, id.rms_validate
+    );
+}
+
+/// 10 000 training states and 2 000 validation states, identified with friction.
 #[divan::bench(sample_count = 5)]
-fn regressor_only_10k_states(bencher: Bencher) {
+fn synthetic_identify_10k(bencher: Bencher) {
     let robot = Synthetic::new();
-    let data = samples(&robot);
-    let mut yb = vec![0.0; N * B];
+    let data = samples(&robot, STATES + VALIDATE);
+    let (train, validate) = data.split_at(STATES);
+    report(
+        "synthetic",
+        &identify(&robot, train, validate, &options(), &mut |_| {}).unwrap(),
+    );
+    bencher.bench(|| identify(&robot, train, validate, &options(), &mut |_| {}).unwrap());
+}
+
+/// The 10 000 regressor evaluations alone (one thread).
+#[divan::bench(sample_count = 5)]
+fn synthetic_regressor_10k(bencher: Bencher) {
+    let robot = Synthetic::new();
+    regressor_only(bencher, &robot, &samples(&robot, STATES));
+}
+
+fn regressor_only(bencher: Bencher, robot: &dyn BaseRegressor, data: &[Sample]) {
+    let mut yb = vec![0.0; robot.dof() * robot.base_count()];
     bencher.bench_local(|| {
-        for s in &data {
+        for s in data {
             robot.base_regressor(&s.q, &s.qd, &s.qdd, &mut yb);
             divan::black_box(&yb);
         }
     });
+}
+
+/// Baxter's states and torques from its generated inverse dynamics plus friction.
+fn baxter_samples(count: usize) -> Vec<Sample> {
+    let robot = symdyn_generated::robot("baxter_left").unwrap();
+    let mut rng = Rng::new(3);
+    (0..count)
+        .map(|_| {
+            let q: Vec<f64> = robot
+                .limits()
+                .iter()
+                .map(|l| rng.uniform(l.lower, l.upper))
+                .collect();
+            let qd = rng.vec(N, -1.5, 1.5);
+            let qdd = rng.vec(N, -4.0, 4.0);
+            let mut tau = vec![0.0; N];
+            robot
+                .inverse_dynamics_into(&q, &qd, &qdd, &mut tau)
+                .unwrap();
+            for j in 0..N {
+                tau[j] += 0.5 * qd[j] + 0.3 * qd[j].signum() + 1e-3 * rng.uniform(-1.0, 1.0);
+            }
+            Sample { q, qd, qdd, tau }
+        })
+        .collect()
+}
+
+/// Baxter (b = 43, plus 14 friction coefficients): 10 000 training and 2 000 validation
+/// states.
+#[divan::bench(sample_count = 5)]
+fn baxter_identify_10k(bencher: Bencher) {
+    let robot = Compiled(symdyn_generated::robot("baxter_left").unwrap());
+    let data = baxter_samples(STATES + VALIDATE);
+    let (train, validate) = data.split_at(STATES);
+    report(
+        "baxter_left",
+        &identify(&robot, train, validate, &options(), &mut |_| {}).unwrap(),
+    );
+    bencher.bench(|| identify(&robot, train, validate, &options(), &mut |_| {}).unwrap());
+}
+
+/// Baxter's generated base regressor, 10 000 evaluations (one thread).
+#[divan::bench(sample_count = 5)]
+fn baxter_regressor_10k(bencher: Bencher) {
+    let robot = Compiled(symdyn_generated::robot("baxter_left").unwrap());
+    regressor_only(bencher, &robot, &baxter_samples(STATES));
 }
