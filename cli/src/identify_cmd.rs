@@ -135,8 +135,20 @@ fn name_cell(name: &str) -> String {
     s
 }
 
+/// Six significant digits: fixed-point between 10⁻³ and 10⁵, else in e-notation.
 fn number(x: Option<f64>) -> String {
-    x.map_or_else(|| "-".into(), |x| format!("{x:.6e}"))
+    let Some(x) = x else {
+        return "-".into();
+    };
+    let a = x.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if (1e-3..1e5).contains(&a) {
+        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+        format!("{x:.decimals$}")
+    } else {
+        format!("{x:.5e}")
+    }
 }
 
 /// The short table: name, identified value, standard deviation, the robot file's value.
