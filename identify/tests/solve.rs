@@ -299,19 +299,22 @@ fn a_joint_that_never_moves_is_flagged_and_its_combination_still_fits() {
     assert!(id.rms_train < 1e-9);
 }
 
+/// Joint 1 swings through ±1e-5 rad only: MX1R and MY1 are barely told apart (condition
+/// number ~1e5). The warning names them, and noise-free data still give π_b to 1e-8: the
+/// error of the QR/SVD solve grows like κ·ε (~1e-11), where normal equations (κ²·ε, ~1e-6)
+/// would fail this test.
 #[test]
 fn poorly_exciting_data_warn_and_name_the_worst_parameters() {
     let robot = Planar2R::example();
     let truth = truth_2r(&robot);
     let mut rng = Rng::new(13);
-    // Joint 1 swings through ±1e-4 rad only: MX1R and MY1 are barely told apart.
     let states = random_states(2, 400, &mut rng)
         .into_iter()
-        .map(|[q, qd, qdd]| [vec![0.3 + 1e-4 * q[0], q[1]], qd, qdd])
+        .map(|[q, qd, qdd]| [vec![0.3 + 1e-5 * q[0], q[1]], qd, qdd])
         .collect();
     let train = torques(&robot, &truth, states, 0.0, &mut rng);
-    let id = run(&robot, &train, Friction::default());
-    assert_eq!(id.rank, 6);
+    let id = run(&robot, &train, BOTH);
+    assert_eq!(id.rank, 10);
     let c = id.condition_number.unwrap();
     let [
         Warning::PoorExcitation {
@@ -324,11 +327,19 @@ fn poorly_exciting_data_warn_and_name_the_worst_parameters() {
         panic!("{:?}", id.warnings)
     };
     assert_eq!((*condition_number, *threshold), (c, 1e3));
-    assert!(c > 1e3, "{c}");
+    assert!(c > 1e4, "{c}");
     assert!(
         worst.contains(&"MX1R".into()) && worst.contains(&"MY1".into()),
         "{worst:?}"
     );
+    for (p, t) in id.base_parameters.iter().zip(&truth.base) {
+        assert!(
+            rel(p.value, *t) < 1e-8,
+            "{}: {} vs {t} (condition {c:.1e})",
+            p.name,
+            p.value
+        );
+    }
 }
 
 #[test]
