@@ -8,8 +8,14 @@
 //! line reads the data and writes the results.
 
 mod compiled;
+pub mod data;
+pub mod report;
+pub mod solve;
 
 pub use compiled::Compiled;
+pub use data::Sample;
+pub use report::Identification;
+pub use solve::{Friction, IdentifyError, Options, identify};
 
 use symdyn_runtime::JointLimits;
 
