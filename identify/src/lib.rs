@@ -7,6 +7,9 @@
 //! generated `Y_b`, or the symbolic expansion interpreted) and never reads files: the command
 //! line reads the data and writes the results.
 
+pub mod excite;
+mod rng;
+
 use symdyn_runtime::JointLimits;
 
 /// What identification needs from a robot: its base regressor and the bookkeeping between the
