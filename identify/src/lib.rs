@@ -8,6 +8,8 @@
 //! line reads the data and writes the results.
 
 pub mod excite;
+pub mod physical;
+pub mod synthesize;
 mod rng;
 
 use symdyn_runtime::JointLimits;
