@@ -9,6 +9,7 @@
 
 pub mod excite;
 pub mod physical;
+pub mod robot_file;
 pub mod synthesize;
 mod rng;
 

@@ -1,0 +1,157 @@
+//! The identified robot file: it loads, its figures (read back from the loaded model and turned
+//! into π here) reproduce the identified base parameters to the residual it states, every link is
+//! physically consistent, and everything but the inertial figures is the source's.
+
+use std::path::Path;
+
+use nalgebra::{Matrix3, SymmetricEigen};
+use symdyn_generated::AnyRobot;
+use symdyn_identify::BaseRegressor;
+use symdyn_identify::physical::physical_parameters;
+use symdyn_identify::robot_file::{Provenance, RobotFileError, identified_robot_file};
+use symdyn_model::{Model, parse_robot_str};
+use symdyn_runtime::JointLimits;
+
+/// A compiled-in robot through its generated base regressor.
+struct Compiled(&'static dyn AnyRobot);
+
+impl BaseRegressor for Compiled {
+    fn dof(&self) -> usize {
+        self.0.dof()
+    }
+    fn base_count(&self) -> usize {
+        self.0.inertial_parameters().base_count()
+    }
+    fn base_name(&self, k: usize) -> String {
+        self.0.inertial_parameters().base_names[k].to_string()
+    }
+    fn base_regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
+        self.0.base_regressor_into(q, qd, qdd, out).unwrap();
+    }
+    fn parameters(&self) -> &[f64] {
+        self.0.inertial_parameters().standard
+    }
+    fn base_map(&self) -> &[f64] {
+        self.0.inertial_parameters().base_map
+    }
+    fn limits(&self) -> &[JointLimits] {
+        self.0.limits()
+    }
+}
+
+/// π of a loaded model, from each body's mass, centre of mass and inertia about it.
+fn pi_of(model: &Model) -> Vec<f64> {
+    let mut pi = Vec::new();
+    for j in model.joints() {
+        let (m, c, ic) = (j.body.mass, j.body.com, j.body.inertia);
+        let io = ic + m * (Matrix3::identity() * c.dot(&c) - c * c.transpose());
+        pi.extend([
+            m,
+            m * c.x,
+            m * c.y,
+            m * c.z,
+            io[(0, 0)],
+            io[(0, 1)],
+            io[(1, 1)],
+            io[(0, 2)],
+            io[(1, 2)],
+            io[(2, 2)],
+        ]);
+    }
+    pi
+}
+
+fn base_of(r: &dyn BaseRegressor, pi: &[f64]) -> Vec<f64> {
+    let p = pi.len();
+    (0..r.base_count())
+        .map(|row| (0..p).map(|c| r.base_map()[row * p + c] * pi[c]).sum())
+        .collect()
+}
+
+fn rel(a: &[f64], b: &[f64]) -> f64 {
+    let d: f64 = a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum();
+    (d / b.iter().map(|y| y * y).sum::<f64>()).sqrt()
+}
+
+#[test]
+fn identified_puma_file_loads_and_reproduces_the_base_parameters() {
+    let any = symdyn_generated::robot("puma560").unwrap();
+    let robot = Compiled(any);
+    let text = any.source_files()[0].text;
+    let nominal = parse_robot_str("puma560.toml", Path::new("."), text).unwrap();
+    // A "true" arm: heavier links, smaller inertias about their centres, link 1 made consistent.
+    // The generated π is the model's: the frames the test reads the loaded model in.
+    assert!(rel(&pi_of(&nominal), robot.parameters()) < 1e-14);
+    let mut bodies: Vec<_> = nominal.joints().iter().map(|j| j.body).collect();
+    for b in &mut bodies {
+        b.mass *= 1.15;
+        b.inertia *= 0.9;
+    }
+    bodies[0].inertia = Matrix3::from_diagonal(&nalgebra::Vector3::new(0.175, 0.35, 0.175));
+    let mut pi_true = Vec::new();
+    for b in &bodies {
+        pi_true.extend(b.standard_parameters());
+    }
+    let pi_b = base_of(&robot, &pi_true);
+
+    let fit = physical_parameters(&robot, &pi_b).unwrap();
+    let adjusted: Vec<usize> = (0..6).filter(|&i| fit.links[i].adjusted).collect();
+    let prov = Provenance {
+        source: "generated/robots/puma560.toml",
+        data: &["train.csv", "validate.csv"],
+        adjusted: &adjusted,
+    };
+    let out = identified_robot_file(text, &robot, &fit.pi, &pi_b, &prov).unwrap();
+    assert!(out.residual < 1e-9, "residual {}", out.residual);
+    println!(
+        "puma: {} Dykstra iterations, adjusted {adjusted:?}, residual {:.2e}\n{}",
+        fit.iterations,
+        out.residual,
+        &out.text[..1500]
+    );
+
+    let loaded = parse_robot_str("puma560_identified.toml", Path::new("."), &out.text).unwrap();
+    assert_eq!(loaded.name(), "puma560_identified");
+    assert_eq!(out.name, "puma560_identified");
+    let got = base_of(&robot, &pi_of(&loaded));
+    let r = rel(&got, &pi_b);
+    assert!(r <= out.residual * (1.0 + 1e-6) + 1e-14, "{r} vs stated {}", out.residual);
+    // The header states it; the source's comments, limits and drives are kept.
+    assert!(out.text.contains("from train.csv, validate.csv"));
+    assert!(out.text.contains(&format!("{:.3e}", out.residual)));
+    assert!(out.text.contains("# link 2: Jm = 0.0002, G = 107.815"));
+    for (a, b) in loaded.joints().iter().zip(nominal.joints()) {
+        assert_eq!((a.limits, a.drive, &a.origin, a.axis), (b.limits, b.drive, &b.origin, b.axis));
+        assert!(a.body.mass >= 0.0);
+        let e = SymmetricEigen::new(a.body.inertia).eigenvalues;
+        assert!(e.min() >= -1e-12, "{}: I_c eigenvalues {e}", a.name);
+    }
+}
+
+#[test]
+fn urdf_pointer_files_and_mismatched_parameters_are_refused() {
+    let baxter = symdyn_generated::robot("baxter_left_urdf").unwrap();
+    let robot = Compiled(baxter);
+    let pi = robot.parameters().to_vec();
+    let pi_b = base_of(&robot, &pi);
+    let prov = Provenance {
+        source: "baxter_left_urdf.toml",
+        data: &["d.csv"],
+        adjusted: &[],
+    };
+    let text = baxter.source_files()[0].text;
+    let e = identified_robot_file(text, &robot, &pi, &pi_b, &prov).unwrap_err();
+    assert!(matches!(e, RobotFileError::Urdf { .. }), "{e}");
+    assert!(e.to_string().contains("baxter_left_urdf.toml"));
+
+    let puma = symdyn_generated::robot("puma560").unwrap();
+    let robot = Compiled(puma);
+    let text = puma.source_files()[0].text;
+    let short = &robot.parameters()[..50];
+    let e = identified_robot_file(text, &robot, short, &pi_b, &prov).unwrap_err();
+    assert!(matches!(e, RobotFileError::Links { found: 6, .. }), "{e}");
+    let mut bad = robot.parameters().to_vec();
+    bad[13] = f64::NAN;
+    let e = identified_robot_file(text, &robot, &bad, &pi_b, &prov).unwrap_err();
+    assert!(matches!(e, RobotFileError::NotFinite { index: 13, .. }), "{e}");
+}
