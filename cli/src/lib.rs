@@ -11,6 +11,8 @@ mod erased;
 mod error;
 mod eval;
 mod eval_derived;
+mod excite_cmd;
+mod measure_cmd;
 mod source;
 pub mod states;
 mod stats;
@@ -125,6 +127,12 @@ enum Command {
     Reproduce(control_cmds::ReproduceArgs),
     /// Tracking error against delay, robustness to mismatch, and the two predictor schemes.
     Sweep(control_cmds::SweepArgs),
+    /// Design an excitation trajectory for identification (a Fourier series within the joint
+    /// limits minimizing the base regressor's condition number) and write it as CSV.
+    Excite(excite_cmd::ExciteArgs),
+    /// Synthetic torque measurements along a trajectory CSV: the robot's inverse dynamics and
+    /// friction plus Gaussian noise.
+    Measure(measure_cmd::MeasureArgs),
 }
 
 fn control_error(e: control_cmds::ControlCmdError) -> CliError {
@@ -214,6 +222,8 @@ pub fn run() -> ExitCode {
         Command::Simulate(a) => with_any_arm!(&a.robot, |r| control_cmds::simulate_cmd(r, &a)),
         Command::Reproduce(a) => with_arm!(&a.robot, |r| control_cmds::reproduce_cmd(r, &a)),
         Command::Sweep(a) => with_arm!(&a.robot, |r| control_cmds::sweep_cmd(r, &a)),
+        Command::Excite(a) => excite_cmd::excite(&a),
+        Command::Measure(a) => measure_cmd::measure(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

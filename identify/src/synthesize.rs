@@ -42,6 +42,31 @@ impl TorqueModel for RobotTorques<'_> {
     }
 }
 
+/// A robot description as the measured robot, through the numeric reference (recursive
+/// Newton–Euler, armature included, plus the joints' friction): for robot files that are not
+/// compiled in.
+pub struct ModelTorques<'a>(pub &'a symdyn_model::Model);
+
+impl TorqueModel for ModelTorques<'_> {
+    fn dof(&self) -> usize {
+        self.0.dof()
+    }
+    fn torque_into(&self, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) {
+        use symdyn_model::numeric;
+        let mut ws = numeric::Workspace::new(self.0);
+        let mut f = vec![0.0; self.0.dof()];
+        if numeric::rnea(self.0, &mut ws, q, qd, qdd, tau).is_err()
+            || numeric::friction(self.0, qd, &mut f).is_err()
+        {
+            tau.fill(f64::NAN);
+            return;
+        }
+        for (t, fi) in tau.iter_mut().zip(&f) {
+            *t += fi;
+        }
+    }
+}
+
 /// Any function `(q, q̇, q̈, τ)` of a given number of joints as the measured robot.
 pub struct FnTorques<F>(pub usize, pub F);
 

@@ -1,0 +1,174 @@
+//! `symdyn excite`: designs an excitation trajectory (step one of identification) and writes it
+//! as CSV, `t,q1..qn,qd1..qn,qdd1..qn`.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use symdyn_identify::BaseRegressor;
+use symdyn_identify::excite::{
+    DEFAULT_HARMONICS, DEFAULT_RATE, ExciteOptions, TrajectoryPoint, design_excitation,
+};
+
+use crate::CliError;
+use crate::source::{Selected, select};
+use crate::stats::check_output_path;
+
+/// Arguments of `symdyn excite`.
+#[derive(clap::Args)]
+pub struct ExciteArgs {
+    /// A compiled-in robot name or a robot file path.
+    pub robot: String,
+    /// Duration of the trajectory in seconds (one period of its Fourier series).
+    #[arg(long)]
+    pub duration: f64,
+    /// The trajectory CSV to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Harmonics of the Fourier series per joint.
+    #[arg(long, default_value_t = DEFAULT_HARMONICS)]
+    pub harmonics: usize,
+    /// Seed of the search's random starts.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Sampling rate of the written trajectory (Hz).
+    #[arg(long, default_value_t = DEFAULT_RATE)]
+    pub rate: f64,
+    /// Condition-number evaluations the search may spend.
+    #[arg(long, default_value_t = 2000)]
+    pub evaluations: usize,
+    /// Safety margin: fraction of each position range (each end) and speed limit kept free.
+    #[arg(long, default_value_t = 0.05)]
+    pub margin: f64,
+}
+
+/// `symdyn excite`.
+pub fn excite(a: &ExciteArgs) -> Result<(), CliError> {
+    let sel = select(&a.robot)?;
+    check_output_path(&a.out, &[&sel.path])?;
+    let robot = regressor(&sel)?;
+    let mut o = ExciteOptions::new(a.duration);
+    o.harmonics = a.harmonics;
+    o.seed = a.seed;
+    o.rate = a.rate;
+    o.evaluations = a.evaluations;
+    o.margin = a.margin;
+    let start = Instant::now();
+    let e = design_excitation(robot.as_ref(), &o)
+        .map_err(|e| CliError::Usage(format!("excite: {e}")))?;
+    let seconds = start.elapsed().as_secs_f64();
+    let n = robot.dof();
+    write_staged(&a.out, |w| write_trajectory(w, n, &e.trajectory))?;
+    let defaults: Vec<String> = e
+        .ranges
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| r.default_position || r.default_velocity)
+        .map(|(i, _)| (i + 1).to_string())
+        .collect();
+    let mut text = format!(
+        "excite {}: {n} joints, {} base parameters, {} harmonics, period {} s\n\
+         condition number {:.4} (best random start {:.4}), {} evaluations in {seconds:.2} s\n\
+         wrote {} samples at {} Hz to {}\n",
+        sel.model.name(),
+        robot.base_count(),
+        a.harmonics,
+        e.series.period(),
+        e.condition,
+        e.initial_condition,
+        e.evaluations,
+        e.trajectory.len(),
+        a.rate,
+        a.out.display(),
+    );
+    if !defaults.is_empty() {
+        text.push_str(&format!(
+            "joints {} have no position or velocity limit: default range ±π rad, 2 rad/s used\n",
+            defaults.join(", ")
+        ));
+    }
+    crate::stdout::print(&text)
+}
+
+fn write_trajectory(w: &mut dyn Write, n: usize, points: &[TrajectoryPoint]) -> std::io::Result<()> {
+    let mut header = vec!["t".to_string()];
+    for prefix in ["q", "qd", "qdd"] {
+        header.extend((1..=n).map(|i| format!("{prefix}{i}")));
+    }
+    writeln!(w, "{}", header.join(","))?;
+    let mut buf = ryu::Buffer::new();
+    for p in points {
+        w.write_all(buf.format(p.t).as_bytes())?;
+        for v in p.q.iter().chain(&p.qd).chain(&p.qdd) {
+            w.write_all(b",")?;
+            w.write_all(buf.format(*v).as_bytes())?;
+        }
+        w.write_all(b"\n")?;
+    }
+    Ok(())
+}
+
+/// Writes `path` through a temporary file beside it, renamed into place only when complete:
+/// a failed run leaves nothing, and never a half-written file in place of the user's.
+pub(crate) fn write_staged(
+    path: &Path,
+    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), CliError> {
+    let io = |source| CliError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
+    let mut w = std::io::BufWriter::new(tmp);
+    write(&mut w).map_err(io)?;
+    let tmp = w.into_inner().map_err(|e| io(e.into_error()))?;
+    tmp.persist(path).map_err(|e| io(e.error))?;
+    Ok(())
+}
+
+/// The base regressor of the selected robot.
+///
+/// Stopgap until `crate::regressor::select_regressor` is on this branch: compiled-in robots only
+/// (the lead's function also interprets robot files). Replace the body with
+/// `crate::regressor::select_regressor(sel)`.
+fn regressor(sel: &Selected) -> Result<Box<dyn BaseRegressor>, CliError> {
+    match sel.compiled {
+        Some(r) => Ok(Box::new(Compiled(r))),
+        None => Err(CliError::Usage(format!(
+            "{}: excite needs a compiled-in robot's base regressor",
+            sel.path.display()
+        ))),
+    }
+}
+
+struct Compiled(&'static dyn symdyn_generated::AnyRobot);
+
+impl BaseRegressor for Compiled {
+    fn dof(&self) -> usize {
+        self.0.dof()
+    }
+    fn base_count(&self) -> usize {
+        self.0.inertial_parameters().base_count()
+    }
+    fn base_name(&self, k: usize) -> String {
+        self.0.inertial_parameters().base_names[k].to_string()
+    }
+    fn base_regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
+        if self.0.base_regressor_into(q, qd, qdd, out).is_err() {
+            out.fill(f64::NAN);
+        }
+    }
+    fn parameters(&self) -> &[f64] {
+        self.0.inertial_parameters().standard
+    }
+    fn base_map(&self) -> &[f64] {
+        self.0.inertial_parameters().base_map
+    }
+    fn limits(&self) -> &[symdyn_runtime::JointLimits] {
+        self.0.limits()
+    }
+}
