@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use symdyn_identify::BaseRegressor;
 use symdyn_identify::excite::{
-    DEFAULT_HARMONICS, DEFAULT_RATE, ExciteOptions, TrajectoryPoint, design_excitation,
+    DEFAULT_HARMONICS, DEFAULT_RATE, ExciteOptions, JointRange, TrajectoryPoint, design_excitation,
 };
 
 use crate::CliError;
@@ -59,17 +59,10 @@ pub fn excite(a: &ExciteArgs) -> Result<(), CliError> {
     let seconds = start.elapsed().as_secs_f64();
     let n = robot.dof();
     write_staged(&a.out, |w| write_trajectory(w, n, &e.trajectory))?;
-    let defaults: Vec<String> = e
-        .ranges
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| r.default_position || r.default_velocity)
-        .map(|(i, _)| (i + 1).to_string())
-        .collect();
-    let mut text = format!(
+    let text = format!(
         "excite {}: {n} joints, {} base parameters, {} harmonics, period {} s\n\
          condition number {:.4} (best random start {:.4}), {} evaluations in {seconds:.2} s\n\
-         wrote {} samples at {} Hz to {}\n",
+         wrote {} samples at {} Hz to {}\n{}",
         sel.model.name(),
         robot.base_count(),
         a.harmonics,
@@ -80,17 +73,43 @@ pub fn excite(a: &ExciteArgs) -> Result<(), CliError> {
         e.trajectory.len(),
         a.rate,
         a.out.display(),
+        defaults_note(&e.ranges, &o),
     );
-    if !defaults.is_empty() {
-        text.push_str(&format!(
-            "joints {} have no position or velocity limit: default range ±π rad, 2 rad/s used\n",
-            defaults.join(", ")
-        ));
-    }
     crate::stdout::print(&text)
 }
 
-fn write_trajectory(w: &mut dyn Write, n: usize, points: &[TrajectoryPoint]) -> std::io::Result<()> {
+/// Which joints had no limit and what was used instead.
+fn defaults_note(ranges: &[JointRange], o: &ExciteOptions) -> String {
+    let joints = |f: fn(&JointRange) -> bool| -> String {
+        let v: Vec<String> = (0..ranges.len())
+            .filter(|&i| f(&ranges[i]))
+            .map(|i| (i + 1).to_string())
+            .collect();
+        v.join(", ")
+    };
+    let mut s = String::new();
+    let position = joints(|r| r.default_position);
+    if !position.is_empty() {
+        s += &format!(
+            "no position limit on joints {position}: ±{:.4} rad (or m) about zero used\n",
+            o.default_range
+        );
+    }
+    let velocity = joints(|r| r.default_velocity);
+    if !velocity.is_empty() {
+        s += &format!(
+            "no velocity limit on joints {velocity}: {} rad/s (or m/s) used\n",
+            o.default_velocity
+        );
+    }
+    s
+}
+
+fn write_trajectory(
+    w: &mut dyn Write,
+    n: usize,
+    points: &[TrajectoryPoint],
+) -> std::io::Result<()> {
     let mut header = vec!["t".to_string()];
     for prefix in ["q", "qd", "qdd"] {
         header.extend((1..=n).map(|i| format!("{prefix}{i}")));

@@ -53,12 +53,11 @@ pub fn measure(a: &MeasureArgs) -> Result<(), CliError> {
         Some(r) => Box::new(RobotTorques(r)),
         None => Box::new(ModelTorques(&sel.model)),
     };
-    let data = synthesize(model.as_ref(), &points, a.noise, a.seed).map_err(|e| {
-        CliError::States {
+    let data =
+        synthesize(model.as_ref(), &points, a.noise, a.seed).map_err(|e| CliError::States {
             path: a.trajectory.clone(),
             what: e.to_string(),
-        }
-    })?;
+        })?;
     write_staged(&a.out, |w| write_data(w, n, has_t, &data))?;
     crate::stdout::print(&format!(
         "measure {}: {} samples, torque noise σ = {} (seed {}), wrote {}\n",
@@ -129,7 +128,9 @@ fn read_trajectory(path: &Path, n: usize) -> Result<(Vec<TrajectoryPoint>, bool)
         path: path.to_path_buf(),
         source,
     })?;
-    let mut reader = csv::ReaderBuilder::new().has_headers(true).from_reader(file);
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(true)
+        .from_reader(file);
     let header = reader
         .headers()
         .map_err(|e| bad(format!("header: {e}")))?
@@ -176,7 +177,12 @@ fn read_trajectory(path: &Path, n: usize) -> Result<(Vec<TrajectoryPoint>, bool)
     Ok((points, cols.t.is_some()))
 }
 
-fn write_data(w: &mut dyn Write, n: usize, has_t: bool, data: &[Measurement]) -> std::io::Result<()> {
+fn write_data(
+    w: &mut dyn Write,
+    n: usize,
+    has_t: bool,
+    data: &[Measurement],
+) -> std::io::Result<()> {
     let mut header: Vec<String> = if has_t { vec!["t".into()] } else { Vec::new() };
     for prefix in ["q", "qd", "qdd", "tau"] {
         header.extend((1..=n).map(|i| format!("{prefix}{i}")));

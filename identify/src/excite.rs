@@ -135,7 +135,9 @@ pub enum ExciteError {
     Margin(f64),
     /// The duration is shorter than the period of the base frequency, so the data would not
     /// cover the trajectory the condition number was computed on.
-    #[error("duration = {duration} s is shorter than the period 2π/ω = {period} s of the base frequency")]
+    #[error(
+        "duration = {duration} s is shorter than the period 2π/ω = {period} s of the base frequency"
+    )]
     ShorterThanPeriod {
         /// The duration.
         duration: f64,
@@ -163,7 +165,9 @@ pub enum ExciteError {
         base: usize,
     },
     /// A joint's range is empty (or its speed limit is not positive).
-    #[error("joint {joint}: limits [{lower}, {upper}] with speed {velocity} leave nothing to move in")]
+    #[error(
+        "joint {joint}: limits [{lower}, {upper}] with speed {velocity} leave nothing to move in"
+    )]
     EmptyRange {
         /// The joint (0-based).
         joint: usize,
@@ -186,7 +190,9 @@ pub enum ExciteError {
     },
     /// No trajectory tried excites every base parameter (the stacked regressor stays rank
     /// deficient): the base parameters or the limits are wrong.
-    #[error("no trajectory found that excites every base parameter (the stacked base regressor stays rank deficient)")]
+    #[error(
+        "no trajectory found that excites every base parameter (the stacked base regressor stays rank deficient)"
+    )]
     Unexcitable,
 }
 
@@ -373,7 +379,10 @@ impl<'a> Problem<'a> {
             b: Vec::with_capacity(n),
         };
         for (i, r) in self.ranges.iter().enumerate() {
-            let (a, b) = (&x[2 * i * h..(2 * i + 1) * h], &x[(2 * i + 1) * h..(2 * i + 2) * h]);
+            let (a, b) = (
+                &x[2 * i * h..(2 * i + 1) * h],
+                &x[(2 * i + 1) * h..(2 * i + 2) * h],
+            );
             let f = limits::fit(&self.dense, self.omega, a, b, r);
             s.q0[i] = f.q0;
             s.a.push(a.iter().map(|v| v * f.scale).collect());

@@ -9,9 +9,9 @@
 
 pub mod excite;
 pub mod physical;
+mod rng;
 pub mod robot_file;
 pub mod synthesize;
-mod rng;
 
 use symdyn_runtime::JointLimits;
 

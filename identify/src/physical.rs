@@ -221,9 +221,8 @@ impl Geometry {
 /// The J coordinates of one link, scaled so that their Euclidean norm is J's Frobenius norm:
 /// `[Σxx, Σyy, Σzz, m, √2 Σxy, √2 Σxz, √2 Σyz, √2 hx, √2 hy, √2 hz]`.
 fn link_to_j(p: &[f64]) -> [f64; 10] {
-    let [m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz] = [
-        p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9],
-    ];
+    let [m, hx, hy, hz, ixx, ixy, iyy, ixz, iyz, izz] =
+        [p[0], p[1], p[2], p[3], p[4], p[5], p[6], p[7], p[8], p[9]];
     let half = 0.5 * (ixx + iyy + izz);
     let r2 = std::f64::consts::SQRT_2;
     [

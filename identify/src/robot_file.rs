@@ -113,12 +113,13 @@ pub fn identified_robot_file(
     provenance: &Provenance<'_>,
 ) -> Result<IdentifiedFile, RobotFileError> {
     let file = provenance.source.to_string();
-    let mut doc: DocumentMut = source_text
-        .parse()
-        .map_err(|e: toml_edit::TomlError| RobotFileError::Syntax {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
+    let mut doc: DocumentMut =
+        source_text
+            .parse()
+            .map_err(|e: toml_edit::TomlError| RobotFileError::Syntax {
+                file: file.clone(),
+                message: e.to_string(),
+            })?;
     if doc.contains_key("urdf") {
         return Err(RobotFileError::Urdf { file });
     }
@@ -144,11 +145,7 @@ pub fn identified_robot_file(
         .flat_map(|(b, post)| b.transformed(post).standard_parameters())
         .collect();
     let residual = residual(robot, &written, pi_b);
-    let text = format!(
-        "{}{}",
-        header(provenance, residual, &name),
-        doc.to_string()
-    );
+    let text = format!("{}{}", header(provenance, residual, &name), doc.to_string());
     Ok(IdentifiedFile {
         text,
         name,

@@ -7,7 +7,7 @@ mod excite_robots;
 use excite_robots::{G0, Pendulum, Planar2R, base_of};
 use nalgebra::DMatrix;
 use symdyn_identify::BaseRegressor;
-use symdyn_identify::excite::{ExciteError, ExciteOptions, Excitation, design_excitation};
+use symdyn_identify::excite::{Excitation, ExciteError, ExciteOptions, design_excitation};
 
 fn design(robot: &dyn BaseRegressor, duration: f64, seed: u64) -> Excitation {
     let mut o = ExciteOptions::new(duration);
@@ -49,7 +49,10 @@ fn planar_2r_regressor_obeys_the_power_balance() {
             .map(|i| (0..6).map(|j| y[i * 6 + j] * p[j]).sum())
             .collect();
         let power = tau[0] * qd[0] + tau[1] * qd[1];
-        assert!((de - power).abs() < 1e-6 * (1.0 + power.abs()), "{de} vs {power}");
+        assert!(
+            (de - power).abs() < 1e-6 * (1.0 + power.abs()),
+            "{de} vs {power}"
+        );
     }
 }
 
@@ -166,8 +169,16 @@ fn fourier_derivatives_match_finite_differences() {
         for i in 0..2 {
             let v = (qp[i] - qm[i]) / (2.0 * h);
             let a = (qdp[i] - qdm[i]) / (2.0 * h);
-            assert!((v - qd[i]).abs() < 1e-7 * (1.0 + qd[i].abs()), "{v} vs {}", qd[i]);
-            assert!((a - qdd[i]).abs() < 1e-6 * (1.0 + qdd[i].abs()), "{a} vs {}", qdd[i]);
+            assert!(
+                (v - qd[i]).abs() < 1e-7 * (1.0 + qd[i].abs()),
+                "{v} vs {}",
+                qd[i]
+            );
+            assert!(
+                (a - qdd[i]).abs() < 1e-6 * (1.0 + qdd[i].abs()),
+                "{a} vs {}",
+                qdd[i]
+            );
         }
     }
     // Periodic: the state one period later is the same.
@@ -228,5 +239,8 @@ fn bad_options_name_the_field() {
     p.limits[0].lower = 1.0;
     p.limits[0].upper = 1.0;
     let err = design_excitation(&p, &ExciteOptions::new(5.0)).unwrap_err();
-    assert!(matches!(err, ExciteError::EmptyRange { joint: 0, .. }), "{err}");
+    assert!(
+        matches!(err, ExciteError::EmptyRange { joint: 0, .. }),
+        "{err}"
+    );
 }

@@ -64,9 +64,14 @@ fn noise_free_torques_are_the_models_and_noise_has_the_stated_sigma() {
 #[test]
 fn bad_input_names_the_sample_and_field() {
     let (_, mut traj) = setup();
-    let zero = FnTorques(2, |_: &[f64], _: &[f64], _: &[f64], t: &mut [f64]| t.fill(0.0));
+    let zero = FnTorques(2, |_: &[f64], _: &[f64], _: &[f64], t: &mut [f64]| {
+        t.fill(0.0)
+    });
     for s in [-1.0, f64::NAN, f64::INFINITY] {
-        assert!(matches!(synthesize(&zero, &traj, s, 0), Err(SynthesizeError::Sigma(_))));
+        assert!(matches!(
+            synthesize(&zero, &traj, s, 0),
+            Err(SynthesizeError::Sigma(_))
+        ));
     }
     traj[7].qd[1] = f64::NAN;
     let e = synthesize(&zero, &traj, 0.1, 0).unwrap_err();
@@ -74,11 +79,25 @@ fn bad_input_names_the_sample_and_field() {
     traj[7].qd[1] = 0.0;
     traj[3].qdd.pop();
     let e = synthesize(&zero, &traj, 0.1, 0).unwrap_err();
-    assert!(matches!(e, SynthesizeError::Length { row: 3, field: "qdd", found: 1, expected: 2 }));
+    assert!(matches!(
+        e,
+        SynthesizeError::Length {
+            row: 3,
+            field: "qdd",
+            found: 1,
+            expected: 2
+        }
+    ));
     traj[3].qdd.push(0.0);
-    let nan = FnTorques(2, |_: &[f64], _: &[f64], _: &[f64], t: &mut [f64]| t.fill(f64::NAN));
+    let nan = FnTorques(2, |_: &[f64], _: &[f64], _: &[f64], t: &mut [f64]| {
+        t.fill(f64::NAN)
+    });
     assert!(matches!(
         synthesize(&nan, &traj, 0.0, 0),
-        Err(SynthesizeError::Torque { row: 0, joint: 0, .. })
+        Err(SynthesizeError::Torque {
+            row: 0,
+            joint: 0,
+            ..
+        })
     ));
 }

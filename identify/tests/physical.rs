@@ -98,7 +98,11 @@ fn an_inconsistent_nominal_is_repaired_by_the_projections() {
     assert!(fit.links.iter().any(|l| l.adjusted), "{:?}", fit.links);
     assert!(fit.iterations > 0 && fit.converged, "{fit:?}");
     let resid = relative_residual(&r, &fit.pi, &pi_b);
-    assert!(resid < 1e-10, "residual {resid} after {} iterations", fit.iterations);
+    assert!(
+        resid < 1e-10,
+        "residual {resid} after {} iterations",
+        fit.iterations
+    );
     assert_consistent(&fit.pi);
     for (i, p) in fit.pi.chunks(10).enumerate() {
         let e = SymmetricEigen::new(pseudo_inertia(p)).eigenvalues.min();

@@ -115,13 +115,20 @@ fn identified_puma_file_loads_and_reproduces_the_base_parameters() {
     assert_eq!(out.name, "puma560_identified");
     let got = base_of(&robot, &pi_of(&loaded));
     let r = rel(&got, &pi_b);
-    assert!(r <= out.residual * (1.0 + 1e-6) + 1e-14, "{r} vs stated {}", out.residual);
+    assert!(
+        r <= out.residual * (1.0 + 1e-6) + 1e-14,
+        "{r} vs stated {}",
+        out.residual
+    );
     // The header states it; the source's comments, limits and drives are kept.
     assert!(out.text.contains("from train.csv, validate.csv"));
     assert!(out.text.contains(&format!("{:.3e}", out.residual)));
     assert!(out.text.contains("# link 2: Jm = 0.0002, G = 107.815"));
     for (a, b) in loaded.joints().iter().zip(nominal.joints()) {
-        assert_eq!((a.limits, a.drive, &a.origin, a.axis), (b.limits, b.drive, &b.origin, b.axis));
+        assert_eq!(
+            (a.limits, a.drive, &a.origin, a.axis),
+            (b.limits, b.drive, &b.origin, b.axis)
+        );
         assert!(a.body.mass >= 0.0);
         let e = SymmetricEigen::new(a.body.inertia).eigenvalues;
         assert!(e.min() >= -1e-12, "{}: I_c eigenvalues {e}", a.name);
@@ -153,5 +160,8 @@ fn urdf_pointer_files_and_mismatched_parameters_are_refused() {
     let mut bad = robot.parameters().to_vec();
     bad[13] = f64::NAN;
     let e = identified_robot_file(text, &robot, &bad, &pi_b, &prov).unwrap_err();
-    assert!(matches!(e, RobotFileError::NotFinite { index: 13, .. }), "{e}");
+    assert!(
+        matches!(e, RobotFileError::NotFinite { index: 13, .. }),
+        "{e}"
+    );
 }

@@ -66,9 +66,9 @@ impl Gram {
             }
         }
         let eig = jacobi_eigenvalues(&mut s, b);
-        let (lo, hi) = eig
-            .iter()
-            .fold((f64::INFINITY, 0.0f64), |(lo, hi), &e| (lo.min(e), hi.max(e)));
+        let (lo, hi) = eig.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &e| {
+            (lo.min(e), hi.max(e))
+        });
         if lo > 0.0 && hi.is_finite() {
             (hi / lo).sqrt()
         } else {
