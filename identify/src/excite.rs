@@ -336,7 +336,7 @@ fn check_options(robot: &dyn BaseRegressor, o: &ExciteOptions) -> Result<(), Exc
         });
     }
     let samples = o.duration * o.rate;
-    if !(samples <= MAX_SAMPLES as f64) {
+    if samples.is_nan() || samples > MAX_SAMPLES as f64 {
         return Err(ExciteError::TooManySamples {
             samples,
             max: MAX_SAMPLES,
@@ -416,11 +416,17 @@ impl<'a> Problem<'a> {
         let s = self.series(x);
         gram.clear();
         for k in 0..self.grid.samples() {
-            for i in 0..s.dof() {
+            let [q, qd, qdd] = state;
+            for (i, ((q, qd), qdd)) in q
+                .iter_mut()
+                .zip(qd.iter_mut())
+                .zip(qdd.iter_mut())
+                .enumerate()
+            {
                 let (p, v, a) = self.grid.joint(k, self.omega, &s.a[i], &s.b[i]);
-                state[0][i] = s.q0[i] + p;
-                state[1][i] = v;
-                state[2][i] = a;
+                *q = s.q0[i] + p;
+                *qd = v;
+                *qdd = a;
             }
             gram.add(self.robot, &state[0], &state[1], &state[2]);
         }

@@ -145,7 +145,7 @@ pub fn identified_robot_file(
         .flat_map(|(b, post)| b.transformed(post).standard_parameters())
         .collect();
     let residual = residual(robot, &written, pi_b);
-    let text = format!("{}{}", header(provenance, residual, &name), doc.to_string());
+    let text = format!("{}{}", header(provenance, residual, &name), doc);
     Ok(IdentifiedFile {
         text,
         name,

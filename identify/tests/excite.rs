@@ -217,7 +217,8 @@ fn the_seed_decides_the_result() {
 #[test]
 fn bad_options_name_the_field() {
     let r = Planar2R::new();
-    let cases: Vec<(Box<dyn Fn(&mut ExciteOptions)>, &str)> = vec![
+    type Edit = Box<dyn Fn(&mut ExciteOptions)>;
+    let cases: Vec<(Edit, &str)> = vec![
         (Box::new(|o| o.duration = 0.0), "duration"),
         (Box::new(|o| o.duration = -1.0), "duration"),
         (Box::new(|o| o.duration = f64::NAN), "duration"),
