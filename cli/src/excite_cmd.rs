@@ -5,13 +5,12 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use symdyn_identify::BaseRegressor;
 use symdyn_identify::excite::{
     DEFAULT_HARMONICS, DEFAULT_RATE, ExciteOptions, JointRange, TrajectoryPoint, design_excitation,
 };
 
 use crate::CliError;
-use crate::source::{Selected, select};
+use crate::source::select;
 use crate::stats::check_output_path;
 
 /// Arguments of `symdyn excite`.
@@ -46,7 +45,7 @@ pub struct ExciteArgs {
 pub fn excite(a: &ExciteArgs) -> Result<(), CliError> {
     let sel = select(&a.robot)?;
     check_output_path(&a.out, &[&sel.path])?;
-    let robot = regressor(&sel)?;
+    let robot = crate::regressor::select_regressor(&sel)?;
     let mut o = ExciteOptions::new(a.duration);
     o.harmonics = a.harmonics;
     o.seed = a.seed;
@@ -147,47 +146,4 @@ pub(crate) fn write_staged(
     let tmp = w.into_inner().map_err(|e| io(e.into_error()))?;
     tmp.persist(path).map_err(|e| io(e.error))?;
     Ok(())
-}
-
-/// The base regressor of the selected robot.
-///
-/// Stopgap until `crate::regressor::select_regressor` is on this branch: compiled-in robots only
-/// (the lead's function also interprets robot files). Replace the body with
-/// `crate::regressor::select_regressor(sel)`.
-fn regressor(sel: &Selected) -> Result<Box<dyn BaseRegressor>, CliError> {
-    match sel.compiled {
-        Some(r) => Ok(Box::new(Compiled(r))),
-        None => Err(CliError::Usage(format!(
-            "{}: excite needs a compiled-in robot's base regressor",
-            sel.path.display()
-        ))),
-    }
-}
-
-struct Compiled(&'static dyn symdyn_generated::AnyRobot);
-
-impl BaseRegressor for Compiled {
-    fn dof(&self) -> usize {
-        self.0.dof()
-    }
-    fn base_count(&self) -> usize {
-        self.0.inertial_parameters().base_count()
-    }
-    fn base_name(&self, k: usize) -> String {
-        self.0.inertial_parameters().base_names[k].to_string()
-    }
-    fn base_regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
-        if self.0.base_regressor_into(q, qd, qdd, out).is_err() {
-            out.fill(f64::NAN);
-        }
-    }
-    fn parameters(&self) -> &[f64] {
-        self.0.inertial_parameters().standard
-    }
-    fn base_map(&self) -> &[f64] {
-        self.0.inertial_parameters().base_map
-    }
-    fn limits(&self) -> &[symdyn_runtime::JointLimits] {
-        self.0.limits()
-    }
 }

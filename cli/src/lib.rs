@@ -11,8 +11,10 @@ mod erased;
 mod error;
 mod eval;
 mod eval_derived;
+mod eval_regressor;
 mod excite_cmd;
 mod measure_cmd;
+pub mod regressor;
 mod source;
 pub mod states;
 mod stats;
@@ -44,12 +46,14 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
     )
     .map_err(|e| CliError::Usage(e.to_string()))?;
     let l = symdyn_experiments::bench::control_step_latency(&BaxterLeft, &traj, 100_000);
-    Ok(vec![
+    let mut rows = bench::baxter_batch_rows(budget);
+    rows.extend([
         bench::Row {
             name: "control_step".into(),
             generated_ns,
             numeric_ns,
             extra: Vec::new(),
+            instruction_set: None,
         },
         bench::Row {
             name: "control_step_latency".into(),
@@ -61,8 +65,10 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
                 ("max_ns", l.max_ns),
                 ("period_ns", l.period_ns),
             ],
+            instruction_set: None,
         },
-    ])
+    ]);
+    Ok(rows)
 }
 
 /// Exact symbolic dynamics for serial arms, and predictor-based control through input delay.
@@ -105,8 +111,8 @@ enum Command {
         /// Use the numeric reference (recursive Newton–Euler) instead of the generated code.
         #[arg(long)]
         numeric: bool,
-        /// Write only these comma-separated fields: M, C, G, Minv, tau, T_tip, J_tip, dtau_dq,
-        /// dtau_dqd, dqdd_dq, dqdd_dqd, dqdd_dtau (default: all).
+        /// Write only these comma-separated fields: M, C, G, Minv, F, tau, T_tip, J_tip, dtau_dq,
+        /// dtau_dqd, dqdd_dq, dqdd_dqd, dqdd_dtau, Y, pi, Yb, pib (default: all).
         #[arg(long)]
         only: Option<String>,
     },

@@ -7,11 +7,14 @@
 //! generated `Y_b`, or the symbolic expansion interpreted) and never reads files: the command
 //! line reads the data and writes the results.
 
+mod compiled;
 pub mod excite;
 pub mod physical;
 mod rng;
 pub mod robot_file;
 pub mod synthesize;
+
+pub use compiled::Compiled;
 
 use symdyn_runtime::JointLimits;
 

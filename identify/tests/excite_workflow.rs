@@ -6,40 +6,12 @@ use std::path::Path;
 use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
-use symdyn_generated::AnyRobot;
-use symdyn_identify::BaseRegressor;
 use symdyn_identify::excite::{ExciteOptions, design_excitation};
 use symdyn_identify::physical::physical_parameters;
 use symdyn_identify::robot_file::{Provenance, identified_robot_file};
 use symdyn_identify::synthesize::{FnTorques, synthesize};
+use symdyn_identify::{BaseRegressor, Compiled};
 use symdyn_model::parse_robot_str;
-use symdyn_runtime::JointLimits;
-
-struct Compiled(&'static dyn AnyRobot);
-
-impl BaseRegressor for Compiled {
-    fn dof(&self) -> usize {
-        self.0.dof()
-    }
-    fn base_count(&self) -> usize {
-        self.0.inertial_parameters().base_count()
-    }
-    fn base_name(&self, k: usize) -> String {
-        self.0.inertial_parameters().base_names[k].to_string()
-    }
-    fn base_regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
-        self.0.base_regressor_into(q, qd, qdd, out).unwrap();
-    }
-    fn parameters(&self) -> &[f64] {
-        self.0.inertial_parameters().standard
-    }
-    fn base_map(&self) -> &[f64] {
-        self.0.inertial_parameters().base_map
-    }
-    fn limits(&self) -> &[JointLimits] {
-        self.0.limits()
-    }
-}
 
 fn base_of(r: &dyn BaseRegressor, pi: &[f64]) -> Vec<f64> {
     let p = pi.len();

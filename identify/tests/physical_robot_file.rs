@@ -5,39 +5,10 @@
 use std::path::Path;
 
 use nalgebra::{Matrix3, SymmetricEigen};
-use symdyn_generated::AnyRobot;
-use symdyn_identify::BaseRegressor;
 use symdyn_identify::physical::physical_parameters;
 use symdyn_identify::robot_file::{Provenance, RobotFileError, identified_robot_file};
+use symdyn_identify::{BaseRegressor, Compiled};
 use symdyn_model::{Model, parse_robot_str};
-use symdyn_runtime::JointLimits;
-
-/// A compiled-in robot through its generated base regressor.
-struct Compiled(&'static dyn AnyRobot);
-
-impl BaseRegressor for Compiled {
-    fn dof(&self) -> usize {
-        self.0.dof()
-    }
-    fn base_count(&self) -> usize {
-        self.0.inertial_parameters().base_count()
-    }
-    fn base_name(&self, k: usize) -> String {
-        self.0.inertial_parameters().base_names[k].to_string()
-    }
-    fn base_regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
-        self.0.base_regressor_into(q, qd, qdd, out).unwrap();
-    }
-    fn parameters(&self) -> &[f64] {
-        self.0.inertial_parameters().standard
-    }
-    fn base_map(&self) -> &[f64] {
-        self.0.inertial_parameters().base_map
-    }
-    fn limits(&self) -> &[JointLimits] {
-        self.0.limits()
-    }
-}
 
 /// π of a loaded model, from each body's mass, centre of mass and inertia about it.
 fn pi_of(model: &Model) -> Vec<f64> {
