@@ -339,3 +339,57 @@ fn bad_measure_input_is_an_error_naming_file_line_and_column() {
     ];
     refused(&a, "input", &traj, Some(&text));
 }
+
+#[test]
+fn a_robot_file_that_is_not_compiled_in_is_excited_and_measured_too() {
+    let dir = temp("excite-file");
+    let text = std::fs::read_to_string(common::root().join("generated/robots/puma560.toml"))
+        .unwrap()
+        .replace("name = \"puma560\"", "name = \"puma_copy\"");
+    let file = dir.join("puma_copy.toml");
+    std::fs::write(&file, text).unwrap();
+    let f = file.to_str().unwrap();
+    let traj = dir.join("traj.csv");
+    let o = symdyn(&[
+        "excite",
+        f,
+        "--duration",
+        "2",
+        "--rate",
+        "20",
+        "--evaluations",
+        "30",
+        "--out",
+        traj.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("no velocity limit on joints 1, 2, 3, 4, 5, 6"));
+    // The interpreted robot's torques (numeric reference) are the compiled one's (generated).
+    let measure = |robot: &str, name: &str| {
+        let out = dir.join(name);
+        let o = symdyn(&[
+            "measure",
+            robot,
+            "--trajectory",
+            traj.to_str().unwrap(),
+            "--noise",
+            "0",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        read_csv(&out).1
+    };
+    let (a, b) = (measure(f, "a.csv"), measure("puma560", "b.csv"));
+    assert_eq!(a.len(), 40);
+    for (ra, rb) in a.iter().zip(&b) {
+        for c in 19..25 {
+            assert!(
+                (ra[c] - rb[c]).abs() <= 1e-9 * (1.0 + rb[c].abs()),
+                "{} vs {}",
+                ra[c],
+                rb[c]
+            );
+        }
+    }
+}
