@@ -32,6 +32,9 @@ use crate::BaseRegressor;
 /// pseudo-inertia: the smallest eigenvalue of an adjusted link's J ends up between 0 and this.
 pub const FLOOR: f64 = 1e-6;
 
+/// Dykstra iterations between checks that the consistent iterate still moves.
+const STALL_CHECK: usize = 1000;
+
 /// Most Dykstra iterations.
 pub const MAX_ITERATIONS: usize = 100_000;
 
@@ -142,6 +145,7 @@ fn dykstra(
     let mut y = start.clone();
     let mut p = DVector::zeros(start.len());
     let mut q = DVector::zeros(start.len());
+    let mut last_gap = f64::INFINITY;
     for it in 1..=MAX_ITERATIONS {
         let a = g.onto_affine(&(&y + &p));
         if (0..n).all(|i| min_eigenvalue(&link_matrix(&a, i)) >= 0.0) {
@@ -151,6 +155,15 @@ fn dykstra(
         let next = onto_consistent(&(&a + &q), n, floor);
         q = &a + &q - &next;
         y = next;
+        // When the sets do not meet, the consistent iterate's distance to the affine set
+        // settles while the corrections grow without bound: stop once the gap has settled.
+        if it % STALL_CHECK == 0 {
+            let gap = g.gap(&y);
+            if (last_gap - gap).abs() <= 1e-6 * gap {
+                return (onto_consistent(&y, n, 0.0), it, false);
+            }
+            last_gap = gap;
+        }
     }
     (onto_consistent(&y, n, 0.0), MAX_ITERATIONS, false)
 }
@@ -211,6 +224,11 @@ impl Geometry {
             kj_pinv,
             target: DVector::from_column_slice(pi_b),
         })
+    }
+
+    /// `|K π − π_b|` in J coordinates.
+    fn gap(&self, x: &DVector<f64>) -> f64 {
+        (&self.kj * x - &self.target).norm()
     }
 
     fn onto_affine(&self, x: &DVector<f64>) -> DVector<f64> {

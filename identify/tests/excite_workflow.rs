@@ -108,3 +108,34 @@ fn baxter_from_excitation_to_identified_robot_file() {
         e.condition, e.initial_condition, fit.iterations, file.residual
     );
 }
+
+#[test]
+fn baxter_noisy_and_impossible_base_parameters_stay_consistent() {
+    let any = symdyn_generated::robot("baxter_left").unwrap();
+    let robot = Compiled(any);
+    let pib = base_of(&robot, robot.parameters());
+    // Noise of 5 % on every base parameter, then one made impossible outright.
+    let mut rng = symdyn_test_support::Rng::new(4);
+    let mut noisy: Vec<f64> = pib.iter().map(|p| p * rng.uniform(0.95, 1.05)).collect();
+    for case in 0..2 {
+        if case == 1 {
+            // The first base parameter whose name is a lone Izz: an inertia about an axis < 0.
+            let k = (0..robot.base_count())
+                .find(|&k| robot.base_name(k).starts_with("Izz"))
+                .unwrap();
+            noisy[k] = -1.0;
+        }
+        let t = Instant::now();
+        let fit = physical_parameters(&robot, &noisy).unwrap();
+        let s = t.elapsed().as_secs_f64();
+        assert!(fit.pi.iter().all(|v| v.is_finite()));
+        for (i, p) in fit.pi.chunks(10).enumerate() {
+            assert!(p[0] >= 0.0, "link {i} mass {}", p[0]);
+        }
+        println!(
+            "baxter case {case}: residual {:.2e}, converged {}, {} iterations, {s:.3} s",
+            fit.residual, fit.converged, fit.iterations
+        );
+        assert!(s < 10.0);
+    }
+}

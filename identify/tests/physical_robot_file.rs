@@ -136,3 +136,59 @@ fn urdf_pointer_files_and_mismatched_parameters_are_refused() {
         "{e}"
     );
 }
+
+/// Every compiled-in DH robot (standard and modified conventions, revolute and prismatic
+/// joints): a consistent "true" arm's base parameters come back from the written file.
+#[test]
+fn every_compiled_dh_robot_round_trips_through_its_identified_file() {
+    for any in symdyn_generated::ROBOTS {
+        let text = any.source_files()[0].text;
+        if text.lines().any(|l| l.trim_start().starts_with("urdf")) {
+            continue;
+        }
+        let robot = Compiled(*any);
+        let nominal = parse_robot_str("r.toml", Path::new("."), text).unwrap();
+        assert!(
+            rel(&pi_of(&nominal), robot.parameters()) < 1e-14,
+            "{}",
+            any.name()
+        );
+        // Heavier links, and each inertia about the centre of mass made to satisfy the
+        // triangle inequality with room to spare (I_c + α 1).
+        let pi_true: Vec<f64> = nominal
+            .joints()
+            .iter()
+            .flat_map(|j| {
+                let mut b = j.body;
+                let e = SymmetricEigen::new(b.inertia).eigenvalues;
+                let alpha = (2.0 * e.max() - e.sum()).max(0.0) + 0.01 * e.sum().max(1e-4);
+                b.mass *= 1.1;
+                b.inertia += Matrix3::identity() * alpha;
+                b.standard_parameters()
+            })
+            .collect();
+        let pi_b = base_of(&robot, &pi_true);
+        let fit = physical_parameters(&robot, &pi_b).unwrap();
+        assert!(fit.converged, "{}: {fit:?}", any.name());
+        let prov = Provenance {
+            source: any.source(),
+            data: &["d.csv"],
+            adjusted: &[],
+        };
+        let out = identified_robot_file(text, &robot, &fit.pi, &pi_b, &prov).unwrap();
+        let loaded = parse_robot_str("id.toml", Path::new("."), &out.text)
+            .unwrap_or_else(|e| panic!("{}: {e}", any.name()));
+        let r = rel(&base_of(&robot, &pi_of(&loaded)), &pi_b);
+        assert!(
+            r < 1e-9 && out.residual < 1e-9,
+            "{}: {r}, stated {}",
+            any.name(),
+            out.residual
+        );
+        println!(
+            "{}: {} iterations, residual {r:.1e}",
+            any.name(),
+            fit.iterations
+        );
+    }
+}
