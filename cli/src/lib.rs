@@ -13,6 +13,7 @@ mod eval;
 mod eval_derived;
 mod eval_regressor;
 mod excite_cmd;
+pub mod identified_file;
 mod measure_cmd;
 pub mod regressor;
 mod source;

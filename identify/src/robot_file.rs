@@ -102,6 +102,41 @@ pub enum RobotFileError {
     },
 }
 
+/// The whole step from identified base parameters to the robot file: a physically consistent π
+/// by [`physical_parameters`](crate::physical::physical_parameters), then
+/// [`identified_robot_file`] (the links it adjusted are named in the header). `source`, `data`:
+/// the names the header gives for the robot file and the data files.
+pub fn identify_robot_file(
+    source_text: &str,
+    robot: &dyn BaseRegressor,
+    pi_b: &[f64],
+    source: &str,
+    data: &[&str],
+) -> Result<(IdentifiedFile, crate::physical::PhysicalFit), IdentifiedFileError> {
+    let fit = crate::physical::physical_parameters(robot, pi_b)?;
+    let adjusted: Vec<usize> = (0..fit.links.len())
+        .filter(|&i| fit.links[i].adjusted)
+        .collect();
+    let provenance = Provenance {
+        source,
+        data,
+        adjusted: &adjusted,
+    };
+    let file = identified_robot_file(source_text, robot, &fit.pi, pi_b, &provenance)?;
+    Ok((file, fit))
+}
+
+/// Why [`identify_robot_file`] failed.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum IdentifiedFileError {
+    /// The base parameters were refused.
+    #[error(transparent)]
+    Physical(#[from] crate::physical::PhysicalError),
+    /// The robot file could not be written.
+    #[error(transparent)]
+    RobotFile(#[from] RobotFileError),
+}
+
 /// Renders the robot file `source_text` with the links' inertial figures from `pi` (10 n,
 /// consistent, from [`physical_parameters`](crate::physical::physical_parameters)), the name
 /// `<name>_identified`, and a header stating the provenance and the residual against `pi_b`.
