@@ -12,16 +12,26 @@
 //! inequality of its principal moments.
 //!
 //! Method. Distances are measured on J (the Frobenius norm of each link's J: kg, kg·m and kg·m²
-//! mixed, which for arm-sized links weighs all three alike), so that both sets have cheap exact
-//! projections: onto the affine set `{K π = π_b}` by the pseudo-inverse of K in these
-//! coordinates (the closed-form minimum-norm correction of the nominal π), onto the consistent set
-//! by clipping each J's negative eigenvalues. If the minimum-norm correction is already
-//! consistent it is the answer. Otherwise Dykstra's alternating projections converge to the
-//! projection of the nominal π onto the intersection (aiming [`FLOOR`] inside the consistent set);
-//! the search stops when the affine iterate is consistent, and returns it. When the
-//! two sets do not meet (π_b needs an impossible link), or the iterations run out, the last
-//! consistent iterate is returned: consistency is kept, and the residual `|K π − π_b| / |π_b|`
-//! says what it costs.
+//! mixed, which for arm-sized links weighs all three alike), so that the answer is the projection
+//! of the nominal π onto `{K π = π_b} ∩ {every J ⪰ 0}` in one inner product:
+//!
+//! 1. the closed-form minimum-norm correction of the nominal π onto `{K π = π_b}` (the
+//!    pseudo-inverse of K in these coordinates); if every link is consistent there, that is the
+//!    projection ([`FitMethod::MinimumNorm`]);
+//! 2. otherwise a log-det barrier method on the affine set's null space (`physical/barrier.rs`):
+//!    phase I finds a strictly consistent point, phase II moves it to the projection along the
+//!    central path; the result is on the affine set to rounding and strictly consistent
+//!    ([`FitMethod::Barrier`]);
+//! 3. if phase I shows that no strictly consistent π reproduces π_b (noisy identified π_b
+//!    often are so), Dykstra's alternating projections between the affine set and the
+//!    consistent set (aiming [`FLOOR`] inside it) give the best effort: the consistent point
+//!    nearest the affine set, returned consistent, with the residual `|K π − π_b| / |π_b|`
+//!    saying what consistency costs ([`FitMethod::Projections`]).
+//!
+//! Every path ends in finite numbers: the inputs are checked, the projections are clipped
+//! eigen-decompositions, and the barrier method stays strictly inside the consistent set.
+
+mod barrier;
 
 use nalgebra::{DMatrix, DVector, Matrix4, SymmetricEigen};
 use serde::Serialize;
@@ -36,7 +46,7 @@ pub const FLOOR: f64 = 1e-6;
 const STALL_CHECK: usize = 1000;
 
 /// Most Dykstra iterations.
-pub const MAX_ITERATIONS: usize = 100_000;
+pub const MAX_ITERATIONS: usize = 20_000;
 
 /// A physically consistent π for identified base parameters.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -45,12 +55,26 @@ pub struct PhysicalFit {
     pub pi: Vec<f64>,
     /// `|K π − π_b| / |π_b|` (absolute when π_b = 0): 0 up to rounding when π_b is reproduced.
     pub residual: f64,
-    /// Dykstra iterations used (0: the minimum-norm correction was consistent).
+    /// How π was found.
+    pub method: FitMethod,
+    /// Newton steps of the barrier method, or iterations of the projections (0 for the
+    /// minimum-norm correction).
     pub iterations: usize,
     /// Whether an exactly reproducing consistent π was found (else the best effort above).
     pub converged: bool,
     /// Per link, how far from consistent the nominal and the corrected parameters were.
     pub links: Vec<LinkFit>,
+}
+
+/// Which step of [`physical_parameters`] gave the answer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum FitMethod {
+    /// The minimum-norm correction of the nominal π was consistent.
+    MinimumNorm,
+    /// The barrier method found the consistent π nearest the nominal one.
+    Barrier,
+    /// No strictly consistent π reproduces π_b: Dykstra's projections' best effort.
+    Projections,
 }
 
 /// One link's consistency before and after.
@@ -113,10 +137,15 @@ pub fn physical_parameters(
             }
         })
         .collect();
-    let (j, iterations, converged) = if links.iter().any(|l| l.adjusted) {
-        dykstra(&geometry, &nominal, n, floor)
+    let (j, method, iterations, converged) = if !links.iter().any(|l| l.adjusted) {
+        (corrected, FitMethod::MinimumNorm, 0, true)
+    } else if let Some((j, steps)) =
+        barrier::interior_projection(&corrected, &geometry.null, n, scale)
+    {
+        (j, FitMethod::Barrier, steps, true)
     } else {
-        (corrected, 0, true)
+        let (j, it, ok) = dykstra(&geometry, &nominal, n, floor);
+        (j, FitMethod::Projections, it, ok)
     };
     let pi = from_j(&j, n);
     let k = &geometry.k;
@@ -126,6 +155,7 @@ pub fn physical_parameters(
     Ok(PhysicalFit {
         pi,
         residual,
+        method,
         iterations,
         converged,
         links,
@@ -176,6 +206,8 @@ struct Geometry {
     kj: DMatrix<f64>,
     /// Its pseudo-inverse.
     kj_pinv: DMatrix<f64>,
+    /// An orthonormal basis of its null space (columns).
+    null: DMatrix<f64>,
     target: DVector<f64>,
 }
 
@@ -218,10 +250,12 @@ impl Geometry {
             .clone()
             .pseudo_inverse(1e-12 * smax.max(1e-300))
             .map_err(|_| PhysicalError::Robot("K has no pseudo-inverse"))?;
+        let null = null_space(&kj);
         Ok(Geometry {
             k,
             kj,
             kj_pinv,
+            null,
             target: DVector::from_column_slice(pi_b),
         })
     }
@@ -234,6 +268,17 @@ impl Geometry {
     fn onto_affine(&self, x: &DVector<f64>) -> DVector<f64> {
         x + &self.kj_pinv * (&self.target - &self.kj * x)
     }
+}
+
+/// The eigenvectors of `KᵀK` whose eigenvalues vanish (at most 1e-12 of the largest): the
+/// directions that leave π_b unchanged.
+fn null_space(k: &DMatrix<f64>) -> DMatrix<f64> {
+    let e = SymmetricEigen::new(k.transpose() * k);
+    let top = e.eigenvalues.max().max(1e-300);
+    let keep: Vec<usize> = (0..e.eigenvalues.len())
+        .filter(|&i| e.eigenvalues[i] <= 1e-12 * top)
+        .collect();
+    DMatrix::from_fn(k.ncols(), keep.len(), |r, c| e.eigenvectors[(r, keep[c])])
 }
 
 /// The J coordinates of one link, scaled so that their Euclidean norm is J's Frobenius norm:

@@ -6,7 +6,7 @@ mod excite_robots;
 
 use excite_robots::{Planar2R, base_of, link_pi};
 use nalgebra::{Matrix3, Matrix4, SymmetricEigen, Vector3};
-use symdyn_identify::physical::{PhysicalError, physical_parameters};
+use symdyn_identify::physical::{FitMethod, PhysicalError, physical_parameters};
 
 /// Mass, centre of mass and inertia about it of one link's π.
 fn link_physics(p: &[f64]) -> (f64, Vector3<f64>, Matrix3<f64>) {
@@ -85,9 +85,9 @@ fn consistent_base_parameters_are_reproduced_with_zero_cost() {
 }
 
 #[test]
-fn an_inconsistent_nominal_is_repaired_by_the_projections() {
+fn an_inconsistent_nominal_is_repaired() {
     // Nominal link 2 violates the triangle inequality and link 1 has a negative mass: the
-    // minimum-norm correction inherits that, Dykstra's projections must fix it.
+    // minimum-norm correction inherits that, the barrier method must fix it.
     let mut r = Planar2R::new();
     r.pi[0] = -0.5;
     r.pi[10 + 4] = 0.0;
@@ -97,6 +97,7 @@ fn an_inconsistent_nominal_is_repaired_by_the_projections() {
     let fit = physical_parameters(&r, &pi_b).unwrap();
     assert!(fit.links.iter().any(|l| l.adjusted), "{:?}", fit.links);
     assert!(fit.iterations > 0 && fit.converged, "{fit:?}");
+    assert_eq!(fit.method, FitMethod::Barrier);
     let resid = relative_residual(&r, &fit.pi, &pi_b);
     assert!(
         resid < 1e-10,
@@ -120,6 +121,7 @@ fn impossible_base_parameters_give_a_consistent_best_effort_with_its_cost() {
     pi_b[3] = -0.05;
     let fit = physical_parameters(&r, &pi_b).unwrap();
     assert!(!fit.converged);
+    assert_eq!(fit.method, FitMethod::Projections);
     assert!(fit.pi.iter().all(|v| v.is_finite()));
     assert_consistent(&fit.pi);
     let resid = relative_residual(&r, &fit.pi, &pi_b);
