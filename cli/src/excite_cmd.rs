@@ -39,6 +39,9 @@ pub struct ExciteArgs {
     /// Safety margin: fraction of each position range (each end) and speed limit kept free.
     #[arg(long, default_value_t = 0.05)]
     pub margin: f64,
+    /// Largest joint acceleration (rad/s², or m/s²), for every joint; default: none.
+    #[arg(long)]
+    pub max_acceleration: Option<f64>,
 }
 
 /// `symdyn excite`.
@@ -52,6 +55,7 @@ pub fn excite(a: &ExciteArgs) -> Result<(), CliError> {
     o.rate = a.rate;
     o.evaluations = a.evaluations;
     o.margin = a.margin;
+    o.acceleration_limit = a.max_acceleration;
     let start = Instant::now();
     let e = design_excitation(robot.as_ref(), &o)
         .map_err(|e| CliError::Usage(format!("excite: {e}")))?;

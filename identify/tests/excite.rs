@@ -245,3 +245,28 @@ fn bad_options_name_the_field() {
         "{err}"
     );
 }
+
+#[test]
+fn an_acceleration_limit_holds_between_the_samples_too() {
+    let r = Planar2R::new();
+    let mut o = ExciteOptions::new(3.0);
+    o.evaluations = 300;
+    o.acceleration_limit = Some(4.0);
+    let e = design_excitation(&r, &o).unwrap();
+    let s = &e.series;
+    let (mut q, mut qd, mut qdd) = (vec![0.0; 2], vec![0.0; 2], vec![0.0; 2]);
+    let (mut q2, mut qd2, mut qdd2) = (vec![0.0; 2], vec![0.0; 2], vec![0.0; 2]);
+    let dt = s.period() / 30_000.0;
+    let mut peak = 0.0f64;
+    for k in 0..30_000 {
+        s.state_into(k as f64 * dt, &mut q, &mut qd, &mut qdd);
+        s.state_into((k + 1) as f64 * dt, &mut q2, &mut qd2, &mut qdd2);
+        for i in 0..2 {
+            // The velocity's finite difference, not the series' own q̈.
+            let fd = (qd2[i] - qd[i]) / dt;
+            assert!(fd.abs() <= 4.0 + 1e-4, "joint {i}: {fd}");
+            peak = peak.max(qdd[i].abs());
+        }
+    }
+    assert!(peak > 0.5 * 4.0, "the limit should be used: peak {peak}");
+}

@@ -117,7 +117,7 @@ fn center(
         };
         let dw = chol.solve(&(-&g));
         let decrement = -g.dot(&dw);
-        if !(decrement > 1e-12) {
+        if decrement.is_nan() || decrement <= 1e-12 {
             return step;
         }
         let mut alpha = 1.0;
