@@ -12,7 +12,10 @@ mod error;
 mod eval;
 mod eval_derived;
 mod eval_regressor;
+mod excite_cmd;
+pub mod identified_file;
 mod identify_cmd;
+mod measure_cmd;
 pub mod measured;
 pub mod regressor;
 mod source;
@@ -136,6 +139,12 @@ enum Command {
     /// Identify the base parameters (and friction) from measured torques: least squares on
     /// the base regressor, with standard deviations, condition number and validation RMS.
     Identify(identify_cmd::IdentifyArgs),
+    /// Design an excitation trajectory for identification (a Fourier series within the joint
+    /// limits minimizing the base regressor's condition number) and write it as CSV.
+    Excite(excite_cmd::ExciteArgs),
+    /// Synthetic torque measurements along a trajectory CSV: the robot's inverse dynamics and
+    /// friction plus Gaussian noise.
+    Measure(measure_cmd::MeasureArgs),
 }
 
 fn control_error(e: control_cmds::ControlCmdError) -> CliError {
@@ -226,6 +235,8 @@ pub fn run() -> ExitCode {
         Command::Reproduce(a) => with_arm!(&a.robot, |r| control_cmds::reproduce_cmd(r, &a)),
         Command::Sweep(a) => with_arm!(&a.robot, |r| control_cmds::sweep_cmd(r, &a)),
         Command::Identify(a) => identify_cmd::identify_cmd(&a),
+        Command::Excite(a) => excite_cmd::excite(&a),
+        Command::Measure(a) => measure_cmd::measure(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -9,8 +9,13 @@
 
 mod compiled;
 pub mod data;
+pub mod excite;
+pub mod physical;
 pub mod report;
+mod rng;
+pub mod robot_file;
 pub mod solve;
+pub mod synthesize;
 
 pub use compiled::Compiled;
 pub use data::Sample;
