@@ -49,14 +49,19 @@ pub struct IdentifyArgs {
     /// Write the identification (JSON) to this file.
     #[arg(long)]
     pub out: PathBuf,
-    // `--robot-file OUT.toml` (a physically consistent robot file from the identified π_b) is
-    // wired by the lead: `symdyn_identify::physical::physical_parameters` and its writer.
+    /// Also write a robot file (DH robot files only) whose figures are physically consistent
+    /// and reproduce the identified base parameters; its header states the residual.
+    #[arg(long)]
+    pub robot_file: Option<PathBuf>,
 }
 
 /// `symdyn identify`.
 pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
     let sel = select(&args.robot)?;
     check_output_path(&args.out, &[&args.data, &args.validate, &sel.path])?;
+    if let Some(rf) = &args.robot_file {
+        check_output_path(rf, &[&args.data, &args.validate, &sel.path, &args.out])?;
+    }
     let n = sel.model.dof();
     let train = read_samples(&args.data, n)?;
     let validate = read_samples(&args.validate, n)?;
@@ -80,12 +85,31 @@ pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
         why: e.to_string(),
     })?;
     json.push('\n');
+    // The robot file first: it is the step that can refuse (a URDF robot file), and then
+    // nothing at all is written.
+    let robot_file_note = match &args.robot_file {
+        Some(rf) => {
+            let pi_b: Vec<f64> = id.base_parameters.iter().map(|p| p.value).collect();
+            let data = [args.data.as_path(), args.validate.as_path()];
+            Some(crate::identified_file::write_identified_robot_file(
+                &sel,
+                robot.as_ref(),
+                &pi_b,
+                &data,
+                rf,
+            )?)
+        }
+        None => None,
+    };
     write_atomically(&args.out, json.as_bytes())?;
     for w in &id.warnings {
         eprintln!("warning: {w}");
     }
     crate::stdout::print(&table(&id))?;
     eprintln!("wrote {}", args.out.display());
+    if let Some(note) = robot_file_note {
+        eprint!("{note}");
+    }
     Ok(())
 }
 
