@@ -298,7 +298,7 @@ fn regressor_rows(r: &dyn AnyRobot, states: &[f64], budget: Duration) -> Vec<Row
 pub const BATCH: usize = 1024;
 
 /// Baxter's batched and single-precision rows, ns per state: `all_batch` (M, C, G, M⁻¹ on the
-/// widest lanes), `all_f32` (scalar f32), `all_f32_batch`, `forward_dynamics_batch`. Their
+/// dispatched lanes), `all_f32` (scalar f32), `all_f32_batch`, `forward_dynamics_batch`. Their
 /// baseline is the `all` and `forward_dynamics` rows of the same run.
 pub fn baxter_batch_rows(budget: Duration) -> Vec<Row> {
     use symdyn_generated::baxter_left as bl;
@@ -342,6 +342,16 @@ pub fn baxter_batch_rows(budget: Duration) -> Vec<Row> {
             }),
             Some(isa),
         ),
+        // The same on the first 64 states: 22 KB of results stay in the L1 cache, where 1024
+        // states' 2.8 MB stream to memory (the 1024-state figure is bandwidth-bound).
+        row(
+            "all_batch_64",
+            time_per_call(64, budget, || {
+                bl::dynamics_batch(&q[..64], &qd[..64], &mut out[..64])
+                    .map_or(f64::NAN, |()| out[63][3])
+            }),
+            Some(isa),
+        ),
         row(
             "all_f32",
             time_per_call(BATCH, budget, || {
@@ -357,6 +367,14 @@ pub fn baxter_batch_rows(budget: Duration) -> Vec<Row> {
             time_per_call(BATCH, budget, || {
                 bl::dynamics_batch_f32(&q32, &qd32, &mut out32)
                     .map_or(f64::NAN, |()| f64::from(out32[BATCH - 1][3]))
+            }),
+            Some(isa),
+        ),
+        row(
+            "all_f32_batch_64",
+            time_per_call(64, budget, || {
+                bl::dynamics_batch_f32(&q32[..64], &qd32[..64], &mut out32[..64])
+                    .map_or(f64::NAN, |()| f64::from(out32[63][3]))
             }),
             Some(isa),
         ),

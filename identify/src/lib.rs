@@ -1,8 +1,8 @@
 //! Dynamic identification of a serial arm's inertial parameters from measured torques.
 //!
 //! The rigid-body torques are linear in the standard inertial parameters π (ten per link:
-//! `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz`, the inertia about the link frame's
-//! origin), `τ = Y(q, q̇, q̈) π`, and only the base parameters `π_b = K π` are identifiable:
+//! `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz`, first moment and inertia about the
+//! origin of the model's body frame, see `symdyn_model::parameters`), `τ = Y(q, q̇, q̈) π`, and only the base parameters `π_b = K π` are identifiable:
 //! `τ = Y_b(q, q̇, q̈) π_b`. This crate works on any [`BaseRegressor`] (a compiled-in robot's
 //! generated `Y_b`, or the symbolic expansion interpreted) and never reads files: the command
 //! line reads the data and writes the results.

@@ -3,8 +3,11 @@
 //!
 //! Ten per body, in Pinocchio's order: `m, m·cx, m·cy, m·cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz`,
 //! the first moment `m·c` and the inertia about the **body frame's origin** (not the centre of
-//! mass), both in the body frame (for DH robot files, DH frame i; for URDF chains, the frame of
-//! the joint that moves the body, see [`Joint::body`](crate::Joint::body)). About the origin, the
+//! mass), both in the body frame of the model's chain ([`Joint::body`](crate::Joint::body)): the
+//! frame of the joint that moves the body, turned with it. For modified-DH files that is DH
+//! frame i; for standard-DH files it is DH frame i−1 turned by θᵢ (on joint axis i, before the
+//! d, a, α of link i), where the file's figures (given in DH frame i) are re-expressed; for URDF
+//! chains it is the joint frame. About the origin, the
 //! inertia enters linearly; about the centre of mass it would not.
 
 use nalgebra::{Matrix3, Vector3};

@@ -232,7 +232,7 @@ fn entry(
     let fallback = arms.remove(0);
     arms.push(fallback);
     let doc = format!(
-        " `{generic_fn}` of every state ({}), into `out` (one entry per state), on the widest lanes \
+        " `{generic_fn}` of every state ({}), into `out` (one entry per state), on the lanes \
          the CPU has (see `symdyn_runtime::batch`). Every argument must hold the same number of \
          states; a state with a NaN or huge angle is computed by the scalar code.",
         if single {

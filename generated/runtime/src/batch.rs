@@ -7,13 +7,18 @@
 //!
 //! | [`InstructionSet`] | target features | f64 lanes | f32 lanes |
 //! |---|---|---|---|
-//! | `Sse2` (any x86-64, and every other architecture) | baseline | 2 | 4 |
+//! | `Sse2` (any x86-64, and every other architecture) | baseline | 1 (the scalar code) | 4 |
 //! | `Avx2` | `avx2,fma` | 4 | 8 |
 //! | `Avx512` | `avx512f` | 8 | 16 |
 //!
-//! The widest set the CPU supports is used, unless the environment variable `SYMDYN_ISA`
-//! (`sse2`, `avx2` or `avx512`, read once, `std` builds) or [`force_instruction_set`] asks for
-//! a narrower one (a wider one than the CPU has is refused: it would fault). A batch of any
+//! AVX2 is used when the CPU has it, even on AVX-512 CPUs: measured on an AVX-512 Xeon, the
+//! eight-lane copies were slower than the four-lane ones for M, C, G, M⁻¹ (313 vs 259 ns per
+//! state) and no faster for forward dynamics (82 vs 79 ns); only single-precision forward
+//! dynamics gained (49 vs 64 ns). The environment variable `SYMDYN_ISA` (`sse2`, `avx2` or
+//! `avx512`, read once, `std` builds) or [`force_instruction_set`] choose another set the CPU
+//! supports (one it does not is ignored: it would fault). Each group of states is first
+//! transposed to structure-of-arrays lanes and its results back, so results of many values
+//! per state (M, C, G, M⁻¹: 154 for Baxter) pay for the transposition. A batch of any
 //! length works: the last, partial group of lanes is padded with copies of its first state and
 //! only the real states are written back. Lanes never mix: a NaN state gives NaN only in its
 //! own outputs.
@@ -88,14 +93,14 @@ pub fn supported() -> InstructionSet {
     InstructionSet::Sse2
 }
 
-/// The instruction set batched calls use: the widest supported, or `SYMDYN_ISA`'s if it names
-/// a supported one, or the one [`force_instruction_set`] chose. Decided once per process.
+/// The instruction set batched calls use: AVX2 if supported (else SSE2), or `SYMDYN_ISA`'s if it
+/// names a supported one, or the one [`force_instruction_set`] chose. Decided once per process.
 pub fn instruction_set() -> InstructionSet {
     if let Some(isa) = InstructionSet::from_u8(CHOSEN.load(Ordering::Relaxed)) {
         return isa;
     }
     let best = supported();
-    let mut isa = best;
+    let mut isa = best.min(InstructionSet::Avx2);
     #[cfg(feature = "std")]
     {
         extern crate std;
