@@ -17,7 +17,7 @@ const ROUND: f32 = 12_582_912.0;
 /// Beyond this the split loses exactness; the f64 routine takes over.
 pub(crate) const F32_LIMIT: f32 = 1.0e4;
 
-/// `(sin x, cos x)` for |x| < [`F32_LIMIT`], without branches.
+/// `(sin x, cos x)` for |x| < 10⁴, without branches.
 #[inline(always)]
 pub fn sin_cos_f32_core(x: f32) -> (f32, f32) {
     let shifted = x * core::f32::consts::FRAC_2_PI + ROUND;
