@@ -8,6 +8,7 @@ use quote::{format_ident, quote};
 use crate::expr::{Graph, Id, Node, Var};
 
 use super::schedule::{Parts, schedule};
+use super::signature::{Signature, shape_result, uses_input};
 
 /// A function argument: a `&[f64; N]` array whose element i is variable `first_var + i`.
 #[derive(Debug, Clone)]
@@ -131,15 +132,6 @@ pub(super) struct Emitter<'a> {
     /// Lanes of a structure-of-arrays loop (`emit::soa`): inputs are read as `q[i][l]` and
     /// `sin_cos` is the branch-free lane version.
     pub(super) soa: Option<super::soa::Soa>,
-}
-
-/// The public signature: name, docs, arguments and result type.
-struct Signature {
-    name: Ident,
-    docs: Vec<TokenStream>,
-    args: Vec<TokenStream>,
-    arg_names: Vec<Ident>,
-    ret_ty: TokenStream,
 }
 
 impl<'a> Emitter<'a> {
@@ -524,90 +516,6 @@ impl<'a> Emitter<'a> {
                 #(#unused)*
                 #(#body)*
             }
-        }
-    }
-}
-
-impl Signature {
-    fn of(spec: &FnSpec, rt: &TokenStream, generic: bool) -> Signature {
-        let scalar = if generic { quote!(S) } else { quote!(f64) };
-        let args = spec
-            .inputs
-            .iter()
-            .map(|inp| {
-                let name = format_ident!("{}", inp.name);
-                let len = Literal::usize_unsuffixed(inp.len);
-                quote!(#name: &[#scalar; #len])
-            })
-            .collect();
-        let arg_names = spec
-            .inputs
-            .iter()
-            .map(|inp| format_ident!("{}", inp.name))
-            .collect();
-        let ret_ty = match spec.output {
-            Output::Vector(n) => {
-                let n = Literal::usize_unsuffixed(n);
-                quote!([#scalar; #n])
-            }
-            Output::Matrix(n) => {
-                let n = Literal::usize_unsuffixed(n);
-                quote!([[#scalar; #n]; #n])
-            }
-            Output::Dynamics(n) => {
-                let n = Literal::usize_unsuffixed(n);
-                quote!(#rt::Dynamics<#n>)
-            }
-        };
-        // A leading space, so that prettyplease prints `/// text`.
-        let docs = spec
-            .doc
-            .iter()
-            .map(|d| {
-                let d = format!(" {d}");
-                quote!(#[doc = #d])
-            })
-            .collect();
-        Signature {
-            name: format_ident!("{}", spec.name),
-            docs,
-            args,
-            arg_names,
-            ret_ty,
-        }
-    }
-}
-
-fn uses_input(
-    ids: &[Id],
-    roots: &[Id],
-    g: &Graph,
-    var_of: &HashMap<Var, (Ident, usize)>,
-    arg: &Ident,
-) -> bool {
-    let is_arg = |x: Id| matches!(g.node(x), Node::Var(v) if &var_of[&v].0 == arg);
-    ids.iter().any(|&id| g.node(id).operands().any(is_arg)) || roots.iter().any(|&r| is_arg(r))
-}
-
-fn shape_result(spec: &FnSpec, atom: &dyn Fn(Id) -> TokenStream, rt: &TokenStream) -> TokenStream {
-    let vector = |ids: &[Id]| {
-        let xs = ids.iter().map(|&i| atom(i));
-        quote!([#(#xs),*])
-    };
-    let matrix = |ids: &[Id], n: usize| {
-        let rows = ids.chunks(n).map(vector);
-        quote!([#(#rows),*])
-    };
-    match spec.output {
-        Output::Vector(_) => vector(&spec.roots),
-        Output::Matrix(n) => matrix(&spec.roots, n),
-        Output::Dynamics(n) => {
-            let r = &spec.roots;
-            let m = matrix(&r[..n * n], n);
-            let c = matrix(&r[n * n..2 * n * n], n);
-            let gv = vector(&r[2 * n * n..2 * n * n + n]);
-            let minv = matrix(&r[2 * n * n + n..], n);
-            quote!(#rt::Dynamics { m: #m, c: #c, g: #gv, minv: #minv })
         }
     }
 }

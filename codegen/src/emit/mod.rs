@@ -13,6 +13,7 @@ mod function;
 mod regressor;
 mod robot;
 mod schedule;
+mod signature;
 mod soa;
 
 pub use function::{FnSpec, Generic, Input, Output, emit_function, emit_generic};
