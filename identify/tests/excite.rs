@@ -2,10 +2,10 @@
 //! design's, velocities by finite differences of q, the condition number by an SVD of a
 //! regressor stacked here, the series' derivatives by finite differences.
 
-mod excite_robots;
+mod support;
 
-use excite_robots::{G0, Pendulum, Planar2R, base_of};
 use nalgebra::DMatrix;
+use support::{G0, Pendulum, Planar2R, base_of};
 use symdyn_identify::BaseRegressor;
 use symdyn_identify::excite::{Excitation, ExciteError, ExciteOptions, design_excitation};
 
@@ -20,9 +20,9 @@ fn design(robot: &dyn BaseRegressor, duration: f64, seed: u64) -> Excitation {
 /// out here from the base parameters), so the tests below run on a correct robot.
 #[test]
 fn planar_2r_regressor_obeys_the_power_balance() {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     let p = base_of(&r, &r.pi);
-    let (zz1, mx1, my1, zz2, mx2, my2) = (p[0], p[1], p[2], p[3], p[4], p[5]);
+    let (zz1, zz2, mx2, my2, mx1, my1) = (p[0], p[1], p[2], p[3], p[4], p[5]);
     let energy = |q: &[f64], qd: &[f64]| {
         let cq = r.l1 * (mx2 * q[1].cos() - my2 * q[1].sin());
         let w2 = qd[0] + qd[1];
@@ -58,7 +58,7 @@ fn planar_2r_regressor_obeys_the_power_balance() {
 
 #[test]
 fn limits_hold_on_a_fine_grid_and_by_finite_differences() {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     let e = design(&r, 6.0, 7);
     let s = &e.series;
     let period = s.period();
@@ -92,7 +92,7 @@ fn limits_hold_on_a_fine_grid_and_by_finite_differences() {
 
 #[test]
 fn unbounded_joints_use_the_documented_defaults() {
-    let p = Pendulum::unbounded();
+    let p = Pendulum::example();
     let e = design(&p, 5.0, 3);
     let r = e.ranges[0];
     assert!(r.default_position && r.default_velocity);
@@ -131,7 +131,7 @@ fn independent_condition(robot: &dyn BaseRegressor, e: &Excitation, samples: usi
 
 #[test]
 fn condition_number_improves_and_matches_an_independent_svd() {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     let e = design(&r, 5.0, 11);
     let independent = independent_condition(&r, &e, 200);
     assert!(
@@ -154,7 +154,7 @@ fn condition_number_improves_and_matches_an_independent_svd() {
 
 #[test]
 fn fourier_derivatives_match_finite_differences() {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     let e = design(&r, 3.0, 5);
     let s = &e.series;
     let h = 1e-6;
@@ -192,7 +192,7 @@ fn fourier_derivatives_match_finite_differences() {
 
 #[test]
 fn trajectory_is_the_series_sampled_at_the_rate() {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     let mut o = ExciteOptions::new(2.0);
     o.rate = 250.0;
     o.evaluations = 200;
@@ -208,7 +208,7 @@ fn trajectory_is_the_series_sampled_at_the_rate() {
 
 #[test]
 fn the_seed_decides_the_result() {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     let (a, b, c) = (design(&r, 4.0, 2), design(&r, 4.0, 2), design(&r, 4.0, 3));
     assert_eq!(a, b);
     assert_ne!(a.series, c.series);
@@ -216,7 +216,7 @@ fn the_seed_decides_the_result() {
 
 #[test]
 fn bad_options_name_the_field() {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     type Edit = Box<dyn Fn(&mut ExciteOptions)>;
     let cases: Vec<(Edit, &str)> = vec![
         (Box::new(|o| o.duration = 0.0), "duration"),
@@ -236,7 +236,7 @@ fn bad_options_name_the_field() {
         let err = design_excitation(&r, &o).expect_err(field).to_string();
         assert!(err.contains(field), "{err} should name {field}");
     }
-    let mut p = Pendulum::unbounded();
+    let mut p = Pendulum::example();
     p.limits[0].lower = 1.0;
     p.limits[0].upper = 1.0;
     let err = design_excitation(&p, &ExciteOptions::new(5.0)).unwrap_err();
@@ -248,7 +248,7 @@ fn bad_options_name_the_field() {
 
 #[test]
 fn an_acceleration_limit_holds_between_the_samples_too() {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     let mut o = ExciteOptions::new(3.0);
     o.evaluations = 300;
     o.acceleration_limit = Some(4.0);

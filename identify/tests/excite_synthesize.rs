@@ -1,15 +1,15 @@
 //! Synthetic measurements: noise-free torques are the model's, noisy ones differ from them by
 //! zero-mean noise of the stated σ, the seed decides the noise, and bad input names the sample.
 
-mod excite_robots;
+mod support;
 
-use excite_robots::{Planar2R, base_of};
+use support::{Planar2R, base_of};
 use symdyn_identify::BaseRegressor;
 use symdyn_identify::excite::{ExciteOptions, TrajectoryPoint, design_excitation};
 use symdyn_identify::synthesize::{FnTorques, SynthesizeError, synthesize};
 
 fn setup() -> (Planar2R, Vec<TrajectoryPoint>) {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     let mut o = ExciteOptions::new(20.0);
     o.evaluations = 100;
     o.rate = 500.0;

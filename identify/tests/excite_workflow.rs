@@ -2,23 +2,19 @@
 //! here, by SVD) → physically consistent π → identified robot file, which loads and reproduces
 //! the true base parameters.
 
+mod support;
+
 use std::path::Path;
 use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
+use support::base_of;
 use symdyn_identify::excite::{ExciteOptions, design_excitation};
 use symdyn_identify::physical::physical_parameters;
 use symdyn_identify::robot_file::{Provenance, identified_robot_file};
 use symdyn_identify::synthesize::{FnTorques, synthesize};
 use symdyn_identify::{BaseRegressor, Compiled};
 use symdyn_model::parse_robot_str;
-
-fn base_of(r: &dyn BaseRegressor, pi: &[f64]) -> Vec<f64> {
-    let p = pi.len();
-    (0..r.base_count())
-        .map(|row| (0..p).map(|c| r.base_map()[row * p + c] * pi[c]).sum())
-        .collect()
-}
 
 #[test]
 fn baxter_from_excitation_to_identified_robot_file() {

@@ -2,10 +2,10 @@
 //! reproduced, every link is consistent by eigenvalues computed here, and the fit is no farther
 //! from the nominal parameters than a known consistent solution.
 
-mod excite_robots;
+mod support;
 
-use excite_robots::{Planar2R, base_of, link_pi};
 use nalgebra::{Matrix3, Matrix4, SymmetricEigen, Vector3};
+use support::{Planar2R, base_of, link_pi};
 use symdyn_identify::physical::{FitMethod, PhysicalError, physical_parameters};
 
 /// Mass, centre of mass and inertia about it of one link's π.
@@ -72,7 +72,7 @@ fn true_pi() -> Vec<f64> {
 
 #[test]
 fn consistent_base_parameters_are_reproduced_with_zero_cost() {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     let truth = true_pi();
     let pi_b = base_of(&r, &truth);
     let fit = physical_parameters(&r, &pi_b).unwrap();
@@ -88,7 +88,7 @@ fn consistent_base_parameters_are_reproduced_with_zero_cost() {
 fn an_inconsistent_nominal_is_repaired() {
     // Nominal link 2 violates the triangle inequality and link 1 has a negative mass: the
     // minimum-norm correction inherits that, the barrier method must fix it.
-    let mut r = Planar2R::new();
+    let mut r = Planar2R::bounded();
     r.pi[0] = -0.5;
     r.pi[10 + 4] = 0.0;
     r.pi[10 + 6] = 0.0;
@@ -115,10 +115,10 @@ fn an_inconsistent_nominal_is_repaired() {
 
 #[test]
 fn impossible_base_parameters_give_a_consistent_best_effort_with_its_cost() {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     let mut pi_b = base_of(&r, &true_pi());
     // ZZ2 (inertia of link 2 about its joint axis) negative: no mass distribution has it.
-    pi_b[3] = -0.05;
+    pi_b[1] = -0.05;
     let fit = physical_parameters(&r, &pi_b).unwrap();
     assert!(!fit.converged);
     assert_eq!(fit.method, FitMethod::Projections);
@@ -134,7 +134,7 @@ fn impossible_base_parameters_give_a_consistent_best_effort_with_its_cost() {
 
 #[test]
 fn bad_base_parameters_are_errors() {
-    let r = Planar2R::new();
+    let r = Planar2R::bounded();
     assert!(matches!(
         physical_parameters(&r, &[1.0; 5]),
         Err(PhysicalError::Length {

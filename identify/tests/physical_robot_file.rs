@@ -2,9 +2,12 @@
 //! into π here) reproduce the identified base parameters to the residual it states, every link is
 //! physically consistent, and everything but the inertial figures is the source's.
 
+mod support;
+
 use std::path::Path;
 
 use nalgebra::{Matrix3, SymmetricEigen};
+use support::base_of;
 use symdyn_identify::physical::physical_parameters;
 use symdyn_identify::robot_file::{Provenance, RobotFileError, identified_robot_file};
 use symdyn_identify::{BaseRegressor, Compiled};
@@ -30,13 +33,6 @@ fn pi_of(model: &Model) -> Vec<f64> {
         ]);
     }
     pi
-}
-
-fn base_of(r: &dyn BaseRegressor, pi: &[f64]) -> Vec<f64> {
-    let p = pi.len();
-    (0..r.base_count())
-        .map(|row| (0..p).map(|c| r.base_map()[row * p + c] * pi[c]).sum())
-        .collect()
 }
 
 fn rel(a: &[f64], b: &[f64]) -> f64 {

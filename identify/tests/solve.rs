@@ -1,8 +1,8 @@
 //! Least-squares identification on robots whose base parameters are known in closed form.
 
-mod solve_support;
+mod support;
 
-use solve_support::*;
+use support::*;
 use symdyn_identify::report::Warning;
 use symdyn_identify::solve::work;
 use symdyn_identify::{Friction, Identification, Options, identify};

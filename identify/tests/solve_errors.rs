@@ -1,8 +1,8 @@
 //! Bad input to `identify`: typed errors naming the data set, sample and field.
 
-mod solve_support;
+mod support;
 
-use solve_support::*;
+use support::*;
 use symdyn_identify::data::{DataError, Field};
 use symdyn_identify::solve::DataSet;
 use symdyn_identify::{BaseRegressor, IdentifyError, Options, Sample, identify};

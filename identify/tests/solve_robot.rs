@@ -1,9 +1,9 @@
 //! Identification of compiled-in robots from torques of their own generated inverse dynamics
 //! (an independent function: τ = M q̈ + C q̇ + G, not the regressor) plus friction.
 
-mod solve_support;
+mod support;
 
-use solve_support::gaussian;
+use support::gaussian;
 use symdyn_generated::AnyRobot;
 use symdyn_identify::{Compiled, Friction, Options, Sample, identify};
 use symdyn_test_support::Rng;

@@ -1,46 +1,84 @@
-//! Test robots with closed-form base regressors, and synthetic data from them.
+//! Test scaffolding shared by the identification tests (`mod support;` in each test file):
+//! robots with closed-form base regressors, derived by hand from the Lagrangian (not from any
+//! code under test), and synthetic data from them.
 //!
-//! Both robots swing in the vertical x–y plane (gravity −y) about z joints; the link frame
-//! of joint i rotates with qᵢ, and link 2's frame sits at distance l1 along link 1's x axis.
-//! Standard parameters per link in the crate's order `m, mcx, mcy, mcz, Ixx, Ixy, Iyy, Ixz,
-//! Iyz, Izz` (inertia about the link frame's origin).
+//! Both robots swing in the vertical x–y plane (gravity −y of the base, [`G0`]) about z joints;
+//! the link frame of joint i rotates with qᵢ, and link 2's frame sits at distance l1 along
+//! link 1's x axis. Standard parameters per link in the crate's order `m, m·cx, m·cy, m·cz,
+//! Ixx, Ixy, Iyy, Ixz, Iyz, Izz` (inertia about the link frame's origin).
+//!
+//! Conventions, where the two former copies of this module differed:
+//! - [`Planar2R`]'s base parameters are ordered `ZZ1R, ZZ2, MX2, MY2, MX1R, MY1` ([`NAMES_2R`]),
+//!   the two inertias first (the solver tests index the base vector in this order).
+//! - [`Pendulum`]'s base parameters are named like the compiled robots' (`Izz1, m1·cx1,
+//!   m1·cy1`).
+//! - Gravity is [`G0`].
+//! - Both robots have unbounded joints unless built with limits ([`Planar2R::bounded`], or
+//!   by setting `limits`).
 #![allow(dead_code)]
 
 use symdyn_identify::{BaseRegressor, Sample};
 use symdyn_runtime::JointLimits;
 use symdyn_test_support::Rng;
 
-/// Gravity (m/s²).
-pub const G: f64 = 9.81;
+/// Standard gravity used by both robots (m/s²).
+pub const G0: f64 = 9.81;
 
-const FREE: JointLimits = JointLimits {
+/// A joint without limits.
+pub const FREE: JointLimits = JointLimits {
     lower: f64::NEG_INFINITY,
     upper: f64::INFINITY,
     velocity: f64::INFINITY,
     effort: f64::INFINITY,
 };
 
-/// A pendulum: τ = Izz q̈ + g (cos q · mcx − sin q · mcy); base parameters Izz, mcx, mcy.
+/// A standard parameter vector of one link: `m, m·c, I_o` from mass, centre of mass and the
+/// principal moments about the centre of mass (axes of the body frame).
+pub fn link_pi(m: f64, c: [f64; 3], ic: [f64; 3]) -> [f64; 10] {
+    let [x, y, z] = c;
+    // I_o = I_c + m (|c|² 1 − c cᵀ) (parallel axes).
+    [
+        m,
+        m * x,
+        m * y,
+        m * z,
+        ic[0] + m * (y * y + z * z),
+        -m * x * y,
+        ic[1] + m * (x * x + z * z),
+        -m * x * z,
+        -m * y * z,
+        ic[2] + m * (x * x + y * y),
+    ]
+}
+
+/// A pendulum: τ = Izz q̈ + g₀ (cos q · m cx − sin q · m cy); base parameters
+/// `[Izz1, m1·cx1, m1·cy1]`.
 pub struct Pendulum {
     /// π (10).
     pub pi: Vec<f64>,
     /// K (3 × 10).
     pub k: Vec<f64>,
-    limits: Vec<JointLimits>,
+    /// Joint limits (one), unbounded unless changed.
+    pub limits: Vec<JointLimits>,
 }
 
 impl Pendulum {
-    /// A pendulum with the given standard parameters.
+    /// A pendulum with the given standard parameters and an unbounded joint.
     pub fn new(pi: [f64; 10]) -> Pendulum {
-        let mut k = vec![0.0; 30];
+        let mut k = vec![0.0; 3 * 10];
         k[9] = 1.0; // Izz
-        k[10 + 1] = 1.0; // mcx
-        k[20 + 2] = 1.0; // mcy
+        k[10 + 1] = 1.0; // m·cx
+        k[20 + 2] = 1.0; // m·cy
         Pendulum {
             pi: pi.to_vec(),
             k,
             limits: vec![FREE],
         }
+    }
+
+    /// A plausible pendulum: m = 1.5 kg, centre of mass at (0.3, 0.05, 0) m, unbounded.
+    pub fn example() -> Pendulum {
+        Pendulum::new(link_pi(1.5, [0.3, 0.05, 0.0], [0.01, 0.02, 0.03]))
     }
 }
 
@@ -52,10 +90,10 @@ impl BaseRegressor for Pendulum {
         3
     }
     fn base_name(&self, k: usize) -> String {
-        ["Izz1", "mcx1", "mcy1"][k].into()
+        ["Izz1", "m1·cx1", "m1·cy1"][k].to_string()
     }
     fn base_regressor(&self, q: &[f64], _qd: &[f64], qdd: &[f64], out: &mut [f64]) {
-        out.copy_from_slice(&[qdd[0], G * q[0].cos(), -G * q[0].sin()]);
+        out.copy_from_slice(&[qdd[0], G0 * q[0].cos(), -G0 * q[0].sin()]);
     }
     fn parameters(&self) -> &[f64] {
         &self.pi
@@ -68,9 +106,12 @@ impl BaseRegressor for Pendulum {
     }
 }
 
-/// The planar two-link arm. Base parameters (the classic six with gravity in the plane):
-/// `ZZ1R = Izz1 + l1² m2`, `ZZ2 = Izz2`, `MX2 = mcx2`, `MY2 = mcy2`, `MX1R = mcx1 + l1 m2`,
-/// `MY1 = mcy1`.
+/// Names of [`Planar2R`]'s base parameters, in their order.
+pub const NAMES_2R: [&str; 6] = ["ZZ1R", "ZZ2", "MX2", "MY2", "MX1R", "MY1"];
+
+/// The planar two-link arm. Base parameters (the classic six with gravity in the plane, see
+/// [`NAMES_2R`]): `ZZ1R = Izz1 + l1² m2`, `ZZ2 = Izz2`, `MX2 = m2·cx2`, `MY2 = m2·cy2`,
+/// `MX1R = m1·cx1 + l1 m2`, `MY1 = m1·cy1` (inertias about the frame origins).
 pub struct Planar2R {
     /// Length of link 1.
     pub l1: f64,
@@ -78,14 +119,12 @@ pub struct Planar2R {
     pub pi: Vec<f64>,
     /// K (6 × 20).
     pub k: Vec<f64>,
-    limits: Vec<JointLimits>,
+    /// Joint limits (two).
+    pub limits: Vec<JointLimits>,
 }
 
-/// Names of [`Planar2R`]'s base parameters.
-pub const NAMES_2R: [&str; 6] = ["ZZ1R", "ZZ2", "MX2", "MY2", "MX1R", "MY1"];
-
 impl Planar2R {
-    /// The arm with link-1 length `l1` and standard parameters `pi`.
+    /// The arm with link-1 length `l1`, standard parameters `pi` and unbounded joints.
     pub fn new(l1: f64, pi: [f64; 20]) -> Planar2R {
         let mut k = vec![0.0; 6 * 20];
         let mut set = |row: usize, col: usize, v: f64| k[row * 20 + col] = v;
@@ -105,7 +144,8 @@ impl Planar2R {
         }
     }
 
-    /// A plausible arm: l1 = 0.8 m, m = 3 kg and 2 kg, off-axis centres of mass.
+    /// A plausible arm with unbounded joints: l1 = 0.8 m, m = 3 kg and 2 kg, off-axis centres
+    /// of mass.
     pub fn example() -> Planar2R {
         let mut pi = [0.0; 20];
         pi[..10].copy_from_slice(&[3.0, 1.2, 0.15, 0.0, 0.02, 0.0, 0.6, 0.0, 0.0, 0.65]);
@@ -113,9 +153,33 @@ impl Planar2R {
         Planar2R::new(0.8, pi)
     }
 
+    /// A smaller arm with joint limits, for excitation design: l1 = 0.5 m, m = 2 kg and
+    /// 1.2 kg; q₁ ∈ [−2, 1.5], |q̇₁| ≤ 1.5, |τ₁| ≤ 50; q₂ ∈ [−2.5, 2.5], |q̇₂| ≤ 2, |τ₂| ≤ 20.
+    pub fn bounded() -> Planar2R {
+        let mut pi = [0.0; 20];
+        pi[..10].copy_from_slice(&link_pi(2.0, [0.25, 0.02, 0.01], [0.01, 0.04, 0.045]));
+        pi[10..].copy_from_slice(&link_pi(1.2, [0.2, -0.01, 0.0], [0.004, 0.02, 0.022]));
+        let mut r = Planar2R::new(0.5, pi);
+        r.limits = vec![
+            JointLimits {
+                lower: -2.0,
+                upper: 1.5,
+                velocity: 1.5,
+                effort: 50.0,
+            },
+            JointLimits {
+                lower: -2.5,
+                upper: 2.5,
+                velocity: 2.0,
+                effort: 20.0,
+            },
+        ];
+        r
+    }
+
     /// π_b = K π.
     pub fn base_values(&self) -> Vec<f64> {
-        matvec(&self.k, &self.pi, 6)
+        base_of(self, &self.pi)
     }
 
     /// Kinetic plus potential energy in terms of the base parameters (the Lagrangian the
@@ -126,7 +190,7 @@ impl Planar2R {
         let h = self.l1 * (q[1].cos() * pb[2] - q[1].sin() * pb[3]);
         let kinetic = 0.5 * pb[0] * qd[0].powi(2) + 0.5 * pb[1] * thd.powi(2) + qd[0] * thd * h;
         let potential =
-            G * (q[0].sin() * pb[4] + q[0].cos() * pb[5] + th.sin() * pb[2] + th.cos() * pb[3]);
+            G0 * (q[0].sin() * pb[4] + q[0].cos() * pb[5] + th.sin() * pb[2] + th.cos() * pb[3]);
         kinetic + potential
     }
 }
@@ -150,17 +214,17 @@ impl BaseRegressor for Planar2R {
         let row1 = [
             qdd[0],
             thdd,
-            l1 * c2 * (thdd + qdd[0]) - l1 * s2 * coupling + G * ct,
-            -l1 * s2 * (thdd + qdd[0]) - l1 * c2 * coupling - G * st,
-            G * q[0].cos(),
-            -G * q[0].sin(),
+            l1 * c2 * (thdd + qdd[0]) - l1 * s2 * coupling + G0 * ct,
+            -l1 * s2 * (thdd + qdd[0]) - l1 * c2 * coupling - G0 * st,
+            G0 * q[0].cos(),
+            -G0 * q[0].sin(),
         ];
         let q1d2 = qd[0] * qd[0];
         let row2 = [
             0.0,
             thdd,
-            l1 * c2 * qdd[0] + l1 * s2 * q1d2 + G * ct,
-            -l1 * s2 * qdd[0] + l1 * c2 * q1d2 - G * st,
+            l1 * c2 * qdd[0] + l1 * s2 * q1d2 + G0 * ct,
+            -l1 * s2 * qdd[0] + l1 * c2 * q1d2 - G0 * st,
             0.0,
             0.0,
         ];
@@ -176,6 +240,14 @@ impl BaseRegressor for Planar2R {
     fn limits(&self) -> &[JointLimits] {
         &self.limits
     }
+}
+
+/// `K π` of a robot.
+pub fn base_of(robot: &dyn BaseRegressor, pi: &[f64]) -> Vec<f64> {
+    let p = pi.len();
+    (0..robot.base_count())
+        .map(|r| (0..p).map(|c| robot.base_map()[r * p + c] * pi[c]).sum())
+        .collect()
 }
 
 /// `rows × (len / rows)` matrix times vector.
