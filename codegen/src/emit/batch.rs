@@ -13,10 +13,10 @@ use quote::{format_ident, quote};
 
 use crate::dynamics::Expansion;
 
-use super::function::{FnSpec, Generic, Input, Output, emit_generic};
+use super::function::{FnSpec, Input, Output};
 use super::soa::{Soa, emit_soa};
 
-fn specs(e: &Expansion) -> [FnSpec; 2] {
+pub(super) fn specs(e: &Expansion) -> [FnSpec; 2] {
     let n = e.n;
     let input = |name, block: usize| Input {
         name,
@@ -43,12 +43,6 @@ fn specs(e: &Expansion) -> [FnSpec; 2] {
             roots: e.qdd.clone(),
         },
     ]
-}
-
-/// The generic functions (any `Scalar`).
-fn generic_module(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
-    let fns = specs(e).map(|s| emit_generic(&e.graph, &s, rt, max_ops, &Generic::default()));
-    quote!(#(#fns)*)
 }
 
 /// The lane loops of one instruction set: `dynamics_f64`, `forward_dynamics_f64` and their
@@ -261,7 +255,6 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
         Literal::usize_unsuffixed(n),
         Literal::usize_unsuffixed(3 * n * n + n),
     );
-    let generic = generic_module(e, rt, max_ops);
     let modules = SETS.map(|(module, _, feature, lanes)| {
         let m = format_ident!("{module}");
         let body = lanes_module(e, rt, max_ops, lanes, feature);
@@ -305,12 +298,6 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
     quote! {
         /// Values per state of `dynamics_batch`: M (n²), C (n²), G (n), M⁻¹ (n²), row-major.
         pub const DYNAMICS_LEN: usize = #kl;
-
-        /// M, C, G, M⁻¹ and forward dynamics generic over the scalar (`f32`, dual numbers,
-        /// anything implementing `Scalar`).
-        pub mod generic {
-            #generic
-        }
 
         #(#modules)*
 

@@ -257,6 +257,7 @@ pub fn emit_robot(
         (TokenStream::new(), TokenStream::new())
     };
     let identification = super::regressor::items(model, e, &rt);
+    let generic = generic_module(e, &rt, opts.max_ops_per_function);
     let batch = if opts.batch && model.has_forward_dynamics() {
         super::batch::items(e, &rt, opts.max_ops_per_function)
     } else {
@@ -278,6 +279,7 @@ pub fn emit_robot(
         #(#fns)*
         #wrappers
         #identification
+        #generic
         #batch
 
         #[doc = #ty_doc]
@@ -289,6 +291,42 @@ pub fn emit_robot(
         #derived_impls
     };
     (tokens, stats)
+}
+
+/// Every function of the robot generic over the runtime's `Scalar` (f32, dual numbers, lane
+/// types), in `pub mod generic`: the same names, arrays of `S` in and out (`dynamics` is
+/// `dynamics_flat` there: M, C, G, M⁻¹ in one array). Generic code is compiled only where it
+/// is instantiated, so the module costs the generated crate front-end time only.
+fn generic_module(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
+    let mut specs: Vec<FnSpec> = function_specs(e)
+        .into_iter()
+        .filter(|s| !matches!(s.output, super::function::Output::Dynamics(_)))
+        .collect();
+    if !e.minv.is_empty() {
+        specs.extend(
+            super::batch::specs(e)
+                .into_iter()
+                .filter(|s| s.name == "dynamics_flat"),
+        );
+    }
+    let fns = specs.iter().map(|s| {
+        super::function::emit_generic(
+            &e.graph,
+            s,
+            rt,
+            max_ops,
+            &super::function::Generic::default(),
+        )
+    });
+    quote! {
+        /// Every function of this robot generic over the scalar (`f32`, `Dual64` with the
+        /// runtime's `dual` feature, lane types: anything implementing `Scalar`), under the
+        /// same names; `dynamics_flat` is M, C, G, M⁻¹ in one array. With `S = f64` each is
+        /// bit-identical to the plain function.
+        pub mod generic {
+            #(#fns)*
+        }
+    }
 }
 
 /// The `Robot` implementation (and `AnyRobot` through `impl_any_robot!`) of a robot with a
@@ -376,6 +414,7 @@ mod tests {
         let e = crate::dynamics::expand(&model);
         let opts = EmitOptions {
             max_ops_per_function: 16, // forces split functions and their parts
+            batch: true,
             ..EmitOptions::default()
         };
         let (tokens, _) = emit_robot(&model, &e, &opts);
@@ -387,6 +426,7 @@ mod tests {
                 syn::Item::Static(s) => s.ident.to_string(),
                 syn::Item::Fn(f) => f.sig.ident.to_string(),
                 syn::Item::Struct(s) => s.ident.to_string(),
+                syn::Item::Mod(m) => m.ident.to_string(),
                 syn::Item::Impl(_) | syn::Item::Macro(_) => continue,
                 other => panic!("unexpected item {}", quote!(#other)),
             };
