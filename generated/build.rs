@@ -24,6 +24,9 @@ fn main() {
         .source_base(&manifest)
         // Batched lanes for the arm the experiments and identification evaluate in bulk.
         .batched(["baxter_left"])
+        // Cargo sets CARGO_FEATURE_GENERIC for the `generic` feature (and reruns build.rs when
+        // features change).
+        .generic(std::env::var_os("CARGO_FEATURE_GENERIC").is_some())
         .out_dir(&out);
     let builder = match builder.robot_dir(&robots) {
         Ok(b) => b,

@@ -66,6 +66,7 @@ pub struct Builder {
     cargo_directives: bool,
     source_base: Option<PathBuf>,
     batched: Vec<String>,
+    generic: Option<bool>,
 }
 
 impl Builder {
@@ -135,6 +136,14 @@ impl Builder {
         self
     }
 
+    /// Whether every robot gets its `generic` module (every function generic over the runtime's
+    /// `Scalar`; on by default). Robots generated with [`batched`](Self::batched) have it
+    /// regardless: their batches fall back to it.
+    pub fn generic(mut self, on: bool) -> Builder {
+        self.generic = Some(on);
+        self
+    }
+
     /// Records robot-file paths relative to this folder in headers and `AnyRobot::source`.
     pub fn source_base(mut self, dir: impl AsRef<Path>) -> Builder {
         self.source_base = Some(dir.as_ref().to_path_buf());
@@ -155,6 +164,9 @@ impl Builder {
         }
         if let Some(m) = self.max_ops {
             opts.max_ops_per_function = m.max(16);
+        }
+        if let Some(on) = self.generic {
+            opts.generic = on;
         }
         let mut generated: Vec<(Generated, String)> = Vec::new();
         for path in &self.robots {

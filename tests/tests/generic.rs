@@ -50,10 +50,18 @@ fn generic_f64_is_bit_identical_and_f32_is_close() {
                 let qr = q32.map(f64::from);
                 let g32 = m::generic::gravity(&q32);
                 let e = rel32(&g32, &m::gravity(&qr));
-                assert!(e < 1e-5, "{}: f32 gravity relative error {e:e}", stringify!($module));
+                assert!(
+                    e < 1e-5,
+                    "{}: f32 gravity relative error {e:e}",
+                    stringify!($module)
+                );
                 let m32 = m::generic::mass_matrix(&q32);
                 let e = rel32(m32.as_flattened(), m::mass_matrix(&qr).as_flattened());
-                assert!(e < 1e-5, "{}: f32 mass matrix relative error {e:e}", stringify!($module));
+                assert!(
+                    e < 1e-5,
+                    "{}: f32 mass matrix relative error {e:e}",
+                    stringify!($module)
+                );
             }
             visited.push(stringify!($module));
         }};

@@ -26,6 +26,9 @@ pub struct EmitOptions {
     /// Generate the batched lanes and single-precision functions (`emit::batch`); robots
     /// without forward dynamics have none.
     pub batch: bool,
+    /// Generate the `generic` module (every function generic over `Scalar`); always with
+    /// `batch`.
+    pub generic: bool,
 }
 
 impl Default for EmitOptions {
@@ -36,6 +39,7 @@ impl Default for EmitOptions {
             source: String::new(),
             embedded: Vec::new(),
             batch: false,
+            generic: true,
         }
     }
 }
@@ -257,7 +261,11 @@ pub fn emit_robot(
         (TokenStream::new(), TokenStream::new())
     };
     let identification = super::regressor::items(model, e, &rt);
-    let generic = generic_module(e, &rt, opts.max_ops_per_function);
+    let generic = if opts.generic || opts.batch {
+        generic_module(e, &rt, opts.max_ops_per_function)
+    } else {
+        TokenStream::new()
+    };
     let batch = if opts.batch && model.has_forward_dynamics() {
         super::batch::items(e, &rt, opts.max_ops_per_function)
     } else {
