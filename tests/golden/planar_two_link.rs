@@ -1168,6 +1168,934 @@ pub fn regressor(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [[f64; 20]; 2] 
 pub fn base_regressor(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [[f64; 6]; 2] {
     ::symdyn_runtime::__reshape::<2, 6>(&base_regressor_flat(q, qd, qdd))
 }
+/// Every function of this robot generic over the scalar (`f32`, `Dual64` with the
+/// runtime's `dual` feature, lane types: anything implementing `Scalar`), under the
+/// same names; `dynamics_flat` is M, C, G, M⁻¹ in one array. With `S = f64` each is
+/// bit-identical to the plain function.
+pub mod generic {
+    /// Mass matrix M(q) (kg·m², symmetric positive semi-definite; the drives' armature is on its diagonal).
+    /// Matrices are row-major: `m[i][j]` is row i, column j.
+    #[inline]
+    pub fn mass_matrix<S: ::symdyn_runtime::Scalar>(q: &[S; 2]) -> [[S; 2]; 2] {
+        let c1 = ::symdyn_runtime::Scalar::sin_cos(q[1]).1;
+        let x1 = S::c(0.6000000000000001) * c1;
+        let x2 = x1 + S::c(1.5300000000000002);
+        let x3 = S::c(0.30000000000000004) * c1;
+        let x4 = S::c(0.14375) + x3;
+        [[x2, x4], [x4, S::c(0.14375)]]
+    }
+    /// Coriolis matrix C(q, q̇) from Christoffel symbols of the first kind, so that Ṁ − 2C is skew-symmetric.
+    /// Matrices are row-major: `m[i][j]` is row i, column j.
+    #[inline]
+    pub fn coriolis_matrix<S: ::symdyn_runtime::Scalar>(
+        q: &[S; 2],
+        qd: &[S; 2],
+    ) -> [[S; 2]; 2] {
+        let s1 = ::symdyn_runtime::Scalar::sin_cos(q[1]).0;
+        let x1 = qd[1] * s1;
+        let x2 = S::c(-0.30000000000000004) * x1;
+        let x3 = qd[0] * s1;
+        let x4 = S::c(-0.6000000000000001) * x3;
+        let x5 = x2 + x4;
+        let x6 = x2 + x5;
+        let x7 = S::c(0.5) * x6;
+        let x8 = x2 - x5;
+        let x9 = S::c(0.5) * x8;
+        [[x2, x7], [x9, S::c(0.0)]]
+    }
+    /// Gravity vector G(q) = ∂V/∂q (N·m or N).
+    #[inline]
+    pub fn gravity<S: ::symdyn_runtime::Scalar>(q: &[S; 2]) -> [S; 2] {
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let x1 = S::c(0.375) * c1;
+        let x2 = x1 + S::c(2.075);
+        let x3 = c0 * x2;
+        let x4 = s0 * s1;
+        let x5 = S::c(-0.375) * x4;
+        let x6 = x3 + x5;
+        let x7 = S::c(9.81) * x6;
+        let x8 = c0 * c1;
+        let x9 = S::c(0.375) * x8;
+        let x10 = x5 + x9;
+        let x11 = S::c(9.81) * x10;
+        [x7, x11]
+    }
+    /// Inverse mass matrix M⁻¹(q), through an unrolled LDLᵀ factorization of M.
+    /// Matrices are row-major: `m[i][j]` is row i, column j.
+    #[inline]
+    pub fn mass_matrix_inverse<S: ::symdyn_runtime::Scalar>(q: &[S; 2]) -> [[S; 2]; 2] {
+        let c1 = ::symdyn_runtime::Scalar::sin_cos(q[1]).1;
+        let x1 = S::c(0.6000000000000001) * c1;
+        let x2 = x1 + S::c(1.5300000000000002);
+        let x3 = S::c(1.0) / x2;
+        let x4 = S::c(0.30000000000000004) * c1;
+        let x5 = S::c(0.14375) + x4;
+        let x6 = x5 * x3;
+        let x7 = x5 * x6;
+        let x8 = S::c(0.14375) - x7;
+        let x9 = S::c(1.0) / x8;
+        let x10 = x6 * x9;
+        let x11 = x6 * x10;
+        let x12 = x3 + x11;
+        let x13 = -x10;
+        [[x12, x13], [x13, x9]]
+    }
+    /// Bias vector C(q, q̇) q̇ + G(q): the torque that holds the arm at zero acceleration.
+    #[inline]
+    pub fn bias<S: ::symdyn_runtime::Scalar>(q: &[S; 2], qd: &[S; 2]) -> [S; 2] {
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let x1 = S::c(8.583750000000002) * c0;
+        let x2 = s0 * s1;
+        let x3 = S::c(-9.81) * x2;
+        let x4 = c0 * c1;
+        let x5 = S::c(9.81) * x4;
+        let x6 = x3 + x5;
+        let x7 = qd[0] * s1;
+        let x8 = qd[1] * x7;
+        let x9 = S::c(-0.8) * x8;
+        let x10 = x6 + x9;
+        let x11 = S::c(0.375) * x10;
+        let x12 = qd[0] * c1;
+        let x13 = S::c(1.2000000000000002) * x12;
+        let x14 = qd[0] + qd[1];
+        let x15 = S::c(-0.375) * x14;
+        let x16 = x13 - x15;
+        let x17 = x7 * x16;
+        let x18 = S::c(0.8) * x17;
+        let x19 = x7 * x12;
+        let x20 = S::c(0.9600000000000002) * x19;
+        let x21 = x18 - x20;
+        let x22 = x11 + x21;
+        let x23 = s0 * c1;
+        let x24 = S::c(9.81) * x23;
+        let x25 = c0 * s1;
+        let x26 = S::c(9.81) * x25;
+        let x27 = x24 + x26;
+        let x28 = qd[1] * x12;
+        let x29 = S::c(0.8) * x28;
+        let x30 = x27 + x29;
+        let x31 = S::c(1.5) * x30;
+        let x32 = x14 * x16;
+        let x33 = x31 - x32;
+        let x34 = s1 * x33;
+        let x35 = S::c(1.5) * x10;
+        let x36 = x7 * x14;
+        let x37 = S::c(1.2000000000000002) * x36;
+        let x38 = x35 + x37;
+        let x39 = c1 * x38;
+        let x40 = x34 + x39;
+        let x41 = S::c(0.8) * x40;
+        let x42 = x22 + x41;
+        let x43 = x1 + x42;
+        [x43, x22]
+    }
+    /// Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F) with joint friction F, solved through the LDLᵀ factors of M.
+    #[inline]
+    pub fn forward_dynamics<S: ::symdyn_runtime::Scalar>(
+        q: &[S; 2],
+        qd: &[S; 2],
+        tau: &[S; 2],
+    ) -> [S; 2] {
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let x1 = S::c(0.6000000000000001) * c1;
+        let x2 = x1 + S::c(1.5300000000000002);
+        let x3 = S::c(1.0) / x2;
+        let x4 = S::c(8.583750000000002) * c0;
+        let x5 = s0 * s1;
+        let x6 = S::c(-9.81) * x5;
+        let x7 = c0 * c1;
+        let x8 = S::c(9.81) * x7;
+        let x9 = x6 + x8;
+        let x10 = qd[0] * s1;
+        let x11 = qd[1] * x10;
+        let x12 = S::c(-0.8) * x11;
+        let x13 = x9 + x12;
+        let x14 = S::c(0.375) * x13;
+        let x15 = qd[0] * c1;
+        let x16 = S::c(1.2000000000000002) * x15;
+        let x17 = qd[0] + qd[1];
+        let x18 = S::c(-0.375) * x17;
+        let x19 = x16 - x18;
+        let x20 = x10 * x19;
+        let x21 = S::c(0.8) * x20;
+        let x22 = x10 * x15;
+        let x23 = S::c(0.9600000000000002) * x22;
+        let x24 = x21 - x23;
+        let x25 = x14 + x24;
+        let x26 = s0 * c1;
+        let x27 = S::c(9.81) * x26;
+        let x28 = c0 * s1;
+        let x29 = S::c(9.81) * x28;
+        let x30 = x27 + x29;
+        let x31 = qd[1] * x15;
+        let x32 = S::c(0.8) * x31;
+        let x33 = x30 + x32;
+        let x34 = S::c(1.5) * x33;
+        let x35 = x17 * x19;
+        let x36 = x34 - x35;
+        let x37 = s1 * x36;
+        let x38 = S::c(1.5) * x13;
+        let x39 = x10 * x17;
+        let x40 = S::c(1.2000000000000002) * x39;
+        let x41 = x38 + x40;
+        let x42 = c1 * x41;
+        let x43 = x37 + x42;
+        let x44 = S::c(0.8) * x43;
+        let x45 = x25 + x44;
+        let x46 = x4 + x45;
+        let x47 = tau[0] - x46;
+        let x48 = x3 * x47;
+        let x49 = S::c(0.30000000000000004) * c1;
+        let x50 = S::c(0.14375) + x49;
+        let x51 = x50 * x3;
+        let x52 = x50 * x51;
+        let x53 = S::c(0.14375) - x52;
+        let x54 = S::c(1.0) / x53;
+        let x55 = tau[1] - x25;
+        let x56 = x51 * x47;
+        let x57 = x55 - x56;
+        let x58 = x54 * x57;
+        let x59 = x51 * x58;
+        let x60 = x48 - x59;
+        [x60, x58]
+    }
+    /// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), with sign(0) = 0 (N·m or N).
+    #[inline]
+    pub fn friction<S: ::symdyn_runtime::Scalar>(qd: &[S; 2]) -> [S; 2] {
+        let _ = qd;
+        [S::c(0.0), S::c(0.0)]
+    }
+    /// Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε), for integrators (N·m or N).
+    #[inline]
+    pub fn friction_smooth<S: ::symdyn_runtime::Scalar>(qd: &[S; 2]) -> [S; 2] {
+        let _ = qd;
+        [S::c(0.0), S::c(0.0)]
+    }
+    /// Regressor Y(q, q̇, q̈), row-major n × 10n (see `regressor`).
+    #[inline]
+    pub fn regressor_flat<S: ::symdyn_runtime::Scalar>(
+        q: &[S; 2],
+        qd: &[S; 2],
+        qdd: &[S; 2],
+    ) -> [S; 40] {
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let x1 = S::c(9.81) * c0;
+        let x2 = S::c(-9.81) * s0;
+        let x3 = qd[0] * c1;
+        let x4 = qd[1] * x3;
+        let x5 = S::c(0.8) * x4;
+        let x6 = s0 * c1;
+        let x7 = S::c(9.81) * x6;
+        let x8 = S::c(-0.8) * qdd[0];
+        let x9 = x1 - x8;
+        let x10 = s1 * x9;
+        let x11 = x7 + x10;
+        let x12 = x5 + x11;
+        let x13 = qd[0] + qd[1];
+        let x14 = x3 * x13;
+        let x15 = S::c(-0.8) * x14;
+        let x16 = x12 + x15;
+        let x17 = s1 * x16;
+        let x18 = qd[0] * s1;
+        let x19 = qd[1] * x18;
+        let x20 = S::c(-0.8) * x19;
+        let x21 = s0 * s1;
+        let x22 = S::c(-9.81) * x21;
+        let x23 = c1 * x9;
+        let x24 = x22 + x23;
+        let x25 = x20 + x24;
+        let x26 = x18 * x13;
+        let x27 = S::c(0.8) * x26;
+        let x28 = x25 + x27;
+        let x29 = c1 * x28;
+        let x30 = x17 + x29;
+        let x31 = S::c(0.8) * x30;
+        let x32 = qdd[0] + qdd[1];
+        let x33 = c1 * x32;
+        let x34 = x13 * x13;
+        let x35 = s1 * x34;
+        let x36 = x33 - x35;
+        let x37 = S::c(0.8) * x36;
+        let x38 = x28 + x37;
+        let x39 = S::c(0.8) * x14;
+        let x40 = x39 - x12;
+        let x41 = c1 * x34;
+        let x42 = s1 * x32;
+        let x43 = x41 + x42;
+        let x44 = S::c(-0.8) * x43;
+        let x45 = x40 + x44;
+        [
+            S::c(0.0),
+            x1,
+            x2,
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            qdd[0],
+            x31,
+            x38,
+            x45,
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            x32,
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            x28,
+            x40,
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            x32,
+        ]
+    }
+    /// Base regressor Y_b(q, q̇, q̈), row-major n × b (see `base_regressor`).
+    #[inline]
+    pub fn base_regressor_flat<S: ::symdyn_runtime::Scalar>(
+        q: &[S; 2],
+        qd: &[S; 2],
+        qdd: &[S; 2],
+    ) -> [S; 12] {
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let x1 = S::c(9.81) * c0;
+        let x2 = S::c(-9.81) * s0;
+        let x3 = qd[0] * s1;
+        let x4 = qd[1] * x3;
+        let x5 = S::c(-0.8) * x4;
+        let x6 = s0 * s1;
+        let x7 = S::c(-9.81) * x6;
+        let x8 = S::c(-0.8) * qdd[0];
+        let x9 = x1 - x8;
+        let x10 = c1 * x9;
+        let x11 = x7 + x10;
+        let x12 = x5 + x11;
+        let x13 = qd[0] + qd[1];
+        let x14 = x3 * x13;
+        let x15 = S::c(0.8) * x14;
+        let x16 = x12 + x15;
+        let x17 = qdd[0] + qdd[1];
+        let x18 = c1 * x17;
+        let x19 = x13 * x13;
+        let x20 = s1 * x19;
+        let x21 = x18 - x20;
+        let x22 = S::c(0.8) * x21;
+        let x23 = x16 + x22;
+        let x24 = qd[0] * c1;
+        let x25 = x24 * x13;
+        let x26 = S::c(0.8) * x25;
+        let x27 = qd[1] * x24;
+        let x28 = S::c(0.8) * x27;
+        let x29 = s0 * c1;
+        let x30 = S::c(9.81) * x29;
+        let x31 = s1 * x9;
+        let x32 = x30 + x31;
+        let x33 = x28 + x32;
+        let x34 = x26 - x33;
+        let x35 = c1 * x19;
+        let x36 = s1 * x17;
+        let x37 = x35 + x36;
+        let x38 = S::c(-0.8) * x37;
+        let x39 = x34 + x38;
+        [x1, x2, qdd[0], x23, x39, x17, S::c(0.0), S::c(0.0), S::c(0.0), x16, x34, x17]
+    }
+    /// Pose of the tool frame in the base frame, homogeneous 4×4, row-major.
+    #[inline]
+    pub fn tool_pose<S: ::symdyn_runtime::Scalar>(q: &[S; 2]) -> [[S; 4]; 4] {
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let x1 = c0 * c1;
+        let x2 = s0 * s1;
+        let x3 = x1 - x2;
+        let x4 = c0 * s1;
+        let x5 = s0 * c1;
+        let x6 = x4 + x5;
+        let x7 = -x6;
+        let x8 = S::c(0.8) * c0;
+        let x9 = S::c(0.6) * x3;
+        let x10 = x8 + x9;
+        let x11 = S::c(0.8) * s0;
+        let x12 = S::c(0.6) * x6;
+        let x13 = x11 + x12;
+        [
+            [x3, x7, S::c(0.0), x10],
+            [x6, x3, S::c(0.0), x13],
+            [S::c(0.0), S::c(0.0), S::c(1.0), S::c(0.0)],
+            [S::c(0.0), S::c(0.0), S::c(0.0), S::c(1.0)],
+        ]
+    }
+    /// Poses of the body frames in the base frame: n row-major 4×4 blocks (see `link_poses`).
+    #[inline]
+    pub fn link_poses_flat<S: ::symdyn_runtime::Scalar>(q: &[S; 2]) -> [S; 32] {
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let x1 = -s0;
+        let x2 = c0 * c1;
+        let x3 = s0 * s1;
+        let x4 = x2 - x3;
+        let x5 = c0 * s1;
+        let x6 = s0 * c1;
+        let x7 = x5 + x6;
+        let x8 = -x7;
+        let x9 = S::c(0.8) * c0;
+        let x10 = S::c(0.8) * s0;
+        [
+            c0,
+            x1,
+            S::c(0.0),
+            S::c(0.0),
+            s0,
+            c0,
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(1.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(1.0),
+            x4,
+            x8,
+            S::c(0.0),
+            x9,
+            x7,
+            x4,
+            S::c(0.0),
+            x10,
+            S::c(0.0),
+            S::c(0.0),
+            S::c(1.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(1.0),
+        ]
+    }
+    /// Geometric Jacobian of the tool origin, row-major 6×n (see `tool_jacobian`).
+    #[inline]
+    pub fn tool_jacobian_flat<S: ::symdyn_runtime::Scalar>(q: &[S; 2]) -> [S; 12] {
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let x1 = S::c(0.8) * s0;
+        let x2 = c0 * s1;
+        let x3 = s0 * c1;
+        let x4 = x2 + x3;
+        let x5 = S::c(0.6) * x4;
+        let x6 = x1 + x5;
+        let x7 = -x6;
+        let x8 = x1 - x6;
+        let x9 = S::c(0.8) * c0;
+        let x10 = c0 * c1;
+        let x11 = s0 * s1;
+        let x12 = x10 - x11;
+        let x13 = S::c(0.6) * x12;
+        let x14 = x9 + x13;
+        let x15 = x14 - x9;
+        [
+            x7,
+            x8,
+            x14,
+            x15,
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(1.0),
+            S::c(1.0),
+        ]
+    }
+    /// Tool pose (16, row-major) then tool Jacobian (6n, row-major), sharing their work (see `tool_pose_jacobian`).
+    #[inline]
+    pub fn tool_pose_jacobian_flat<S: ::symdyn_runtime::Scalar>(q: &[S; 2]) -> [S; 28] {
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let x1 = c0 * c1;
+        let x2 = s0 * s1;
+        let x3 = x1 - x2;
+        let x4 = c0 * s1;
+        let x5 = s0 * c1;
+        let x6 = x4 + x5;
+        let x7 = -x6;
+        let x8 = S::c(0.8) * c0;
+        let x9 = S::c(0.6) * x3;
+        let x10 = x8 + x9;
+        let x11 = S::c(0.8) * s0;
+        let x12 = S::c(0.6) * x6;
+        let x13 = x11 + x12;
+        let x14 = -x13;
+        let x15 = x11 - x13;
+        let x16 = x10 - x8;
+        [
+            x3,
+            x7,
+            S::c(0.0),
+            x10,
+            x6,
+            x3,
+            S::c(0.0),
+            x13,
+            S::c(0.0),
+            S::c(0.0),
+            S::c(1.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(1.0),
+            x14,
+            x15,
+            x10,
+            x16,
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(0.0),
+            S::c(1.0),
+            S::c(1.0),
+        ]
+    }
+    /// Drift term J̇(q, q̇) q̇ of the tool Jacobian (vx, vy, vz, ωx, ωy, ωz; base axes): the tool's
+    /// classical acceleration at q̈ = 0, from the time derivative of J q̇ (J̇ is never formed).
+    #[inline]
+    pub fn tool_jacobian_dot_qd<S: ::symdyn_runtime::Scalar>(
+        q: &[S; 2],
+        qd: &[S; 2],
+    ) -> [S; 6] {
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let x1 = qd[0] * c0;
+        let x2 = S::c(0.8) * x1;
+        let x3 = qd[1] * c1;
+        let x4 = c0 * x3;
+        let x5 = qd[0] * s0;
+        let x6 = s1 * x5;
+        let x7 = x4 - x6;
+        let x8 = c1 * x1;
+        let x9 = qd[1] * s1;
+        let x10 = s0 * x9;
+        let x11 = x8 - x10;
+        let x12 = x7 + x11;
+        let x13 = S::c(0.6) * x12;
+        let x14 = x2 + x13;
+        let x15 = x2 - x14;
+        let x16 = qd[1] * x15;
+        let x17 = qd[0] * x14;
+        let x18 = x16 - x17;
+        let x19 = S::c(-0.8) * x5;
+        let x20 = s1 * x1;
+        let x21 = s0 * x3;
+        let x22 = x20 + x21;
+        let x23 = c1 * x5;
+        let x24 = c0 * x9;
+        let x25 = x23 + x24;
+        let x26 = x22 + x25;
+        let x27 = S::c(-0.6) * x26;
+        let x28 = x19 + x27;
+        let x29 = qd[0] * x28;
+        let x30 = x28 - x19;
+        let x31 = qd[1] * x30;
+        let x32 = x29 + x31;
+        [x18, x32, S::c(0.0), S::c(0.0), S::c(0.0), S::c(0.0)]
+    }
+    /// Inverse dynamics τ = M(q) q̈ + C(q, q̇) q̇ + G(q), by symbolic recursive Newton–Euler.
+    #[inline]
+    pub fn inverse_dynamics<S: ::symdyn_runtime::Scalar>(
+        q: &[S; 2],
+        qd: &[S; 2],
+        qdd: &[S; 2],
+    ) -> [S; 2] {
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let x1 = S::c(8.583750000000002) * c0;
+        let x2 = S::c(0.4262500000000001) * qdd[0];
+        let x3 = x1 + x2;
+        let x4 = qd[0] * s1;
+        let x5 = qd[0] * c1;
+        let x6 = S::c(1.2000000000000002) * x5;
+        let x7 = qd[0] + qd[1];
+        let x8 = S::c(-0.375) * x7;
+        let x9 = x6 - x8;
+        let x10 = x4 * x9;
+        let x11 = S::c(0.8) * x10;
+        let x12 = x4 * x5;
+        let x13 = S::c(0.9600000000000002) * x12;
+        let x14 = x11 - x13;
+        let x15 = qdd[0] + qdd[1];
+        let x16 = S::c(0.14375) * x15;
+        let x17 = qd[1] * x4;
+        let x18 = S::c(-0.8) * x17;
+        let x19 = s0 * s1;
+        let x20 = S::c(-9.81) * x19;
+        let x21 = S::c(9.81) * c0;
+        let x22 = S::c(-0.8) * qdd[0];
+        let x23 = x21 - x22;
+        let x24 = c1 * x23;
+        let x25 = x20 + x24;
+        let x26 = x18 + x25;
+        let x27 = S::c(0.375) * x26;
+        let x28 = x16 + x27;
+        let x29 = x14 + x28;
+        let x30 = qd[1] * x5;
+        let x31 = S::c(0.8) * x30;
+        let x32 = s0 * c1;
+        let x33 = S::c(9.81) * x32;
+        let x34 = s1 * x23;
+        let x35 = x33 + x34;
+        let x36 = x31 + x35;
+        let x37 = S::c(1.5) * x36;
+        let x38 = x7 * x9;
+        let x39 = x37 - x38;
+        let x40 = s1 * x39;
+        let x41 = x4 * x7;
+        let x42 = S::c(1.2000000000000002) * x41;
+        let x43 = S::c(1.5) * x26;
+        let x44 = S::c(-0.375) * x15;
+        let x45 = x43 - x44;
+        let x46 = x42 + x45;
+        let x47 = c1 * x46;
+        let x48 = x40 + x47;
+        let x49 = S::c(0.8) * x48;
+        let x50 = x29 + x49;
+        let x51 = x3 + x50;
+        [x51, x29]
+    }
+    /// ∂τ/∂q then ∂τ/∂q̇, each row-major n×n (see `inverse_dynamics_derivatives`).
+    #[inline]
+    pub fn inverse_dynamics_derivatives_flat<S: ::symdyn_runtime::Scalar>(
+        q: &[S; 2],
+        qd: &[S; 2],
+        qdd: &[S; 2],
+    ) -> [S; 8] {
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let x1 = S::c(-8.583750000000002) * s0;
+        let x2 = c0 * s1;
+        let x3 = S::c(-9.81) * x2;
+        let x4 = s0 * c1;
+        let x5 = S::c(-9.81) * x4;
+        let x6 = x3 + x5;
+        let x7 = S::c(0.375) * x6;
+        let x8 = s0 * s1;
+        let x9 = S::c(-9.81) * x8;
+        let x10 = c0 * c1;
+        let x11 = S::c(9.81) * x10;
+        let x12 = x9 + x11;
+        let x13 = s1 * x12;
+        let x14 = S::c(1.5) * x13;
+        let x15 = c1 * x6;
+        let x16 = S::c(1.5) * x15;
+        let x17 = x14 + x16;
+        let x18 = S::c(0.8) * x17;
+        let x19 = x7 + x18;
+        let x20 = x1 + x19;
+        let x21 = qd[0] * c1;
+        let x22 = S::c(1.2000000000000002) * x21;
+        let x23 = qd[0] + qd[1];
+        let x24 = S::c(-0.375) * x23;
+        let x25 = x22 - x24;
+        let x26 = x21 * x25;
+        let x27 = qd[0] * s1;
+        let x28 = x27 * x27;
+        let x29 = S::c(-1.2000000000000002) * x28;
+        let x30 = x26 + x29;
+        let x31 = S::c(0.8) * x30;
+        let x32 = x21 * x21;
+        let x33 = x32 - x28;
+        let x34 = S::c(0.9600000000000002) * x33;
+        let x35 = x31 - x34;
+        let x36 = qd[1] * x21;
+        let x37 = S::c(-0.8) * x36;
+        let x38 = S::c(9.81) * c0;
+        let x39 = S::c(-0.8) * qdd[0];
+        let x40 = x38 - x39;
+        let x41 = s1 * x40;
+        let x42 = x5 - x41;
+        let x43 = x37 + x42;
+        let x44 = S::c(0.375) * x43;
+        let x45 = x35 + x44;
+        let x46 = S::c(0.8) * x36;
+        let x47 = S::c(9.81) * x4;
+        let x48 = x47 + x41;
+        let x49 = x46 + x48;
+        let x50 = S::c(1.5) * x49;
+        let x51 = x23 * x25;
+        let x52 = x50 - x51;
+        let x53 = c1 * x52;
+        let x54 = qd[1] * x27;
+        let x55 = S::c(-0.8) * x54;
+        let x56 = c1 * x40;
+        let x57 = x9 + x56;
+        let x58 = x55 + x57;
+        let x59 = S::c(1.5) * x58;
+        let x60 = x27 * x23;
+        let x61 = S::c(-1.2000000000000002) * x60;
+        let x62 = x59 - x61;
+        let x63 = s1 * x62;
+        let x64 = x53 + x63;
+        let x65 = x21 * x23;
+        let x66 = S::c(1.2000000000000002) * x65;
+        let x67 = S::c(1.5) * x43;
+        let x68 = x66 + x67;
+        let x69 = c1 * x68;
+        let x70 = S::c(1.2000000000000002) * x60;
+        let x71 = qdd[0] + qdd[1];
+        let x72 = S::c(-0.375) * x71;
+        let x73 = x59 - x72;
+        let x74 = x70 + x73;
+        let x75 = s1 * x74;
+        let x76 = x69 - x75;
+        let x77 = x64 + x76;
+        let x78 = S::c(0.8) * x77;
+        let x79 = x45 + x78;
+        let x80 = qd[1] * s1;
+        let x81 = S::c(-0.6000000000000001) * x80;
+        let x82 = S::c(-0.30000000000000004) * x80;
+        let x83 = S::c(-0.6000000000000001) * x27;
+        let x84 = x82 + x83;
+        let x85 = x82 + x84;
+        let x86 = x82 - x84;
+        [x20, x79, x7, x45, x81, x85, x86, S::c(0.0)]
+    }
+    /// The packed LDLᵀ factors of M (n²), q̈ = FD(q, q̇, τ) (n), and ∂τ/∂q, ∂τ/∂q̇ at that q̈
+    /// (n² each): what `forward_dynamics_derivatives` solves with.
+    #[inline]
+    pub fn forward_dynamics_derivatives_flat<S: ::symdyn_runtime::Scalar>(
+        q: &[S; 2],
+        qd: &[S; 2],
+        tau: &[S; 2],
+    ) -> [S; 14] {
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let x1 = S::c(0.6000000000000001) * c1;
+        let x2 = x1 + S::c(1.5300000000000002);
+        let x3 = S::c(1.0) / x2;
+        let x4 = S::c(0.30000000000000004) * c1;
+        let x5 = S::c(0.14375) + x4;
+        let x6 = x5 * x3;
+        let x7 = x5 * x6;
+        let x8 = S::c(0.14375) - x7;
+        let x9 = S::c(1.0) / x8;
+        let x10 = S::c(8.583750000000002) * c0;
+        let x11 = s0 * s1;
+        let x12 = S::c(-9.81) * x11;
+        let x13 = c0 * c1;
+        let x14 = S::c(9.81) * x13;
+        let x15 = x12 + x14;
+        let x16 = qd[0] * s1;
+        let x17 = qd[1] * x16;
+        let x18 = S::c(-0.8) * x17;
+        let x19 = x15 + x18;
+        let x20 = S::c(0.375) * x19;
+        let x21 = qd[0] * c1;
+        let x22 = S::c(1.2000000000000002) * x21;
+        let x23 = qd[0] + qd[1];
+        let x24 = S::c(-0.375) * x23;
+        let x25 = x22 - x24;
+        let x26 = x16 * x25;
+        let x27 = S::c(0.8) * x26;
+        let x28 = x16 * x21;
+        let x29 = S::c(0.9600000000000002) * x28;
+        let x30 = x27 - x29;
+        let x31 = x20 + x30;
+        let x32 = s0 * c1;
+        let x33 = S::c(9.81) * x32;
+        let x34 = c0 * s1;
+        let x35 = S::c(9.81) * x34;
+        let x36 = x33 + x35;
+        let x37 = qd[1] * x21;
+        let x38 = S::c(0.8) * x37;
+        let x39 = x36 + x38;
+        let x40 = S::c(1.5) * x39;
+        let x41 = x23 * x25;
+        let x42 = x40 - x41;
+        let x43 = s1 * x42;
+        let x44 = S::c(1.5) * x19;
+        let x45 = x16 * x23;
+        let x46 = S::c(1.2000000000000002) * x45;
+        let x47 = x44 + x46;
+        let x48 = c1 * x47;
+        let x49 = x43 + x48;
+        let x50 = S::c(0.8) * x49;
+        let x51 = x31 + x50;
+        let x52 = x10 + x51;
+        let x53 = tau[0] - x52;
+        let x54 = x3 * x53;
+        let x55 = tau[1] - x31;
+        let x56 = x6 * x53;
+        let x57 = x55 - x56;
+        let x58 = x9 * x57;
+        let x59 = x6 * x58;
+        let x60 = x54 - x59;
+        let x61 = S::c(-8.583750000000002) * s0;
+        let x62 = S::c(-9.81) * x34;
+        let x63 = S::c(-9.81) * x32;
+        let x64 = x62 + x63;
+        let x65 = S::c(0.375) * x64;
+        let x66 = s1 * x15;
+        let x67 = S::c(1.5) * x66;
+        let x68 = c1 * x64;
+        let x69 = S::c(1.5) * x68;
+        let x70 = x67 + x69;
+        let x71 = S::c(0.8) * x70;
+        let x72 = x65 + x71;
+        let x73 = x61 + x72;
+        let x74 = x21 * x25;
+        let x75 = x16 * x16;
+        let x76 = S::c(-1.2000000000000002) * x75;
+        let x77 = x74 + x76;
+        let x78 = S::c(0.8) * x77;
+        let x79 = x21 * x21;
+        let x80 = x79 - x75;
+        let x81 = S::c(0.9600000000000002) * x80;
+        let x82 = x78 - x81;
+        let x83 = S::c(-0.8) * x37;
+        let x84 = S::c(9.81) * c0;
+        let x85 = S::c(-0.8) * x60;
+        let x86 = x84 - x85;
+        let x87 = s1 * x86;
+        let x88 = x63 - x87;
+        let x89 = x83 + x88;
+        let x90 = S::c(0.375) * x89;
+        let x91 = x82 + x90;
+        let x92 = x33 + x87;
+        let x93 = x38 + x92;
+        let x94 = S::c(1.5) * x93;
+        let x95 = x94 - x41;
+        let x96 = c1 * x95;
+        let x97 = c1 * x86;
+        let x98 = x12 + x97;
+        let x99 = x18 + x98;
+        let x100 = S::c(1.5) * x99;
+        let x101 = S::c(-1.2000000000000002) * x45;
+        let x102 = x100 - x101;
+        let x103 = s1 * x102;
+        let x104 = x96 + x103;
+        let x105 = x21 * x23;
+        let x106 = S::c(1.2000000000000002) * x105;
+        let x107 = S::c(1.5) * x89;
+        let x108 = x106 + x107;
+        let x109 = c1 * x108;
+        let x110 = x58 + x60;
+        let x111 = S::c(-0.375) * x110;
+        let x112 = x100 - x111;
+        let x113 = x46 + x112;
+        let x114 = s1 * x113;
+        let x115 = x109 - x114;
+        let x116 = x104 + x115;
+        let x117 = S::c(0.8) * x116;
+        let x118 = x91 + x117;
+        let x119 = qd[1] * s1;
+        let x120 = S::c(-0.6000000000000001) * x119;
+        let x121 = S::c(-0.30000000000000004) * x119;
+        let x122 = S::c(-0.6000000000000001) * x16;
+        let x123 = x121 + x122;
+        let x124 = x121 + x123;
+        let x125 = x121 - x123;
+        [
+            x3,
+            S::c(0.0),
+            x6,
+            x9,
+            x60,
+            x58,
+            x73,
+            x118,
+            x65,
+            x91,
+            x120,
+            x124,
+            x125,
+            S::c(0.0),
+        ]
+    }
+    /// M, C, G and M⁻¹, flat: n² + n² + n + n² values, matrices row-major.
+    #[inline]
+    pub fn dynamics_flat<S: ::symdyn_runtime::Scalar>(
+        q: &[S; 2],
+        qd: &[S; 2],
+    ) -> [S; 14] {
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let x1 = S::c(0.6000000000000001) * c1;
+        let x2 = x1 + S::c(1.5300000000000002);
+        let x3 = S::c(0.30000000000000004) * c1;
+        let x4 = S::c(0.14375) + x3;
+        let x5 = qd[1] * s1;
+        let x6 = S::c(-0.30000000000000004) * x5;
+        let x7 = qd[0] * s1;
+        let x8 = S::c(-0.6000000000000001) * x7;
+        let x9 = x6 + x8;
+        let x10 = x6 + x9;
+        let x11 = S::c(0.5) * x10;
+        let x12 = x6 - x9;
+        let x13 = S::c(0.5) * x12;
+        let x14 = S::c(0.375) * c1;
+        let x15 = x14 + S::c(2.075);
+        let x16 = c0 * x15;
+        let x17 = s0 * s1;
+        let x18 = S::c(-0.375) * x17;
+        let x19 = x16 + x18;
+        let x20 = S::c(9.81) * x19;
+        let x21 = c0 * c1;
+        let x22 = S::c(0.375) * x21;
+        let x23 = x18 + x22;
+        let x24 = S::c(9.81) * x23;
+        let x25 = S::c(1.0) / x2;
+        let x26 = x4 * x25;
+        let x27 = x4 * x26;
+        let x28 = S::c(0.14375) - x27;
+        let x29 = S::c(1.0) / x28;
+        let x30 = x26 * x29;
+        let x31 = x26 * x30;
+        let x32 = x25 + x31;
+        let x33 = -x30;
+        [
+            x2,
+            x4,
+            x4,
+            S::c(0.14375),
+            x6,
+            x11,
+            x13,
+            S::c(0.0),
+            x20,
+            x24,
+            x32,
+            x33,
+            x33,
+            x29,
+        ]
+    }
+}
 /// The `planar_two_link` robot (2 joints), generated from `robots/planar_two_link.toml`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct PlanarTwoLink;
