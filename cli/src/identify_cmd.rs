@@ -11,7 +11,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use symdyn_identify::solve::{DataSet, work};
-use symdyn_identify::{Friction, Identification, IdentifyError, Options, identify};
+use symdyn_identify::{DriveTerms, Friction, Identification, IdentifyError, Options, identify};
 
 use crate::CliError;
 use crate::measured::read_samples;
@@ -72,6 +72,16 @@ pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
             coulomb: args.friction.contains(&FrictionTerm::Coulomb),
             armature: args.friction.contains(&FrictionTerm::Armature),
         },
+        known_drive: sel
+            .model
+            .joints()
+            .iter()
+            .map(|j| DriveTerms {
+                armature: j.drive.armature,
+                viscous: j.drive.viscous,
+                coulomb: j.drive.coulomb,
+            })
+            .collect(),
         ..Options::default()
     };
     let bar = progress_bar(work(&train, &validate));

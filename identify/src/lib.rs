@@ -20,7 +20,7 @@ pub mod synthesize;
 pub use compiled::Compiled;
 pub use data::Sample;
 pub use report::Identification;
-pub use solve::{Friction, IdentifyError, Options, identify};
+pub use solve::{DriveTerms, Friction, IdentifyError, Options, identify};
 
 use symdyn_runtime::JointLimits;
 

@@ -63,7 +63,7 @@ pub struct Friction {
 }
 
 /// How to identify.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Options {
     /// Friction columns.
     pub friction: Friction,
@@ -73,6 +73,22 @@ pub struct Options {
     /// Singular values below this fraction of the largest are treated as zero (see the
     /// module documentation).
     pub rank_tolerance: f64,
+    /// The robot file's drive terms, one per joint (empty: none). The base regressor covers
+    /// the rigid bodies only, so the drive terms that are *not* identified are subtracted from
+    /// the measured torques with these values (a robot file's armature is part of the torques
+    /// its arm needs); the identified ones start from zero as before.
+    pub known_drive: Vec<DriveTerms>,
+}
+
+/// A joint's drive terms: armature (times q̈), viscous (times q̇) and Coulomb (times sign q̇).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct DriveTerms {
+    /// Reflected rotor inertia.
+    pub armature: f64,
+    /// Viscous friction coefficient.
+    pub viscous: f64,
+    /// Coulomb friction.
+    pub coulomb: f64,
 }
 
 impl Default for Options {
@@ -81,6 +97,7 @@ impl Default for Options {
             friction: Friction::default(),
             condition_warning: 1e3,
             rank_tolerance: 1e-8,
+            known_drive: Vec::new(),
         }
     }
 }
@@ -171,6 +188,7 @@ pub fn identify(
         n: robot.dof(),
         b: robot.base_count(),
         friction: options.friction,
+        known: options.known_drive.clone(),
     };
     check_inputs(&layout, train, validate_set)?;
     let nominal = nominal(robot, &layout)?;

@@ -247,3 +247,64 @@ fn puma_with_armature_columns_flags_the_inseparable_ones() {
         }
     }
 }
+
+/// The Puma 560's robot file has armature, viscous and Coulomb terms on every joint. Torques
+/// from its generated inverse dynamics (armature included) plus its friction, identified with
+/// no drive columns: the known drive terms are subtracted, and π_b is the robot file's to 1e-8.
+#[test]
+fn known_drive_terms_that_are_not_identified_are_subtracted() {
+    use symdyn_identify::DriveTerms;
+    let robot = symdyn_generated::robot("puma560").unwrap();
+    let model = symdyn_model::load_robot_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../generated/robots/puma560.toml"),
+    )
+    .unwrap();
+    let drives: Vec<DriveTerms> = model
+        .joints()
+        .iter()
+        .map(|j| DriveTerms {
+            armature: j.drive.armature,
+            viscous: j.drive.viscous,
+            coulomb: j.drive.coulomb,
+        })
+        .collect();
+    assert!(drives.iter().all(|d| d.armature > 0.0 && d.coulomb > 0.0));
+    let fv: Vec<f64> = drives.iter().map(|d| d.viscous).collect();
+    let fc: Vec<f64> = drives.iter().map(|d| d.coulomb).collect();
+    let mut rng = Rng::new(33);
+    let train = samples(robot, 2000, &fv, &fc, 0.0, &mut rng);
+    let test = samples(robot, 500, &fv, &fc, 0.0, &mut rng);
+    let known = Options {
+        known_drive: drives,
+        ..Options::default()
+    };
+    let id = identify(&Compiled(robot), &train, &test, &known, &mut |_| {}).unwrap();
+    let want = robot.inertial_parameters().base;
+    for (p, w) in id.base_parameters.iter().zip(want) {
+        assert!(
+            (p.value - w).abs() <= 1e-8 * w.abs().max(1.0),
+            "{}: {} vs {w}",
+            p.name,
+            p.value
+        );
+    }
+    // Without them, the unexplained armature and friction torques bias the fit.
+    let id = identify(
+        &Compiled(robot),
+        &train,
+        &test,
+        &Options::default(),
+        &mut |_| {},
+    )
+    .unwrap();
+    let worst = id
+        .base_parameters
+        .iter()
+        .zip(want)
+        .map(|(p, w)| (p.value - w).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst > 1e-3,
+        "the drive terms must matter here (worst {worst})"
+    );
+}

@@ -12,6 +12,8 @@ pub(crate) struct Layout {
     pub b: usize,
     /// Friction columns asked for.
     pub friction: Friction,
+    /// Known drive terms per joint (empty: none), subtracted for the terms not identified.
+    pub known: Vec<crate::solve::DriveTerms>,
 }
 
 /// A per-joint drive term.
@@ -79,6 +81,26 @@ impl Layout {
         format!("{prefix}{}", j + 1)
     }
 
+    /// The known drive torque of joint `i` at `sample`: the terms of [`Layout::known`] that
+    /// are not identified.
+    fn known_torque(&self, i: usize, sample: &Sample) -> f64 {
+        let Some(k) = self.known.get(i) else {
+            return 0.0;
+        };
+        let f = self.friction;
+        let mut t = 0.0;
+        if !f.armature {
+            t += k.armature * sample.qdd[i];
+        }
+        if !f.viscous {
+            t += k.viscous * sample.qd[i];
+        }
+        if !f.coulomb {
+            t += k.coulomb * sign(sample.qd[i]);
+        }
+        t
+    }
+
     /// Fills `rows` (n rows of p + 1 numbers, row-major: the unknowns' columns, then τ) for
     /// `sample`; `yb` is scratch of length n·b. Returns false if the regressor is not finite.
     pub fn fill(
@@ -104,7 +126,7 @@ impl Layout {
             if let Some(c) = self.column(Term::Armature, i) {
                 row[c] = sample.qdd[i];
             }
-            row[w - 1] = sample.tau[i];
+            row[w - 1] = sample.tau[i] - self.known_torque(i, sample);
         }
         yb.iter().all(|x| x.is_finite())
     }
