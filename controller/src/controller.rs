@@ -8,6 +8,7 @@ use crate::disturbance::{DisturbanceObserver, Offset, TorqueOffset};
 use crate::law::{TrackingLaw, saturate};
 use crate::plant::Adjusted;
 use crate::predictor::Predictor;
+use crate::servo::{Command, Servo, ServoSettings};
 use crate::{ControlError, Gains, Scheme, Trajectory};
 
 /// The torque assumed applied over `[−D, 0)`, before the controller's first command arrives.
@@ -49,6 +50,11 @@ pub struct ControllerConfig<const N: usize> {
     /// the law ([`crate::disturbance`]): the estimate's filter time constant (s), `None` for no
     /// estimate. Needs the re-simulation predictor and D > 0.
     pub disturbance_filter: Option<f64>,
+    /// The robot executes each command with its own undelayed joint servo
+    /// ([`crate::servo`]): the command carries the predicted state as a set-point, and the
+    /// predictor models the servo. Needs the re-simulation predictor and
+    /// [`InitialInput::Hold`] (the servo holds the pose until the first command arrives).
+    pub servo: Option<ServoSettings>,
 }
 
 impl<const N: usize> ControllerConfig<N> {
@@ -62,6 +68,7 @@ impl<const N: usize> ControllerConfig<N> {
             saturate: true,
             initial_input: InitialInput::GravityHold,
             disturbance_filter: None,
+            servo: None,
         }
     }
 
@@ -92,6 +99,8 @@ pub struct Controller<'a, const N: usize, M: ?Sized, T: ?Sized> {
     predictor: Predictor<N>,
     predicted: ([f64; N], [f64; N]),
     observer: Option<DisturbanceObserver<N>>,
+    servo: Option<Servo<N>>,
+    initial: Command<N>,
 }
 
 impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Controller<'a, N, M, T> {
@@ -122,20 +131,55 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             )));
         }
         let observer = Self::observer(&config)?;
+        let servo = Self::servo(model, &config)?;
         let initial_torque = match config.initial_input {
             InitialInput::GravityHold => model.gravity(q0),
             InitialInput::Zero | InitialInput::Hold => [0.0; N],
         };
+        let initial = match servo {
+            Some(_) => Command::hold(q0),
+            None => Command::torque(initial_torque),
+        };
+        let predictor = Predictor::with_servo(config.predictor, config.delay, initial, servo);
         Ok(Self {
             model,
             trajectory,
             law: TrackingLaw::new(config.gains),
             config,
             initial_torque,
-            predictor: Predictor::new(config.predictor, config.delay, initial_torque),
+            predictor,
             predicted: (*q0, [0.0; N]),
             observer,
+            servo,
+            initial,
         })
+    }
+
+    fn servo(model: &M, config: &ControllerConfig<N>) -> Result<Option<Servo<N>>, ControlError> {
+        let Some(settings) = config.servo else {
+            return Ok(None);
+        };
+        settings.validate()?;
+        let resim = matches!(config.predictor, Some(Scheme::Resimulation { .. }));
+        if !resim || config.initial_input != InitialInput::Hold {
+            return Err(ControlError::InvalidConfig(format!(
+                "the joint servo needs the re-simulation predictor (the only scheme that models \
+                 it) and the `hold` initial input (got {:?}, {:?})",
+                config.predictor.map(|s| s.name()),
+                config.initial_input
+            )));
+        }
+        Ok(Some(Servo::new(model, &settings, config.saturate)))
+    }
+
+    /// The robot's joint servo the commands are meant for (its gains), if any.
+    pub fn joint_servo(&self) -> Option<&Servo<N>> {
+        self.servo.as_ref()
+    }
+
+    /// The command standing for `[−D, 0)` (the plant must apply the same).
+    pub fn initial_command(&self) -> Command<N> {
+        self.initial
     }
 
     fn observer(
@@ -212,6 +256,20 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
         qd: &[f64; N],
         effort: Option<&[f64; N]>,
     ) -> [f64; N] {
+        self.command_with_effort(t, q, qd, effort).tau
+    }
+
+    /// [`step_with_effort`](Self::step_with_effort) returning the whole command: the torque
+    /// and, for a robot with a joint servo, its set-point segment (the predicted state at
+    /// `t + D` and the model's motion from it under the torque over one period).
+    /// Allocation-free.
+    pub fn command_with_effort(
+        &mut self,
+        t: f64,
+        q: &[f64; N],
+        qd: &[f64; N],
+        effort: Option<&[f64; N]>,
+    ) -> Command<N> {
         let (trajectory, law) = (self.trajectory, &self.law);
         if let Some(o) = self.observer.as_mut() {
             o.update(self.model, q, qd, effort);
@@ -219,7 +277,7 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             o.record(q, qd, &self.predictor.acting_torque());
         }
         let dhat = self.disturbance_estimate();
-        if self.config.initial_input == InitialInput::Hold {
+        if self.config.initial_input == InitialInput::Hold && self.servo.is_none() {
             // Until the first command arrives the robot holds its pose: in the model (which adds
             // d̂) that is the torque −d̂.
             self.predictor.initial_override = Some(dhat.map(|x| -x));
@@ -229,9 +287,18 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
         if self.config.saturate {
             saturate(&mut tau, self.model.limits());
         }
+        let mut cmd = Command::torque(tau);
+        if self.servo.is_some() {
+            // The set-point: the predicted state, and where the model (with d̂) takes it under
+            // the torque over the hold period; with an exact model the arm follows it exactly.
+            let (mut eq, mut eqd) = predicted;
+            crate::plant::rk4_step(&model, &mut eq, &mut eqd, &tau, self.config.ts());
+            cmd.start = predicted;
+            cmd.end = (eq, eqd);
+        }
         self.predictor
-            .record(&model, trajectory, law, t, &predicted, &tau);
+            .record(&model, trajectory, law, t, &predicted, &cmd);
         self.predicted = predicted;
-        tau
+        cmd
     }
 }

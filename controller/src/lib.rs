@@ -11,6 +11,8 @@
 //! * [`history`], [`predictor`], [`controller`]: the ring buffer of applied torques, the two
 //!   prediction schemes (anchored re-simulation, the paper's Eq. (9)) and the allocation-free
 //!   control step.
+//! * [`servo`]: the robot's own undelayed joint servo (joint-impedance mode) that executes
+//!   set-point commands, and its model in the predictor.
 //! * [`disturbance`]: the optional estimate d̂ of a constant unmodelled torque.
 //! * [`linear`]: the Smith-predictor-style linearized prediction (a baseline).
 //! * [`delay`]: [`SampledDelay`], a delay as a whole number of sampling periods.
@@ -29,6 +31,7 @@
 // Fixed-size numerical kernels index several arrays with one joint index.
 #![allow(clippy::needless_range_loop)]
 
+mod actuator;
 pub mod controller;
 pub mod delay;
 pub mod disturbance;
@@ -47,6 +50,7 @@ pub mod plant;
 pub mod predictor;
 pub mod rng;
 pub mod sample;
+pub mod servo;
 pub mod sim;
 pub mod stiffness;
 pub mod summary;
@@ -60,6 +64,7 @@ pub use gains::Gains;
 pub use law::{ErrorState, TrackingLaw};
 pub use predictor::{Predictor, Scheme};
 pub use sample::Sample;
+pub use servo::{Command, ServoSettings};
 pub use sim::{SimConfig, SimResult, simulate, simulate_plant};
 pub use summary::{RunInfo, Summary};
 pub use trajectory::{DesiredState, QuinticTrajectory, Trajectory};

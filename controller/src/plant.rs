@@ -13,29 +13,43 @@ pub fn rk4_step<const N: usize, R: Robot<N> + ?Sized>(
     tau: &[f64; N],
     h: f64,
 ) {
+    rk4_step_with(q, qd, h, |_, q, qd| robot.forward_dynamics(q, qd, tau));
+}
+
+/// One classical RK4 step of the joint state with the acceleration given by `qdd` at each
+/// stage (0…3, at times 0, h/2, h/2, h) and the stage's state: the plant's forward dynamics plus
+/// a servo acting faster than the step. [`rk4_step`] is this with the forward dynamics under a
+/// constant torque (the same arithmetic).
+#[inline]
+pub fn rk4_step_with<const N: usize>(
+    q: &mut [f64; N],
+    qd: &mut [f64; N],
+    h: f64,
+    qdd: impl Fn(usize, &[f64; N], &[f64; N]) -> [f64; N],
+) {
     let k1v = *qd;
-    let k1a = robot.forward_dynamics(q, qd, tau);
+    let k1a = qdd(0, q, qd);
     let mut q2 = *q;
     let mut v2 = *qd;
     for i in 0..N {
         q2[i] += 0.5 * h * k1v[i];
         v2[i] += 0.5 * h * k1a[i];
     }
-    let k2a = robot.forward_dynamics(&q2, &v2, tau);
+    let k2a = qdd(1, &q2, &v2);
     let mut q3 = *q;
     let mut v3 = *qd;
     for i in 0..N {
         q3[i] += 0.5 * h * v2[i];
         v3[i] += 0.5 * h * k2a[i];
     }
-    let k3a = robot.forward_dynamics(&q3, &v3, tau);
+    let k3a = qdd(2, &q3, &v3);
     let mut q4 = *q;
     let mut v4 = *qd;
     for i in 0..N {
         q4[i] += h * v3[i];
         v4[i] += h * k3a[i];
     }
-    let k4a = robot.forward_dynamics(&q4, &v4, tau);
+    let k4a = qdd(3, &q4, &v4);
     for i in 0..N {
         q[i] += h / 6.0 * (k1v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
         qd[i] += h / 6.0 * (k1a[i] + 2.0 * k2a[i] + 2.0 * k3a[i] + k4a[i]);

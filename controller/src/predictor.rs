@@ -29,6 +29,7 @@ use crate::delay::SampledDelay;
 use crate::history::RingBuffer;
 use crate::law::{ErrorState, TrackingLaw};
 use crate::plant::rk4_step;
+use crate::servo::{Command, Servo, rk4_step_servo};
 
 /// How the controller predicts the state D ahead.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -80,8 +81,11 @@ impl Scheme {
 pub struct Predictor<const N: usize> {
     scheme: Option<Scheme>,
     delay: SampledDelay,
-    initial_torque: [f64; N],
-    torques: RingBuffer<[f64; N]>,
+    initial: Command<N>,
+    torques: RingBuffer<Command<N>>,
+    /// The robot's joint servo, if the commands carry set-points (its law is modelled over the
+    /// buffered commands).
+    servo: Option<Servo<N>>,
     integrand: RingBuffer<ErrorState<N>>,
     eq9_started: bool,
     /// Torques recorded so far (saturating at the window length).
@@ -94,13 +98,26 @@ pub struct Predictor<const N: usize> {
 impl<const N: usize> Predictor<N> {
     /// `scheme` (`None`: no prediction) over `delay`, with `initial_torque` applied over `[−D, 0)`.
     pub fn new(scheme: Option<Scheme>, delay: SampledDelay, initial_torque: [f64; N]) -> Self {
+        Self::with_servo(scheme, delay, Command::torque(initial_torque), None)
+    }
+
+    /// [`new`](Self::new) for a robot whose joint `servo` (if any) executes the commands; the
+    /// `initial` command stands for `[−D, 0)`. With a servo only the re-simulation models its
+    /// law (the [`Controller`](crate::Controller) refuses other schemes).
+    pub fn with_servo(
+        scheme: Option<Scheme>,
+        delay: SampledDelay,
+        initial: Command<N>,
+        servo: Option<Servo<N>>,
+    ) -> Self {
         let n = delay.samples();
         let eq9 = matches!(scheme, Some(Scheme::Eq9));
         Self {
             scheme,
             delay,
-            initial_torque,
-            torques: RingBuffer::new(n, initial_torque),
+            initial,
+            torques: RingBuffer::new(n, initial),
+            servo,
             integrand: RingBuffer::new(if eq9 { n } else { 0 }, ErrorState::ZERO),
             eq9_started: false,
             recorded: 0,
@@ -110,7 +127,7 @@ impl<const N: usize> Predictor<N> {
 
     /// Restarts with the initial input history.
     pub fn reset(&mut self) {
-        self.torques.fill(self.initial_torque);
+        self.torques.fill(self.initial);
         self.integrand.fill(ErrorState::ZERO);
         self.eq9_started = false;
         self.recorded = 0;
@@ -138,10 +155,20 @@ impl<const N: usize> Predictor<N> {
                     if i < initial
                         && let Some(hold) = self.initial_override
                     {
-                        u = hold;
+                        u.tau = hold;
                     }
-                    for _ in 0..substeps {
-                        rk4_step(model, &mut pq, &mut pqd, &u, h);
+                    match &self.servo {
+                        None => (0..substeps)
+                            .for_each(|_| rk4_step(model, &mut pq, &mut pqd, &u.tau, h)),
+                        Some(servo) => {
+                            let dtheta = 1.0 / substeps as f64;
+                            for j in 0..substeps {
+                                let theta = j as f64 * dtheta;
+                                rk4_step_servo(
+                                    model, servo, &u, &mut pq, &mut pqd, theta, dtheta, ts,
+                                );
+                            }
+                        }
                     }
                 }
                 let predicted = (pq, pqd);
@@ -157,7 +184,7 @@ impl<const N: usize> Predictor<N> {
                 let lin = crate::linear::Linearized::at(model, q, qd, &self.acting_torque());
                 let (mut pq, mut pqd) = (*q, *qd);
                 for u in self.torques.iter() {
-                    lin.rk4_step(&mut pq, &mut pqd, &u, ts);
+                    lin.rk4_step(&mut pq, &mut pqd, &u.tau, ts);
                 }
                 let tau = law.torque(model, &pq, &pqd, &trajectory.sample(t + d));
                 ((pq, pqd), tau)
@@ -182,13 +209,13 @@ impl<const N: usize> Predictor<N> {
     /// ago (the initial torque before any was sent).
     pub fn acting_torque(&self) -> [f64; N] {
         if self.torques.is_empty() {
-            self.initial_torque
+            self.initial.tau
         } else {
-            self.torques.get(0)
+            self.torques.get(0).tau
         }
     }
 
-    /// Buffers the torque `tau` sent at `t` (and, for Eq. (9), the integrand at the predicted
+    /// Buffers the command `cmd` sent at `t` (and, for Eq. (9), the integrand at the predicted
     /// state).
     pub fn record<M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
         &mut self,
@@ -197,9 +224,10 @@ impl<const N: usize> Predictor<N> {
         law: &TrackingLaw<N>,
         t: f64,
         predicted: &([f64; N], [f64; N]),
-        tau: &[f64; N],
+        cmd: &Command<N>,
     ) {
-        self.torques.push(*tau);
+        let tau = &cmd.tau;
+        self.torques.push(*cmd);
         self.recorded = (self.recorded + 1).min(self.torques.len());
         if matches!(self.scheme, Some(Scheme::Eq9)) && !self.integrand.is_empty() {
             let des = trajectory.sample(t + self.delay.sampled_seconds());
@@ -224,7 +252,7 @@ impl<const N: usize> Predictor<N> {
         for i in 0..self.delay.samples() {
             let theta = t0 - d + i as f64 * ts;
             let des = trajectory.sample(theta + d);
-            let f = law.error_rate_fd(model, &p, &self.initial_torque, &des);
+            let f = law.error_rate_fd(model, &p, &self.initial.tau, &des);
             self.integrand.push(f);
             p = p.add_scaled(ts, &f);
         }

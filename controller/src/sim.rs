@@ -3,11 +3,14 @@
 
 use symdyn_runtime::Robot;
 
+pub use crate::actuator::HOLD_BANDWIDTH;
+use crate::actuator::{Actuator, ActuatorSetup, HoldLoop};
 use crate::delay::SampledDelay;
 use crate::linalg::max_abs;
-use crate::plant::{Adjusted, GravityCompensated, NominalGravity, Scaled, rk4_step};
+use crate::plant::{Adjusted, GravityCompensated, NominalGravity, Scaled};
 use crate::rng::Rng;
 pub use crate::sample::Sample;
+use crate::servo::Command;
 use crate::summary::{RunInfo, Summary};
 use crate::{ControlError, Controller, ControllerConfig, InitialInput, Trajectory};
 
@@ -138,6 +141,10 @@ fn check<const N: usize>(config: &SimConfig<N>) -> Result<PlantSetup, ControlErr
             "plant step Ts / plant_substeps = {h} s: the plant must be integrated at 1 kHz or faster"
         ));
     }
+    if let Some(servo) = cc.servo {
+        // The firmware runs the servo at the plant's step.
+        servo.check_rate(h)?;
+    }
     if let Some(tau) = config.torque_lag
         && !(tau.is_finite() && tau >= 0.0)
     {
@@ -204,18 +211,6 @@ fn measure<const N: usize>(
     (qm, qdm)
 }
 
-/// The robot's own joint position loop that holds the initial pose before the torque stream
-/// arrives ([`InitialInput::Hold`]): per joint `K_p (q₀ − q) − K_d q̇` with `K_p = m_ii ω²`,
-/// `K_d = 2 m_ii ω` (critically damped at [`HOLD_BANDWIDTH`] for the diagonal of the nominal
-/// M(q₀)), undelayed.
-struct HoldLoop<const N: usize> {
-    kp: [f64; N],
-    kd: [f64; N],
-}
-
-/// Bandwidth of the simulated robot's position hold before t = D (rad/s).
-pub const HOLD_BANDWIDTH: f64 = 10.0;
-
 /// The shortest sampling period a controller may have (s): 100 kHz, beyond any delayed loop
 /// (tests use short periods to approach the continuous-time loop).
 pub const MIN_SAMPLING_PERIOD: f64 = 1e-5;
@@ -224,95 +219,6 @@ pub const MAX_SAMPLING_PERIOD: f64 = 1.0;
 /// The most plant steps, and the most predictor steps (samples × delay in samples), of one
 /// run: about two minutes of RK4 on a 7-joint arm, and a bound on its memory.
 pub const MAX_STEPS: f64 = 1e8;
-
-impl<const N: usize> HoldLoop<N> {
-    fn new<R: Robot<N> + ?Sized>(model: &R, q0: &[f64; N]) -> Self {
-        let m = model.mass_matrix(q0);
-        let w = HOLD_BANDWIDTH;
-        Self {
-            kp: std::array::from_fn(|i| m[i][i] * w * w),
-            kd: std::array::from_fn(|i| 2.0 * m[i][i] * w),
-        }
-    }
-
-    fn torque(&self, q0: &[f64; N], q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
-        std::array::from_fn(|i| self.kp[i] * (q0[i] - q[i]) - self.kd[i] * qd[i])
-    }
-}
-
-/// The plant's input side: the delay line of commands, the robot's hold before the first command
-/// arrives, the first-order torque loop, and the effort the robot reports.
-struct Actuator<const N: usize> {
-    sub: usize,
-    delay_steps: usize,
-    initial: [f64; N],
-    /// `1 − e^(−h/τ)` of the torque loop (1: ideal).
-    lag: f64,
-    acting: [f64; N],
-    /// The torque that acted over the last sample (mean over its plant steps).
-    effort: [f64; N],
-    hold: Option<HoldLoop<N>>,
-    q0: [f64; N],
-}
-
-impl<const N: usize> Actuator<N> {
-    fn new(
-        config: &SimConfig<N>,
-        h: f64,
-        delay_steps: usize,
-        initial: [f64; N],
-        hold: Option<HoldLoop<N>>,
-        q0: [f64; N],
-    ) -> Self {
-        Self {
-            sub: config.plant_substeps,
-            delay_steps,
-            initial,
-            lag: config.torque_lag.map_or(1.0, |tau| -(-h / tau).exp_m1()),
-            acting: initial,
-            effort: initial,
-            hold,
-            q0,
-        }
-    }
-
-    /// The delayed command at plant step `j`.
-    fn input(&self, commands: &[[f64; N]], j: usize) -> [f64; N] {
-        if j >= self.delay_steps {
-            commands[(j - self.delay_steps) / self.sub]
-        } else {
-            self.initial
-        }
-    }
-
-    /// Integrates control period `k` of the plant.
-    fn period<P: Robot<N> + ?Sized>(
-        &mut self,
-        plant: &P,
-        commands: &[[f64; N]],
-        k: usize,
-        q: &mut [f64; N],
-        qd: &mut [f64; N],
-        h: f64,
-    ) {
-        for s in 0..self.sub {
-            let j = k * self.sub + s;
-            let u = match &self.hold {
-                Some(hl) if j < self.delay_steps => hl.torque(&self.q0, q, qd),
-                _ => self.input(commands, j),
-            };
-            // First-order torque loop, exact for an input held over the plant step.
-            for i in 0..N {
-                self.acting[i] += self.lag * (u[i] - self.acting[i]);
-            }
-            rk4_step(plant, q, qd, &self.acting, h);
-            for i in 0..N {
-                let prev = if s == 0 { 0.0 } else { self.effort[i] };
-                self.effort[i] = prev + self.acting[i] / self.sub as f64;
-            }
-        }
-    }
-}
 
 /// Simulates the delayed closed loop for `robot` (the controller's model; the plant is the same
 /// robot with masses scaled by `mass_scale`) tracking `trajectory`. Stops early when max |e₁|
@@ -354,27 +260,37 @@ where
     let plant = Adjusted::with(&scaled, firmware);
     let model = GravityCompensated::new(robot, compensate);
     let q0 = config.q0.unwrap_or_else(|| trajectory.sample(0.0).q);
-    let hold = (cc.initial_input == InitialInput::Hold).then(|| HoldLoop::new(robot, &q0));
+    let hold = (cc.initial_input == InitialInput::Hold && cc.servo.is_none())
+        .then(|| HoldLoop::new(robot, &q0));
     let mut ctrl = Controller::new(&model, trajectory, *cc, &q0)?;
-    let initial = ctrl.initial_torque();
+    // The firmware's servo gains are a setting of the robot that the controller knows.
+    let servo = ctrl.joint_servo().copied();
     let mut rng = config.noise.map(|n| (n, Rng::new(n.seed)));
 
     let ts = cc.ts();
     let steps = (config.duration / ts + 1e-9).floor() as usize;
-    let mut commands: Vec<[f64; N]> = Vec::with_capacity(steps + 1);
+    let mut commands: Vec<Command<N>> = Vec::with_capacity(steps + 1);
     let mut samples = Vec::with_capacity(steps + 1);
     let (mut q, mut qd) = (q0, config.qd0);
-    let mut act = Actuator::new(config, h, dp, initial, hold, q0);
+    let act_setup = ActuatorSetup {
+        sub: config.plant_substeps,
+        delay_steps: dp,
+        ts,
+        h,
+        lag: config.torque_lag.map_or(1.0, |tau| -(-h / tau).exp_m1()),
+    };
+    let mut act = Actuator::new(act_setup, ctrl.initial_command(), hold, servo, q0);
     let mut aborted = false;
     for k in 0..=steps {
         let t = k as f64 * ts;
         let (qm, qdm) = measure(&mut rng, &q, &qd);
-        let tau_cmd = ctrl.step_with_effort(t, &qm, &qdm, Some(&act.effort));
-        commands.push(tau_cmd);
+        let cmd = ctrl.command_with_effort(t, &qm, &qdm, Some(&act.effort));
+        let tau_cmd = cmd.tau;
+        commands.push(cmd);
         let tau = if config.torque_lag.is_some() {
             act.acting
         } else {
-            act.input(&commands, k * act.sub)
+            act.reported(&model, &commands, k * act.substeps(), &q, &qd)
         };
         let sample = Sample::at(
             t,
@@ -394,7 +310,7 @@ where
         if k == steps {
             break;
         }
-        act.period(&plant, &commands, k, &mut q, &mut qd, h);
+        act.period(&plant, &model, &commands, k, &mut q, &mut qd);
     }
     let summary = summarize(config, robot.limits(), &setup, &samples, aborted);
     Ok(SimResult { samples, summary })

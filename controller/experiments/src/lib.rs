@@ -13,9 +13,13 @@
 //! * [`sweep`](mod@sweep): [`sweep()`], error against delay, robustness and schemes
 //!   ([`SweepStudy`]).
 //! * [`robustness`](mod@robustness), [`schemes`]: the robustness runs and the scheme comparison.
+//! * `model_error` (feature `numeric`): the README's robustness table, every plant
+//!   perturbation against every way of running the robot (torque modes, joint servo).
 //! * [`bench`](mod@bench): the timing of one control step for `symdyn bench`.
 
 pub mod bench;
+#[cfg(feature = "numeric")]
+pub mod model_error;
 pub mod paper;
 pub mod reproduce;
 pub mod robustness;

@@ -10,7 +10,7 @@ use symdyn_controller::margin::min_delay_margin;
 use symdyn_controller::sim::Noise;
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, InitialInput, QuinticTrajectory, Sample, SampledDelay,
-    Scheme, SimConfig, Summary,
+    Scheme, ServoSettings, SimConfig, Summary,
 };
 
 /// The largest delay a run accepts (s): beyond it a run is minutes of simulation for a loop no
@@ -47,13 +47,18 @@ pub struct RunSettings<const N: usize> {
     /// Estimate and compensate a constant unmodelled torque with this filter time constant (s)
     /// ([`symdyn_controller::disturbance`]); `None`: no estimate.
     pub disturbance_estimate: Option<f64>,
+    /// The robot executes the commands with its own undelayed joint servo at these settings
+    /// ([`symdyn_controller::servo`]; default); `None`: torque mode. Needs the re-simulation
+    /// predictor and [`InitialInput::Hold`].
+    pub servo: Option<ServoSettings>,
 }
 
 impl<const N: usize> RunSettings<N> {
     /// D = `delay` s with `gains` at the paper's Ts, the default re-simulation predictor, the
     /// task's 6 s, no control torque before D while the robot holds its pose and compensates
     /// its gravity with the nominal model ([`InitialInput::Hold`], the physically faithful
-    /// mode), exact plant, no noise, error window the last second.
+    /// mode) and executes the commands with its joint servo ([`ServoSettings::default`], the
+    /// robust mode), exact plant, no noise, error window the last second.
     pub fn new(delay: f64, gains: Gains<N>) -> Self {
         Self {
             delay,
@@ -68,6 +73,7 @@ impl<const N: usize> RunSettings<N> {
             window: None,
             torque_lag: None,
             disturbance_estimate: None,
+            servo: Some(ServoSettings::default()),
         }
     }
 
@@ -94,6 +100,7 @@ impl<const N: usize> RunSettings<N> {
         cc.predictor = self.predictor;
         cc.initial_input = self.initial_input;
         cc.disturbance_filter = self.disturbance_estimate;
+        cc.servo = self.servo;
         let mut cfg = SimConfig::new(cc, self.duration);
         cfg.mass_scale = self.mass_scale;
         cfg.plant_delay = self.plant_delay;
@@ -155,6 +162,9 @@ pub struct PlantReport {
     pub torque_lag: Option<f64>,
     /// The disturbance estimate's filter time constant (s), if the controller estimated one.
     pub disturbance_estimate: Option<f64>,
+    /// The robot's joint servo (bandwidth ω in rad/s, damping ratio ζ), if it executes the
+    /// commands as set-points; `null`: torque mode.
+    pub servo: Option<ServoSettings>,
 }
 
 /// One run: its summary (serialized, as `symdyn simulate` prints it) and its time series.
@@ -215,6 +225,7 @@ where
             gravity_compensation: settings.initial_input.plant_compensates_gravity(),
             torque_lag: settings.torque_lag,
             disturbance_estimate: settings.disturbance_estimate,
+            servo: settings.servo,
         },
         summary: r.summary,
         samples: r.samples,

@@ -1,5 +1,6 @@
-//! The default mode (the robot holds its pose until the first command arrives and compensates
-//! gravity with the nominal model) against plants that are not the model.
+//! The default mode (the robot holds its pose until the first command arrives, compensates
+//! gravity with the nominal model and executes the commands with its joint servo) against plants
+//! that are not the model.
 
 use std::path::Path;
 
@@ -23,24 +24,34 @@ fn five_percent_delay_mismatch_at_one_second_stays_stable() {
         let spec = PlantSpec::nominal("baxter_left");
         let run = simulate_task(&BaxterLeft, &BaxterLeft, spec, &traj, &s).unwrap();
         assert!(!run.summary.unstable, "{plant_delay}: {:?}", run.summary);
-        assert!(run.summary.max_err_window.unwrap() < 0.1);
+        // The arm runs 50 ms early or late along the task: ≈ q̇ · 0.05 s (measured 2.6e-2).
+        assert!(run.summary.max_err_window.unwrap() < 0.05);
     }
 }
 
 /// Ten per cent errors in every link's mass, centre of mass and inertia leave a gravity residual
-/// of the order of 10 % of the arm's gravity, a toppling stiffness the low-gain loop
-/// (α = β = 3) only survives with the disturbance estimate; at D = 1 s no mode survives it (see
-/// the README's robustness table), so this holds at a short delay.
+/// of the order of 10 % of the arm's gravity, a toppling pole that no loop delayed by 1 s holds
+/// (every torque mode is unstable, README's robustness table); the default mode's joint servo
+/// holds it locally. Measured max |e₁| over the last second: 1.3e-2, 1.8e-2, 9.9e-3 rad (seeds
+/// 1–3; the bound is ~1/ω² of the residual, 0.2 rad at ω = 5).
 #[test]
-fn ten_percent_parameter_error_is_survived_with_the_disturbance_estimate() {
+fn ten_percent_parameter_error_at_one_second_stays_stable_in_the_default_mode() {
     let traj = baxter_pick_and_place(BaxterLeft.joint_names(), BaxterLeft.limits()).unwrap();
     let model = baxter_model();
     for seed in [1, 2, 3] {
         let plant = NumericRobot::<7>::new(perturbed(&model, 0.1, seed).unwrap()).unwrap();
-        let mut s = RunSettings::paper(0.05).unwrap();
-        s.disturbance_estimate = Some(symdyn_controller::disturbance::DEFAULT_FILTER);
+        let s = RunSettings::paper(1.0).unwrap();
+        assert!(s.servo.is_some(), "the joint servo is the default");
         let run = simulate_task(&BaxterLeft, &plant, PlantSpec::nominal("p"), &traj, &s).unwrap();
         assert!(!run.summary.unstable, "seed {seed}: {:?}", run.summary);
+        let e = run.summary.max_err_window.unwrap();
+        assert!(e < 0.03, "seed {seed}: max |e1| over the last second {e}");
+        // Without the servo (torque mode, the robot holding its pose until D) the same plant
+        // is lost: the test can tell the modes apart.
+        let mut torque = s;
+        torque.servo = None;
+        let run = simulate_task(&BaxterLeft, &plant, PlantSpec::nominal("p"), &traj, &torque);
+        assert!(run.unwrap().summary.unstable, "seed {seed} in torque mode");
     }
 }
 

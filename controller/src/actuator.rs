@@ -1,0 +1,174 @@
+//! The simulated robot's input side: the delay line of commands, the robot's own position hold
+//! before the first command arrives, its joint servo ([`crate::servo`]), the first-order torque
+//! loop, and the effort the robot reports.
+
+use symdyn_runtime::Robot;
+
+use crate::plant::rk4_step;
+use crate::servo::{Command, Servo};
+
+/// Bandwidth of the simulated robot's position hold before t = D (rad/s).
+pub const HOLD_BANDWIDTH: f64 = 10.0;
+
+/// The robot's own joint position loop that holds the initial pose before the torque stream
+/// arrives ([`InitialInput::Hold`](crate::InitialInput::Hold) without a joint servo): per joint
+/// `K_p (q₀ − q) − K_d q̇` with `K_p = m_ii ω²`, `K_d = 2 m_ii ω` (critically damped at
+/// [`HOLD_BANDWIDTH`] for the diagonal of the nominal M(q₀)), undelayed.
+pub(crate) struct HoldLoop<const N: usize> {
+    kp: [f64; N],
+    kd: [f64; N],
+}
+
+impl<const N: usize> HoldLoop<N> {
+    pub(crate) fn new<R: Robot<N> + ?Sized>(model: &R, q0: &[f64; N]) -> Self {
+        let m = model.mass_matrix(q0);
+        let w = HOLD_BANDWIDTH;
+        Self {
+            kp: std::array::from_fn(|i| m[i][i] * w * w),
+            kd: std::array::from_fn(|i| 2.0 * m[i][i] * w),
+        }
+    }
+
+    fn torque(&self, q0: &[f64; N], q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        std::array::from_fn(|i| self.kp[i] * (q0[i] - q[i]) - self.kd[i] * qd[i])
+    }
+}
+
+/// The plant's input side (see the module): applies the delayed commands at the plant's step.
+pub(crate) struct Actuator<const N: usize> {
+    sub: usize,
+    delay_steps: usize,
+    ts: f64,
+    h: f64,
+    initial: Command<N>,
+    /// `1 − e^(−h/τ)` of the torque loop (1: ideal).
+    lag: f64,
+    pub(crate) acting: [f64; N],
+    /// The torque that acted over the last sample (mean over its plant steps).
+    pub(crate) effort: [f64; N],
+    hold: Option<HoldLoop<N>>,
+    servo: Option<Servo<N>>,
+    q0: [f64; N],
+}
+
+/// The actuator's settings, from the simulator's.
+pub(crate) struct ActuatorSetup {
+    /// Plant steps per control period.
+    pub(crate) sub: usize,
+    /// The plant's delay in plant steps.
+    pub(crate) delay_steps: usize,
+    /// The control period (s).
+    pub(crate) ts: f64,
+    /// The plant's step (s).
+    pub(crate) h: f64,
+    /// `1 − e^(−h/τ)` of the torque loop (1: ideal).
+    pub(crate) lag: f64,
+}
+
+impl<const N: usize> Actuator<N> {
+    pub(crate) fn new(
+        setup: ActuatorSetup,
+        initial: Command<N>,
+        hold: Option<HoldLoop<N>>,
+        servo: Option<Servo<N>>,
+        q0: [f64; N],
+    ) -> Self {
+        Self {
+            sub: setup.sub,
+            delay_steps: setup.delay_steps,
+            ts: setup.ts,
+            h: setup.h,
+            initial,
+            lag: setup.lag,
+            acting: initial.tau,
+            effort: initial.tau,
+            hold,
+            servo,
+            q0,
+        }
+    }
+
+    /// Plant steps per control period.
+    pub(crate) fn substeps(&self) -> usize {
+        self.sub
+    }
+
+    /// The delayed command at plant step `j` and the fraction of its hold period elapsed.
+    fn input(&self, commands: &[Command<N>], j: usize) -> (Command<N>, f64) {
+        if j >= self.delay_steps {
+            let k = j - self.delay_steps;
+            let theta = (k % self.sub) as f64 / self.sub as f64;
+            (commands[k / self.sub], theta)
+        } else {
+            (self.initial, 0.0)
+        }
+    }
+
+    /// The torque the robot applies at plant step `j` in the state `(q, q̇)` (beyond its
+    /// gravity compensation; `nominal`: the firmware's model, for the servo's M̂(q)): the position hold before the first command, the servo law, or
+    /// the commanded torque.
+    pub(crate) fn torque<M: Robot<N> + ?Sized>(
+        &self,
+        nominal: &M,
+        commands: &[Command<N>],
+        j: usize,
+        q: &[f64; N],
+        qd: &[f64; N],
+    ) -> [f64; N] {
+        if let Some(hl) = &self.hold
+            && j < self.delay_steps
+        {
+            return hl.torque(&self.q0, q, qd);
+        }
+        let (cmd, theta) = self.input(commands, j);
+        match &self.servo {
+            Some(sv) => sv.torque(nominal, &cmd, theta, self.ts, q, qd),
+            None => cmd.tau,
+        }
+    }
+
+    /// The torque a sample reports as acting at plant step `j`: the command's torque (the
+    /// initial one before the first command arrives, whatever holds the pose), or with a joint
+    /// servo the servo's torque in the state `(q, q̇)`.
+    pub(crate) fn reported<M: Robot<N> + ?Sized>(
+        &self,
+        nominal: &M,
+        commands: &[Command<N>],
+        j: usize,
+        q: &[f64; N],
+        qd: &[f64; N],
+    ) -> [f64; N] {
+        let (cmd, theta) = self.input(commands, j);
+        match &self.servo {
+            Some(sv) => sv.torque(nominal, &cmd, theta, self.ts, q, qd),
+            None => cmd.tau,
+        }
+    }
+
+    /// Integrates control period `k` of the plant; the firmware samples the joint state and
+    /// holds its torque over each plant step (its own 1 kHz loop).
+    pub(crate) fn period<P: Robot<N> + ?Sized, M: Robot<N> + ?Sized>(
+        &mut self,
+        plant: &P,
+        nominal: &M,
+        commands: &[Command<N>],
+        k: usize,
+        q: &mut [f64; N],
+        qd: &mut [f64; N],
+    ) {
+        let h = self.h;
+        for s in 0..self.sub {
+            let j = k * self.sub + s;
+            let u = self.torque(nominal, commands, j, q, qd);
+            // First-order torque loop, exact for an input held over the plant step.
+            for i in 0..N {
+                self.acting[i] += self.lag * (u[i] - self.acting[i]);
+            }
+            rk4_step(plant, q, qd, &self.acting, h);
+            for i in 0..N {
+                let prev = if s == 0 { 0.0 } else { self.effort[i] };
+                self.effort[i] = prev + self.acting[i] / self.sub as f64;
+            }
+        }
+    }
+}
