@@ -21,7 +21,7 @@ use symdyn_generated::Robot;
 
 #[cfg(test)]
 use args::{InitialArg, SchemeArg};
-pub use args::{ReproduceArgs, SimulateArgs, SweepArgs};
+pub use args::{ReproduceArgs, RobustnessArgs, SimulateArgs, SweepArgs};
 use output::StagedDir;
 
 /// Why a control command failed.
@@ -100,6 +100,53 @@ pub fn simulate_cmd<const N: usize, R: Robot<N>>(
         eprintln!("wrote {}", path.display());
     }
     print_json(&run)
+}
+
+/// `symdyn robustness`: every plant perturbation (another robot, parameter errors, masses,
+/// payloads, delay, torque lag, noise) against every way of running the robot (torque modes,
+/// joint servo), printed as the README's Markdown table (or JSON).
+pub fn robustness_cmd<const N: usize, R: Robot<N>>(
+    robot: &R,
+    args: &RobustnessArgs,
+) -> Result<(), ControlCmdError> {
+    use symdyn_experiments::model_error::{
+        MODES, Plants, default_rows, markdown, model_error_study,
+    };
+    let (base, servo) = args.settings::<N>()?;
+    let (names, limits) = (robot.joint_names(), robot.limits());
+    let task = match &args.trajectory {
+        Some(path) => symdyn_experiments::load_task(path, names, limits)?,
+        None => symdyn_experiments::default_task(robot.name(), names, limits)?,
+    };
+    let usage = |e: String| ControlCmdError::Usage(e);
+    let nominal = crate::source::select(robot.name())
+        .map_err(|e| usage(e.to_string()))?
+        .model;
+    let mut boxes = Vec::new();
+    for name in &args.other_plant {
+        let model = crate::source::select(name)
+            .map_err(|e| usage(e.to_string()))?
+            .model;
+        let numeric = symdyn_controller::numeric::NumericRobot::<N>::new(model)
+            .map_err(|e| usage(format!("--other-plant {name}: {e}")))?;
+        boxes.push((name.clone(), numeric));
+    }
+    let others: Vec<(String, &dyn Robot<N>)> = boxes
+        .iter()
+        .map(|(n, r)| (n.clone(), r as &dyn Robot<N>))
+        .collect();
+    let plants = Plants {
+        nominal: &nominal,
+        others: &others,
+        servo,
+    };
+    let rows = default_rows(others.len());
+    let study = model_error_study(robot, &plants, &task, &base, &rows, &MODES)?;
+    if args.json {
+        print_json(&study)
+    } else {
+        crate::stdout::print(&markdown(&study)).map_err(|e| ControlCmdError::Output(e.to_string()))
+    }
 }
 
 /// `symdyn reproduce`: the paper's seven cases on `robot`; per case a CSV and three figures,
@@ -210,6 +257,7 @@ mod tests {
             plant_delay: None,
             noise: 0.0,
             seed: 1,
+            servo: None,
             out: Some(out),
         }
     }

@@ -136,6 +136,8 @@ enum Command {
     Reproduce(control_cmds::ReproduceArgs),
     /// Tracking error against delay, robustness to mismatch, and the two predictor schemes.
     Sweep(control_cmds::SweepArgs),
+    /// The robustness table: plant perturbations against torque modes and the joint servo.
+    Robustness(control_cmds::RobustnessArgs),
     /// Identify the base parameters (and friction) from measured torques: least squares on
     /// the base regressor, with standard deviations, condition number and validation RMS.
     Identify(identify_cmd::IdentifyArgs),
@@ -234,6 +236,9 @@ pub fn run() -> ExitCode {
         Command::Simulate(a) => with_any_arm!(&a.robot, |r| control_cmds::simulate_cmd(r, &a)),
         Command::Reproduce(a) => with_arm!(&a.robot, |r| control_cmds::reproduce_cmd(r, &a)),
         Command::Sweep(a) => with_arm!(&a.robot, |r| control_cmds::sweep_cmd(r, &a)),
+        Command::Robustness(a) => {
+            with_any_arm!(&a.robot, |r| control_cmds::robustness_cmd(r, &a))
+        }
         Command::Identify(a) => identify_cmd::identify_cmd(&a),
         Command::Excite(a) => excite_cmd::excite(&a),
         Command::Measure(a) => measure_cmd::measure(&a),

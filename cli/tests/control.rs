@@ -90,6 +90,66 @@ fn simulate_summary_carries_the_window_settling_and_plant() {
 }
 
 #[test]
+fn a_bad_servo_bandwidth_is_an_error_and_writes_nothing() {
+    let d = temp("servo");
+    let out = d.join("a/run");
+    let o = out.to_str().unwrap();
+    for (w, needle) in [
+        ("-5", "positive"),
+        ("NaN", "positive"),
+        ("inf", "positive"),
+        ("fast", "neither `off`"),
+        ("150", "too high"),
+    ] {
+        let o = symdyn(&[
+            "simulate",
+            "--delay",
+            "0.1",
+            "--duration",
+            "0.5",
+            "--servo",
+            w,
+            "--out",
+            o,
+        ]);
+        refused(&o, &[needle]);
+    }
+    // The servo needs the re-simulation predictor and the robot holding its pose.
+    refused(
+        &symdyn(&[
+            "simulate",
+            "--delay",
+            "0.1",
+            "--servo",
+            "20",
+            "--initial",
+            "zero",
+            "--out",
+            o,
+        ]),
+        &["servo", "hold"],
+    );
+    refused(&symdyn(&["robustness", "--servo", "-1"]), &["positive"]);
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn the_summary_reports_the_servo() {
+    let run = |extra: &[&str]| {
+        let mut a = vec!["simulate", "--delay", "0.1", "--duration", "0.3"];
+        a.extend_from_slice(extra);
+        summary(&symdyn(&a))
+    };
+    let s = run(&[]);
+    assert_eq!(s["plant"]["servo"]["omega"], 20.0, "{s}");
+    assert_eq!(s["plant"]["servo"]["damping"], 1.0);
+    assert!(run(&["--servo", "off"])["plant"]["servo"].is_null());
+    assert!(run(&["--initial", "zero"])["plant"]["servo"].is_null());
+    assert_eq!(run(&["--servo", "35"])["plant"]["servo"]["omega"], 35.0);
+}
+
+#[test]
 fn caps_and_bad_tasks_are_errors_and_write_nothing() {
     let d = temp("caps");
     let out = d.join("a/b/run");

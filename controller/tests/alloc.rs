@@ -64,12 +64,16 @@ fn baxter_control_step_does_not_allocate() {
     traj.validate(robot.joint_names(), robot.limits()).unwrap();
     let q0 = symdyn_controller::Trajectory::sample(&traj, 0.0).q;
     let cases = [
-        (None, false),
-        (Some(Scheme::default()), false),
-        (Some(Scheme::Eq9), false),
-        (Some(Scheme::default()), true),
+        (None, false, false),
+        (Some(Scheme::default()), false, false),
+        (Some(Scheme::Eq9), false, false),
+        (Some(Scheme::default()), true, false),
+        // The joint servo (set-point commands, the servo modelled in the predictor), with and
+        // without the estimate.
+        (Some(Scheme::default()), false, true),
+        (Some(Scheme::default()), true, true),
     ];
-    for (scheme, estimate) in cases {
+    for (scheme, estimate, servo) in cases {
         let mut cc = ControllerConfig::new(
             symdyn_controller::SampledDelay::new(1.0, 0.01).unwrap(),
             Gains::uniform(3.0, 3.0).unwrap(),
@@ -79,15 +83,21 @@ fn baxter_control_step_does_not_allocate() {
             cc.initial_input = symdyn_controller::InitialInput::Hold;
             cc = cc.with_disturbance_estimate();
         }
+        if servo {
+            cc.initial_input = symdyn_controller::InitialInput::Hold;
+            cc.servo = Some(symdyn_controller::ServoSettings::default());
+        }
         let mut c = Controller::new(&robot, &traj, cc, &q0).unwrap();
+        let effort = [0.1; 7];
         let n = allocations(|| {
             for k in 0..20 {
-                std::hint::black_box(c.step(k as f64 * 0.01, &q0, &[0.0; 7]));
+                let t = k as f64 * 0.01;
+                std::hint::black_box(c.command_with_effort(t, &q0, &[0.0; 7], Some(&effort)));
             }
         });
         assert_eq!(
             n, 0,
-            "{scheme:?}, estimate {estimate}: {n} allocations in 20 steps"
+            "{scheme:?}, estimate {estimate}, servo {servo}: {n} allocations in 20 steps"
         );
     }
 }

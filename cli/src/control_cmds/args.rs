@@ -4,7 +4,7 @@
 use std::path::PathBuf;
 
 use symdyn_controller::sim::Noise;
-use symdyn_controller::{Gains, InitialInput, Scheme};
+use symdyn_controller::{Gains, InitialInput, Scheme, ServoSettings};
 use symdyn_experiments::{
     NO_PREDICTOR_GAIN, PREDICTOR_GAIN, RunSettings, SweepSettings, TASK_DURATION,
 };
@@ -43,6 +43,29 @@ impl From<InitialArg> for InitialInput {
             InitialArg::Hold => InitialInput::Hold,
         }
     }
+}
+
+/// `--servo`: off, or a bandwidth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ServoArg {
+    /// Torque mode.
+    Off,
+    /// The joint servo at this bandwidth (rad/s).
+    Omega(f64),
+}
+
+/// Parses `--servo`: `off` or a positive, finite bandwidth (the firmware's rate is checked by
+/// the run).
+pub fn parse_servo(s: &str) -> Result<ServoArg, String> {
+    if s == "off" {
+        return Ok(ServoArg::Off);
+    }
+    let w: f64 = s
+        .parse()
+        .map_err(|_| format!("`{s}` is neither `off` nor a bandwidth in rad/s"))?;
+    ServoSettings::new(w)
+        .map(|_| ServoArg::Omega(w))
+        .map_err(|e| e.to_string())
 }
 
 /// Arguments of `symdyn simulate`.
@@ -110,9 +133,48 @@ pub struct SimulateArgs {
     /// Seed of the measurement noise and of the parameter errors.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// The robot's joint servo: its bandwidth ω (rad/s, at most 100 at the plant's 1 kHz), or
+    /// `off` for torque mode [default: on at 20 rad/s with the re-simulation predictor and
+    /// `--initial hold`, else off].
+    #[arg(long, value_parser = parse_servo, allow_negative_numbers = true)]
+    pub servo: Option<ServoArg>,
     /// Write simulation.csv, summary.json and the figures into this directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
+}
+
+/// Arguments of `symdyn robustness`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RobustnessArgs {
+    /// Compiled-in robot to control, 6 or 7 joints (see `symdyn robots`).
+    #[arg(long, default_value = "baxter_left")]
+    pub robot: String,
+    /// Task file (default: the robot's built-in task; required for robots without one).
+    #[arg(long)]
+    pub trajectory: Option<PathBuf>,
+    /// Input delay D (s), a whole number of samples of Ts = 0.01 s, at most 10 s.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub delay: f64,
+    /// Bandwidth of the joint servo in the servo columns (rad/s).
+    #[arg(long, default_value_t = symdyn_controller::servo::DEFAULT_OMEGA, allow_negative_numbers = true)]
+    pub servo: f64,
+    /// Another robot (compiled-in or a robot file) as a plant: one row each.
+    #[arg(long)]
+    pub other_plant: Vec<String>,
+    /// Print the study as JSON instead of the Markdown table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+impl RobustnessArgs {
+    /// The base settings of every run (α = β = 3, the task's 6 s) and the servo's.
+    pub fn settings<const N: usize>(
+        &self,
+    ) -> Result<(RunSettings<N>, ServoSettings), ControlCmdError> {
+        let servo = ServoSettings::new(self.servo)?;
+        let gains = Gains::uniform(PREDICTOR_GAIN, PREDICTOR_GAIN)?;
+        Ok((RunSettings::new(self.delay, gains), servo))
+    }
 }
 
 /// Arguments of `symdyn reproduce`.
@@ -221,6 +283,15 @@ impl SimulateArgs {
         s.plant_delay = self.plant_delay;
         s.torque_lag = self.torque_lag;
         s.disturbance_estimate = self.disturbance_estimate.then_some(self.disturbance_filter);
+        s.servo = match self.servo {
+            Some(ServoArg::Off) => None,
+            Some(ServoArg::Omega(w)) => Some(ServoSettings::new(w)?),
+            // The default where it applies: the servo needs the re-simulation predictor and the
+            // robot holding its pose before the first command.
+            None => (matches!(s.predictor, Some(Scheme::Resimulation { .. }))
+                && s.initial_input == InitialInput::Hold)
+                .then(ServoSettings::default),
+        };
         s.noise = (self.noise > 0.0).then_some(Noise {
             q_std: self.noise,
             qd_std: 10.0 * self.noise,

@@ -66,12 +66,12 @@ pub enum Perturbation {
     Noise(f64),
 }
 
-/// The README's rows (the plant at index 0 of `others` for [`Perturbation::Plant`]).
-pub fn default_rows() -> Vec<Perturbation> {
+/// The README's rows, with one [`Perturbation::Plant`] row per other plant (`others` of them).
+pub fn default_rows(others: usize) -> Vec<Perturbation> {
     use Perturbation::*;
-    vec![
-        Exact,
-        Plant(0),
+    let mut rows = vec![Exact];
+    rows.extend((0..others).map(Plant));
+    rows.extend([
         ParamError(0.03, 1),
         ParamError(0.03, 2),
         ParamError(0.1, 1),
@@ -85,7 +85,8 @@ pub fn default_rows() -> Vec<Perturbation> {
         DelayFactor(0.95),
         TorqueLag(0.01),
         Noise(5e-4),
-    ]
+    ]);
+    rows
 }
 
 /// One row of the table.
@@ -114,7 +115,7 @@ pub struct ModelErrorStudy {
     pub rows: Vec<Row>,
 }
 
-fn label(p: &Perturbation, others: &[(String, &dyn Robot<7>)]) -> String {
+fn label<const N: usize>(p: &Perturbation, others: &[(String, &dyn Robot<N>)]) -> String {
     match p {
         Perturbation::Exact => "exact model".into(),
         Perturbation::Plant(i) => format!("plant = {}", others[*i].0),
@@ -129,24 +130,24 @@ fn label(p: &Perturbation, others: &[(String, &dyn Robot<7>)]) -> String {
 
 /// What the rows are made from, and the servo of the servo columns.
 #[derive(Clone, Copy)]
-pub struct Plants<'a> {
+pub struct Plants<'a, const N: usize> {
     /// The controller's model as a robot file, perturbed for the parameter and payload rows.
     pub nominal: &'a symdyn_model::Model,
     /// Other robots as plants, named ([`Perturbation::Plant`] indexes them).
-    pub others: &'a [(String, &'a dyn Robot<7>)],
+    pub others: &'a [(String, &'a dyn Robot<N>)],
     /// The servo's settings in the servo columns.
     pub servo: ServoSettings,
 }
 
-/// Runs every row in every mode on the 7-joint `model` (the controller's; `plants` says what
+/// Runs every row in every mode on the `N`-joint `model` (the controller's; `plants` says what
 /// the rows perturb) tracking `task` at `base` (delay, gains,
 /// duration; its own initial input, estimate and servo are replaced per column of `modes`,
 /// usually [`MODES`]).
-pub fn model_error_study<R: Robot<7>>(
+pub fn model_error_study<const N: usize, R: Robot<N>>(
     model: &R,
-    plants: &Plants<'_>,
-    task: &QuinticTrajectory<7>,
-    base: &RunSettings<7>,
+    plants: &Plants<'_, N>,
+    task: &QuinticTrajectory<N>,
+    base: &RunSettings<N>,
     rows: &[Perturbation],
     modes: &[Mode],
 ) -> Result<ModelErrorStudy, ControlError> {
@@ -162,9 +163,9 @@ pub fn model_error_study<R: Robot<7>>(
             Perturbation::Payload(kg) => Some(with_payload(nominal, *kg)?),
             _ => None,
         }
-        .map(NumericRobot::<7>::new)
+        .map(NumericRobot::<N>::new)
         .transpose()?;
-        let plant: &dyn Robot<7> = match (p, &numeric) {
+        let plant: &dyn Robot<N> = match (p, &numeric) {
             (_, Some(n)) => n,
             (Perturbation::Plant(i), _) => others[*i].1,
             _ => model,

@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
+use symdyn_controller::ServoSettings;
 use symdyn_controller::numeric::NumericRobot;
 use symdyn_controller::perturb::with_payload;
-use symdyn_controller::ServoSettings;
 use symdyn_experiments::{PlantSpec, RunSettings, baxter_pick_and_place, simulate_task};
 use symdyn_generated::Robot;
 use symdyn_generated::baxter_left::BaxterLeft;
@@ -39,7 +39,10 @@ fn with_an_exact_model_the_servo_run_equals_the_torque_mode_run() {
     }
     assert!(dq < 1e-5, "max |Δq| = {dq}");
     assert!(dtau < 1e-2, "max |Δτ| = {dtau}");
-    let (ea, eb) = (a.summary.max_err_window.unwrap(), b.summary.max_err_window.unwrap());
+    let (ea, eb) = (
+        a.summary.max_err_window.unwrap(),
+        b.summary.max_err_window.unwrap(),
+    );
     assert!((ea - eb).abs() < 0.05 * eb, "{ea} vs {eb}");
 }
 
@@ -66,10 +69,18 @@ fn a_payload_leaves_the_closed_form_steady_error_and_the_estimate_removes_it() {
     assert!(scale > 1e-3, "the payload must matter: {scale}");
     for i in 0..7 {
         let err = (last.e1[i] - expected[i]).abs();
-        assert!(err < 1e-4 * scale, "joint {i}: e1 {} vs {}", last.e1[i], expected[i]);
+        assert!(
+            err < 1e-4 * scale,
+            "joint {i}: e1 {} vs {}",
+            last.e1[i],
+            expected[i]
+        );
     }
     s.disturbance_estimate = Some(symdyn_controller::disturbance::DEFAULT_FILTER);
     let run = simulate_task(&BaxterLeft, &plant, PlantSpec::nominal("p"), &traj, &s).unwrap();
     let e = run.summary.max_err_window.unwrap();
-    assert!(e < 5e-3 * scale, "with the estimate: {e} (without: {scale})");
+    assert!(
+        e < 5e-3 * scale,
+        "with the estimate: {e} (without: {scale})"
+    );
 }
