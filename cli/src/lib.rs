@@ -32,7 +32,8 @@ pub use error::CliError;
 
 /// Benchmark rows beyond the dynamics functions: the controller's `control_step` (D = 1 s,
 /// N = 100, RK4) for the Baxter arm, and `control_step_latency` (median, 99.9th percentile and
-/// worst case of 100 000 single steps, next to the 10 ms period).
+/// worst case of 100 000 single steps, next to the 10 ms period), in torque mode and, as
+/// `control_step_latency_servo`, in the default mode with the joint servo.
 fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<bench::Row>, CliError> {
     use symdyn_generated::baxter_left::BaxterLeft;
     let sel = source::select(robot)?;
@@ -49,6 +50,9 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
     )
     .map_err(|e| CliError::Usage(e.to_string()))?;
     let l = symdyn_experiments::bench::control_step_latency(&BaxterLeft, &traj, 100_000);
+    let servo = Some(symdyn_controller::ServoSettings::default());
+    let ls =
+        symdyn_experiments::bench::control_step_latency_with(&BaxterLeft, &traj, 100_000, servo);
     let mut rows = bench::baxter_batch_rows(budget);
     rows.extend([
         bench::Row {
@@ -67,6 +71,18 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
                 ("p999_ns", l.p999_ns),
                 ("max_ns", l.max_ns),
                 ("period_ns", l.period_ns),
+            ],
+            instruction_set: None,
+        },
+        bench::Row {
+            name: "control_step_latency_servo".into(),
+            generated_ns: ls.p50_ns,
+            numeric_ns: f64::NAN,
+            extra: vec![
+                ("p50_ns", ls.p50_ns),
+                ("p999_ns", ls.p999_ns),
+                ("max_ns", ls.max_ns),
+                ("period_ns", ls.period_ns),
             ],
             instruction_set: None,
         },

@@ -4,7 +4,10 @@ use std::time::Instant;
 
 use symdyn_runtime::Robot;
 
-use symdyn_controller::{Controller, ControllerConfig, Gains, SampledDelay, Scheme, Trajectory};
+use symdyn_controller::{
+    Controller, ControllerConfig, Gains, InitialInput, SampledDelay, Scheme, ServoSettings,
+    Trajectory,
+};
 
 use crate::task::PAPER_TS;
 
@@ -29,6 +32,7 @@ type State<const N: usize> = ([f64; N], [f64; N]);
 fn benched_controller<'a, const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
     robot: &'a R,
     trajectory: &'a T,
+    servo: Option<ServoSettings>,
 ) -> (Controller<'a, N, R, T>, Vec<State<N>>) {
     let gains = Gains::uniform(5.0, 5.0).expect("constant gains are valid");
     let delay = SampledDelay::new(1.0, PAPER_TS).expect("1 s is 100 samples");
@@ -37,6 +41,13 @@ fn benched_controller<'a, const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N>
         substeps: 1,
         midpoint: false,
     });
+    if servo.is_some() {
+        // The default mode: the servo's set-points, modelled in the predictor, κ at the
+        // middle of the hold interval.
+        cfg.predictor = Some(Scheme::default());
+        cfg.initial_input = InitialInput::Hold;
+        cfg.servo = servo;
+    }
     let q0 = trajectory.sample(0.0).q;
     let c = Controller::new(robot, trajectory, cfg, &q0).expect("one substep");
     // The measured state follows the desired trajectory (a loop that tracks well), cycling
@@ -57,7 +68,23 @@ pub fn control_step_latency<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<
     trajectory: &T,
     steps: usize,
 ) -> Latency {
-    let (mut c, states) = benched_controller(robot, trajectory);
+    control_step_latency_with(robot, trajectory, steps, None)
+}
+
+/// [`control_step_latency`] in a given mode: torque mode (`servo = None`, κ at the start of the
+/// hold interval) or the joint servo's (the default mode of a run: set-points, the servo
+/// modelled in the predictor, κ at the middle of the hold interval).
+pub fn control_step_latency_with<
+    const N: usize,
+    R: Robot<N> + ?Sized,
+    T: Trajectory<N> + ?Sized,
+>(
+    robot: &R,
+    trajectory: &T,
+    steps: usize,
+    servo: Option<ServoSettings>,
+) -> Latency {
+    let (mut c, states) = benched_controller(robot, trajectory, servo);
     let mut times = Vec::with_capacity(steps.max(1));
     for k in 0..steps.max(1) + 100 {
         let i = k % states.len();
@@ -90,7 +117,7 @@ pub fn bench_control_step_ns<const N: usize, R: Robot<N> + ?Sized, T: Trajectory
     trajectory: &T,
     iters: usize,
 ) -> f64 {
-    let (mut c, states) = benched_controller(robot, trajectory);
+    let (mut c, states) = benched_controller(robot, trajectory, None);
     for (k, (q, qd)) in states.iter().take(10).enumerate() {
         std::hint::black_box(c.step(k as f64 * PAPER_TS, q, qd));
     }
