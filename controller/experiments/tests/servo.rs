@@ -67,14 +67,9 @@ fn a_payload_leaves_the_closed_form_steady_error_and_the_estimate_removes_it() {
         std::array::from_fn(|i| (0..7).map(|j| minv[i][j] * residual[j]).sum());
     let scale = expected.iter().fold(0.0_f64, |a, x| a.max(x.abs()));
     assert!(scale > 1e-3, "the payload must matter: {scale}");
-    for i in 0..7 {
-        let err = (last.e1[i] - expected[i]).abs();
-        assert!(
-            err < 1e-4 * scale,
-            "joint {i}: e1 {} vs {}",
-            last.e1[i],
-            expected[i]
-        );
+    for (i, (e1, want)) in last.e1.iter().zip(&expected).enumerate() {
+        let err = (e1 - want).abs();
+        assert!(err < 1e-4 * scale, "joint {i}: e1 {e1} vs {want}");
     }
     s.disturbance_estimate = Some(symdyn_controller::disturbance::DEFAULT_FILTER);
     let run = simulate_task(&BaxterLeft, &plant, PlantSpec::nominal("p"), &traj, &s).unwrap();
