@@ -54,6 +54,8 @@ pub struct ControllerConfig<const N: usize> {
     /// ([`crate::servo`]): the command carries the predicted state as a set-point, and the
     /// predictor models the servo. Needs the re-simulation predictor and
     /// [`InitialInput::Hold`] (the servo holds the pose until the first command arrives).
+    /// With the disturbance estimate the robot must report the torque that acted
+    /// ([`Controller::command_with_effort`]): the servo's share of it is known only to the robot.
     pub servo: Option<ServoSettings>,
 }
 
