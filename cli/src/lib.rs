@@ -49,6 +49,9 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
     )
     .map_err(|e| CliError::Usage(e.to_string()))?;
     let l = symdyn_experiments::bench::control_step_latency(&BaxterLeft, &traj, 100_000);
+    // The same with the articulated-body forward dynamics, back to back.
+    let aba_ns = symdyn_experiments::bench::bench_baxter_control_step_ns(&bench::BaxterAba, iters);
+    let aba = symdyn_experiments::bench::control_step_latency(&bench::BaxterAba, &traj, 100_000);
     let mut rows = bench::baxter_batch_rows(budget);
     rows.extend([
         bench::Row {
@@ -67,6 +70,25 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
                 ("p999_ns", l.p999_ns),
                 ("max_ns", l.max_ns),
                 ("period_ns", l.period_ns),
+            ],
+            instruction_set: None,
+        },
+        bench::Row {
+            name: "control_step_aba".into(),
+            generated_ns: aba_ns,
+            numeric_ns: f64::NAN,
+            extra: Vec::new(),
+            instruction_set: None,
+        },
+        bench::Row {
+            name: "control_step_latency_aba".into(),
+            generated_ns: aba.p50_ns,
+            numeric_ns: f64::NAN,
+            extra: vec![
+                ("p50_ns", aba.p50_ns),
+                ("p999_ns", aba.p999_ns),
+                ("max_ns", aba.max_ns),
+                ("period_ns", aba.period_ns),
             ],
             instruction_set: None,
         },

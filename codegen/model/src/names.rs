@@ -68,6 +68,7 @@ pub const IN_MODULE: &[&str] = &[
     "mass_matrix_inverse",
     "bias",
     "forward_dynamics",
+    "forward_dynamics_aba",
     "dynamics",
     "friction",
     "friction_smooth",

@@ -8,11 +8,14 @@
 //! - the armature of each drive added to M's diagonal, joint friction F(q̇) and its smooth
 //!   variant ([`friction`]);
 //! - M⁻¹ and forward dynamics `M⁻¹(τ − C q̇ − G − F)` through an unrolled LDLᵀ factorization
-//!   ([`ldl`]), only for models whose M is regular ([`Model::has_forward_dynamics`]).
+//!   ([`ldl`]), only for models whose M is regular ([`Model::has_forward_dynamics`]);
+//! - the same forward dynamics by the articulated-body algorithm ([`aba`]), the measured
+//!   alternative to the LDLᵀ solve.
 //!
 //! All quantities live in one [`Graph`], so they share subexpressions (sin/cos of each joint,
 //! rotations, composite inertias).
 
+pub mod aba;
 pub mod base;
 pub mod bias;
 pub mod coriolis;
@@ -57,8 +60,12 @@ pub struct Expansion {
     pub minv: Vec<Id>,
     /// Bias vector C q̇ + G.
     pub bias: Vec<Id>,
-    /// Forward dynamics M⁻¹(τ − C q̇ − G − F); empty when M is structurally singular.
+    /// Forward dynamics M⁻¹(τ − C q̇ − G − F) through the LDLᵀ factors of M ([`ldl`]); empty
+    /// when M is structurally singular.
     pub qdd: Vec<Id>,
+    /// The same forward dynamics by the articulated-body algorithm ([`aba`]), M never formed:
+    /// the measured alternative (more operations on the robots here, see the README's "Speed").
+    pub qdd_aba: Vec<Id>,
     /// Joint accelerations (inputs of inverse dynamics and its derivatives).
     pub qdd_in: Vec<Id>,
     /// Poses, tool Jacobian and its drift term.
@@ -142,6 +149,11 @@ pub fn expand(model: &Model) -> Expansion {
             derivatives::DynamicsDerivatives::only_inverse(tau_id),
         )
     };
+    let qdd_aba = if model.has_forward_dynamics() {
+        aba::forward_dynamics(&mut g, model, &links, &crba.own, &qd, &tau, &fr)
+    } else {
+        Vec::new()
+    };
 
     Expansion {
         graph: g,
@@ -156,6 +168,7 @@ pub fn expand(model: &Model) -> Expansion {
         minv,
         bias,
         qdd,
+        qdd_aba,
         qdd_in,
         kinematics: kin,
         derivatives: derivs,

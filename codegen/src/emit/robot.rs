@@ -112,9 +112,9 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
         roots: e.bias.clone(),
     });
     if regular {
-        let [minv, fd, together] = forward_specs(e, &q, &qd, tau);
+        let [minv, fd, aba, together] = forward_specs(e, &q, &qd, tau);
         specs.insert(3, minv);
-        specs.extend([fd, together]);
+        specs.extend([fd, aba, together]);
     }
     specs.extend(friction_specs(e, &qd));
     specs.extend(super::regressor::specs(e));
@@ -129,7 +129,7 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
 
 /// M⁻¹, forward dynamics and `dynamics` (M, C, G and M⁻¹ together): the functions that only a
 /// robot with a regular mass matrix has.
-fn forward_specs(e: &Expansion, q: &Input, qd: &Input, tau: Input) -> [FnSpec; 3] {
+fn forward_specs(e: &Expansion, q: &Input, qd: &Input, tau: Input) -> [FnSpec; 4] {
     let n = e.n;
     let conv = "Matrices are row-major: `m[i][j]` is row i, column j.";
     let mut all = e.m.clone();
@@ -150,9 +150,16 @@ fn forward_specs(e: &Expansion, q: &Input, qd: &Input, tau: Input) -> [FnSpec; 3
         FnSpec {
             name: "forward_dynamics".into(),
             doc: vec!["Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F) with joint friction F, solved through the LDLᵀ factors of M.".into()],
-            inputs: vec![q.clone(), qd.clone(), tau],
+            inputs: vec![q.clone(), qd.clone(), tau.clone()],
             output: Output::Vector(n),
             roots: e.qdd.clone(),
+        },
+        FnSpec {
+            name: "forward_dynamics_aba".into(),
+            doc: vec!["The same forward dynamics by the articulated-body algorithm (M never formed): the alternative `symdyn bench` times against `forward_dynamics`, which is cheaper on the robots here.".into()],
+            inputs: vec![q.clone(), qd.clone(), tau],
+            output: Output::Vector(n),
+            roots: e.qdd_aba.clone(),
         },
         FnSpec {
             name: "dynamics".into(),
