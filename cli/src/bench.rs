@@ -296,6 +296,9 @@ fn time_pair(
     (best.0 * 1e9, best.1 * 1e9)
 }
 
+/// A 7-joint forward dynamics `(q, q̇, τ) → q̈`.
+type Dynamics7 = fn(&[f64; 7], &[f64; 7], &[f64; 7]) -> [f64; 7];
+
 /// Baxter's forward dynamics by the articulated-body algorithm (`forward_dynamics_aba`) on the
 /// same states, and it and `forward_dynamics` (the LDLᵀ solve) timed in alternating rounds
 /// (`forward_dynamics_vs_aba`: `fd_ns`, `aba_ns`, `ratio` = aba / fd): the same-run comparison
@@ -306,7 +309,7 @@ fn aba_rows(model: &symdyn_model::Model, states: &[f64], budget: Duration) -> Ve
     if model.name() != "baxter_left" {
         return Vec::new();
     }
-    let run = |f: fn(&[f64; N], &[f64; N], &[f64; N]) -> [f64; N]| {
+    let run = |f: Dynamics7| {
         move || {
             let mut sum = 0.0;
             for s in states.chunks_exact(3 * N) {

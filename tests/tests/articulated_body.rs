@@ -75,7 +75,7 @@ fn limits(model: &Model) -> Vec<symdyn_generated::JointLimits> {
 fn the_models_cover_armature_friction_zero_mass_and_prismatic_joints() {
     let ms = models();
     let any = |f: &dyn Fn(&symdyn_model::Joint) -> bool| {
-        ms.iter().any(|m| m.joints().iter().any(|j| f(j)))
+        ms.iter().any(|m| m.joints().iter().any(f))
     };
     assert!(any(&|j| j.drive.armature != 0.0), "no robot with armature");
     assert!(

@@ -207,28 +207,27 @@ fn project_out(g: &mut Graph, i: &Articulated, u: &Spatial, k: &Spatial) -> Arti
 /// `Iᵃ S = U − U (Sᵀ U) / D = 0` exactly, which the graph cannot see through the division, so
 /// the entries would be rounding residue that costs operations downstream.
 fn annihilate(g: &mut Graph, x: &LinkTransform, ia: &mut Articulated) {
-    let Some(k) = (0..3).find(|&k| g.constant(x.axis[k]).is_some_and(|v| v.abs() == 1.0)) else {
+    let unit = |g: &Graph, k: usize| g.constant(x.axis[k]).is_some_and(|v| v.abs() == 1.0);
+    let Some(k) = (0..3).find(|&k| unit(g, k)) else {
         return;
     };
     if (0..3).any(|j| j != k && g.constant(x.axis[j]) != Some(0.0)) {
         return;
     }
     let zero = g.zero();
-    // Iᵃ S = (A s + B s_lin, Bᵀ s + C s_lin) for S = (s, s_lin).
-    let (sym, other) = match x.kind {
-        JointKind::Revolute => (&mut ia.a, None),
-        JointKind::Prismatic => (&mut ia.c, Some(())),
-    };
-    for j in 0..3 {
-        sym[k][j] = zero;
-        sym[j][k] = zero;
+    // Iᵃ S = (A s + B s_lin, Bᵀ s + C s_lin) for S = (s, s_lin): a revolute joint zeroes A e_k
+    // and Bᵀ e_k (row k of B), a prismatic one B e_k (column k of B) and C e_k.
+    let revolute = x.kind == JointKind::Revolute;
+    let sym = if revolute { &mut ia.a } else { &mut ia.c };
+    sym[k] = [zero; 3];
+    for row in sym.iter_mut() {
+        row[k] = zero;
     }
-    for j in 0..3 {
-        match other {
-            // A e_k = 0 and Bᵀ e_k = 0: row k of B.
-            None => ia.b[k][j] = zero,
-            // B e_k = 0: column k of B.
-            Some(()) => ia.b[j][k] = zero,
+    if revolute {
+        ia.b[k] = [zero; 3];
+    } else {
+        for row in ia.b.iter_mut() {
+            row[k] = zero;
         }
     }
 }
