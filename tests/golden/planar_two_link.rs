@@ -7,6 +7,7 @@
 //   mass_matrix_inverse  6 mul, 4 add, 2 div, 1 neg, 1 trig
 //   bias                 30 mul, 13 add, 0 div, 0 neg, 4 trig
 //   forward_dynamics     38 mul, 20 add, 2 div, 0 neg, 4 trig
+//   forward_dynamics_aba 40 mul, 21 add, 1 div, 0 neg, 4 trig
 //   dynamics             20 mul, 10 add, 2 div, 1 neg, 4 trig
 //   friction             0 mul, 0 add, 0 div, 0 neg, 0 trig
 //   friction_smooth      0 mul, 0 add, 0 div, 0 neg, 0 trig
@@ -243,6 +244,77 @@ pub fn forward_dynamics(q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2]) -> [f64; 2]
     let x59 = x51 * x58;
     let x60 = x48 - x59;
     [x60, x58]
+}
+/// The same forward dynamics by the articulated-body algorithm (M never formed): the alternative `symdyn bench` times against `forward_dynamics`, which is cheaper on the robots here.
+///
+/// Operations: 40 mul, 21 add, 1 div, 0 neg, 4 trig.
+#[inline]
+pub fn forward_dynamics_aba(q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2]) -> [f64; 2] {
+    let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
+    let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
+    let x1 = s1 * s1;
+    let x2 = 1.5 * x1;
+    let x3 = c1 * c1;
+    let x4 = 0.5217391304347826 * x3;
+    let x5 = x2 + x4;
+    let x6 = 0.6400000000000001 * x5;
+    let x7 = 0.4262500000000001 + x6;
+    let x8 = 1.0 / x7;
+    let x9 = qd[0] * s1;
+    let x10 = qd[0] * c1;
+    let x11 = 1.2000000000000002 * x10;
+    let x12 = qd[0] + qd[1];
+    let x13 = 0.375 * x12;
+    let x14 = x11 + x13;
+    let x15 = x9 * x14;
+    let x16 = 0.8 * x15;
+    let x17 = x9 * x10;
+    let x18 = 0.9600000000000002 * x17;
+    let x19 = x16 - x18;
+    let x20 = tau[1] - x19;
+    let x21 = x19 + x20;
+    let x22 = qd[1] * x10;
+    let x23 = 1.2000000000000002 * x22;
+    let x24 = x12 * x14;
+    let x25 = x23 - x24;
+    let x26 = s1 * x25;
+    let x27 = 2.608695652173913 * x20;
+    let x28 = x9 * x12;
+    let x29 = 1.2000000000000002 * x28;
+    let x30 = qd[1] * x9;
+    let x31 = -0.4173913043478261 * x30;
+    let x32 = x29 + x31;
+    let x33 = x27 + x32;
+    let x34 = c1 * x33;
+    let x35 = x26 + x34;
+    let x36 = 0.8 * x35;
+    let x37 = x21 + x36;
+    let x38 = tau[0] - x37;
+    let x39 = s1 * c1;
+    let x40 = s0 * x39;
+    let x41 = 7.677391304347827 * x40;
+    let x42 = 0.8 * x5;
+    let x43 = 0.8750000000000001 + x42;
+    let x44 = c0 * x43;
+    let x45 = 9.81 * x44;
+    let x46 = x41 + x45;
+    let x47 = x38 - x46;
+    let x48 = x8 * x47;
+    let x49 = 0.14375 * x48;
+    let x50 = -0.8 * x30;
+    let x51 = s0 * s1;
+    let x52 = -9.81 * x51;
+    let x53 = 9.81 * c0;
+    let x54 = -0.8 * x48;
+    let x55 = x53 - x54;
+    let x56 = c1 * x55;
+    let x57 = x52 + x56;
+    let x58 = x50 + x57;
+    let x59 = 0.375 * x58;
+    let x60 = x49 + x59;
+    let x61 = x20 - x60;
+    let x62 = 6.9565217391304355 * x61;
+    [x48, x62]
 }
 /// M, C, G and M⁻¹ together, sharing their common subexpressions.
 ///
@@ -1361,6 +1433,79 @@ pub mod generic {
         let x59 = x51 * x58;
         let x60 = x48 - x59;
         [x60, x58]
+    }
+    /// The same forward dynamics by the articulated-body algorithm (M never formed): the alternative `symdyn bench` times against `forward_dynamics`, which is cheaper on the robots here.
+    #[inline]
+    pub fn forward_dynamics_aba<S: ::symdyn_runtime::Scalar>(
+        q: &[S; 2],
+        qd: &[S; 2],
+        tau: &[S; 2],
+    ) -> [S; 2] {
+        let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
+        let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
+        let x1 = s1 * s1;
+        let x2 = S::c(1.5) * x1;
+        let x3 = c1 * c1;
+        let x4 = S::c(0.5217391304347826) * x3;
+        let x5 = x2 + x4;
+        let x6 = S::c(0.6400000000000001) * x5;
+        let x7 = S::c(0.4262500000000001) + x6;
+        let x8 = S::c(1.0) / x7;
+        let x9 = qd[0] * s1;
+        let x10 = qd[0] * c1;
+        let x11 = S::c(1.2000000000000002) * x10;
+        let x12 = qd[0] + qd[1];
+        let x13 = S::c(0.375) * x12;
+        let x14 = x11 + x13;
+        let x15 = x9 * x14;
+        let x16 = S::c(0.8) * x15;
+        let x17 = x9 * x10;
+        let x18 = S::c(0.9600000000000002) * x17;
+        let x19 = x16 - x18;
+        let x20 = tau[1] - x19;
+        let x21 = x19 + x20;
+        let x22 = qd[1] * x10;
+        let x23 = S::c(1.2000000000000002) * x22;
+        let x24 = x12 * x14;
+        let x25 = x23 - x24;
+        let x26 = s1 * x25;
+        let x27 = S::c(2.608695652173913) * x20;
+        let x28 = x9 * x12;
+        let x29 = S::c(1.2000000000000002) * x28;
+        let x30 = qd[1] * x9;
+        let x31 = S::c(-0.4173913043478261) * x30;
+        let x32 = x29 + x31;
+        let x33 = x27 + x32;
+        let x34 = c1 * x33;
+        let x35 = x26 + x34;
+        let x36 = S::c(0.8) * x35;
+        let x37 = x21 + x36;
+        let x38 = tau[0] - x37;
+        let x39 = s1 * c1;
+        let x40 = s0 * x39;
+        let x41 = S::c(7.677391304347827) * x40;
+        let x42 = S::c(0.8) * x5;
+        let x43 = S::c(0.8750000000000001) + x42;
+        let x44 = c0 * x43;
+        let x45 = S::c(9.81) * x44;
+        let x46 = x41 + x45;
+        let x47 = x38 - x46;
+        let x48 = x8 * x47;
+        let x49 = S::c(0.14375) * x48;
+        let x50 = S::c(-0.8) * x30;
+        let x51 = s0 * s1;
+        let x52 = S::c(-9.81) * x51;
+        let x53 = S::c(9.81) * c0;
+        let x54 = S::c(-0.8) * x48;
+        let x55 = x53 - x54;
+        let x56 = c1 * x55;
+        let x57 = x52 + x56;
+        let x58 = x50 + x57;
+        let x59 = S::c(0.375) * x58;
+        let x60 = x49 + x59;
+        let x61 = x20 - x60;
+        let x62 = S::c(6.9565217391304355) * x61;
+        [x48, x62]
     }
     /// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), with sign(0) = 0 (N·m or N).
     #[inline]
