@@ -53,6 +53,9 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
     let servo = Some(symdyn_controller::ServoSettings::default());
     let ls =
         symdyn_experiments::bench::control_step_latency_with(&BaxterLeft, &traj, 100_000, servo);
+    // The same with the articulated-body forward dynamics, back to back.
+    let aba_ns = symdyn_experiments::bench::bench_baxter_control_step_ns(&bench::BaxterAba, iters);
+    let aba = symdyn_experiments::bench::control_step_latency(&bench::BaxterAba, &traj, 100_000);
     let mut rows = bench::baxter_batch_rows(budget);
     rows.extend([
         bench::Row {
@@ -62,32 +65,34 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
             extra: Vec::new(),
             instruction_set: None,
         },
+        latency_row("control_step_latency", &l),
+        latency_row("control_step_latency_servo", &ls),
         bench::Row {
-            name: "control_step_latency".into(),
-            generated_ns: l.p50_ns,
+            name: "control_step_aba".into(),
+            generated_ns: aba_ns,
             numeric_ns: f64::NAN,
-            extra: vec![
-                ("p50_ns", l.p50_ns),
-                ("p999_ns", l.p999_ns),
-                ("max_ns", l.max_ns),
-                ("period_ns", l.period_ns),
-            ],
+            extra: Vec::new(),
             instruction_set: None,
         },
-        bench::Row {
-            name: "control_step_latency_servo".into(),
-            generated_ns: ls.p50_ns,
-            numeric_ns: f64::NAN,
-            extra: vec![
-                ("p50_ns", ls.p50_ns),
-                ("p999_ns", ls.p999_ns),
-                ("max_ns", ls.max_ns),
-                ("period_ns", ls.period_ns),
-            ],
-            instruction_set: None,
-        },
+        latency_row("control_step_latency_aba", &aba),
     ]);
     Ok(rows)
+}
+
+/// A bench row of control-step latency percentiles (no numeric counterpart).
+fn latency_row(name: &str, l: &symdyn_experiments::bench::Latency) -> bench::Row {
+    bench::Row {
+        name: name.into(),
+        generated_ns: l.p50_ns,
+        numeric_ns: f64::NAN,
+        extra: vec![
+            ("p50_ns", l.p50_ns),
+            ("p999_ns", l.p999_ns),
+            ("max_ns", l.max_ns),
+            ("period_ns", l.period_ns),
+        ],
+        instruction_set: None,
+    }
 }
 
 /// Exact symbolic dynamics for serial arms, and predictor-based control through input delay.
