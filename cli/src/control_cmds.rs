@@ -82,14 +82,7 @@ pub fn simulate_cmd<const N: usize, R: Robot<N>>(
     robot: &R,
     args: &SimulateArgs,
 ) -> Result<(), ControlCmdError> {
-    // Validates everything (task, delay grid, gains, plant settings) before any output exists.
-    let settings = args.settings::<N>()?;
-    let task = task(robot, args)?;
-    let (plant, spec) = plant_arg::resolve::<N>(robot.name(), args)?;
-    let run = match &plant {
-        Some(p) => symdyn_experiments::simulate_task(robot, p.as_ref(), spec, &task, &settings)?,
-        None => symdyn_experiments::simulate_task(robot, robot, spec, &task, &settings)?,
-    };
+    let run = simulate_run(robot, args)?;
     if let Some(out) = &args.out {
         let dir = StagedDir::new(out)?;
         let names = robot.joint_names();
@@ -100,6 +93,71 @@ pub fn simulate_cmd<const N: usize, R: Robot<N>>(
         eprintln!("wrote {}", path.display());
     }
     print_json(&run)
+}
+
+/// The run of `symdyn simulate` without its output: validates everything (task, delay grid,
+/// gains, plant settings), then simulates. The Python package's `simulate` calls this too.
+pub fn simulate_run<const N: usize, R: Robot<N>>(
+    robot: &R,
+    args: &SimulateArgs,
+) -> Result<symdyn_experiments::Run<N>, ControlCmdError> {
+    let settings = args.settings::<N>()?;
+    let task = task(robot, args)?;
+    let (plant, spec) = plant_arg::resolve::<N>(robot.name(), args)?;
+    Ok(match &plant {
+        Some(p) => symdyn_experiments::simulate_task(robot, p.as_ref(), spec, &task, &settings)?,
+        None => symdyn_experiments::simulate_task(robot, robot, spec, &task, &settings)?,
+    })
+}
+
+/// A `simulate` run with its joint count erased, for callers that pick the robot at run time
+/// (the Python package): the summary as `symdyn simulate` prints it, and the samples as
+/// columns.
+pub struct Simulation {
+    /// The run as JSON: `robot`, `ts`, `delay_margin_without_predictor`, `plant`, `summary`.
+    pub report: serde_json::Value,
+    /// Joint names, base to tip.
+    pub joint_names: Vec<String>,
+    /// Sample times (s), one per control period.
+    pub t: Vec<f64>,
+    /// `(name, values)` of each per-joint series of [`symdyn_controller::Sample`] (`q`, `qd`,
+    /// `q_des`, `qd_des`, `e1`, `tau_cmd`, `tau`, `q_pred`), row-major samples × joints.
+    pub series: Vec<(&'static str, Vec<f64>)>,
+}
+
+impl Simulation {
+    fn from_run<const N: usize>(
+        run: &symdyn_experiments::Run<N>,
+        names: &[&str; N],
+    ) -> Result<Self, ControlCmdError> {
+        let s = &run.samples;
+        let col = |f: fn(&symdyn_controller::Sample<N>) -> &[f64; N]| -> Vec<f64> {
+            s.iter().flat_map(|x| *f(x)).collect()
+        };
+        Ok(Simulation {
+            report: serde_json::to_value(run)?,
+            joint_names: names.iter().map(|n| n.to_string()).collect(),
+            t: s.iter().map(|x| x.t).collect(),
+            series: vec![
+                ("q", col(|x| &x.q)),
+                ("qd", col(|x| &x.qd)),
+                ("q_des", col(|x| &x.q_des)),
+                ("qd_des", col(|x| &x.qd_des)),
+                ("e1", col(|x| &x.e1)),
+                ("tau_cmd", col(|x| &x.tau_cmd)),
+                ("tau", col(|x| &x.tau)),
+                ("q_pred", col(|x| &x.q_pred)),
+            ],
+        })
+    }
+}
+
+/// [`simulate_run`] on `robot`, returned as a [`Simulation`].
+pub fn simulate_columns<const N: usize, R: Robot<N>>(
+    robot: &R,
+    args: &SimulateArgs,
+) -> Result<Simulation, ControlCmdError> {
+    Simulation::from_run(&simulate_run(robot, args)?, robot.joint_names())
 }
 
 /// `symdyn reproduce`: the paper's seven cases on `robot`; per case a CSV and three figures,

@@ -204,8 +204,9 @@ fn check_derived(d: &Derived) -> Result<(), String> {
     check_finite(d.fields())
 }
 
-/// The first non-finite value of `fields`, naming the quantity.
-fn check_finite<'a>(
+/// The first non-finite value of `fields`, naming the quantity (the message of `eval` and of
+/// the Python package).
+pub fn check_finite<'a>(
     fields: impl IntoIterator<Item = (&'static str, &'a [f64])>,
 ) -> Result<(), String> {
     for (name, v) in fields {

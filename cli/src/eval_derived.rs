@@ -83,7 +83,8 @@ pub struct Derived {
 }
 
 impl Derived {
-    fn zeros(n: usize) -> Derived {
+    /// Zero-filled fields for an `n`-joint robot.
+    pub fn zeros(n: usize) -> Derived {
         Derived {
             t_tip: vec![0.0; 16],
             j_tip: vec![0.0; 6 * n],
@@ -192,7 +193,7 @@ fn compiled(
 
 /// The same expansion the generated code is emitted from, interpreted; the forward-dynamics
 /// derivatives solve with its LDLᵀ factors exactly as the generated wrapper does.
-fn interpreted(
+pub fn interpreted(
     e: &symdyn_codegen::dynamics::Expansion,
     q: &[f64],
     qd: &[f64],

@@ -3,22 +3,24 @@
 //! The command is a thin shell over the library crates: each command parses its arguments,
 //! makes one library call and writes the result. This library holds the commands; `main.rs`
 //! only calls [`run`]. [`states`] (the streaming states-file reader) and [`measured`] (the
-//! readers of measured samples) are public for the fuzz targets.
+//! readers of measured samples) are public for the fuzz targets; [`source`] (robot names and
+//! files), [`eval`] (the three evaluators), [`simulate`] and [`parse_simulate_args`] for the
+//! Python package, which calls the same code as the commands.
 
 mod bench;
 mod control_cmds;
 mod erased;
 mod error;
-mod eval;
-mod eval_derived;
-mod eval_regressor;
+pub mod eval;
+pub mod eval_derived;
+pub mod eval_regressor;
 mod excite_cmd;
 pub mod identified_file;
 mod identify_cmd;
 mod measure_cmd;
 pub mod measured;
 pub mod regressor;
-mod source;
+pub mod source;
 pub mod states;
 mod stats;
 mod stdout;
@@ -28,6 +30,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub use control_cmds::{SimulateArgs, Simulation};
 pub use error::CliError;
 
 /// Benchmark rows beyond the dynamics functions: the controller's `control_step` (D = 1 s,
@@ -201,6 +204,31 @@ macro_rules! with_arm {
             }
         }
     }};
+}
+
+/// Parses the flags of `symdyn simulate` (without the command name), exactly as the command
+/// line does: the same defaults, checks and messages.
+pub fn parse_simulate_args<I: IntoIterator<Item = String>>(
+    flags: I,
+) -> Result<SimulateArgs, CliError> {
+    let argv = ["symdyn".to_string(), "simulate".to_string()]
+        .into_iter()
+        .chain(flags);
+    match Cli::try_parse_from(argv) {
+        Ok(Cli {
+            command: Command::Simulate(a),
+        }) => Ok(a),
+        Ok(_) => Err(CliError::Usage("not a simulate command".into())),
+        Err(e) => Err(CliError::Usage(
+            e.render().to_string().trim_end().to_string(),
+        )),
+    }
+}
+
+/// One `symdyn simulate` run of the arm `args.robot` (a compiled-in 6- or 7-joint robot), as
+/// the command runs it, returned instead of printed or written.
+pub fn simulate(args: &SimulateArgs) -> Result<Simulation, CliError> {
+    with_any_arm!(&args.robot, |r| control_cmds::simulate_columns(r, args))
 }
 
 /// Runs the command line of this process: parses the arguments, runs the command, prints an

@@ -103,6 +103,17 @@ pub trait AnyRobot: Sync {
         c: &mut [f64],
         g: &mut [f64],
     ) -> Result<(), CallError>;
+    /// The mass matrix M(q) alone into `m` (n², row-major; every robot has it).
+    fn mass_matrix_into(&self, q: &[f64], m: &mut [f64]) -> Result<(), CallError>;
+    /// The Coriolis matrix C(q, q̇) alone into `c` (n², row-major).
+    fn coriolis_matrix_into(&self, q: &[f64], qd: &[f64], c: &mut [f64]) -> Result<(), CallError>;
+    /// The gravity vector G(q) alone into `g`.
+    fn gravity_into(&self, q: &[f64], g: &mut [f64]) -> Result<(), CallError>;
+    /// The bias vector C(q, q̇) q̇ + G(q) into `b` (the generated Newton–Euler pass).
+    fn bias_into(&self, q: &[f64], qd: &[f64], b: &mut [f64]) -> Result<(), CallError>;
+    /// The inverse mass matrix M⁻¹(q) alone into `minv` (n², row-major);
+    /// [`CallError::NoForwardDynamics`] for a singular robot.
+    fn mass_matrix_inverse_into(&self, q: &[f64], minv: &mut [f64]) -> Result<(), CallError>;
     /// Joint friction F(q̇) into `f`.
     fn friction_into(&self, qd: &[f64], f: &mut [f64]) -> Result<(), CallError>;
     /// Forward dynamics into `qdd`.
@@ -275,6 +286,39 @@ macro_rules! __any_robot_common {
             ));
             Ok(())
         }
+        fn mass_matrix_into(&self, q: &[f64], m: &mut [f64]) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            $crate::__check_len("m", m, $n * $n)?;
+            let mm = <$ty as $crate::InverseDynamics<$n>>::mass_matrix(self, q);
+            m.copy_from_slice(mm.as_flattened());
+            Ok(())
+        }
+        fn coriolis_matrix_into(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            c: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            let qd = $crate::__as_array::<$n>("qd", qd)?;
+            $crate::__check_len("c", c, $n * $n)?;
+            let cc = <$ty as $crate::InverseDynamics<$n>>::coriolis_matrix(self, q, qd);
+            c.copy_from_slice(cc.as_flattened());
+            Ok(())
+        }
+        fn gravity_into(&self, q: &[f64], g: &mut [f64]) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            $crate::__check_len("g", g, $n)?;
+            g.copy_from_slice(&<$ty as $crate::InverseDynamics<$n>>::gravity(self, q));
+            Ok(())
+        }
+        fn bias_into(&self, q: &[f64], qd: &[f64], b: &mut [f64]) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            let qd = $crate::__as_array::<$n>("qd", qd)?;
+            $crate::__check_len("b", b, $n)?;
+            b.copy_from_slice(&<$ty as $crate::InverseDynamics<$n>>::bias(self, q, qd));
+            Ok(())
+        }
         fn friction_into(&self, qd: &[f64], f: &mut [f64]) -> Result<(), $crate::CallError> {
             let qd = $crate::__as_array::<$n>("qd", qd)?;
             $crate::__check_len("f", f, $n)?;
@@ -302,6 +346,17 @@ macro_rules! impl_any_robot {
             $crate::__impl_any_robot_derived!($ty, $n);
             fn has_forward_dynamics(&self) -> bool {
                 true
+            }
+            fn mass_matrix_inverse_into(
+                &self,
+                q: &[f64],
+                minv: &mut [f64],
+            ) -> Result<(), $crate::CallError> {
+                let q = $crate::__as_array::<$n>("q", q)?;
+                $crate::__check_len("minv", minv, $n * $n)?;
+                let m = <$ty as $crate::Robot<$n>>::mass_matrix_inverse(self, q);
+                minv.copy_from_slice(m.as_flattened());
+                Ok(())
             }
             fn dynamics_into(
                 &self,
@@ -376,6 +431,15 @@ macro_rules! impl_any_robot_inverse {
             $crate::__impl_any_robot_no_derived!($ty, $n);
             fn has_forward_dynamics(&self) -> bool {
                 false
+            }
+            fn mass_matrix_inverse_into(
+                &self,
+                _q: &[f64],
+                _minv: &mut [f64],
+            ) -> Result<(), $crate::CallError> {
+                Err($crate::CallError::NoForwardDynamics {
+                    robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+                })
             }
             fn dynamics_into(
                 &self,

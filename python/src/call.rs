@@ -1,0 +1,203 @@
+//! One method call on a robot: read the arguments, evaluate every state (the GIL released for
+//! batches), check every result finite, return numpy arrays.
+
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+
+use crate::arrays::{self, Arg};
+use crate::backend::{Evaluation, Failure};
+use crate::errors::{NonFiniteError, NotAvailableError, SymdynError};
+use crate::quantity::Quantity;
+use crate::robot::RobotData;
+
+/// Results of a call, one flat buffer per result, and the first state that failed.
+struct Outputs {
+    buffers: Vec<Vec<f64>>,
+}
+
+/// Why a call failed, before it becomes a Python exception (built with the GIL held).
+enum CallFailure {
+    NotAvailable(String),
+    Failed(String),
+    NonFinite(String),
+}
+
+impl CallFailure {
+    fn into_py(self) -> PyErr {
+        match self {
+            CallFailure::NotAvailable(m) => NotAvailableError::new_err(m),
+            CallFailure::Failed(m) => SymdynError::new_err(m),
+            CallFailure::NonFinite(m) => NonFiniteError::new_err(m),
+        }
+    }
+}
+
+/// The prefix naming the state of a batch in a message.
+fn at_state(batch: Option<usize>, i: usize) -> String {
+    match batch {
+        Some(_) => format!("state {i}: "),
+        None => String::new(),
+    }
+}
+
+/// Evaluates `q` at each of the states of `args` into fresh buffers, each result checked.
+fn evaluate(
+    robot: &RobotData,
+    q: Quantity,
+    args: &[Arg],
+    batch: Option<usize>,
+) -> Result<Outputs, CallFailure> {
+    let states = batch.unwrap_or(1);
+    let sizes = sizes(robot, q);
+    let mut buffers: Vec<Vec<f64>> = sizes.iter().map(|s| vec![0.0; s * states]).collect();
+    evaluate_into(robot, q, args, batch, &mut buffers, true)?;
+    Ok(Outputs { buffers })
+}
+
+/// Values per state of each result of `q`.
+fn sizes(robot: &RobotData, q: Quantity) -> Vec<usize> {
+    q.results(robot.dof, robot.base_count)
+        .iter()
+        .map(|(_, s)| s.iter().product())
+        .collect()
+}
+
+/// Evaluates `q` at each state of `args` into `buffers` (one per result, sized for the
+/// states), through the batched entry points where the robot has them; with `check`, every
+/// result is checked finite.
+fn evaluate_into(
+    robot: &RobotData,
+    q: Quantity,
+    args: &[Arg],
+    batch: Option<usize>,
+    buffers: &mut [Vec<f64>],
+    check: bool,
+) -> Result<(), CallFailure> {
+    let n = robot.dof;
+    let states = batch.unwrap_or(1);
+    let results = q.results(n, robot.base_count);
+    let sizes = sizes(robot, q);
+    if batch.is_some() && crate::batched::try_batched(robot, q, args, buffers) {
+        if check {
+            check_all(&results, &sizes, buffers, states, batch)?;
+        }
+        return Ok(());
+    }
+    let mut ev = Evaluation::new(&robot.backend, &robot.model, robot.name);
+    for i in 0..states {
+        let state: Vec<&[f64]> = args.iter().map(|a| &a.values[i * n..(i + 1) * n]).collect();
+        let mut outs: Vec<&mut [f64]> = buffers
+            .iter_mut()
+            .zip(&sizes)
+            .map(|(b, s)| &mut b[i * s..(i + 1) * s])
+            .collect();
+        ev.eval(q, &state, &mut outs).map_err(|f| match f {
+            Failure::NotAvailable(m) => CallFailure::NotAvailable(m),
+            Failure::Failed(m) => CallFailure::Failed(format!("{}{m}", at_state(batch, i))),
+        })?;
+        if check {
+            check_state(&results, &outs, batch, i)?;
+        }
+    }
+    Ok(())
+}
+
+/// The results of state `i`, each checked finite (the message of `symdyn eval`).
+fn check_state(
+    results: &[(&'static str, Vec<usize>)],
+    outs: &[&mut [f64]],
+    batch: Option<usize>,
+    i: usize,
+) -> Result<(), CallFailure> {
+    symdyn_cli::eval::check_finite(results.iter().zip(outs).map(|((k, _), v)| (*k, &**v)))
+        .map_err(|m| CallFailure::NonFinite(format!("{}{m}", at_state(batch, i))))
+}
+
+fn check_all(
+    results: &[(&'static str, Vec<usize>)],
+    sizes: &[usize],
+    buffers: &[Vec<f64>],
+    states: usize,
+    batch: Option<usize>,
+) -> Result<(), CallFailure> {
+    for i in 0..states {
+        let outs: Vec<&[f64]> = buffers
+            .iter()
+            .zip(sizes)
+            .map(|(b, s)| &b[i * s..(i + 1) * s])
+            .collect();
+        symdyn_cli::eval::check_finite(results.iter().zip(&outs).map(|((k, _), v)| (*k, *v)))
+            .map_err(|m| CallFailure::NonFinite(format!("{}{m}", at_state(batch, i))))?;
+    }
+    Ok(())
+}
+
+/// Reads the arguments of `q` from `objs` (in the order of [`Quantity::arguments`]).
+pub fn read_args(robot: &RobotData, q: Quantity, objs: &[&Bound<'_, PyAny>]) -> PyResult<Vec<Arg>> {
+    q.arguments()
+        .iter()
+        .zip(objs)
+        .map(|(name, obj)| arrays::read(obj, name, robot.dof))
+        .collect()
+}
+
+/// Calls `q` on `robot` with the Python arguments `objs`: one array, or a tuple of arrays for
+/// several results.
+pub fn call<'py>(
+    py: Python<'py>,
+    robot: &RobotData,
+    q: Quantity,
+    objs: &[&Bound<'py, PyAny>],
+) -> PyResult<Bound<'py, PyAny>> {
+    let args = read_args(robot, q, objs)?;
+    let batch = arrays::common_batch(&args)?;
+    let out = match batch {
+        // One state: the GIL is kept (releasing it costs more than the call).
+        None => evaluate(robot, q, &args, batch),
+        Some(_) => py.detach(|| evaluate(robot, q, &args, batch)),
+    }
+    .map_err(CallFailure::into_py)?;
+    let results = q.results(robot.dof, robot.base_count);
+    let arrays: Vec<Bound<'py, PyAny>> = out
+        .buffers
+        .into_iter()
+        .zip(&results)
+        .map(|(v, (_, shape))| arrays::to_numpy(py, v, batch, shape))
+        .collect::<PyResult<_>>()?;
+    if arrays.len() == 1 {
+        Ok(arrays.into_iter().next().expect("one result"))
+    } else {
+        Ok(PyTuple::new(py, arrays)?.into_any())
+    }
+}
+
+/// ns per state of `q` over the states of `objs`, timed in Rust: the best of `repeat` runs of
+/// the evaluation `call` makes (the same generated or batched functions), into buffers
+/// allocated once, with no checks and no Python: the figure the package's overhead is measured
+/// against.
+pub fn time_rust(
+    py: Python<'_>,
+    robot: &RobotData,
+    q: Quantity,
+    objs: &[&Bound<'_, PyAny>],
+    repeat: usize,
+) -> PyResult<f64> {
+    let args = read_args(robot, q, objs)?;
+    let batch = arrays::common_batch(&args)?;
+    let states = batch.unwrap_or(1);
+    let best = py.detach(|| -> Result<f64, CallFailure> {
+        let mut buffers: Vec<Vec<f64>> = sizes(robot, q)
+            .iter()
+            .map(|s| vec![0.0; s * states])
+            .collect();
+        let mut best = f64::INFINITY;
+        for _ in 0..repeat.max(1) {
+            let start = std::time::Instant::now();
+            evaluate_into(robot, q, &args, batch, &mut buffers, false)?;
+            std::hint::black_box(&mut buffers);
+            best = best.min(start.elapsed().as_secs_f64() * 1e9 / states as f64);
+        }
+        Ok(best)
+    });
+    best.map_err(CallFailure::into_py)
+}

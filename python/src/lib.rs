@@ -1,0 +1,63 @@
+//! The `symdyn` Python package's extension module, `symdyn._symdyn`: the compiled-in robots
+//! (generated code, batched where generated so), any robot file through the interpreted
+//! symbolic expansion, the numeric reference, and the delay controller's `simulate`.
+//!
+//! A thin layer: every quantity is the library's (`symdyn-generated`'s `AnyRobot` and batched
+//! entry points, the `symdyn_cli` evaluators and robot resolution, `symdyn-model::numeric`),
+//! and `simulate` is `symdyn simulate`'s own code. What this crate adds is numpy in and out,
+//! one state or a batch per call, the GIL released for batches, and Python exceptions for every
+//! bad input (no panic crosses into the interpreter: inputs are checked before any call, and a
+//! non-finite result is an error, never returned).
+
+mod arrays;
+mod backend;
+mod batched;
+mod call;
+mod errors;
+mod quantity;
+mod robot;
+mod simulate;
+
+use pyo3::prelude::*;
+
+use crate::robot::PyRobot;
+
+/// The compiled-in robots' names (`symdyn robots`).
+#[pyfunction]
+fn robots() -> Vec<&'static str> {
+    symdyn_generated::ROBOTS.iter().map(|r| r.name()).collect()
+}
+
+/// Opens a robot file (a DH table or a URDF pointer, TOML) through the same symbolic expansion
+/// the generated code is emitted from, evaluated by an interpreter: no compiler at run time,
+/// bit-for-bit the same expressions (sin and cos from the platform's libm), slower.
+#[pyfunction]
+fn load(path: std::path::PathBuf) -> PyResult<PyRobot> {
+    PyRobot::load(&path.display().to_string())
+}
+
+/// The instruction set the batched entry points use (`sse2`, `avx2`, `avx512`; `SYMDYN_ISA`).
+#[pyfunction]
+fn instruction_set() -> &'static str {
+    symdyn_generated::batch::instruction_set().name()
+}
+
+#[pymodule]
+fn _symdyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<PyRobot>()?;
+    m.add_function(wrap_pyfunction!(robots, m)?)?;
+    m.add_function(wrap_pyfunction!(load, m)?)?;
+    m.add_function(wrap_pyfunction!(instruction_set, m)?)?;
+    m.add_function(wrap_pyfunction!(simulate::simulate, m)?)?;
+    use errors::*;
+    m.add("SymdynError", py.get_type::<SymdynError>())?;
+    m.add("ShapeError", py.get_type::<ShapeError>())?;
+    m.add("DTypeError", py.get_type::<DTypeError>())?;
+    m.add("NonFiniteError", py.get_type::<NonFiniteError>())?;
+    m.add("UnknownRobotError", py.get_type::<UnknownRobotError>())?;
+    m.add("RobotFileError", py.get_type::<RobotFileError>())?;
+    m.add("NotAvailableError", py.get_type::<NotAvailableError>())?;
+    m.add("SimulationError", py.get_type::<SimulationError>())?;
+    Ok(())
+}

@@ -1,0 +1,405 @@
+//! `symdyn.Robot`: a compiled-in robot, a robot file interpreted, or the numeric reference of
+//! either, with every function taking numpy arrays of one state or a batch.
+
+use std::sync::Arc;
+
+use numpy::IntoPyArray;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use symdyn_codegen::dynamics::expand;
+use symdyn_generated::AnyRobot;
+use symdyn_model::Model;
+
+use crate::backend::Backend;
+use crate::call::{call, time_rust};
+use crate::errors::{SymdynError, cli_error};
+use crate::quantity::Quantity;
+
+/// Everything a `Robot` holds; shared (read-only) with the numeric twin and across threads.
+pub struct RobotData {
+    /// How it is evaluated.
+    pub backend: Backend,
+    /// The validated model (the compiled-in robot's rebuilt from its embedded files).
+    pub model: Arc<Model>,
+    /// The robot's name, kept for the life of the process (`CallError` wants `&'static str`;
+    /// one short string per robot opened).
+    pub name: &'static str,
+    /// Degrees of freedom.
+    pub dof: usize,
+    /// Number of base parameters (0 for the numeric reference).
+    pub base_count: usize,
+    /// π of the robot file.
+    pub parameters: Vec<f64>,
+    /// π_b of the robot file.
+    pub base_parameters: Vec<f64>,
+    /// Each base parameter written out.
+    pub base_parameter_names: Vec<String>,
+    /// The robot file.
+    pub source: String,
+}
+
+impl RobotData {
+    fn compiled(r: &'static dyn AnyRobot) -> PyResult<RobotData> {
+        let model = symdyn_cli::source::compiled_model(r).map_err(cli_error)?;
+        let p = r.inertial_parameters();
+        Ok(RobotData {
+            backend: Backend::Compiled(r),
+            model: Arc::new(model),
+            name: r.name(),
+            dof: r.dof(),
+            base_count: p.base_count(),
+            parameters: p.standard.to_vec(),
+            base_parameters: p.base.to_vec(),
+            base_parameter_names: p.base_names.iter().map(|s| s.to_string()).collect(),
+            source: format!("generated/{}", r.source()),
+        })
+    }
+
+    fn interpreted(model: Model, source: String) -> RobotData {
+        let e = expand(&model);
+        let parameters = model.standard_parameters();
+        RobotData {
+            name: Box::leak(model.name().to_string().into_boxed_str()),
+            dof: model.dof(),
+            base_count: e.base.count(),
+            base_parameters: e.base.reduce(&parameters),
+            base_parameter_names: e.base.names.clone(),
+            parameters,
+            backend: Backend::Interpreted(Box::new(e)),
+            model: Arc::new(model),
+            source,
+        }
+    }
+
+    fn numeric(&self) -> RobotData {
+        RobotData {
+            backend: Backend::Numeric,
+            model: Arc::clone(&self.model),
+            name: self.name,
+            dof: self.dof,
+            base_count: 0,
+            parameters: self.parameters.clone(),
+            base_parameters: Vec::new(),
+            base_parameter_names: Vec::new(),
+            source: self.source.clone(),
+        }
+    }
+}
+
+/// A robot arm: its dynamics, kinematics, derivatives and regressors on numpy arrays.
+///
+/// `Robot(name)` opens a compiled-in robot (see `robots()`) or, like the `symdyn` command, a
+/// robot file path (the compiled code if it is the very model compiled in, else interpreted);
+/// `load(path)` always interprets; `robot.numeric()` is the numeric reference of the same model.
+///
+/// Every function takes one state (arrays of shape `(n,)`) or a batch (`(k, n)`, every argument
+/// with the same k) and returns arrays of the result's shape, or `(k, …)` for a batch. Integer
+/// arrays and lists are converted to float64. Errors are `SymdynError` subclasses: `ShapeError`,
+/// `DTypeError`, `NonFiniteError` (a NaN or infinite input, or a result that overflowed),
+/// `NotAvailableError`.
+#[pyclass(module = "symdyn", name = "Robot", frozen)]
+pub struct PyRobot {
+    data: Arc<RobotData>,
+}
+
+impl PyRobot {
+    /// A robot file, interpreted (`symdyn.load`).
+    pub fn load(path: &str) -> PyResult<PyRobot> {
+        let model = symdyn_model::load_robot_file(std::path::Path::new(path))
+            .map_err(|e| cli_error(e.into()))?;
+        Ok(PyRobot {
+            data: Arc::new(RobotData::interpreted(model, path.to_string())),
+        })
+    }
+
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+        q: Quantity,
+        args: &[&Bound<'py, PyAny>],
+    ) -> PyResult<Bound<'py, PyAny>> {
+        call(py, &self.data, q, args)
+    }
+}
+
+#[pymethods]
+impl PyRobot {
+    /// Opens the compiled-in robot `name`, or the robot file at that path.
+    #[new]
+    fn new(name: &str) -> PyResult<PyRobot> {
+        let sel = symdyn_cli::source::select(name).map_err(cli_error)?;
+        let data = match sel.compiled {
+            Some(r) => RobotData::compiled(r)?,
+            None => RobotData::interpreted(sel.model, sel.path.display().to_string()),
+        };
+        Ok(PyRobot {
+            data: Arc::new(data),
+        })
+    }
+
+    /// The numeric reference (recursive Newton–Euler, CRBA; central differences for the
+    /// derivatives) on the same model: the independent check of the generated code.
+    fn numeric(&self) -> PyRobot {
+        PyRobot {
+            data: Arc::new(self.data.numeric()),
+        }
+    }
+
+    /// The robot's name.
+    #[getter]
+    fn name(&self) -> &str {
+        self.data.name
+    }
+    /// Degrees of freedom n.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.data.dof
+    }
+    /// `"compiled"`, `"interpreted"` or `"numeric"`.
+    #[getter]
+    fn kind(&self) -> &'static str {
+        match self.data.backend {
+            Backend::Compiled(_) => "compiled",
+            Backend::Interpreted(_) => "interpreted",
+            Backend::Numeric => "numeric",
+        }
+    }
+    /// The robot file it comes from.
+    #[getter]
+    fn source(&self) -> &str {
+        &self.data.source
+    }
+    /// Whether M is regular (M⁻¹, forward dynamics, kinematics and derivatives exist).
+    #[getter]
+    fn has_forward_dynamics(&self) -> bool {
+        self.data.model.has_forward_dynamics()
+    }
+    /// Joint names, base to tip.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.data
+            .model
+            .joints()
+            .iter()
+            .map(|j| j.name.clone())
+            .collect()
+    }
+    /// Joint limits: a dict of arrays `lower`, `upper` (rad or m), `velocity`, `effort`
+    /// (±inf where the robot file gives none).
+    #[getter]
+    fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let j = self.data.model.joints();
+        let d = PyDict::new(py);
+        let col = |f: fn(&symdyn_model::Limits) -> f64| -> Vec<f64> {
+            j.iter().map(|x| f(&x.limits)).collect()
+        };
+        d.set_item("lower", col(|l| l.lower).into_pyarray(py))?;
+        d.set_item("upper", col(|l| l.upper).into_pyarray(py))?;
+        d.set_item("velocity", col(|l| l.velocity).into_pyarray(py))?;
+        d.set_item("effort", col(|l| l.effort).into_pyarray(py))?;
+        Ok(d)
+    }
+    /// Gravity acceleration in the base frame, shape (3,), m/s².
+    #[getter]
+    fn gravity_vector<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        let g = self.data.model.gravity();
+        vec![g[0], g[1], g[2]].into_pyarray(py).into_any()
+    }
+    /// π: the robot file's ten standard inertial parameters per body (10n).
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.data.parameters.clone().into_pyarray(py).into_any()
+    }
+    /// π_b = K π: the base parameters (b; empty for the numeric reference).
+    #[getter]
+    fn base_parameters<'py>(&self, py: Python<'py>) -> Bound<'py, PyAny> {
+        self.data
+            .base_parameters
+            .clone()
+            .into_pyarray(py)
+            .into_any()
+    }
+    /// Each base parameter written out, e.g. `Izz1 + Iyy2 + 0.0324·m3`.
+    #[getter]
+    fn base_parameter_names(&self) -> Vec<String> {
+        self.data.base_parameter_names.clone()
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Robot('{}', dof={}, {})",
+            self.data.name,
+            self.data.dof,
+            self.kind()
+        )
+    }
+
+    /// M(q), (n, n).
+    fn mass_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::MassMatrix, &[q])
+    }
+    /// C(q, q̇) (Christoffel symbols; Ṁ − 2C is skew-symmetric), (n, n).
+    fn coriolis_matrix<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::CoriolisMatrix, &[q, qd])
+    }
+    /// G(q), (n,).
+    fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::Gravity, &[q])
+    }
+    /// M⁻¹(q), (n, n).
+    fn mass_matrix_inverse<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::MassMatrixInverse, &[q])
+    }
+    /// C(q, q̇) q̇ + G(q), (n,).
+    fn bias<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::Bias, &[q, qd])
+    }
+    /// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), (n,).
+    fn friction<'py>(
+        &self,
+        py: Python<'py>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::Friction, &[qd])
+    }
+    /// τ = M q̈ + C q̇ + G (armature in M, friction not), (n,).
+    fn inverse_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::InverseDynamics, &[q, qd, qdd])
+    }
+    /// q̈ = M⁻¹(τ − C q̇ − G − F), (n,); batched on the CPU's lanes where the robot has it.
+    fn forward_dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::ForwardDynamics, &[q, qd, tau])
+    }
+    /// (M, C, G, M⁻¹) in one call with shared subexpressions; batched where the robot has it.
+    fn dynamics<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::Dynamics, &[q, qd])
+    }
+    /// The tool frame in the base frame, homogeneous (4, 4).
+    fn tool_pose<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::ToolPose, &[q])
+    }
+    /// The geometric tool Jacobian, rows vx, vy, vz, ωx, ωy, ωz in base axes, (6, n).
+    fn tool_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::ToolJacobian, &[q])
+    }
+    /// J̇ q̇ of the tool, (6,).
+    fn tool_jacobian_dot_qd<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::ToolJacobianDotQd, &[q, qd])
+    }
+    /// (∂τ/∂q, ∂τ/∂q̇), each (n, n), `[i, j] = ∂τᵢ/∂xⱼ`.
+    fn inverse_dynamics_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::InverseDynamicsDerivatives, &[q, qd, qdd])
+    }
+    /// (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ) at (q, q̇, τ), each (n, n).
+    fn forward_dynamics_derivatives<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::ForwardDynamicsDerivatives, &[q, qd, tau])
+    }
+    /// The regressor Y(q, q̇, q̈), (n, 10n): τ − armature ⊙ q̈ = Y π.
+    fn regressor<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::Regressor, &[q, qd, qdd])
+    }
+    /// The base regressor Y_b(q, q̇, q̈), (n, b): Y π = Y_b π_b.
+    fn base_regressor<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        qd: &Bound<'py, PyAny>,
+        qdd: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Quantity::BaseRegressor, &[q, qd, qdd])
+    }
+
+    /// ns per state of the method `function` over the given states, timed in Rust (best of
+    /// `repeat`; the same code path, no Python): the baseline of the package's overhead.
+    #[pyo3(signature = (function, *args, repeat = 5))]
+    fn time_rust(
+        &self,
+        py: Python<'_>,
+        function: &str,
+        args: Vec<Bound<'_, PyAny>>,
+        repeat: usize,
+    ) -> PyResult<f64> {
+        let q = Quantity::from_name(function).ok_or_else(|| {
+            SymdynError::new_err(format!(
+                "unknown function `{function}`; known: {}",
+                Quantity::ALL.map(Quantity::name).join(", ")
+            ))
+        })?;
+        if args.len() != q.arguments().len() {
+            return Err(SymdynError::new_err(format!(
+                "`{function}` takes {} arguments ({}), got {}",
+                q.arguments().len(),
+                q.arguments().join(", "),
+                args.len()
+            )));
+        }
+        let refs: Vec<&Bound<'_, PyAny>> = args.iter().collect();
+        time_rust(py, &self.data, q, &refs, repeat)
+    }
+}

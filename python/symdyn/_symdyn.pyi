@@ -1,0 +1,124 @@
+"""Type stubs of the extension module ``symdyn._symdyn`` (re-exported by ``symdyn``)."""
+
+from os import PathLike
+from typing import Any, Dict, List, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+ArrayLike = npt.ArrayLike
+"""One state ``(n,)`` or a batch ``(k, n)`` of joint values; integers and lists are converted."""
+Array = npt.NDArray[np.float64]
+
+class SymdynError(ValueError):
+    """Every error symdyn raises."""
+
+class ShapeError(SymdynError):
+    """An argument of the wrong shape, or arguments with different numbers of states."""
+
+class DTypeError(SymdynError):
+    """An argument whose elements are not real numbers."""
+
+class NonFiniteError(SymdynError):
+    """A NaN or infinite input, or a result that overflowed (never returned)."""
+
+class UnknownRobotError(SymdynError):
+    """Neither a compiled-in robot nor a robot file."""
+
+class RobotFileError(SymdynError):
+    """A robot file or URDF that cannot be read or is invalid."""
+
+class NotAvailableError(SymdynError):
+    """A function the robot does not have (singular M; the numeric reference's regressor)."""
+
+class SimulationError(SymdynError):
+    """Invalid ``simulate`` settings (the messages of ``symdyn simulate``)."""
+
+def robots() -> List[str]:
+    """The compiled-in robots' names."""
+
+def load(path: Union[str, PathLike[str]]) -> Robot:
+    """A robot file (DH or URDF pointer), its symbolic expansion interpreted."""
+
+def instruction_set() -> str:
+    """The instruction set of the batched entry points: ``sse2``, ``avx2`` or ``avx512``."""
+
+def simulate(**flags: Any) -> Dict[str, Any]:
+    """One run of the delay controller with ``symdyn simulate``'s flags as keywords
+    (``delay=1.0, robot="baxter_left", trajectory=None, no_predictor=False, alpha=[...], ...``).
+    Returns ``summary``, ``report``, ``joint_names`` and arrays ``t`` (s,), ``q``, ``qd``,
+    ``q_des``, ``qd_des``, ``e1``, ``tau_cmd``, ``tau``, ``q_pred`` (s, n)."""
+
+class Robot:
+    """A robot arm: compiled-in (``Robot(name)``), interpreted (``load``) or numeric."""
+
+    def __init__(self, name: str) -> None:
+        """A compiled-in robot, or a robot file path (compiled code if it is the very model
+        compiled in, else interpreted)."""
+    def numeric(self) -> Robot:
+        """The numeric reference (RNEA, CRBA, central differences) on the same model."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def kind(self) -> str:
+        """``"compiled"``, ``"interpreted"`` or ``"numeric"``."""
+    @property
+    def source(self) -> str: ...
+    @property
+    def has_forward_dynamics(self) -> bool: ...
+    @property
+    def joint_names(self) -> List[str]: ...
+    @property
+    def limits(self) -> Dict[str, Array]:
+        """``lower``, ``upper``, ``velocity``, ``effort`` arrays (n,), ±inf where not given."""
+    @property
+    def gravity_vector(self) -> Array:
+        """(3,), m/s², base frame."""
+    @property
+    def parameters(self) -> Array:
+        """π, 10n standard inertial parameters."""
+    @property
+    def base_parameters(self) -> Array:
+        """π_b = K π (b,)."""
+    @property
+    def base_parameter_names(self) -> List[str]: ...
+    def mass_matrix(self, q: ArrayLike) -> Array:
+        """M(q): (n, n) or (k, n, n)."""
+    def coriolis_matrix(self, q: ArrayLike, qd: ArrayLike) -> Array:
+        """C(q, q̇): (n, n) or (k, n, n)."""
+    def gravity(self, q: ArrayLike) -> Array:
+        """G(q): (n,) or (k, n)."""
+    def mass_matrix_inverse(self, q: ArrayLike) -> Array:
+        """M⁻¹(q): (n, n) or (k, n, n)."""
+    def bias(self, q: ArrayLike, qd: ArrayLike) -> Array:
+        """C(q, q̇) q̇ + G(q): (n,) or (k, n)."""
+    def friction(self, qd: ArrayLike) -> Array:
+        """F(q̇): (n,) or (k, n)."""
+    def inverse_dynamics(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+        """τ = M q̈ + C q̇ + G: (n,) or (k, n)."""
+    def forward_dynamics(self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike) -> Array:
+        """q̈ = M⁻¹(τ − C q̇ − G − F): (n,) or (k, n)."""
+    def dynamics(self, q: ArrayLike, qd: ArrayLike) -> Tuple[Array, Array, Array, Array]:
+        """(M, C, G, M⁻¹) in one call."""
+    def tool_pose(self, q: ArrayLike) -> Array:
+        """(4, 4) or (k, 4, 4)."""
+    def tool_jacobian(self, q: ArrayLike) -> Array:
+        """(6, n) or (k, 6, n)."""
+    def tool_jacobian_dot_qd(self, q: ArrayLike, qd: ArrayLike) -> Array:
+        """J̇ q̇: (6,) or (k, 6)."""
+    def inverse_dynamics_derivatives(
+        self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike
+    ) -> Tuple[Array, Array]:
+        """(∂τ/∂q, ∂τ/∂q̇)."""
+    def forward_dynamics_derivatives(
+        self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike
+    ) -> Tuple[Array, Array, Array]:
+        """(∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ)."""
+    def regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+        """Y: (n, 10n) or (k, n, 10n)."""
+    def base_regressor(self, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Array:
+        """Y_b: (n, b) or (k, n, b)."""
+    def time_rust(self, function: str, *args: ArrayLike, repeat: int = 5) -> float:
+        """ns per state of ``function`` on these states, timed in Rust (best of ``repeat``)."""
