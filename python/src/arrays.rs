@@ -2,22 +2,30 @@
 //! checking its shape and values, and building the result arrays.
 
 use numpy::ndarray::{ArrayD, IxDyn};
-use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyUntypedArrayMethods};
+use std::borrow::Cow;
+
+use numpy::{IntoPyArray, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::errors::{DTypeError, NonFiniteError, ShapeError, SymdynError};
 
-/// One argument, read: its values row-major (copied out of numpy, so that the GIL can be
-/// released while they are used) and its number of states.
-pub struct Arg {
+/// One argument, opened: the float64 array (borrowed read-only, so numpy's buffer stays
+/// valid) and its number of states.
+pub struct Input<'py> {
     /// The argument's name.
     pub name: &'static str,
-    /// The values, state after state.
-    pub values: Vec<f64>,
+    array: PyReadonlyArrayDyn<'py, f64>,
     /// States in a batch `(k, n)`, `None` for one state `(n,)`.
     pub batch: Option<usize>,
     /// The shape given.
     pub shape: Vec<usize>,
+}
+
+/// One argument's values, state after state: numpy's own buffer when it is C-contiguous
+/// (no copy), else a row-major copy; `Send`, so the GIL can be released while it is read.
+pub struct Arg<'a> {
+    /// The values, row-major.
+    pub values: Cow<'a, [f64]>,
 }
 
 /// `obj` as float64: a float64 array as it is, an integer or unsigned array or a (nested) list
@@ -42,9 +50,8 @@ fn as_float64<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<Bound<'py, P
     Ok(converted.cast_into::<PyArrayDyn<f64>>()?)
 }
 
-/// Reads `obj` as the argument `name` of an `n`-joint robot: shape `(n,)` or `(k, n)`, every
-/// value finite (the messages of `symdyn eval`'s states, with the index in the array).
-pub fn read(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Arg> {
+/// Opens `obj` as the argument `name` of an `n`-joint robot: shape `(n,)` or `(k, n)`.
+pub fn open<'py>(obj: &Bound<'py, PyAny>, name: &'static str, n: usize) -> PyResult<Input<'py>> {
     let array = as_float64(obj, name)?;
     let ro = array
         .try_readonly()
@@ -60,31 +67,41 @@ pub fn read(obj: &Bound<'_, PyAny>, name: &'static str, n: usize) -> PyResult<Ar
             )));
         }
     };
-    let values: Vec<f64> = match ro.as_slice() {
-        Ok(s) => s.to_vec(),
-        Err(_) => ro.as_array().iter().copied().collect(),
-    };
-    if let Some(at) = values.iter().position(|x| !x.is_finite()) {
-        let index = match batch {
-            Some(_) => format!("[{}][{}]", at / n, at % n),
-            None => format!("[{at}]"),
-        };
-        return Err(NonFiniteError::new_err(format!(
-            "{name}{index}: expected a finite number, found {}",
-            values[at]
-        )));
-    }
-    Ok(Arg {
+    Ok(Input {
         name,
-        values,
+        array: ro,
         batch,
         shape,
     })
 }
 
+impl Input<'_> {
+    /// The values, every one checked finite (the messages of `symdyn eval`'s states, with the
+    /// index in the array).
+    pub fn values(&self, n: usize) -> PyResult<Arg<'_>> {
+        // `as_slice` also accepts Fortran order (memory order, not row-major): only C order is
+        // used as it lies; anything else is copied element by element in logical order.
+        let values: Cow<'_, [f64]> = match self.array.as_slice() {
+            Ok(s) if self.array.is_c_contiguous() => Cow::Borrowed(s),
+            _ => Cow::Owned(self.array.as_array().iter().copied().collect()),
+        };
+        if let Some(at) = values.iter().position(|x| !x.is_finite()) {
+            let index = match self.batch {
+                Some(_) => format!("[{}][{}]", at / n, at % n),
+                None => format!("[{at}]"),
+            };
+            return Err(NonFiniteError::new_err(format!(
+                "{}{index}: expected a finite number, found {}",
+                self.name, values[at]
+            )));
+        }
+        Ok(Arg { values })
+    }
+}
+
 /// Checks that all arguments are one state each, or batches of the same length; returns the
 /// batch length.
-pub fn common_batch(args: &[Arg]) -> PyResult<Option<usize>> {
+pub fn common_batch(args: &[Input]) -> PyResult<Option<usize>> {
     let first = &args[0];
     for a in &args[1..] {
         if a.batch != first.batch {

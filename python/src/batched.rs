@@ -11,8 +11,11 @@ use crate::robot::RobotData;
 
 const N: usize = 7;
 
+/// States per call of `dynamics_batch`: its scratch (64 × 154 values) stays in L2.
+const CHUNK: usize = 64;
+
 /// An argument's states as joint arrays.
-fn states(a: &Arg) -> &[[f64; N]] {
+fn states<'a>(a: &'a Arg<'_>) -> &'a [[f64; N]] {
     a.values.as_chunks::<N>().0
 }
 
@@ -37,18 +40,26 @@ pub fn try_batched(robot: &RobotData, q: Quantity, args: &[Arg], buffers: &mut [
             .is_ok()
         }
         (Quantity::Dynamics, [m, c, g, minv]) => {
-            let k = g.len() / N;
-            let mut flat = vec![[0.0; baxter_left::DYNAMICS_LEN]; k];
-            if baxter_left::dynamics_batch(states(&args[0]), states(&args[1]), &mut flat).is_err() {
-                return false;
-            }
-            // dynamics_flat's layout: M (n²), C (n²), G (n), M⁻¹ (n²).
+            // Through a small scratch of CHUNK states (it stays in cache), scattered into the
+            // four results: dynamics_flat's layout is M (n²), C (n²), G (n), M⁻¹ (n²).
             let nn = N * N;
-            for (i, d) in flat.iter().enumerate() {
-                m[i * nn..(i + 1) * nn].copy_from_slice(&d[..nn]);
-                c[i * nn..(i + 1) * nn].copy_from_slice(&d[nn..2 * nn]);
-                g[i * N..(i + 1) * N].copy_from_slice(&d[2 * nn..2 * nn + N]);
-                minv[i * nn..(i + 1) * nn].copy_from_slice(&d[2 * nn + N..]);
+            let (q, qd) = (states(&args[0]), states(&args[1]));
+            let mut flat = vec![[0.0; baxter_left::DYNAMICS_LEN]; CHUNK.min(q.len())];
+            for (start, (qc, qdc)) in (0..)
+                .step_by(CHUNK)
+                .zip(q.chunks(CHUNK).zip(qd.chunks(CHUNK)))
+            {
+                let scratch = &mut flat[..qc.len()];
+                if baxter_left::dynamics_batch(qc, qdc, scratch).is_err() {
+                    return false;
+                }
+                for (j, d) in scratch.iter().enumerate() {
+                    let i = start + j;
+                    m[i * nn..(i + 1) * nn].copy_from_slice(&d[..nn]);
+                    c[i * nn..(i + 1) * nn].copy_from_slice(&d[nn..2 * nn]);
+                    g[i * N..(i + 1) * N].copy_from_slice(&d[2 * nn..2 * nn + N]);
+                    minv[i * nn..(i + 1) * nn].copy_from_slice(&d[2 * nn + N..]);
+                }
             }
             true
         }

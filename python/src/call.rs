@@ -4,7 +4,7 @@
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
-use crate::arrays::{self, Arg};
+use crate::arrays::{self, Arg, Input};
 use crate::backend::{Evaluation, Failure};
 use crate::errors::{NonFiniteError, NotAvailableError, SymdynError};
 use crate::quantity::Quantity;
@@ -85,21 +85,33 @@ fn evaluate_into(
     }
     let mut ev = Evaluation::new(&robot.backend, &robot.model, robot.name);
     for i in 0..states {
-        let state: Vec<&[f64]> = args.iter().map(|a| &a.values[i * n..(i + 1) * n]).collect();
-        let mut outs: Vec<&mut [f64]> = buffers
-            .iter_mut()
-            .zip(&sizes)
-            .map(|(b, s)| &mut b[i * s..(i + 1) * s])
-            .collect();
-        ev.eval(q, &state, &mut outs).map_err(|f| match f {
-            Failure::NotAvailable(m) => CallFailure::NotAvailable(m),
-            Failure::Failed(m) => CallFailure::Failed(format!("{}{m}", at_state(batch, i))),
-        })?;
+        // Stack arrays, not a Vec per state: at most three arguments and four results.
+        let mut state: [&[f64]; 3] = [&[]; 3];
+        for (slot, a) in state.iter_mut().zip(args) {
+            *slot = &a.values[i * n..(i + 1) * n];
+        }
+        let mut outs: [&mut [f64]; 4] = Default::default();
+        for (slot, (b, s)) in outs.iter_mut().zip(buffers.iter_mut().zip(&sizes)) {
+            *slot = &mut b[i * s..(i + 1) * s];
+        }
+        let outs = &mut outs[..sizes.len()];
+        ev.eval(q, &state[..args.len()], outs)
+            .map_err(|f| match f {
+                Failure::NotAvailable(m) => CallFailure::NotAvailable(m),
+                Failure::Failed(m) => CallFailure::Failed(format!("{}{m}", at_state(batch, i))),
+            })?;
         if check {
-            check_state(&results, &outs, batch, i)?;
+            check_state(&results, outs, batch, i)?;
         }
     }
     Ok(())
+}
+
+/// Whether every value is finite: branch-free over the exponent bits, so that LLVM vectorizes
+/// it (the check runs on every result of every state).
+fn all_finite(v: &[f64]) -> bool {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    v.iter().fold(true, |ok, x| ok & (x.to_bits() & EXP != EXP))
 }
 
 /// The results of state `i`, each checked finite (the message of `symdyn eval`).
@@ -109,10 +121,15 @@ fn check_state(
     batch: Option<usize>,
     i: usize,
 ) -> Result<(), CallFailure> {
+    if outs.iter().all(|o| all_finite(o)) {
+        return Ok(());
+    }
     symdyn_cli::eval::check_finite(results.iter().zip(outs).map(|((k, _), v)| (*k, &**v)))
         .map_err(|m| CallFailure::NonFinite(format!("{}{m}", at_state(batch, i))))
 }
 
+/// Every state's results checked finite (after a batched entry point); the first state with a
+/// non-finite value is named.
 fn check_all(
     results: &[(&'static str, Vec<usize>)],
     sizes: &[usize],
@@ -120,25 +137,36 @@ fn check_all(
     states: usize,
     batch: Option<usize>,
 ) -> Result<(), CallFailure> {
+    if buffers.iter().all(|b| all_finite(b)) {
+        return Ok(());
+    }
     for i in 0..states {
-        let outs: Vec<&[f64]> = buffers
+        let state = buffers
             .iter()
             .zip(sizes)
-            .map(|(b, s)| &b[i * s..(i + 1) * s])
-            .collect();
-        symdyn_cli::eval::check_finite(results.iter().zip(&outs).map(|((k, _), v)| (*k, *v)))
+            .map(|(b, s)| &b[i * s..(i + 1) * s]);
+        symdyn_cli::eval::check_finite(results.iter().map(|(k, _)| *k).zip(state))
             .map_err(|m| CallFailure::NonFinite(format!("{}{m}", at_state(batch, i))))?;
     }
     Ok(())
 }
 
 /// Reads the arguments of `q` from `objs` (in the order of [`Quantity::arguments`]).
-pub fn read_args(robot: &RobotData, q: Quantity, objs: &[&Bound<'_, PyAny>]) -> PyResult<Vec<Arg>> {
+pub fn open_args<'py>(
+    robot: &RobotData,
+    q: Quantity,
+    objs: &[&Bound<'py, PyAny>],
+) -> PyResult<Vec<Input<'py>>> {
     q.arguments()
         .iter()
         .zip(objs)
-        .map(|(name, obj)| arrays::read(obj, name, robot.dof))
+        .map(|(name, obj)| arrays::open(obj, name, robot.dof))
         .collect()
+}
+
+/// The values of every opened argument, checked finite.
+fn values<'a>(robot: &RobotData, inputs: &'a [Input<'_>]) -> PyResult<Vec<Arg<'a>>> {
+    inputs.iter().map(|i| i.values(robot.dof)).collect()
 }
 
 /// Calls `q` on `robot` with the Python arguments `objs`: one array, or a tuple of arrays for
@@ -149,8 +177,9 @@ pub fn call<'py>(
     q: Quantity,
     objs: &[&Bound<'py, PyAny>],
 ) -> PyResult<Bound<'py, PyAny>> {
-    let args = read_args(robot, q, objs)?;
-    let batch = arrays::common_batch(&args)?;
+    let inputs = open_args(robot, q, objs)?;
+    let batch = arrays::common_batch(&inputs)?;
+    let args = values(robot, &inputs)?;
     let out = match batch {
         // One state: the GIL is kept (releasing it costs more than the call).
         None => evaluate(robot, q, &args, batch),
@@ -172,8 +201,9 @@ pub fn call<'py>(
 }
 
 /// ns per state of `q` over the states of `objs`, timed in Rust: the best of `repeat` runs of
-/// the evaluation `call` makes (the same generated or batched functions), into buffers
-/// allocated once, with no checks and no Python: the figure the package's overhead is measured
+/// the evaluation `call` makes (the same generated or batched functions) with no checks and no
+/// Python, into fresh result buffers each run (`allocate`, as a Rust function returning its
+/// results does) or into buffers allocated once: the figures the package's overhead is measured
 /// against.
 pub fn time_rust(
     py: Python<'_>,
@@ -181,18 +211,26 @@ pub fn time_rust(
     q: Quantity,
     objs: &[&Bound<'_, PyAny>],
     repeat: usize,
+    allocate: bool,
 ) -> PyResult<f64> {
-    let args = read_args(robot, q, objs)?;
-    let batch = arrays::common_batch(&args)?;
+    let inputs = open_args(robot, q, objs)?;
+    let batch = arrays::common_batch(&inputs)?;
+    let args = values(robot, &inputs)?;
     let states = batch.unwrap_or(1);
     let best = py.detach(|| -> Result<f64, CallFailure> {
-        let mut buffers: Vec<Vec<f64>> = sizes(robot, q)
-            .iter()
-            .map(|s| vec![0.0; s * states])
-            .collect();
+        let fresh = || -> Vec<Vec<f64>> {
+            sizes(robot, q)
+                .iter()
+                .map(|s| vec![0.0; s * states])
+                .collect()
+        };
+        let mut buffers = fresh();
         let mut best = f64::INFINITY;
         for _ in 0..repeat.max(1) {
             let start = std::time::Instant::now();
+            if allocate {
+                buffers = fresh();
+            }
             evaluate_into(robot, q, &args, batch, &mut buffers, false)?;
             std::hint::black_box(&mut buffers);
             best = best.min(start.elapsed().as_secs_f64() * 1e9 / states as f64);

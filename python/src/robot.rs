@@ -377,13 +377,16 @@ impl PyRobot {
 
     /// ns per state of the method `function` over the given states, timed in Rust (best of
     /// `repeat`; the same code path, no Python): the baseline of the package's overhead.
-    #[pyo3(signature = (function, *args, repeat = 5))]
+    /// With `allocate` (the default) each run writes into fresh result buffers, as a Rust
+    /// function returning its results does; without, into buffers allocated once.
+    #[pyo3(signature = (function, *args, repeat = 5, allocate = true))]
     fn time_rust(
         &self,
         py: Python<'_>,
         function: &str,
         args: Vec<Bound<'_, PyAny>>,
         repeat: usize,
+        allocate: bool,
     ) -> PyResult<f64> {
         let q = Quantity::from_name(function).ok_or_else(|| {
             SymdynError::new_err(format!(
@@ -400,6 +403,6 @@ impl PyRobot {
             )));
         }
         let refs: Vec<&Bound<'_, PyAny>> = args.iter().collect();
-        time_rust(py, &self.data, q, &refs, repeat)
+        time_rust(py, &self.data, q, &refs, repeat, allocate)
     }
 }

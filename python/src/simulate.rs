@@ -69,10 +69,15 @@ pub fn simulate<'py>(
     let args = symdyn_cli::parse_simulate_args(argv)
         .map_err(|e| SimulationError::new_err(e.to_string()))?;
     let sim = py
-        .detach(|| symdyn_cli::simulate(&args))
-        .map_err(|e| match e {
-            symdyn_cli::CliError::UnknownRobot(_) => UnknownRobotError::new_err(e.to_string()),
-            _ => SimulationError::new_err(e.to_string()),
+        .detach(|| {
+            symdyn_cli::simulate(&args).map_err(|e| {
+                let unknown = matches!(e, symdyn_cli::CliError::UnknownRobot(_));
+                (unknown, e.to_string())
+            })
+        })
+        .map_err(|(unknown, msg)| match unknown {
+            true => UnknownRobotError::new_err(msg),
+            false => SimulationError::new_err(msg),
         })?;
     let json = py.import("json")?;
     let report = json.call_method1("loads", (sim.report.to_string(),))?;

@@ -1,0 +1,107 @@
+"""Benchmark of the Python package against the same work timed in Rust, in the same run.
+
+Install the release wheel first (see the README's Python section), then
+``python python/bench.py`` from the workspace root. Prints ns per state for a batch of 10 000
+Baxter states (M + C + G + M⁻¹ as four calls and as one batched call), the overhead of one call
+on one state, the interpreted robot file against the compiled code, and Pinocchio if its
+Python bindings are installed.
+"""
+
+import os
+import sys
+import time
+from pathlib import Path
+
+# This file's folder holds the package's sources (python/symdyn/, without the compiled
+# extension): keep it from shadowing the installed wheel.
+sys.path = [p for p in sys.path if Path(p or ".").resolve() != Path(__file__).resolve().parent]
+
+import numpy as np  # noqa: E402
+
+import symdyn  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+K = 10_000
+FOUR = ["mass_matrix", "coriolis_matrix", "gravity", "mass_matrix_inverse"]
+
+
+def best_ns(f, per, repeat=7):
+    """Best of `repeat` wall-clock runs of `f`, in ns per `per` items."""
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter_ns()
+        f()
+        times.append(time.perf_counter_ns() - t)
+    return min(times) / per
+
+
+def args_of(function, q, qd):
+    return (q, qd) if function in ("coriolis_matrix", "dynamics") else (q,)
+
+
+def main():
+    rng = np.random.default_rng(2026)
+    q, qd = rng.uniform(-2.0, 2.0, (2, K, 7))
+    r = symdyn.Robot("baxter_left")
+    print(f"machine: nproc={os.cpu_count()}, batched instruction set {symdyn.instruction_set()}")
+
+    def four():
+        for f in FOUR:
+            getattr(r, f)(*args_of(f, q, qd))
+
+    py_four = best_ns(four, K)
+    rust_parts = {f: r.time_rust(f, *args_of(f, q, qd), repeat=7) for f in FOUR}
+    rust_four = sum(rust_parts.values())
+    print(f"batch of {K}: M + C + G + M⁻¹ as four calls: Python {py_four:.0f} ns/state, "
+          f"Rust {rust_four:.0f} ns/state ({', '.join(f'{k} {v:.0f}' for k, v in rust_parts.items())}), "
+          f"ratio {py_four / rust_four:.2f}")
+    reused = sum(r.time_rust(f, *args_of(f, q, qd), repeat=7, allocate=False) for f in FOUR)
+    print(f"  (Rust into buffers allocated once, no page faults: {reused:.0f} ns/state, "
+          f"ratio {py_four / reused:.2f})")
+    py_dyn = best_ns(lambda: r.dynamics(q, qd), K)
+    rust_dyn = r.time_rust("dynamics", q, qd, repeat=7)
+    reused_dyn = r.time_rust("dynamics", q, qd, repeat=7, allocate=False)
+    print(f"batch of {K}: dynamics() (M, C, G, M⁻¹ in one batched call): Python {py_dyn:.0f} "
+          f"ns/state, Rust {rust_dyn:.0f} ns/state ({reused_dyn:.0f} into reused buffers), "
+          f"ratio {py_dyn / rust_dyn:.2f}")
+    tau = rng.uniform(-20, 20, (K, 7))
+    py_fd = best_ns(lambda: r.forward_dynamics(q, qd, tau), K)
+    rust_fd = r.time_rust("forward_dynamics", q, qd, tau, repeat=7)
+    print(f"batch of {K}: forward_dynamics (batched): Python {py_fd:.0f} ns/state, "
+          f"Rust {rust_fd:.0f} ns/state, ratio {py_fd / rust_fd:.2f}")
+
+    calls = 20_000
+    q0, qd0 = q[0], qd[0]
+
+    def single(f, a):
+        def run():
+            for _ in range(calls):
+                f(*a)
+        return run
+
+    for name, f, a in [("mass_matrix", r.mass_matrix, (q0,)), ("gravity", r.gravity, (q0,)),
+                       ("coriolis_matrix", r.coriolis_matrix, (q0, qd0))]:
+        py_one = best_ns(single(f, a), calls, repeat=5)
+        rust_one = r.time_rust(name, *args_of(name, q, qd), repeat=7)
+        print(f"one state per call: {name} {py_one:.0f} ns per call, Rust {rust_one:.0f} ns: "
+              f"overhead {py_one - rust_one:.0f} ns per call")
+
+    loaded = symdyn.load(ROOT / "generated/robots/baxter_left.toml")
+    few = 200
+    for name in ["mass_matrix", "gravity", "dynamics", "inverse_dynamics"]:
+        qq, vv = q[:few], qd[:few]
+        a = (qq, vv, vv) if name == "inverse_dynamics" else args_of(name, qq, vv)
+        interp = best_ns(lambda: getattr(loaded, name)(*a), few, repeat=3)
+        compiled = best_ns(lambda: getattr(r, name)(*a), few, repeat=7)
+        print(f"load() interpreted vs compiled, {name}: {interp / 1e3:.1f} µs vs "
+              f"{compiled:.0f} ns per state: {interp / compiled:.0f}× slower")
+
+    try:
+        import pinocchio  # noqa: F401
+        print("pinocchio is installed: not compared yet")
+    except ImportError:
+        print("pinocchio: not installed (no comparison)")
+
+
+if __name__ == "__main__":
+    main()
