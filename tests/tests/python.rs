@@ -151,7 +151,12 @@ fn expected() -> Value {
                 "joint_names": r.joint_names(),
                 "parameters": p.standard,
                 "base_parameters": p.base,
-                "effort": r.limits().iter().map(|l| l.effort).collect::<Vec<_>>(),
+                // JSON has no infinity (a missing limit): "inf", which numpy parses.
+                "effort": r.limits().iter().map(|l| if l.effort.is_finite() {
+                    json!(l.effort)
+                } else {
+                    json!(l.effort.to_string())
+                }).collect::<Vec<_>>(),
                 "source": r.source(),
                 "states": states,
             }),
