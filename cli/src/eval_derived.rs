@@ -15,7 +15,7 @@ pub const DERIVED_FROM: usize = 6;
 
 /// Every field `eval` can write, in output order: the dynamics, then (from [`DERIVED_FROM`])
 /// kinematics and derivatives, then (from
-/// [`REGRESSOR_FROM`](crate::eval_regressor::REGRESSOR_FROM)) the identification fields.
+/// [`REGRESSOR_FROM`]) the identification fields.
 pub const FIELDS: [&str; 17] = [
     "M",
     "C",
