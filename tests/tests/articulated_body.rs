@@ -74,9 +74,8 @@ fn limits(model: &Model) -> Vec<symdyn_generated::JointLimits> {
 #[test]
 fn the_models_cover_armature_friction_zero_mass_and_prismatic_joints() {
     let ms = models();
-    let any = |f: &dyn Fn(&symdyn_model::Joint) -> bool| {
-        ms.iter().any(|m| m.joints().iter().any(f))
-    };
+    let any =
+        |f: &dyn Fn(&symdyn_model::Joint) -> bool| ms.iter().any(|m| m.joints().iter().any(f));
     assert!(any(&|j| j.drive.armature != 0.0), "no robot with armature");
     assert!(
         any(&|j| j.drive.viscous != 0.0),
