@@ -10,6 +10,10 @@ use crate::CliError;
 use crate::source::select;
 use symdyn_generated::AnyRobot;
 
+mod aba;
+pub use aba::BaxterAba;
+use aba::aba_rows;
+
 /// States per timed batch; several, so that branch predictors cannot learn one input.
 const STATES: usize = 16;
 
@@ -261,138 +265,6 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
     rows.extend(regressor_rows(r, &states, budget));
     rows.extend(crate::extra_bench_rows(robot, budget)?);
     print_rows(model, &rows, json)
-}
-
-/// Mean times per call of `a` and `b` (each making `per_batch` calls), measured in alternating
-/// short rounds and taking each one's best: on a shared machine, interference then hits both
-/// alike, which the separate rows' rounds (seconds apart) cannot promise.
-fn time_pair(
-    per_batch: usize,
-    budget: Duration,
-    mut a: impl FnMut() -> f64,
-    mut b: impl FnMut() -> f64,
-) -> (f64, f64) {
-    const ROUNDS: usize = 40;
-    let mut sink = 0.0;
-    let t = Instant::now();
-    let mut reps = 0usize;
-    while t.elapsed() < budget / (4 * ROUNDS as u32) || reps < 3 {
-        sink += a() + b();
-        reps += 1;
-    }
-    let mut best = (f64::INFINITY, f64::INFINITY);
-    let mut round = |f: &mut dyn FnMut() -> f64, best: &mut f64| {
-        let t = Instant::now();
-        for _ in 0..reps {
-            sink += f();
-        }
-        *best = best.min(t.elapsed().as_secs_f64() / (reps * per_batch) as f64);
-    };
-    for _ in 0..ROUNDS {
-        round(&mut a, &mut best.0);
-        round(&mut b, &mut best.1);
-    }
-    std::hint::black_box(sink);
-    (best.0 * 1e9, best.1 * 1e9)
-}
-
-/// A 7-joint forward dynamics `(q, q̇, τ) → q̈`.
-type Dynamics7 = fn(&[f64; 7], &[f64; 7], &[f64; 7]) -> [f64; 7];
-
-/// Baxter's forward dynamics by the articulated-body algorithm (`forward_dynamics_aba`) on the
-/// same states, and it and `forward_dynamics` (the LDLᵀ solve) timed in alternating rounds
-/// (`forward_dynamics_vs_aba`: `fd_ns`, `aba_ns`, `ratio` = aba / fd): the same-run comparison
-/// of the two exact forward dynamics.
-fn aba_rows(model: &symdyn_model::Model, states: &[f64], budget: Duration) -> Vec<Row> {
-    use symdyn_generated::baxter_left as bl;
-    const N: usize = 7;
-    if model.name() != "baxter_left" {
-        return Vec::new();
-    }
-    let run = |f: Dynamics7| {
-        move || {
-            let mut sum = 0.0;
-            for s in states.chunks_exact(3 * N) {
-                let x = |k: usize| -> &[f64; N] {
-                    s[k * N..(k + 1) * N]
-                        .try_into()
-                        .expect("a state block has N entries")
-                };
-                let (q, qd, tau) = std::hint::black_box((x(0), x(1), x(2)));
-                sum += std::hint::black_box(f(q, qd, tau))[0];
-            }
-            sum
-        }
-    };
-    let aba_ns = time_per_call(STATES, budget, run(bl::forward_dynamics_aba));
-    let (fd, aba) = time_pair(
-        STATES,
-        budget * 2,
-        run(bl::forward_dynamics),
-        run(bl::forward_dynamics_aba),
-    );
-    vec![
-        Row {
-            name: "forward_dynamics_aba".into(),
-            generated_ns: aba_ns,
-            numeric_ns: f64::NAN,
-            extra: Vec::new(),
-            instruction_set: None,
-        },
-        Row {
-            name: "forward_dynamics_vs_aba".into(),
-            generated_ns: fd,
-            numeric_ns: f64::NAN,
-            extra: vec![("fd_ns", fd), ("aba_ns", aba), ("ratio", aba / fd)],
-            instruction_set: None,
-        },
-    ]
-}
-
-/// Baxter with forward dynamics by the articulated-body algorithm, everything else the
-/// generated robot's: the same-run alternative of the `control_step` rows.
-pub struct BaxterAba;
-
-impl symdyn_generated::Robot<7> for BaxterAba {
-    fn name(&self) -> &'static str {
-        "baxter_left"
-    }
-    fn joint_names(&self) -> &'static [&'static str; 7] {
-        symdyn_generated::Robot::joint_names(&symdyn_generated::baxter_left::BaxterLeft)
-    }
-    fn limits(&self) -> &'static [symdyn_generated::JointLimits; 7] {
-        symdyn_generated::Robot::limits(&symdyn_generated::baxter_left::BaxterLeft)
-    }
-    fn mass_matrix(&self, q: &[f64; 7]) -> [[f64; 7]; 7] {
-        symdyn_generated::baxter_left::mass_matrix(q)
-    }
-    fn coriolis_matrix(&self, q: &[f64; 7], qd: &[f64; 7]) -> [[f64; 7]; 7] {
-        symdyn_generated::baxter_left::coriolis_matrix(q, qd)
-    }
-    fn gravity(&self, q: &[f64; 7]) -> [f64; 7] {
-        symdyn_generated::baxter_left::gravity(q)
-    }
-    fn mass_matrix_inverse(&self, q: &[f64; 7]) -> [[f64; 7]; 7] {
-        symdyn_generated::baxter_left::mass_matrix_inverse(q)
-    }
-    fn bias(&self, q: &[f64; 7], qd: &[f64; 7]) -> [f64; 7] {
-        symdyn_generated::baxter_left::bias(q, qd)
-    }
-    fn friction(&self, qd: &[f64; 7]) -> [f64; 7] {
-        symdyn_generated::baxter_left::friction(qd)
-    }
-    fn friction_smooth(&self, qd: &[f64; 7]) -> [f64; 7] {
-        symdyn_generated::baxter_left::friction_smooth(qd)
-    }
-    fn forward_dynamics(&self, q: &[f64; 7], qd: &[f64; 7], tau: &[f64; 7]) -> [f64; 7] {
-        symdyn_generated::baxter_left::forward_dynamics_aba(q, qd, tau)
-    }
-    fn dynamics(&self, q: &[f64; 7], qd: &[f64; 7]) -> symdyn_generated::Dynamics<7> {
-        symdyn_generated::baxter_left::dynamics(q, qd)
-    }
-    fn inverse_dynamics(&self, q: &[f64; 7], qd: &[f64; 7], qdd: &[f64; 7]) -> [f64; 7] {
-        symdyn_generated::baxter_left::inverse_dynamics(q, qd, qdd)
-    }
 }
 
 /// The regressor and the base regressor through `AnyRobot` (the state's third block taken as
