@@ -105,8 +105,9 @@ impl<const N: usize> Actuator<N> {
     }
 
     /// The torque the robot applies at plant step `j` in the state `(q, q̇)` (beyond its
-    /// gravity compensation; `nominal`: the firmware's model, for the servo's M̂(q)): the position hold before the first command, the servo law, or
-    /// the commanded torque.
+    /// gravity compensation; `nominal`: the firmware's model, for the servo's M̂(q)): the
+    /// position hold before the first command, else what [`Self::reported`] gives (the servo
+    /// law or the commanded torque).
     pub(crate) fn torque<M: Robot<N> + ?Sized>(
         &self,
         nominal: &M,
@@ -120,11 +121,7 @@ impl<const N: usize> Actuator<N> {
         {
             return hl.torque(&self.q0, q, qd);
         }
-        let (cmd, theta) = self.input(commands, j);
-        match &self.servo {
-            Some(sv) => sv.torque(nominal, &cmd, theta, self.ts, q, qd),
-            None => cmd.tau,
-        }
+        self.reported(nominal, commands, j, q, qd)
     }
 
     /// The torque a sample reports as acting at plant step `j`: the command's torque (the
