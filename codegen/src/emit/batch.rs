@@ -201,15 +201,18 @@ fn entry(
             }
             continue;
         }
+        let scratch = super::soa::scratch_const(&lane_fn.to_string());
         runners.push(quote! {
             #cfg
             #attr
             fn #runner(#(#params,)* out: &mut [[#scalar; #k]]) {
+                // Cleared once per batch; every slot is written before it is read.
+                let mut t = [[0.0 as #scalar; #l]; #m::#scratch];
                 #rt::batch::run_soa::<#scalar, #l, #n, #k>(
                     #a0, #a1, #third, out, #limit,
                     |a, b, c, o| {
                         let _ = c;
-                        #m::#lane_fn(#lane_call)
+                        #m::#lane_fn(#lane_call, &mut t)
                     },
                     |a, b, c| {
                         let _ = c;

@@ -10,7 +10,7 @@
 //! lane `sin_cos` has no fallback; callers check the arguments first and send groups with a
 //! huge or NaN angle to the scalar code), so nothing stops it.
 
-use std::collections::HashSet;
+use std::collections::{HashMap, HashSet};
 
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -19,6 +19,11 @@ use crate::expr::{Graph, Id};
 
 use super::function::{Emitter, FnSpec};
 use super::schedule::Parts;
+
+/// The most distinct memory locations one lane loop may touch: below LLVM's alias-set
+/// saturation threshold of 250 pointers (see [`Parts::split_for_lanes`]), with room for the
+/// loop's own bookkeeping.
+const MAX_ACCESSES: usize = 200;
 
 /// The lanes and precision of a lane loop.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -48,8 +53,16 @@ impl Soa {
     }
 }
 
-/// Emits `spec` as `fn name(inputs: &[[T; L]; n]…, out: &mut [[T; L]; k])` with a lane loop
-/// (split into parts like the scalar functions), compiled for `feature` if given.
+/// The name of the constant that holds the scratch slots a lane function needs.
+pub(super) fn scratch_const(name: &str) -> proc_macro2::Ident {
+    format_ident!("{}_SCRATCH", name.to_uppercase())
+}
+
+/// Emits `spec` as `fn name(inputs: &[[T; L]; n]…, out: &mut [[T; L]; k], t: &mut [[T; L]; S])`
+/// with a lane loop (split into parts like the scalar functions), compiled for `feature` if
+/// given, and `const NAME_SCRATCH: usize = S`. The caller owns the scratch `t` (the values
+/// carried from one part to the next), so a batch clears it once, not once per group; each part
+/// stores the results it computes straight into `out`.
 pub fn emit_soa(
     g: &Graph,
     spec: &FnSpec,
@@ -60,7 +73,7 @@ pub fn emit_soa(
 ) -> TokenStream {
     let mut e = Emitter::new(g, spec, rt);
     e.soa = Some(soa);
-    let parts = Parts::split(g, spec, e.order(), max_ops);
+    let parts = Parts::split_for_lanes(g, spec, e.order(), max_ops, MAX_ACCESSES);
     let t = soa.scalar();
     let lanes = Literal::usize_unsuffixed(soa.lanes);
     let k = Literal::usize_unsuffixed(spec.roots.len());
@@ -69,6 +82,8 @@ pub fn emit_soa(
         None => TokenStream::new(),
     };
     let name = format_ident!("{}", spec.name);
+    let scratch = scratch_const(&spec.name);
+    let nslots = Literal::usize_unsuffixed(parts.slot.len());
     let arg_names: Vec<_> = spec
         .inputs
         .iter()
@@ -85,42 +100,18 @@ pub fn emit_soa(
             quote!(#a: &[[#t; #lanes]; #n])
         })
         .collect();
-    let uses = |ids: &[Id], roots: &[Id]| -> Vec<TokenStream> {
+    let uses = |ids: &[Id]| -> Vec<TokenStream> {
         arg_names
             .iter()
-            .filter(|a| !e.reads(ids, roots, a))
+            .filter(|a| !e.reads(ids, &[], a))
             .map(|a| quote!(let _ = #a;))
             .collect()
     };
-    let doc = format!(
-        " `{}` on {} lanes (structure of arrays).",
-        spec.name, soa.lanes
-    );
-    if parts.ids.len() == 1 {
-        let mut body = Vec::new();
-        let mut pairs = HashSet::new();
-        for &id in e.order() {
-            e.bind(id, &mut body, &mut pairs);
-        }
-        let stores = spec.roots.iter().enumerate().map(|(k, &r)| {
-            let (k, v) = (Literal::usize_unsuffixed(k), e.tok(r));
-            quote!(out[#k][l] = #v;)
-        });
-        let unused = uses(e.order(), &spec.roots);
-        return quote! {
-            #[doc = #doc]
-            #[inline]
-            #features
-            pub(super) fn #name(#(#args,)* out: &mut [[#t; #lanes]; #k]) {
-                #(#unused)*
-                for l in 0..#lanes {
-                    #(#body)*
-                    #(#stores)*
-                }
-            }
-        };
+    // Where each result goes (a value can be several results, e.g. both halves of M).
+    let mut result_of: HashMap<Id, Vec<usize>> = HashMap::new();
+    for (k, &r) in spec.roots.iter().enumerate() {
+        result_of.entry(r).or_default().push(k);
     }
-    let nslots = Literal::usize_unsuffixed(parts.slot.len());
     let mut part_fns = Vec::new();
     let mut calls = Vec::new();
     for (p, ids) in parts.ids.iter().enumerate() {
@@ -142,46 +133,58 @@ pub fn emit_soa(
         let mut pairs = HashSet::new();
         for &id in ids {
             e.bind(id, &mut body, &mut pairs);
+            let n = e.name(id);
             if let Some(&s) = parts.slot.get(&id) {
-                let (n, s) = (e.name(id), Literal::usize_unsuffixed(s));
+                let s = Literal::usize_unsuffixed(s);
                 body.push(quote!(t[#s][l] = #n;));
             }
+            for &k in result_of.get(&id).into_iter().flatten() {
+                let k = Literal::usize_unsuffixed(k);
+                body.push(quote!(out[#k][l] = #n;));
+            }
         }
-        let unused = uses(ids, &[]);
+        let unused = uses(ids);
         part_fns.push(quote! {
             #[inline(never)]
             #features
-            fn #part_name(#(#args,)* t: &mut [[#t; #lanes]; #nslots]) {
+            fn #part_name(#(#args,)* out: &mut [[#t; #lanes]; #k], t: &mut [[#t; #lanes]; #scratch]) {
                 #(#unused)*
+                let _ = (&out, &t);
                 for l in 0..#lanes {
                     #(#body)*
                 }
             }
         });
-        calls.push(quote!(#part_name(#(#arg_names,)* &mut t);));
+        calls.push(quote!(#part_name(#(#arg_names,)* out, t);));
     }
-    let stores = spec.roots.iter().enumerate().map(|(k, &r)| {
-        let k = Literal::usize_unsuffixed(k);
-        match parts.slot.get(&r) {
-            Some(&s) => {
-                let s = Literal::usize_unsuffixed(s);
-                quote!(out[#k][l] = t[#s][l];)
-            }
-            None => {
-                let v = e.tok(r);
-                quote!(out[#k][l] = #v;)
-            }
-        }
-    });
+    // Results that no part computes: constants and inputs.
+    let direct: Vec<TokenStream> = spec
+        .roots
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| !parts.part_of.contains_key(r))
+        .map(|(k, &r)| {
+            let (k, v) = (Literal::usize_unsuffixed(k), e.tok(r));
+            quote!(out[#k][l] = #v;)
+        })
+        .collect();
+    let direct = if direct.is_empty() {
+        TokenStream::new()
+    } else {
+        quote!(for l in 0..#lanes { #(#direct)* })
+    };
+    let doc = format!(
+        " `{}` on {} lanes (structure of arrays); `t` is scratch of `{scratch}` slots.",
+        spec.name, soa.lanes
+    );
     quote! {
+        /// Scratch slots of the lane function below.
+        pub(super) const #scratch: usize = #nslots;
         #[doc = #doc]
         #features
-        pub(super) fn #name(#(#args,)* out: &mut [[#t; #lanes]; #k]) {
-            let mut t = [[0.0 as #t; #lanes]; #nslots];
+        pub(super) fn #name(#(#args,)* out: &mut [[#t; #lanes]; #k], t: &mut [[#t; #lanes]; #scratch]) {
             #(#calls)*
-            for l in 0..#lanes {
-                #(#stores)*
-            }
+            #direct
         }
         #(#part_fns)*
     }
