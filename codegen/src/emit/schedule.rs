@@ -216,7 +216,7 @@ mod tests {
         let flat: Vec<Id> = parts.ids.concat();
         assert_eq!(flat, order);
         // Results are not carried in slots: a slot holds only values a later part reads.
-        for (&id, _) in &parts.slot {
+        for &id in parts.slot.keys() {
             let p = parts.part_of[&id];
             let read_later = parts.ids[p + 1..]
                 .iter()
