@@ -11,21 +11,19 @@
 //! | `Avx2` | `avx2,fma` | 4 | 8 |
 //! | `Avx512` | `avx512f` | 8 | 16 |
 //!
-//! AVX2 is used when the CPU has it, even on AVX-512 CPUs: measured on an AVX-512 Xeon, the
-//! eight-lane copies were slower than the four-lane ones for M, C, G, M⁻¹ (313 vs 259 ns per
-//! state) and no faster for forward dynamics (82 vs 79 ns); only single-precision forward
-//! dynamics gained (49 vs 64 ns). The environment variable `SYMDYN_ISA` (`sse2`, `avx2` or
+//! The widest set the CPU has is used. The environment variable `SYMDYN_ISA` (`sse2`, `avx2` or
 //! `avx512`, read once, `std` builds) or [`force_instruction_set`] choose another set the CPU
 //! supports (one it does not is ignored: it would fault). Each group of states is first
-//! transposed to structure-of-arrays lanes and its results back, so results of many values
-//! per state (M, C, G, M⁻¹: 154 for Baxter) pay for the transposition. A batch of any
+//! transposed to structure-of-arrays lanes and its results back (`LaneElement`, SSE2 shuffles),
+//! so results of many values per state (M, C, G, M⁻¹: 154 for Baxter) pay for the
+//! transposition. A batch of any
 //! length works: the last, partial group of lanes is padded with copies of its first state and
 //! only the real states are written back. Lanes never mix: a NaN state gives NaN only in its
 //! own outputs.
 
 use core::sync::atomic::{AtomicU8, Ordering};
 
-use crate::lanes::Lanes;
+pub use crate::transpose::LaneElement;
 
 /// The instruction sets the batched code is compiled for.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
@@ -93,14 +91,14 @@ pub fn supported() -> InstructionSet {
     InstructionSet::Sse2
 }
 
-/// The instruction set batched calls use: AVX2 if supported (else SSE2), or `SYMDYN_ISA`'s if it
+/// The instruction set batched calls use: the widest supported ([`supported`]), or `SYMDYN_ISA`'s if it
 /// names a supported one, or the one [`force_instruction_set`] chose. Decided once per process.
 pub fn instruction_set() -> InstructionSet {
     if let Some(isa) = InstructionSet::from_u8(CHOSEN.load(Ordering::Relaxed)) {
         return isa;
     }
     let best = supported();
-    let mut isa = best.min(InstructionSet::Avx2);
+    let mut isa = best;
     #[cfg(feature = "std")]
     {
         extern crate std;
@@ -167,40 +165,6 @@ pub fn check_batch(lengths: &[(&'static str, usize)]) -> Result<(), BatchLengthE
     }
 }
 
-/// Runs `f` over the states in groups of `L` lanes: inputs `a`, `b`, `c` (each one array of
-/// `N` per state; `c` may be empty when `f` takes two), outputs written to `out` (`K` per
-/// state). The partial last group is padded with its first state.
-#[doc(hidden)]
-#[inline(always)]
-pub fn run_lanes<T: Copy + Default, const L: usize, const N: usize, const K: usize>(
-    a: &[[T; N]],
-    b: &[[T; N]],
-    c: &[[T; N]],
-    out: &mut [[T; K]],
-    mut f: impl FnMut(&[Lanes<T, L>; N], &[Lanes<T, L>; N], &[Lanes<T, L>; N]) -> [Lanes<T, L>; K],
-) {
-    let states = a.len();
-    let mut start = 0;
-    while start < states {
-        let count = L.min(states - start);
-        let pick = |lane: usize| -> usize { start + if lane < count { lane } else { 0 } };
-        let gather = |x: &[[T; N]]| -> [Lanes<T, L>; N] {
-            if x.is_empty() {
-                return [Lanes([T::default(); L]); N];
-            }
-            core::array::from_fn(|j| Lanes(core::array::from_fn(|lane| x[pick(lane)][j])))
-        };
-        let r = f(&gather(a), &gather(b), &gather(c));
-        for lane in 0..count {
-            let o = &mut out[start + lane];
-            for k in 0..K {
-                o[k] = r[k].0[lane];
-            }
-        }
-        start += count;
-    }
-}
-
 /// Runs the states in groups of `L` through a structure-of-arrays lane function `soa`
 /// (inputs `a`, `b`, `c` transposed to `[[T; L]; N]`; `c` may be empty), or through `scalar`
 /// state by state for a group whose first input (the joint positions) has an entry that is
@@ -208,12 +172,7 @@ pub fn run_lanes<T: Copy + Default, const L: usize, const N: usize, const K: usi
 /// group is padded with its first state.
 #[doc(hidden)]
 #[inline(always)]
-pub fn run_soa<
-    T: Copy + Default + PartialOrd + core::ops::Neg<Output = T>,
-    const L: usize,
-    const N: usize,
-    const K: usize,
->(
+pub fn run_soa<T: LaneElement, const L: usize, const N: usize, const K: usize>(
     a: &[[T; N]],
     b: &[[T; N]],
     c: &[[T; N]],
@@ -223,35 +182,57 @@ pub fn run_soa<
     mut scalar: impl FnMut(&[T; N], &[T; N], &[T; N]) -> [T; K],
 ) {
     let zero = [T::default(); N];
-    let states = a.len();
+    let mut lanes_in = [[[T::default(); L]; N]; 3];
     let mut lanes_out = [[T::default(); L]; K];
-    let mut start = 0;
-    while start < states {
-        let count = L.min(states - start);
-        let in_range = a[start..start + count]
-            .iter()
-            .all(|s| s.iter().all(|&x| x < limit && x > -limit));
-        if !in_range {
-            for i in start..start + count {
-                out[i] = scalar(&a[i], &b[i], c.get(i).unwrap_or(&zero));
+    let in_range = |x: &[[T; N]]| x.iter().flatten().all(|&v| v < limit && v > -limit);
+    let (full, _) = out.as_chunks_mut::<L>();
+    let (a_full, b_full, c_full) = (
+        a.as_chunks::<L>().0,
+        b.as_chunks::<L>().0,
+        c.as_chunks::<L>().0,
+    );
+    for (g, rows) in full.iter_mut().enumerate() {
+        if !in_range(&a_full[g]) {
+            for (i, o) in rows.iter_mut().enumerate() {
+                let s = g * L + i;
+                *o = scalar(&a[s], &b[s], c.get(s).unwrap_or(&zero));
             }
-            start += count;
             continue;
         }
-        let pick = |lane: usize| start + if lane < count { lane } else { 0 };
-        let gather = |x: &[[T; N]]| -> [[T; L]; N] {
-            if x.is_empty() {
-                return [[T::default(); L]; N];
-            }
-            core::array::from_fn(|j| core::array::from_fn(|lane| x[pick(lane)][j]))
-        };
-        soa(&gather(a), &gather(b), &gather(c), &mut lanes_out);
-        for lane in 0..count {
-            let o = &mut out[start + lane];
-            for k in 0..K {
-                o[k] = lanes_out[k][lane];
-            }
+        T::transpose(&a_full[g], &mut lanes_in[0]);
+        T::transpose(&b_full[g], &mut lanes_in[1]);
+        if let Some(c_rows) = c_full.get(g) {
+            T::transpose(c_rows, &mut lanes_in[2]);
         }
-        start += count;
+        let [la, lb, lc] = &lanes_in;
+        soa(la, lb, lc, &mut lanes_out);
+        T::transpose(&lanes_out, rows);
+    }
+    let start = a.len() / L * L;
+    if start == a.len() {
+        return;
+    }
+    let count = a.len() - start;
+    if !in_range(&a[start..]) {
+        for i in start..a.len() {
+            out[i] = scalar(&a[i], &b[i], c.get(i).unwrap_or(&zero));
+        }
+        return;
+    }
+    let pick = |lane: usize| start + if lane < count { lane } else { 0 };
+    let gather = |x: &[[T; N]], to: &mut [[T; L]; N]| {
+        if !x.is_empty() {
+            *to = core::array::from_fn(|j| core::array::from_fn(|lane| x[pick(lane)][j]));
+        }
+    };
+    gather(a, &mut lanes_in[0]);
+    gather(b, &mut lanes_in[1]);
+    gather(c, &mut lanes_in[2]);
+    let [la, lb, lc] = &lanes_in;
+    soa(la, lb, lc, &mut lanes_out);
+    for lane in 0..count {
+        for k in 0..K {
+            out[start + lane][k] = lanes_out[k][lane];
+        }
     }
 }

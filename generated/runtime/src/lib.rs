@@ -32,6 +32,7 @@ mod math32;
 mod parameters;
 mod robot;
 mod scalar;
+mod transpose;
 
 pub use any::{AnyRobot, CallError};
 #[doc(hidden)]
