@@ -23,7 +23,7 @@ fn main() {
         .runtime("::symdyn_runtime")
         .source_base(&manifest)
         // Batched lanes for the arm the experiments and identification evaluate in bulk.
-        .batched(["baxter_left"])
+        .batched(["baxter_left", "ur5"])
         // Cargo sets CARGO_FEATURE_GENERIC for the `generic` feature (and reruns build.rs when
         // features change).
         .generic(std::env::var_os("CARGO_FEATURE_GENERIC").is_some())

@@ -1,22 +1,36 @@
-//! The batched and single-precision items of a robot module (robots the build asks for, with
-//! forward dynamics): `dynamics_flat` (M, C, G, M⁻¹) and `forward_dynamics` generic over the
-//! runtime's `Scalar` in `generic` (f32, dual numbers, user lane types), one copy of them
-//! compiled per instruction set (`avx2`, `avx512` modules, x86 only), and the entry points
-//! `dynamics_batch`, `forward_dynamics_batch` and their `_f32` twins, which pick the copy at
-//! run time (`symdyn_runtime::batch`).
+//! The batched items of a robot module (robots the build asks for): for each function in
+//! [`BATCHED`], one lane copy per instruction set and precision (`sse2`, `avx2`, `avx512`
+//! modules; the wide ones x86 only) and the entry points `<name>_batch` and `<name>_batch_f32`,
+//! which pick the copy at run time (`symdyn_runtime::batch`) and fall back to the `generic`
+//! module's scalar code for states the lanes cannot take.
 //!
-//! Only these two functions get lane copies: they are what samplers and the predictor call in
-//! bulk, and each copy costs compile time.
+//! Only the functions in [`BATCHED`] get lane copies: they are what samplers, identification
+//! and the predictor call in bulk, and each copy costs compile time (five copies per function).
+//! The derivatives and the full regressor (thousands of operations each) are left out.
 
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
 use crate::dynamics::Expansion;
 
+use super::derived::FLAT;
 use super::function::{FnSpec, Input, Output};
-use super::soa::{Soa, emit_soa};
+use super::soa::{Soa, emit_soa, scratch_const};
 
-pub(super) fn specs(e: &Expansion) -> [FnSpec; 2] {
+/// The functions with batched entry points, by their name in the `generic` module.
+pub const BATCHED: [&str; 8] = [
+    "dynamics_flat",
+    "forward_dynamics",
+    "inverse_dynamics",
+    "bias",
+    "gravity",
+    "mass_matrix",
+    "tool_pose_jacobian_flat",
+    "base_regressor_flat",
+];
+
+/// `dynamics_flat`: M, C, G and M⁻¹ in one array (the generic and batched form of `dynamics`).
+pub(super) fn dynamics_flat(e: &Expansion) -> FnSpec {
     let n = e.n;
     let input = |name, block: usize| Input {
         name,
@@ -27,50 +41,30 @@ pub(super) fn specs(e: &Expansion) -> [FnSpec; 2] {
     all.extend(&e.c);
     all.extend(&e.g);
     all.extend(&e.minv);
-    [
-        FnSpec {
-            name: "dynamics_flat".into(),
-            doc: vec!["M, C, G and M⁻¹, flat: n² + n² + n + n² values, matrices row-major.".into()],
-            inputs: vec![input("q", 0), input("qd", 1)],
-            output: Output::Vector(3 * n * n + n),
-            roots: all,
-        },
-        FnSpec {
-            name: "forward_dynamics".into(),
-            doc: vec!["Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F).".into()],
-            inputs: vec![input("q", 0), input("qd", 1), input("tau", 2)],
-            output: Output::Vector(n),
-            roots: e.qdd.clone(),
-        },
-    ]
+    FnSpec {
+        name: "dynamics_flat".into(),
+        doc: vec!["M, C, G and M⁻¹, flat: n² + n² + n + n² values, matrices row-major.".into()],
+        inputs: vec![input("q", 0), input("qd", 1)],
+        output: Output::Vector(3 * n * n + n),
+        roots: all,
+    }
 }
 
-/// The lane loops of one instruction set: `dynamics_f64`, `forward_dynamics_f64` and their
-/// f32 twins on `lanes` = (f64, f32) lanes.
-fn lanes_module(
-    e: &Expansion,
-    rt: &TokenStream,
-    max_ops: usize,
-    lanes: (usize, usize),
-    feature: Option<&str>,
-) -> TokenStream {
-    let mut fns = Vec::new();
-    for (single, l) in [(false, lanes.0), (true, lanes.1)] {
-        if scalar_path(feature, single) {
-            continue;
-        }
-        for mut spec in specs(e) {
-            let base = if spec.name == "dynamics_flat" {
-                "dynamics"
-            } else {
-                "forward_dynamics"
-            };
-            spec.name = format!("{base}_{}", if single { "f32" } else { "f64" });
-            let soa = Soa { lanes: l, single };
-            fns.push(emit_soa(&e.graph, &spec, rt, max_ops, soa, feature));
-        }
+/// The specifications of the batched functions this robot has (in [`BATCHED`] order).
+fn batched_specs(e: &Expansion) -> Vec<FnSpec> {
+    let mut all = super::robot::function_specs(e);
+    if !e.minv.is_empty() {
+        all.push(dynamics_flat(e));
     }
-    quote!(#(#fns)*)
+    BATCHED
+        .iter()
+        .filter_map(|name| all.iter().find(|s| s.name == *name).cloned())
+        .collect()
+}
+
+/// A function's name without `_flat`: the stem of its lane copies and entry points.
+fn stem(spec: &FnSpec) -> &str {
+    spec.name.trim_end_matches(FLAT)
 }
 
 /// Whether a set and precision run the scalar code state by state: LLVM does not widen the f64
@@ -80,192 +74,251 @@ fn scalar_path(feature: Option<&str>, single: bool) -> bool {
     feature.is_none() && !single
 }
 
-/// An instruction set's module, `InstructionSet` variant, target features and (f64, f32) lanes.
-type Set = (
-    &'static str,
-    &'static str,
-    Option<&'static str>,
-    (usize, usize),
-);
+/// An instruction set: its module, `InstructionSet` variant, target features and (f64, f32)
+/// lanes.
+struct Set {
+    module: &'static str,
+    variant: &'static str,
+    feature: Option<&'static str>,
+    lanes: (usize, usize),
+}
 
 /// The instruction sets.
 const SETS: [Set; 3] = [
-    ("sse2", "Sse2", None, (2, 4)),
-    ("avx2", "Avx2", Some("avx2,fma"), (4, 8)),
-    ("avx512", "Avx512", Some("avx512f"), (8, 16)),
+    Set {
+        module: "sse2",
+        variant: "Sse2",
+        feature: None,
+        lanes: (2, 4),
+    },
+    Set {
+        module: "avx2",
+        variant: "Avx2",
+        feature: Some("avx2,fma"),
+        lanes: (4, 8),
+    },
+    Set {
+        module: "avx512",
+        variant: "Avx512",
+        feature: Some("avx512f"),
+        lanes: (8, 16),
+    },
 ];
 
-/// One batched entry point: its dispatch and the per-instruction-set runners.
-fn entry(
-    name: &str,
-    single: bool,
-    inputs: &[&str],
-    k: &Literal,
-    n: &Literal,
+/// The lane loops of one instruction set: `<stem>_f64` and `<stem>_f32` of every batched
+/// function.
+fn lanes_module(
+    specs: &[FnSpec],
+    e: &Expansion,
     rt: &TokenStream,
+    max_ops: usize,
+    set: &Set,
 ) -> TokenStream {
-    let f = format_ident!("{name}");
-    let dynamics = name.starts_with("dynamics");
-    let scalar = if single { quote!(f32) } else { quote!(f64) };
-    let suffix = if single { "f32" } else { "f64" };
-    let lane_fn = format_ident!(
-        "{}_{suffix}",
-        if dynamics {
-            "dynamics"
-        } else {
-            "forward_dynamics"
+    let mut fns = Vec::new();
+    for (single, l) in [(false, set.lanes.0), (true, set.lanes.1)] {
+        if scalar_path(set.feature, single) {
+            continue;
         }
-    );
-    let generic_fn = format_ident!(
-        "{}",
-        if dynamics {
-            "dynamics_flat"
-        } else {
-            "forward_dynamics"
+        for spec in specs {
+            let mut spec = spec.clone();
+            spec.name = format!("{}_{}", stem(&spec), if single { "f32" } else { "f64" });
+            let soa = Soa { lanes: l, single };
+            fns.push(emit_soa(&e.graph, &spec, rt, max_ops, soa, set.feature));
         }
-    );
-    let args: Vec<Ident> = inputs.iter().map(|i| format_ident!("{i}")).collect();
-    let (a0, a1) = (&args[0], &args[1]);
-    let third = if args.len() == 3 {
-        let t = &args[2];
-        quote!(#t)
-    } else {
-        quote!(&[])
-    };
-    let (lane_call, scalar_call) = if args.len() == 3 {
-        (
-            quote!(a, b, c, o),
-            quote!(generic::#generic_fn::<#scalar>(a, b, c)),
-        )
-    } else {
-        (
-            quote!(a, b, o),
-            quote!(generic::#generic_fn::<#scalar>(a, b)),
-        )
-    };
-    // The lane sin_cos is exact below these (the scalar one's reduction limits).
-    let limit = if single {
-        quote!(1.0e4f32)
-    } else {
-        quote!(1.0e5f64)
-    };
-    let params: Vec<TokenStream> = args.iter().map(|a| quote!(#a: &[[#scalar; #n]])).collect();
-    let checks = args.iter().map(|a| {
-        let s = a.to_string();
-        quote!((#s, #a.len()))
-    });
-    let mut arms = Vec::new();
-    let mut runners = Vec::new();
-    for (module, variant, feature, lanes) in SETS {
-        let m = format_ident!("{module}");
-        let v = format_ident!("{variant}");
-        let l = Literal::usize_unsuffixed(if single { lanes.1 } else { lanes.0 });
-        let runner = format_ident!("{name}_{module}");
-        let (attr, cfg, call) = match feature {
-            Some(feat) => (
-                quote!(#[target_feature(enable = #feat)]),
-                quote!(#[cfg(any(target_arch = "x86_64", target_arch = "x86"))]),
-                // SAFETY: `instruction_set` only returns sets this CPU supports.
-                quote!(unsafe { #runner(#(#args,)* out) }),
-            ),
-            None => (
-                TokenStream::new(),
-                TokenStream::new(),
-                quote!(#runner(#(#args,)* out)),
-            ),
+    }
+    quote!(#(#fns)*)
+}
+
+/// How one entry point is called: its scalar type, inputs and result length.
+struct Entry<'a> {
+    spec: &'a FnSpec,
+    single: bool,
+    rt: &'a TokenStream,
+}
+
+impl Entry<'_> {
+    fn scalar(&self) -> TokenStream {
+        if self.single {
+            quote!(f32)
+        } else {
+            quote!(f64)
+        }
+    }
+
+    fn args(&self) -> Vec<Ident> {
+        self.spec
+            .inputs
+            .iter()
+            .map(|i| format_ident!("{}", i.name))
+            .collect()
+    }
+
+    /// The scalar function, its result reshaped to one flat array: the plain function in f64
+    /// (bit-identical to the lanes, and already compiled), the `generic` one in f32.
+    fn scalar_call(&self, args: &[TokenStream]) -> TokenStream {
+        let name = &self.spec.name;
+        let n = Literal::usize_unsuffixed(self.spec.inputs[0].len);
+        let call = if self.single {
+            let f = format_ident!("{name}");
+            quote!(generic::#f::<f32>(#(#args),*))
+        } else if name == "dynamics_flat" {
+            return quote!({
+                let d = dynamics(#(#args),*);
+                let mut flat = [0.0; 3 * #n * #n + #n];
+                let values = d.m.iter().flatten().chain(d.c.iter().flatten()).chain(&d.g);
+                for (to, from) in flat.iter_mut().zip(values.chain(d.minv.iter().flatten())) {
+                    *to = *from;
+                }
+                flat
+            });
+        } else {
+            let f = format_ident!("{name}");
+            quote!(#f(#(#args),*))
         };
-        let call_any = call.clone();
-        if feature.is_some() {
-            arms.push(quote!(#cfg #rt::batch::InstructionSet::#v => #call,));
+        match self.spec.output {
+            Output::Matrix(n) => {
+                let n = Literal::usize_unsuffixed(n);
+                quote!({
+                    let m = #call;
+                    core::array::from_fn(|i| m[i / #n][i % #n])
+                })
+            }
+            _ => call,
         }
-        if scalar_path(feature, single) {
-            let c = if args.len() == 3 {
-                quote!(&#third[i])
-            } else {
-                TokenStream::new()
-            };
-            let call = if args.len() == 3 {
-                quote!(generic::#generic_fn::<#scalar>(&#a0[i], &#a1[i], #c))
-            } else {
-                quote!(generic::#generic_fn::<#scalar>(&#a0[i], &#a1[i]))
-            };
-            runners.push(quote! {
-                fn #runner(#(#params,)* out: &mut [[#scalar; #k]]) {
+    }
+
+    /// The runner of one instruction set: the scalar loop, or the lanes through `run_soa`.
+    fn runner(&self, set: &Set) -> TokenStream {
+        let rt = self.rt;
+        let (s, args) = (self.scalar(), self.args());
+        let n = Literal::usize_unsuffixed(self.spec.inputs[0].len);
+        let k = Literal::usize_unsuffixed(self.spec.roots.len());
+        let suffix = if self.single { "f32" } else { "f64" };
+        let runner = format_ident!("{}_batch_{suffix}_{}", stem(self.spec), set.module);
+        let params: Vec<TokenStream> = args.iter().map(|a| quote!(#a: &[[#s; #n]])).collect();
+        if scalar_path(set.feature, self.single) {
+            let call = self.scalar_call(&args.iter().map(|a| quote!(&#a[i])).collect::<Vec<_>>());
+            return quote! {
+                fn #runner(#(#params,)* out: &mut [[#s; #k]]) {
                     for (i, o) in out.iter_mut().enumerate() {
                         *o = #call;
                     }
                 }
-            });
-            if feature.is_none() {
-                arms.push(quote!(_ => #call_any,));
-            }
-            continue;
+            };
         }
-        let scratch = super::soa::scratch_const(&lane_fn.to_string());
-        runners.push(quote! {
-            #cfg
-            #attr
-            fn #runner(#(#params,)* out: &mut [[#scalar; #k]]) {
+        let m = format_ident!("{}", set.module);
+        let l = Literal::usize_unsuffixed(if self.single {
+            set.lanes.1
+        } else {
+            set.lanes.0
+        });
+        let lane_fn = format_ident!("{}_{suffix}", stem(self.spec));
+        let scratch = scratch_const(&lane_fn.to_string());
+        let attrs = match set.feature {
+            Some(f) => quote! {
+                #[cfg(any(target_arch = "x86_64", target_arch = "x86"))]
+                #[target_feature(enable = #f)]
+            },
+            None => TokenStream::new(),
+        };
+        // The lane sin_cos is exact below these (the scalar one's reduction limits).
+        let limit = if self.single {
+            quote!(1.0e4f32)
+        } else {
+            quote!(1.0e5f64)
+        };
+        let names = [quote!(a), quote!(b), quote!(c)];
+        let used = &names[..args.len()];
+        let mut slices: Vec<TokenStream> = args.iter().map(|a| quote!(#a)).collect();
+        slices.resize(3, quote!(&[]));
+        let scalar = self.scalar_call(used);
+        quote! {
+            #attrs
+            fn #runner(#(#params,)* out: &mut [[#s; #k]]) {
                 // Cleared once per batch; every slot is written before it is read.
-                let mut t = [[0.0 as #scalar; #l]; #m::#scratch];
-                #rt::batch::run_soa::<#scalar, #l, #n, #k>(
-                    #a0, #a1, #third, out, #limit,
+                let mut t = [[0.0 as #s; #l]; #m::#scratch];
+                #rt::batch::run_soa::<#s, #l, #n, #k>(
+                    #(#slices,)* out, #limit,
                     |a, b, c, o| {
-                        let _ = c;
-                        #m::#lane_fn(#lane_call, &mut t)
+                        let _ = (&a, &b, &c);
+                        #m::#lane_fn(#(#used,)* o, &mut t)
                     },
                     |a, b, c| {
-                        let _ = c;
-                        #scalar_call
+                        let _ = (&a, &b, &c);
+                        #scalar
                     },
                 )
             }
-        });
-        if feature.is_none() {
-            arms.push(quote!(_ => #call,));
         }
     }
-    // The portable arm last: a match arm per x86 set first.
-    let fallback = arms.remove(0);
-    arms.push(fallback);
-    let doc = format!(
-        " `{generic_fn}` of every state ({}), into `out` (one entry per state), on the lanes \
-         the CPU has (see `symdyn_runtime::batch`). Every argument must hold the same number of \
-         states; a state with a NaN or huge angle is computed by the scalar code.",
-        if single {
-            "single precision"
-        } else {
-            "double precision, bit-identical to the scalar functions"
-        }
-    );
-    quote! {
-        #[doc = #doc]
-        pub fn #f(#(#params,)* out: &mut [[#scalar; #k]]) -> Result<(), #rt::batch::BatchLengthError> {
-            #rt::batch::check_batch(&[#(#checks,)* ("out", out.len())])?;
-            match #rt::batch::instruction_set() {
-                #(#arms)*
+
+    /// The public entry point and its runners.
+    fn items(&self) -> TokenStream {
+        let rt = self.rt;
+        let (s, args) = (self.scalar(), self.args());
+        let n = Literal::usize_unsuffixed(self.spec.inputs[0].len);
+        let k = Literal::usize_unsuffixed(self.spec.roots.len());
+        let suffix = if self.single { "f32" } else { "f64" };
+        let f = format_ident!(
+            "{}_batch{}",
+            stem(self.spec),
+            if self.single { "_f32" } else { "" }
+        );
+        let params: Vec<TokenStream> = args.iter().map(|a| quote!(#a: &[[#s; #n]])).collect();
+        let checks = args.iter().map(|a| {
+            let name = a.to_string();
+            quote!((#name, #a.len()))
+        });
+        let mut arms = Vec::new();
+        for set in SETS.iter().rev() {
+            let runner = format_ident!("{}_batch_{suffix}_{}", stem(self.spec), set.module);
+            let v = format_ident!("{}", set.variant);
+            match set.feature {
+                // SAFETY: `instruction_set` only returns sets this CPU supports.
+                Some(_) => arms.push(quote! {
+                    #[cfg(any(target_arch = "x86_64", target_arch = "x86"))]
+                    #rt::batch::InstructionSet::#v => unsafe { #runner(#(#args,)* out) },
+                }),
+                None => arms.push(quote!(_ => #runner(#(#args,)* out),)),
             }
-            Ok(())
         }
-        #(#runners)*
+        let runners = SETS.iter().map(|set| self.runner(set));
+        let doc = format!(
+            " `{}` of every state ({}), into `out` (one entry per state), on the lanes the CPU \
+             has (see `symdyn_runtime::batch`). Every argument must hold the same number of \
+             states; a state with a NaN or huge angle is computed by the scalar code.",
+            self.spec.name,
+            if self.single {
+                "single precision"
+            } else {
+                "double precision, bit-identical to the scalar functions"
+            }
+        );
+        quote! {
+            #[doc = #doc]
+            pub fn #f(#(#params,)* out: &mut [[#s; #k]]) -> Result<(), #rt::batch::BatchLengthError> {
+                #rt::batch::check_batch(&[#(#checks,)* ("out", out.len())])?;
+                match #rt::batch::instruction_set() {
+                    #(#arms)*
+                }
+                Ok(())
+            }
+            #(#runners)*
+        }
     }
 }
 
 /// The batched items of a robot module.
 pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
-    let n = e.n;
-    let (nl, kl) = (
-        Literal::usize_unsuffixed(n),
-        Literal::usize_unsuffixed(3 * n * n + n),
-    );
-    let modules = SETS.map(|(module, _, feature, lanes)| {
-        let m = format_ident!("{module}");
-        let body = lanes_module(e, rt, max_ops, lanes, feature);
+    let specs = batched_specs(e);
+    let modules = SETS.iter().map(|set| {
+        let m = format_ident!("{}", set.module);
+        let body = lanes_module(&specs, e, rt, max_ops, set);
         let doc = format!(
             " Lane loops compiled for {}.",
-            feature.unwrap_or("the baseline target")
+            set.feature.unwrap_or("the baseline target")
         );
-        let cfg = if feature.is_some() {
+        let cfg = if set.feature.is_some() {
             quote!(#[cfg(any(target_arch = "x86_64", target_arch = "x86"))])
         } else {
             TokenStream::new()
@@ -278,29 +331,17 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
             }
         }
     });
-    let entries = [
-        entry("dynamics_batch", false, &["q", "qd"], &kl, &nl, rt),
-        entry(
-            "forward_dynamics_batch",
-            false,
-            &["q", "qd", "tau"],
-            &nl,
-            &nl,
-            rt,
-        ),
-        entry("dynamics_batch_f32", true, &["q", "qd"], &kl, &nl, rt),
-        entry(
-            "forward_dynamics_batch_f32",
-            true,
-            &["q", "qd", "tau"],
-            &nl,
-            &nl,
-            rt,
-        ),
-    ];
+    let lens = specs.iter().map(|spec| {
+        let c = format_ident!("{}_LEN", stem(spec).to_uppercase());
+        let k = Literal::usize_unsuffixed(spec.roots.len());
+        let doc = format!(" Values per state of `{}_batch`.", stem(spec));
+        quote!(#[doc = #doc] pub const #c: usize = #k;)
+    });
+    let entries = specs
+        .iter()
+        .flat_map(|spec| [false, true].map(|single| Entry { spec, single, rt }.items()));
     quote! {
-        /// Values per state of `dynamics_batch`: M (n²), C (n²), G (n), M⁻¹ (n²), row-major.
-        pub const DYNAMICS_LEN: usize = #kl;
+        #(#lens)*
 
         #(#modules)*
 

@@ -268,12 +268,21 @@ pub fn emit_robot(
         (TokenStream::new(), TokenStream::new())
     };
     let identification = super::regressor::items(model, e, &rt);
-    let generic = if opts.generic || opts.batch {
-        generic_module(e, &rt, opts.max_ops_per_function)
+    // A batched robot without the `generic` option still needs the f32 fallbacks of its
+    // batches: only those are emitted (each costs the front end time).
+    let generic = if opts.generic {
+        generic_module(e, &rt, opts.max_ops_per_function, None)
+    } else if opts.batch {
+        generic_module(
+            e,
+            &rt,
+            opts.max_ops_per_function,
+            Some(&super::batch::BATCHED),
+        )
     } else {
         TokenStream::new()
     };
-    let batch = if opts.batch && model.has_forward_dynamics() {
+    let batch = if opts.batch {
         super::batch::items(e, &rt, opts.max_ops_per_function)
     } else {
         TokenStream::new()
@@ -311,18 +320,23 @@ pub fn emit_robot(
 /// Every function of the robot generic over the runtime's `Scalar` (f32, dual numbers, lane
 /// types), in `pub mod generic`: the same names, arrays of `S` in and out (`dynamics` is
 /// `dynamics_flat` there: M, C, G, M⁻¹ in one array). Generic code is compiled only where it
-/// is instantiated, so the module costs the generated crate front-end time only.
-fn generic_module(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
+/// is instantiated, so the module costs the generated crate front-end time only; `only` keeps
+/// just the functions named.
+fn generic_module(
+    e: &Expansion,
+    rt: &TokenStream,
+    max_ops: usize,
+    only: Option<&[&str]>,
+) -> TokenStream {
     let mut specs: Vec<FnSpec> = function_specs(e)
         .into_iter()
         .filter(|s| !matches!(s.output, super::function::Output::Dynamics(_)))
         .collect();
     if !e.minv.is_empty() {
-        specs.extend(
-            super::batch::specs(e)
-                .into_iter()
-                .filter(|s| s.name == "dynamics_flat"),
-        );
+        specs.push(super::batch::dynamics_flat(e));
+    }
+    if let Some(only) = only {
+        specs.retain(|s| only.contains(&s.name.as_str()));
     }
     let fns = specs.iter().map(|s| {
         super::function::emit_generic(

@@ -166,7 +166,8 @@ pub fn check_batch(lengths: &[(&'static str, usize)]) -> Result<(), BatchLengthE
 }
 
 /// Runs the states in groups of `L` through a structure-of-arrays lane function `soa`
-/// (inputs `a`, `b`, `c` transposed to `[[T; L]; N]`; `c` may be empty), or through `scalar`
+/// (inputs `a`, `b`, `c` transposed to `[[T; L]; N]`; `b` and `c` may be empty, for functions
+/// of fewer inputs, and are then zeros), or through `scalar`
 /// state by state for a group whose first input (the joint positions) has an entry that is
 /// NaN or not below `limit` in magnitude (the lane `sin_cos` has no fallback). The partial last
 /// group is padded with its first state.
@@ -195,14 +196,15 @@ pub fn run_soa<T: LaneElement, const L: usize, const N: usize, const K: usize>(
         if !in_range(&a_full[g]) {
             for (i, o) in rows.iter_mut().enumerate() {
                 let s = g * L + i;
-                *o = scalar(&a[s], &b[s], c.get(s).unwrap_or(&zero));
+                *o = scalar(&a[s], b.get(s).unwrap_or(&zero), c.get(s).unwrap_or(&zero));
             }
             continue;
         }
         T::transpose(&a_full[g], &mut lanes_in[0]);
-        T::transpose(&b_full[g], &mut lanes_in[1]);
-        if let Some(c_rows) = c_full.get(g) {
-            T::transpose(c_rows, &mut lanes_in[2]);
+        for (x, to) in [(b_full, 1), (c_full, 2)] {
+            if let Some(rows) = x.get(g) {
+                T::transpose(rows, &mut lanes_in[to]);
+            }
         }
         let [la, lb, lc] = &lanes_in;
         soa(la, lb, lc, &mut lanes_out);
@@ -215,7 +217,7 @@ pub fn run_soa<T: LaneElement, const L: usize, const N: usize, const K: usize>(
     let count = a.len() - start;
     if !in_range(&a[start..]) {
         for i in start..a.len() {
-            out[i] = scalar(&a[i], &b[i], c.get(i).unwrap_or(&zero));
+            out[i] = scalar(&a[i], b.get(i).unwrap_or(&zero), c.get(i).unwrap_or(&zero));
         }
         return;
     }
