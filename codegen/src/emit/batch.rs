@@ -106,7 +106,7 @@ const SETS: [Set; 3] = [
 ];
 
 /// The lane loops of one instruction set: `<stem>_f64` and `<stem>_f32` of every batched
-/// function.
+/// function (their runners, `<stem>_batch_f64` and `<stem>_batch_f32`, sit beside them).
 fn lanes_module(
     specs: &[FnSpec],
     e: &Expansion,
@@ -160,10 +160,10 @@ impl Entry<'_> {
         let n = Literal::usize_unsuffixed(self.spec.inputs[0].len);
         let call = if self.single {
             let f = format_ident!("{name}");
-            quote!(generic::#f::<f32>(#(#args),*))
+            quote!(super::generic::#f::<f32>(#(#args),*))
         } else if name == "dynamics_flat" {
             return quote!({
-                let d = dynamics(#(#args),*);
+                let d = super::dynamics(#(#args),*);
                 let mut flat = [0.0; 3 * #n * #n + #n];
                 let values = d.m.iter().flatten().chain(d.c.iter().flatten()).chain(&d.g);
                 for (to, from) in flat.iter_mut().zip(values.chain(d.minv.iter().flatten())) {
@@ -173,7 +173,7 @@ impl Entry<'_> {
             });
         } else {
             let f = format_ident!("{name}");
-            quote!(#f(#(#args),*))
+            quote!(super::#f(#(#args),*))
         };
         match self.spec.output {
             Output::Matrix(n) => {
@@ -194,19 +194,18 @@ impl Entry<'_> {
         let n = Literal::usize_unsuffixed(self.spec.inputs[0].len);
         let k = Literal::usize_unsuffixed(self.spec.roots.len());
         let suffix = if self.single { "f32" } else { "f64" };
-        let runner = format_ident!("{}_batch_{suffix}_{}", stem(self.spec), set.module);
+        let runner = format_ident!("{}_batch_{suffix}", stem(self.spec));
         let params: Vec<TokenStream> = args.iter().map(|a| quote!(#a: &[[#s; #n]])).collect();
         if scalar_path(set.feature, self.single) {
             let call = self.scalar_call(&args.iter().map(|a| quote!(&#a[i])).collect::<Vec<_>>());
             return quote! {
-                fn #runner(#(#params,)* out: &mut [[#s; #k]]) {
+                pub(super) fn #runner(#(#params,)* out: &mut [[#s; #k]]) {
                     for (i, o) in out.iter_mut().enumerate() {
                         *o = #call;
                     }
                 }
             };
         }
-        let m = format_ident!("{}", set.module);
         let l = Literal::usize_unsuffixed(if self.single {
             set.lanes.1
         } else {
@@ -234,14 +233,14 @@ impl Entry<'_> {
         let scalar = self.scalar_call(used);
         quote! {
             #attrs
-            fn #runner(#(#params,)* out: &mut [[#s; #k]]) {
+            pub(super) fn #runner(#(#params,)* out: &mut [[#s; #k]]) {
                 // Cleared once per batch; every slot is written before it is read.
-                let mut t = [[0.0 as #s; #l]; #m::#scratch];
+                let mut t = [[0.0 as #s; #l]; #scratch];
                 #rt::batch::run_soa::<#s, #l, #n, #k>(
                     #(#slices,)* out, #limit,
                     |a, b, c, o| {
                         let _ = (&a, &b, &c);
-                        #m::#lane_fn(#(#used,)* o, &mut t)
+                        #lane_fn(#(#used,)* o, &mut t)
                     },
                     |a, b, c| {
                         let _ = (&a, &b, &c);
@@ -252,7 +251,7 @@ impl Entry<'_> {
         }
     }
 
-    /// The public entry point and its runners.
+    /// The public entry point (its runners are in the instruction sets' modules).
     fn items(&self) -> TokenStream {
         let rt = self.rt;
         let (s, args) = (self.scalar(), self.args());
@@ -271,18 +270,18 @@ impl Entry<'_> {
         });
         let mut arms = Vec::new();
         for set in SETS.iter().rev() {
-            let runner = format_ident!("{}_batch_{suffix}_{}", stem(self.spec), set.module);
+            let runner = format_ident!("{}_batch_{suffix}", stem(self.spec));
+            let m = format_ident!("{}", set.module);
             let v = format_ident!("{}", set.variant);
             match set.feature {
                 // SAFETY: `instruction_set` only returns sets this CPU supports.
                 Some(_) => arms.push(quote! {
                     #[cfg(any(target_arch = "x86_64", target_arch = "x86"))]
-                    #rt::batch::InstructionSet::#v => unsafe { #runner(#(#args,)* out) },
+                    #rt::batch::InstructionSet::#v => unsafe { #m::#runner(#(#args,)* out) },
                 }),
-                None => arms.push(quote!(_ => #runner(#(#args,)* out),)),
+                None => arms.push(quote!(_ => #m::#runner(#(#args,)* out),)),
             }
         }
-        let runners = SETS.iter().map(|set| self.runner(set));
         let doc = format!(
             " `{}` of every state ({}), into `out` (one entry per state), on the lanes the CPU \
              has (see `symdyn_runtime::batch`). Every argument must hold the same number of \
@@ -303,7 +302,6 @@ impl Entry<'_> {
                 }
                 Ok(())
             }
-            #(#runners)*
         }
     }
 }
@@ -314,6 +312,9 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
     let modules = SETS.iter().map(|set| {
         let m = format_ident!("{}", set.module);
         let body = lanes_module(&specs, e, rt, max_ops, set);
+        let runners = specs
+            .iter()
+            .flat_map(|spec| [false, true].map(|single| Entry { spec, single, rt }.runner(set)));
         let doc = format!(
             " Lane loops compiled for {}.",
             set.feature.unwrap_or("the baseline target")
@@ -328,6 +329,7 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
             #cfg
             mod #m {
                 #body
+                #(#runners)*
             }
         }
     });
