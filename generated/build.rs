@@ -22,7 +22,8 @@ fn main() {
     let builder = symdyn_codegen::Builder::new()
         .runtime("::symdyn_runtime")
         .source_base(&manifest)
-        // Batched lanes for the arm the experiments and identification evaluate in bulk.
+        // Batched lanes (five copies of eight functions each) for the paper's arm and a 6-joint
+        // one; every further robot adds about 8 s of CPU to the release build (the Panda ~13 s).
         .batched(["baxter_left", "ur5"])
         // Cargo sets CARGO_FEATURE_GENERIC for the `generic` feature (and reruns build.rs when
         // features change).

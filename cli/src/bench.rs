@@ -11,8 +11,10 @@ use crate::source::select;
 use symdyn_generated::AnyRobot;
 
 mod aba;
+mod batch;
 pub use aba::BaxterAba;
 use aba::aba_rows;
+pub use batch::batch_rows;
 
 /// States per timed batch; several, so that branch predictors cannot learn one input.
 const STATES: usize = 16;
@@ -297,107 +299,4 @@ fn regressor_rows(r: &dyn AnyRobot, states: &[f64], budget: Duration) -> Vec<Row
         });
     }
     rows
-}
-
-/// States per batch in the batched rows.
-pub const BATCH: usize = 1024;
-
-/// Baxter's batched and single-precision rows, ns per state: `all_batch` (M, C, G, M⁻¹ on the
-/// dispatched lanes), `all_f32` (scalar f32), `all_f32_batch`, `forward_dynamics_batch`. Their
-/// baseline is the `all` and `forward_dynamics` rows of the same run.
-pub fn baxter_batch_rows(budget: Duration) -> Vec<Row> {
-    use symdyn_generated::baxter_left as bl;
-    const N: usize = 7;
-    let mut rng = 0x2545_f491_4f6c_dd1du64;
-    let mut next = move || {
-        rng ^= rng << 13;
-        rng ^= rng >> 7;
-        rng ^= rng << 17;
-        (rng >> 11) as f64 / (1u64 << 53) as f64 * 3.0 - 1.5
-    };
-    let q: Vec<[f64; N]> = (0..BATCH)
-        .map(|_| std::array::from_fn(|_| next()))
-        .collect();
-    let qd: Vec<[f64; N]> = (0..BATCH)
-        .map(|_| std::array::from_fn(|_| next()))
-        .collect();
-    let tau: Vec<[f64; N]> = (0..BATCH)
-        .map(|_| std::array::from_fn(|_| 10.0 * next()))
-        .collect();
-    let to32 =
-        |x: &Vec<[f64; N]>| -> Vec<[f32; N]> { x.iter().map(|s| s.map(|v| v as f32)).collect() };
-    let (q32, qd32, tau32) = (to32(&q), to32(&qd), to32(&tau));
-    let mut out = vec![[0.0; bl::DYNAMICS_LEN]; BATCH];
-    let mut out32 = vec![[0.0f32; bl::DYNAMICS_LEN]; BATCH];
-    let mut qdd = vec![[0.0; N]; BATCH];
-    let mut qdd32 = vec![[0.0f32; N]; BATCH];
-    let isa = symdyn_generated::batch::instruction_set().name();
-    let row = |name: &str, ns: f64, isa: Option<&'static str>| Row {
-        name: name.into(),
-        generated_ns: ns,
-        numeric_ns: f64::NAN,
-        extra: Vec::new(),
-        instruction_set: isa,
-    };
-    vec![
-        row(
-            "all_batch",
-            time_per_call(BATCH, budget, || {
-                bl::dynamics_batch(&q, &qd, &mut out).map_or(f64::NAN, |()| out[BATCH - 1][3])
-            }),
-            Some(isa),
-        ),
-        // The same on the first 64 states: 22 KB of results stay in the L1 cache, where 1024
-        // states' 2.8 MB stream to memory (the 1024-state figure is bandwidth-bound).
-        row(
-            "all_batch_64",
-            time_per_call(64, budget, || {
-                bl::dynamics_batch(&q[..64], &qd[..64], &mut out[..64])
-                    .map_or(f64::NAN, |()| out[63][3])
-            }),
-            Some(isa),
-        ),
-        row(
-            "all_f32",
-            time_per_call(BATCH, budget, || {
-                q32.iter()
-                    .zip(&qd32)
-                    .map(|(a, b)| f64::from(bl::generic::dynamics_flat::<f32>(a, b)[3]))
-                    .sum()
-            }),
-            None,
-        ),
-        row(
-            "all_f32_batch",
-            time_per_call(BATCH, budget, || {
-                bl::dynamics_batch_f32(&q32, &qd32, &mut out32)
-                    .map_or(f64::NAN, |()| f64::from(out32[BATCH - 1][3]))
-            }),
-            Some(isa),
-        ),
-        row(
-            "all_f32_batch_64",
-            time_per_call(64, budget, || {
-                bl::dynamics_batch_f32(&q32[..64], &qd32[..64], &mut out32[..64])
-                    .map_or(f64::NAN, |()| f64::from(out32[63][3]))
-            }),
-            Some(isa),
-        ),
-        row(
-            "forward_dynamics_batch",
-            time_per_call(BATCH, budget, || {
-                bl::forward_dynamics_batch(&q, &qd, &tau, &mut qdd)
-                    .map_or(f64::NAN, |()| qdd[BATCH - 1][3])
-            }),
-            Some(isa),
-        ),
-        row(
-            "forward_dynamics_f32_batch",
-            time_per_call(BATCH, budget, || {
-                bl::forward_dynamics_batch_f32(&q32, &qd32, &tau32, &mut qdd32)
-                    .map_or(f64::NAN, |()| f64::from(qdd32[BATCH - 1][3]))
-            }),
-            Some(isa),
-        ),
-    ]
 }

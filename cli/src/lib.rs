@@ -33,7 +33,8 @@ use clap::{Parser, Subcommand};
 pub use control_cmds::{SimulateArgs, Simulation};
 pub use error::CliError;
 
-/// Benchmark rows beyond the dynamics functions: the controller's `control_step` (D = 1 s,
+/// Benchmark rows beyond the dynamics functions: the batched rows of a robot generated with
+/// batches (`bench::batch_rows`), the controller's `control_step` (D = 1 s,
 /// N = 100, RK4) for the Baxter arm, and `control_step_latency` (median, 99.9th percentile and
 /// worst case of 100 000 single steps, next to the 10 ms period), in torque mode and, as
 /// `control_step_latency_servo`, in the default mode with the joint servo.
@@ -41,7 +42,7 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
     use symdyn_generated::baxter_left::BaxterLeft;
     let sel = source::select(robot)?;
     if sel.model.name() != "baxter_left" {
-        return Ok(Vec::new());
+        return Ok(bench::batch_rows(sel.model.name(), budget));
     }
     // One step is ~0.2 ms: enough iterations for the budget, at least 20.
     let iters = ((budget.as_secs_f64() / 4e-4) as usize).max(20);
@@ -59,7 +60,7 @@ fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<benc
     // The same with the articulated-body forward dynamics, back to back.
     let aba_ns = symdyn_experiments::bench::bench_baxter_control_step_ns(&bench::BaxterAba, iters);
     let aba = symdyn_experiments::bench::control_step_latency(&bench::BaxterAba, &traj, 100_000);
-    let mut rows = bench::baxter_batch_rows(budget);
+    let mut rows = bench::batch_rows("baxter_left", budget);
     rows.extend([
         bench::Row {
             name: "control_step".into(),

@@ -129,16 +129,19 @@ impl Builder {
     }
 
     /// Also generates the batched (lanes, runtime-dispatched) and single-precision functions for
-    /// the robot files with these stems (`baxter_left` for `robots/baxter_left.toml`). They cost
-    /// compile time, so only the robots that are evaluated in bulk should have them.
+    /// the robot files with these stems (`baxter_left` for `robots/baxter_left.toml`): the
+    /// `<f>_batch` and `<f>_batch_f32` entry points of every function in the emitter's batched
+    /// list (M, C, G, M⁻¹ together; forward and inverse dynamics; bias; gravity; M; tool pose
+    /// and Jacobian; base regressor). They cost compile time (about 8 s of CPU per 6–7-joint
+    /// arm in a release build), so only the robots that are evaluated in bulk should have them.
     pub fn batched<'a>(mut self, stems: impl IntoIterator<Item = &'a str>) -> Builder {
         self.batched.extend(stems.into_iter().map(str::to_string));
         self
     }
 
     /// Whether every robot gets its `generic` module (every function generic over the runtime's
-    /// `Scalar`; on by default). Robots generated with [`batched`](Self::batched) have it
-    /// regardless: their batches fall back to it.
+    /// `Scalar`; on by default). Robots generated with [`batched`](Self::batched) have at least
+    /// the functions their f32 batches fall back to, whatever this says.
     pub fn generic(mut self, on: bool) -> Builder {
         self.generic = Some(on);
         self

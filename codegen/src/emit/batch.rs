@@ -154,23 +154,17 @@ impl Entry<'_> {
     }
 
     /// The scalar function, its result reshaped to one flat array: the plain function in f64
-    /// (bit-identical to the lanes, and already compiled), the `generic` one in f32.
+    /// (bit-identical to the lanes, and already compiled; `dynamics_flat` excepted), the
+    /// `generic` one in f32.
     fn scalar_call(&self, args: &[TokenStream]) -> TokenStream {
         let name = &self.spec.name;
-        let n = Literal::usize_unsuffixed(self.spec.inputs[0].len);
         let call = if self.single {
             let f = format_ident!("{name}");
             quote!(super::generic::#f::<f32>(#(#args),*))
         } else if name == "dynamics_flat" {
-            return quote!({
-                let d = super::dynamics(#(#args),*);
-                let mut flat = [0.0; 3 * #n * #n + #n];
-                let values = d.m.iter().flatten().chain(d.c.iter().flatten()).chain(&d.g);
-                for (to, from) in flat.iter_mut().zip(values.chain(d.minv.iter().flatten())) {
-                    *to = *from;
-                }
-                flat
-            });
+            // No plain function returns M, C, G, M⁻¹ flat (`dynamics` returns the struct, and
+            // copying it out costs 45 ns a state): the generic one, bit-identical in f64.
+            return quote!(super::generic::dynamics_flat::<f64>(#(#args),*));
         } else {
             let f = format_ident!("{name}");
             quote!(super::#f(#(#args),*))

@@ -1,9 +1,12 @@
 //! Batched evaluation: many states through one lane-typed copy of the generated code, with the
 //! instruction set chosen at run time.
 //!
-//! Each robot generated with batches has `dynamics_batch` and `forward_dynamics_batch` (and
-//! their f32 twins); they call [`instruction_set`] once per call (a cached atomic load) and run
-//! the copy of the generic code compiled for it:
+//! Each robot generated with batches (`Builder::batched`) has `<f>_batch` and `<f>_batch_f32`
+//! for `dynamics` (M, C, G, M⁻¹ in one array), `forward_dynamics`, `inverse_dynamics`, `bias`,
+//! `gravity`, `mass_matrix`, `tool_pose_jacobian` and `base_regressor`, each taking one array
+//! per state and writing one flat array per state (`<F>_LEN` values). They call
+//! [`instruction_set`] once per call (a cached atomic load) and run the copy of the code
+//! compiled for it:
 //!
 //! | [`InstructionSet`] | target features | f64 lanes | f32 lanes |
 //! |---|---|---|---|
@@ -214,27 +217,48 @@ pub fn run_soa<T: LaneElement, const L: usize, const N: usize, const K: usize>(
     if start == a.len() {
         return;
     }
-    let count = a.len() - start;
     if !in_range(&a[start..]) {
         for i in start..a.len() {
             out[i] = scalar(&a[i], b.get(i).unwrap_or(&zero), c.get(i).unwrap_or(&zero));
         }
         return;
     }
-    let pick = |lane: usize| start + if lane < count { lane } else { 0 };
-    let gather = |x: &[[T; N]], to: &mut [[T; L]; N]| {
-        if !x.is_empty() {
-            *to = core::array::from_fn(|j| core::array::from_fn(|lane| x[pick(lane)][j]));
-        }
-    };
-    gather(a, &mut lanes_in[0]);
-    gather(b, &mut lanes_in[1]);
-    gather(c, &mut lanes_in[2]);
+    for (x, to) in [(a, 0), (b, 1), (c, 2)] {
+        gather_padded(x, start, &mut lanes_in[to]);
+    }
     let [la, lb, lc] = &lanes_in;
     soa(la, lb, lc, &mut lanes_out);
-    for lane in 0..count {
-        for k in 0..K {
-            out[start + lane][k] = lanes_out[k][lane];
+    scatter_partial(&lanes_out, &mut out[start..]);
+}
+
+/// The lanes of the partial last group, from the states from `start` on, padded with the first
+/// of them (nothing if `x` is empty). Not inlined, like [`scatter_partial`]: it runs once per
+/// batch, and inlined into AVX-512 code its strided loads become slow `vgather`s.
+#[inline(never)]
+fn gather_padded<T: Copy, const L: usize, const N: usize>(
+    x: &[[T; N]],
+    start: usize,
+    to: &mut [[T; L]; N],
+) {
+    let Some(first) = x.get(start) else {
+        return;
+    };
+    for (j, lanes) in to.iter_mut().enumerate() {
+        for (lane, v) in lanes.iter_mut().enumerate() {
+            *v = x.get(start + lane).unwrap_or(first)[j];
+        }
+    }
+}
+
+/// Writes the first `rows.len()` lanes of `lanes` to `rows` (the partial last group).
+#[inline(never)]
+fn scatter_partial<T: Copy, const L: usize, const K: usize>(
+    lanes: &[[T; L]; K],
+    rows: &mut [[T; K]],
+) {
+    for (lane, row) in rows.iter_mut().enumerate().take(L) {
+        for (k, v) in row.iter_mut().enumerate() {
+            *v = lanes[k][lane];
         }
     }
 }

@@ -17,7 +17,9 @@ pub trait LaneElement: Copy + Default + PartialOrd + core::ops::Neg<Output = Sel
 }
 
 /// The one-value-at-a-time copy of the block `rows × cols` (the edges, and other targets).
-#[inline(always)]
+/// Never inlined: inlined into a function compiled for AVX-512, LLVM turns the strided copy into
+/// `vgather`/`vscatter` instructions, which are slower than this call.
+#[inline(never)]
 fn copy_each<T: Copy, const R: usize, const C: usize>(
     src: &[[T; C]; R],
     dst: &mut [[T; R]; C],

@@ -1,0 +1,192 @@
+//! The batched and single-precision rows of the robots generated with batches (Baxter and the
+//! UR5), ns per state. Their baselines are the scalar rows of the same run (`all`,
+//! `forward_dynamics`, `inverse_dynamics`, …).
+
+use std::time::Duration;
+
+use super::{Row, time_per_call};
+
+/// States per batch in the batched rows.
+pub const BATCH: usize = 1024;
+
+/// `BATCH` seeded states: angles and speeds within ±1.5, torques within ±15.
+fn states<const N: usize>() -> [Vec<[f64; N]>; 3] {
+    let mut rng = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        rng ^= rng << 13;
+        rng ^= rng >> 7;
+        rng ^= rng << 17;
+        (rng >> 11) as f64 / (1u64 << 53) as f64 * 3.0 - 1.5
+    };
+    let mut block = |scale: f64| -> Vec<[f64; N]> {
+        (0..BATCH)
+            .map(|_| std::array::from_fn(|_| scale * next()))
+            .collect()
+    };
+    [block(1.0), block(1.0), block(10.0)]
+}
+
+fn row(name: &str, ns: f64, isa: Option<&'static str>) -> Row {
+    Row {
+        name: name.into(),
+        generated_ns: ns,
+        numeric_ns: f64::NAN,
+        extra: Vec::new(),
+        instruction_set: isa,
+    }
+}
+
+/// The rows of one batched robot module.
+macro_rules! rows_of {
+    ($m:ident, $budget:expr) => {{
+        use symdyn_generated::$m as r;
+        const N: usize = r::DOF;
+        let budget: Duration = $budget;
+        let [q, qd, tau] = states::<N>();
+        let to32 = |x: &Vec<[f64; N]>| -> Vec<[f32; N]> {
+            x.iter().map(|s| s.map(|v| v as f32)).collect()
+        };
+        let (q32, qd32, tau32) = (to32(&q), to32(&qd), to32(&tau));
+        let mut all = vec![[0.0; r::DYNAMICS_LEN]; BATCH];
+        let mut all32 = vec![[0.0f32; r::DYNAMICS_LEN]; BATCH];
+        let mut v = vec![[0.0; N]; BATCH];
+        let mut v32 = vec![[0.0f32; N]; BATCH];
+        let mut m = vec![[0.0; r::MASS_MATRIX_LEN]; BATCH];
+        let mut pose = vec![[0.0; r::TOOL_POSE_JACOBIAN_LEN]; BATCH];
+        let mut yb = vec![[0.0; r::BASE_REGRESSOR_LEN]; BATCH];
+        let isa = Some(symdyn_generated::batch::instruction_set().name());
+        // A failed call (it cannot fail: the lengths agree) would show as NaN, not panic.
+        let last = |done: Result<(), symdyn_generated::batch::BatchLengthError>, x: f64| {
+            done.map_or(f64::NAN, |()| x)
+        };
+        vec![
+            row(
+                "all_batch",
+                time_per_call(BATCH, budget, || {
+                    last(r::dynamics_batch(&q, &qd, &mut all), all[BATCH - 1][3])
+                }),
+                isa,
+            ),
+            // The first 64 states: their 79 KB of results stay in L2 (1024 states' 1.3 MB
+            // stream through it).
+            row(
+                "all_batch_64",
+                time_per_call(64, budget, || {
+                    last(
+                        r::dynamics_batch(&q[..64], &qd[..64], &mut all[..64]),
+                        all[63][3],
+                    )
+                }),
+                isa,
+            ),
+            row(
+                "all_f32",
+                time_per_call(BATCH, budget, || {
+                    // black_box: the whole result is computed, not just the entry summed.
+                    q32.iter()
+                        .zip(&qd32)
+                        .map(|(a, b)| {
+                            let all = std::hint::black_box(r::generic::dynamics_flat::<f32>(a, b));
+                            f64::from(all[3])
+                        })
+                        .sum()
+                }),
+                None,
+            ),
+            row(
+                "all_f32_batch",
+                time_per_call(BATCH, budget, || {
+                    let done = r::dynamics_batch_f32(&q32, &qd32, &mut all32);
+                    last(done, f64::from(all32[BATCH - 1][3]))
+                }),
+                isa,
+            ),
+            row(
+                "all_f32_batch_64",
+                time_per_call(64, budget, || {
+                    let done = r::dynamics_batch_f32(&q32[..64], &qd32[..64], &mut all32[..64]);
+                    last(done, f64::from(all32[63][3]))
+                }),
+                isa,
+            ),
+            row(
+                "forward_dynamics_batch",
+                time_per_call(BATCH, budget, || {
+                    last(
+                        r::forward_dynamics_batch(&q, &qd, &tau, &mut v),
+                        v[BATCH - 1][3],
+                    )
+                }),
+                isa,
+            ),
+            row(
+                "forward_dynamics_f32_batch",
+                time_per_call(BATCH, budget, || {
+                    let done = r::forward_dynamics_batch_f32(&q32, &qd32, &tau32, &mut v32);
+                    last(done, f64::from(v32[BATCH - 1][3]))
+                }),
+                isa,
+            ),
+            row(
+                "inverse_dynamics_batch",
+                time_per_call(BATCH, budget, || {
+                    last(
+                        r::inverse_dynamics_batch(&q, &qd, &tau, &mut v),
+                        v[BATCH - 1][3],
+                    )
+                }),
+                isa,
+            ),
+            row(
+                "bias_batch",
+                time_per_call(BATCH, budget, || {
+                    last(r::bias_batch(&q, &qd, &mut v), v[BATCH - 1][3])
+                }),
+                isa,
+            ),
+            row(
+                "gravity_batch",
+                time_per_call(BATCH, budget, || {
+                    last(r::gravity_batch(&q, &mut v), v[BATCH - 1][3])
+                }),
+                isa,
+            ),
+            row(
+                "mass_matrix_batch",
+                time_per_call(BATCH, budget, || {
+                    last(r::mass_matrix_batch(&q, &mut m), m[BATCH - 1][3])
+                }),
+                isa,
+            ),
+            row(
+                "tool_pose_jacobian_batch",
+                time_per_call(BATCH, budget, || {
+                    last(
+                        r::tool_pose_jacobian_batch(&q, &mut pose),
+                        pose[BATCH - 1][3],
+                    )
+                }),
+                isa,
+            ),
+            row(
+                "base_regressor_batch",
+                time_per_call(BATCH, budget, || {
+                    last(
+                        r::base_regressor_batch(&q, &qd, &tau, &mut yb),
+                        yb[BATCH - 1][3],
+                    )
+                }),
+                isa,
+            ),
+        ]
+    }};
+}
+
+/// The batched rows of `robot` (a compiled-in robot's name), or none if it has no batches.
+pub fn batch_rows(robot: &str, budget: Duration) -> Vec<Row> {
+    match robot {
+        "baxter_left" => rows_of!(baxter_left, budget),
+        "ur5" => rows_of!(ur5, budget),
+        _ => Vec::new(),
+    }
+}
