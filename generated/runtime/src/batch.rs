@@ -154,6 +154,8 @@ impl core::fmt::Display for BatchLengthError {
     }
 }
 
+impl core::error::Error for BatchLengthError {}
+
 /// Checks that every batch argument has `expected` states.
 #[doc(hidden)]
 pub fn check_batch(lengths: &[(&'static str, usize)]) -> Result<(), BatchLengthError> {
