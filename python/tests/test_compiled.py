@@ -64,20 +64,31 @@ def test_a_batch_is_bit_identical(expected, opened, function):
             assert np.array_equal(g, want), (name, function, field)
 
 
-def test_baxter_batches_use_the_lanes_and_stay_bit_identical(opened):
-    # 1001 states: several lane groups and a partial last one.
+@pytest.mark.parametrize("name", ["baxter_left", "ur5"])
+def test_batched_robots_use_the_lanes_and_stay_bit_identical(opened, name):
+    # 1001 states: several lane groups and a partial last one. Every function with a batched
+    # entry point in Rust, against one state per call.
+    r = opened[name]
+    n = r.dof
     rng = np.random.default_rng(7)
-    q, qd = rng.uniform(-3, 3, (2, 1001, 7))
-    tau = rng.uniform(-40, 40, (1001, 7))
-    r = opened["baxter_left"]
-    m, c, g, minv = r.dynamics(q, qd)
-    qdd = r.forward_dynamics(q, qd, tau)
-    for i in (0, 1, 500, 999, 1000):
-        ms, cs, gs, mis = r.dynamics(q[i], qd[i])
-        assert np.array_equal(m[i], ms) and np.array_equal(c[i], cs)
-        assert np.array_equal(g[i], gs) and np.array_equal(minv[i], mis)
-        assert np.array_equal(qdd[i], r.forward_dynamics(q[i], qd[i], tau[i]))
-        assert np.array_equal(m[i], r.mass_matrix(q[i]))
+    q, qd, qdd = rng.uniform(-3, 3, (3, 1001, n))
+    tau = rng.uniform(-40, 40, (1001, n))
+    batched = {
+        "dynamics": (q, qd),
+        "forward_dynamics": (q, qd, tau),
+        "inverse_dynamics": (q, qd, qdd),
+        "bias": (q, qd),
+        "gravity": (q,),
+        "mass_matrix": (q,),
+        "base_regressor": (q, qd, qdd),
+    }
+    for function, args in batched.items():
+        f = getattr(r, function)
+        got = as_tuple(f(*args))
+        for i in (0, 1, 500, 999, 1000):
+            want = as_tuple(f(*[a[i] for a in args]))
+            for g, w in zip(got, want):
+                assert np.array_equal(g[i], w), (name, function, i)
     assert symdyn.instruction_set() in ("sse2", "avx2", "avx512")
 
 

@@ -1,8 +1,8 @@
 //! The batched items of a robot module (robots the build asks for): for each function in
 //! [`BATCHED`], one lane copy per instruction set and precision (`sse2`, `avx2`, `avx512`
 //! modules; the wide ones x86 only) and the entry points `<name>_batch` and `<name>_batch_f32`,
-//! which pick the copy at run time (`symdyn_runtime::batch`) and fall back to the `generic`
-//! module's scalar code for states the lanes cannot take.
+//! which pick the copy at run time (`symdyn_runtime::batch`) and fall back to the scalar code
+//! (the plain f64 functions, the `generic` module's f32 ones) for states the lanes cannot take.
 //!
 //! Only the functions in [`BATCHED`] get lane copies: they are what samplers, identification
 //! and the predictor call in bulk, and each copy costs compile time (five copies per function).
