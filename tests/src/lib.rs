@@ -104,6 +104,19 @@ pub fn random_state(rng: &mut Rng, limits: &[symdyn_generated::JointLimits]) -> 
     State { q, qd, tau }
 }
 
+/// The batch instruction sets this CPU supports, narrowest first.
+pub fn available_instruction_sets() -> Vec<symdyn_generated::batch::InstructionSet> {
+    use symdyn_generated::batch::{self, InstructionSet};
+    [
+        InstructionSet::Sse2,
+        InstructionSet::Avx2,
+        InstructionSet::Avx512,
+    ]
+    .into_iter()
+    .filter(|i| *i <= batch::supported())
+    .collect()
+}
+
 /// Infinity norm.
 pub fn inf_norm(x: &[f64]) -> f64 {
     x.iter().fold(0.0, |m, v| m.max(v.abs()))

@@ -3,7 +3,7 @@
 //! in the same order, no contraction into FMA), a NaN state poisons only its own outputs, any
 //! batch length works, and f32 stays within its documented accuracy.
 
-use symdyn_generated::batch::{self, InstructionSet};
+use symdyn_generated::batch;
 use symdyn_generated::baxter_left::{self as bl, BaxterLeft};
 use symdyn_generated::{Robot, Scalar};
 use symdyn_tests::*;
@@ -39,17 +39,6 @@ fn scalar_dynamics(q: &[f64; N], qd: &[f64; N]) -> [f64; K] {
     out
 }
 
-fn available() -> Vec<InstructionSet> {
-    [
-        InstructionSet::Sse2,
-        InstructionSet::Avx2,
-        InstructionSet::Avx512,
-    ]
-    .into_iter()
-    .filter(|i| *i <= batch::supported())
-    .collect()
-}
-
 /// Every instruction set, one after the other in one test (the choice is process-wide).
 #[test]
 fn every_instruction_set_is_bit_identical_to_the_scalar_code() {
@@ -57,7 +46,7 @@ fn every_instruction_set_is_bit_identical_to_the_scalar_code() {
     let q: Vec<[f64; N]> = s.iter().map(|x| x.0).collect();
     let qd: Vec<[f64; N]> = s.iter().map(|x| x.1).collect();
     let tau: Vec<[f64; N]> = s.iter().map(|x| x.2).collect();
-    for isa in available() {
+    for isa in available_instruction_sets() {
         assert_eq!(batch::force_instruction_set(isa), isa);
         let mut out = vec![[0.0; K]; s.len()];
         bl::dynamics_batch(&q, &qd, &mut out).unwrap();

@@ -4,7 +4,7 @@
 //! (not a multiple of any lane width, so the padded last group is exercised), plus a state with
 //! a huge angle, which the lanes hand to the scalar code.
 
-use symdyn_generated::batch::{self, InstructionSet};
+use symdyn_generated::batch;
 use symdyn_generated::{Robot, baxter_left, ur5};
 use symdyn_tests::*;
 
@@ -24,17 +24,6 @@ fn states<const N: usize>(robot: &impl Robot<N>, count: usize, seed: u64) -> [Ve
         out[2].push(s.tau.try_into().unwrap());
     }
     out
-}
-
-fn available() -> Vec<InstructionSet> {
-    [
-        InstructionSet::Sse2,
-        InstructionSet::Avx2,
-        InstructionSet::Avx512,
-    ]
-    .into_iter()
-    .filter(|i| *i <= batch::supported())
-    .collect()
 }
 
 /// A float's bit pattern.
@@ -78,7 +67,7 @@ macro_rules! check_robot {
         let (q32, qd32, x32) = (f32s(&q), f32s(&qd), f32s(&x));
         let len = q.len();
         let name = stringify!($m);
-        for isa in available() {
+        for isa in available_instruction_sets() {
             assert_eq!(batch::force_instruction_set(isa), isa);
             let at = |f: &str| format!("{name} {f} on {}", isa.name());
 
