@@ -1,11 +1,13 @@
 //! Fixed-width lane types: `L` states computed at once by the same straight-line code.
 //!
 //! Plain arrays with element-wise operations, which LLVM turns into vector instructions of the
-//! width the enclosing function is compiled for (the batched entry points compile one copy per
-//! instruction set with `#[target_feature]` and pick one at run time). A portable array was
-//! chosen over a SIMD crate because the code is generic over the scalar anyway, stays on
-//! stable Rust, and lets the compiler choose SSE2, AVX2 or AVX-512 registers from the
-//! function's target features without a type per instruction set.
+//! width the enclosing function is compiled for. A portable array was chosen over a SIMD crate
+//! because the code is generic over the scalar anyway, stays on stable Rust, and lets the
+//! compiler choose SSE2, AVX2 or AVX-512 registers from the function's target features without
+//! a type per instruction set. They suit small generic code (a user's own lane loop over
+//! `generic::gravity::<F64x4>`, say); the batched entry points do not use them: on functions of
+//! thousands of operations LLVM scalarizes the arrays and its SLP vectorizer gives up, so those
+//! are emitted as structure-of-arrays loops instead (`symdyn_codegen`'s `emit/soa.rs`).
 //!
 //! `sin_cos` is computed branch-free in every lane; lanes whose argument is out of the
 //! reduction's range (or NaN) are recomputed afterwards, behind one branch that is never taken
