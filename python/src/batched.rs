@@ -1,6 +1,6 @@
 //! The batched entry points of the robots generated with them (`Builder::batched`: Baxter's
 //! left arm and the UR5): M, C, G, M⁻¹ together, forward and inverse dynamics, the bias,
-//! gravity, M and the base regressor over many states, on the lanes the CPU has,
+//! gravity, M, the tool pose and Jacobian and the base regressor over many states, on the lanes the CPU has,
 //! bit-identical to the scalar code.
 
 use crate::arrays::Arg;
@@ -10,6 +10,36 @@ use crate::robot::RobotData;
 
 /// States per call of `dynamics_batch`: its scratch (64 × 154 values) stays in L2.
 const CHUNK: usize = 64;
+
+/// Runs a batched entry point whose result per state is several blocks (`K` values: block i
+/// has `outs[i].0` of them) in chunks of [`CHUNK`] states through a small scratch (it stays in
+/// cache), copying each block into its result (`None`: a block the caller did not ask for).
+/// Whether every chunk ran.
+fn chunked<const K: usize>(
+    states: usize,
+    outs: &mut [(usize, Option<&mut Vec<f64>>)],
+    mut run: impl FnMut(std::ops::Range<usize>, &mut [[f64; K]]) -> bool,
+) -> bool {
+    let mut flat = vec![[0.0; K]; CHUNK.min(states)];
+    for start in (0..states).step_by(CHUNK) {
+        let at = start..(start + CHUNK).min(states);
+        let scratch = &mut flat[..at.len()];
+        if !run(at, scratch) {
+            return false;
+        }
+        for (j, values) in scratch.iter().enumerate() {
+            let mut from = 0;
+            for (len, out) in outs.iter_mut() {
+                if let Some(out) = out {
+                    let i = start + j;
+                    out[i * *len..(i + 1) * *len].copy_from_slice(&values[from..from + *len]);
+                }
+                from += *len;
+            }
+        }
+    }
+    true
+}
 
 /// The batched evaluation of `q` for one robot module; whether it ran.
 macro_rules! batched {
@@ -34,28 +64,26 @@ macro_rules! batched {
                 r::base_regressor_batch(st(0), st(1), st(2), out.as_chunks_mut().0).is_ok()
             }
             (Quantity::Dynamics, [m, c, g, minv]) => {
-                // Through a small scratch of CHUNK states (it stays in cache), scattered into
-                // the four results: the layout is M (n²), C (n²), G (n), M⁻¹ (n²).
-                let nn = N * N;
                 let (q, qd) = (st(0), st(1));
-                let mut flat = vec![[0.0; r::DYNAMICS_LEN]; CHUNK.min(q.len())];
-                for (start, (qc, qdc)) in (0..)
-                    .step_by(CHUNK)
-                    .zip(q.chunks(CHUNK).zip(qd.chunks(CHUNK)))
-                {
-                    let scratch = &mut flat[..qc.len()];
-                    if r::dynamics_batch(qc, qdc, scratch).is_err() {
-                        return false;
-                    }
-                    for (j, d) in scratch.iter().enumerate() {
-                        let i = start + j;
-                        m[i * nn..(i + 1) * nn].copy_from_slice(&d[..nn]);
-                        c[i * nn..(i + 1) * nn].copy_from_slice(&d[nn..2 * nn]);
-                        g[i * N..(i + 1) * N].copy_from_slice(&d[2 * nn..2 * nn + N]);
-                        minv[i * nn..(i + 1) * nn].copy_from_slice(&d[2 * nn + N..]);
-                    }
-                }
-                true
+                let nn = N * N;
+                let mut outs = [(nn, Some(m)), (nn, Some(c)), (N, Some(g)), (nn, Some(minv))];
+                chunked::<{ r::DYNAMICS_LEN }>(q.len(), &mut outs, |at, flat| {
+                    r::dynamics_batch(&q[at.clone()], &qd[at], flat).is_ok()
+                })
+            }
+            (Quantity::ToolPose, [pose]) => {
+                let q = st(0);
+                let mut outs = [(16, Some(pose)), (6 * N, None)];
+                chunked::<{ r::TOOL_POSE_JACOBIAN_LEN }>(q.len(), &mut outs, |at, flat| {
+                    r::tool_pose_jacobian_batch(&q[at], flat).is_ok()
+                })
+            }
+            (Quantity::ToolJacobian, [jacobian]) => {
+                let q = st(0);
+                let mut outs = [(16, None), (6 * N, Some(jacobian))];
+                chunked::<{ r::TOOL_POSE_JACOBIAN_LEN }>(q.len(), &mut outs, |at, flat| {
+                    r::tool_pose_jacobian_batch(&q[at], flat).is_ok()
+                })
             }
             _ => false,
         }

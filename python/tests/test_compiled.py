@@ -80,6 +80,8 @@ def test_batched_robots_use_the_lanes_and_stay_bit_identical(opened, name):
         "bias": (q, qd),
         "gravity": (q,),
         "mass_matrix": (q,),
+        "tool_pose": (q,),
+        "tool_jacobian": (q,),
         "base_regressor": (q, qd, qdd),
     }
     for function, args in batched.items():
