@@ -9,7 +9,6 @@
 mod args;
 mod figures;
 mod output;
-mod plant_arg;
 mod plot;
 mod report;
 mod tables;
@@ -30,6 +29,9 @@ pub enum ControlCmdError {
     /// An invalid delay, gain, trajectory or simulation setting.
     #[error(transparent)]
     Control(#[from] ControlError),
+    /// A session call failed (robot resolution, settings, the run).
+    #[error(transparent)]
+    Session(#[from] symdyn_session::Error),
     /// A bad argument value or combination.
     #[error("{0}")]
     Usage(String),
@@ -63,26 +65,22 @@ fn run_title(summary: &symdyn_controller::Summary) -> String {
     format!("D = {} s, {scheme}", summary.delay)
 }
 
-/// The task of a `simulate` run: `--trajectory FILE`, or the robot's built-in task.
-fn task<const N: usize, R: Robot<N>>(
-    robot: &R,
-    args: &SimulateArgs,
-) -> Result<symdyn_controller::QuinticTrajectory<N>, ControlCmdError> {
-    let (names, limits) = (robot.joint_names(), robot.limits());
-    Ok(match &args.trajectory {
-        Some(path) => symdyn_experiments::load_task(path, names, limits)?,
-        None => symdyn_experiments::default_task(robot.name(), names, limits)?,
-    })
-}
-
 /// `symdyn simulate`: one delayed closed-loop run of a task on the `N`-joint `robot`, against
 /// the plant the arguments describe; prints the summary as JSON, and with `--out` writes
 /// simulation.csv, summary.json and three figures.
-pub fn simulate_cmd<const N: usize, R: Robot<N>>(
+pub fn simulate_cmd(args: &SimulateArgs) -> Result<(), ControlCmdError> {
+    let settings = args.settings();
+    symdyn_session::with_any_arm!(&settings.robot, |r| write_run(r, args, &settings))
+}
+
+/// Runs the simulation of `settings` on `robot`, writes its output folder (with `--out`) and
+/// prints the run.
+fn write_run<const N: usize, R: Robot<N>>(
     robot: &R,
     args: &SimulateArgs,
+    settings: &symdyn_session::SimulateSettings,
 ) -> Result<(), ControlCmdError> {
-    let run = simulate_run(robot, args)?;
+    let run = symdyn_session::simulate_run(robot, settings)?;
     if let Some(out) = &args.out {
         let dir = StagedDir::new(out)?;
         let names = robot.joint_names();
@@ -106,20 +104,12 @@ pub fn robustness_cmd<const N: usize, R: Robot<N>>(
         MODES, Plants, default_rows, markdown, model_error_study,
     };
     let (base, servo) = args.settings::<N>()?;
-    let (names, limits) = (robot.joint_names(), robot.limits());
-    let task = match &args.trajectory {
-        Some(path) => symdyn_experiments::load_task(path, names, limits)?,
-        None => symdyn_experiments::default_task(robot.name(), names, limits)?,
-    };
+    let task = symdyn_session::task(robot, args.trajectory.as_deref())?;
     let usage = |e: String| ControlCmdError::Usage(e);
-    let nominal = crate::source::select(robot.name())
-        .map_err(|e| usage(e.to_string()))?
-        .model;
+    let nominal = symdyn_session::select(robot.name())?.model;
     let mut boxes = Vec::new();
     for name in &args.other_plant {
-        let model = crate::source::select(name)
-            .map_err(|e| usage(e.to_string()))?
-            .model;
+        let model = symdyn_session::select(name)?.model;
         let numeric = symdyn_controller::numeric::NumericRobot::<N>::new(model)
             .map_err(|e| usage(format!("--other-plant {name}: {e}")))?;
         boxes.push((name.clone(), numeric));
@@ -140,71 +130,6 @@ pub fn robustness_cmd<const N: usize, R: Robot<N>>(
     } else {
         crate::stdout::print(&markdown(&study)).map_err(|e| ControlCmdError::Output(e.to_string()))
     }
-}
-
-/// The run of `symdyn simulate` without its output: validates everything (task, delay grid,
-/// gains, plant settings), then simulates. The Python package's `simulate` calls this too.
-pub fn simulate_run<const N: usize, R: Robot<N>>(
-    robot: &R,
-    args: &SimulateArgs,
-) -> Result<symdyn_experiments::Run<N>, ControlCmdError> {
-    let settings = args.settings::<N>()?;
-    let task = task(robot, args)?;
-    let (plant, spec) = plant_arg::resolve::<N>(robot.name(), args)?;
-    Ok(match &plant {
-        Some(p) => symdyn_experiments::simulate_task(robot, p.as_ref(), spec, &task, &settings)?,
-        None => symdyn_experiments::simulate_task(robot, robot, spec, &task, &settings)?,
-    })
-}
-
-/// A `simulate` run with its joint count erased, for callers that pick the robot at run time
-/// (the Python package): the summary as `symdyn simulate` prints it, and the samples as
-/// columns.
-pub struct Simulation {
-    /// The run as JSON: `robot`, `ts`, `delay_margin_without_predictor`, `plant`, `summary`.
-    pub report: serde_json::Value,
-    /// Joint names, base to tip.
-    pub joint_names: Vec<String>,
-    /// Sample times (s), one per control period.
-    pub t: Vec<f64>,
-    /// `(name, values)` of each per-joint series of [`symdyn_controller::Sample`] (`q`, `qd`,
-    /// `q_des`, `qd_des`, `e1`, `tau_cmd`, `tau`, `q_pred`), row-major samples × joints.
-    pub series: Vec<(&'static str, Vec<f64>)>,
-}
-
-impl Simulation {
-    fn from_run<const N: usize>(
-        run: &symdyn_experiments::Run<N>,
-        names: &[&str; N],
-    ) -> Result<Self, ControlCmdError> {
-        let s = &run.samples;
-        let col = |f: fn(&symdyn_controller::Sample<N>) -> &[f64; N]| -> Vec<f64> {
-            s.iter().flat_map(|x| *f(x)).collect()
-        };
-        Ok(Simulation {
-            report: serde_json::to_value(run)?,
-            joint_names: names.iter().map(|n| n.to_string()).collect(),
-            t: s.iter().map(|x| x.t).collect(),
-            series: vec![
-                ("q", col(|x| &x.q)),
-                ("qd", col(|x| &x.qd)),
-                ("q_des", col(|x| &x.q_des)),
-                ("qd_des", col(|x| &x.qd_des)),
-                ("e1", col(|x| &x.e1)),
-                ("tau_cmd", col(|x| &x.tau_cmd)),
-                ("tau", col(|x| &x.tau)),
-                ("q_pred", col(|x| &x.q_pred)),
-            ],
-        })
-    }
-}
-
-/// [`simulate_run`] on `robot`, returned as a [`Simulation`].
-pub fn simulate_columns<const N: usize, R: Robot<N>>(
-    robot: &R,
-    args: &SimulateArgs,
-) -> Result<Simulation, ControlCmdError> {
-    Simulation::from_run(&simulate_run(robot, args)?, robot.joint_names())
 }
 
 /// `symdyn reproduce`: the paper's seven cases on `robot`; per case a CSV and three figures,
@@ -266,25 +191,9 @@ pub fn sweep_cmd<R: Robot<7>>(robot: &R, args: &SweepArgs) -> Result<(), Control
     Ok(())
 }
 
-/// The `control_step` entry of `symdyn bench`: mean time of one control step (D = 1 s, N = 100,
-/// RK4 at Ts) in ns, with the generated `robot` and with the numeric reference on `model`
-/// (the same robot's [`Model`](symdyn_model::Model)), as `(generated_ns, numeric_ns)`.
-#[allow(dead_code)] // until `symdyn bench` reports a `control_step` entry
-pub fn control_step_ns<R: Robot<7>>(
-    robot: &R,
-    model: &symdyn_model::Model,
-    iters: usize,
-) -> Result<(f64, f64), ControlCmdError> {
-    let numeric = symdyn_controller::numeric::NumericRobot::<7>::new(model.clone())?;
-    let generated = symdyn_experiments::bench::bench_baxter_control_step_ns(robot, iters);
-    let numeric = symdyn_experiments::bench::bench_baxter_control_step_ns(&numeric, iters);
-    Ok((generated, numeric))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use symdyn_generated::baxter_left::BaxterLeft;
 
     fn scratch(name: &str) -> PathBuf {
         let d = std::env::temp_dir().join(format!("symdyn-ctl-{}-{name}", std::process::id()));
@@ -325,18 +234,20 @@ mod tests {
         let d = scratch("bad");
         let out = d.join("run");
         for delay in [-0.1, f64::NAN, 0.015] {
-            assert!(simulate_cmd(&BaxterLeft, &args(delay, out.clone())).is_err());
+            assert!(simulate_cmd(&args(delay, out.clone())).is_err());
         }
         let mut a = args(0.01, out.clone());
         a.alpha = vec![-1.0];
         assert!(matches!(
-            simulate_cmd(&BaxterLeft, &a),
-            Err(ControlCmdError::Control(ControlError::InvalidGain { .. }))
+            simulate_cmd(&a),
+            Err(ControlCmdError::Session(symdyn_session::Error::Control(
+                ControlError::InvalidGain { .. }
+            )))
         ));
         a.alpha = vec![1.0, 2.0];
         assert!(matches!(
-            simulate_cmd(&BaxterLeft, &a),
-            Err(ControlCmdError::Usage(_))
+            simulate_cmd(&a),
+            Err(ControlCmdError::Session(symdyn_session::Error::Usage(_)))
         ));
         assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
         let _ = std::fs::remove_dir_all(&d);
@@ -346,7 +257,7 @@ mod tests {
     fn output_is_staged_and_replaces_only_own_directories() {
         let d = scratch("out");
         let out = d.join("run");
-        simulate_cmd(&BaxterLeft, &args(0.01, out.clone())).unwrap();
+        simulate_cmd(&args(0.01, out.clone())).unwrap();
         for f in [
             "simulation.csv",
             "summary.json",
@@ -357,14 +268,14 @@ mod tests {
             assert!(out.join(f).is_file(), "{f}");
         }
         // Rerun replaces it; no staging directories remain.
-        simulate_cmd(&BaxterLeft, &args(0.0, out.clone())).unwrap();
+        simulate_cmd(&args(0.0, out.clone())).unwrap();
         assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
         // A foreign non-empty directory is refused and left alone.
         let foreign = d.join("mine");
         std::fs::create_dir(&foreign).unwrap();
         std::fs::write(foreign.join("notes.txt"), "keep").unwrap();
         assert!(matches!(
-            simulate_cmd(&BaxterLeft, &args(0.0, foreign.clone())),
+            simulate_cmd(&args(0.0, foreign.clone())),
             Err(ControlCmdError::Output(_))
         ));
         assert_eq!(

@@ -10,8 +10,8 @@ use symdyn_identify::excite::{
 };
 
 use crate::CliError;
-use crate::source::select;
-use crate::stats::check_output_path;
+use symdyn_session::output::check_output_path;
+use symdyn_session::select;
 
 /// Arguments of `symdyn excite`.
 #[derive(clap::Args)]
@@ -48,7 +48,7 @@ pub struct ExciteArgs {
 pub fn excite(a: &ExciteArgs) -> Result<(), CliError> {
     let sel = select(&a.robot)?;
     check_output_path(&a.out, &[&sel.path])?;
-    let robot = crate::regressor::select_regressor(&sel)?;
+    let robot = symdyn_session::select_regressor(&sel)?;
     let mut o = ExciteOptions::new(a.duration);
     o.harmonics = a.harmonics;
     o.seed = a.seed;

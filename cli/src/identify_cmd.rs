@@ -14,10 +14,10 @@ use symdyn_identify::solve::{DataSet, work};
 use symdyn_identify::{DriveTerms, Friction, Identification, IdentifyError, Options, identify};
 
 use crate::CliError;
-use crate::measured::read_samples;
-use crate::regressor::select_regressor;
-use crate::source::select;
-use crate::stats::{check_output_path, write_atomically};
+use symdyn_session::measured::read_samples;
+use symdyn_session::output::{check_output_path, write_atomically};
+use symdyn_session::select;
+use symdyn_session::select_regressor;
 
 /// A friction term to identify with the base parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -101,7 +101,7 @@ pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
         Some(rf) => {
             let pi_b: Vec<f64> = id.base_parameters.iter().map(|p| p.value).collect();
             let data = [args.data.as_path(), args.validate.as_path()];
-            Some(crate::identified_file::write_identified_robot_file(
+            Some(symdyn_session::write_identified_robot_file(
                 &sel,
                 robot.as_ref(),
                 &pi_b,

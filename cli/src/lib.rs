@@ -1,27 +1,17 @@
 //! `symdyn`: generate, inspect, evaluate and benchmark robot dynamics; run the delay experiments.
 //!
-//! The command is a thin shell over the library crates: each command parses its arguments,
-//! makes one library call and writes the result. This library holds the commands; `main.rs`
-//! only calls [`run`]. [`states`] (the streaming states-file reader) and [`measured`] (the
-//! readers of measured samples) are public for the fuzz targets; [`source`] (robot names and
-//! files), [`eval`] (the three evaluators), [`simulate`] and [`parse_simulate_args`] for the
-//! Python package, which calls the same code as the commands.
+//! The command is a thin shell over `symdyn-session`: each command parses its arguments,
+//! makes one session call and writes the result (standard output, CSV, SVG figures, a staged
+//! output folder). This library holds the commands; `main.rs` only calls [`run`].
+//! [`parse_simulate_args`] is public so that a test can hold the command's defaults to the
+//! session's [`symdyn_session::SimulateSettings::new`].
 
 mod bench;
 mod control_cmds;
-mod erased;
-mod error;
-pub mod eval;
-pub mod eval_derived;
-pub mod eval_regressor;
+mod eval;
 mod excite_cmd;
-pub mod identified_file;
 mod identify_cmd;
 mod measure_cmd;
-pub mod measured;
-pub mod regressor;
-pub mod source;
-pub mod states;
 mod stats;
 mod stdout;
 
@@ -30,74 +20,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-pub use control_cmds::{SimulateArgs, Simulation};
-pub use error::CliError;
-
-/// Benchmark rows beyond the dynamics functions: the batched rows of a robot generated with
-/// batches (`bench::batch_rows`), the controller's `control_step` (D = 1 s,
-/// N = 100, RK4) for the Baxter arm, and `control_step_latency` (median, 99.9th percentile and
-/// worst case of 100 000 single steps, next to the 10 ms period), in torque mode and, as
-/// `control_step_latency_servo`, in the default mode with the joint servo.
-fn extra_bench_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<bench::Row>, CliError> {
-    use symdyn_generated::baxter_left::BaxterLeft;
-    let sel = source::select(robot)?;
-    if sel.model.name() != "baxter_left" {
-        return Ok(bench::batch_rows(sel.model.name(), budget));
-    }
-    // One step is ~0.2 ms: enough iterations for the budget, at least 20.
-    let iters = ((budget.as_secs_f64() / 4e-4) as usize).max(20);
-    let (generated_ns, numeric_ns) = control_cmds::control_step_ns(&BaxterLeft, &sel.model, iters)
-        .map_err(|e| CliError::Usage(e.to_string()))?;
-    let traj = symdyn_experiments::baxter_pick_and_place(
-        symdyn_generated::Robot::joint_names(&BaxterLeft),
-        symdyn_generated::Robot::limits(&BaxterLeft),
-    )
-    .map_err(|e| CliError::Usage(e.to_string()))?;
-    let l = symdyn_experiments::bench::control_step_latency(&BaxterLeft, &traj, 100_000);
-    let servo = Some(symdyn_controller::ServoSettings::default());
-    let ls =
-        symdyn_experiments::bench::control_step_latency_with(&BaxterLeft, &traj, 100_000, servo);
-    // The same with the articulated-body forward dynamics, back to back.
-    let aba_ns = symdyn_experiments::bench::bench_baxter_control_step_ns(&bench::BaxterAba, iters);
-    let aba = symdyn_experiments::bench::control_step_latency(&bench::BaxterAba, &traj, 100_000);
-    let mut rows = bench::batch_rows("baxter_left", budget);
-    rows.extend([
-        bench::Row {
-            name: "control_step".into(),
-            generated_ns,
-            numeric_ns,
-            extra: Vec::new(),
-            instruction_set: None,
-        },
-        latency_row("control_step_latency", &l),
-        latency_row("control_step_latency_servo", &ls),
-        bench::Row {
-            name: "control_step_aba".into(),
-            generated_ns: aba_ns,
-            numeric_ns: f64::NAN,
-            extra: Vec::new(),
-            instruction_set: None,
-        },
-        latency_row("control_step_latency_aba", &aba),
-    ]);
-    Ok(rows)
-}
-
-/// A bench row of control-step latency percentiles (no numeric counterpart).
-fn latency_row(name: &str, l: &symdyn_experiments::bench::Latency) -> bench::Row {
-    bench::Row {
-        name: name.into(),
-        generated_ns: l.p50_ns,
-        numeric_ns: f64::NAN,
-        extra: vec![
-            ("p50_ns", l.p50_ns),
-            ("p999_ns", l.p999_ns),
-            ("max_ns", l.max_ns),
-            ("period_ns", l.period_ns),
-        ],
-        instruction_set: None,
-    }
-}
+pub use control_cmds::SimulateArgs;
+/// The error of every command (the session library's).
+pub use symdyn_session::Error as CliError;
 
 /// Exact symbolic dynamics for serial arms, and predictor-based control through input delay.
 #[derive(Parser)]
@@ -175,59 +100,10 @@ enum Command {
 }
 
 fn control_error(e: control_cmds::ControlCmdError) -> CliError {
-    CliError::Usage(e.to_string())
-}
-
-/// Runs a controller command on the named compiled-in arm of 6 or 7 joints: Baxter through its
-/// own generated type (the fast path), any other arm through the registry, at its DOF.
-macro_rules! with_any_arm {
-    ($name:expr, |$r:ident| $body:expr) => {{
-        let name: &str = $name;
-        if name == "baxter_left" {
-            let $r = &symdyn_generated::baxter_left::BaxterLeft;
-            $body.map_err(control_error)
-        } else {
-            match symdyn_generated::robot(name) {
-                None => Err(CliError::UnknownRobot(name.to_string())),
-                Some(any) => match any.dof() {
-                    6 => erased::Erased::<6>::new(any).and_then(|arm| {
-                        let $r = &arm;
-                        $body.map_err(control_error)
-                    }),
-                    7 => erased::Erased::<7>::new(any).and_then(|arm| {
-                        let $r = &arm;
-                        $body.map_err(control_error)
-                    }),
-                    n => Err(CliError::Usage(format!(
-                        "robot `{name}` has {n} joints; the controller commands drive 6- and 7-joint arms"
-                    ))),
-                },
-            }
-        }
-    }};
-}
-
-/// Runs a controller command on the named 7-joint robot: Baxter through its own generated type
-/// (the fast path), any other compiled-in arm through the registry.
-macro_rules! with_arm {
-    ($name:expr, |$r:ident| $body:expr) => {{
-        let name: &str = $name;
-        if name == "baxter_left" {
-            let $r = &symdyn_generated::baxter_left::BaxterLeft;
-            $body.map_err(control_error)
-        } else {
-            match symdyn_generated::robot(name) {
-                None => Err(CliError::UnknownRobot(name.to_string())),
-                Some(any) => match erased::Erased::<7>::new(any) {
-                    Err(e) => Err(e),
-                    Ok(arm) => {
-                        let $r = &arm;
-                        $body.map_err(control_error)
-                    }
-                },
-            }
-        }
-    }};
+    match e {
+        control_cmds::ControlCmdError::Session(e) => e,
+        e => CliError::Usage(e.to_string()),
+    }
 }
 
 /// Parses the flags of `symdyn simulate` (without the command name), exactly as the command
@@ -249,12 +125,6 @@ pub fn parse_simulate_args<I: IntoIterator<Item = String>>(
     }
 }
 
-/// One `symdyn simulate` run of the arm `args.robot` (a compiled-in 6- or 7-joint robot), as
-/// the command runs it, returned instead of printed or written.
-pub fn simulate(args: &SimulateArgs) -> Result<Simulation, CliError> {
-    with_any_arm!(&args.robot, |r| control_cmds::simulate_columns(r, args))
-}
-
 /// Runs the command line of this process: parses the arguments, runs the command, prints an
 /// error (exit status 2) if it fails.
 pub fn run() -> ExitCode {
@@ -267,7 +137,7 @@ pub fn run() -> ExitCode {
     }
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Robots => source::list_robots(),
+        Command::Robots => stats::list_robots(),
         Command::Generate { file, out, runtime } => {
             stats::generate(&file, out.as_deref(), &runtime)
         }
@@ -283,11 +153,18 @@ pub fn run() -> ExitCode {
             json,
             millis,
         } => bench::bench(&robot, json, millis),
-        Command::Simulate(a) => with_any_arm!(&a.robot, |r| control_cmds::simulate_cmd(r, &a)),
-        Command::Reproduce(a) => with_arm!(&a.robot, |r| control_cmds::reproduce_cmd(r, &a)),
-        Command::Sweep(a) => with_arm!(&a.robot, |r| control_cmds::sweep_cmd(r, &a)),
+        Command::Simulate(a) => control_cmds::simulate_cmd(&a).map_err(control_error),
+        Command::Reproduce(a) => {
+            symdyn_session::with_arm!(&a.robot, |r| { control_cmds::reproduce_cmd(r, &a) })
+                .map_err(control_error)
+        }
+        Command::Sweep(a) => {
+            symdyn_session::with_arm!(&a.robot, |r| control_cmds::sweep_cmd(r, &a))
+                .map_err(control_error)
+        }
         Command::Robustness(a) => {
-            with_any_arm!(&a.robot, |r| control_cmds::robustness_cmd(r, &a))
+            symdyn_session::with_any_arm!(&a.robot, |r| { control_cmds::robustness_cmd(r, &a) })
+                .map_err(control_error)
         }
         Command::Identify(a) => identify_cmd::identify_cmd(&a),
         Command::Excite(a) => excite_cmd::excite(&a),

@@ -12,9 +12,9 @@ use symdyn_identify::synthesize::{
 };
 
 use crate::CliError;
-use crate::excite_cmd::write_staged;
-use crate::source::select;
-use crate::stats::check_output_path;
+use symdyn_session::output::check_output_path;
+use symdyn_session::output::write_staged;
+use symdyn_session::select;
 
 /// Arguments of `symdyn measure`.
 #[derive(clap::Args)]

@@ -5,8 +5,10 @@ use std::path::Path;
 
 use symdyn_codegen::emit::EmitOptions;
 
+use symdyn_session::output::{check_output_path, write_atomically};
+use symdyn_session::select;
+
 use crate::CliError;
-use crate::source::select;
 
 /// Prints (or writes atomically) the generated module for a robot file.
 pub fn generate(file: &Path, out: Option<&Path>, runtime: &str) -> Result<(), CliError> {
@@ -29,47 +31,6 @@ pub fn generate(file: &Path, out: Option<&Path>, runtime: &str) -> Result<(), Cl
     }
 }
 
-/// Refuses an output path that would destroy something: an input of the command (the robot
-/// file; `generate` reads nothing else of the user's that could be named), or an existing
-/// path that is not a regular file (a directory, symlink, FIFO or device node would be
-/// replaced by the rename, not written through).
-pub fn check_output_path(path: &Path, inputs: &[&Path]) -> Result<(), CliError> {
-    let refuse = |why: &str| CliError::Output {
-        path: path.to_path_buf(),
-        why: why.to_string(),
-    };
-    match std::fs::symlink_metadata(path) {
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-        Err(source) => {
-            return Err(CliError::Io {
-                path: path.to_path_buf(),
-                source,
-            });
-        }
-        Ok(m) if m.is_dir() => return Err(refuse("is a directory; give a file name")),
-        Ok(m) if m.file_type().is_symlink() => {
-            return Err(refuse(
-                "is a symbolic link; give the path of a regular file",
-            ));
-        }
-        Ok(m) if !m.is_file() => {
-            return Err(refuse(
-                "is not a regular file (a FIFO, socket or device); symdyn writes only regular files",
-            ));
-        }
-        Ok(_) => {}
-    }
-    let target = std::fs::canonicalize(path).ok();
-    for input in inputs {
-        if target.is_some() && std::fs::canonicalize(input).ok() == target {
-            return Err(refuse(
-                "is an input of this command; refusing to overwrite it",
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// The source path as build.rs records it: relative to the folder holding `robots/`, so that
 /// `symdyn generate generated/robots/x.toml` prints exactly what symdyn-generated compiles.
 fn source_label(file: &Path) -> String {
@@ -78,29 +39,6 @@ fn source_label(file: &Path) -> String {
         (Some(dir), Some(name)) if dir == "robots" => format!("robots/{}", name.to_string_lossy()),
         _ => file.display().to_string(),
     }
-}
-
-/// Writes to a temporary file beside `path`, then renames it into place.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    let io = |source| CliError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(
-        ".{}.tmp",
-        path.file_name()
-            .map(|f| f.to_string_lossy())
-            .unwrap_or_default()
-    ));
-    std::fs::write(&tmp, bytes).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        io(e)
-    })
 }
 
 /// The warnings and the singularity of a generation run, one line each.
@@ -199,6 +137,21 @@ pub fn stats(robot: &str) -> Result<(), CliError> {
         for n in &s.provenance.steps {
             let _ = writeln!(o, "  {n}");
         }
+    }
+    crate::stdout::print(&o)
+}
+
+/// `symdyn robots`.
+pub fn list_robots() -> Result<(), CliError> {
+    let mut o = format!("{:<20} {:>4}  source\n", "robot", "dof");
+    for r in symdyn_session::robots() {
+        let _ = writeln!(
+            o,
+            "{:<20} {:>4}  generated/{}",
+            r.name(),
+            r.dof(),
+            r.source()
+        );
     }
     crate::stdout::print(&o)
 }

@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use symdyn_cli::measured::read_samples;
+use symdyn_session::measured::read_samples;
 
 fuzz_target!(|data: &[u8]| {
     // The first byte picks the extension (JSON, CSV, or none: sniffed) and the joint count.

@@ -3,7 +3,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use symdyn_cli::states::{Item, stream_states};
+use symdyn_session::states::{Item, stream_states};
 
 fuzz_target!(|data: &[u8]| {
     let path = std::env::temp_dir().join(format!("symdyn-fuzz-states-{}.json", std::process::id()));

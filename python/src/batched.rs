@@ -3,10 +3,9 @@
 //! gravity, M, the tool pose and Jacobian and the base regressor over many states, on the lanes the CPU has,
 //! bit-identical to the scalar code.
 
+use symdyn_session::{Backend, Evaluator, Function};
+
 use crate::arrays::Arg;
-use crate::backend::Backend;
-use crate::quantity::Quantity;
-use crate::robot::RobotData;
 
 /// States per call of `dynamics_batch`: its scratch (64 × 154 values) stays in L2.
 const CHUNK: usize = 64;
@@ -49,21 +48,21 @@ macro_rules! batched {
         let args: &[Arg] = $args;
         let st = |i: usize| -> &[[f64; N]] { args[i].values.as_chunks::<N>().0 };
         match ($q, $buffers) {
-            (Quantity::ForwardDynamics, [out]) => {
+            (Function::ForwardDynamics, [out]) => {
                 r::forward_dynamics_batch(st(0), st(1), st(2), out.as_chunks_mut().0).is_ok()
             }
-            (Quantity::InverseDynamics, [out]) => {
+            (Function::InverseDynamics, [out]) => {
                 r::inverse_dynamics_batch(st(0), st(1), st(2), out.as_chunks_mut().0).is_ok()
             }
-            (Quantity::Bias, [out]) => r::bias_batch(st(0), st(1), out.as_chunks_mut().0).is_ok(),
-            (Quantity::Gravity, [out]) => r::gravity_batch(st(0), out.as_chunks_mut().0).is_ok(),
-            (Quantity::MassMatrix, [out]) => {
+            (Function::Bias, [out]) => r::bias_batch(st(0), st(1), out.as_chunks_mut().0).is_ok(),
+            (Function::Gravity, [out]) => r::gravity_batch(st(0), out.as_chunks_mut().0).is_ok(),
+            (Function::MassMatrix, [out]) => {
                 r::mass_matrix_batch(st(0), out.as_chunks_mut().0).is_ok()
             }
-            (Quantity::BaseRegressor, [out]) => {
+            (Function::BaseRegressor, [out]) => {
                 r::base_regressor_batch(st(0), st(1), st(2), out.as_chunks_mut().0).is_ok()
             }
-            (Quantity::Dynamics, [m, c, g, minv]) => {
+            (Function::Dynamics, [m, c, g, minv]) => {
                 let (q, qd) = (st(0), st(1));
                 let nn = N * N;
                 let mut outs = [(nn, Some(m)), (nn, Some(c)), (N, Some(g)), (nn, Some(minv))];
@@ -71,14 +70,14 @@ macro_rules! batched {
                     r::dynamics_batch(&q[at.clone()], &qd[at], flat).is_ok()
                 })
             }
-            (Quantity::ToolPose, [pose]) => {
+            (Function::ToolPose, [pose]) => {
                 let q = st(0);
                 let mut outs = [(16, Some(pose)), (6 * N, None)];
                 chunked::<{ r::TOOL_POSE_JACOBIAN_LEN }>(q.len(), &mut outs, |at, flat| {
                     r::tool_pose_jacobian_batch(&q[at], flat).is_ok()
                 })
             }
-            (Quantity::ToolJacobian, [jacobian]) => {
+            (Function::ToolJacobian, [jacobian]) => {
                 let q = st(0);
                 let mut outs = [(16, None), (6 * N, Some(jacobian))];
                 chunked::<{ r::TOOL_POSE_JACOBIAN_LEN }>(q.len(), &mut outs, |at, flat| {
@@ -92,13 +91,13 @@ macro_rules! batched {
 
 /// Evaluates `q` over the batch through a batched entry point into `buffers`, if the robot has
 /// one for it; returns whether it did (else the caller loops over the states).
-pub fn try_batched(robot: &RobotData, q: Quantity, args: &[Arg], buffers: &mut [Vec<f64>]) -> bool {
-    let Backend::Compiled(r) = robot.backend else {
+pub fn try_batched(robot: &Evaluator, f: Function, args: &[Arg], buffers: &mut [Vec<f64>]) -> bool {
+    let Backend::Compiled(r) = &robot.backend else {
         return false;
     };
     match r.name() {
-        "baxter_left" => batched!(baxter_left, q, args, buffers),
-        "ur5" => batched!(ur5, q, args, buffers),
+        "baxter_left" => batched!(baxter_left, f, args, buffers),
+        "ur5" => batched!(ur5, f, args, buffers),
         _ => false,
     }
 }

@@ -5,10 +5,8 @@ use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 
 use crate::arrays::{self, Arg, Input};
-use crate::backend::{Evaluation, Failure};
 use crate::errors::{NonFiniteError, NotAvailableError, SymdynError};
-use crate::quantity::Quantity;
-use crate::robot::RobotData;
+use symdyn_session::{Evaluation, Evaluator, Failure, Function};
 
 /// Results of a call, one flat buffer per result, and the first state that failed.
 struct Outputs {
@@ -40,34 +38,43 @@ fn at_state(batch: Option<usize>, i: usize) -> String {
     }
 }
 
-/// Evaluates `q` at each of the states of `args` into fresh buffers, each result checked.
+/// Evaluates `f` at each of the states of `args` into fresh buffers, each result checked.
 fn evaluate(
-    robot: &RobotData,
-    q: Quantity,
+    robot: &Evaluator,
+    f: Function,
     args: &[Arg],
     batch: Option<usize>,
 ) -> Result<Outputs, CallFailure> {
     let states = batch.unwrap_or(1);
-    let sizes = sizes(robot, q);
+    let sizes = sizes(robot, f);
     let mut buffers: Vec<Vec<f64>> = sizes.iter().map(|s| vec![0.0; s * states]).collect();
-    evaluate_into(robot, q, args, batch, &mut buffers, true)?;
+    evaluate_into(robot, f, args, batch, &mut buffers, true)?;
     Ok(Outputs { buffers })
 }
 
-/// Values per state of each result of `q`.
-fn sizes(robot: &RobotData, q: Quantity) -> Vec<usize> {
-    q.results(robot.dof, robot.base_count)
+/// `(name, shape)` of each result of `f` per state (the names are those of `symdyn eval`'s
+/// fields), from the catalogue.
+fn results(robot: &Evaluator, f: Function) -> Vec<(&'static str, Vec<usize>)> {
+    f.outputs()
         .iter()
-        .map(|(_, s)| s.iter().product())
+        .map(|o| {
+            let dims = o.shape.dims(robot.dof, robot.base_count);
+            (o.name, dims.as_slice().to_vec())
+        })
         .collect()
 }
 
-/// Evaluates `q` at each state of `args` into `buffers` (one per result, sized for the
+/// Values per state of each result of `f`.
+fn sizes(robot: &Evaluator, f: Function) -> Vec<usize> {
+    robot.output_lengths(f).collect()
+}
+
+/// Evaluates `f` at each state of `args` into `buffers` (one per result, sized for the
 /// states), through the batched entry points where the robot has them; with `check`, every
 /// result is checked finite.
 fn evaluate_into(
-    robot: &RobotData,
-    q: Quantity,
+    robot: &Evaluator,
+    f: Function,
     args: &[Arg],
     batch: Option<usize>,
     buffers: &mut [Vec<f64>],
@@ -75,15 +82,15 @@ fn evaluate_into(
 ) -> Result<(), CallFailure> {
     let n = robot.dof;
     let states = batch.unwrap_or(1);
-    let results = q.results(n, robot.base_count);
-    let sizes = sizes(robot, q);
-    if batch.is_some() && crate::batched::try_batched(robot, q, args, buffers) {
+    let results = results(robot, f);
+    let sizes = sizes(robot, f);
+    if batch.is_some() && crate::batched::try_batched(robot, f, args, buffers) {
         if check {
             check_all(&results, &sizes, buffers, states, batch)?;
         }
         return Ok(());
     }
-    let mut ev = Evaluation::new(&robot.backend, &robot.model, robot.name);
+    let mut ev = Evaluation::new(robot);
     for i in 0..states {
         // Stack arrays, not a Vec per state: at most three arguments and four results.
         let mut state: [&[f64]; 3] = [&[]; 3];
@@ -95,7 +102,7 @@ fn evaluate_into(
             *slot = &mut b[i * s..(i + 1) * s];
         }
         let outs = &mut outs[..sizes.len()];
-        ev.eval(q, &state[..args.len()], outs)
+        ev.eval(f, &state[..args.len()], outs)
             .map_err(|f| match f {
                 Failure::NotAvailable(m) => CallFailure::NotAvailable(m),
                 Failure::Failed(m) => CallFailure::Failed(format!("{}{m}", at_state(batch, i))),
@@ -124,7 +131,7 @@ fn check_state(
     if outs.iter().all(|o| all_finite(o)) {
         return Ok(());
     }
-    symdyn_cli::eval::check_finite(results.iter().zip(outs).map(|((k, _), v)| (*k, &**v)))
+    symdyn_session::check_finite(results.iter().zip(outs).map(|((k, _), v)| (*k, &**v)))
         .map_err(|m| CallFailure::NonFinite(format!("{}{m}", at_state(batch, i))))
 }
 
@@ -145,48 +152,48 @@ fn check_all(
             .iter()
             .zip(sizes)
             .map(|(b, s)| &b[i * s..(i + 1) * s]);
-        symdyn_cli::eval::check_finite(results.iter().map(|(k, _)| *k).zip(state))
+        symdyn_session::check_finite(results.iter().map(|(k, _)| *k).zip(state))
             .map_err(|m| CallFailure::NonFinite(format!("{}{m}", at_state(batch, i))))?;
     }
     Ok(())
 }
 
-/// Reads the arguments of `q` from `objs` (in the order of [`Quantity::arguments`]).
+/// Reads the arguments of `f` from `objs` (in the order of [`Function::arguments`]).
 pub fn open_args<'py>(
-    robot: &RobotData,
-    q: Quantity,
+    robot: &Evaluator,
+    f: Function,
     objs: &[&Bound<'py, PyAny>],
 ) -> PyResult<Vec<Input<'py>>> {
-    q.arguments()
+    f.arguments()
         .iter()
         .zip(objs)
-        .map(|(name, obj)| arrays::open(obj, name, robot.dof))
+        .map(|(arg, obj)| arrays::open(obj, arg.name(), robot.dof))
         .collect()
 }
 
 /// The values of every opened argument, checked finite.
-fn values<'a>(robot: &RobotData, inputs: &'a [Input<'_>]) -> PyResult<Vec<Arg<'a>>> {
+fn values<'a>(robot: &Evaluator, inputs: &'a [Input<'_>]) -> PyResult<Vec<Arg<'a>>> {
     inputs.iter().map(|i| i.values(robot.dof)).collect()
 }
 
-/// Calls `q` on `robot` with the Python arguments `objs`: one array, or a tuple of arrays for
+/// Calls `f` on `robot` with the Python arguments `objs`: one array, or a tuple of arrays for
 /// several results.
 pub fn call<'py>(
     py: Python<'py>,
-    robot: &RobotData,
-    q: Quantity,
+    robot: &Evaluator,
+    f: Function,
     objs: &[&Bound<'py, PyAny>],
 ) -> PyResult<Bound<'py, PyAny>> {
-    let inputs = open_args(robot, q, objs)?;
+    let inputs = open_args(robot, f, objs)?;
     let batch = arrays::common_batch(&inputs)?;
     let args = values(robot, &inputs)?;
     let out = match batch {
         // One state: the GIL is kept (releasing it costs more than the call).
-        None => evaluate(robot, q, &args, batch),
-        Some(_) => py.detach(|| evaluate(robot, q, &args, batch)),
+        None => evaluate(robot, f, &args, batch),
+        Some(_) => py.detach(|| evaluate(robot, f, &args, batch)),
     }
     .map_err(CallFailure::into_py)?;
-    let results = q.results(robot.dof, robot.base_count);
+    let results = results(robot, f);
     let arrays: Vec<Bound<'py, PyAny>> = out
         .buffers
         .into_iter()
@@ -200,26 +207,26 @@ pub fn call<'py>(
     }
 }
 
-/// ns per state of `q` over the states of `objs`, timed in Rust: the best of `repeat` runs of
+/// ns per state of `f` over the states of `objs`, timed in Rust: the best of `repeat` runs of
 /// the evaluation `call` makes (the same generated or batched functions) with no checks and no
 /// Python, into fresh result buffers each run (`allocate`, as a Rust function returning its
 /// results does) or into buffers allocated once: the figures the package's overhead is measured
 /// against.
 pub fn time_rust(
     py: Python<'_>,
-    robot: &RobotData,
-    q: Quantity,
+    robot: &Evaluator,
+    f: Function,
     objs: &[&Bound<'_, PyAny>],
     repeat: usize,
     allocate: bool,
 ) -> PyResult<f64> {
-    let inputs = open_args(robot, q, objs)?;
+    let inputs = open_args(robot, f, objs)?;
     let batch = arrays::common_batch(&inputs)?;
     let args = values(robot, &inputs)?;
     let states = batch.unwrap_or(1);
     let best = py.detach(|| -> Result<f64, CallFailure> {
         let fresh = || -> Vec<Vec<f64>> {
-            sizes(robot, q)
+            sizes(robot, f)
                 .iter()
                 .map(|s| vec![0.0; s * states])
                 .collect()
@@ -231,7 +238,7 @@ pub fn time_rust(
             if allocate {
                 buffers = fresh();
             }
-            evaluate_into(robot, q, &args, batch, &mut buffers, false)?;
+            evaluate_into(robot, f, &args, batch, &mut buffers, false)?;
             std::hint::black_box(&mut buffers);
             best = best.min(start.elapsed().as_secs_f64() * 1e9 / states as f64);
         }

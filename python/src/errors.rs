@@ -58,9 +58,9 @@ create_exception!(
     "Invalid settings of `simulate` (the messages of `symdyn simulate`)."
 );
 
-/// A command-line library error as the matching exception.
-pub fn cli_error(e: symdyn_cli::CliError) -> PyErr {
-    use symdyn_cli::CliError as E;
+/// A session library error as the matching exception.
+pub fn session_error(e: symdyn_session::Error) -> PyErr {
+    use symdyn_session::Error as E;
     let msg = e.to_string();
     match e {
         E::Model(_) | E::Io { .. } | E::Generate(_) => RobotFileError::new_err(msg),

@@ -2,19 +2,18 @@
 //! (generated code, batched where generated so), any robot file through the interpreted
 //! symbolic expansion, the numeric reference, and the delay controller's `simulate`.
 //!
-//! A thin layer: every quantity is the library's (`symdyn-generated`'s `AnyRobot` and batched
-//! entry points, the `symdyn_cli` evaluators and robot resolution, `symdyn-model::numeric`),
-//! and `simulate` is `symdyn simulate`'s own code. What this crate adds is numpy in and out,
+//! A thin layer over `symdyn-session`: robot resolution and the one evaluator keyed by the
+//! runtime's function catalogue (compiled, interpreted, numeric), the batched entry points of
+//! `symdyn-generated`, and `simulate` on the session's typed settings, exactly as
+//! `symdyn simulate` runs it. What this crate adds is numpy in and out,
 //! one state or a batch per call, the GIL released for batches, and Python exceptions for every
 //! bad input (no panic crosses into the interpreter: inputs are checked before any call, and a
 //! non-finite result is an error, never returned).
 
 mod arrays;
-mod backend;
 mod batched;
 mod call;
 mod errors;
-mod quantity;
 mod robot;
 mod simulate;
 

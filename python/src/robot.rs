@@ -6,85 +6,10 @@ use std::sync::Arc;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use symdyn_codegen::dynamics::expand;
-use symdyn_generated::AnyRobot;
-use symdyn_model::Model;
+use symdyn_session::{Evaluator, Function};
 
-use crate::backend::Backend;
 use crate::call::{call, time_rust};
-use crate::errors::{SymdynError, cli_error};
-use crate::quantity::Quantity;
-
-/// Everything a `Robot` holds; shared (read-only) with the numeric twin and across threads.
-pub struct RobotData {
-    /// How it is evaluated.
-    pub backend: Backend,
-    /// The validated model (the compiled-in robot's rebuilt from its embedded files).
-    pub model: Arc<Model>,
-    /// The robot's name, kept for the life of the process (`CallError` wants `&'static str`;
-    /// one short string per robot opened).
-    pub name: &'static str,
-    /// Degrees of freedom.
-    pub dof: usize,
-    /// Number of base parameters (0 for the numeric reference).
-    pub base_count: usize,
-    /// π of the robot file.
-    pub parameters: Vec<f64>,
-    /// π_b of the robot file.
-    pub base_parameters: Vec<f64>,
-    /// Each base parameter written out.
-    pub base_parameter_names: Vec<String>,
-    /// The robot file.
-    pub source: String,
-}
-
-impl RobotData {
-    fn compiled(r: &'static dyn AnyRobot) -> PyResult<RobotData> {
-        let model = symdyn_cli::source::compiled_model(r).map_err(cli_error)?;
-        let p = r.inertial_parameters();
-        Ok(RobotData {
-            backend: Backend::Compiled(r),
-            model: Arc::new(model),
-            name: r.name(),
-            dof: r.dof(),
-            base_count: p.base_count(),
-            parameters: p.standard.to_vec(),
-            base_parameters: p.base.to_vec(),
-            base_parameter_names: p.base_names.iter().map(|s| s.to_string()).collect(),
-            source: format!("generated/{}", r.source()),
-        })
-    }
-
-    fn interpreted(model: Model, source: String) -> RobotData {
-        let e = expand(&model);
-        let parameters = model.standard_parameters();
-        RobotData {
-            name: Box::leak(model.name().to_string().into_boxed_str()),
-            dof: model.dof(),
-            base_count: e.base.count(),
-            base_parameters: e.base.reduce(&parameters),
-            base_parameter_names: e.base.names.clone(),
-            parameters,
-            backend: Backend::Interpreted(Box::new(e)),
-            model: Arc::new(model),
-            source,
-        }
-    }
-
-    fn numeric(&self) -> RobotData {
-        RobotData {
-            backend: Backend::Numeric,
-            model: Arc::clone(&self.model),
-            name: self.name,
-            dof: self.dof,
-            base_count: 0,
-            parameters: self.parameters.clone(),
-            base_parameters: Vec::new(),
-            base_parameter_names: Vec::new(),
-            source: self.source.clone(),
-        }
-    }
-}
+use crate::errors::{SymdynError, session_error};
 
 /// A robot arm: its dynamics, kinematics, derivatives and regressors on numpy arrays.
 ///
@@ -99,26 +24,26 @@ impl RobotData {
 /// `NotAvailableError`.
 #[pyclass(module = "symdyn", name = "Robot", frozen)]
 pub struct PyRobot {
-    data: Arc<RobotData>,
+    data: Arc<Evaluator>,
 }
 
 impl PyRobot {
     /// A robot file, interpreted (`symdyn.load`).
     pub fn load(path: &str) -> PyResult<PyRobot> {
         let model = symdyn_model::load_robot_file(std::path::Path::new(path))
-            .map_err(|e| cli_error(e.into()))?;
+            .map_err(|e| session_error(e.into()))?;
         Ok(PyRobot {
-            data: Arc::new(RobotData::interpreted(model, path.to_string())),
+            data: Arc::new(Evaluator::interpreted(model, path.to_string())),
         })
     }
 
     fn run<'py>(
         &self,
         py: Python<'py>,
-        q: Quantity,
+        f: Function,
         args: &[&Bound<'py, PyAny>],
     ) -> PyResult<Bound<'py, PyAny>> {
-        call(py, &self.data, q, args)
+        call(py, &self.data, f, args)
     }
 }
 
@@ -127,11 +52,8 @@ impl PyRobot {
     /// Opens the compiled-in robot `name`, or the robot file at that path.
     #[new]
     fn new(name: &str) -> PyResult<PyRobot> {
-        let sel = symdyn_cli::source::select(name).map_err(cli_error)?;
-        let data = match sel.compiled {
-            Some(r) => RobotData::compiled(r)?,
-            None => RobotData::interpreted(sel.model, sel.path.display().to_string()),
-        };
+        let sel = symdyn_session::select(name).map_err(session_error)?;
+        let data = Evaluator::of(sel, false).map_err(session_error)?;
         Ok(PyRobot {
             data: Arc::new(data),
         })
@@ -158,11 +80,7 @@ impl PyRobot {
     /// `"compiled"`, `"interpreted"` or `"numeric"`.
     #[getter]
     fn kind(&self) -> &'static str {
-        match self.data.backend {
-            Backend::Compiled(_) => "compiled",
-            Backend::Interpreted(_) => "interpreted",
-            Backend::Numeric => "numeric",
-        }
+        self.data.backend.name()
     }
     /// The robot file it comes from.
     #[getter]
@@ -240,7 +158,7 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::MassMatrix, &[q])
+        self.run(py, Function::MassMatrix, &[q])
     }
     /// C(q, q̇) (Christoffel symbols; Ṁ − 2C is skew-symmetric), (n, n).
     fn coriolis_matrix<'py>(
@@ -249,11 +167,11 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::CoriolisMatrix, &[q, qd])
+        self.run(py, Function::CoriolisMatrix, &[q, qd])
     }
     /// G(q), (n,).
     fn gravity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::Gravity, &[q])
+        self.run(py, Function::Gravity, &[q])
     }
     /// M⁻¹(q), (n, n).
     fn mass_matrix_inverse<'py>(
@@ -261,7 +179,7 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::MassMatrixInverse, &[q])
+        self.run(py, Function::MassMatrixInverse, &[q])
     }
     /// C(q, q̇) q̇ + G(q), (n,).
     fn bias<'py>(
@@ -270,7 +188,7 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::Bias, &[q, qd])
+        self.run(py, Function::Bias, &[q, qd])
     }
     /// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), (n,).
     fn friction<'py>(
@@ -278,7 +196,7 @@ impl PyRobot {
         py: Python<'py>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::Friction, &[qd])
+        self.run(py, Function::Friction, &[qd])
     }
     /// τ = M q̈ + C q̇ + G (armature in M, friction not), (n,).
     fn inverse_dynamics<'py>(
@@ -288,7 +206,7 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::InverseDynamics, &[q, qd, qdd])
+        self.run(py, Function::InverseDynamics, &[q, qd, qdd])
     }
     /// q̈ = M⁻¹(τ − C q̇ − G − F), (n,); batched on the CPU's lanes where the robot has it.
     fn forward_dynamics<'py>(
@@ -298,7 +216,7 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::ForwardDynamics, &[q, qd, tau])
+        self.run(py, Function::ForwardDynamics, &[q, qd, tau])
     }
     /// (M, C, G, M⁻¹) in one call with shared subexpressions; batched where the robot has it.
     fn dynamics<'py>(
@@ -307,7 +225,7 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::Dynamics, &[q, qd])
+        self.run(py, Function::Dynamics, &[q, qd])
     }
     /// The tool frame in the base frame, homogeneous (4, 4).
     fn tool_pose<'py>(
@@ -315,7 +233,7 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::ToolPose, &[q])
+        self.run(py, Function::ToolPose, &[q])
     }
     /// The geometric tool Jacobian, rows vx, vy, vz, ωx, ωy, ωz in base axes, (6, n).
     fn tool_jacobian<'py>(
@@ -323,7 +241,23 @@ impl PyRobot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::ToolJacobian, &[q])
+        self.run(py, Function::ToolJacobian, &[q])
+    }
+    /// (T_tip, J_tip): the tool pose (4, 4) and Jacobian (6, n) in one pass.
+    fn tool_pose_jacobian<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Function::ToolPoseJacobian, &[q])
+    }
+    /// The pose of each body frame in the base frame, homogeneous (n, 4, 4).
+    fn link_poses<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.run(py, Function::LinkPoses, &[q])
     }
     /// J̇ q̇ of the tool, (6,).
     fn tool_jacobian_dot_qd<'py>(
@@ -332,7 +266,7 @@ impl PyRobot {
         q: &Bound<'py, PyAny>,
         qd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::ToolJacobianDotQd, &[q, qd])
+        self.run(py, Function::ToolJacobianDotQd, &[q, qd])
     }
     /// (∂τ/∂q, ∂τ/∂q̇), each (n, n), `[i, j] = ∂τᵢ/∂xⱼ`.
     fn inverse_dynamics_derivatives<'py>(
@@ -342,7 +276,7 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::InverseDynamicsDerivatives, &[q, qd, qdd])
+        self.run(py, Function::InverseDynamicsDerivatives, &[q, qd, qdd])
     }
     /// (∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ) at (q, q̇, τ), each (n, n).
     fn forward_dynamics_derivatives<'py>(
@@ -352,7 +286,7 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         tau: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::ForwardDynamicsDerivatives, &[q, qd, tau])
+        self.run(py, Function::ForwardDynamicsDerivatives, &[q, qd, tau])
     }
     /// The regressor Y(q, q̇, q̈), (n, 10n): τ − armature ⊙ q̈ = Y π.
     fn regressor<'py>(
@@ -362,7 +296,7 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::Regressor, &[q, qd, qdd])
+        self.run(py, Function::Regressor, &[q, qd, qdd])
     }
     /// The base regressor Y_b(q, q̇, q̈), (n, b): Y π = Y_b π_b.
     fn base_regressor<'py>(
@@ -372,7 +306,7 @@ impl PyRobot {
         qd: &Bound<'py, PyAny>,
         qdd: &Bound<'py, PyAny>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.run(py, Quantity::BaseRegressor, &[q, qd, qdd])
+        self.run(py, Function::BaseRegressor, &[q, qd, qdd])
     }
 
     /// ns per state of the method `function` over the given states, timed in Rust (best of
@@ -388,21 +322,22 @@ impl PyRobot {
         repeat: usize,
         allocate: bool,
     ) -> PyResult<f64> {
-        let q = Quantity::from_name(function).ok_or_else(|| {
+        let f = Function::from_name(function).ok_or_else(|| {
             SymdynError::new_err(format!(
                 "unknown function `{function}`; known: {}",
-                Quantity::ALL.map(Quantity::name).join(", ")
+                Function::ALL.map(Function::name).join(", ")
             ))
         })?;
-        if args.len() != q.arguments().len() {
+        if args.len() != f.arguments().len() {
+            let names: Vec<&str> = f.arguments().iter().map(|a| a.name()).collect();
             return Err(SymdynError::new_err(format!(
                 "`{function}` takes {} arguments ({}), got {}",
-                q.arguments().len(),
-                q.arguments().join(", "),
+                names.len(),
+                names.join(", "),
                 args.len()
             )));
         }
         let refs: Vec<&Bound<'_, PyAny>> = args.iter().collect();
-        time_rust(py, &self.data, q, &refs, repeat, allocate)
+        time_rust(py, &self.data, f, &refs, repeat, allocate)
     }
 }

@@ -1,52 +1,179 @@
 //! `symdyn.simulate(...)`: one closed-loop run of the delay controller, exactly as
-//! `symdyn simulate` runs it (its flags as keyword arguments, parsed by the command line's own
-//! parser), returned as numpy arrays and the summary.
+//! `symdyn simulate` runs it: its keyword arguments are the fields of the session's
+//! [`SimulateSettings`] (the command's flags with `_` for `-`), with the same defaults and checks,
+//! returned as numpy arrays and the summary.
+
+use std::path::PathBuf;
 
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyDict, PyList, PyTuple};
+use pyo3::types::{PyDict, PyList};
+use symdyn_session::{
+    SchemeChoice, ServoChoice, SimulateSettings, Simulation, initial_input_from_name,
+};
 
 use crate::arrays::to_numpy;
 use crate::errors::{SimulationError, SymdynError, UnknownRobotError};
 
-/// A keyword argument as `symdyn simulate` flags: `delay=0.5` → `--delay 0.5`,
-/// `no_predictor=True` → `--no-predictor` (False: left out), `alpha=[3, 4, …]` →
-/// `--alpha 3,4,…`, `None` left out.
-fn flags(key: &str, value: &Bound<'_, PyAny>) -> PyResult<Vec<String>> {
-    if key == "out" {
-        return Err(SimulationError::new_err(
-            "simulate() returns the run; write files with the `symdyn simulate --out DIR` command",
-        ));
+/// Every keyword argument `simulate` takes.
+const KEYWORDS: [&str; 22] = [
+    "delay",
+    "robot",
+    "trajectory",
+    "no_predictor",
+    "scheme",
+    "no_midpoint",
+    "alpha",
+    "beta",
+    "duration",
+    "initial",
+    "plant_model",
+    "param_error",
+    "payload",
+    "torque_lag",
+    "disturbance_estimate",
+    "disturbance_filter",
+    "mass_scale",
+    "plant_delay",
+    "noise",
+    "seed",
+    "servo",
+    "out",
+];
+
+fn bad(key: &str, what: impl std::fmt::Display) -> PyErr {
+    SimulationError::new_err(format!("{key}: {what}"))
+}
+
+/// One number (an int or a float; not a bool).
+fn number(key: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(bad(key, "expected a number, got a bool"));
     }
-    let flag = format!("--{}", key.replace('_', "-"));
-    if value.is_none() {
-        return Ok(vec![]);
+    v.extract::<f64>().map_err(|_| {
+        bad(
+            key,
+            format!(
+                "expected a number, got `{}`",
+                v.str().map(|s| s.to_string()).unwrap_or_default()
+            ),
+        )
+    })
+}
+
+/// A number or a sequence of numbers (one per joint).
+fn numbers(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    if let Ok(x) = number(key, v) {
+        return Ok(vec![x]);
     }
-    if let Ok(b) = value.cast::<PyBool>() {
-        return Ok(if b.is_true() { vec![flag] } else { vec![] });
+    let items: Vec<Bound<'_, PyAny>> = v
+        .try_iter()
+        .map_err(|_| bad(key, "expected a number or a sequence of numbers"))?
+        .collect::<PyResult<_>>()?;
+    items.iter().map(|x| number(key, x)).collect()
+}
+
+fn flag(key: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
+    v.extract::<bool>()
+        .map_err(|_| bad(key, "expected True or False"))
+}
+
+fn text(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
+    v.extract::<String>()
+        .map_err(|_| bad(key, "expected a string"))
+}
+
+/// Sets the field `key` of `s` from the Python value `v` (`None`: the default).
+fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
+    if v.is_none() {
+        return Ok(());
     }
-    let text = |v: &Bound<'_, PyAny>| -> PyResult<String> {
-        if let Ok(f) = v.extract::<f64>() {
-            // Rust's shortest round-trip formatting: the number the command line would parse.
-            if v.extract::<i64>().is_err() {
-                return Ok(format!("{f:?}"));
-            }
+    match key {
+        "delay" => s.delay = number(key, v)?,
+        "robot" => s.robot = text(key, v)?,
+        "trajectory" => {
+            s.trajectory = Some(
+                v.extract::<PathBuf>()
+                    .map_err(|_| bad(key, "expected a path"))?,
+            )
         }
-        Ok(v.str()?.to_string())
-    };
-    if value.cast::<PyList>().is_ok()
-        || value.cast::<PyTuple>().is_ok()
-        || value.hasattr("tolist")?
-    {
-        let items: Vec<Bound<'_, PyAny>> = value.try_iter()?.collect::<PyResult<_>>()?;
-        let joined = items
-            .iter()
-            .map(text)
-            .collect::<PyResult<Vec<_>>>()?
-            .join(",");
-        return Ok(vec![format!("{flag}={joined}")]);
+        "no_predictor" => s.no_predictor = flag(key, v)?,
+        "scheme" => {
+            let name = text(key, v)?;
+            s.scheme = SchemeChoice::from_name(&name)
+                .ok_or_else(|| bad(key, format!("`{name}`: one of resim, eq9, linear")))?;
+        }
+        "no_midpoint" => s.no_midpoint = flag(key, v)?,
+        "alpha" => s.alpha = numbers(key, v)?,
+        "beta" => s.beta = numbers(key, v)?,
+        "duration" => s.duration = number(key, v)?,
+        "initial" => {
+            let name = text(key, v)?;
+            s.initial = initial_input_from_name(&name)
+                .ok_or_else(|| bad(key, format!("`{name}`: one of gravity-hold, zero, hold")))?;
+        }
+        "plant_model" => s.plant_model = Some(text(key, v)?),
+        "param_error" => s.param_error = number(key, v)?,
+        "payload" => s.payload = number(key, v)?,
+        "torque_lag" => s.torque_lag = Some(number(key, v)?),
+        "disturbance_estimate" => s.disturbance_estimate = flag(key, v)?,
+        "disturbance_filter" => s.disturbance_filter = number(key, v)?,
+        "mass_scale" => s.mass_scale = number(key, v)?,
+        "plant_delay" => s.plant_delay = Some(number(key, v)?),
+        "noise" => s.noise = number(key, v)?,
+        "seed" => {
+            s.seed = v
+                .extract::<u64>()
+                .map_err(|_| bad(key, "expected a non-negative integer"))?
+        }
+        "servo" => {
+            s.servo = Some(match v.extract::<String>() {
+                Ok(t) => ServoChoice::parse(&t).map_err(|e| bad(key, e))?,
+                Err(_) => ServoChoice::parse(&format!("{:?}", number(key, v)?))
+                    .map_err(|e| bad(key, e))?,
+            })
+        }
+        "out" => {
+            return Err(SimulationError::new_err(
+                "simulate() returns the run; write files with the `symdyn simulate --out DIR` command",
+            ));
+        }
+        _ => {
+            return Err(SimulationError::new_err(format!(
+                "unknown keyword argument `{key}`; known: {}",
+                KEYWORDS.join(", ")
+            )));
+        }
     }
-    Ok(vec![format!("{flag}={}", text(value)?)])
+    Ok(())
+}
+
+/// A JSON value as the Python object `json.loads` would give.
+fn to_python<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    use serde_json::Value;
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => pyo3::types::PyBool::new(py, *b).to_owned().into_any(),
+        Value::Number(n) => match n.as_i64() {
+            Some(i) => i.into_pyobject(py)?.into_any(),
+            None => n.as_f64().unwrap_or(f64::NAN).into_pyobject(py)?.into_any(),
+        },
+        Value::String(s) => s.into_pyobject(py)?.into_any(),
+        Value::Array(a) => {
+            let items = a
+                .iter()
+                .map(|x| to_python(py, x))
+                .collect::<PyResult<Vec<_>>>()?;
+            PyList::new(py, items)?.into_any()
+        }
+        Value::Object(o) => {
+            let d = PyDict::new(py);
+            for (k, x) in o {
+                d.set_item(k, to_python(py, x)?)?;
+            }
+            d.into_any()
+        }
+    })
 }
 
 /// Runs the controller: `simulate(delay=1.0, robot="baxter_left", trajectory=None, …)` with
@@ -60,18 +187,24 @@ pub fn simulate<'py>(
     py: Python<'py>,
     kwargs: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut argv = Vec::new();
+    let mut settings = SimulateSettings::new(f64::NAN);
+    let mut delay_given = false;
     if let Some(kw) = kwargs {
         for (k, v) in kw.iter() {
-            argv.extend(flags(&k.extract::<String>()?, &v)?);
+            let key = k.extract::<String>()?;
+            delay_given |= key == "delay" && !v.is_none();
+            set(&mut settings, &key, &v)?;
         }
     }
-    let args = symdyn_cli::parse_simulate_args(argv)
-        .map_err(|e| SimulationError::new_err(e.to_string()))?;
-    let sim = py
+    if !delay_given {
+        return Err(SimulationError::new_err(
+            "the delay is required: simulate(delay=D) with D in seconds",
+        ));
+    }
+    let sim: Simulation = py
         .detach(|| {
-            symdyn_cli::simulate(&args).map_err(|e| {
-                let unknown = matches!(e, symdyn_cli::CliError::UnknownRobot(_));
+            symdyn_session::simulate(&settings).map_err(|e| {
+                let unknown = matches!(e, symdyn_session::Error::UnknownRobot(_));
                 (unknown, e.to_string())
             })
         })
@@ -79,8 +212,7 @@ pub fn simulate<'py>(
             true => UnknownRobotError::new_err(msg),
             false => SimulationError::new_err(msg),
         })?;
-    let json = py.import("json")?;
-    let report = json.call_method1("loads", (sim.report.to_string(),))?;
+    let report = to_python(py, &sim.report)?;
     let d = PyDict::new(py);
     d.set_item("summary", report.get_item("summary")?)?;
     d.set_item("report", report)?;
@@ -94,7 +226,16 @@ pub fn simulate<'py>(
                 "series `{name}` has the wrong length"
             )));
         }
-        d.set_item(name, to_numpy(py, values, Some(samples), &[n])?)?;
+        d.set_item(name, to_python_array(py, values, samples, n)?)?;
     }
     Ok(d)
+}
+
+fn to_python_array<'py>(
+    py: Python<'py>,
+    values: Vec<f64>,
+    samples: usize,
+    n: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    to_numpy(py, values, Some(samples), &[n])
 }

@@ -39,12 +39,12 @@ def test_another_plant():
     assert p["report"]["plant"]["model"] == "baxter_left_urdf"
 
 
-def test_bad_settings_have_the_command_lines_messages():
+def test_bad_settings_have_the_command_lines_messages_or_name_the_keyword():
     with pytest.raises(symdyn.SimulationError, match="not a whole number of samples"):
         symdyn.simulate(delay=0.015)
     with pytest.raises(symdyn.SimulationError, match="--duration"):
         symdyn.simulate(delay=0.1, duration=-1)
-    with pytest.raises(symdyn.SimulationError, match="unexpected argument"):
+    with pytest.raises(symdyn.SimulationError, match="unknown keyword argument `colour`"):
         symdyn.simulate(delay=0.1, colour="red")
     with pytest.raises(symdyn.SimulationError, match="--alpha takes one value or 7"):
         symdyn.simulate(delay=0.1, alpha=[1.0, 2.0])

@@ -3,11 +3,9 @@
 
 use std::path::PathBuf;
 
-use symdyn_controller::sim::Noise;
-use symdyn_controller::{Gains, InitialInput, Scheme, ServoSettings};
-use symdyn_experiments::{
-    NO_PREDICTOR_GAIN, PREDICTOR_GAIN, RunSettings, SweepSettings, TASK_DURATION,
-};
+use symdyn_controller::{Gains, InitialInput, ServoSettings};
+use symdyn_experiments::{PREDICTOR_GAIN, RunSettings, SweepSettings, TASK_DURATION};
+use symdyn_session::{SchemeChoice, ServoChoice, SimulateSettings, check_duration};
 
 use super::ControlCmdError;
 
@@ -35,6 +33,16 @@ pub enum InitialArg {
     Hold,
 }
 
+impl From<SchemeArg> for SchemeChoice {
+    fn from(a: SchemeArg) -> Self {
+        match a {
+            SchemeArg::Resim => SchemeChoice::Resim,
+            SchemeArg::Eq9 => SchemeChoice::Eq9,
+            SchemeArg::Linear => SchemeChoice::Linear,
+        }
+    }
+}
+
 impl From<InitialArg> for InitialInput {
     fn from(a: InitialArg) -> Self {
         match a {
@@ -45,27 +53,10 @@ impl From<InitialArg> for InitialInput {
     }
 }
 
-/// `--servo`: off, or a bandwidth.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ServoArg {
-    /// Torque mode.
-    Off,
-    /// The joint servo at this bandwidth (rad/s).
-    Omega(f64),
-}
-
 /// Parses `--servo`: `off` or a positive, finite bandwidth (the firmware's rate is checked by
 /// the run).
-pub fn parse_servo(s: &str) -> Result<ServoArg, String> {
-    if s == "off" {
-        return Ok(ServoArg::Off);
-    }
-    let w: f64 = s
-        .parse()
-        .map_err(|_| format!("`{s}` is neither `off` nor a bandwidth in rad/s"))?;
-    ServoSettings::new(w)
-        .map(|_| ServoArg::Omega(w))
-        .map_err(|e| e.to_string())
+pub fn parse_servo(s: &str) -> Result<ServoChoice, String> {
+    ServoChoice::parse(s)
 }
 
 /// Arguments of `symdyn simulate`.
@@ -137,7 +128,7 @@ pub struct SimulateArgs {
     /// `off` for torque mode [default: on at 20 rad/s with the re-simulation predictor and
     /// `--initial hold`, else off].
     #[arg(long, value_parser = parse_servo, allow_negative_numbers = true)]
-    pub servo: Option<ServoArg>,
+    pub servo: Option<ServoChoice>,
     /// Write simulation.csv, summary.json and the figures into this directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -171,8 +162,9 @@ impl RobustnessArgs {
     pub fn settings<const N: usize>(
         &self,
     ) -> Result<(RunSettings<N>, ServoSettings), ControlCmdError> {
-        let servo = ServoSettings::new(self.servo)?;
-        let gains = Gains::uniform(PREDICTOR_GAIN, PREDICTOR_GAIN)?;
+        let servo = ServoSettings::new(self.servo).map_err(symdyn_session::Error::from)?;
+        let gains =
+            Gains::uniform(PREDICTOR_GAIN, PREDICTOR_GAIN).map_err(symdyn_session::Error::from)?;
         Ok((RunSettings::new(self.delay, gains), servo))
     }
 }
@@ -217,87 +209,32 @@ pub struct SweepArgs {
     pub quiet: bool,
 }
 
-fn gains_from<const N: usize>(
-    alpha: &[f64],
-    beta: &[f64],
-    default: f64,
-) -> Result<Gains<N>, ControlCmdError> {
-    fn expand<const N: usize>(
-        v: &[f64],
-        fallback: [f64; N],
-        name: &str,
-    ) -> Result<[f64; N], ControlCmdError> {
-        match v.len() {
-            0 => Ok(fallback),
-            1 => Ok([v[0]; N]),
-            n if n == N => Ok(v.try_into().expect("N values")),
-            n => Err(ControlCmdError::Usage(format!(
-                "--{name} takes one value or {N} comma-separated values (one per joint), got {n}"
-            ))),
-        }
-    }
-    let a = expand(alpha, [default; N], "alpha")?;
-    let b = expand(beta, a, "beta")?;
-    Ok(Gains::new(a, b)?)
-}
-
-fn check_duration(d: f64) -> Result<(), ControlCmdError> {
-    if d.is_finite() && d > 0.0 && d <= 600.0 {
-        Ok(())
-    } else {
-        Err(ControlCmdError::Usage(format!(
-            "--duration {d} must be a positive number of seconds, at most 600"
-        )))
-    }
-}
-
 impl SimulateArgs {
-    /// The run's settings (the delay and plant settings are validated by the run itself).
-    pub fn settings<const N: usize>(&self) -> Result<RunSettings<N>, ControlCmdError> {
-        let default_gain = if self.no_predictor {
-            NO_PREDICTOR_GAIN
-        } else {
-            PREDICTOR_GAIN
-        };
-        let gains = gains_from(&self.alpha, &self.beta, default_gain)?;
-        check_duration(self.duration)?;
-        if !(self.noise.is_finite() && self.noise >= 0.0) {
-            return Err(ControlCmdError::Usage(format!(
-                "--noise {} must be a non-negative number",
-                self.noise
-            )));
-        }
-        let mut s = RunSettings::new(self.delay, gains);
-        s.duration = self.duration;
-        s.initial_input = self.initial.into();
-        s.predictor = match (self.no_predictor, self.scheme) {
-            (true, _) => None,
-            (false, SchemeArg::Resim) => Some(Scheme::Resimulation {
-                substeps: 1,
-                midpoint: !self.no_midpoint,
-            }),
-            (false, SchemeArg::Eq9) => Some(Scheme::Eq9),
-            (false, SchemeArg::Linear) => Some(Scheme::Linear),
-        };
-        s.mass_scale = self.mass_scale;
-        s.plant_delay = self.plant_delay;
-        s.torque_lag = self.torque_lag;
-        s.disturbance_estimate = self.disturbance_estimate.then_some(self.disturbance_filter);
-        s.servo = match self.servo {
-            Some(ServoArg::Off) => None,
-            Some(ServoArg::Omega(w)) => Some(ServoSettings::new(w)?),
-            // The default where it applies: the servo needs the re-simulation predictor and the
-            // robot holding its pose before the first command.
-            None => (matches!(s.predictor, Some(Scheme::Resimulation { .. }))
-                && s.initial_input == InitialInput::Hold)
-                .then(ServoSettings::default),
-        };
-        s.noise = (self.noise > 0.0).then_some(Noise {
-            q_std: self.noise,
-            qd_std: 10.0 * self.noise,
+    /// The session's settings of the run these flags ask for.
+    pub fn settings(&self) -> SimulateSettings {
+        SimulateSettings {
+            robot: self.robot.clone(),
+            trajectory: self.trajectory.clone(),
+            delay: self.delay,
+            no_predictor: self.no_predictor,
+            scheme: self.scheme.into(),
+            no_midpoint: self.no_midpoint,
+            alpha: self.alpha.clone(),
+            beta: self.beta.clone(),
+            duration: self.duration,
+            initial: self.initial.into(),
+            plant_model: self.plant_model.clone(),
+            param_error: self.param_error,
+            payload: self.payload,
+            torque_lag: self.torque_lag,
+            disturbance_estimate: self.disturbance_estimate,
+            disturbance_filter: self.disturbance_filter,
+            mass_scale: self.mass_scale,
+            plant_delay: self.plant_delay,
+            noise: self.noise,
             seed: self.seed,
-        });
-        Ok(s)
+            servo: self.servo,
+        }
     }
 }
 

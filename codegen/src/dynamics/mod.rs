@@ -101,6 +101,66 @@ pub fn qdd_var(n: usize, i: usize) -> Var {
     Var((3 * n + i) as u32)
 }
 
+/// The values of the graph's variables at one state, for [`Expansion::evaluate`]: each block
+/// is a joint vector, and an empty block stands for zeros (a function that does not read it).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct GraphInputs<'a> {
+    /// Joint positions q.
+    pub q: &'a [f64],
+    /// Joint velocities q̇.
+    pub qd: &'a [f64],
+    /// Joint torques τ (forward dynamics and its derivatives).
+    pub tau: &'a [f64],
+    /// Joint accelerations q̈ (inverse dynamics, its derivatives and the regressors).
+    pub qdd: &'a [f64],
+}
+
+/// A block of [`GraphInputs`] that is neither empty nor one value per joint.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("`{block}` has length {found}, the robot needs {expected} (or none)")]
+pub struct InputLengthError {
+    /// The block: `q`, `qd`, `tau` or `qdd`.
+    pub block: &'static str,
+    /// Its length.
+    pub found: usize,
+    /// The robot's joint count.
+    pub expected: usize,
+}
+
+impl Expansion {
+    /// Evaluates `roots` at `inputs` by interpreting the graph: the one place that knows the
+    /// interpreter's variable layout `[q | q̇ | τ | q̈]` ([`q_var`], [`qd_var`], [`tau_var`],
+    /// [`qdd_var`]). The values are those the emitted code computes, operation for operation.
+    pub fn evaluate(
+        &self,
+        roots: &[Id],
+        inputs: &GraphInputs,
+    ) -> Result<Vec<f64>, InputLengthError> {
+        let n = self.n;
+        let mut vars = vec![0.0; 4 * n];
+        let blocks = [
+            ("q", inputs.q),
+            ("qd", inputs.qd),
+            ("tau", inputs.tau),
+            ("qdd", inputs.qdd),
+        ];
+        for (k, (block, v)) in blocks.into_iter().enumerate() {
+            match v.len() {
+                0 => {}
+                len if len == n => vars[k * n..(k + 1) * n].copy_from_slice(v),
+                found => {
+                    return Err(InputLengthError {
+                        block,
+                        found,
+                        expected: n,
+                    });
+                }
+            }
+        }
+        Ok(self.graph.eval(roots, &vars))
+    }
+}
+
 /// Expands the dynamics of `model` symbolically.
 pub fn expand(model: &Model) -> Expansion {
     let n = model.dof();

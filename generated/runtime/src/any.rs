@@ -1,6 +1,7 @@
 //! The object-safe face of the robots, on slices, for registries and command-line tools.
 
-use crate::robot::{DimensionError, Function, JointLimits};
+use crate::Function;
+use crate::robot::{DimensionError, JointLimits};
 
 /// Why a call through [`AnyRobot`] was refused.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -2,7 +2,8 @@
 //! is structurally singular (a joint that moves no inertia), which have no M⁻¹ and no forward
 //! dynamics.
 
-use crate::robot::{DimensionError, Function, JointLimits, Robot};
+use crate::Function;
+use crate::robot::{DimensionError, JointLimits, Robot};
 
 /// Inverse dynamics of an N-joint serial arm: M, C, G, the bias, friction and
 /// `τ = M q̈ + C q̇ + G` (M including the drives' armature; friction F is a separate term).

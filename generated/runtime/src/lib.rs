@@ -18,6 +18,7 @@
 mod any;
 mod any_derived;
 pub mod batch;
+mod catalogue;
 mod derivatives;
 #[cfg(feature = "dual")]
 mod dual;
@@ -39,6 +40,7 @@ pub use any::{AnyRobot, CallError};
 pub use any::{as_array as __as_array, check_len as __check_len};
 #[doc(hidden)]
 pub use any_derived::copy_rows as __copy_rows;
+pub use catalogue::{Argument, Availability, Dims, Function, Output, Shape};
 pub use derivatives::{
     Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives,
     forward_dynamics_derivatives_from_ldl, ldl_solve, ldl_solve_flat,
@@ -60,7 +62,7 @@ pub use parameters::InertialParameters;
 pub use robot::Robot as ForwardDynamics;
 #[doc(hidden)]
 pub use robot::run_states as __run_states;
-pub use robot::{DimensionError, Dynamics, Function, JointLimits, Robot, SourceFile};
+pub use robot::{DimensionError, Dynamics, JointLimits, Robot, SourceFile};
 pub use scalar::Scalar;
 
 #[cfg(feature = "nalgebra")]

@@ -1,5 +1,7 @@
 //! The interface every generated robot implements.
 
+use crate::Function;
+
 /// Position, velocity and effort limits of one joint (rad or m; rad/s or m/s; N·m or N).
 ///
 /// Every limit is optional in a robot file; a missing one is an infinity (`lower = −∞`,
@@ -175,95 +177,6 @@ impl core::fmt::Display for DimensionError {
     }
 }
 
-/// A generated function, for benchmarks that pick functions at run time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Function {
-    /// [`Robot::mass_matrix`].
-    MassMatrix,
-    /// [`Robot::coriolis_matrix`].
-    CoriolisMatrix,
-    /// [`Robot::gravity`].
-    Gravity,
-    /// [`Robot::mass_matrix_inverse`].
-    MassMatrixInverse,
-    /// [`Robot::bias`].
-    Bias,
-    /// [`Robot::forward_dynamics`].
-    ForwardDynamics,
-    /// [`Robot::dynamics`] (M, C, G and M⁻¹ together).
-    All,
-    /// [`crate::Kinematics::tool_pose`].
-    ToolPose,
-    /// [`crate::Kinematics::tool_jacobian`].
-    ToolJacobian,
-    /// [`crate::Kinematics::tool_pose_jacobian`] (pose and Jacobian in one pass).
-    ToolPoseJacobian,
-    /// [`crate::Kinematics::link_poses`].
-    LinkPoses,
-    /// [`crate::Kinematics::tool_jacobian_dot_qd`].
-    ToolJacobianDotQd,
-    /// [`Robot::inverse_dynamics`] (the state's third block taken as q̈).
-    InverseDynamics,
-    /// [`crate::Derivatives::inverse_dynamics_derivatives`] (third block as q̈).
-    InverseDynamicsDerivatives,
-    /// [`crate::Derivatives::forward_dynamics_derivatives`].
-    ForwardDynamicsDerivatives,
-    /// [`Robot::friction`].
-    Friction,
-}
-
-impl Function {
-    /// Every function, in report order.
-    pub const ALL: [Function; 16] = [
-        Function::MassMatrix,
-        Function::CoriolisMatrix,
-        Function::Gravity,
-        Function::MassMatrixInverse,
-        Function::Bias,
-        Function::ForwardDynamics,
-        Function::All,
-        Function::ToolPose,
-        Function::ToolJacobian,
-        Function::ToolPoseJacobian,
-        Function::LinkPoses,
-        Function::ToolJacobianDotQd,
-        Function::InverseDynamics,
-        Function::InverseDynamicsDerivatives,
-        Function::ForwardDynamicsDerivatives,
-        Function::Friction,
-    ];
-
-    /// Whether the function needs M⁻¹ (a regular mass matrix).
-    pub fn needs_forward_dynamics(self) -> bool {
-        matches!(
-            self,
-            Function::MassMatrixInverse | Function::ForwardDynamics | Function::All
-        )
-    }
-
-    /// The function's name (`all` for [`Function::All`]).
-    pub fn name(self) -> &'static str {
-        match self {
-            Function::MassMatrix => "mass_matrix",
-            Function::CoriolisMatrix => "coriolis_matrix",
-            Function::Gravity => "gravity",
-            Function::MassMatrixInverse => "mass_matrix_inverse",
-            Function::Bias => "bias",
-            Function::ForwardDynamics => "forward_dynamics",
-            Function::All => "all",
-            Function::ToolPose => "tool_pose",
-            Function::ToolJacobian => "tool_jacobian",
-            Function::ToolPoseJacobian => "tool_pose+tool_jacobian",
-            Function::LinkPoses => "link_poses",
-            Function::ToolJacobianDotQd => "tool_jacobian_dot_qd",
-            Function::InverseDynamics => "inverse_dynamics",
-            Function::InverseDynamicsDerivatives => "inverse_dynamics_derivatives",
-            Function::ForwardDynamicsDerivatives => "forward_dynamics_derivatives",
-            Function::Friction => "friction",
-        }
-    }
-}
-
 /// Calls `f` once per state of `states` (consecutive `[q, qd, tau]` blocks of 3N values) and
 /// folds one output entry into the returned checksum, so that nothing is optimized away.
 #[doc(hidden)]
@@ -313,7 +226,7 @@ pub fn run_states<
             }
             Function::Bias => core::hint::black_box(r.bias(q, qd))[0],
             Function::ForwardDynamics => core::hint::black_box(r.forward_dynamics(q, qd, tau))[0],
-            Function::All => core::hint::black_box(r.dynamics(q, qd)).minv[N - 1][0],
+            Function::Dynamics => core::hint::black_box(r.dynamics(q, qd)).minv[N - 1][0],
             Function::Friction => core::hint::black_box(r.friction(qd))[0],
             _ => crate::any_derived::run_one(r, f, q, qd, tau),
         };

@@ -2,12 +2,12 @@
 //! the symbolic expansion interpreted for a robot file that is not compiled in (the same
 //! regressor and base parameters, slower).
 
-use symdyn_codegen::dynamics::{Expansion, expand};
+use symdyn_codegen::dynamics::{Expansion, GraphInputs, expand};
 use symdyn_codegen::expr::Id;
 use symdyn_identify::{BaseRegressor, Compiled};
 use symdyn_runtime::JointLimits;
 
-use crate::CliError;
+use crate::Error;
 use crate::source::Selected;
 
 /// A robot file's base regressor, interpreted from its symbolic expansion.
@@ -64,13 +64,18 @@ impl BaseRegressor for Interpreted {
         self.expansion.base.names[k].clone()
     }
     fn base_regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
-        let n = self.expansion.n;
-        // Variables: q, q̇, τ (unused here), q̈.
-        let mut inputs = vec![0.0; 4 * n];
-        inputs[..n].copy_from_slice(q);
-        inputs[n..2 * n].copy_from_slice(qd);
-        inputs[3 * n..].copy_from_slice(qdd);
-        out.copy_from_slice(&self.expansion.graph.eval(&self.roots, &inputs));
+        let inputs = GraphInputs {
+            q,
+            qd,
+            qdd,
+            ..GraphInputs::default()
+        };
+        match self.expansion.evaluate(&self.roots, &inputs) {
+            Ok(v) => out.copy_from_slice(&v),
+            // The identification calls with one joint vector each; a length error would be a
+            // bug there, and NaN makes the fit fail loudly instead of silently.
+            Err(_) => out.fill(f64::NAN),
+        }
     }
     fn parameters(&self) -> &[f64] {
         &self.standard
@@ -84,7 +89,7 @@ impl BaseRegressor for Interpreted {
 }
 
 /// The base regressor of `sel`: generated code if it is compiled in, else interpreted.
-pub fn select_regressor(sel: &Selected) -> Result<Box<dyn BaseRegressor>, CliError> {
+pub fn select_regressor(sel: &Selected) -> Result<Box<dyn BaseRegressor>, Error> {
     Ok(match sel.compiled {
         Some(r) => Box::new(Compiled(r)),
         None => Box::new(Interpreted::new(sel)),

@@ -3,7 +3,7 @@
 
 use symdyn_generated::{AnyRobot, Dynamics, JointLimits, Robot};
 
-use crate::CliError;
+use crate::Error;
 
 /// `Robot<N>` over a registry entry. Slower than the robot's own type (every quantity goes
 /// through `dynamics_into`), which is why `baxter_left` is dispatched to its own type.
@@ -15,9 +15,9 @@ pub struct Erased<const N: usize> {
 
 impl<const N: usize> Erased<N> {
     /// Wraps `robot`, which must have N joints.
-    pub fn new(robot: &'static dyn AnyRobot) -> Result<Self, CliError> {
+    pub fn new(robot: &'static dyn AnyRobot) -> Result<Self, Error> {
         let wrong = || {
-            CliError::Usage(format!(
+            Error::Usage(format!(
                 "robot `{}` has {} joints; the controller commands drive a {N}-joint arm (the task is Baxter's)",
                 robot.name(),
                 robot.dof()

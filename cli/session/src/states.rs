@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
 use serde_json::{Map, Value};
 
-use crate::CliError;
+use crate::Error;
 
 /// The largest states file `eval` reads (16 GiB): far beyond any real use, small enough that a
 /// runaway input (a device, a pipe that never ends) is stopped with a clear error.
@@ -47,9 +47,9 @@ pub enum Item {
 pub fn stream_states(
     path: &Path,
     n: usize,
-    visit: &mut dyn FnMut(Item) -> Result<(), CliError>,
-) -> Result<(), CliError> {
-    let file = std::fs::File::open(path).map_err(|source| CliError::Io {
+    visit: &mut dyn FnMut(Item) -> Result<(), Error>,
+) -> Result<(), Error> {
+    let file = std::fs::File::open(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
     })?;
@@ -88,32 +88,32 @@ pub fn stream_states(
 struct Ctx<'a> {
     path: PathBuf,
     n: usize,
-    visit: &'a mut dyn FnMut(Item) -> Result<(), CliError>,
-    failure: Option<CliError>,
+    visit: &'a mut dyn FnMut(Item) -> Result<(), Error>,
+    failure: Option<Error>,
     saw_states: bool,
 }
 
 impl Ctx<'_> {
-    fn bad(&self, what: String) -> CliError {
-        CliError::States {
+    fn bad(&self, what: String) -> Error {
+        Error::States {
             path: self.path.clone(),
             what,
         }
     }
 
     /// Runs `f`; on error keeps it and returns a placeholder serde error that aborts parsing.
-    fn emit<E: de::Error>(&mut self, r: Result<(), CliError>) -> Result<(), E> {
+    fn emit<E: de::Error>(&mut self, r: Result<(), Error>) -> Result<(), E> {
         r.map_err(|e| {
             self.failure = Some(e);
             E::custom("aborted")
         })
     }
 
-    fn check_state(&self, i: usize, v: Value) -> Result<(State, Map<String, Value>), CliError> {
+    fn check_state(&self, i: usize, v: Value) -> Result<(State, Map<String, Value>), Error> {
         let Value::Object(obj) = v else {
             return Err(self.bad(format!("states[{i}]: expected an object with q, qd, qdd")));
         };
-        let field = |k: &str| -> Result<Vec<f64>, CliError> {
+        let field = |k: &str| -> Result<Vec<f64>, Error> {
             let v = obj
                 .get(k)
                 .ok_or_else(|| self.bad(format!("states[{i}]: missing field `{k}`")))?;

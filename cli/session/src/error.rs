@@ -1,10 +1,11 @@
-//! Errors of the command-line tool; every one exits with status 2.
+//! Errors of the session library: one variant per cause (the command exits with status 2 on
+//! every one, the Python package raises its exception for each).
 
 use std::path::PathBuf;
 
-/// Why a command failed.
+/// Why a session call failed.
 #[derive(Debug, thiserror::Error)]
-pub enum CliError {
+pub enum Error {
     /// A robot description was rejected.
     #[error(transparent)]
     Model(#[from] symdyn_model::ModelError),
@@ -42,6 +43,9 @@ pub enum CliError {
     /// Identification failed for a reason other than a bad sample.
     #[error(transparent)]
     Identify(#[from] symdyn_identify::IdentifyError),
+    /// An invalid delay, gain, trajectory or simulation setting.
+    #[error(transparent)]
+    Control(#[from] symdyn_controller::ControlError),
     /// A bad argument combination or value.
     #[error("{0}")]
     Usage(String),

@@ -5,11 +5,11 @@ use std::path::{Path, PathBuf};
 use symdyn_generated::AnyRobot;
 use symdyn_model::{Embedded, Model, load_robot_file, load_robot_file_from};
 
-use crate::CliError;
+use crate::Error;
 
 /// The model a compiled-in robot was generated from, rebuilt from the files embedded in its
 /// generated code: the same model whatever robot files exist (or not) where `symdyn` runs.
-pub fn compiled_model(robot: &dyn AnyRobot) -> Result<Model, CliError> {
+pub fn compiled_model(robot: &dyn AnyRobot) -> Result<Model, Error> {
     let files: Vec<(&str, &str)> = robot
         .source_files()
         .iter()
@@ -32,7 +32,7 @@ pub struct Selected {
 }
 
 /// Resolves `arg` as a compiled-in robot name first, then as a robot file path.
-pub fn select(arg: &str) -> Result<Selected, CliError> {
+pub fn select(arg: &str) -> Result<Selected, Error> {
     if let Some(r) = symdyn_generated::robot(arg) {
         return Ok(Selected {
             compiled: Some(r),
@@ -54,7 +54,7 @@ pub fn select(arg: &str) -> Result<Selected, CliError> {
             path,
         });
     }
-    Err(CliError::UnknownRobot(arg.to_string()))
+    Err(Error::UnknownRobot(arg.to_string()))
 }
 
 /// Whether two models have the same chain, figures and gravity (their provenance may differ:
@@ -63,16 +63,7 @@ fn same_model(a: &Model, b: &Model) -> bool {
     a.name() == b.name() && a.gravity() == b.gravity() && a.joints() == b.joints()
 }
 
-/// `symdyn robots`.
-pub fn list_robots() -> Result<(), CliError> {
-    let mut o = format!("{:<20} {:>4}  source\n", "robot", "dof");
-    for r in symdyn_generated::ROBOTS {
-        o.push_str(&format!(
-            "{:<20} {:>4}  generated/{}\n",
-            r.name(),
-            r.dof(),
-            r.source()
-        ));
-    }
-    crate::stdout::print(&o)
+/// The compiled-in robots (`symdyn robots`).
+pub fn robots() -> &'static [&'static dyn AnyRobot] {
+    symdyn_generated::ROBOTS
 }

@@ -5,14 +5,15 @@ use symdyn_controller::perturb::{perturbed, with_payload};
 use symdyn_experiments::PlantSpec;
 use symdyn_generated::Robot;
 
-use super::{ControlCmdError, SimulateArgs};
+use crate::Error;
 use crate::erased::Erased;
+use crate::simulate::SimulateSettings;
 
 /// The plant of a run when it is not the controller's model.
 pub type PlantBox<const N: usize> = Box<dyn Robot<N>>;
 
-fn usage(e: impl std::fmt::Display) -> ControlCmdError {
-    ControlCmdError::Usage(e.to_string())
+fn usage(e: impl std::fmt::Display) -> Error {
+    Error::Usage(e.to_string())
 }
 
 /// The plant `args` ask for on an `N`-joint arm named `robot`: `None` for the model itself;
@@ -20,8 +21,8 @@ fn usage(e: impl std::fmt::Display) -> ControlCmdError {
 /// errors or a payload, through the numeric reference.
 pub fn resolve<const N: usize>(
     robot: &str,
-    args: &SimulateArgs,
-) -> Result<(Option<PlantBox<N>>, PlantSpec), ControlCmdError> {
+    args: &SimulateSettings,
+) -> Result<(Option<PlantBox<N>>, PlantSpec), Error> {
     let base = args.plant_model.as_deref().unwrap_or(robot);
     let changed = args.param_error != 0.0 || args.payload != 0.0;
     let mut spec = PlantSpec::nominal(base);
@@ -32,10 +33,10 @@ pub fn resolve<const N: usize>(
         return Ok((None, spec));
     }
     if !changed && let Some(any) = symdyn_generated::robot(base) {
-        let arm = Erased::<N>::new(any).map_err(usage)?;
+        let arm = Erased::<N>::new(any)?;
         return Ok((Some(Box::new(arm)), spec));
     }
-    let mut model = crate::source::select(base).map_err(usage)?.model;
+    let mut model = crate::source::select(base)?.model;
     spec.model = model.name().to_string();
     if args.param_error != 0.0 {
         model = perturbed(&model, args.param_error, args.seed)?;

@@ -6,9 +6,9 @@ use std::path::Path;
 use symdyn_identify::BaseRegressor;
 use symdyn_identify::robot_file::identify_robot_file;
 
-use crate::CliError;
+use crate::Error;
+use crate::output::{check_output_path, write_atomically};
 use crate::source::Selected;
-use crate::stats::{check_output_path, write_atomically};
 
 /// Writes the robot file whose figures reproduce `pi_b` (physically consistent, see
 /// `symdyn_identify::physical`) to `out`, and returns the line to print: its name, residual and
@@ -21,12 +21,12 @@ pub fn write_identified_robot_file(
     pi_b: &[f64],
     data: &[&Path],
     out: &Path,
-) -> Result<String, CliError> {
+) -> Result<String, Error> {
     let mut inputs: Vec<&Path> = vec![&sel.path];
     inputs.extend_from_slice(data);
     check_output_path(out, &inputs)?;
     let text = if sel.path.is_file() {
-        std::fs::read_to_string(&sel.path).map_err(|source| CliError::Io {
+        std::fs::read_to_string(&sel.path).map_err(|source| Error::Io {
             path: sel.path.clone(),
             source,
         })?
@@ -34,7 +34,7 @@ pub fn write_identified_robot_file(
         match sel.compiled.and_then(|r| r.source_files().first()) {
             Some(f) => f.text.to_string(),
             None => {
-                return Err(CliError::Usage(format!(
+                return Err(Error::Usage(format!(
                     "{}: the robot file is not at hand",
                     sel.path.display()
                 )));
@@ -45,7 +45,7 @@ pub fn write_identified_robot_file(
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     let source = sel.path.display().to_string();
     let (file, fit) = identify_robot_file(&text, robot, pi_b, &source, &names)
-        .map_err(|e| CliError::Usage(format!("--robot-file {}: {e}", out.display())))?;
+        .map_err(|e| Error::Usage(format!("--robot-file {}: {e}", out.display())))?;
     write_atomically(out, file.text.as_bytes())?;
     let adjusted: Vec<String> = (0..fit.links.len())
         .filter(|&i| fit.links[i].adjusted)

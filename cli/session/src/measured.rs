@@ -11,7 +11,7 @@ use serde_json::{Map, Value};
 use symdyn_identify::Sample;
 use symdyn_identify::data::Field;
 
-use crate::CliError;
+use crate::Error;
 use crate::states::{Item, MAX_STATES_FILE_BYTES, stream_states};
 
 /// The two formats.
@@ -25,8 +25,8 @@ pub enum Format {
 
 /// Reads the samples of an `n`-joint arm from `path` (JSON or CSV: by the extension, else by
 /// the first character, `{` for JSON). At least one sample is required.
-pub fn read_samples(path: &Path, n: usize) -> Result<Vec<Sample>, CliError> {
-    let bad = |what: String| CliError::States {
+pub fn read_samples(path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
+    let bad = |what: String| Error::States {
         path: path.to_path_buf(),
         what,
     };
@@ -45,8 +45,8 @@ pub fn read_samples(path: &Path, n: usize) -> Result<Vec<Sample>, CliError> {
 }
 
 /// Picks the format; an empty file is an error here.
-fn detect(path: &Path) -> Result<Format, CliError> {
-    let io = |source| CliError::Io {
+fn detect(path: &Path) -> Result<Format, Error> {
+    let io = |source| Error::Io {
         path: path.to_path_buf(),
         source,
     };
@@ -58,7 +58,7 @@ fn detect(path: &Path) -> Result<Format, CliError> {
         .map_err(io)?;
     let first = head.iter().find(|b| !b.is_ascii_whitespace());
     let Some(&first) = first else {
-        return Err(CliError::States {
+        return Err(Error::States {
             path: path.to_path_buf(),
             what: "empty file: no samples".into(),
         });
@@ -74,7 +74,7 @@ fn detect(path: &Path) -> Result<Format, CliError> {
     })
 }
 
-fn read_json(path: &Path, n: usize) -> Result<Vec<Sample>, CliError> {
+fn read_json(path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
     let mut out = Vec::new();
     stream_states(path, n, &mut |item| {
         if let Item::State(i, s, obj) = item {
@@ -92,8 +92,8 @@ fn read_json(path: &Path, n: usize) -> Result<Vec<Sample>, CliError> {
 }
 
 /// The `tau` of state `i`, checked like the reader checks `q`, `qd`, `qdd`.
-fn tau_of(path: &Path, n: usize, i: usize, obj: &Map<String, Value>) -> Result<Vec<f64>, CliError> {
-    let bad = |what: String| CliError::States {
+fn tau_of(path: &Path, n: usize, i: usize, obj: &Map<String, Value>) -> Result<Vec<f64>, Error> {
+    let bad = |what: String| Error::States {
         path: path.to_path_buf(),
         what,
     };
@@ -146,12 +146,12 @@ fn parse_column(name: &str, n: usize) -> Option<Column> {
         .then_some(Column::Value(field, joint - 1))
 }
 
-fn read_csv(path: &Path, n: usize) -> Result<Vec<Sample>, CliError> {
-    let bad = |what: String| CliError::States {
+fn read_csv(path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
+    let bad = |what: String| Error::States {
         path: path.to_path_buf(),
         what,
     };
-    let file = std::fs::File::open(path).map_err(|source| CliError::Io {
+    let file = std::fs::File::open(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
         source,
     })?;

@@ -1,0 +1,108 @@
+//! A robot file's symbolic expansion, interpreted: the graph the generated code is emitted
+//! from, evaluated node by node ([`Expansion::evaluate`]).
+
+use symdyn_codegen::dynamics::{Expansion, GraphInputs};
+use symdyn_codegen::expr::Id;
+use symdyn_generated::{Argument, Function};
+
+use super::{Args, Failure, wrong_outputs};
+
+/// The graph's inputs of `f` at one state.
+fn inputs<'a>(f: Function, a: &Args<'a>) -> GraphInputs<'a> {
+    let mut g = GraphInputs::default();
+    for (arg, v) in f.arguments().iter().zip(a) {
+        match arg {
+            Argument::Q => g.q = v,
+            Argument::Qd => g.qd = v,
+            Argument::Tau => g.tau = v,
+            Argument::Qdd => g.qdd = v,
+        }
+    }
+    g
+}
+
+/// The roots of `f`'s results, concatenated in output order (the base regressor is cut from
+/// the regressor's).
+fn roots(e: &Expansion, f: Function) -> Vec<Id> {
+    let (k, d) = (&e.kinematics, &e.derivatives);
+    match f {
+        Function::MassMatrix => e.m.clone(),
+        Function::CoriolisMatrix => e.c.clone(),
+        Function::Gravity => e.g.clone(),
+        Function::MassMatrixInverse => e.minv.clone(),
+        Function::Bias => e.bias.clone(),
+        Function::Friction => e.friction.clone(),
+        Function::InverseDynamics => d.inverse_dynamics.clone(),
+        Function::ForwardDynamics => e.qdd.clone(),
+        Function::Dynamics => [&e.m[..], &e.c, &e.g, &e.minv].concat(),
+        Function::ToolPose => k.tool_pose.clone(),
+        Function::ToolJacobian => k.tool_jacobian.clone(),
+        Function::ToolPoseJacobian => [&k.tool_pose[..], &k.tool_jacobian].concat(),
+        Function::LinkPoses => k.link_poses.clone(),
+        Function::ToolJacobianDotQd => k.tool_jacobian_dot_qd.clone(),
+        Function::InverseDynamicsDerivatives => [&d.dtau_dq[..], &d.dtau_dqd].concat(),
+        Function::Regressor => e.regressor.clone(),
+        Function::BaseRegressor => (0..e.n)
+            .flat_map(|j| {
+                e.base
+                    .columns
+                    .iter()
+                    .map(move |&c| e.regressor[j * 10 * e.n + c])
+            })
+            .collect(),
+        // Solved below, from the graph's ∂τ/∂x and LDLᵀ factors.
+        Function::ForwardDynamicsDerivatives => Vec::new(),
+    }
+}
+
+/// Evaluates `f` of `e` at one state.
+pub(super) fn eval(
+    e: &Expansion,
+    f: Function,
+    a: &Args,
+    out: &mut [&mut [f64]],
+) -> Result<(), Failure> {
+    let inputs = inputs(f, a);
+    if f == Function::ForwardDynamicsDerivatives {
+        return forward_dynamics_derivatives(e, &inputs, out);
+    }
+    let values = e.evaluate(&roots(e, f), &inputs)?;
+    if out.iter().map(|o| o.len()).sum::<usize>() != values.len() {
+        return Err(wrong_outputs(f));
+    }
+    let mut at = 0;
+    for o in out.iter_mut() {
+        o.copy_from_slice(&values[at..at + o.len()]);
+        at += o.len();
+    }
+    Ok(())
+}
+
+/// ∂q̈/∂q, ∂q̈/∂q̇, ∂q̈/∂τ exactly as the generated wrapper computes them: the graph's ∂τ/∂x at
+/// q̈ = FD(q, q̇, τ), solved with its LDLᵀ factors.
+fn forward_dynamics_derivatives(
+    e: &Expansion,
+    inputs: &GraphInputs,
+    out: &mut [&mut [f64]],
+) -> Result<(), Failure> {
+    let n = e.n;
+    let [dq, dqd, dtau] = out else {
+        return Err(wrong_outputs(Function::ForwardDynamicsDerivatives));
+    };
+    let x = &e.derivatives;
+    let factor = e.evaluate(&x.ldl_factor, inputs)?;
+    for (o, roots) in [(&mut **dq, &x.fd_dtau_dq), (&mut **dqd, &x.fd_dtau_dqd)] {
+        let v = e.evaluate(roots, inputs)?;
+        if o.len() != v.len() {
+            return Err(wrong_outputs(Function::ForwardDynamicsDerivatives));
+        }
+        o.copy_from_slice(&v);
+        symdyn_generated::ldl_solve_flat(n, &factor, o);
+        o.iter_mut().for_each(|v| *v = -*v);
+    }
+    for (k, v) in dtau.iter_mut().enumerate() {
+        *v = f64::from(k / n == k % n);
+    }
+    symdyn_generated::ldl_solve_flat(n, &factor, dtau);
+    Ok(())
+}

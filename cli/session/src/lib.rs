@@ -1,0 +1,49 @@
+//! # symdyn-session
+//!
+//! The library the `symdyn` command, the Python package and the fuzz targets stand on: what a
+//! user asks for, resolved and run, with nothing of a command line (no argument parser, no
+//! figures, no progress bars).
+//!
+//! - **Robots**: [`select`] resolves a compiled-in name or a robot file; [`Evaluator`] evaluates
+//!   any function of the runtime's catalogue ([`Function`]) on the compiled code, the
+//!   interpreted expansion or the numeric reference.
+//! - **Files**: the states reader ([`states`]), the measured-samples reader ([`measured`]), and
+//!   [`output`], which checks output paths and writes files whole.
+//! - **Entry points**: [`eval_states`] (`symdyn eval`), [`simulate`] (`symdyn simulate`,
+//!   `symdyn.simulate`), [`bench`] (`symdyn bench`), the base regressor of a robot for
+//!   identification ([`select_regressor`]) and the identified robot file
+//!   ([`write_identified_robot_file`]).
+
+mod arm;
+pub mod bench;
+mod erased;
+mod error;
+mod eval;
+mod evaluate;
+mod identified_file;
+pub mod measured;
+pub mod output;
+mod plant;
+mod regressor;
+mod simulate;
+mod source;
+pub mod states;
+
+pub use erased::Erased;
+pub use error::Error;
+pub use eval::{
+    Field, NOT_FIELDS, StateResults, check_finite, eval_states, field_names, fields, parse_only,
+};
+pub use evaluate::{Args, Backend, Evaluation, Evaluator, Failure};
+pub use identified_file::write_identified_robot_file;
+pub use plant::PlantBox;
+pub use regressor::{Interpreted as InterpretedRegressor, select_regressor};
+pub use simulate::{
+    SchemeChoice, ServoChoice, SimulateSettings, Simulation, check_duration, gains_from,
+    initial_input_from_name, simulate, simulate_run, task,
+};
+pub use source::{Selected, compiled_model, robots, select};
+pub use symdyn_generated::Function;
+
+#[doc(hidden)]
+pub use symdyn_generated as __generated;
