@@ -1,6 +1,6 @@
 """Benchmark of the Python package against the same work timed in Rust, in the same run.
 
-Install the release wheel first (see the README's Python section), then
+Install the release wheel first (see docs/src/guide/python.md), then
 ``python python/bench.py`` from the workspace root. Prints ns per state for a batch of 10 000
 Baxter states (M + C + G + M⁻¹ as four calls and as one batched call), the overhead of one call
 on one state, the interpreted robot file against the compiled code, and Pinocchio if its

@@ -97,7 +97,7 @@ pub fn simulate_cmd<const N: usize, R: Robot<N>>(
 
 /// `symdyn robustness`: every plant perturbation (another robot, parameter errors, masses,
 /// payloads, delay, torque lag, noise) against every way of running the robot (torque modes,
-/// joint servo), printed as the README's Markdown table (or JSON).
+/// joint servo), printed as the Markdown table of docs/src/guide/controller.md (or JSON).
 pub fn robustness_cmd<const N: usize, R: Robot<N>>(
     robot: &R,
     args: &RobustnessArgs,

@@ -19,10 +19,10 @@ pub enum GenerateError {
     #[error(transparent)]
     Model(#[from] ModelError),
     /// A constant of the expansion is infinite or NaN, so it cannot be emitted: the figures are
-    /// within their bounds but combine to overflow (see docs/LIMITS.md).
+    /// within their bounds but combine to overflow (see docs/src/reference/limits.md).
     #[error(
         "{robot}: function `{function}` would contain the non-finite constant {value}; the \
-         robot's figures overflow double precision (see docs/LIMITS.md)"
+         robot's figures overflow double precision (see docs/src/reference/limits.md)"
     )]
     NonFinite {
         /// The robot.

@@ -24,8 +24,8 @@ use symdyn_runtime::{JointLimits, Robot};
 use crate::ControlError;
 use crate::plant::rk4_step_with;
 
-/// Default servo bandwidth ω (rad/s), chosen by measurement (README, "Robustness"): far above
-/// the gravity residual's toppling rate (≈ 3 s⁻¹ for ±10 % parameter error on Baxter), well
+/// Default servo bandwidth ω (rad/s), chosen by measurement (docs/src/guide/controller.md,
+/// "Choosing ω"): far above the gravity residual's toppling rate (≈ 3 s⁻¹ for ±10 % parameter error on Baxter), well
 /// damped at the plant's 1 kHz (ω h = 0.02).
 pub const DEFAULT_OMEGA: f64 = 20.0;
 /// Default damping ratio ζ of the servo (critical).

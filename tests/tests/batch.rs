@@ -110,8 +110,9 @@ fn rel(a: &[f32], b: &[f64]) -> f64 {
     d / inf_norm(b)
 }
 
-/// Worst and median relative error of f32 per quantity over 2000 states; the bounds are the
-/// README's (M, C, G within 1e-5 of their size; M⁻¹ and q̈ lose cond(M) on top).
+/// Worst and median relative error of f32 per quantity over 2000 states; the bounds are those of
+/// docs/src/benchmarks/batches.md (M, C, G within 1e-5 of their size; M⁻¹ and q̈ lose cond(M)
+/// on top).
 #[test]
 fn single_precision_accuracy() {
     let s = states(2000, 3);

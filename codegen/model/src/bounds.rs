@@ -1,4 +1,4 @@
-//! Magnitude bounds on robot-description numbers (see `docs/LIMITS.md`).
+//! Magnitude bounds on robot-description numbers (see `docs/src/reference/limits.md`).
 //!
 //! Finite but huge figures (a mass of 1e300 kg, a link of 1e200 m) are not robots: they overflow
 //! to infinity in the products of the dynamics (m·l² for a mass matrix entry, sums over bodies),

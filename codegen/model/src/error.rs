@@ -123,9 +123,9 @@ pub enum InvalidReason {
     /// A drive term (armature, friction) that is negative.
     #[error("must not be negative")]
     Negative,
-    /// A finite number beyond the documented magnitude bound (`docs/LIMITS.md`,
+    /// A finite number beyond the documented magnitude bound (`docs/src/reference/limits.md`,
     /// [`crate::bounds`]).
-    #[error("magnitude {value:e} exceeds the bound {max:e} (see docs/LIMITS.md)")]
+    #[error("magnitude {value:e} exceeds the bound {max:e} (see docs/src/reference/limits.md)")]
     TooLarge {
         /// The value in the file.
         value: f64,
@@ -133,7 +133,7 @@ pub enum InvalidReason {
         max: f64,
     },
     /// A number outside its allowed range.
-    #[error("{value:e} is outside [{min:e}, {max:e}] (see docs/LIMITS.md)")]
+    #[error("{value:e} is outside [{min:e}, {max:e}] (see docs/src/reference/limits.md)")]
     OutOfRange {
         /// The value in the file.
         value: f64,

@@ -64,7 +64,8 @@ pub struct Expansion {
     /// when M is structurally singular.
     pub qdd: Vec<Id>,
     /// The same forward dynamics by the articulated-body algorithm ([`aba`]), M never formed:
-    /// the measured alternative (more operations on the robots here, see the README's "Speed").
+    /// the measured alternative (more operations on the robots here, see
+    /// docs/src/benchmarks/dynamics.md).
     pub qdd_aba: Vec<Id>,
     /// Joint accelerations (inputs of inverse dynamics and its derivatives).
     pub qdd_in: Vec<Id>,

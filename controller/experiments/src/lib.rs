@@ -13,8 +13,8 @@
 //! * [`sweep`](mod@sweep): [`sweep()`], error against delay, robustness and schemes
 //!   ([`SweepStudy`]).
 //! * [`robustness`](mod@robustness), [`schemes`]: the robustness runs and the scheme comparison.
-//! * `model_error` (feature `numeric`): the README's robustness table, every plant
-//!   perturbation against every way of running the robot (torque modes, joint servo).
+//! * `model_error` (feature `numeric`): the robustness table of docs/src/guide/controller.md,
+//!   every plant perturbation against every way of running the robot (torque modes, joint servo).
 //! * [`bench`](mod@bench): the timing of one control step for `symdyn bench`.
 
 pub mod bench;

@@ -1,5 +1,5 @@
-//! `robustness` (the README's table): every way the plant can differ from the model — another
-//! robot file, inertial-parameter errors, masses, payloads, delay, torque lag, noise — against
+//! `robustness` (the table of docs/src/guide/controller.md): every way the plant can differ
+//! from the model — another robot file, inertial-parameter errors, masses, payloads, delay, torque lag, noise — against
 //! every way of running the robot (torque mode from rest, held, with the disturbance estimate,
 //! gravity-holding history; the joint servo, with and without the estimate).
 
@@ -66,7 +66,7 @@ pub enum Perturbation {
     Noise(f64),
 }
 
-/// The README's rows, with one [`Perturbation::Plant`] row per other plant (`others` of them).
+/// The table's rows, with one [`Perturbation::Plant`] row per other plant (`others` of them).
 pub fn default_rows(others: usize) -> Vec<Perturbation> {
     use Perturbation::*;
     let mut rows = vec![Exact];
@@ -214,8 +214,8 @@ fn round_ms(d: f64) -> f64 {
     (d * 1e3).round() / 1e3
 }
 
-/// The table as Markdown (the README's): "stable"/"**unstable**" and max |e₁| over the window,
-/// `–` where the run stopped at |e₁| > π.
+/// The table as Markdown (as in docs/src/guide/controller.md): "stable"/"**unstable**" and
+/// max |e₁| over the window, `–` where the run stopped at |e₁| > π.
 pub fn markdown(study: &ModelErrorStudy) -> String {
     let mut s = format!("| plant (D = {} s, {}) |", study.delay, study.robot);
     for m in &study.modes {

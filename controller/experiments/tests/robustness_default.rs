@@ -31,8 +31,8 @@ fn five_percent_delay_mismatch_at_one_second_stays_stable() {
 
 /// Ten per cent errors in every link's mass, centre of mass and inertia leave a gravity residual
 /// of the order of 10 % of the arm's gravity, a toppling pole that no loop delayed by 1 s holds
-/// (every torque mode is unstable, README's robustness table); the default mode's joint servo
-/// holds it locally. Measured max |e₁| over the last second: 1.3e-2, 1.8e-2, 9.9e-3 rad (seeds
+/// (every torque mode is unstable: the robustness table of docs/src/guide/controller.md); the
+/// default mode's joint servo holds it locally. Measured max |e₁| over the last second: 1.3e-2, 1.8e-2, 9.9e-3 rad (seeds
 /// 1–3; the bound is ~1/ω² of the residual, 0.2 rad at ω = 5).
 #[test]
 fn ten_percent_parameter_error_at_one_second_stays_stable_in_the_default_mode() {
