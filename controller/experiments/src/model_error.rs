@@ -1,7 +1,8 @@
 //! `robustness` (the table of docs/src/guide/controller.md): every way the plant can differ
-//! from the model — another robot file, inertial-parameter errors, masses, payloads, delay, torque lag, noise — against
-//! every way of running the robot (torque mode from rest, held, with the disturbance estimate,
-//! gravity-holding history; the joint servo, with and without the estimate).
+//! from the model — another robot file, inertial-parameter errors, masses, payloads, delay,
+//! torque lag, noise — against every way of running the robot (torque mode from rest, held,
+//! with the disturbance estimate, gravity-holding history; the joint servo, with and without
+//! the estimate).
 
 use serde::Serialize;
 use symdyn_controller::numeric::NumericRobot;
