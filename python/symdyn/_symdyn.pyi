@@ -106,6 +106,10 @@ class Robot:
         """(4, 4) or (k, 4, 4)."""
     def tool_jacobian(self, q: ArrayLike) -> Array:
         """(6, n) or (k, 6, n)."""
+    def tool_pose_jacobian(self, q: ArrayLike) -> Tuple[Array, Array]:
+        """(T_tip, J_tip): the tool pose (4, 4) and the geometric Jacobian (6, n) in one pass."""
+    def link_poses(self, q: ArrayLike) -> Array:
+        """The pose of each body frame in the base frame, homogeneous (n, 4, 4)."""
     def tool_jacobian_dot_qd(self, q: ArrayLike, qd: ArrayLike) -> Array:
         """J̇ q̇: (6,) or (k, 6)."""
     def inverse_dynamics_derivatives(

@@ -142,3 +142,21 @@ def test_time_rust_reports_ns_per_state(opened):
     assert 0 < r.time_rust("mass_matrix", q, repeat=2) < 1e6
     with pytest.raises(symdyn.SymdynError, match="unknown function"):
         r.time_rust("nope", q)
+
+
+def test_link_poses_and_the_pose_jacobian_pair_match_the_numeric_reference(opened):
+    rng = np.random.default_rng(11)
+    for r in opened.values():
+        if not r.has_forward_dynamics:
+            continue
+        q = rng.uniform(-1.5, 1.5, (5, r.dof))
+        poses = r.link_poses(q)
+        assert poses.shape == (5, r.dof, 4, 4)
+        # The numeric reference is an independent forward-kinematics recursion.
+        assert np.abs(poses - r.numeric().link_poses(q)).max() <= 1e-12
+        assert np.array_equal(poses[:, :, 3, :], np.tile([0.0, 0.0, 0.0, 1.0], (5, r.dof, 1)))
+        pose, jacobian = r.tool_pose_jacobian(q)
+        assert np.array_equal(pose, r.tool_pose(q))
+        assert np.array_equal(jacobian, r.tool_jacobian(q))
+        one_pose, one_jacobian = r.tool_pose_jacobian(q[0])
+        assert one_pose.shape == (4, 4) and one_jacobian.shape == (6, r.dof)

@@ -30,6 +30,9 @@ fn inputs(n: usize) -> [Input; 4] {
     ]
 }
 
+use super::catalogue::flat;
+use symdyn_runtime::Function;
+
 fn spec(name: &str, doc: &[&str], inputs: &[&Input], output: Output, roots: Vec<Id>) -> FnSpec {
     FnSpec {
         name: name.into(),
@@ -47,14 +50,14 @@ pub fn kinematics_specs(e: &Expansion) -> Vec<FnSpec> {
     let k = &e.kinematics;
     vec![
         spec(
-            "tool_pose",
+            Function::ToolPose.name(),
             &["Pose of the tool frame in the base frame, homogeneous 4×4, row-major."],
             &[&q],
             Output::Matrix(4),
             k.tool_pose.clone(),
         ),
         spec(
-            "link_poses_flat",
+            &flat(Function::LinkPoses),
             &[
                 "Poses of the body frames in the base frame: n row-major 4×4 blocks (see `link_poses`).",
             ],
@@ -63,14 +66,14 @@ pub fn kinematics_specs(e: &Expansion) -> Vec<FnSpec> {
             k.link_poses.clone(),
         ),
         spec(
-            "tool_jacobian_flat",
+            &flat(Function::ToolJacobian),
             &["Geometric Jacobian of the tool origin, row-major 6×n (see `tool_jacobian`)."],
             &[&q],
             Output::Vector(6 * n),
             k.tool_jacobian.clone(),
         ),
         spec(
-            "tool_pose_jacobian_flat",
+            &flat(Function::ToolPoseJacobian),
             &[
                 "Tool pose (16, row-major) then tool Jacobian (6n, row-major), sharing their work (see `tool_pose_jacobian`).",
             ],
@@ -83,7 +86,7 @@ pub fn kinematics_specs(e: &Expansion) -> Vec<FnSpec> {
                 .collect(),
         ),
         spec(
-            "tool_jacobian_dot_qd",
+            Function::ToolJacobianDotQd.name(),
             &[
                 "Drift term J̇(q, q̇) q̇ of the tool Jacobian (vx, vy, vz, ωx, ωy, ωz; base axes): the tool's",
                 "classical acceleration at q̈ = 0, from the time derivative of J q̇ (J̇ is never formed).",
@@ -108,7 +111,7 @@ pub fn derivative_specs(e: &Expansion) -> Vec<FnSpec> {
     fdd.extend(&d.fd_dtau_dqd);
     vec![
         spec(
-            "inverse_dynamics",
+            Function::InverseDynamics.name(),
             &[
                 "Inverse dynamics τ = M(q) q̈ + C(q, q̇) q̇ + G(q), by symbolic recursive Newton–Euler.",
             ],
@@ -117,14 +120,14 @@ pub fn derivative_specs(e: &Expansion) -> Vec<FnSpec> {
             d.inverse_dynamics.clone(),
         ),
         spec(
-            "inverse_dynamics_derivatives_flat",
+            &flat(Function::InverseDynamicsDerivatives),
             &["∂τ/∂q then ∂τ/∂q̇, each row-major n×n (see `inverse_dynamics_derivatives`)."],
             &[&q, &qd, &qdd],
             Output::Vector(2 * n * n),
             idd,
         ),
         spec(
-            "forward_dynamics_derivatives_flat",
+            &flat(Function::ForwardDynamicsDerivatives),
             &[
                 "The packed LDLᵀ factors of M (n²), q̈ = FD(q, q̇, τ) (n), and ∂τ/∂q, ∂τ/∂q̇ at that q̈",
                 "(n² each): what `forward_dynamics_derivatives` solves with.",

@@ -8,6 +8,7 @@
 //! super-linearly with function size).
 
 mod batch;
+mod catalogue;
 mod derived;
 mod function;
 mod regressor;
@@ -16,5 +17,6 @@ mod schedule;
 mod signature;
 mod soa;
 
+pub use catalogue::{UNCATALOGUED, catalogue_function};
 pub use function::{FnSpec, Generic, Input, Output, emit_function, emit_generic};
 pub use robot::{EmitOptions, FunctionStats, emit_robot, function_specs, type_name};

@@ -2,6 +2,8 @@
 //! and the robot file's inertial parameters (`INERTIAL_PARAMETERS`). Every robot has them,
 //! singular mass matrix or not: identification needs only inverse dynamics.
 
+use super::catalogue::flat;
+use symdyn_runtime::Function;
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
@@ -33,14 +35,14 @@ pub fn specs(e: &Expansion) -> Vec<FnSpec> {
         .collect();
     vec![
         FnSpec {
-            name: "regressor_flat".into(),
+            name: flat(Function::Regressor),
             doc: vec!["Regressor Y(q, q̇, q̈), row-major n × 10n (see `regressor`).".into()],
             inputs: state_inputs(n),
             output: Output::Vector(n * cols),
             roots: e.regressor.clone(),
         },
         FnSpec {
-            name: "base_regressor_flat".into(),
+            name: flat(Function::BaseRegressor),
             doc: vec![
                 "Base regressor Y_b(q, q̇, q̈), row-major n × b (see `base_regressor`).".into(),
             ],

@@ -8,6 +8,7 @@ use crate::expr::OpCount;
 use crate::model::Model;
 
 use super::function::{FnSpec, Input, Output, emit_function};
+use symdyn_runtime::Function;
 
 /// Options of the emitter.
 #[derive(Debug, Clone)]
@@ -77,14 +78,14 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
     let regular = !e.minv.is_empty();
     let mut specs = vec![
         FnSpec {
-            name: "mass_matrix".into(),
+            name: Function::MassMatrix.name().into(),
             doc: vec!["Mass matrix M(q) (kg·m², symmetric positive semi-definite; the drives' armature is on its diagonal).".into(), conv.into()],
             inputs: vec![q.clone()],
             output: Output::Matrix(n),
             roots: e.m.clone(),
         },
         FnSpec {
-            name: "coriolis_matrix".into(),
+            name: Function::CoriolisMatrix.name().into(),
             doc: vec![
                 "Coriolis matrix C(q, q̇) from Christoffel symbols of the first kind, so that Ṁ − 2C is skew-symmetric.".into(),
                 conv.into(),
@@ -94,7 +95,7 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
             roots: e.c.clone(),
         },
         FnSpec {
-            name: "gravity".into(),
+            name: Function::Gravity.name().into(),
             doc: vec!["Gravity vector G(q) = ∂V/∂q (N·m or N).".into()],
             inputs: vec![q.clone()],
             output: Output::Vector(n),
@@ -102,7 +103,7 @@ pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
         },
     ];
     specs.push(FnSpec {
-        name: "bias".into(),
+        name: Function::Bias.name().into(),
         doc: vec![
             "Bias vector C(q, q̇) q̇ + G(q): the torque that holds the arm at zero acceleration."
                 .into(),
@@ -138,7 +139,7 @@ fn forward_specs(e: &Expansion, q: &Input, qd: &Input, tau: Input) -> [FnSpec; 4
     all.extend(&e.minv);
     [
         FnSpec {
-            name: "mass_matrix_inverse".into(),
+            name: Function::MassMatrixInverse.name().into(),
             doc: vec![
                 "Inverse mass matrix M⁻¹(q), through an unrolled LDLᵀ factorization of M.".into(),
                 conv.into(),
@@ -148,7 +149,7 @@ fn forward_specs(e: &Expansion, q: &Input, qd: &Input, tau: Input) -> [FnSpec; 4
             roots: e.minv.clone(),
         },
         FnSpec {
-            name: "forward_dynamics".into(),
+            name: Function::ForwardDynamics.name().into(),
             doc: vec!["Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F) with joint friction F, solved through the LDLᵀ factors of M.".into()],
             inputs: vec![q.clone(), qd.clone(), tau.clone()],
             output: Output::Vector(n),
@@ -162,7 +163,7 @@ fn forward_specs(e: &Expansion, q: &Input, qd: &Input, tau: Input) -> [FnSpec; 4
             roots: e.qdd_aba.clone(),
         },
         FnSpec {
-            name: "dynamics".into(),
+            name: Function::Dynamics.name().into(),
             doc: vec!["M, C, G and M⁻¹ together, sharing their common subexpressions.".into()],
             inputs: vec![q.clone(), qd.clone()],
             output: Output::Dynamics(n),
@@ -176,7 +177,7 @@ fn friction_specs(e: &Expansion, qd: &Input) -> [FnSpec; 2] {
     let n = e.n;
     [
         FnSpec {
-            name: "friction".into(),
+            name: Function::Friction.name().into(),
             doc: vec!["Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), with sign(0) = 0 (N·m or N).".into()],
             inputs: vec![qd.clone()],
             output: Output::Vector(n),

@@ -101,25 +101,29 @@ pub fn instruction_set() -> InstructionSet {
         return isa;
     }
     let best = supported();
-    let mut isa = best;
+    let isa = asked_instruction_set()
+        .filter(|a| *a <= best)
+        .unwrap_or(best);
+    CHOSEN.store(isa.to_u8(), Ordering::Relaxed);
+    isa
+}
+
+/// The instruction set `SYMDYN_ISA` names, if any (never without the `std` feature).
+fn asked_instruction_set() -> Option<InstructionSet> {
     #[cfg(feature = "std")]
     {
         extern crate std;
-        if let Ok(v) = std::env::var("SYMDYN_ISA") {
-            let asked = [
-                InstructionSet::Sse2,
-                InstructionSet::Avx2,
-                InstructionSet::Avx512,
-            ]
-            .into_iter()
-            .find(|i| i.name() == v.trim());
-            if let Some(a) = asked.filter(|a| *a <= best) {
-                isa = a;
-            }
-        }
+        let v = std::env::var("SYMDYN_ISA").ok()?;
+        [
+            InstructionSet::Sse2,
+            InstructionSet::Avx2,
+            InstructionSet::Avx512,
+        ]
+        .into_iter()
+        .find(|i| i.name() == v.trim())
     }
-    CHOSEN.store(isa.to_u8(), Ordering::Relaxed);
-    isa
+    #[cfg(not(feature = "std"))]
+    None
 }
 
 /// Makes batched calls use `isa` from now on; refused (returns the one in use) if the CPU
