@@ -88,3 +88,27 @@ fn the_runtime_depends_on_no_symdyn_crate_and_the_model_emits_nothing() {
         );
     }
 }
+
+#[test]
+fn the_session_and_the_python_package_link_no_command_line_crates() {
+    // The check sees the command line's crates where they are, so it can fail.
+    let cli = tree("symdyn", &[]);
+    assert!(
+        crates(&cli).contains(&"clap") && crates(&cli).contains(&"plotters"),
+        "{cli}"
+    );
+    for package in ["symdyn-session", "symdyn-python"] {
+        let t = tree(package, &[]);
+        let names = crates(&t);
+        assert!(
+            names.contains(&package),
+            "{package}: unexpected cargo tree output:\n{t}"
+        );
+        for banned in ["clap", "plotters", "indicatif", "ctrlc", "symdyn"] {
+            assert!(
+                !names.contains(&banned),
+                "{package} depends on {banned}:\n{t}"
+            );
+        }
+    }
+}
