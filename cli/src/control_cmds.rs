@@ -240,9 +240,8 @@ mod tests {
         a.alpha = vec![-1.0];
         assert!(matches!(
             simulate_cmd(&a),
-            Err(ControlCmdError::Session(symdyn_session::Error::Control(
-                ControlError::InvalidGain { .. }
-            )))
+            Err(ControlCmdError::Session(symdyn_session::Error::Control(e)))
+                if matches!(*e, ControlError::InvalidGain { .. })
         ));
         a.alpha = vec![1.0, 2.0];
         assert!(matches!(

@@ -3,15 +3,16 @@
 
 use std::path::PathBuf;
 
-/// Why a session call failed.
+/// Why a session call failed. The large causes are boxed, so that every `Result` of the session
+/// (and of the command built on it) stays small.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
     /// A robot description was rejected.
     #[error(transparent)]
-    Model(#[from] symdyn_model::ModelError),
+    Model(Box<symdyn_model::ModelError>),
     /// Generation failed.
     #[error(transparent)]
-    Generate(#[from] symdyn_codegen::GenerateError),
+    Generate(Box<symdyn_codegen::GenerateError>),
     /// Neither a compiled-in robot nor an existing robot file.
     #[error("unknown robot `{0}`: not a compiled-in robot (see `symdyn robots`) nor a robot file")]
     UnknownRobot(String),
@@ -43,10 +44,29 @@ pub enum Error {
     /// Identification failed for a reason other than a bad sample.
     #[error(transparent)]
     Identify(#[from] symdyn_identify::IdentifyError),
-    /// An invalid delay, gain, trajectory or simulation setting.
+    /// An invalid delay, gain, trajectory or simulation setting (boxed: it is the largest
+    /// cause, and every call returns this type).
     #[error(transparent)]
-    Control(#[from] symdyn_controller::ControlError),
+    Control(Box<symdyn_controller::ControlError>),
     /// A bad argument combination or value.
     #[error("{0}")]
     Usage(String),
+}
+
+impl From<symdyn_controller::ControlError> for Error {
+    fn from(e: symdyn_controller::ControlError) -> Self {
+        Error::Control(Box::new(e))
+    }
+}
+
+impl From<symdyn_model::ModelError> for Error {
+    fn from(e: symdyn_model::ModelError) -> Self {
+        Error::Model(Box::new(e))
+    }
+}
+
+impl From<symdyn_codegen::GenerateError> for Error {
+    fn from(e: symdyn_codegen::GenerateError) -> Self {
+        Error::Generate(Box::new(e))
+    }
 }
