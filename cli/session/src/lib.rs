@@ -10,7 +10,7 @@
 //! - **Files**: the states reader ([`states`]), the measured-samples reader ([`measured`]), and
 //!   [`output`], which checks output paths and writes files whole.
 //! - **Entry points**: [`eval_states`] (`symdyn eval`), [`simulate`] (`symdyn simulate`,
-//!   `symdyn.simulate`), [`bench`] (`symdyn bench`), the base regressor of a robot for
+//!   `symdyn.simulate`), [`bench`](mod@bench) (`symdyn bench`), the base regressor of a robot for
 //!   identification ([`select_regressor`]) and the identified robot file
 //!   ([`write_identified_robot_file`]).
 

@@ -21,7 +21,7 @@ const FIELD_FUNCTIONS: [(Function, Option<&str>); 9] = [
 ];
 
 /// Catalogue functions whose results are not `eval` fields, and why: each is a combination or
-/// a part of the fields (a test holds this list and [`FIELDS`] to the whole catalogue).
+/// a part of the fields (a test holds this list and [`fields`] to the whole catalogue).
 pub const NOT_FIELDS: [(Function, &str); 9] = [
     (Function::MassMatrix, "M is a field (from `dynamics`)"),
     (Function::CoriolisMatrix, "C is a field (from `dynamics`)"),
