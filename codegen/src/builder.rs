@@ -240,10 +240,16 @@ impl Builder {
 }
 
 /// Prints a robot's warnings and why its mass matrix is singular as `cargo::warning=` lines:
-/// warnings are never silent, cargo shows them for every build of the crate.
+/// warnings are never silent, cargo shows them for every build of the crate. Only a kind the
+/// robot file acknowledges (`acknowledge_warnings`) is left out, and each warning says how to
+/// acknowledge it.
 fn print_warnings(g: &Generated, shown: &str) {
     for w in &g.stats.warnings {
-        println!("cargo::warning={w}");
+        println!(
+            "cargo::warning={w} (if the figure is known and documented, the robot file's \
+             `acknowledge_warnings = [\"{}\"]` accepts it)",
+            w.code()
+        );
     }
     if let Some(why) = &g.stats.singularity {
         println!("cargo::warning={shown}: {why}");

@@ -135,12 +135,64 @@ fn builder_prints_model_warnings_for_cargo() {
         .filter_map(|l| l.find("cargo::warning=").map(|at| &l[at..]))
         .collect();
     // Six point masses (one per link) and the singular mass matrix.
-    let points = warnings.iter().filter(|w| w.contains("point mass")).count();
-    assert_eq!(points, 6, "{stdout}");
+    let points: Vec<_> = warnings
+        .iter()
+        .filter(|w| w.contains("point mass"))
+        .collect();
+    assert_eq!(points.len(), 6, "{stdout}");
+    // Each says how to acknowledge it.
+    assert!(
+        points
+            .iter()
+            .all(|w| w.contains("acknowledge_warnings = [\"point_mass\"]")),
+        "{stdout}"
+    );
     assert!(
         warnings
             .iter()
             .any(|w| w.contains("singular") && w.contains("wrist_3") && w.contains("armature")),
+        "{stdout}"
+    );
+}
+
+/// A robot file that acknowledges a warning kind (`acknowledge_warnings`) builds without
+/// printing warnings of that kind; what it does not acknowledge (the singular mass matrix) is
+/// still printed.
+#[test]
+fn builder_leaves_out_acknowledged_warnings() {
+    const TEST: &str = "builder_leaves_out_acknowledged_warnings";
+    if let Some(robot) = std::env::var_os(CHILD) {
+        return child(Path::new(&robot));
+    }
+    let dir = std::env::temp_dir().join(format!("symdyn-builder-ack-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let robot = dir.join("ur5_point_mass.toml");
+    let fixture = symdyn_tests::workspace_root().join("tests/robots/ur5_point_mass.toml");
+    let text = std::fs::read_to_string(&fixture).unwrap().replacen(
+        "\n[[link]]",
+        "\nacknowledge_warnings = [\"point_mass\"]\n[[link]]",
+        1,
+    );
+    std::fs::write(&robot, text).unwrap();
+    let out = Command::new(std::env::current_exe().unwrap())
+        .args(["--exact", TEST, "--nocapture", "--test-threads=1"])
+        .env(CHILD, &robot)
+        .output()
+        .expect("run the child");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(out.status.success(), "child failed:\n{stdout}");
+    let warnings: Vec<&str> = stdout
+        .lines()
+        .filter_map(|l| l.find("cargo::warning=").map(|at| &l[at..]))
+        .collect();
+    assert!(
+        !warnings.iter().any(|w| w.contains("point mass")),
+        "{stdout}"
+    );
+    assert!(
+        warnings.len() == 1 && warnings[0].contains("singular"),
         "{stdout}"
     );
 }

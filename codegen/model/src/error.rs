@@ -213,6 +213,15 @@ pub enum InvalidReason {
         /// The value in the file.
         found: String,
     },
+    /// A name in `acknowledge_warnings` that is not a warning kind ([`crate::WarningCode`]).
+    #[error(
+        "unknown warning kind `{found}`; expected one of {}",
+        crate::WarningCode::ALL.map(|c| format!("\"{c}\"")).join(", ")
+    )]
+    UnknownWarningKind {
+        /// The value in the file.
+        found: String,
+    },
     /// A joint `type` other than `revolute` or `prismatic`.
     #[error("unsupported joint type `{found}`; expected \"revolute\" or \"prismatic\"")]
     UnsupportedJointType {

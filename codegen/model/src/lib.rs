@@ -51,7 +51,7 @@ pub use robot_file::{
     load_robot_file, load_robot_file_from, parse_robot_str, parse_robot_str_from,
 };
 pub use singular::Singularity;
-pub use warning::{Warning, WarningKind};
+pub use warning::{ACKNOWLEDGE_KEY, Warning, WarningCode, WarningCodes, WarningKind};
 
 use nalgebra::Vector3;
 
@@ -135,6 +135,10 @@ pub struct ModelOptions {
     /// ε of the smooth Coulomb friction `coulomb ⊙ tanh(q̇/ε)` (rad/s or m/s; robot-file key
     /// `friction_smoothing`).
     pub friction_smoothing: f64,
+    /// Warning kinds that are known and documented for this model (robot-file key
+    /// `acknowledge_warnings`): their warnings go to [`Model::acknowledged_warnings`], not
+    /// [`Model::warnings`], and `strict` does not refuse them.
+    pub acknowledge: WarningCodes,
 }
 
 impl Default for ModelOptions {
@@ -142,6 +146,7 @@ impl Default for ModelOptions {
         ModelOptions {
             strict: false,
             friction_smoothing: DEFAULT_FRICTION_SMOOTHING,
+            acknowledge: WarningCodes::NONE,
         }
     }
 }
@@ -160,6 +165,7 @@ pub struct Model {
     /// From the last body frame to the tool frame (identity unless set with `with_tool`).
     tool: Frame,
     warnings: Vec<Warning>,
+    acknowledged: Vec<Warning>,
     singular: Option<Singularity>,
     friction_smoothing: f64,
 }
@@ -196,7 +202,10 @@ impl Model {
         provenance: Provenance,
         options: &ModelOptions,
     ) -> Result<Model, ModelError> {
-        let warnings = validate::validate(context, name, &gravity, &joints, options)?;
+        let (acknowledged, warnings) =
+            validate::validate(context, name, &gravity, &joints, options)?
+                .into_iter()
+                .partition(|w| options.acknowledge.contains(w.code()));
         let mut model = Model {
             name: name.to_string(),
             gravity,
@@ -204,6 +213,7 @@ impl Model {
             provenance,
             tool: Frame::identity(),
             warnings,
+            acknowledged,
             singular: None,
             friction_smoothing: options.friction_smoothing,
         };
@@ -231,9 +241,15 @@ impl Model {
     pub fn provenance(&self) -> &Provenance {
         &self.provenance
     }
-    /// Unusual figures that were accepted (empty with `strict = true`, which refuses them).
+    /// Unusual figures that were accepted (empty with `strict = true`, which refuses them),
+    /// but not those of a kind the robot file acknowledges (`acknowledge_warnings`).
     pub fn warnings(&self) -> &[Warning] {
         &self.warnings
+    }
+    /// Unusual figures of the kinds the robot file acknowledges (`acknowledge_warnings`): known
+    /// and documented, so not reported.
+    pub fn acknowledged_warnings(&self) -> &[Warning] {
+        &self.acknowledged
     }
     /// Why M(q) is singular at every configuration, or `None` if it is regular. A singular
     /// model gets M, C, G, bias and inverse dynamics, but no M⁻¹ or forward dynamics.

@@ -33,6 +33,9 @@ struct DhFile {
     /// ε of the smooth Coulomb friction.
     #[serde(default)]
     friction_smoothing: Option<f64>,
+    /// Warning kinds that are known and documented for this file ([`crate::WarningCode`]).
+    #[serde(default)]
+    acknowledge_warnings: Vec<String>,
     #[serde(default)]
     link: Vec<LinkEntry>,
 }
@@ -203,6 +206,7 @@ pub fn parse_robot_str_from(
         friction_smoothing: file
             .friction_smoothing
             .unwrap_or(crate::DEFAULT_FRICTION_SMOOTHING),
+        acknowledge: crate::WarningCodes::parse(context, &file.acknowledge_warnings)?,
     };
     Model::new_with(
         context,

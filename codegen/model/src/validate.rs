@@ -6,7 +6,8 @@ use nalgebra::Vector3;
 use crate::bounds::{self, MAX_GRAVITY, MAX_LENGTH, SMOOTHING_RANGE};
 use crate::{InvalidReason, Joint, MAX_DOF, ModelError, ModelOptions, Warning, names};
 
-/// Checks everything but the mass matrix's rank; returns the warnings (none with `strict`).
+/// Checks everything but the mass matrix's rank; returns the warnings (with `strict`, only those
+/// of acknowledged kinds).
 pub(crate) fn validate(
     context: &str,
     name: &str,
@@ -82,7 +83,9 @@ pub(crate) fn validate(
         });
     }
     if options.strict
-        && let Some(w) = warnings.first()
+        && let Some(w) = warnings
+            .iter()
+            .find(|w| !options.acknowledge.contains(w.code()))
     {
         return Err(ModelError::Strict(w.clone()));
     }

@@ -39,3 +39,144 @@ pub struct Warning {
     /// What is unusual.
     pub kind: WarningKind,
 }
+
+/// The kind of a [`Warning`] without its figures: what the robot-file key
+/// `acknowledge_warnings` names.
+///
+/// A robot file whose unusual figures are known and documented (a published model that lumps a
+/// link's inertia about one axis, say) lists their kinds:
+///
+/// ```toml
+/// # Link 1's figures are the source's: m1 = 0 with I1 = diag(0, 0.35, 0).
+/// acknowledge_warnings = ["massless_with_inertia", "triangle_inequality"]
+/// ```
+///
+/// Warnings of a listed kind are still detected but not reported ([`crate::Model::warnings`]
+/// leaves them out, [`crate::Model::acknowledged_warnings`] has them) and `strict = true` does
+/// not refuse them; warnings of every other kind are reported as before. A name that is not a
+/// kind is an error naming the file and the key ([`crate::InvalidReason::UnknownWarningKind`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum WarningCode {
+    /// [`WarningKind::TriangleInequality`]: `"triangle_inequality"`.
+    TriangleInequality,
+    /// [`WarningKind::MasslessWithInertia`]: `"massless_with_inertia"`.
+    MasslessWithInertia,
+    /// [`WarningKind::PointMass`]: `"point_mass"`.
+    PointMass,
+}
+
+impl WarningCode {
+    /// Every kind, in declaration order.
+    pub const ALL: [WarningCode; 3] = [
+        WarningCode::TriangleInequality,
+        WarningCode::MasslessWithInertia,
+        WarningCode::PointMass,
+    ];
+
+    /// The name a robot file uses in `acknowledge_warnings`.
+    pub const fn name(self) -> &'static str {
+        match self {
+            WarningCode::TriangleInequality => "triangle_inequality",
+            WarningCode::MasslessWithInertia => "massless_with_inertia",
+            WarningCode::PointMass => "point_mass",
+        }
+    }
+
+    /// The kind called `name` (as in `acknowledge_warnings`), if any.
+    pub fn from_name(name: &str) -> Option<WarningCode> {
+        WarningCode::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    const fn bit(self) -> u8 {
+        1 << self as u8
+    }
+}
+
+impl std::fmt::Display for WarningCode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl WarningKind {
+    /// This warning's kind, as `acknowledge_warnings` names it.
+    pub fn code(&self) -> WarningCode {
+        match self {
+            WarningKind::TriangleInequality { .. } => WarningCode::TriangleInequality,
+            WarningKind::MasslessWithInertia => WarningCode::MasslessWithInertia,
+            WarningKind::PointMass { .. } => WarningCode::PointMass,
+        }
+    }
+}
+
+impl Warning {
+    /// This warning's kind, as `acknowledge_warnings` names it.
+    pub fn code(&self) -> WarningCode {
+        self.kind.code()
+    }
+}
+
+/// A set of [`WarningCode`]s: the kinds a robot file acknowledges
+/// ([`crate::ModelOptions::acknowledge`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub struct WarningCodes(u8);
+
+impl WarningCodes {
+    /// No kind.
+    pub const NONE: WarningCodes = WarningCodes(0);
+
+    /// This set and `code`.
+    #[must_use]
+    pub const fn with(self, code: WarningCode) -> WarningCodes {
+        WarningCodes(self.0 | code.bit())
+    }
+
+    /// Whether `code` is in the set.
+    pub const fn contains(self, code: WarningCode) -> bool {
+        self.0 & code.bit() != 0
+    }
+
+    /// Whether the set is empty.
+    pub const fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// The kinds in the set, in [`WarningCode::ALL`] order.
+    pub fn iter(self) -> impl Iterator<Item = WarningCode> {
+        WarningCode::ALL
+            .into_iter()
+            .filter(move |c| self.contains(*c))
+    }
+
+    /// The robot-file key `acknowledge_warnings` of file `context`: every name must be a
+    /// [`WarningCode::name`], or the error names the file, the key and the name.
+    pub fn parse<S: AsRef<str>>(
+        context: &str,
+        names: &[S],
+    ) -> Result<WarningCodes, crate::ModelError> {
+        names.iter().try_fold(WarningCodes::NONE, |set, name| {
+            let name = name.as_ref();
+            match WarningCode::from_name(name) {
+                Some(code) => Ok(set.with(code)),
+                None => Err(crate::ModelError::invalid(
+                    context,
+                    "robot",
+                    ACKNOWLEDGE_KEY,
+                    crate::InvalidReason::UnknownWarningKind {
+                        found: name.to_string(),
+                    },
+                )),
+            }
+        })
+    }
+}
+
+impl FromIterator<WarningCode> for WarningCodes {
+    fn from_iter<I: IntoIterator<Item = WarningCode>>(iter: I) -> WarningCodes {
+        iter.into_iter()
+            .fold(WarningCodes::NONE, WarningCodes::with)
+    }
+}
+
+/// The robot-file key that lists acknowledged warning kinds.
+pub const ACKNOWLEDGE_KEY: &str = "acknowledge_warnings";

@@ -87,7 +87,7 @@ pub(super) fn reduce(
         inputs: Vec::new(),
         steps: r.steps,
     };
-    let options = spec.options();
+    let options = spec.options(context)?;
     Model::new_with(&r.file, &spec.name, gravity, r.joints, provenance, &options)
 }
 

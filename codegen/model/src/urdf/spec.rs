@@ -37,6 +37,10 @@ pub struct UrdfSpec {
     /// [`crate::DEFAULT_FRICTION_SMOOTHING`].
     #[serde(default)]
     pub friction_smoothing: Option<f64>,
+    /// Warning kinds that are known and documented for this robot ([`crate::WarningCode`]
+    /// names, e.g. `"triangle_inequality"`): not reported, not refused by `strict`.
+    #[serde(default)]
+    pub acknowledge_warnings: Vec<String>,
     /// Drive terms per chain joint, overriding (key by key) or adding to the URDF's
     /// `<dynamics damping friction>`.
     #[serde(default)]
@@ -77,14 +81,15 @@ impl UrdfSpec {
         super::load_chain(context, dir, self, files)
     }
 
-    /// The model options these keys select.
-    pub(super) fn options(&self) -> ModelOptions {
-        ModelOptions {
+    /// The model options these keys select; `context` names the robot file in errors.
+    pub(super) fn options(&self, context: &str) -> Result<ModelOptions, ModelError> {
+        Ok(ModelOptions {
             strict: self.strict,
             friction_smoothing: self
                 .friction_smoothing
                 .unwrap_or(crate::DEFAULT_FRICTION_SMOOTHING),
-        }
+            acknowledge: crate::WarningCodes::parse(context, &self.acknowledge_warnings)?,
+        })
     }
 
     /// Gravity in the base link's frame; `context` names the robot file in errors.

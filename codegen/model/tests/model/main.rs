@@ -9,6 +9,7 @@ static ALLOC: symdyn_test_support::CountingAlloc = symdyn_test_support::Counting
 #[allow(dead_code)]
 mod common;
 
+mod acknowledge_warnings;
 mod dh_equivalence;
 mod dh_urdf_property;
 mod drives_and_warnings;
