@@ -169,12 +169,21 @@ fn check_finite(model: &Model, e: &crate::dynamics::Expansion) -> Result<(), Gen
 /// rebuilds the same model with no file at hand.
 pub fn generate_file(path: &Path, opts: &EmitOptions) -> Result<Generated, GenerateError> {
     let model = load_robot_file(path)?;
+    generate_loaded(&model, path, opts)
+}
+
+/// [`generate_file`] for a model already loaded from the robot file at `path`.
+pub(crate) fn generate_loaded(
+    model: &Model,
+    path: &Path,
+    opts: &EmitOptions,
+) -> Result<Generated, GenerateError> {
     let mut opts = opts.clone();
     if opts.source.is_empty() {
         opts.source = path.display().to_string();
     }
-    opts.embedded = embedded_inputs(&model, path, &opts.source)?;
-    generate(&model, &opts)
+    opts.embedded = embedded_inputs(model, path, &opts.source)?;
+    generate(model, &opts)
 }
 
 /// `(label, text)` of every input file: the robot file under `source`, the others under

@@ -196,3 +196,64 @@ fn builder_leaves_out_acknowledged_warnings() {
         "{stdout}"
     );
 }
+
+/// `Builder::skip_unchanged`: a robot whose module in the output folder was generated from the
+/// same files and options is not expanded again (nor its file rewritten, so its mtime stays),
+/// but is still listed in `robots.rs`; changing its robot file, its options or generating it
+/// without a key regenerates it.
+#[test]
+fn builder_skips_robots_whose_files_did_not_change() {
+    let dir = std::env::temp_dir().join(format!("symdyn-builder-skip-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (robots, out) = (dir.join("robots"), dir.join("out"));
+    std::fs::create_dir_all(&robots).unwrap();
+    std::fs::create_dir_all(&out).unwrap();
+    let planar = symdyn_tests::PLANAR_TOML;
+    std::fs::write(robots.join("a.toml"), planar).unwrap();
+    let second = planar.replace("name = \"planar_two_link\"", "name = \"second\"");
+    assert_ne!(second, planar, "template changed");
+    std::fs::write(robots.join("b.toml"), &second).unwrap();
+    let run = |skip: bool, max_ops: usize| -> Vec<String> {
+        symdyn_codegen::Builder::new()
+            .cargo_directives(false)
+            .skip_unchanged(skip)
+            .max_ops_per_function(max_ops)
+            .out_dir(&out)
+            .robot_dir(&robots)
+            .unwrap()
+            .generate()
+            .unwrap()
+            .into_iter()
+            .map(|g| g.module)
+            .collect()
+    };
+    let mtime = |f: &str| std::fs::metadata(out.join(f)).unwrap().modified().unwrap();
+    assert_eq!(run(true, 1500), ["planar_two_link", "second"]);
+    assert!(out.join("planar_two_link.key").is_file() && out.join("second.key").is_file());
+    let (before, index) = (mtime("planar_two_link.rs"), mtime("robots.rs"));
+    std::thread::sleep(std::time::Duration::from_millis(20));
+    // Nothing changed: nothing is expanded, no file is rewritten.
+    assert!(run(true, 1500).is_empty());
+    assert_eq!(mtime("planar_two_link.rs"), before);
+    assert_eq!(mtime("robots.rs"), index);
+    let text = std::fs::read_to_string(out.join("robots.rs")).unwrap();
+    assert!(
+        text.contains("pub mod planar_two_link") && text.contains("pub mod second"),
+        "{text}"
+    );
+    // One robot file changes: only that robot is generated again.
+    let heavier = second.replacen("mass = 1.5", "mass = 1.75", 1);
+    assert_ne!(heavier, second, "template changed");
+    std::fs::write(robots.join("b.toml"), &heavier).unwrap();
+    assert_eq!(run(true, 1500), ["second"]);
+    assert_eq!(mtime("planar_two_link.rs"), before);
+    // Other options: both again.
+    assert_eq!(run(true, 400), ["planar_two_link", "second"]);
+    // Without skip_unchanged everything is generated and the keys are removed, so a later run
+    // with skip_unchanged cannot trust a module written without one.
+    assert_eq!(run(false, 1500), ["planar_two_link", "second"]);
+    assert!(!out.join("planar_two_link.key").exists());
+    assert_eq!(run(true, 1500), ["planar_two_link", "second"]);
+    assert!(run(true, 1500).is_empty());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -10,6 +10,7 @@
 mod batch;
 mod derived;
 mod function;
+mod index;
 mod regressor;
 mod robot;
 mod schedule;
@@ -17,4 +18,5 @@ mod signature;
 mod soa;
 
 pub use function::{FnSpec, Generic, Input, Output, emit_function, emit_generic};
+pub use index::{IndexEntry, emit_index};
 pub use robot::{EmitOptions, FunctionStats, emit_robot, function_specs, type_name};
