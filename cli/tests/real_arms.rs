@@ -38,9 +38,24 @@ fn states(dir: &Path, n: usize) -> PathBuf {
     p
 }
 
+/// The Puma 560's robot file without its `acknowledge_warnings` key, as a user would write it,
+/// in a fresh folder: its documented figures are warnings again.
+fn unacknowledged_puma(tag: &str) -> PathBuf {
+    let src = std::fs::read_to_string(root().join("generated/robots/puma560.toml")).unwrap();
+    let line = src
+        .lines()
+        .find(|l| l.starts_with("acknowledge_warnings"))
+        .expect("puma560.toml acknowledges its warnings");
+    let file = temp(tag).join("puma_user.toml");
+    std::fs::write(&file, src.replacen(line, "", 1)).unwrap();
+    file
+}
+
 #[test]
 fn stats_and_generate_print_the_warnings() {
-    let o = symdyn(&["stats", "puma560"]);
+    let file = unacknowledged_puma("warnings");
+    let file = file.to_str().unwrap();
+    let o = symdyn(&["stats", file]);
     let out = text(&o.stdout);
     assert!(o.status.success(), "{}", text(&o.stderr));
     assert!(
@@ -53,7 +68,7 @@ fn stats_and_generate_print_the_warnings() {
     );
     assert!(out.contains("forward dyn  yes"), "{out}");
     assert!(out.contains("friction"), "{out}");
-    let o = symdyn(&["generate", "generated/robots/puma560.toml"]);
+    let o = symdyn(&["generate", file]);
     assert!(o.status.success());
     let err = text(&o.stderr);
     assert!(
@@ -68,9 +83,8 @@ fn stats_and_generate_print_the_warnings() {
 
 #[test]
 fn strict_refuses_what_would_be_a_warning() {
-    let dir = temp("strict");
-    let src = std::fs::read_to_string(root().join("generated/robots/puma560.toml")).unwrap();
-    let file = dir.join("puma_strict.toml");
+    let src = std::fs::read_to_string(unacknowledged_puma("strict")).unwrap();
+    let file = temp("strict-copy").join("puma_strict.toml");
     std::fs::write(
         &file,
         src.replacen("\n[[link]]", "\nstrict = true\n[[link]]", 1),
