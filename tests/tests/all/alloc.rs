@@ -6,9 +6,7 @@
 use symdyn_generated::{Derivatives, Kinematics, Robot};
 use symdyn_tests::*;
 
-#[global_allocator]
-static GLOBAL: symdyn_test_support::CountingAlloc = symdyn_test_support::CountingAlloc;
-
+// The counting allocator is the global allocator of the whole test binary (main.rs).
 use symdyn_test_support::allocations;
 
 #[test]

@@ -8,6 +8,15 @@ use std::process::Command;
 
 const CHILD: &str = "SYMDYN_BUILDER_DIRECTIVES_CHILD";
 
+/// The full name of test `name` of this module, as `--exact` wants it (the module path
+/// without the crate: `builder_directives::name`).
+fn exact(name: &str) -> String {
+    match module_path!().split_once("::") {
+        Some((_, module)) => format!("{module}::{name}"),
+        None => name.to_string(),
+    }
+}
+
 fn fixtures() -> PathBuf {
     symdyn_tests::workspace_root().join("tests/support/fixtures")
 }
@@ -45,7 +54,7 @@ fn builder_prints_rerun_if_changed_for_the_urdf() {
     let out = Command::new(std::env::current_exe().unwrap())
         .args([
             "--exact",
-            "builder_prints_rerun_if_changed_for_the_urdf",
+            &exact("builder_prints_rerun_if_changed_for_the_urdf"),
             "--nocapture",
             "--test-threads=1",
         ])
@@ -123,7 +132,7 @@ fn builder_prints_model_warnings_for_cargo() {
     let fixture = symdyn_tests::workspace_root().join("tests/robots/ur5_point_mass.toml");
     std::fs::copy(&fixture, &robot).unwrap();
     let out = Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", TEST, "--nocapture", "--test-threads=1"])
+        .args(["--exact", &exact(TEST), "--nocapture", "--test-threads=1"])
         .env(CHILD, &robot)
         .output()
         .expect("run the child");
@@ -176,7 +185,7 @@ fn builder_leaves_out_acknowledged_warnings() {
     );
     std::fs::write(&robot, text).unwrap();
     let out = Command::new(std::env::current_exe().unwrap())
-        .args(["--exact", TEST, "--nocapture", "--test-threads=1"])
+        .args(["--exact", &exact(TEST), "--nocapture", "--test-threads=1"])
         .env(CHILD, &robot)
         .output()
         .expect("run the child");

@@ -75,7 +75,7 @@ fn baxter_matches_pinocchio_fixture() {
 
 #[test]
 fn fixture_joint_names_match() {
-    let text = include_str!("../support/fixtures/baxter_left_examples.json");
+    let text = include_str!("../../support/fixtures/baxter_left_examples.json");
     let v: serde_json::Value = serde_json::from_str(text).unwrap();
     let names: Vec<&str> = v["header"]["joint_names"]
         .as_array()

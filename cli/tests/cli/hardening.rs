@@ -3,23 +3,10 @@
 //! overflow. Every case is a clear error with exit status 2 and no panic, and nothing of the
 //! user's is replaced.
 
-#[allow(dead_code)] // each test binary uses a part of the helpers
-mod common;
-
-use common::*;
-use std::process::{Command, Output, Stdio};
+use crate::common::*;
+use std::process::{Command, Stdio};
 
 use serde_json::json;
-
-/// Exit 2 with every needle in the message, and no panic.
-fn refused(o: &Output, needles: &[&str]) {
-    let e = stderr(o);
-    assert_eq!(o.status.code(), Some(2), "{e}");
-    assert!(!e.contains("panicked"), "{e}");
-    for n in needles {
-        assert!(e.contains(n), "`{n}` not in: {e}");
-    }
-}
 
 #[cfg(unix)]
 #[test]

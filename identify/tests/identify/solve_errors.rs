@@ -1,8 +1,6 @@
 //! Bad input to `identify`: typed errors naming the data set, sample and field.
 
-mod support;
-
-use support::*;
+use crate::support::*;
 use symdyn_identify::data::{DataError, Field};
 use symdyn_identify::solve::DataSet;
 use symdyn_identify::{BaseRegressor, IdentifyError, Options, Sample, identify};

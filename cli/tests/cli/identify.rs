@@ -1,26 +1,14 @@
 //! `symdyn identify`: bad sample files are errors naming the file, the state or row and the
 //! field, with exit status 2 and nothing written to `--out`.
 
-#[allow(dead_code)] // each test binary uses a part of the helpers
-mod common;
-
 use std::path::{Path, PathBuf};
 use std::process::Output;
 
-use common::*;
+use crate::common::*;
 use serde_json::{Value, json};
 
 /// ur5 has 6 joints.
 const N: usize = 6;
-
-fn refused(o: &Output, needles: &[&str]) {
-    let e = stderr(o);
-    assert_eq!(o.status.code(), Some(2), "{e}");
-    assert!(!e.contains("panicked"), "{e}");
-    for n in needles {
-        assert!(e.contains(n), "`{n}` not in: {e}");
-    }
-}
 
 fn state(k: usize) -> Value {
     let v = |s: f64| {

@@ -3,11 +3,9 @@
 
 use symdyn_controller::test_arms::TwoLinkArm;
 use symdyn_controller::{Controller, ControllerConfig, Gains, QuinticTrajectory, Scheme};
-use symdyn_test_support::{CountingAlloc, allocations};
+use symdyn_test_support::allocations;
 
-#[global_allocator]
-static GLOBAL: CountingAlloc = CountingAlloc;
-
+// The counting allocator is the global allocator of the whole test binary (main.rs).
 #[test]
 fn the_counter_sees_allocations() {
     assert!(allocations(|| drop(std::hint::black_box(vec![1u8; 8]))) > 0);

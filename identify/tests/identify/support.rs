@@ -1,4 +1,4 @@
-//! Test scaffolding shared by the identification tests (`mod support;` in each test file):
+//! Test scaffolding shared by the identification tests (`crate::support` in each module):
 //! robots with closed-form base regressors, derived by hand from the Lagrangian (not from any
 //! code under test), and synthetic data from them.
 //!

@@ -2,11 +2,9 @@
 //! measured torques are the numeric reference's (a second implementation) plus noise of the
 //! stated σ, and bad input is an error naming the field, exit 2, with nothing written.
 
-mod common;
-
 use std::path::Path;
 
-use common::{stderr, stdout, symdyn, temp};
+use crate::common::{stderr, stdout, symdyn, temp};
 use symdyn_model::numeric;
 
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
@@ -343,7 +341,7 @@ fn bad_measure_input_is_an_error_naming_file_line_and_column() {
 #[test]
 fn a_robot_file_that_is_not_compiled_in_is_excited_and_measured_too() {
     let dir = temp("excite-file");
-    let text = std::fs::read_to_string(common::root().join("generated/robots/puma560.toml"))
+    let text = std::fs::read_to_string(crate::common::root().join("generated/robots/puma560.toml"))
         .unwrap()
         .replace("name = \"puma560\"", "name = \"puma_copy\"");
     let file = dir.join("puma_copy.toml");

@@ -1,9 +1,7 @@
 //! Synthetic measurements: noise-free torques are the model's, noisy ones differ from them by
 //! zero-mean noise of the stated σ, the seed decides the noise, and bad input names the sample.
 
-mod support;
-
-use support::{Planar2R, base_of};
+use crate::support::{Planar2R, base_of};
 use symdyn_identify::BaseRegressor;
 use symdyn_identify::excite::{ExciteOptions, TrajectoryPoint, design_excitation};
 use symdyn_identify::synthesize::{FnTorques, SynthesizeError, synthesize};

@@ -2,13 +2,11 @@
 //! here, by SVD) → physically consistent π → identified robot file, which loads and reproduces
 //! the true base parameters.
 
-mod support;
-
 use std::path::Path;
 use std::time::Instant;
 
+use crate::support::base_of;
 use nalgebra::{DMatrix, DVector};
-use support::base_of;
 use symdyn_identify::excite::{ExciteOptions, design_excitation};
 use symdyn_identify::physical::physical_parameters;
 use symdyn_identify::robot_file::{Provenance, identified_robot_file};

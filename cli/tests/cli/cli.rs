@@ -2,23 +2,13 @@
 //! `--numeric`), bad states files (exit 2, a message naming the state and field, no panic),
 //! `generate` output identical to what build.rs writes, `-o`, and `stats`.
 
-#[allow(dead_code)] // each test binary uses a part of the helpers
-mod common;
-
-use common::*;
+use crate::common::*;
 use std::path::PathBuf;
 
 use serde_json::{Value, json};
 
 fn fixture() -> PathBuf {
     root().join("tests/support/fixtures/baxter_left_examples.json")
-}
-
-fn flat(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(a) => a.iter().flat_map(flat).collect(),
-        x => vec![x.as_f64().expect("number")],
-    }
 }
 
 fn rel(got: &[f64], want: &[f64]) -> f64 {

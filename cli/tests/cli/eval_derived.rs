@@ -1,8 +1,7 @@
 //! `symdyn eval`'s kinematics and derivative fields on its three paths (compiled-in code, the
 //! interpreted expansion of a robot file that is not compiled in, `--numeric`), and `--only`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use crate::common::*;
 
 use serde_json::Value;
 
@@ -15,25 +14,6 @@ const DERIVED: [&str; 7] = [
     "dqdd_dqd",
     "dqdd_dtau",
 ];
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn symdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_symdyn"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run symdyn")
-}
-
-fn flat(v: &Value) -> Vec<f64> {
-    match v {
-        Value::Array(a) => a.iter().flat_map(flat).collect(),
-        x => vec![x.as_f64().expect("number")],
-    }
-}
 
 fn eval(robot: &str, extra: &[&str]) -> Vec<Value> {
     let f = root().join("tests/support/fixtures/baxter_left_examples.json");

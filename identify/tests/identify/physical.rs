@@ -2,10 +2,8 @@
 //! reproduced, every link is consistent by eigenvalues computed here, and the fit is no farther
 //! from the nominal parameters than a known consistent solution.
 
-mod support;
-
+use crate::support::{Planar2R, base_of, link_pi};
 use nalgebra::{Matrix3, Matrix4, SymmetricEigen, Vector3};
-use support::{Planar2R, base_of, link_pi};
 use symdyn_identify::physical::{FitMethod, PhysicalError, physical_parameters};
 
 /// Mass, centre of mass and inertia about it of one link's π.

@@ -1,9 +1,7 @@
 //! Identification of compiled-in robots from torques of their own generated inverse dynamics
 //! (an independent function: τ = M q̈ + C q̇ + G, not the regressor) plus friction.
 
-mod support;
-
-use support::gaussian;
+use crate::support::gaussian;
 use symdyn_generated::AnyRobot;
 use symdyn_identify::{Compiled, Friction, Options, Sample, identify};
 use symdyn_test_support::Rng;

@@ -2,12 +2,10 @@
 //! into π here) reproduce the identified base parameters to the residual it states, every link is
 //! physically consistent, and everything but the inertial figures is the source's.
 
-mod support;
-
 use std::path::Path;
 
+use crate::support::base_of;
 use nalgebra::{Matrix3, SymmetricEigen};
-use support::base_of;
 use symdyn_identify::physical::physical_parameters;
 use symdyn_identify::robot_file::{Provenance, RobotFileError, identified_robot_file};
 use symdyn_identify::{BaseRegressor, Compiled};

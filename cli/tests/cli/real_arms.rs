@@ -1,33 +1,10 @@
 //! The command line on textbook arms: warnings from `stats` and `generate`, `strict = true`,
 //! singular robots in `stats` and `eval` (`"Minv": null`), friction in `eval`, huge figures.
 
+use crate::common::*;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use serde_json::Value;
-
-fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
-}
-
-fn symdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_symdyn"))
-        .args(args)
-        .current_dir(root())
-        .output()
-        .expect("run symdyn")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-fn temp(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("symdyn-arms-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 fn states(dir: &Path, n: usize) -> PathBuf {
     let p = dir.join("states.json");

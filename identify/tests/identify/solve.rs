@@ -1,8 +1,6 @@
 //! Least-squares identification on robots whose base parameters are known in closed form.
 
-mod support;
-
-use support::*;
+use crate::support::*;
 use symdyn_identify::report::Warning;
 use symdyn_identify::solve::work;
 use symdyn_identify::{Friction, Identification, Options, identify};

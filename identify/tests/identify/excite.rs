@@ -2,10 +2,8 @@
 //! design's, velocities by finite differences of q, the condition number by an SVD of a
 //! regressor stacked here, the series' derivatives by finite differences.
 
-mod support;
-
+use crate::support::{G0, Pendulum, Planar2R, base_of};
 use nalgebra::DMatrix;
-use support::{G0, Pendulum, Planar2R, base_of};
 use symdyn_identify::BaseRegressor;
 use symdyn_identify::excite::{Excitation, ExciteError, ExciteOptions, design_excitation};
 

@@ -1,0 +1,67 @@
+//! Running the `symdyn` binary from the tests: the workspace root, the command, its output,
+//! refusals, JSON numbers and temporary folders. Every module uses a part of them.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use serde_json::Value;
+
+/// The workspace root (the binary runs there, so relative robot paths work).
+pub fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// Runs `symdyn args…` in the workspace root.
+pub fn symdyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_symdyn"))
+        .args(args)
+        .current_dir(root())
+        .output()
+        .expect("run symdyn")
+}
+
+/// Standard output as text.
+pub fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+/// Standard error as text.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Bytes (an output stream) as text.
+pub fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// Asserts that `o` is a usage error (exit status 2, no panic) whose message holds `needles`.
+#[track_caller]
+pub fn refused(o: &Output, needles: &[&str]) {
+    let e = stderr(o);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(!e.contains("panicked"), "{e}");
+    for n in needles {
+        assert!(e.contains(n), "`{n}` not in: {e}");
+    }
+}
+
+/// Every number of a JSON value (nested arrays flattened, row-major).
+pub fn flat(v: &Value) -> Vec<f64> {
+    match v {
+        Value::Array(a) => a.iter().flat_map(flat).collect(),
+        x => vec![x.as_f64().expect("number")],
+    }
+}
+
+/// A fresh, empty temporary folder for one test (its own even if another test of the binary
+/// uses the same tag).
+pub fn temp(tag: &str) -> PathBuf {
+    static NEXT: AtomicUsize = AtomicUsize::new(0);
+    let n = NEXT.fetch_add(1, Ordering::Relaxed);
+    let d = std::env::temp_dir().join(format!("symdyn-cli-{tag}-{}-{n}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
