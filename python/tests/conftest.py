@@ -1,6 +1,6 @@
-"""Shared fixtures: the expected values written by the Rust side (``tests/tests/python.rs`` of
+"""Shared fixtures: the expected values written by the Rust side (``tests/tests/all/python.rs`` of
 symdyn-tests, from the generated code) and the workspace root. Run the suite through
-``cargo test -p symdyn-tests --test python``, which builds and installs the wheel first."""
+``cargo test -p symdyn-tests --test all python::``, which builds and installs the wheel first."""
 
 import json
 import os
@@ -55,7 +55,7 @@ def expected():
     if not path:
         pytest.fail(
             "SYMDYN_EXPECTED is not set: run the suite with "
-            "`cargo test -p symdyn-tests --test python`, which writes the expected values"
+            "`cargo test -p symdyn-tests --test all python::`, which writes the expected values"
         )
     return json.loads(Path(path).read_text())
 

@@ -8,7 +8,7 @@
 //! emitter changes on purpose, regenerate it with
 //!
 //! ```text
-//! SYMDYN_BLESS=1 cargo test -p symdyn-tests --test planar_two_link
+//! SYMDYN_BLESS=1 cargo test -p symdyn-tests --test all planar_two_link::
 //! ```
 //!
 //! and review the diff before committing.
