@@ -2,7 +2,10 @@
 //!
 //! A thin wrapper over `symdyn_codegen::Builder` (the same `generate()` that `symdyn generate`
 //! prints). Errors are reported with `cargo::error=`, naming the file and field; nothing is
-//! written unless every robot generates.
+//! written unless every robot generates. Robots whose files did not change keep their module
+//! (`skip_unchanged`), and the crate is compiled incrementally in release builds (the
+//! workspace's `[profile.release.package.symdyn-generated]`), so touching one robot file
+//! rebuilds that robot only.
 
 use std::path::PathBuf;
 

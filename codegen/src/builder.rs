@@ -59,7 +59,9 @@ pub enum BuildError {
 ///
 /// Every robot becomes `<out>/<name>.rs`; `<out>/robots.rs` declares `pub mod <name>` for each
 /// and a registry `ROBOTS: &[&dyn AnyRobot]`. All files are generated in memory first, so a bad
-/// robot file leaves nothing half-written.
+/// robot file leaves nothing half-written; unchanged files are not rewritten (their mtimes
+/// stay). With [`skip_unchanged`](Self::skip_unchanged), a robot whose files did not change
+/// since the last run is not expanded again.
 #[derive(Debug, Clone, Default)]
 pub struct Builder {
     robots: Vec<PathBuf>,
