@@ -2,7 +2,10 @@
 //!
 //! A thin wrapper over `symdyn_codegen::Builder` (the same `generate()` that `symdyn generate`
 //! prints). Errors are reported with `cargo::error=`, naming the file and field; nothing is
-//! written unless every robot generates.
+//! written unless every robot generates. Robots whose files did not change keep their module
+//! (`skip_unchanged`), and the crate is compiled incrementally in release builds (the
+//! workspace's `[profile.release.package.symdyn-generated]`), so touching one robot file
+//! rebuilds that robot only.
 
 use std::path::PathBuf;
 
@@ -28,6 +31,9 @@ fn main() {
         // Cargo sets CARGO_FEATURE_GENERIC for the `generic` feature (and reruns build.rs when
         // features change).
         .generic(std::env::var_os("CARGO_FEATURE_GENERIC").is_some())
+        // Robots whose files did not change keep their module (not expanded again, and the
+        // incremental release build of this crate does not recompile them).
+        .skip_unchanged(true)
         .out_dir(&out);
     let builder = match builder.robot_dir(&robots) {
         Ok(b) => b,

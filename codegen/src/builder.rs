@@ -2,8 +2,11 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::emit::EmitOptions;
-use crate::generate::{GenerateError, Generated, generate_file};
+use crate::emit::{EmitOptions, IndexEntry};
+use crate::generate::{GenerateError, Generated, generate_loaded};
+use crate::model::{Model, load_robot_file};
+
+mod cache;
 
 /// Why a build-script generation failed.
 #[derive(Debug, thiserror::Error)]
@@ -56,7 +59,9 @@ pub enum BuildError {
 ///
 /// Every robot becomes `<out>/<name>.rs`; `<out>/robots.rs` declares `pub mod <name>` for each
 /// and a registry `ROBOTS: &[&dyn AnyRobot]`. All files are generated in memory first, so a bad
-/// robot file leaves nothing half-written.
+/// robot file leaves nothing half-written; unchanged files are not rewritten (their mtimes
+/// stay). With [`skip_unchanged`](Self::skip_unchanged), a robot whose files did not change
+/// since the last run is not expanded again.
 #[derive(Debug, Clone, Default)]
 pub struct Builder {
     robots: Vec<PathBuf>,
@@ -67,6 +72,7 @@ pub struct Builder {
     source_base: Option<PathBuf>,
     batched: Vec<String>,
     generic: Option<bool>,
+    skip_unchanged: bool,
 }
 
 impl Builder {
@@ -153,14 +159,52 @@ impl Builder {
         self
     }
 
-    /// Generates every robot in memory, then writes the files. Returns what was generated.
+    /// Skips robots whose output in the output directory is up to date (default false): a
+    /// robot is expanded and emitted again only if its robot file, a file it reads (a URDF),
+    /// the options or the generator changed since the run that wrote its module. The key of
+    /// each module is kept beside it (`<out>/<name>.key`). Skipped robots are still read (their
+    /// warnings are printed and their names checked) and listed in `robots.rs`, but they are
+    /// left out of what [`generate`](Self::generate) returns.
+    pub fn skip_unchanged(mut self, on: bool) -> Builder {
+        self.skip_unchanged = on;
+        self
+    }
+
+    /// Generates every robot in memory, then writes the files. Returns what was generated
+    /// (with [`skip_unchanged`](Self::skip_unchanged), only the robots that were out of date).
     pub fn generate(self) -> Result<Vec<Generated>, BuildError> {
-        let out = match &self.out_dir {
-            Some(d) => d.clone(),
+        let out = self.output_dir()?;
+        let opts = self.emit_options();
+        let generator = if self.skip_unchanged {
+            cache::generator_fingerprint()
+        } else {
+            None
+        };
+        let mut robots: Vec<Robot> = Vec::new();
+        for path in &self.robots {
+            let loaded = self.load(path, &opts)?;
+            check_unique(&robots, &loaded)?;
+            if self.cargo_directives {
+                print_directives(&loaded);
+            }
+            robots.push(loaded.generate(&out, generator)?);
+        }
+        write_outputs(&out, &robots, &opts.runtime)?;
+        Ok(robots.into_iter().filter_map(|r| r.generated).collect())
+    }
+
+    /// Where to write: `out_dir`, or `OUT_DIR`.
+    fn output_dir(&self) -> Result<PathBuf, BuildError> {
+        match &self.out_dir {
+            Some(d) => Ok(d.clone()),
             None => std::env::var_os("OUT_DIR")
                 .map(PathBuf::from)
-                .ok_or(BuildError::NoOutDir)?,
-        };
+                .ok_or(BuildError::NoOutDir),
+        }
+    }
+
+    /// The emit options every robot shares.
+    fn emit_options(&self) -> EmitOptions {
         let mut opts = EmitOptions::default();
         if let Some(rt) = &self.runtime {
             opts.runtime = rt.clone();
@@ -171,81 +215,173 @@ impl Builder {
         if let Some(on) = self.generic {
             opts.generic = on;
         }
-        let mut generated: Vec<(Generated, String)> = Vec::new();
-        for path in &self.robots {
-            if self.cargo_directives {
-                println!("cargo::rerun-if-changed={}", path.display());
-            }
-            let shown = match &self.source_base {
-                Some(base) => path
-                    .strip_prefix(base)
-                    .unwrap_or(path)
-                    .display()
-                    .to_string(),
-                None => path.display().to_string(),
-            };
-            let mut o = opts.clone();
-            o.source = shown.clone();
-            o.batch = path
-                .file_stem()
-                .is_some_and(|s| self.batched.iter().any(|b| s == b.as_str()));
-            let g = generate_file(path, &o)?;
-            if let Some((_, first)) = generated.iter().find(|(x, _)| x.module == g.module) {
-                return Err(BuildError::DuplicateRobot {
-                    name: g.module.clone(),
-                    first: first.clone(),
-                    second: shown,
-                });
-            }
-            if self.cargo_directives {
-                // The robot file itself was printed above (before it could fail to load).
-                for input in g.stats.provenance.inputs.iter().filter(|i| &i.path != path) {
-                    println!("cargo::rerun-if-changed={}", input.path.display());
-                }
-                print_warnings(&g, &shown);
-            }
-            generated.push((g, shown));
+        opts
+    }
+
+    /// The robot file at `path` as shown in headers and `AnyRobot::source`.
+    fn shown(&self, path: &Path) -> String {
+        match &self.source_base {
+            Some(base) => path
+                .strip_prefix(base)
+                .unwrap_or(path)
+                .display()
+                .to_string(),
+            None => path.display().to_string(),
         }
-        let rt = &opts.runtime;
-        let mut index =
-            String::from("// @generated by symdyn-codegen: one module per robot file.\n\n");
-        for (g, shown) in &generated {
-            index.push_str(&format!(
-                "#[doc = \"Dynamics of `{}`, generated from `{}`.\"]\n#[allow(clippy::all)]\npub mod {} {{\n    include!(concat!(env!(\"OUT_DIR\"), \"/{}.rs\"));\n}}\n\n",
-                g.module, shown, g.module, g.module
-            ));
+    }
+
+    /// Reads and validates one robot file (printing its `rerun-if-changed` first, so that a
+    /// bad file is read again once it is fixed) and chooses its emit options.
+    fn load(&self, path: &Path, opts: &EmitOptions) -> Result<Loaded, BuildError> {
+        if self.cargo_directives {
+            println!("cargo::rerun-if-changed={}", path.display());
         }
-        let entries: Vec<String> = generated
-            .iter()
-            .map(|(g, _)| format!("&{}::{}", g.module, g.type_name))
-            .collect();
-        index.push_str(&format!(
-            "/// Every generated robot, in robot-file order.\npub static ROBOTS: &[&dyn {rt}::AnyRobot] = &[{}];\n\n\
-             /// The generated robot called `name`, if any.\npub fn robot(name: &str) -> Option<&'static dyn {rt}::AnyRobot> {{\n    ROBOTS.iter().copied().find(|r| r.name() == name)\n}}\n",
-            entries.join(", ")
-        ));
-        let write = |file: PathBuf, text: &str| -> Result<(), BuildError> {
-            // Unchanged files keep their mtime, so cargo does not recompile needlessly.
-            if std::fs::read_to_string(&file).ok().as_deref() == Some(text) {
-                return Ok(());
-            }
-            std::fs::write(&file, text).map_err(|source| BuildError::Write { file, source })
-        };
-        for (g, _) in &generated {
-            write(out.join(format!("{}.rs", g.module)), &g.code)?;
-        }
-        write(out.join("robots.rs"), &index)?;
-        Ok(generated.into_iter().map(|(g, _)| g).collect())
+        let shown = self.shown(path);
+        let mut opts = opts.clone();
+        opts.source = shown.clone();
+        opts.batch = path
+            .file_stem()
+            .is_some_and(|s| self.batched.iter().any(|b| s == b.as_str()));
+        let model = load_robot_file(path).map_err(GenerateError::from)?;
+        Ok(Loaded {
+            path: path.to_path_buf(),
+            shown,
+            opts,
+            model,
+        })
     }
 }
 
-/// Prints a robot's warnings and why its mass matrix is singular as `cargo::warning=` lines:
-/// warnings are never silent, cargo shows them for every build of the crate.
-fn print_warnings(g: &Generated, shown: &str) {
-    for w in &g.stats.warnings {
-        println!("cargo::warning={w}");
+/// A robot file, read and validated, with its emit options.
+struct Loaded {
+    path: PathBuf,
+    shown: String,
+    opts: EmitOptions,
+    model: Model,
+}
+
+impl Loaded {
+    /// Expands and emits the robot, unless `generator` is given and the module in `out` was
+    /// generated from the same inputs (see [`cache`]).
+    fn generate(self, out: &Path, generator: Option<u64>) -> Result<Robot, BuildError> {
+        let key = match generator {
+            Some(g) => Some(cache::key(g, &self.model, &self.opts).map_err(GenerateError::from)?),
+            None => None,
+        };
+        let name = self.model.name();
+        let current = key
+            .as_ref()
+            .is_some_and(|k| cache::is_current(out, name, k));
+        let generated = if current {
+            None
+        } else {
+            Some(generate_loaded(&self.model, &self.path, &self.opts)?)
+        };
+        Ok(Robot {
+            entry: IndexEntry {
+                module: name.to_string(),
+                type_name: crate::emit::type_name(name),
+                source: self.shown,
+            },
+            generated,
+            key,
+        })
     }
-    if let Some(why) = &g.stats.singularity {
+}
+
+/// A robot of the index, generated now or up to date in the output directory.
+struct Robot {
+    entry: IndexEntry,
+    /// `None` if the module in the output directory is up to date.
+    generated: Option<Generated>,
+    /// The module's cache key ([`Builder::skip_unchanged`]).
+    key: Option<String>,
+}
+
+/// An error if `next` defines a robot name that one of `robots` already does.
+fn check_unique(robots: &[Robot], next: &Loaded) -> Result<(), BuildError> {
+    let name = next.model.name();
+    match robots.iter().find(|r| r.entry.module == name) {
+        Some(first) => Err(BuildError::DuplicateRobot {
+            name: name.to_string(),
+            first: first.entry.source.clone(),
+            second: next.shown.clone(),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// `rerun-if-changed` for every file the robot was read from but the robot file itself
+/// (printed before it was read), then the robot's warnings.
+fn print_directives(robot: &Loaded) {
+    let inputs = &robot.model.provenance().inputs;
+    for input in inputs.iter().filter(|i| i.path != robot.path) {
+        println!("cargo::rerun-if-changed={}", input.path.display());
+    }
+    print_warnings(&robot.model, &robot.shown);
+}
+
+/// Writes every generated module (with its key, or without a stale one) and `robots.rs`.
+/// Unchanged files keep their mtime, so cargo does not recompile needlessly.
+fn write_outputs(out: &Path, robots: &[Robot], runtime: &str) -> Result<(), BuildError> {
+    for r in robots {
+        let Some(g) = &r.generated else { continue };
+        let key_file = cache::key_file(out, &g.module);
+        if r.key.is_none() && key_file.exists() {
+            // Generated without a key: an old key must not vouch for the new file.
+            std::fs::remove_file(&key_file).map_err(|source| BuildError::Write {
+                file: key_file.clone(),
+                source,
+            })?;
+        }
+        write_if_changed(&out.join(format!("{}.rs", g.module)), &g.code)?;
+        if let Some(key) = &r.key {
+            write_if_changed(&key_file, key)?;
+        }
+    }
+    let entries: Vec<IndexEntry> = robots.iter().map(|r| r.entry.clone()).collect();
+    write_if_changed(&out.join("robots.rs"), &robots_rs(&entries, runtime)?)
+}
+
+/// The text of `robots.rs` ([`crate::emit::emit_index`]).
+fn robots_rs(entries: &[IndexEntry], runtime: &str) -> Result<String, BuildError> {
+    let file: syn::File =
+        syn::parse2(crate::emit::emit_index(entries, runtime)).map_err(|err| {
+            GenerateError::Emit {
+                robot: "robots.rs".to_string(),
+                message: err.to_string(),
+            }
+        })?;
+    Ok(format!(
+        "// @generated by symdyn-codegen: one module per robot file.\n\n{}",
+        prettyplease::unparse(&file)
+    ))
+}
+
+/// Writes `text` to `file` unless it already holds exactly that.
+fn write_if_changed(file: &Path, text: &str) -> Result<(), BuildError> {
+    if std::fs::read_to_string(file).ok().as_deref() == Some(text) {
+        return Ok(());
+    }
+    std::fs::write(file, text).map_err(|source| BuildError::Write {
+        file: file.to_path_buf(),
+        source,
+    })
+}
+
+/// Prints a robot's warnings and why its mass matrix is singular as `cargo::warning=` lines:
+/// warnings are never silent, cargo shows them for every build of the crate. Only a kind the
+/// robot file acknowledges (`acknowledge_warnings`) is left out, and each warning says how to
+/// acknowledge it.
+fn print_warnings(model: &Model, shown: &str) {
+    for w in model.warnings() {
+        println!(
+            "cargo::warning={w} (if the figure is known and documented, the robot file's \
+             `acknowledge_warnings = [\"{}\"]` accepts it)",
+            w.code()
+        );
+    }
+    if let Some(why) = model.singularity() {
         println!("cargo::warning={shown}: {why}");
     }
 }

@@ -11,6 +11,7 @@ mod batch;
 mod catalogue;
 mod derived;
 mod function;
+mod index;
 mod regressor;
 mod robot;
 mod schedule;
@@ -19,4 +20,5 @@ mod soa;
 
 pub use catalogue::{UNCATALOGUED, catalogue_function};
 pub use function::{FnSpec, Generic, Input, Output, emit_function, emit_generic};
+pub use index::{IndexEntry, emit_index};
 pub use robot::{EmitOptions, FunctionStats, emit_robot, function_specs, type_name};

@@ -393,7 +393,7 @@ fn python_calls(code: &str) -> BTreeSet<String> {
 }
 
 /// Every call of the README's Python example is one the pytest suite (python/tests/, run by
-/// `cargo test --workspace` through tests/tests/python.rs) makes too.
+/// `cargo test --workspace` through tests/tests/all/python.rs) makes too.
 #[test]
 fn readme_python_example_calls_are_tested() {
     let root = root();
