@@ -69,7 +69,7 @@ fn run_title(summary: &symdyn_controller::Summary) -> String {
 /// the plant the arguments describe; prints the summary as JSON, and with `--out` writes
 /// simulation.csv, summary.json and three figures.
 pub fn simulate_cmd(args: &SimulateArgs) -> Result<(), ControlCmdError> {
-    let settings = args.settings();
+    let settings = args.settings()?;
     symdyn_session::with_any_arm!(&settings.robot, |r| write_run(r, args, &settings))
 }
 
@@ -94,8 +94,10 @@ fn write_run<const N: usize, R: Robot<N>>(
 }
 
 /// `symdyn robustness`: every plant perturbation (another robot, parameter errors, masses,
-/// payloads, delay, torque lag, noise) against every way of running the robot (torque modes,
-/// joint servo), printed as the README's Markdown table (or JSON).
+/// payloads carried or picked up, friction, a push, delay, torque lag, noise) against every way
+/// of running the robot (the paper's torque mode and its open-loop ablation, torque-mode
+/// variants, the robot-side loop closed and open loop), printed as the README's Markdown
+/// table (or JSON).
 pub fn robustness_cmd<const N: usize, R: Robot<N>>(
     robot: &R,
     args: &RobustnessArgs,
@@ -121,7 +123,7 @@ pub fn robustness_cmd<const N: usize, R: Robot<N>>(
     let plants = Plants {
         nominal: &nominal,
         others: &others,
-        servo,
+        robot_side_loop: servo,
     };
     let rows = default_rows(others.len());
     let study = model_error_study(robot, &plants, &task, &base, &rows, &MODES)?;
@@ -209,6 +211,11 @@ mod tests {
             plant_model: None,
             param_error: 0.0,
             payload: 0.0,
+            payload_at: None,
+            plant_friction: vec![],
+            push: vec![],
+            encoder_resolution: None,
+            open_loop: false,
             torque_lag: None,
             disturbance_estimate: false,
             disturbance_filter: 0.5,
@@ -219,12 +226,12 @@ mod tests {
             alpha: vec![],
             beta: vec![],
             duration: 0.05,
-            initial: InitialArg::GravityHold,
+            initial: Some(InitialArg::GravityHold),
             mass_scale: 1.0,
             plant_delay: None,
             noise: 0.0,
             seed: 1,
-            servo: None,
+            robot_side_loop: args::LoopArg(None),
             out: Some(out),
         }
     }

@@ -1,10 +1,12 @@
 //! The simulated robot's input side: the delay line of commands, the robot's own position hold
-//! before the first command arrives, its joint servo ([`crate::servo`]), the first-order torque
-//! loop, and the effort the robot reports.
+//! before the first command arrives, its robot-side loop ([`crate::servo`]), the first-order
+//! torque loop, the firmware's gravity compensation and clamp of the total torque
+//! ([`Firmware`]), and the effort the robot reports.
 
 use symdyn_runtime::Robot;
 
-use crate::plant::rk4_step;
+use crate::effects::PlantEffects;
+use crate::plant::{Adjusted, Firmware, rk4_step};
 use crate::servo::{Command, Servo};
 
 /// Bandwidth of the simulated robot's position hold before t = D (rad/s).
@@ -143,11 +145,16 @@ impl<const N: usize> Actuator<N> {
     }
 
     /// Integrates control period `k` of the plant; the firmware samples the joint state and
-    /// holds its torque over each plant step (its own 1 kHz loop).
-    pub(crate) fn period<P: Robot<N> + ?Sized, M: Robot<N> + ?Sized>(
+    /// holds its torque over each plant step (its own 1 kHz loop), adds its gravity
+    /// compensation and clamps the total torque ([`Firmware`], continuously over the step),
+    /// and the world adds the plant effects' external torque.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn period<P: Robot<N> + ?Sized, M: Robot<N> + ?Sized, G: Robot<N> + ?Sized>(
         &mut self,
         plant: &P,
         nominal: &M,
+        firmware: &Firmware<'_, G, N>,
+        effects: &PlantEffects,
         commands: &[Command<N>],
         k: usize,
         q: &mut [f64; N],
@@ -161,11 +168,19 @@ impl<const N: usize> Actuator<N> {
             for i in 0..N {
                 self.acting[i] += self.lag * (u[i] - self.acting[i]);
             }
-            rk4_step(plant, q, qd, &self.acting, h);
+            let fw = Firmware {
+                external: effects.external(j as f64 * h),
+                ..*firmware
+            };
+            // What the robot reports: the torque beyond its gravity compensation, after the
+            // clamp of the total.
+            let c = fw.compensation(q);
             for i in 0..N {
+                let total = (self.acting[i] + c[i]).clamp(-fw.effort[i], fw.effort[i]);
                 let prev = if s == 0 { 0.0 } else { self.effort[i] };
-                self.effort[i] = prev + self.acting[i] / self.sub as f64;
+                self.effort[i] = prev + (total - c[i]) / self.sub as f64;
             }
+            rk4_step(&Adjusted::with(plant, fw), q, qd, &self.acting, h);
         }
     }
 }

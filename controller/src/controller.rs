@@ -8,7 +8,7 @@ use crate::disturbance::{DisturbanceObserver, Offset, TorqueOffset};
 use crate::law::{TrackingLaw, saturate};
 use crate::plant::Adjusted;
 use crate::predictor::Predictor;
-use crate::servo::{Command, Servo, ServoSettings};
+use crate::servo::{Command, RobotSideLoop, Servo};
 use crate::{ControlError, Gains, Scheme, Trajectory};
 
 /// The torque assumed applied over `[−D, 0)`, before the controller's first command arrives.
@@ -50,13 +50,14 @@ pub struct ControllerConfig<const N: usize> {
     /// the law ([`crate::disturbance`]): the estimate's filter time constant (s), `None` for no
     /// estimate. Needs the re-simulation predictor and D > 0.
     pub disturbance_filter: Option<f64>,
-    /// The robot executes each command with its own undelayed joint servo
-    /// ([`crate::servo`]): the command carries the predicted state as a set-point, and the
-    /// predictor models the servo. Needs the re-simulation predictor and
-    /// [`InitialInput::Hold`] (the servo holds the pose until the first command arrives).
+    /// The robot executes each command with a joint loop on its side of the delay
+    /// ([`crate::servo::RobotSideLoop`]): the command carries the predicted state as a
+    /// set-point, and the predictor models the loop. Needs the re-simulation predictor and
+    /// [`InitialInput::Hold`] (the loop holds the pose until the first command arrives).
+    /// `None` (default): torque mode, the paper's setting.
     /// With the disturbance estimate the robot must report the torque that acted
-    /// ([`Controller::command_with_effort`]): the servo's share of it is known only to the robot.
-    pub servo: Option<ServoSettings>,
+    /// ([`Controller::command_with_effort`]): the loop's share of it is known only to the robot.
+    pub robot_side_loop: Option<RobotSideLoop>,
 }
 
 impl<const N: usize> ControllerConfig<N> {
@@ -70,7 +71,7 @@ impl<const N: usize> ControllerConfig<N> {
             saturate: true,
             initial_input: InitialInput::GravityHold,
             disturbance_filter: None,
-            servo: None,
+            robot_side_loop: None,
         }
     }
 
@@ -133,7 +134,7 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             )));
         }
         let observer = Self::observer(&config)?;
-        let servo = Self::servo(model, &config)?;
+        let servo = Self::servo(model, &config, q0)?;
         let initial_torque = match config.initial_input {
             InitialInput::GravityHold => model.gravity(q0),
             InitialInput::Zero | InitialInput::Hold => [0.0; N],
@@ -157,24 +158,28 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
         })
     }
 
-    fn servo(model: &M, config: &ControllerConfig<N>) -> Result<Option<Servo<N>>, ControlError> {
-        let Some(settings) = config.servo else {
+    fn servo(
+        model: &M,
+        config: &ControllerConfig<N>,
+        q0: &[f64; N],
+    ) -> Result<Option<Servo<N>>, ControlError> {
+        let Some(settings) = config.robot_side_loop else {
             return Ok(None);
         };
         settings.validate()?;
         let resim = matches!(config.predictor, Some(Scheme::Resimulation { .. }));
         if !resim || config.initial_input != InitialInput::Hold {
             return Err(ControlError::InvalidConfig(format!(
-                "the joint servo needs the re-simulation predictor (the only scheme that models \
-                 it) and the `hold` initial input (got {:?}, {:?})",
+                "the robot-side loop needs the re-simulation predictor (the only scheme that \
+                 models it) and the `hold` initial input (got {:?}, {:?})",
                 config.predictor.map(|s| s.name()),
                 config.initial_input
             )));
         }
-        Ok(Some(Servo::new(model, &settings, config.saturate)))
+        Ok(Some(Servo::new(model, &settings, q0, config.ts())))
     }
 
-    /// The robot's joint servo the commands are meant for (its gains), if any.
+    /// The robot-side loop the commands are meant for (its gains), if any.
     pub fn joint_servo(&self) -> Option<&Servo<N>> {
         self.servo.as_ref()
     }
@@ -272,8 +277,25 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
         qd: &[f64; N],
         effort: Option<&[f64; N]>,
     ) -> Command<N> {
+        self.command_anchored(t, (q, qd), (q, qd), effort)
+    }
+
+    /// [`command_with_effort`](Self::command_with_effort) with the predictor anchored on
+    /// `anchor` instead of the measurement, while the disturbance estimate (if any) reads the
+    /// `measured` state: the open-loop ablation feeds the anchor from a nominal simulation
+    /// (the model under the same commands), so the measured state reaches the commands only
+    /// through the estimate, or not at all. Allocation-free.
+    pub fn command_anchored(
+        &mut self,
+        t: f64,
+        anchor: (&[f64; N], &[f64; N]),
+        measured: (&[f64; N], &[f64; N]),
+        effort: Option<&[f64; N]>,
+    ) -> Command<N> {
+        let (q, qd) = anchor;
         let (trajectory, law) = (self.trajectory, &self.law);
         if let Some(o) = self.observer.as_mut() {
+            let (q, qd) = measured;
             o.update(self.model, q, qd, effort);
             // The torque acting until the next sample was sent D ago: the oldest buffered one.
             o.record(q, qd, &self.predictor.acting_torque());

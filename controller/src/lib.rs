@@ -11,8 +11,11 @@
 //! * [`history`], [`predictor`], [`controller`]: the ring buffer of applied torques, the two
 //!   prediction schemes (anchored re-simulation, the paper's Eq. (9)) and the allocation-free
 //!   control step.
-//! * [`servo`]: the robot's own undelayed joint servo (joint-impedance mode) that executes
-//!   set-point commands, and its model in the predictor.
+//! * [`servo`]: the robot-side loop ([`RobotSideLoop`]; off by default), an undelayed joint
+//!   loop in the robot's firmware that executes set-point commands (inertia-shaped or per
+//!   joint), and its model in the predictor.
+//! * [`effects`]: what the plant has and the model does not (friction, a push, encoder
+//!   quantization).
 //! * [`disturbance`]: the optional estimate d̂ of a constant unmodelled torque.
 //! * [`linear`]: the Smith-predictor-style linearized prediction (a baseline).
 //! * [`delay`]: [`SampledDelay`], a delay as a whole number of sampling periods.
@@ -35,6 +38,7 @@ mod actuator;
 pub mod controller;
 pub mod delay;
 pub mod disturbance;
+pub mod effects;
 pub mod error;
 pub mod gains;
 pub mod history;
@@ -64,7 +68,8 @@ pub use gains::Gains;
 pub use law::{ErrorState, TrackingLaw};
 pub use predictor::{Predictor, Scheme};
 pub use sample::Sample;
-pub use servo::{Command, ServoSettings};
-pub use sim::{SimConfig, SimResult, simulate, simulate_plant};
+pub use servo::{Command, JointPd, RobotSideLoop, ServoSettings};
+pub use effects::{JointFriction, PlantEffects, Push};
+pub use sim::{SimConfig, SimResult, simulate, simulate_plant, simulate_plants};
 pub use summary::{RunInfo, Summary};
 pub use trajectory::{DesiredState, QuinticTrajectory, Trajectory};

@@ -346,3 +346,72 @@ impl<const N: usize, M: Robot<N> + ?Sized> Adjustment<N> for NominalGravity<'_, 
 
 /// A plant seen through firmware gravity compensation with a nominal model ([`NominalGravity`]).
 pub type FirmwareCompensated<'a, R, M> = Adjusted<'a, R, NominalGravity<'a, M>>;
+
+/// The robot's firmware between the (delayed) command and the joints, as an [`Adjustment`] of
+/// the plant: it adds its gravity compensation `G_nominal(q)` (computed with the controller's
+/// *nominal* model, when `compensate`), clamps the **total** joint torque to `±effort`
+/// (gravity compensation included: the motors' limit), and the world adds `external` (a push,
+/// after the clamp): the joints obey `M q̈ + C q̇ + G = sat(τ + G_nominal(q)) + τ_ext`.
+///
+/// Only [`forward_dynamics`](Adjustment::forward_dynamics) is exact under saturation and an
+/// external torque (the plant is only integrated); M, C, G, the bias and
+/// [`dynamics`](Adjustment::dynamics) are those of [`NominalGravity`] (unsaturated, no push).
+#[derive(Debug, Clone, Copy)]
+pub struct Firmware<'m, M: ?Sized, const N: usize> {
+    /// The model whose gravity torque the firmware adds.
+    pub nominal: &'m M,
+    /// Whether the firmware compensates gravity.
+    pub compensate: bool,
+    /// The clamp of the total torque per joint (N·m; ∞: none).
+    pub effort: [f64; N],
+    /// An external torque added after the clamp (N·m).
+    pub external: [f64; N],
+}
+
+impl<'m, M: Robot<N> + ?Sized, const N: usize> Firmware<'m, M, N> {
+    /// The firmware's gravity compensation at `q` (zero when off).
+    pub fn compensation(&self, q: &[f64; N]) -> [f64; N] {
+        if self.compensate {
+            self.nominal.gravity(q)
+        } else {
+            [0.0; N]
+        }
+    }
+
+    /// The total joint torque the motors apply at `q` for the command torque `tau` (beyond
+    /// gravity compensation): `sat(τ + G_nominal(q))`.
+    pub fn total(&self, q: &[f64; N], tau: &[f64; N]) -> [f64; N] {
+        let c = self.compensation(q);
+        std::array::from_fn(|i| (tau[i] + c[i]).clamp(-self.effort[i], self.effort[i]))
+    }
+
+    fn as_nominal(&self) -> NominalGravity<'m, M> {
+        NominalGravity {
+            nominal: self.nominal,
+            enabled: self.compensate,
+        }
+    }
+}
+
+impl<M: Robot<N> + ?Sized, const N: usize> Adjustment<N> for Firmware<'_, M, N> {
+    fn gravity<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N]) -> [f64; N] {
+        self.as_nominal().gravity(r, q)
+    }
+    fn bias<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        self.as_nominal().bias(r, q, qd)
+    }
+    fn forward_dynamics<R: Robot<N> + ?Sized>(
+        &self,
+        r: &R,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> [f64; N] {
+        let total = self.total(q, tau);
+        let t: [f64; N] = std::array::from_fn(|i| total[i] + self.external[i]);
+        r.forward_dynamics(q, qd, &t)
+    }
+    fn dynamics<R: Robot<N> + ?Sized>(&self, r: &R, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
+        self.as_nominal().dynamics(r, q, qd)
+    }
+}

@@ -160,6 +160,17 @@ impl<const N: usize> Predictor<N> {
                     match &self.servo {
                         None => (0..substeps)
                             .for_each(|_| rk4_step(model, &mut pq, &mut pqd, &u.tau, h)),
+                        Some(servo) if servo.firmware_steps().is_some() => {
+                            // A per-joint loop: modelled as the firmware runs it, its torque
+                            // held over each firmware step (stiff for RK4 at Ts otherwise).
+                            let n = servo.firmware_steps().unwrap_or(1);
+                            let dtheta = 1.0 / n as f64;
+                            for j in 0..n {
+                                let theta = j as f64 * dtheta;
+                                let tau = servo.torque(model, &u, theta, ts, &pq, &pqd);
+                                rk4_step(model, &mut pq, &mut pqd, &tau, dtheta * ts);
+                            }
+                        }
                         Some(servo) => {
                             let dtheta = 1.0 / substeps as f64;
                             for j in 0..substeps {

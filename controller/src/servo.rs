@@ -1,5 +1,9 @@
-//! The robot's own joint servo (joint-impedance mode): an undelayed local loop in the firmware
-//! that receives, with each delayed command, a set-point segment and a feedforward torque.
+//! The robot-side loop ([`RobotSideLoop`], `--robot-side-loop`; formerly "the joint servo"): an
+//! undelayed joint loop in the robot's firmware, on the robot's side of the delay, that
+//! receives with each delayed command a set-point segment and a feedforward torque. Off by
+//! default: the paper's setting is torque mode, every feedback path through the delay. With
+//! the loop on, the robustness comes from this undelayed loop, not from the predictor's
+//! feedback (measure it with `--open-loop`).
 //!
 //! Why: with parameter error the firmware's nominal gravity compensation leaves a
 //! position-dependent residual whose toppling stiffness (eigenvalues of M⁻¹∂G/∂q of the residual,
@@ -12,14 +16,15 @@
 //! `τ_ff = κ(P)` and the reference segment over its hold period `[t + D, t + D + Ts)`: the
 //! predicted state `P` at its start and the model's own motion from `P` under `τ_ff` at its
 //! end, joined by a cubic Hermite curve. The firmware applies, at its own rate,
-//! `τ = sat(τ_ff + M̂(q)(ω²(q_ref(s) − q) + 2ζω(q̇_ref(s) − q̇)))` plus its gravity
-//! compensation ([`Servo`] says why the gains are shaped by the nominal inertia M̂).
+//! `τ = τ_ff + M̂(q)(ω²(q_ref(s) − q) + 2ζω(q̇_ref(s) − q̇))` (inertia-shaped) or a per-joint PD
+//! `τ_ff + K_p e + K_d ė`, plus its gravity compensation, and clamps the total
+//! ([`Servo`] says how the predictor models each).
 //! With an exact model the arm moves along the reference and the servo term is zero up to the
 //! prediction's integration error and the Hermite curve's O(Ts⁴) error; with a mismatched plant
 //! it pulls the arm back to the predicted motion without delay. The predictor models the same
 //! law over the buffered commands ([`rk4_step_servo`]), so the prediction stays anchored.
 
-use symdyn_runtime::{JointLimits, Robot};
+use symdyn_runtime::Robot;
 
 use crate::ControlError;
 use crate::plant::rk4_step_with;
@@ -55,12 +60,17 @@ impl Default for ServoSettings {
 impl ServoSettings {
     /// Bandwidth `omega` with the default damping; errors unless it is positive and finite.
     pub fn new(omega: f64) -> Result<Self, ControlError> {
-        let s = Self {
-            omega,
-            ..Self::default()
-        };
+        let s = Self::from_omega(omega);
         s.validate()?;
         Ok(s)
+    }
+
+    /// Bandwidth `omega` with the default damping, unchecked.
+    pub fn from_omega(omega: f64) -> Self {
+        Self {
+            omega,
+            ..Self::default()
+        }
     }
 
     /// Errors unless ω and ζ are positive and finite.
@@ -147,48 +157,233 @@ impl<const N: usize> Command<N> {
     }
 }
 
-/// The firmware's servo law, with gains shaped by the nominal inertia:
-/// `τ = sat(τ_ff + M̂(q) (ω² (q_ref − q) + 2ζω (q̇_ref − q̇)))`, so that every joint direction of
-/// the nominal arm has the same bandwidth ω and damping ζ.
+/// The rate at which the controller models the robot-side loop's firmware (s): 1 kHz, the
+/// simulated plant's step at the paper's Ts (the per-joint loop is modelled at this rate,
+/// its torque held over each step, as the firmware applies it).
+pub const FIRMWARE_STEP: f64 = 1e-3;
+/// The largest `λ h` of the per-joint loop's damping (λ: the largest eigenvalue of
+/// `M̂⁻¹(q₀) K_d`, h: the firmware's step): a sampled damping term `K_d q̇` held over h is
+/// stable only for `λ h < 2`; 1 keeps it well damped.
+pub const MAX_DAMPING_STEP: f64 = 1.0;
+
+/// A joint loop on the robot's side of the delay: how the robot executes each command
+/// ([`Command`]: feedforward torque and set-point segment), at its own rate, undelayed.
+/// `None` in [`ControllerConfig::robot_side_loop`](crate::ControllerConfig) is torque mode
+/// (the paper's setting: the command is the torque).
 ///
-/// Why not per-joint gains `K_p = m_ii ω²` (as a position loop is often tuned): on Baxter the
-/// shoulder and elbow rolls are strongly coupled, the eigenvalues of `M⁻¹ diag(M)` reach tens, and
-/// the damping term's fastest mode (`2ζω` times that) is far beyond what the predictor's RK4 at
-/// Ts = 10 ms integrates stably: measured on the exact model at ω = 20 rad/s, the prediction
-/// error grew by ×2.7 every sample from t ≈ 2.3 s and the run went unstable. Inertia-shaped
-/// gains make the servo's modes exactly `s² + 2ζωs + ω² = 0` in the model (ωTs = 0.2 at the
-/// default), and the model's servo costs no extra dynamics call: its acceleration is
-/// `M̂⁻¹(τ_ff − b̂) + ω²(q_ref − q) + 2ζω(q̇_ref − q̇)`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Servo<const N: usize> {
-    /// ω² (1/s²).
-    kp: f64,
-    /// 2ζω (1/s).
-    kd: f64,
-    effort: [f64; N],
+/// * [`Mhat`](Self::Mhat): `τ = τ_ff + M̂(q)(ω²(q_ref − q) + 2ζω(q̇_ref − q̇))`, gains shaped by
+///   the nominal inertia (every direction of the nominal arm has bandwidth ω). No real
+///   firmware runs this (it needs the full M̂(q) at 1 kHz); kept because the predictor
+///   integrates it exactly at Ts.
+/// * [`DiagonalInertia`](Self::DiagonalInertia) and [`Diagonal`](Self::Diagonal): a per-joint
+///   PD `τᵢ = τ_ff,ᵢ + K_p,ᵢ(q_ref,ᵢ − qᵢ) + K_d,ᵢ(q̇_ref,ᵢ − q̇ᵢ)` with constant gains, as a
+///   joint-impedance mode has them (Panda's joint impedance, a position loop per joint). The
+///   coupled arm's modes under diagonal gains are stiff (eigenvalues of `M̂⁻¹K_d` reach
+///   several hundred 1/s on Baxter), beyond RK4 at Ts = 10 ms: the predictor models this loop
+///   as the firmware runs it, at [`FIRMWARE_STEP`] with its torque held over each step
+///   (Ts / 1 ms substeps of RK4), which is stable whenever the firmware's own loop is.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[serde(tag = "kind", rename_all = "kebab-case")]
+pub enum RobotSideLoop {
+    /// The inertia-shaped loop at bandwidth ω and damping ζ.
+    Mhat(ServoSettings),
+    /// Per-joint gains tuned once from the nominal inertia's diagonal at the initial pose:
+    /// `K_p,ᵢ = m̂ᵢᵢ(q₀) ω²`, `K_d,ᵢ = 2ζω m̂ᵢᵢ(q₀)`, constant afterwards.
+    DiagonalInertia(ServoSettings),
+    /// The same per-joint gains on every joint.
+    Diagonal(JointPd),
 }
 
-impl<const N: usize> Servo<N> {
-    /// The servo of `settings` for `model`'s joints; the total torque is clamped to the effort
-    /// limits if `saturate` (the model's servo does not clamp: its term is nominally zero).
-    pub fn new<R: Robot<N> + ?Sized>(model: &R, settings: &ServoSettings, saturate: bool) -> Self {
-        let (w, z) = (settings.omega, settings.damping);
-        let limits: &[JointLimits; N] = model.limits();
-        Self {
-            kp: w * w,
-            kd: 2.0 * z * w,
-            effort: std::array::from_fn(|i| {
-                if saturate {
-                    limits[i].effort
+/// Per-joint PD gains (the same on every joint).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct JointPd {
+    /// K_p (N·m/rad).
+    pub kp: f64,
+    /// K_d (N·m·s/rad).
+    pub kd: f64,
+}
+
+impl RobotSideLoop {
+    /// The default inertia-shaped loop ([`ServoSettings::default`]).
+    pub fn mhat() -> Self {
+        RobotSideLoop::Mhat(ServoSettings::default())
+    }
+
+    /// Errors unless the gains are positive (K_d ≥ 0) and finite.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        match self {
+            RobotSideLoop::Mhat(s) | RobotSideLoop::DiagonalInertia(s) => s.validate(),
+            RobotSideLoop::Diagonal(JointPd { kp, kd }) => {
+                if kp.is_finite() && *kp > 0.0 && kd.is_finite() && *kd >= 0.0 {
+                    Ok(())
                 } else {
-                    f64::INFINITY
+                    Err(ControlError::InvalidConfig(format!(
+                        "robot-side loop gains K_p = {kp}, K_d = {kd} must be finite, K_p > 0, K_d ≥ 0"
+                    )))
                 }
-            }),
+            }
         }
     }
 
-    /// The servo's commanded acceleration `ω²(q_ref − q) + 2ζω(q̇_ref − q̇)` at fraction `theta`
-    /// of the command's hold period (of `ts` s) in the joint state `(q, q̇)`.
+    /// Parses `off` (`None`), `mhat:OMEGA`, `diagonal:OMEGA` (inertia-tuned per-joint gains),
+    /// `diagonal:KP,KD` (the same gains on every joint), or a bare bandwidth `OMEGA` (the old
+    /// `--servo OMEGA`: `mhat:OMEGA`).
+    pub fn parse(s: &str) -> Result<Option<RobotSideLoop>, String> {
+        let num = |x: &str| -> Result<f64, String> {
+            x.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("`{x}` is not a number"))
+        };
+        let l = match s.split_once(':') {
+            None if s == "off" => return Ok(None),
+            None => RobotSideLoop::Mhat(ServoSettings::from_omega(num(s).map_err(|_| {
+                format!("`{s}`: expected off, mhat:OMEGA, diagonal:OMEGA or diagonal:KP,KD")
+            })?)),
+            Some(("mhat", w)) => RobotSideLoop::Mhat(ServoSettings::from_omega(num(w)?)),
+            Some(("diagonal", g)) => match g.split_once(',') {
+                None => RobotSideLoop::DiagonalInertia(ServoSettings::from_omega(num(g)?)),
+                Some((kp, kd)) => RobotSideLoop::Diagonal(JointPd {
+                    kp: num(kp)?,
+                    kd: num(kd)?,
+                }),
+            },
+            Some((kind, _)) => {
+                return Err(format!(
+                    "`{kind}`: the robot-side loop is off, mhat:OMEGA, diagonal:OMEGA or diagonal:KP,KD"
+                ));
+            }
+        };
+        l.validate().map_err(|e| e.to_string())?;
+        Ok(Some(l))
+    }
+
+    /// Errors if the loop is too fast for a firmware running at step `h` (s) on `model` at
+    /// `q0`: `ω h ≤` [`MAX_OMEGA_STEP`] for the inertia-shaped loop; for the per-joint loops,
+    /// with λ the largest eigenvalues of `M̂⁻¹(q₀)K_p` and `M̂⁻¹(q₀)K_d`,
+    /// `√λ_p h ≤` [`MAX_OMEGA_STEP`] and `λ_d h ≤` [`MAX_DAMPING_STEP`].
+    pub fn check_rate<const N: usize, R: Robot<N> + ?Sized>(
+        &self,
+        h: f64,
+        model: &R,
+        q0: &[f64; N],
+    ) -> Result<(), ControlError> {
+        self.validate()?;
+        if let RobotSideLoop::Mhat(s) = self {
+            return s.check_rate(h);
+        }
+        if let RobotSideLoop::DiagonalInertia(s) = self {
+            s.check_rate(h)?;
+        }
+        let servo = Servo::new(model, self, q0, h);
+        let (kp, kd) = servo.diagonal_gains().expect("a per-joint loop");
+        let minv = model.mass_matrix_inverse(q0);
+        let largest = |k: &[f64; N]| {
+            let mut a: [[f64; N]; N] =
+                std::array::from_fn(|i| std::array::from_fn(|j| k[i].sqrt() * minv[i][j] * k[j].sqrt()));
+            crate::stiffness::jacobi_eigenvalues(&mut a)[N - 1]
+        };
+        let (lp, ld) = (largest(&kp), largest(&kd));
+        if !(lp.sqrt() * h <= MAX_OMEGA_STEP * (1.0 + 1e-12) && ld * h <= MAX_DAMPING_STEP) {
+            return Err(ControlError::InvalidConfig(format!(
+                "the per-joint robot-side loop is too stiff for the firmware's step of {h} s on \
+                 `{}` at the initial pose: √λ(M̂⁻¹K_p) h = {:.3} (at most {MAX_OMEGA_STEP}), \
+                 λ(M̂⁻¹K_d) h = {:.3} (at most {MAX_DAMPING_STEP}); lower the gains",
+                model.name(),
+                lp.sqrt() * h,
+                ld * h
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// The firmware's loop law ([`RobotSideLoop`]) with its gains resolved for one arm.
+///
+/// The inertia-shaped law makes every joint direction of the nominal arm have the same
+/// bandwidth ω and damping ζ: its modes in the model are exactly `s² + 2ζωs + ω² = 0`
+/// (ωTs = 0.2 at the default) and its acceleration `M̂⁻¹(τ_ff − b̂) + ω²(q_ref − q) +
+/// 2ζω(q̇_ref − q̇)` costs no extra dynamics call, so the predictor integrates it at Ts
+/// ([`rk4_step_servo`]). Per-joint gains make the coupled arm's damping modes stiff (on Baxter
+/// the shoulder and elbow rolls are strongly coupled, the eigenvalues of `M⁻¹ diag(M)` reach
+/// tens): measured on the exact model at ω = 20 rad/s, RK4 at Ts = 10 ms over it grew the
+/// prediction error by ×2.7 every sample. The predictor therefore models a per-joint loop at
+/// the firmware's rate ([`firmware_steps`](Self::firmware_steps) held-torque RK4 steps per Ts).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Servo<const N: usize> {
+    law: Law<N>,
+    firmware_steps: usize,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Law<const N: usize> {
+    /// ω², 2ζω.
+    Mhat { kp: f64, kd: f64 },
+    /// K_p, K_d per joint.
+    Diagonal { kp: [f64; N], kd: [f64; N] },
+}
+
+impl<const N: usize> Servo<N> {
+    /// The loop `settings` for `model`'s joints (the diagonal-inertia gains from `M̂(q0)`);
+    /// the predictor models a per-joint loop with `ts / FIRMWARE_STEP` firmware steps per
+    /// sampling period `ts`. Does not clamp: the firmware clamps the total joint torque.
+    pub fn new<R: Robot<N> + ?Sized>(
+        model: &R,
+        settings: &RobotSideLoop,
+        q0: &[f64; N],
+        ts: f64,
+    ) -> Self {
+        let law = match *settings {
+            RobotSideLoop::Mhat(s) => Law::Mhat {
+                kp: s.omega * s.omega,
+                kd: 2.0 * s.damping * s.omega,
+            },
+            RobotSideLoop::DiagonalInertia(s) => {
+                let m = model.mass_matrix(q0);
+                Law::Diagonal {
+                    kp: std::array::from_fn(|i| m[i][i] * s.omega * s.omega),
+                    kd: std::array::from_fn(|i| 2.0 * s.damping * s.omega * m[i][i]),
+                }
+            }
+            RobotSideLoop::Diagonal(JointPd { kp, kd }) => Law::Diagonal {
+                kp: [kp; N],
+                kd: [kd; N],
+            },
+        };
+        Self {
+            law,
+            firmware_steps: ((ts / FIRMWARE_STEP).round() as usize).max(1),
+        }
+    }
+
+    /// The inertia-shaped servo of `settings` (what [`ServoSettings`] alone describes).
+    pub fn mhat(settings: &ServoSettings) -> Self {
+        Self {
+            law: Law::Mhat {
+                kp: settings.omega * settings.omega,
+                kd: 2.0 * settings.damping * settings.omega,
+            },
+            firmware_steps: 1,
+        }
+    }
+
+    /// The per-joint gains `(K_p, K_d)`, or `None` for the inertia-shaped loop.
+    pub fn diagonal_gains(&self) -> Option<([f64; N], [f64; N])> {
+        match self.law {
+            Law::Diagonal { kp, kd } => Some((kp, kd)),
+            Law::Mhat { .. } => None,
+        }
+    }
+
+    /// Held-torque RK4 steps per sampling period with which the predictor models a per-joint
+    /// loop (the firmware's rate); `None` for the inertia-shaped loop (integrated at the
+    /// predictor's own substeps, the servo evaluated at every RK4 stage).
+    pub fn firmware_steps(&self) -> Option<usize> {
+        matches!(self.law, Law::Diagonal { .. }).then_some(self.firmware_steps)
+    }
+
+    /// The inertia-shaped servo's commanded acceleration `ω²(q_ref − q) + 2ζω(q̇_ref − q̇)` at
+    /// fraction `theta` of the command's hold period (of `ts` s) in the joint state `(q, q̇)`
+    /// (for a per-joint loop: its PD torque, not an acceleration).
     pub fn acceleration(
         &self,
         cmd: &Command<N>,
@@ -198,11 +393,19 @@ impl<const N: usize> Servo<N> {
         qd: &[f64; N],
     ) -> [f64; N] {
         let (rq, rqd) = cmd.reference(theta, ts);
-        std::array::from_fn(|i| self.kp * (rq[i] - q[i]) + self.kd * (rqd[i] - qd[i]))
+        match &self.law {
+            Law::Mhat { kp, kd } => {
+                std::array::from_fn(|i| kp * (rq[i] - q[i]) + kd * (rqd[i] - qd[i]))
+            }
+            Law::Diagonal { kp, kd } => {
+                std::array::from_fn(|i| kp[i] * (rq[i] - q[i]) + kd[i] * (rqd[i] - qd[i]))
+            }
+        }
     }
 
-    /// The torque the firmware applies (beyond its gravity compensation), with `nominal` its
-    /// model for M̂(q): `sat(τ_ff + M̂(q) · acceleration)`.
+    /// The torque the firmware applies (beyond its gravity compensation, before its clamp of
+    /// the total torque), with `nominal` its model for M̂(q): `τ_ff + M̂(q) · acceleration`
+    /// (inertia-shaped) or `τ_ff + K_p e + K_d ė` (per joint).
     pub fn torque<M: Robot<N> + ?Sized>(
         &self,
         nominal: &M,
@@ -213,8 +416,11 @@ impl<const N: usize> Servo<N> {
         qd: &[f64; N],
     ) -> [f64; N] {
         let v = self.acceleration(cmd, theta, ts, q, qd);
-        let mv = crate::linalg::mat_vec(&nominal.mass_matrix(q), &v);
-        std::array::from_fn(|i| (cmd.tau[i] + mv[i]).clamp(-self.effort[i], self.effort[i]))
+        let mv = match self.law {
+            Law::Mhat { .. } => crate::linalg::mat_vec(&nominal.mass_matrix(q), &v),
+            Law::Diagonal { .. } => v,
+        };
+        std::array::from_fn(|i| cmd.tau[i] + mv[i])
     }
 }
 

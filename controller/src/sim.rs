@@ -7,7 +7,10 @@ pub use crate::actuator::HOLD_BANDWIDTH;
 use crate::actuator::{Actuator, ActuatorSetup, HoldLoop};
 use crate::delay::SampledDelay;
 use crate::linalg::max_abs;
-use crate::plant::{Adjusted, GravityCompensated, NominalGravity, Scaled};
+use crate::disturbance::TorqueOffset;
+pub use crate::effects::PlantEffects;
+use crate::effects::Friction;
+use crate::plant::{Adjusted, Firmware, GravityCompensated, Scaled};
 use crate::rng::Rng;
 pub use crate::sample::Sample;
 use crate::servo::Command;
@@ -59,6 +62,15 @@ pub struct SimConfig<const N: usize> {
     /// Time constant of a first-order lag between the delayed torque and the joints (s), the
     /// robot's torque loop; `None` for an ideal torque source.
     pub torque_lag: Option<f64>,
+    /// The open-loop ablation: the controller is fed, instead of the measured state, the state
+    /// of a nominal simulation run alongside (its model under the same commands, with the same
+    /// firmware: gravity compensation, robot-side loop, hold; no noise, no lag, no plant
+    /// effects), so the commands are computed from the model alone from t = 0. With a
+    /// disturbance estimate the estimate still reads the measurement (and the nominal
+    /// simulation carries it). On an exact plant it is the closed-loop run, sample for sample.
+    pub open_loop: bool,
+    /// What the plant has that the model does not: friction, a push, encoder quantization.
+    pub effects: PlantEffects,
 }
 
 impl<const N: usize> SimConfig<N> {
@@ -78,6 +90,8 @@ impl<const N: usize> SimConfig<N> {
             abort_threshold: std::f64::consts::PI,
             window: None,
             torque_lag: None,
+            open_loop: false,
+            effects: PlantEffects::default(),
         }
     }
 }
@@ -141,10 +155,7 @@ fn check<const N: usize>(config: &SimConfig<N>) -> Result<PlantSetup, ControlErr
             "plant step Ts / plant_substeps = {h} s: the plant must be integrated at 1 kHz or faster"
         ));
     }
-    if let Some(servo) = cc.servo {
-        // The firmware runs the servo at the plant's step.
-        servo.check_rate(h)?;
-    }
+    config.effects.validate(N)?;
     if let Some(tau) = config.torque_lag
         && !(tau.is_finite() && tau >= 0.0)
     {
@@ -191,13 +202,16 @@ fn summarize<const N: usize>(
         divergence_threshold: config.divergence_threshold,
         aborted,
         window: setup.window,
+        open_loop: config.open_loop,
     };
     Summary::from_samples(samples, &info)
 }
 
-/// The joint state the controller sees: the true one plus measurement noise, if any.
+/// The joint state the controller sees: the true one plus measurement noise, if any, through
+/// the encoders.
 fn measure<const N: usize>(
     rng: &mut Option<(Noise, Rng)>,
+    effects: &PlantEffects,
     q: &[f64; N],
     qd: &[f64; N],
 ) -> ([f64; N], [f64; N]) {
@@ -208,6 +222,7 @@ fn measure<const N: usize>(
             qdm[i] += n.qd_std * r.normal();
         }
     }
+    effects.encode(&mut qm);
     (qm, qdm)
 }
 
@@ -232,10 +247,11 @@ pub fn simulate<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>
 }
 
 /// [`simulate`] against a plant that is not the controller's model: `model` is what the
-/// controller knows, `plant` what the joints obey (masses scaled by `mass_scale`). With
-/// [`InitialInput::Zero`] or [`InitialInput::Hold`] the plant's firmware compensates gravity
-/// with the *nominal* model
-/// ([`NominalGravity`]), so a plant/model difference leaves a real gravity residual.
+/// controller knows, `plant` what the joints obey (masses scaled by `mass_scale`, with the
+/// config's plant effects). With [`InitialInput::Zero`] or [`InitialInput::Hold`] the plant's
+/// firmware compensates gravity with the *nominal* model ([`Firmware`]), so a plant/model
+/// difference leaves a real gravity residual; the firmware clamps the total joint torque
+/// (gravity compensation included) when the controller saturates.
 pub fn simulate_plant<const N: usize, R, P, T>(
     model: &R,
     plant: &P,
@@ -247,23 +263,69 @@ where
     P: Robot<N> + ?Sized,
     T: Trajectory<N> + ?Sized,
 {
+    simulate_plants(model, plant, None::<(f64, &P)>, trajectory, config)
+}
+
+/// [`simulate_plant`] with the plant changing at a time: from `after = Some((t, plant2))` on,
+/// the joints obey `plant2` (a payload picked up at t: the state is continuous, the dynamics
+/// change). The controller is not told.
+pub fn simulate_plants<const N: usize, R, P, Q, T>(
+    model: &R,
+    plant: &P,
+    after: Option<(f64, &Q)>,
+    trajectory: &T,
+    config: &SimConfig<N>,
+) -> Result<SimResult<N>, ControlError>
+where
+    R: Robot<N> + ?Sized,
+    P: Robot<N> + ?Sized,
+    Q: Robot<N> + ?Sized,
+    T: Trajectory<N> + ?Sized,
+{
     let robot = model;
     let cc = &config.controller;
     let setup = check(config)?;
+    if let Some((t, _)) = after
+        && !(t.is_finite() && t >= 0.0)
+    {
+        return Err(ControlError::InvalidConfig(format!(
+            "the plant change time {t} s must be finite and non-negative"
+        )));
+    }
     let (h, dp) = (setup.h, setup.delay_steps);
     let compensate = cc.initial_input.plant_compensates_gravity();
+    let friction = Friction(config.effects.friction);
     let scaled = Scaled::new(plant, config.mass_scale);
-    let firmware = NominalGravity {
+    let plant = Adjusted::with(&scaled, friction);
+    let scaled_after = after.map(|(t, p)| (t, Scaled::new(p, config.mass_scale)));
+    let plant_after = scaled_after
+        .as_ref()
+        .map(|(t, p)| (*t, Adjusted::with(p, friction)));
+    let limits = robot.limits();
+    let firmware = Firmware {
         nominal: robot,
-        enabled: compensate,
+        compensate,
+        effort: std::array::from_fn(|i| {
+            if cc.saturate {
+                limits[i].effort
+            } else {
+                f64::INFINITY
+            }
+        }),
+        external: [0.0; N],
     };
-    let plant = Adjusted::with(&scaled, firmware);
     let model = GravityCompensated::new(robot, compensate);
     let q0 = config.q0.unwrap_or_else(|| trajectory.sample(0.0).q);
-    let hold = (cc.initial_input == InitialInput::Hold && cc.servo.is_none())
-        .then(|| HoldLoop::new(robot, &q0));
+    if let Some(l) = cc.robot_side_loop {
+        // The firmware runs the loop at the plant's step.
+        l.check_rate(h, robot, &q0)?;
+    }
+    let hold = || {
+        (cc.initial_input == InitialInput::Hold && cc.robot_side_loop.is_none())
+            .then(|| HoldLoop::new(robot, &q0))
+    };
     let mut ctrl = Controller::new(&model, trajectory, *cc, &q0)?;
-    // The firmware's servo gains are a setting of the robot that the controller knows.
+    // The firmware's loop gains are a setting of the robot that the controller knows.
     let servo = ctrl.joint_servo().copied();
     let mut rng = config.noise.map(|n| (n, Rng::new(n.seed)));
 
@@ -272,19 +334,36 @@ where
     let mut commands: Vec<Command<N>> = Vec::with_capacity(steps + 1);
     let mut samples = Vec::with_capacity(steps + 1);
     let (mut q, mut qd) = (q0, config.qd0);
-    let act_setup = ActuatorSetup {
+    let act_setup = |lag: Option<f64>| ActuatorSetup {
         sub: config.plant_substeps,
         delay_steps: dp,
         ts,
         h,
-        lag: config.torque_lag.map_or(1.0, |tau| -(-h / tau).exp_m1()),
+        lag: lag.map_or(1.0, |tau| -(-h / tau).exp_m1()),
     };
-    let mut act = Actuator::new(act_setup, ctrl.initial_command(), hold, servo, q0);
+    let mut act = Actuator::new(
+        act_setup(config.torque_lag),
+        ctrl.initial_command(),
+        hold(),
+        servo,
+        q0,
+    );
+    // The open-loop ablation's nominal simulation: the model, its firmware, the same commands.
+    let mut twin = config.open_loop.then(|| {
+        let a = Actuator::new(act_setup(None), ctrl.initial_command(), hold(), servo, q0);
+        (q0, config.qd0, a)
+    });
+    let no_effects = PlantEffects::default();
     let mut aborted = false;
     for k in 0..=steps {
         let t = k as f64 * ts;
-        let (qm, qdm) = measure(&mut rng, &q, &qd);
-        let cmd = ctrl.command_with_effort(t, &qm, &qdm, Some(&act.effort));
+        let (qm, qdm) = measure(&mut rng, &config.effects, &q, &qd);
+        let cmd = match &twin {
+            None => ctrl.command_with_effort(t, &qm, &qdm, Some(&act.effort)),
+            Some((tq, tqd, _)) => {
+                ctrl.command_anchored(t, (tq, tqd), (&qm, &qdm), Some(&act.effort))
+            }
+        };
         let tau_cmd = cmd.tau;
         commands.push(cmd);
         let tau = if config.torque_lag.is_some() {
@@ -297,7 +376,7 @@ where
             (q, qd),
             &trajectory.sample(t),
             tau_cmd,
-            tau,
+            firmware.total(&q, &tau),
             ctrl.prediction().0,
         );
         let e1 = sample.e1;
@@ -310,7 +389,17 @@ where
         if k == steps {
             break;
         }
-        act.period(&plant, &model, &commands, k, &mut q, &mut qd);
+        let effects = &config.effects;
+        match &plant_after {
+            Some((at, p)) if t >= *at - 1e-9 => {
+                act.period(p, &model, &firmware, effects, &commands, k, &mut q, &mut qd)
+            }
+            _ => act.period(&plant, &model, &firmware, effects, &commands, k, &mut q, &mut qd),
+        }
+        if let Some((tq, tqd, ta)) = twin.as_mut() {
+            let offset = Adjusted::with(robot, TorqueOffset(ctrl.disturbance_estimate()));
+            ta.period(&offset, &model, &firmware, &no_effects, &commands, k, tq, tqd);
+        }
     }
     let summary = summarize(config, robot.limits(), &setup, &samples, aborted);
     Ok(SimResult { samples, summary })

@@ -4,6 +4,7 @@ use serde::Serialize;
 use symdyn_runtime::JointLimits;
 
 use crate::ControllerConfig;
+use crate::servo::RobotSideLoop;
 use crate::linalg::max_abs;
 use crate::sample::Sample;
 
@@ -33,6 +34,15 @@ pub struct Summary {
     pub predictor: bool,
     /// Prediction scheme (`resim`, `resim-mid`, `eq9`), or `None` without a predictor.
     pub scheme: Option<String>,
+    /// What of the measurement reaches the commands, through the delay: `"state"` (the
+    /// predictor anchored on the measured state, or the plain law on it), `"state+disturbance"`
+    /// (and a disturbance estimate from it), `"disturbance"` (open loop with the estimate:
+    /// only the estimate reads the measurement) or `"none"` (open loop: the commands come
+    /// from the model alone).
+    pub feedback_through_delay: String,
+    /// The loop on the robot's side of the delay, undelayed, that executes the commands
+    /// (`null`: torque mode, the paper's setting).
+    pub robot_side_loop: Option<RobotSideLoop>,
     /// The gains.
     pub gains: GainsSummary,
     /// Plant mass scale relative to the model.
@@ -43,7 +53,8 @@ pub struct Summary {
     pub max_err_window: Option<f64>,
     /// RMS of e₁ over all samples and joints up to the first non-finite sample (rad).
     pub rms_err: f64,
-    /// Per joint, the largest |τ| acting on the joints (N·m).
+    /// Per joint, the largest |τ| acting on the joints (N·m): the total motor torque,
+    /// gravity compensation included.
     pub peak_torque: Vec<f64>,
     /// Whether max |e₁| exceeded the divergence threshold, or the state or a torque became
     /// non-finite, or the run was aborted.
@@ -85,6 +96,9 @@ pub struct RunInfo<'a, const N: usize> {
     pub aborted: bool,
     /// The window `[t0, t1]` of [`Summary::max_err_window`] (s).
     pub window: [f64; 2],
+    /// Whether the controller was fed a nominal simulation instead of the measured state
+    /// (the open-loop ablation).
+    pub open_loop: bool,
 }
 
 /// Sums over the finite samples of a run.
@@ -183,6 +197,12 @@ impl Summary {
             plant_delay: info.plant_delay,
             predictor: cc.predictor.is_some(),
             scheme: cc.predictor.map(|p| p.name().to_string()),
+            feedback_through_delay: feedback_through_delay(
+                info.open_loop,
+                cc.disturbance_filter.is_some(),
+            )
+            .to_string(),
+            robot_side_loop: cc.robot_side_loop,
             gains: GainsSummary {
                 alpha: cc.gains.alpha().to_vec(),
                 beta: cc.gains.beta().to_vec(),
@@ -206,5 +226,16 @@ impl Summary {
             limit_cycle,
             unstable: diverged || limit_cycle,
         }
+    }
+}
+
+/// The summary's `feedback_through_delay` for a run that is open loop or not, with or
+/// without a disturbance estimate.
+pub fn feedback_through_delay(open_loop: bool, disturbance_estimate: bool) -> &'static str {
+    match (open_loop, disturbance_estimate) {
+        (false, false) => "state",
+        (false, true) => "state+disturbance",
+        (true, true) => "disturbance",
+        (true, false) => "none",
     }
 }

@@ -85,7 +85,7 @@ fn baxter_control_step_does_not_allocate() {
         }
         if servo {
             cc.initial_input = symdyn_controller::InitialInput::Hold;
-            cc.servo = Some(symdyn_controller::ServoSettings::default());
+            cc.robot_side_loop = Some(symdyn_controller::RobotSideLoop::mhat());
         }
         let mut c = Controller::new(&robot, &traj, cc, &q0).unwrap();
         let effort = [0.1; 7];

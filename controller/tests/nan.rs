@@ -34,6 +34,7 @@ fn summarize(samples: &[Sample<2>], aborted: bool) -> Summary {
         divergence_threshold: 1.0,
         aborted,
         window: [0.0, 1.0],
+        open_loop: false,
     };
     Summary::from_samples(samples, &info)
 }

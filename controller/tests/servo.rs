@@ -5,7 +5,7 @@ use symdyn_controller::servo::{Command, MAX_OMEGA_STEP, Servo};
 use symdyn_controller::test_arms::TwoLinkArm;
 use symdyn_controller::{
     Controller, ControllerConfig, Gains, InitialInput, QuinticTrajectory, SampledDelay, Scheme,
-    ServoSettings, SimConfig, simulate,
+    RobotSideLoop, ServoSettings, SimConfig, simulate,
 };
 use symdyn_runtime::Robot;
 
@@ -37,7 +37,7 @@ fn the_set_point_curve_reproduces_a_cubic() {
 }
 
 /// The firmware's law, `τ_ff + M̂(q)(ω²(q_ref − q) + 2ζω(q̇_ref − q̇))`, computed by hand for a
-/// hold command on the two-link arm, and clamped at the effort limits.
+/// hold command on the two-link arm (unclamped: the firmware clamps the total torque).
 #[test]
 fn the_servo_torque_is_the_inertia_shaped_pd_law() {
     let arm = TwoLinkArm::STANDARD;
@@ -45,7 +45,7 @@ fn the_servo_torque_is_the_inertia_shaped_pd_law() {
         omega: 20.0,
         damping: 0.7,
     };
-    let servo = Servo::new(&arm, &s, true);
+    let servo = Servo::mhat(&s);
     let (q, qd) = ([0.1, 0.4], [0.2, -0.3]);
     let cmd = Command::hold(&[0.15, 0.35]);
     let v = [400.0 * 0.05 + 28.0 * -0.2, 400.0 * -0.05 + 28.0 * 0.3];
@@ -53,9 +53,8 @@ fn the_servo_torque_is_the_inertia_shaped_pd_law() {
     let tau = servo.torque(&arm, &cmd, 0.5, 0.01, &q, &qd);
     for i in 0..2 {
         let want = m[i][0] * v[0] + m[i][1] * v[1];
-        let e = arm.limits()[i].effort;
         assert!(
-            (tau[i] - want.clamp(-e, e)).abs() < 1e-12,
+            (tau[i] - want).abs() < 1e-12,
             "{i}: {} vs {want}",
             tau[i]
         );
@@ -78,7 +77,7 @@ fn bad_settings_and_configurations_are_refused() {
             Gains::uniform(3.0, 3.0).unwrap(),
         );
         cc.initial_input = InitialInput::Hold;
-        cc.servo = Some(ServoSettings::default());
+        cc.robot_side_loop = Some(RobotSideLoop::mhat());
         cc
     };
     assert!(Controller::new(&arm, &traj, base(), &[0.0, 0.5]).is_ok());
@@ -100,10 +99,10 @@ fn bad_settings_and_configurations_are_refused() {
             ..base()
         },
         ControllerConfig {
-            servo: Some(ServoSettings {
+            robot_side_loop: Some(RobotSideLoop::Mhat(ServoSettings {
                 omega: 20.0,
                 damping: -1.0,
-            }),
+            })),
             ..base()
         },
     ] {
@@ -114,7 +113,7 @@ fn bad_settings_and_configurations_are_refused() {
     }
     // Too fast for the plant's 1 kHz: refused by the simulator before it runs.
     let mut cc = base();
-    cc.servo = Some(ServoSettings::new(150.0).unwrap());
+    cc.robot_side_loop = Some(RobotSideLoop::Mhat(ServoSettings::new(150.0).unwrap()));
     assert!(simulate(&arm, &traj, &SimConfig::new(cc, 1.0)).is_err());
 }
 
@@ -131,7 +130,7 @@ fn on_an_exact_model_the_servo_changes_nothing_and_it_stiffens_a_mismatched_one(
     );
     cc.initial_input = InitialInput::Hold;
     let torque = SimConfig::new(cc, 4.0);
-    cc.servo = Some(ServoSettings::default());
+    cc.robot_side_loop = Some(RobotSideLoop::mhat());
     let servo = SimConfig::new(cc, 4.0);
     let a = simulate(&arm, &traj, &servo).unwrap();
     let b = simulate(&arm, &traj, &torque).unwrap();

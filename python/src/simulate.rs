@@ -9,14 +9,15 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use symdyn_session::{
-    SchemeChoice, ServoChoice, SimulateSettings, Simulation, initial_input_from_name,
+    SchemeChoice, SimulateSettings, Simulation, friction_from, initial_input_from_name,
+    parse_robot_side_loop, push_from,
 };
 
 use crate::arrays::to_numpy;
 use crate::errors::{SimulationError, SymdynError, UnknownRobotError};
 
 /// Every keyword argument `simulate` takes.
-const KEYWORDS: [&str; 22] = [
+const KEYWORDS: [&str; 28] = [
     "delay",
     "robot",
     "trajectory",
@@ -30,6 +31,11 @@ const KEYWORDS: [&str; 22] = [
     "plant_model",
     "param_error",
     "payload",
+    "payload_at",
+    "plant_friction",
+    "push",
+    "encoder_resolution",
+    "open_loop",
     "torque_lag",
     "disturbance_estimate",
     "disturbance_filter",
@@ -37,6 +43,7 @@ const KEYWORDS: [&str; 22] = [
     "plant_delay",
     "noise",
     "seed",
+    "robot_side_loop",
     "servo",
     "out",
 ];
@@ -109,12 +116,21 @@ fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> PyResult<()
         "duration" => s.duration = number(key, v)?,
         "initial" => {
             let name = text(key, v)?;
-            s.initial = initial_input_from_name(&name)
-                .ok_or_else(|| bad(key, format!("`{name}`: one of gravity-hold, zero, hold")))?;
+            s.initial = Some(
+                initial_input_from_name(&name)
+                    .ok_or_else(|| bad(key, format!("`{name}`: one of gravity-hold, zero, hold")))?,
+            );
         }
         "plant_model" => s.plant_model = Some(text(key, v)?),
         "param_error" => s.param_error = number(key, v)?,
         "payload" => s.payload = number(key, v)?,
+        "payload_at" => s.payload_at = Some(number(key, v)?),
+        "plant_friction" => {
+            s.plant_friction = Some(friction_from(&numbers(key, v)?).map_err(|e| bad(key, e))?)
+        }
+        "push" => s.push = Some(push_from(&numbers(key, v)?).map_err(|e| bad(key, e))?),
+        "encoder_resolution" => s.encoder_resolution = Some(number(key, v)?),
+        "open_loop" => s.open_loop = flag(key, v)?,
         "torque_lag" => s.torque_lag = Some(number(key, v)?),
         "disturbance_estimate" => s.disturbance_estimate = flag(key, v)?,
         "disturbance_filter" => s.disturbance_filter = number(key, v)?,
@@ -126,12 +142,13 @@ fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> PyResult<()
                 .extract::<u64>()
                 .map_err(|_| bad(key, "expected a non-negative integer"))?
         }
-        "servo" => {
-            s.servo = Some(match v.extract::<String>() {
-                Ok(t) => ServoChoice::parse(&t).map_err(|e| bad(key, e))?,
-                Err(_) => ServoChoice::parse(&format!("{:?}", number(key, v)?))
-                    .map_err(|e| bad(key, e))?,
-            })
+        // `servo`: the old name of `robot_side_loop` (a bare number is `mhat:OMEGA`).
+        "robot_side_loop" | "servo" => {
+            let text = match v.extract::<String>() {
+                Ok(t) => t,
+                Err(_) => format!("{:?}", number(key, v)?),
+            };
+            s.robot_side_loop = parse_robot_side_loop(&text).map_err(|e| bad(key, e))?;
         }
         "out" => {
             return Err(SimulationError::new_err(

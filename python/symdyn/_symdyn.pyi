@@ -46,6 +46,12 @@ def instruction_set() -> str:
 def simulate(**flags: Any) -> Dict[str, Any]:
     """One run of the delay controller with ``symdyn simulate``'s flags as keywords
     (``delay=1.0, robot="baxter_left", trajectory=None, no_predictor=False, alpha=[...], ...``).
+    The default is the paper's setting (torque commands, every feedback path through the
+    delay, gravity compensated by the robot). Plant and mode keywords:
+    ``robot_side_loop="off" | "mhat:20" | "diagonal:20" | "diagonal:KP,KD"`` (``servo`` is the
+    old name), ``open_loop=True`` (commands from the model alone), ``plant_friction=[viscous,
+    coulomb]``, ``payload=kg, payload_at=t``, ``push=[joint, nm, t0, t1]``,
+    ``encoder_resolution=rad``.
     Returns ``summary``, ``report``, ``joint_names`` and arrays ``t`` (s,), ``q``, ``qd``,
     ``q_des``, ``qd_des``, ``e1``, ``tau_cmd``, ``tau``, ``q_pred`` (s, n)."""
 

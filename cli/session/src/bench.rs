@@ -265,7 +265,7 @@ fn regressor_rows(r: &dyn AnyRobot, states: &[f64], budget: Duration) -> Vec<Row
 /// batches (`batch_rows`), the controller's `control_step` (D = 1 s,
 /// N = 100, RK4) for the Baxter arm, and `control_step_latency` (median, 99.9th percentile and
 /// worst case of 100 000 single steps, next to the 10 ms period), in torque mode and, as
-/// `control_step_latency_servo`, in the default mode with the joint servo.
+/// `control_step_latency_servo`, with the robot-side loop (inertia-shaped, its default).
 fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Error> {
     use symdyn_generated::baxter_left::BaxterLeft;
     let sel = select(robot)?;
@@ -281,7 +281,7 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
     )
     .map_err(|e| Error::Usage(e.to_string()))?;
     let l = symdyn_experiments::bench::control_step_latency(&BaxterLeft, &traj, 100_000);
-    let servo = Some(symdyn_controller::ServoSettings::default());
+    let servo = Some(symdyn_controller::RobotSideLoop::mhat());
     let ls =
         symdyn_experiments::bench::control_step_latency_with(&BaxterLeft, &traj, 100_000, servo);
     // The same with the articulated-body forward dynamics, back to back.

@@ -5,7 +5,9 @@
 use std::path::PathBuf;
 
 use symdyn_controller::sim::Noise;
-use symdyn_controller::{Gains, InitialInput, Scheme, ServoSettings};
+use symdyn_controller::{
+    Gains, InitialInput, JointFriction, PlantEffects, Push, RobotSideLoop, Scheme,
+};
 use symdyn_experiments::{NO_PREDICTOR_GAIN, PREDICTOR_GAIN, RunSettings, TASK_DURATION};
 use symdyn_generated::Robot;
 
@@ -45,27 +47,50 @@ pub fn initial_input_from_name(name: &str) -> Option<InitialInput> {
     }
 }
 
-/// The robot's joint servo in a run.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum ServoChoice {
-    /// Torque mode.
-    Off,
-    /// The joint servo at this bandwidth (rad/s).
-    Omega(f64),
+/// Parses a robot-side loop: `off`, `mhat:OMEGA`, `diagonal:OMEGA`, `diagonal:KP,KD`, or a bare
+/// bandwidth (the old `--servo OMEGA`, the inertia-shaped loop); `None` is `off`.
+pub fn parse_robot_side_loop(s: &str) -> Result<Option<RobotSideLoop>, String> {
+    RobotSideLoop::parse(s)
 }
 
-impl ServoChoice {
-    /// Parses `off` or a positive, finite bandwidth (the firmware's rate is checked by the run).
-    pub fn parse(s: &str) -> Result<ServoChoice, String> {
-        if s == "off" {
-            return Ok(ServoChoice::Off);
+/// `VISCOUS,COULOMB` friction from two numbers.
+pub fn friction_from(v: &[f64]) -> Result<JointFriction, Error> {
+    match v {
+        [viscous, coulomb] => {
+            let f = JointFriction {
+                viscous: *viscous,
+                coulomb: *coulomb,
+            };
+            f.validate()?;
+            Ok(f)
         }
-        let w: f64 = s
-            .parse()
-            .map_err(|_| format!("`{s}` is neither `off` nor a bandwidth in rad/s"))?;
-        ServoSettings::new(w)
-            .map(|_| ServoChoice::Omega(w))
-            .map_err(|e| e.to_string())
+        _ => Err(Error::Usage(format!(
+            "--plant-friction takes VISCOUS,COULOMB (two numbers), got {} value(s)",
+            v.len()
+        ))),
+    }
+}
+
+/// `JOINT,NM,T0,T1` push from four numbers (the joint a whole number, 0-based).
+pub fn push_from(v: &[f64]) -> Result<Push, Error> {
+    match v {
+        [j, nm, t0, t1] => {
+            if !(j.is_finite() && *j >= 0.0 && j.fract() == 0.0 && *j < 64.0) {
+                return Err(Error::Usage(format!(
+                    "--push: joint `{j}` must be a 0-based joint index"
+                )));
+            }
+            Ok(Push {
+                joint: *j as usize,
+                torque: *nm,
+                t0: *t0,
+                t1: *t1,
+            })
+        }
+        _ => Err(Error::Usage(format!(
+            "--push takes JOINT,NM,T0,T1 (four numbers), got {} value(s)",
+            v.len()
+        ))),
     }
 }
 
@@ -92,14 +117,27 @@ pub struct SimulateSettings {
     pub beta: Vec<f64>,
     /// Simulated time (s); the summary's error window is its last second.
     pub duration: f64,
-    /// Input over `[−D, 0)` (and whether the plant compensates its gravity).
-    pub initial: InitialInput,
+    /// Input over `[−D, 0)` (and whether the plant compensates its gravity); `None`: the
+    /// paper's `zero` (no control torque before D, gravity compensated by the robot), or `hold`
+    /// with a robot-side loop (the loop holds the pose until the first command).
+    pub initial: Option<InitialInput>,
     /// The plant's dynamics: another compiled-in robot or a robot file (default: the model's).
     pub plant_model: Option<String>,
     /// Relative error of every plant link's mass, centre of mass and inertia (0 … 0.5).
     pub param_error: f64,
     /// Unmodelled point mass at the plant's last link frame (kg).
     pub payload: f64,
+    /// When the payload is picked up (s); `None`: carried from the start.
+    pub payload_at: Option<f64>,
+    /// Viscous and Coulomb friction on every plant joint, unknown to the controller.
+    pub plant_friction: Option<JointFriction>,
+    /// A step external torque on one plant joint.
+    pub push: Option<Push>,
+    /// Encoder resolution of the measured angles (rad).
+    pub encoder_resolution: Option<f64>,
+    /// The open-loop ablation: the commands from the model alone (the measured state is never
+    /// read; with the disturbance estimate only the estimate reads it).
+    pub open_loop: bool,
     /// Time constant of the plant's first-order torque loop (s).
     pub torque_lag: Option<f64>,
     /// Estimate a constant unmodelled torque and compensate it in the predictor and the law.
@@ -114,9 +152,9 @@ pub struct SimulateSettings {
     pub noise: f64,
     /// Seed of the measurement noise and of the parameter errors.
     pub seed: u64,
-    /// The robot's joint servo; `None`: on at its default bandwidth with the re-simulation
-    /// predictor and [`InitialInput::Hold`], else off.
-    pub servo: Option<ServoChoice>,
+    /// The joint loop on the robot's side of the delay that executes the commands; `None`
+    /// (default): torque mode, the paper's setting.
+    pub robot_side_loop: Option<RobotSideLoop>,
 }
 
 impl SimulateSettings {
@@ -132,10 +170,15 @@ impl SimulateSettings {
             alpha: Vec::new(),
             beta: Vec::new(),
             duration: TASK_DURATION,
-            initial: InitialInput::Hold,
+            initial: None,
             plant_model: None,
             param_error: 0.0,
             payload: 0.0,
+            payload_at: None,
+            plant_friction: None,
+            push: None,
+            encoder_resolution: None,
+            open_loop: false,
             torque_lag: None,
             disturbance_estimate: false,
             disturbance_filter: symdyn_controller::disturbance::DEFAULT_FILTER,
@@ -143,7 +186,7 @@ impl SimulateSettings {
             plant_delay: None,
             noise: 0.0,
             seed: 1,
-            servo: None,
+            robot_side_loop: None,
         }
     }
 
@@ -164,7 +207,10 @@ impl SimulateSettings {
         }
         let mut s = RunSettings::new(self.delay, gains);
         s.duration = self.duration;
-        s.initial_input = self.initial;
+        s = s.with_robot_side_loop(self.robot_side_loop);
+        if let Some(i) = self.initial {
+            s.initial_input = i;
+        }
         s.predictor = match (self.no_predictor, self.scheme) {
             (true, _) => None,
             (false, SchemeChoice::Resim) => Some(Scheme::Resimulation {
@@ -178,15 +224,20 @@ impl SimulateSettings {
         s.plant_delay = self.plant_delay;
         s.torque_lag = self.torque_lag;
         s.disturbance_estimate = self.disturbance_estimate.then_some(self.disturbance_filter);
-        s.servo = match self.servo {
-            Some(ServoChoice::Off) => None,
-            Some(ServoChoice::Omega(w)) => Some(ServoSettings::new(w)?),
-            // The default where it applies: the servo needs the re-simulation predictor and the
-            // robot holding its pose before the first command.
-            None => (matches!(s.predictor, Some(Scheme::Resimulation { .. }))
-                && s.initial_input == InitialInput::Hold)
-                .then(ServoSettings::default),
+        s.open_loop = self.open_loop;
+        s.effects = PlantEffects {
+            friction: self.plant_friction,
+            push: self.push,
+            encoder_resolution: self.encoder_resolution,
         };
+        s.effects.validate(N)?;
+        if let Some(t) = self.payload_at
+            && !(t.is_finite() && t >= 0.0 && self.payload > 0.0)
+        {
+            return Err(Error::Usage(format!(
+                "--payload-at {t} needs a time ≥ 0 s and a --payload > 0"
+            )));
+        }
         s.noise = (self.noise > 0.0).then_some(Noise {
             q_std: self.noise,
             qd_std: 10.0 * self.noise,
@@ -252,10 +303,18 @@ pub fn simulate_run<const N: usize, R: Robot<N>>(
 ) -> Result<symdyn_experiments::Run<N>, Error> {
     let run = settings.run_settings::<N>()?;
     let task = task(robot, settings.trajectory.as_deref())?;
-    let (plant, spec) = crate::plant::resolve::<N>(robot.name(), settings)?;
+    let (plant, after, spec) = crate::plant::resolve::<N>(robot.name(), settings)?;
+    let after = after.as_ref().map(|(t, p)| (*t, p.as_ref()));
     Ok(match &plant {
-        Some(p) => symdyn_experiments::simulate_task(robot, p.as_ref(), spec, &task, &run)?,
-        None => symdyn_experiments::simulate_task(robot, robot, spec, &task, &run)?,
+        Some(p) => symdyn_experiments::simulate_task_switched(
+            robot,
+            p.as_ref(),
+            after,
+            spec,
+            &task,
+            &run,
+        )?,
+        None => symdyn_experiments::simulate_task_switched(robot, robot, after, spec, &task, &run)?,
     })
 }
 

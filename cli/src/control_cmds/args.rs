@@ -3,9 +3,9 @@
 
 use std::path::PathBuf;
 
-use symdyn_controller::{Gains, InitialInput, ServoSettings};
+use symdyn_controller::{Gains, InitialInput, RobotSideLoop};
 use symdyn_experiments::{PREDICTOR_GAIN, RunSettings, SweepSettings, TASK_DURATION};
-use symdyn_session::{SchemeChoice, ServoChoice, SimulateSettings, check_duration};
+use symdyn_session::{SchemeChoice, SimulateSettings, check_duration};
 
 use super::ControlCmdError;
 
@@ -53,10 +53,15 @@ impl From<InitialArg> for InitialInput {
     }
 }
 
-/// Parses `--servo`: `off` or a positive, finite bandwidth (the firmware's rate is checked by
-/// the run).
-pub fn parse_servo(s: &str) -> Result<ServoChoice, String> {
-    ServoChoice::parse(s)
+/// A `--robot-side-loop` value: `off` (`None`) or a loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LoopArg(pub Option<RobotSideLoop>);
+
+/// Parses `--robot-side-loop` (and its hidden alias `--servo`): `off`, `mhat:OMEGA`,
+/// `diagonal:OMEGA`, `diagonal:KP,KD`, or a bare bandwidth `OMEGA` (= `mhat:OMEGA`, the old
+/// `--servo OMEGA`); the firmware's rate is checked by the run.
+pub fn parse_loop(s: &str) -> Result<LoopArg, String> {
+    symdyn_session::parse_robot_side_loop(s).map(LoopArg)
 }
 
 /// Arguments of `symdyn simulate`.
@@ -91,9 +96,11 @@ pub struct SimulateArgs {
     /// Simulated time (s); the summary's error window is its last second.
     #[arg(long, default_value_t = TASK_DURATION, allow_negative_numbers = true)]
     pub duration: f64,
-    /// Input over [−D, 0) (and whether the plant compensates its gravity).
-    #[arg(long, value_enum, default_value = "hold")]
-    pub initial: InitialArg,
+    /// Input over [−D, 0) (and whether the plant compensates its gravity) [default: `zero`,
+    /// the paper's "no control torque before t = D" with gravity compensated by the robot;
+    /// `hold` with a robot-side loop].
+    #[arg(long, value_enum)]
+    pub initial: Option<InitialArg>,
     /// The plant's dynamics: another compiled-in robot or a robot file (default: the model's).
     #[arg(long)]
     pub plant_model: Option<String>,
@@ -103,6 +110,25 @@ pub struct SimulateArgs {
     /// Unmodelled point mass at the plant's last link frame (kg).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
     pub payload: f64,
+    /// Pick the payload up at this time (s) instead of carrying it from the start (the
+    /// plant's dynamics change mid-task; the controller is not told).
+    #[arg(long, allow_negative_numbers = true)]
+    pub payload_at: Option<f64>,
+    /// Viscous (N·m·s/rad) and Coulomb (N·m) friction on every plant joint, unknown to the
+    /// controller: `VISCOUS,COULOMB` (typical geared joints: 0.1–1 each).
+    #[arg(long, value_delimiter = ',', num_args = 1, allow_negative_numbers = true)]
+    pub plant_friction: Vec<f64>,
+    /// A step external torque on the plant: `JOINT,NM,T0,T1` (0-based joint, N·m, over
+    /// [T0, T1) s).
+    #[arg(long, value_delimiter = ',', num_args = 1, allow_negative_numbers = true)]
+    pub push: Vec<f64>,
+    /// Encoder resolution of the measured angles (rad; a 14-bit encoder: 3.8e-4).
+    #[arg(long, allow_negative_numbers = true)]
+    pub encoder_resolution: Option<f64>,
+    /// Open-loop ablation: the same controller (and robot-side loop) computes its commands
+    /// from the model alone from t = 0, never reading the measured state.
+    #[arg(long)]
+    pub open_loop: bool,
     /// Time constant of the plant's first-order torque loop (s).
     #[arg(long, allow_negative_numbers = true)]
     pub torque_lag: Option<f64>,
@@ -124,11 +150,14 @@ pub struct SimulateArgs {
     /// Seed of the measurement noise and of the parameter errors.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// The robot's joint servo: its bandwidth ω (rad/s, at most 100 at the plant's 1 kHz), or
-    /// `off` for torque mode [default: on at 20 rad/s with the re-simulation predictor and
-    /// `--initial hold`, else off].
-    #[arg(long, value_parser = parse_servo, allow_negative_numbers = true)]
-    pub servo: Option<ServoChoice>,
+    /// A joint loop on the robot's side of the delay, undelayed, executing the commands as
+    /// set-points: `off` (torque mode, the paper's setting), `mhat:OMEGA` (inertia-shaped,
+    /// bandwidth ω rad/s, at most 100 at the plant's 1 kHz), `diagonal:OMEGA` (per-joint PD,
+    /// gains from the nominal inertia's diagonal at the initial pose), `diagonal:KP,KD`
+    /// (per-joint PD, the same gains on every joint) [default: off]. `--servo` is a hidden
+    /// alias (a bare `OMEGA` is `mhat:OMEGA`).
+    #[arg(long, alias = "servo", value_parser = parse_loop, default_value = "off", allow_negative_numbers = true)]
+    pub robot_side_loop: LoopArg,
     /// Write simulation.csv, summary.json and the figures into this directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -146,9 +175,10 @@ pub struct RobustnessArgs {
     /// Input delay D (s), a whole number of samples of Ts = 0.01 s, at most 10 s.
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub delay: f64,
-    /// Bandwidth of the joint servo in the servo columns (rad/s).
-    #[arg(long, default_value_t = symdyn_controller::servo::DEFAULT_OMEGA, allow_negative_numbers = true)]
-    pub servo: f64,
+    /// The robot-side loop of the robot-side-loop columns (as `simulate --robot-side-loop`;
+    /// `--servo OMEGA` is a hidden alias).
+    #[arg(long, alias = "servo", value_parser = parse_loop, default_value = "mhat:20", allow_negative_numbers = true)]
+    pub robot_side_loop: LoopArg,
     /// Another robot (compiled-in or a robot file) as a plant: one row each.
     #[arg(long)]
     pub other_plant: Vec<String>,
@@ -158,11 +188,13 @@ pub struct RobustnessArgs {
 }
 
 impl RobustnessArgs {
-    /// The base settings of every run (α = β = 3, the task's 6 s) and the servo's.
+    /// The base settings of every run (α = β = 3, the task's 6 s) and the robot-side loop's.
     pub fn settings<const N: usize>(
         &self,
-    ) -> Result<(RunSettings<N>, ServoSettings), ControlCmdError> {
-        let servo = ServoSettings::new(self.servo).map_err(symdyn_session::Error::from)?;
+    ) -> Result<(RunSettings<N>, RobotSideLoop), ControlCmdError> {
+        let servo = self.robot_side_loop.0.ok_or_else(|| {
+            ControlCmdError::Usage("--robot-side-loop: the robustness table needs a loop".into())
+        })?;
         let gains =
             Gains::uniform(PREDICTOR_GAIN, PREDICTOR_GAIN).map_err(symdyn_session::Error::from)?;
         Ok((RunSettings::new(self.delay, gains), servo))
@@ -211,8 +243,14 @@ pub struct SweepArgs {
 
 impl SimulateArgs {
     /// The session's settings of the run these flags ask for.
-    pub fn settings(&self) -> SimulateSettings {
-        SimulateSettings {
+    pub fn settings(&self) -> Result<SimulateSettings, symdyn_session::Error> {
+        fn opt<T>(
+            v: &[f64],
+            f: fn(&[f64]) -> Result<T, symdyn_session::Error>,
+        ) -> Result<Option<T>, symdyn_session::Error> {
+            if v.is_empty() { Ok(None) } else { f(v).map(Some) }
+        }
+        Ok(SimulateSettings {
             robot: self.robot.clone(),
             trajectory: self.trajectory.clone(),
             delay: self.delay,
@@ -222,10 +260,15 @@ impl SimulateArgs {
             alpha: self.alpha.clone(),
             beta: self.beta.clone(),
             duration: self.duration,
-            initial: self.initial.into(),
+            initial: self.initial.map(Into::into),
             plant_model: self.plant_model.clone(),
             param_error: self.param_error,
             payload: self.payload,
+            payload_at: self.payload_at,
+            plant_friction: opt(&self.plant_friction, symdyn_session::friction_from)?,
+            push: opt(&self.push, symdyn_session::push_from)?,
+            encoder_resolution: self.encoder_resolution,
+            open_loop: self.open_loop,
             torque_lag: self.torque_lag,
             disturbance_estimate: self.disturbance_estimate,
             disturbance_filter: self.disturbance_filter,
@@ -233,8 +276,8 @@ impl SimulateArgs {
             plant_delay: self.plant_delay,
             noise: self.noise,
             seed: self.seed,
-            servo: self.servo,
-        }
+            robot_side_loop: self.robot_side_loop.0,
+        })
     }
 }
 

@@ -5,7 +5,7 @@ use std::time::Instant;
 use symdyn_runtime::Robot;
 
 use symdyn_controller::{
-    Controller, ControllerConfig, Gains, InitialInput, SampledDelay, Scheme, ServoSettings,
+    Controller, ControllerConfig, Gains, InitialInput, SampledDelay, Scheme, RobotSideLoop,
     Trajectory,
 };
 
@@ -32,7 +32,7 @@ type State<const N: usize> = ([f64; N], [f64; N]);
 fn benched_controller<'a, const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
     robot: &'a R,
     trajectory: &'a T,
-    servo: Option<ServoSettings>,
+    servo: Option<RobotSideLoop>,
 ) -> (Controller<'a, N, R, T>, Vec<State<N>>) {
     let gains = Gains::uniform(5.0, 5.0).expect("constant gains are valid");
     let delay = SampledDelay::new(1.0, PAPER_TS).expect("1 s is 100 samples");
@@ -42,11 +42,11 @@ fn benched_controller<'a, const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N>
         midpoint: false,
     });
     if servo.is_some() {
-        // The default mode: the servo's set-points, modelled in the predictor, κ at the
-        // middle of the hold interval.
+        // The robot-side loop's mode: its set-points, the loop modelled in the predictor, κ
+        // at the middle of the hold interval.
         cfg.predictor = Some(Scheme::default());
         cfg.initial_input = InitialInput::Hold;
-        cfg.servo = servo;
+        cfg.robot_side_loop = servo;
     }
     let q0 = trajectory.sample(0.0).q;
     let c = Controller::new(robot, trajectory, cfg, &q0).expect("one substep");
@@ -72,8 +72,8 @@ pub fn control_step_latency<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<
 }
 
 /// [`control_step_latency`] in a given mode: torque mode (`servo = None`, κ at the start of the
-/// hold interval) or the joint servo's (the default mode of a run: set-points, the servo
-/// modelled in the predictor, κ at the middle of the hold interval).
+/// hold interval) or a robot-side loop's (set-points, the loop modelled in the predictor, κ at
+/// the middle of the hold interval).
 pub fn control_step_latency_with<
     const N: usize,
     R: Robot<N> + ?Sized,
@@ -82,7 +82,7 @@ pub fn control_step_latency_with<
     robot: &R,
     trajectory: &T,
     steps: usize,
-    servo: Option<ServoSettings>,
+    servo: Option<RobotSideLoop>,
 ) -> Latency {
     let (mut c, states) = benched_controller(robot, trajectory, servo);
     let mut times = Vec::with_capacity(steps.max(1));

@@ -34,6 +34,7 @@ pub use reproduce::{MarginReport, Reproduction, reproduce};
 pub use robustness::{RobustnessPoint, robustness};
 pub use run::{
     MAX_DELAY, MAX_DURATION, PlantReport, PlantSpec, Run, RunSettings, simulate, simulate_task,
+    simulate_task_switched,
 };
 pub use schemes::{SchemeComparison, compare_schemes};
 pub use sweep::{Progress, SweepPoint, SweepSettings, SweepStudy, sweep};

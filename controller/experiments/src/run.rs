@@ -9,8 +9,8 @@ use crate::task::{PAPER_TS, TASK_DURATION, baxter_pick_and_place};
 use symdyn_controller::margin::min_delay_margin;
 use symdyn_controller::sim::Noise;
 use symdyn_controller::{
-    ControlError, ControllerConfig, Gains, InitialInput, QuinticTrajectory, Sample, SampledDelay,
-    Scheme, ServoSettings, SimConfig, Summary,
+    ControlError, ControllerConfig, Gains, InitialInput, PlantEffects, QuinticTrajectory,
+    RobotSideLoop, Sample, SampledDelay, Scheme, SimConfig, Summary,
 };
 
 /// The largest delay a run accepts (s): beyond it a run is minutes of simulation for a loop no
@@ -47,18 +47,23 @@ pub struct RunSettings<const N: usize> {
     /// Estimate and compensate a constant unmodelled torque with this filter time constant (s)
     /// ([`symdyn_controller::disturbance`]); `None`: no estimate.
     pub disturbance_estimate: Option<f64>,
-    /// The robot executes the commands with its own undelayed joint servo at these settings
-    /// ([`symdyn_controller::servo`]; default); `None`: torque mode. Needs the re-simulation
-    /// predictor and [`InitialInput::Hold`].
-    pub servo: Option<ServoSettings>,
+    /// The robot executes the commands with a joint loop on its side of the delay
+    /// ([`symdyn_controller::servo`]); `None` (default): torque mode, the paper's setting.
+    /// Needs the re-simulation predictor and [`InitialInput::Hold`]
+    /// ([`with_robot_side_loop`](Self::with_robot_side_loop) sets both).
+    pub robot_side_loop: Option<RobotSideLoop>,
+    /// The open-loop ablation ([`SimConfig::open_loop`]): the commands from the model alone.
+    pub open_loop: bool,
+    /// What the plant has that the model does not (friction, a push, encoder quantization).
+    pub effects: PlantEffects,
 }
 
 impl<const N: usize> RunSettings<N> {
     /// D = `delay` s with `gains` at the paper's Ts, the default re-simulation predictor, the
-    /// task's 6 s, no control torque before D while the robot holds its pose and compensates
-    /// its gravity with the nominal model ([`InitialInput::Hold`], the physically faithful
-    /// mode) and executes the commands with its joint servo ([`ServoSettings::default`], the
-    /// robust mode), exact plant, no noise, error window the last second.
+    /// task's 6 s, and the paper's setting: torque commands (no robot-side loop), every
+    /// feedback path through the delay, no control torque before D while the robot's firmware
+    /// compensates its gravity with the nominal model ([`InitialInput::Zero`]); exact plant, no
+    /// noise, error window the last second.
     pub fn new(delay: f64, gains: Gains<N>) -> Self {
         Self {
             delay,
@@ -66,15 +71,30 @@ impl<const N: usize> RunSettings<N> {
             predictor: Some(Scheme::default()),
             gains,
             duration: TASK_DURATION,
-            initial_input: InitialInput::Hold,
+            initial_input: InitialInput::Zero,
             mass_scale: 1.0,
             plant_delay: None,
             noise: None,
             window: None,
             torque_lag: None,
             disturbance_estimate: None,
-            servo: Some(ServoSettings::default()),
+            robot_side_loop: None,
+            open_loop: false,
+            effects: PlantEffects::default(),
         }
+    }
+
+    /// These settings with the robot executing the commands with `l` (`None`: torque mode);
+    /// the loop holds the pose until the first command ([`InitialInput::Hold`]), torque mode
+    /// keeps the initial input it has unless it was `Hold`, which becomes the paper's `Zero`.
+    pub fn with_robot_side_loop(mut self, l: Option<RobotSideLoop>) -> Self {
+        self.robot_side_loop = l;
+        self.initial_input = match (l, self.initial_input) {
+            (Some(_), _) => InitialInput::Hold,
+            (None, InitialInput::Hold) => InitialInput::Zero,
+            (None, i) => i,
+        };
+        self
     }
 
     /// The simulator's settings (validates the delay, and caps it at [`MAX_DELAY`] and the
@@ -100,13 +120,15 @@ impl<const N: usize> RunSettings<N> {
         cc.predictor = self.predictor;
         cc.initial_input = self.initial_input;
         cc.disturbance_filter = self.disturbance_estimate;
-        cc.servo = self.servo;
+        cc.robot_side_loop = self.robot_side_loop;
         let mut cfg = SimConfig::new(cc, self.duration);
         cfg.mass_scale = self.mass_scale;
         cfg.plant_delay = self.plant_delay;
         cfg.noise = self.noise;
         cfg.window = self.window;
         cfg.torque_lag = self.torque_lag;
+        cfg.open_loop = self.open_loop;
+        cfg.effects = self.effects;
         Ok(cfg)
     }
 }
@@ -132,6 +154,8 @@ pub struct PlantSpec {
     pub seed: Option<u64>,
     /// Unmodelled point mass at the last link's frame origin (kg).
     pub payload: f64,
+    /// When the payload is picked up (s); `None`: carried from the start.
+    pub payload_at: Option<f64>,
 }
 
 impl PlantSpec {
@@ -142,6 +166,7 @@ impl PlantSpec {
             param_error: 0.0,
             seed: None,
             payload: 0.0,
+            payload_at: None,
         }
     }
 }
@@ -162,9 +187,11 @@ pub struct PlantReport {
     pub torque_lag: Option<f64>,
     /// The disturbance estimate's filter time constant (s), if the controller estimated one.
     pub disturbance_estimate: Option<f64>,
-    /// The robot's joint servo (bandwidth ω in rad/s, damping ratio ζ), if it executes the
-    /// commands as set-points; `null`: torque mode.
-    pub servo: Option<ServoSettings>,
+    /// The loop on the robot's side of the delay that executes the commands as set-points
+    /// (its kind and gains); `null`: torque mode.
+    pub robot_side_loop: Option<RobotSideLoop>,
+    /// Friction, push and encoder quantization of the plant.
+    pub effects: PlantEffects,
 }
 
 /// One run: its summary (serialized, as `symdyn simulate` prints it) and its time series.
@@ -210,10 +237,28 @@ where
     R: Robot<N> + ?Sized,
     P: Robot<N> + ?Sized,
 {
+    simulate_task_switched(model, plant, None::<(f64, &P)>, spec, task, settings)
+}
+
+/// [`simulate_task`] with the plant becoming `after.1` at time `after.0` (a payload picked up
+/// mid-task), unknown to the controller.
+pub fn simulate_task_switched<const N: usize, R, P, Q>(
+    model: &R,
+    plant: &P,
+    after: Option<(f64, &Q)>,
+    spec: PlantSpec,
+    task: &QuinticTrajectory<N>,
+    settings: &RunSettings<N>,
+) -> Result<Run<N>, ControlError>
+where
+    R: Robot<N> + ?Sized,
+    P: Robot<N> + ?Sized,
+    Q: Robot<N> + ?Sized,
+{
     crate::task_file::require_limits(model.name(), model.joint_names(), model.limits())?;
     task.validate(model.joint_names(), model.limits())?;
     let cfg = settings.sim_config()?;
-    let r = symdyn_controller::simulate_plant(model, plant, task, &cfg)?;
+    let r = symdyn_controller::simulate_plants(model, plant, after, task, &cfg)?;
     Ok(Run {
         robot: model.name().to_string(),
         ts: cfg.controller.ts(),
@@ -225,7 +270,8 @@ where
             gravity_compensation: settings.initial_input.plant_compensates_gravity(),
             torque_lag: settings.torque_lag,
             disturbance_estimate: settings.disturbance_estimate,
-            servo: settings.servo,
+            robot_side_loop: settings.robot_side_loop,
+            effects: settings.effects,
         },
         summary: r.summary,
         samples: r.samples,

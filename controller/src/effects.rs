@@ -1,0 +1,193 @@
+//! What real arms have and the controller's model does not: joint friction, a step external
+//! torque (a push), encoder quantization (and, in the simulator, a payload picked up
+//! mid-task: [`crate::sim::simulate_plants`]). Each is a property of the simulated plant only;
+//! the controller never sees it unless a robustification estimates it.
+//!
+//! The values below called *typical* are orders of magnitude for geared arm joints, not
+//! measurements of a particular robot; where a published figure exists it is cited.
+//!
+//! Left out (listed in the issue, not simulated here): series-elastic actuators (Baxter's
+//! joints have springs between gearbox and link, with a torque loop closed on the spring
+//! deflection), torque-sensor quantization and noise, command-rate limits.
+
+use serde::Serialize;
+use symdyn_runtime::Robot;
+
+use crate::ControlError;
+use crate::plant::{Adjusted, Adjustment};
+
+/// ε of the smooth Coulomb friction `coulomb · tanh(q̇ / ε)` (rad/s): the value of the robot
+/// files' default (`symdyn_model::DEFAULT_FRICTION_SMOOTHING`), so that `--plant-friction` and a
+/// robot file's `drives` table give the same plant.
+pub const FRICTION_SMOOTHING: f64 = 0.01;
+/// The largest friction coefficient accepted (N·m·s/rad or N·m): beyond any arm joint.
+pub const MAX_FRICTION: f64 = 100.0;
+/// The coarsest encoder resolution accepted (rad).
+pub const MAX_ENCODER_RESOLUTION: f64 = 0.1;
+
+/// Viscous and Coulomb friction on every joint of the plant:
+/// `τ_f = viscous · q̇ + coulomb · tanh(q̇ / ε)` opposing the motion
+/// (ε = [`FRICTION_SMOOTHING`]).
+///
+/// Typical values: viscous 0.1–1 N·m·s/rad and Coulomb 0.1–1 N·m at the joint for geared
+/// arm joints of Baxter's size (an order of magnitude, not a measurement of Baxter; published
+/// identifications of geared manipulators, e.g. Gaz et al., "Dynamic identification of the
+/// Franka Emika Panda robot with retrieval of feasible parameters", IEEE RA-L 2019, fit
+/// friction terms of this kind per joint). The
+/// issue's case is 0.1 + 0.1. With a robot file as the plant (`--plant-model`), its `drives`
+/// table gives per-joint terms instead.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct JointFriction {
+    /// Viscous coefficient (N·m·s/rad).
+    pub viscous: f64,
+    /// Coulomb friction (N·m).
+    pub coulomb: f64,
+}
+
+impl JointFriction {
+    /// Errors unless both terms are finite, non-negative and at most [`MAX_FRICTION`].
+    pub fn validate(&self) -> Result<(), ControlError> {
+        for (what, v) in [("viscous", self.viscous), ("Coulomb", self.coulomb)] {
+            if !(v.is_finite() && (0.0..=MAX_FRICTION).contains(&v)) {
+                return Err(ControlError::InvalidConfig(format!(
+                    "plant {what} friction {v} must be between 0 and {MAX_FRICTION}"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The friction torque at joint velocities `qd`.
+    pub fn torque<const N: usize>(&self, qd: &[f64; N]) -> [f64; N] {
+        std::array::from_fn(|i| {
+            self.viscous * qd[i] + self.coulomb * (qd[i] / FRICTION_SMOOTHING).tanh()
+        })
+    }
+}
+
+/// The plant's friction as an [`Adjustment`] (none: no change). Only the forward dynamics
+/// change: friction is not part of M, C or G.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Friction(pub Option<JointFriction>);
+
+impl<const N: usize> Adjustment<N> for Friction {
+    fn forward_dynamics<R: Robot<N> + ?Sized>(
+        &self,
+        r: &R,
+        q: &[f64; N],
+        qd: &[f64; N],
+        tau: &[f64; N],
+    ) -> [f64; N] {
+        match &self.0 {
+            None => r.forward_dynamics(q, qd, tau),
+            Some(f) => {
+                let tf = f.torque(qd);
+                let t: [f64; N] = std::array::from_fn(|i| tau[i] - tf[i]);
+                r.forward_dynamics(q, qd, &t)
+            }
+        }
+    }
+}
+
+/// A plant with [`Friction`].
+pub type WithFriction<'a, R> = Adjusted<'a, R, Friction>;
+
+/// A step external torque on one joint: `torque` N·m on joint `joint` (0-based) over
+/// `[t0, t1)` s, added after the firmware's clamp (it is the world pushing, not the motor).
+/// A scenario open loop cannot handle: nothing in the model predicts it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Push {
+    /// The joint pushed (0-based).
+    pub joint: usize,
+    /// The torque (N·m).
+    pub torque: f64,
+    /// Start (s).
+    pub t0: f64,
+    /// End (s).
+    pub t1: f64,
+}
+
+impl Push {
+    /// Errors unless the joint exists on an `n`-joint arm, the torque is finite (|τ| ≤ 1000
+    /// N·m) and `0 ≤ t0 < t1` are finite.
+    pub fn validate(&self, n: usize) -> Result<(), ControlError> {
+        let bad = |m: String| Err(ControlError::InvalidConfig(m));
+        if self.joint >= n {
+            return bad(format!(
+                "push on joint {} of a {n}-joint arm (joints are 0…{})",
+                self.joint,
+                n.saturating_sub(1)
+            ));
+        }
+        if !(self.torque.is_finite() && self.torque.abs() <= 1000.0) {
+            return bad(format!(
+                "push torque {} N·m must be finite, at most 1000 in magnitude",
+                self.torque
+            ));
+        }
+        if !(self.t0.is_finite() && self.t1.is_finite() && 0.0 <= self.t0 && self.t0 < self.t1) {
+            return bad(format!(
+                "push interval [{}, {}) s must be finite with 0 ≤ t0 < t1",
+                self.t0, self.t1
+            ));
+        }
+        Ok(())
+    }
+
+    /// The external torque at time `t`.
+    pub fn at<const N: usize>(&self, t: f64) -> [f64; N] {
+        let mut d = [0.0; N];
+        if t >= self.t0 - 1e-12 && t < self.t1 - 1e-12 {
+            d[self.joint] = self.torque;
+        }
+        d
+    }
+}
+
+/// The plant effects of a run ([`crate::SimConfig::effects`]); the default is none.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct PlantEffects {
+    /// Joint friction on every joint, if any.
+    pub friction: Option<JointFriction>,
+    /// A step external torque, if any.
+    pub push: Option<Push>,
+    /// Encoder resolution (rad): the measured angles are rounded to multiples of it (the
+    /// velocities are the robot's own estimate, unquantized). Typical value: a 14-bit absolute
+    /// joint encoder (the resolution usually quoted for Baxter's joint sensors; typical value,
+    /// not checked against a datasheet here) gives 2π / 2¹⁴ ≈ 3.8e-4 rad.
+    pub encoder_resolution: Option<f64>,
+}
+
+impl PlantEffects {
+    /// Errors on an invalid effect for an `n`-joint arm.
+    pub fn validate(&self, n: usize) -> Result<(), ControlError> {
+        if let Some(f) = &self.friction {
+            f.validate()?;
+        }
+        if let Some(p) = &self.push {
+            p.validate(n)?;
+        }
+        if let Some(r) = self.encoder_resolution
+            && !(r.is_finite() && r > 0.0 && r <= MAX_ENCODER_RESOLUTION)
+        {
+            return Err(ControlError::InvalidConfig(format!(
+                "encoder resolution {r} rad must be positive, at most {MAX_ENCODER_RESOLUTION}"
+            )));
+        }
+        Ok(())
+    }
+
+    /// The measured angles `q` through the encoders.
+    pub fn encode<const N: usize>(&self, q: &mut [f64; N]) {
+        if let Some(r) = self.encoder_resolution {
+            for x in q.iter_mut() {
+                *x = (*x / r).round() * r;
+            }
+        }
+    }
+
+    /// The external torque at time `t`.
+    pub fn external<const N: usize>(&self, t: f64) -> [f64; N] {
+        self.push.map_or([0.0; N], |p| p.at(t))
+    }
+}
