@@ -86,7 +86,8 @@ enum Command {
     Reproduce(control_cmds::ReproduceArgs),
     /// Tracking error against delay, robustness to mismatch, and the two predictor schemes.
     Sweep(control_cmds::SweepArgs),
-    /// The robustness table: plant perturbations against torque modes and the joint servo.
+    /// The robustness table: plant perturbations against every mode (the paper's torque
+    /// mode, its open-loop ablation, torque-mode variants, the robot-side loop).
     Robustness(control_cmds::RobustnessArgs),
     /// Identify the base parameters (and friction) from measured torques: least squares on
     /// the base regressor, with standard deviations, condition number and validation RMS.

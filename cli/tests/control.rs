@@ -98,7 +98,7 @@ fn a_bad_servo_bandwidth_is_an_error_and_writes_nothing() {
         ("-5", "positive"),
         ("NaN", "positive"),
         ("inf", "positive"),
-        ("fast", "neither `off`"),
+        ("fast", "expected off"),
         ("150", "too high"),
     ] {
         let o = symdyn(&[
@@ -114,7 +114,7 @@ fn a_bad_servo_bandwidth_is_an_error_and_writes_nothing() {
         ]);
         refused(&o, &[needle]);
     }
-    // The servo needs the re-simulation predictor and the robot holding its pose.
+    // The robot-side loop needs the re-simulation predictor and the robot holding its pose.
     refused(
         &symdyn(&[
             "simulate",
@@ -127,7 +127,7 @@ fn a_bad_servo_bandwidth_is_an_error_and_writes_nothing() {
             "--out",
             o,
         ]),
-        &["servo", "hold"],
+        &["robot-side loop", "hold"],
     );
     refused(&symdyn(&["robustness", "--servo", "-1"]), &["positive"]);
     assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
@@ -135,18 +135,81 @@ fn a_bad_servo_bandwidth_is_an_error_and_writes_nothing() {
 }
 
 #[test]
-fn the_summary_reports_the_servo() {
+fn the_summary_reports_the_robot_side_loop_and_the_feedback_through_the_delay() {
     let run = |extra: &[&str]| {
         let mut a = vec!["simulate", "--delay", "0.1", "--duration", "0.3"];
         a.extend_from_slice(extra);
         summary(&symdyn(&a))
     };
+    // The default: the paper's torque mode, the state fed back through the delay.
     let s = run(&[]);
-    assert_eq!(s["plant"]["servo"]["omega"], 20.0, "{s}");
-    assert_eq!(s["plant"]["servo"]["damping"], 1.0);
-    assert!(run(&["--servo", "off"])["plant"]["servo"].is_null());
-    assert!(run(&["--initial", "zero"])["plant"]["servo"].is_null());
-    assert_eq!(run(&["--servo", "35"])["plant"]["servo"]["omega"], 35.0);
+    assert!(s["plant"]["robot_side_loop"].is_null(), "{s}");
+    assert!(s["summary"]["robot_side_loop"].is_null(), "{s}");
+    assert_eq!(s["summary"]["feedback_through_delay"], "state");
+    assert_eq!(s["plant"]["gravity_compensation"], true);
+    // `--servo` is a hidden alias of `--robot-side-loop`; a bare number is `mhat:OMEGA`.
+    let l = &run(&["--servo", "35"])["summary"]["robot_side_loop"];
+    assert_eq!(l["kind"], "mhat", "{l}");
+    assert_eq!(l["omega"], 35.0);
+    assert_eq!(l["damping"], 1.0);
+    let l = &run(&["--robot-side-loop", "diagonal:20,2"])["summary"]["robot_side_loop"];
+    assert_eq!(l["kind"], "diagonal", "{l}");
+    assert_eq!(l["kp"], 20.0);
+    let l = &run(&["--robot-side-loop", "diagonal:10"])["plant"]["robot_side_loop"];
+    assert_eq!(l["kind"], "diagonal-inertia", "{l}");
+    assert!(run(&["--robot-side-loop", "off"])["plant"]["robot_side_loop"].is_null());
+    let s = run(&["--open-loop"]);
+    assert_eq!(s["summary"]["feedback_through_delay"], "none");
+    let s = run(&["--open-loop", "--disturbance-estimate"]);
+    assert_eq!(s["summary"]["feedback_through_delay"], "disturbance");
+    let s = run(&["--disturbance-estimate"]);
+    assert_eq!(s["summary"]["feedback_through_delay"], "state+disturbance");
+    let s = run(&[
+        "--plant-friction",
+        "0.1,0.2",
+        "--push",
+        "1,5,0.1,0.2",
+        "--encoder-resolution",
+        "3.8e-4",
+    ]);
+    let e = &s["plant"]["effects"];
+    assert_eq!(e["friction"]["coulomb"], 0.2, "{s}");
+    assert_eq!(e["push"]["joint"], 1);
+    assert_eq!(e["encoder_resolution"], 3.8e-4);
+    let s = run(&["--payload", "0.5", "--payload-at", "0.1"]);
+    assert_eq!(s["plant"]["payload_at"], 0.1, "{s}");
+}
+
+/// Bad values of the plant and mode flags of issue 22: exit 2, a message naming the problem,
+/// nothing written.
+#[test]
+fn bad_plant_and_mode_flags_are_errors_and_write_nothing() {
+    let d = temp("plant-flags");
+    let out = d.join("a/run");
+    let o = out.to_str().unwrap();
+    for (flags, needle) in [
+        (&["--plant-friction", "-1,0"][..], "friction"),
+        (&["--plant-friction", "0.1"], "VISCOUS,COULOMB"),
+        (&["--plant-friction", "0.1,nan"], "friction"),
+        (&["--push", "9,1,0,1"], "joint 9"),
+        (&["--push", "1.5,1,0,1"], "joint"),
+        (&["--push", "1,1,2,1"], "push interval"),
+        (&["--push", "1,1,0"], "JOINT,NM,T0,T1"),
+        (&["--encoder-resolution", "0"], "encoder resolution"),
+        (&["--encoder-resolution", "1"], "encoder resolution"),
+        (&["--payload-at", "-1", "--payload", "1"], "--payload-at"),
+        (&["--payload-at", "1"], "--payload"),
+        (&["--robot-side-loop", "diagonal:1e6,1e4"], "too stiff"),
+        (&["--robot-side-loop", "diagonal:-3"], "positive"),
+        (&["--robot-side-loop", "foo:3"], "robot-side loop"),
+        (&["--robot-side-loop", "mhat:x"], "not a number"),
+    ] {
+        let mut a = vec!["simulate", "--delay", "0.1", "--duration", "0.3", "--out", o];
+        a.extend_from_slice(flags);
+        refused(&symdyn(&a), &[needle]);
+    }
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
+    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]

@@ -13,7 +13,7 @@ use crate::servo::{Command, Servo};
 pub const HOLD_BANDWIDTH: f64 = 10.0;
 
 /// The robot's own joint position loop that holds the initial pose before the torque stream
-/// arrives ([`InitialInput::Hold`](crate::InitialInput::Hold) without a joint servo): per joint
+/// arrives ([`InitialInput::Hold`](crate::InitialInput::Hold) without a robot-side loop): per joint
 /// `K_p (q₀ − q) − K_d q̇` with `K_p = m_ii ω²`, `K_d = 2 m_ii ω` (critically damped at
 /// [`HOLD_BANDWIDTH`] for the diagonal of the nominal M(q₀)), undelayed.
 pub(crate) struct HoldLoop<const N: usize> {

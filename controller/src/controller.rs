@@ -267,7 +267,7 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
     }
 
     /// [`step_with_effort`](Self::step_with_effort) returning the whole command: the torque
-    /// and, for a robot with a joint servo, its set-point segment (the predicted state at
+    /// and, for a robot with a robot-side loop, its set-point segment (the predicted state at
     /// `t + D` and the model's motion from it under the torque over one period).
     /// Allocation-free.
     pub fn command_with_effort(

@@ -83,7 +83,7 @@ pub struct Predictor<const N: usize> {
     delay: SampledDelay,
     initial: Command<N>,
     torques: RingBuffer<Command<N>>,
-    /// The robot's joint servo, if the commands carry set-points (its law is modelled over the
+    /// The robot-side loop, if the commands carry set-points (its law is modelled over the
     /// buffered commands).
     servo: Option<Servo<N>>,
     integrand: RingBuffer<ErrorState<N>>,

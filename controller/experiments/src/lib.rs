@@ -14,7 +14,8 @@
 //!   ([`SweepStudy`]).
 //! * [`robustness`](mod@robustness), [`schemes`]: the robustness runs and the scheme comparison.
 //! * `model_error` (feature `numeric`): the README's robustness table, every plant
-//!   perturbation against every way of running the robot (torque modes, joint servo).
+//!   perturbation against every way of running the robot (the paper's torque mode, its
+//!   open-loop ablation, torque-mode variants, the robot-side loop closed and open loop).
 //! * [`bench`](mod@bench): the timing of one control step for `symdyn bench`.
 
 pub mod bench;

@@ -3,7 +3,7 @@
 
 use std::path::Path;
 
-use symdyn_controller::ServoSettings;
+use symdyn_controller::{RobotSideLoop, ServoSettings};
 use symdyn_controller::numeric::NumericRobot;
 use symdyn_controller::perturb::with_payload;
 use symdyn_experiments::{PlantSpec, RunSettings, baxter_pick_and_place, simulate_task};
@@ -23,9 +23,12 @@ fn baxter_model() -> symdyn_model::Model {
 #[test]
 fn with_an_exact_model_the_servo_run_equals_the_torque_mode_run() {
     let traj = baxter_pick_and_place(BaxterLeft.joint_names(), BaxterLeft.limits()).unwrap();
-    let servo = RunSettings::paper(1.0).unwrap();
+    let servo = RunSettings::paper(1.0)
+        .unwrap()
+        .with_robot_side_loop(Some(RobotSideLoop::mhat()));
+    // Torque mode with the same initial input (the robot holding its pose until D).
     let mut torque = servo;
-    torque.servo = None;
+    torque.robot_side_loop = None;
     let spec = || PlantSpec::nominal("baxter_left");
     let a = simulate_task(&BaxterLeft, &BaxterLeft, spec(), &traj, &servo).unwrap();
     let b = simulate_task(&BaxterLeft, &BaxterLeft, spec(), &traj, &torque).unwrap();
@@ -55,7 +58,9 @@ fn with_an_exact_model_the_servo_run_equals_the_torque_mode_run() {
 fn a_payload_leaves_the_closed_form_steady_error_and_the_estimate_removes_it() {
     let traj = baxter_pick_and_place(BaxterLeft.joint_names(), BaxterLeft.limits()).unwrap();
     let plant = NumericRobot::<7>::new(with_payload(&baxter_model(), 0.5).unwrap()).unwrap();
-    let mut s = RunSettings::paper(1.0).unwrap();
+    let mut s = RunSettings::paper(1.0)
+        .unwrap()
+        .with_robot_side_loop(Some(RobotSideLoop::mhat()));
     s.duration = 12.0;
     let omega = ServoSettings::default().omega;
     let run = simulate_task(&BaxterLeft, &plant, PlantSpec::nominal("p"), &traj, &s).unwrap();
