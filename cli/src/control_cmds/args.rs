@@ -116,11 +116,11 @@ pub struct SimulateArgs {
     pub payload_at: Option<f64>,
     /// Viscous (N·m·s/rad) and Coulomb (N·m) friction on every plant joint, unknown to the
     /// controller: `VISCOUS,COULOMB` (typical geared joints: 0.1–1 each).
-    #[arg(long, value_delimiter = ',', num_args = 1, allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', num_args = 1, allow_hyphen_values = true)]
     pub plant_friction: Vec<f64>,
     /// A step external torque on the plant: `JOINT,NM,T0,T1` (0-based joint, N·m, over
     /// [T0, T1) s).
-    #[arg(long, value_delimiter = ',', num_args = 1, allow_negative_numbers = true)]
+    #[arg(long, value_delimiter = ',', num_args = 1, allow_hyphen_values = true)]
     pub push: Vec<f64>,
     /// Encoder resolution of the measured angles (rad; a 14-bit encoder: 3.8e-4).
     #[arg(long, allow_negative_numbers = true)]
