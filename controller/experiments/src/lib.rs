@@ -13,8 +13,9 @@
 //! * [`sweep`](mod@sweep): [`sweep()`], error against delay, robustness and schemes
 //!   ([`SweepStudy`]).
 //! * [`robustness`](mod@robustness), [`schemes`]: the robustness runs and the scheme comparison.
-//! * `model_error` (feature `numeric`): the robustness table of docs/src/guide/controller.md,
-//!   every plant perturbation against every way of running the robot (torque modes, joint servo).
+//! * `model_error` (feature `numeric`): the robustness table of docs/src/guide/controller.md, every plant
+//!   perturbation against every way of running the robot (the paper's torque mode, its
+//!   open-loop ablation, torque-mode variants, the robot-side loop closed and open loop).
 //! * [`bench`](mod@bench): the timing of one control step for `symdyn bench`.
 
 pub mod bench;
@@ -34,6 +35,7 @@ pub use reproduce::{MarginReport, Reproduction, reproduce};
 pub use robustness::{RobustnessPoint, robustness};
 pub use run::{
     MAX_DELAY, MAX_DURATION, PlantReport, PlantSpec, Run, RunSettings, simulate, simulate_task,
+    simulate_task_switched,
 };
 pub use schemes::{SchemeComparison, compare_schemes};
 pub use sweep::{Progress, SweepPoint, SweepSettings, SweepStudy, sweep};
