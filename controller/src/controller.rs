@@ -6,6 +6,7 @@ use symdyn_runtime::Robot;
 use crate::delay::SampledDelay;
 use crate::disturbance::{DisturbanceObserver, Offset, TorqueOffset};
 use crate::law::{TrackingLaw, saturate};
+use crate::observer::PredictionErrorObserver;
 use crate::plant::Adjusted;
 use crate::predictor::Predictor;
 use crate::servo::{Command, Servo, ServoSettings};
@@ -57,6 +58,12 @@ pub struct ControllerConfig<const N: usize> {
     /// With the disturbance estimate the robot must report the torque that acted
     /// ([`Controller::command_with_effort`]): the servo's share of it is known only to the robot.
     pub servo: Option<ServoSettings>,
+    /// Estimate the unmodelled torque from the prediction error instead
+    /// ([`crate::observer`]): the filter time constant T_f (s; stable for `T_f > 2D/π`,
+    /// [`crate::observer::filter_for_delay`] gives 6D/π), `None` for none. Needs the
+    /// re-simulation predictor, D > 0, torque mode (no joint servo) and no
+    /// [`disturbance_filter`](Self::disturbance_filter).
+    pub prediction_observer: Option<f64>,
 }
 
 impl<const N: usize> ControllerConfig<N> {
@@ -71,6 +78,7 @@ impl<const N: usize> ControllerConfig<N> {
             initial_input: InitialInput::GravityHold,
             disturbance_filter: None,
             servo: None,
+            prediction_observer: None,
         }
     }
 
@@ -101,6 +109,7 @@ pub struct Controller<'a, const N: usize, M: ?Sized, T: ?Sized> {
     predictor: Predictor<N>,
     predicted: ([f64; N], [f64; N]),
     observer: Option<DisturbanceObserver<N>>,
+    prediction_observer: Option<PredictionErrorObserver<N>>,
     servo: Option<Servo<N>>,
     initial: Command<N>,
 }
@@ -133,6 +142,7 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             )));
         }
         let observer = Self::observer(&config)?;
+        let prediction_observer = Self::prediction_observer(&config)?;
         let servo = Self::servo(model, &config)?;
         let initial_torque = match config.initial_input {
             InitialInput::GravityHold => model.gravity(q0),
@@ -152,6 +162,7 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             predictor,
             predicted: (*q0, [0.0; N]),
             observer,
+            prediction_observer,
             servo,
             initial,
         })
@@ -207,8 +218,29 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
         Ok(Some(DisturbanceObserver::new(config.delay.ts(), tf, fast)))
     }
 
-    /// The current disturbance estimate d̂ (N·m; zero without the estimate).
+    fn prediction_observer(
+        config: &ControllerConfig<N>,
+    ) -> Result<Option<PredictionErrorObserver<N>>, ControlError> {
+        let Some(tf) = config.prediction_observer else {
+            return Ok(None);
+        };
+        let resim = matches!(config.predictor, Some(Scheme::Resimulation { .. }));
+        if !resim || config.servo.is_some() || config.disturbance_filter.is_some() {
+            return Err(ControlError::InvalidConfig(
+                "the prediction-error observer needs the re-simulation predictor, torque mode \
+                 (no joint servo) and no one-step disturbance estimate"
+                    .into(),
+            ));
+        }
+        PredictionErrorObserver::new(config.delay.ts(), config.delay.samples(), tf).map(Some)
+    }
+
+    /// The current disturbance estimate d̂ (N·m; zero without an estimate): the one-step
+    /// estimate's or the prediction-error observer's.
     pub fn disturbance_estimate(&self) -> [f64; N] {
+        if let Some(o) = &self.prediction_observer {
+            return o.estimate();
+        }
         self.observer.as_ref().map_or([0.0; N], |o| o.estimate())
     }
 
@@ -237,6 +269,9 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
     pub fn reset(&mut self) {
         self.predictor.reset();
         if let Some(o) = self.observer.as_mut() {
+            o.reset();
+        }
+        if let Some(o) = self.prediction_observer.as_mut() {
             o.reset();
         }
     }
@@ -278,6 +313,9 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             // The torque acting until the next sample was sent D ago: the oldest buffered one.
             o.record(q, qd, &self.predictor.acting_torque());
         }
+        if let Some(o) = self.prediction_observer.as_mut() {
+            o.update(self.model, q, qd);
+        }
         let dhat = self.disturbance_estimate();
         if self.config.initial_input == InitialInput::Hold && self.servo.is_none() {
             // Until the first command arrives the robot holds its pose: in the model (which adds
@@ -300,6 +338,9 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
         }
         self.predictor
             .record(&model, trajectory, law, t, &predicted, &cmd);
+        if let Some(o) = self.prediction_observer.as_mut() {
+            o.record(&predicted.1);
+        }
         self.predicted = predicted;
         cmd
     }

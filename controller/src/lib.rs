@@ -14,6 +14,9 @@
 //! * [`servo`]: the robot's own undelayed joint servo (joint-impedance mode) that executes
 //!   set-point commands, and its model in the predictor.
 //! * [`disturbance`]: the optional estimate d̂ of a constant unmodelled torque.
+//! * [`observer`]: the prediction-error disturbance observer, stable through the delay.
+//! * [`robust`]: joint friction in the controller's model and an identified model under the
+//!   firmware's nominal gravity compensation.
 //! * [`linear`]: the Smith-predictor-style linearized prediction (a baseline).
 //! * [`delay`]: [`SampledDelay`], a delay as a whole number of sampling periods.
 //! * [`plant`], [`sim`], [`summary`]: the delayed plant (RK4, zero-order hold, model and delay mismatch,
@@ -44,11 +47,13 @@ pub mod linear;
 pub mod margin;
 #[cfg(feature = "numeric")]
 pub mod numeric;
+pub mod observer;
 #[cfg(feature = "numeric")]
 pub mod perturb;
 pub mod plant;
 pub mod predictor;
 pub mod rng;
+pub mod robust;
 pub mod sample;
 pub mod servo;
 pub mod sim;

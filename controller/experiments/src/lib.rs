@@ -15,6 +15,9 @@
 //! * [`robustness`](mod@robustness), [`schemes`]: the robustness runs and the scheme comparison.
 //! * `model_error` (feature `numeric`): the README's robustness table, every plant
 //!   perturbation against every way of running the robot (torque modes, joint servo).
+//! * `robust_study` (feature `numeric`): issue 22 item 3, what makes feedback through the
+//!   delay survive friction, parameter errors and payloads in torque mode (identified model,
+//!   prediction-error observer), every case against every method.
 //! * [`bench`](mod@bench): the timing of one control step for `symdyn bench`.
 
 pub mod bench;
@@ -23,6 +26,8 @@ pub mod model_error;
 pub mod paper;
 pub mod reproduce;
 pub mod robustness;
+#[cfg(feature = "numeric")]
+pub mod robust_study;
 pub mod run;
 pub mod schemes;
 pub mod sweep;

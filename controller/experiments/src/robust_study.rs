@@ -1,0 +1,440 @@
+//! Issue 22, item 3: feedback through the delay that survives. Baxter, D = 1 s, torque mode (the
+//! firmware compensates gravity with the *nominal* model, no control torque before D:
+//! [`InitialInput::Zero`]), no joint servo, the measured state fed back through the delay. Every
+//! case (a plant the controller does not know) against every method (a column):
+//!
+//! * `paper`: the nominal model, nothing else.
+//! * `paper + d̂ 1-step`: the one-step estimate of [`symdyn_controller::disturbance`] (T_f 0.5 s).
+//! * `paper + observer`: the prediction-error observer ([`symdyn_controller::observer`],
+//!   T_f = 6D/π from its delay margin).
+//! * `identified`: the controller's model identified on the plant (excitation designed on the
+//!   nominal regressor, torques measured on the *plant* with Gaussian noise σ, base parameters and
+//!   viscous + Coulomb friction by least squares, a physically consistent robot file,
+//!   `symdyn_identify`), evaluated by the numeric reference with the identified friction
+//!   ([`JointFriction`]) under the firmware's nominal gravity compensation ([`FirmwareGravity`]).
+//!   Only plant data enter: this is the `excite → measure → identify` workflow.
+//! * `identified + observer`: both.
+//!
+//! The pick-up case identifies the arm before the pick-up (the payload is unknown until it is
+//! picked up); its plant switches to the loaded arm at `t = at` ([`Pickup`]).
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use serde::Serialize;
+use symdyn_controller::numeric::NumericRobot;
+use symdyn_controller::observer::filter_for_delay;
+use symdyn_controller::perturb::{perturbed, with_payload};
+use symdyn_controller::plant::Adjusted;
+use symdyn_controller::robust::{COULOMB_SMOOTHING, FirmwareGravity, JointFriction};
+use symdyn_controller::{ControlError, InitialInput, QuinticTrajectory, Summary, simulate_plant};
+use symdyn_identify::excite::{ExciteOptions, TrajectoryPoint, design_excitation};
+use symdyn_identify::synthesize::{ModelTorques, synthesize};
+use symdyn_identify::{Compiled, DriveTerms, Friction, Options, Sample, identify};
+use symdyn_model::{Drive, Model};
+use symdyn_runtime::{AnyRobot, Dynamics, JointLimits, Robot};
+
+use crate::run::RunSettings;
+
+/// A plant the controller does not know: a row of the table.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum Case {
+    /// The same viscous (N·m·s/rad) and Coulomb (N·m) friction on every joint.
+    Friction(f64, f64),
+    /// Inertial-parameter errors up to ±frac, seeded.
+    ParamError(f64, u64),
+    /// A point mass at the last link (kg) from the start.
+    Payload(f64),
+    /// A point mass (kg) picked up at a time (s).
+    Pickup(f64, f64),
+}
+
+impl Case {
+    /// The rows of the issue's target.
+    pub fn targets() -> Vec<Case> {
+        let mut v = vec![Case::Friction(0.1, 0.1)];
+        v.extend((1..=5).map(|s| Case::ParamError(0.1, s)));
+        v.push(Case::Payload(0.5));
+        v.push(Case::Pickup(1.0, 3.0));
+        v
+    }
+
+    /// A short description.
+    pub fn label(&self) -> String {
+        match self {
+            Case::Friction(v, c) => format!("viscous {v} + Coulomb {c}"),
+            Case::ParamError(f, s) => format!("params ±{:.0} % seed {s}", f * 100.0),
+            Case::Payload(kg) => format!("payload {kg} kg"),
+            Case::Pickup(kg, at) => format!("pick up {kg} kg at {at} s"),
+        }
+    }
+
+    /// Simulated time: 8 s for the pick-up, the task's 6 s otherwise.
+    pub fn duration(&self) -> f64 {
+        match self {
+            Case::Pickup(..) => 8.0,
+            _ => crate::TASK_DURATION,
+        }
+    }
+
+    /// The plant before (and, for a pick-up, after) the change.
+    pub fn plants(&self, nominal: &Model) -> Result<(Model, Option<Model>), ControlError> {
+        Ok(match *self {
+            Case::Friction(v, c) => {
+                let mut m = nominal.clone();
+                for i in 0..m.dof() {
+                    let drive = Drive {
+                        viscous: v,
+                        coulomb: c,
+                        ..m.joints()[i].drive
+                    };
+                    m = m.with_drive(i, drive);
+                }
+                (m, None)
+            }
+            Case::ParamError(f, s) => (perturbed(nominal, f, s)?, None),
+            Case::Payload(kg) => (with_payload(nominal, kg)?, None),
+            Case::Pickup(kg, _) => (nominal.clone(), Some(with_payload(nominal, kg)?)),
+        })
+    }
+}
+
+/// A way of running the controller: a column.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Method {
+    /// The nominal model.
+    Paper,
+    /// The nominal model and the one-step d̂.
+    PaperOneStep,
+    /// The nominal model and the prediction-error observer.
+    PaperObserver,
+    /// The model identified on the plant.
+    Identified,
+    /// The identified model and the prediction-error observer.
+    IdentifiedObserver,
+}
+
+impl Method {
+    /// Every column.
+    pub const ALL: [Method; 5] = [
+        Method::Paper,
+        Method::PaperOneStep,
+        Method::PaperObserver,
+        Method::Identified,
+        Method::IdentifiedObserver,
+    ];
+
+    /// The column name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Method::Paper => "paper",
+            Method::PaperOneStep => "paper + d̂ 1-step",
+            Method::PaperObserver => "paper + observer",
+            Method::Identified => "identified",
+            Method::IdentifiedObserver => "identified + observer",
+        }
+    }
+
+    fn identified(&self) -> bool {
+        matches!(self, Method::Identified | Method::IdentifiedObserver)
+    }
+}
+
+/// A plant that becomes another at a given time (a payload picked up). The simulator integrates
+/// its plant by RK4 only (four forward-dynamics calls per plant step, nothing else calls the
+/// plant), so the time is counted in forward-dynamics calls: a new `Pickup` per run.
+pub struct Pickup<'a, const N: usize> {
+    before: &'a dyn Robot<N>,
+    after: &'a dyn Robot<N>,
+    calls: AtomicUsize,
+    switch_at: usize,
+}
+
+impl<'a, const N: usize> Pickup<'a, N> {
+    /// `before` until `at` s, then `after`, for a plant integrated at step `h` s.
+    pub fn new(before: &'a dyn Robot<N>, after: &'a dyn Robot<N>, at: f64, h: f64) -> Self {
+        Self {
+            before,
+            after,
+            calls: AtomicUsize::new(0),
+            switch_at: 4 * (at / h).round() as usize,
+        }
+    }
+
+    fn now(&self) -> &'a dyn Robot<N> {
+        if self.calls.load(Ordering::Relaxed) < self.switch_at {
+            self.before
+        } else {
+            self.after
+        }
+    }
+}
+
+impl<const N: usize> Robot<N> for Pickup<'_, N> {
+    fn name(&self) -> &'static str {
+        self.before.name()
+    }
+    fn joint_names(&self) -> &'static [&'static str; N] {
+        self.before.joint_names()
+    }
+    fn limits(&self) -> &'static [JointLimits; N] {
+        self.before.limits()
+    }
+    fn mass_matrix(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        self.now().mass_matrix(q)
+    }
+    fn coriolis_matrix(&self, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
+        self.now().coriolis_matrix(q, qd)
+    }
+    fn gravity(&self, q: &[f64; N]) -> [f64; N] {
+        self.now().gravity(q)
+    }
+    fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        self.now().mass_matrix_inverse(q)
+    }
+    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        self.now().bias(q, qd)
+    }
+    fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
+        let r = self.now().forward_dynamics(q, qd, tau);
+        self.calls.fetch_add(1, Ordering::Relaxed);
+        r
+    }
+    fn dynamics(&self, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
+        self.now().dynamics(q, qd)
+    }
+}
+
+/// What the study needs of the robot: the compiled-in nominal arm (the firmware's model and the
+/// `paper` columns' model), its robot file as a [`Model`] and its base regressor.
+pub struct Setup<'a, R: Robot<7>> {
+    /// The nominal arm (generated code).
+    pub nominal: &'a R,
+    /// The compiled-in robot (base regressor and robot file text).
+    pub compiled: &'static dyn AnyRobot,
+    /// The nominal robot file as a model.
+    pub model: &'a Model,
+    /// The task.
+    pub task: &'a QuinticTrajectory<7>,
+    /// Torque noise σ of the identification data (N·m).
+    pub sigma: f64,
+    /// Duration of the excitation (s, sampled at 100 Hz).
+    pub excitation_seconds: f64,
+}
+
+/// The result of identifying one plant.
+#[derive(Debug, Clone, Serialize)]
+pub struct IdentifiedModel {
+    /// The identified viscous coefficients.
+    pub viscous: [f64; 7],
+    /// The identified Coulomb torques.
+    pub coulomb: [f64; 7],
+    /// RMS torque residual on the data (N·m).
+    pub rms: f64,
+    /// `|K π − π_b| / |π_b|` of the physically consistent robot file.
+    pub file_residual: f64,
+    /// The identified robot file's model (no drive terms: the friction is in the two arrays).
+    #[serde(skip)]
+    pub model: Option<Model>,
+}
+
+/// The excitation trajectory: designed once on the nominal base regressor.
+pub fn excitation(
+    compiled: &'static dyn AnyRobot,
+    seconds: f64,
+) -> Result<Vec<TrajectoryPoint>, ControlError> {
+    let opts = ExciteOptions::new(seconds);
+    design_excitation(&Compiled(compiled), &opts)
+        .map(|e| e.trajectory)
+        .map_err(|e| ControlError::InvalidConfig(format!("excitation: {e}")))
+}
+
+/// Identifies `plant` (its torques along `trajectory` plus noise σ, seeded): base parameters,
+/// viscous and Coulomb friction, then the physically consistent robot file.
+pub fn identify_plant(
+    compiled: &'static dyn AnyRobot,
+    plant: &Model,
+    trajectory: &[TrajectoryPoint],
+    sigma: f64,
+    seed: u64,
+) -> Result<IdentifiedModel, ControlError> {
+    let bad = |what: &str, e: String| ControlError::InvalidConfig(format!("{what}: {e}"));
+    let meas =
+        synthesize(&ModelTorques(plant), trajectory, sigma, seed).map_err(|e| bad("measure", e.to_string()))?;
+    let samples: Vec<Sample> = meas
+        .into_iter()
+        .map(|m| Sample {
+            q: m.q,
+            qd: m.qd,
+            qdd: m.qdd,
+            tau: m.tau,
+        })
+        .collect();
+    let regressor = Compiled(compiled);
+    let options = Options {
+        friction: Friction {
+            viscous: true,
+            coulomb: true,
+            armature: false,
+        },
+        known_drive: vec![DriveTerms::default(); 7],
+        ..Options::default()
+    };
+    let id = identify(&regressor, &samples, &[], &options, &mut |_| {})
+        .map_err(|e| bad("identify", e.to_string()))?;
+    let pi_b: Vec<f64> = id.base_parameters.iter().map(|p| p.value).collect();
+    let source = compiled
+        .source_files()
+        .first()
+        .ok_or_else(|| bad("identify", "no robot file text".into()))?;
+    let (file, _) = symdyn_identify::robot_file::identify_robot_file(
+        source.text,
+        &regressor,
+        &pi_b,
+        compiled.source(),
+        &["synthesized"],
+    )
+    .map_err(|e| bad("robot file", e.to_string()))?;
+    let model = symdyn_model::parse_robot_str("identified", std::path::Path::new("."), &file.text)
+        .map_err(|e| bad("identified robot file", e.to_string()))?
+        .without_drives();
+    let coef = |j: usize, f: fn(&symdyn_identify::report::JointFriction) -> Option<f64>| {
+        id.friction.get(j).and_then(f).unwrap_or(0.0).max(0.0)
+    };
+    Ok(IdentifiedModel {
+        viscous: std::array::from_fn(|j| coef(j, |f| f.viscous.as_ref().map(|c| c.value))),
+        coulomb: std::array::from_fn(|j| coef(j, |f| f.coulomb.as_ref().map(|c| c.value))),
+        rms: id.rms_train,
+        file_residual: file.residual,
+        model: Some(model),
+    })
+}
+
+/// One cell.
+#[derive(Debug, Clone, Serialize)]
+pub struct Cell {
+    /// The column.
+    pub method: Method,
+    /// The run's summary.
+    pub summary: Summary,
+    /// Mean wall time of one control step over the run, µs (controller and plant together
+    /// divided by the samples: an upper bound on the controller's).
+    pub step_us: f64,
+}
+
+/// One row.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    /// The case.
+    pub case: Case,
+    /// Its label.
+    pub label: String,
+    /// The identification of its plant (before the pick-up).
+    pub identified: Option<IdentifiedModel>,
+    /// One cell per method.
+    pub cells: Vec<Cell>,
+}
+
+/// The settings of one run: torque mode, D, the estimate the method asks for.
+pub fn settings(delay: f64, duration: f64, method: Method) -> Result<RunSettings<7>, ControlError> {
+    let mut s = RunSettings::paper(delay)?;
+    s.servo = None;
+    s.initial_input = InitialInput::Zero;
+    s.duration = duration;
+    if method == Method::PaperOneStep {
+        s.disturbance_estimate = Some(symdyn_controller::disturbance::DEFAULT_FILTER);
+    }
+    Ok(s)
+}
+
+fn observer(method: Method) -> bool {
+    matches!(method, Method::PaperObserver | Method::IdentifiedObserver)
+}
+
+/// Runs `task` with the controller's `model` against `plant` for `method` at `delay`.
+pub fn run_one<M: Robot<7> + ?Sized, P: Robot<7> + ?Sized>(
+    model: &M,
+    plant: &P,
+    task: &QuinticTrajectory<7>,
+    delay: f64,
+    duration: f64,
+    method: Method,
+) -> Result<(Summary, f64), ControlError> {
+    let s = settings(delay, duration, method)?;
+    let mut cfg = s.sim_config()?;
+    if observer(method) {
+        cfg.controller.prediction_observer = Some(filter_for_delay(delay));
+    }
+    let t0 = std::time::Instant::now();
+    let r = simulate_plant(model, plant, task, &cfg)?;
+    let us = t0.elapsed().as_secs_f64() * 1e6 / r.samples.len().max(1) as f64;
+    Ok((r.summary, us))
+}
+
+/// The plant's integration step of [`settings`] (s).
+fn plant_step(delay: f64) -> Result<f64, ControlError> {
+    let cfg = settings(delay, 1.0, Method::Paper)?.sim_config()?;
+    Ok(cfg.controller.ts() / cfg.plant_substeps as f64)
+}
+
+/// Runs one case in every method of `methods` at `delay`; `trajectory`: the excitation.
+pub fn run_case<R: Robot<7>>(
+    setup: &Setup<'_, R>,
+    case: Case,
+    methods: &[Method],
+    delay: f64,
+    trajectory: &[TrajectoryPoint],
+) -> Result<Row, ControlError> {
+    let (before, after) = case.plants(setup.model)?;
+    let identified = if methods.iter().any(Method::identified) {
+        Some(identify_plant(setup.compiled, &before, trajectory, setup.sigma, 1)?)
+    } else {
+        None
+    };
+    let before_r = NumericRobot::<7>::new(before)?;
+    let after_r = after.map(NumericRobot::<7>::new).transpose()?;
+    let id_robot = identified
+        .as_ref()
+        .and_then(|i| i.model.clone())
+        .map(NumericRobot::<7>::new)
+        .transpose()?;
+    let duration = case.duration();
+    let h = plant_step(delay)?;
+    let mut cells = Vec::new();
+    for &method in methods {
+        let plant_run = |plant: &dyn Robot<7>| -> Result<(Summary, f64), ControlError> {
+            match (&identified, &id_robot, method.identified()) {
+                (Some(id), Some(r), true) => {
+                    let friction = JointFriction {
+                        viscous: id.viscous,
+                        coulomb: id.coulomb,
+                        smoothing: COULOMB_SMOOTHING,
+                    };
+                    let with_f = Adjusted::with(r, friction);
+                    let model = Adjusted::with(
+                        &with_f,
+                        FirmwareGravity {
+                            firmware: setup.nominal,
+                        },
+                    );
+                    run_one(&model, plant, setup.task, delay, duration, method)
+                }
+                _ => run_one(setup.nominal, plant, setup.task, delay, duration, method),
+            }
+        };
+        let (summary, step_us) = match (&after_r, case) {
+            (Some(a), Case::Pickup(_, at)) => plant_run(&Pickup::new(&before_r, a, at, h))?,
+            _ => plant_run(&before_r)?,
+        };
+        cells.push(Cell {
+            method,
+            summary,
+            step_us,
+        });
+    }
+    Ok(Row {
+        label: case.label(),
+        case,
+        identified,
+        cells,
+    })
+}
