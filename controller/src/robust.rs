@@ -19,9 +19,12 @@ use symdyn_runtime::{Dynamics, Robot};
 
 use crate::plant::{Adjusted, Adjustment};
 
-/// Smoothing velocity of the model's Coulomb friction, `tanh(q̇ / ε)` (rad/s): a smooth model
-/// keeps the predictor's RK4 regular; the plant may use `sign(q̇)`.
-pub const COULOMB_SMOOTHING: f64 = 1e-3;
+/// Smoothing velocity of the model's Coulomb friction, `tanh(q̇ / ε)` (rad/s); the plant may
+/// use `sign(q̇)`. Near rest the smooth sign is a viscous term `c/ε`, and the predictor integrates
+/// it by RK4 at Ts: on a joint of inertia m that is stable only for `c Ts / (ε m) ≲ 2.8`. With
+/// c = 0.1 N·m, Ts = 10 ms and Baxter's lightest wrist (≈ 0.01 kg·m²) that needs ε ≳ 0.04 rad/s
+/// (ε = 1 mrad/s made the prediction oscillate near every velocity reversal).
+pub const COULOMB_SMOOTHING: f64 = 0.05;
 
 /// Joint friction `F(q̇) = viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε)` added to a model that has none:
 /// the bias becomes `C q̇ + G + F` and the forward dynamics `M⁻¹(τ − C q̇ − G − F)`

@@ -101,3 +101,53 @@ fn baxter_control_step_does_not_allocate() {
         );
     }
 }
+
+#[test]
+fn baxter_robust_modes_do_not_allocate() {
+    use symdyn_controller::plant::Adjusted;
+    use symdyn_controller::robust::{COULOMB_SMOOTHING, FirmwareGravity, JointFriction};
+    use symdyn_generated::Robot;
+    let robot = symdyn_generated::baxter_left::BaxterLeft;
+    let traj = QuinticTrajectory::new(
+        vec![0.0, 3.0],
+        vec![
+            [0.5, 0.1, -0.2, 1.3, 0.1, 1.0, -0.3],
+            [0.0, -0.7, 0.0, 1.4, 0.7, 0.8, 0.2],
+        ],
+    )
+    .unwrap();
+    traj.validate(robot.joint_names(), robot.limits()).unwrap();
+    let q0 = symdyn_controller::Trajectory::sample(&traj, 0.0).q;
+    // The identified-model column: friction in the model, gravity compensated by the firmware's
+    // (here the same) model; with and without the prediction-error observer, which starts
+    // updating after one delay (100 steps).
+    let friction = JointFriction {
+        viscous: [0.1; 7],
+        coulomb: [0.1; 7],
+        smoothing: COULOMB_SMOOTHING,
+    };
+    let with_f = Adjusted::with(&robot, friction);
+    let model = Adjusted::with(&with_f, FirmwareGravity { firmware: &robot });
+    let compensated = symdyn_controller::plant::GravityCompensated::new(&model, true);
+    for observer in [None, Some(1.9)] {
+        let mut cc = ControllerConfig::new(
+            symdyn_controller::SampledDelay::new(1.0, 0.01).unwrap(),
+            Gains::uniform(3.0, 3.0).unwrap(),
+        );
+        cc.initial_input = symdyn_controller::InitialInput::Zero;
+        cc.prediction_observer = observer;
+        let mut c = Controller::new(&compensated, &traj, cc, &q0).unwrap();
+        let n = allocations(|| {
+            for k in 0..150 {
+                let t = k as f64 * 0.01;
+                std::hint::black_box(c.step(t, &q0, &[0.0; 7]));
+            }
+        });
+        assert_eq!(n, 0, "observer {observer:?}: {n} allocations in 150 steps");
+        if observer.is_some() {
+            // The window has filled and the estimate moved (the arm "stays" at q0 while the
+            // model predicts motion).
+            assert!(c.disturbance_estimate().iter().any(|x| *x != 0.0));
+        }
+    }
+}

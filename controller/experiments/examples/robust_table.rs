@@ -1,7 +1,9 @@
 //! Issue 22 item 3: max |e₁| over the last second, every target case against every method
 //! (Baxter, D = 1 s, torque mode, servo off):
-//! `cargo run --release -p symdyn-experiments --features numeric --example robust_table [SIGMA] [DELAY]`
+//! `cargo run --release -p symdyn-experiments --features numeric --example robust_table -- [table|curve|timing] [SIGMA] [DELAY]`
 //! (SIGMA: torque noise of the identification data, N·m, default 0.1; DELAY default 1.0).
+//! `curve`: the largest parameter error, viscous friction and payload that meet 1e-2 rad at
+//! D = 0.2, 0.5, 0.8, 1.0 s per method; `timing`: the control step on Baxter per mode.
 
 use std::path::Path;
 
@@ -12,10 +14,13 @@ use symdyn_generated::baxter_left::BaxterLeft;
 use symdyn_model::{Embedded, load_robot_file_from};
 
 fn main() {
-    let args: Vec<f64> = std::env::args()
-        .skip(1)
-        .map(|a| a.parse().expect("a number"))
-        .collect();
+    let mut argv: Vec<String> = std::env::args().skip(1).collect();
+    let what = if argv.first().is_some_and(|a| a.parse::<f64>().is_err()) {
+        argv.remove(0)
+    } else {
+        "table".to_string()
+    };
+    let args: Vec<f64> = argv.iter().map(|a| a.parse().expect("a number")).collect();
     let sigma = args.first().copied().unwrap_or(0.1);
     let delay = args.get(1).copied().unwrap_or(1.0);
     let robot = BaxterLeft;
@@ -35,10 +40,18 @@ fn main() {
         sigma,
         excitation_seconds: 30.0,
     };
+    if what == "timing" {
+        timing(&robot, &task);
+        return;
+    }
     let t0 = std::time::Instant::now();
     let traj = excitation(compiled, setup.excitation_seconds).unwrap();
     eprintln!("excitation designed in {:?}", t0.elapsed());
-    println!("D = {delay} s, identification noise σ = {sigma} N·m; max |e1| over the last second (rad), 'div@t' = diverged");
+    if what == "curve" {
+        curve(&setup, &traj);
+        return;
+    }
+    println!("D = {delay} s, identification noise σ = {sigma} N·m; max |e1| over the last second (rad), 'abort@t' = e-stop at π rad");
     print!("{:<28}", "case");
     for m in Method::ALL {
         print!("{:>24}", m.name());
@@ -49,10 +62,11 @@ fn main() {
         print!("{:<28}", row.label);
         for c in &row.cells {
             let s = &c.summary;
-            let v = match (s.diverged_at, s.max_err_window) {
-                (Some(t), _) => format!("div@{t:.1}"),
-                (None, Some(e)) => format!("{e:.2e}"),
-                (None, None) => "-".into(),
+            // Aborted: the run reached π rad (e-stop) at that time.
+            let v = match (s.aborted, s.max_err_window) {
+                (true, _) => format!("abort@{:.1}", s.duration),
+                (false, Some(e)) => format!("{e:.2e}"),
+                (false, None) => "-".into(),
             };
             print!("{v:>24}");
         }
@@ -69,4 +83,68 @@ fn main() {
         }
     }
     eprintln!("total {:?}", t0.elapsed());
+}
+
+fn curve<R: Robot<7>>(setup: &Setup<'_, R>, traj: &[symdyn_identify::excite::TrajectoryPoint]) {
+    use symdyn_experiments::robust_study::{Family, largest_tolerated};
+    println!("largest tolerated plant error for max |e1| <= 1e-2 rad over the last second ('<lo' = not even the smallest)");
+    for (family, range) in [
+        (Family::ParamError, (0.001, 0.3)),
+        (Family::Viscous, (0.001, 1.0)),
+        (Family::Payload, (0.01, 5.0)),
+    ] {
+        for method in [Method::Paper, Method::PaperObserver, Method::Identified, Method::IdentifiedObserver] {
+            print!("{:<12} {:<24}", format!("{family:?}"), method.name());
+            for delay in [0.2, 0.5, 0.8, 1.0] {
+                let v = largest_tolerated(setup, family, method, delay, range, 5, traj).unwrap();
+                let v = v.map_or(format!("<{}", range.0), |x| format!("{x:.3}"));
+                print!("  D={delay}: {v:>7}");
+            }
+            println!();
+        }
+    }
+}
+
+fn timing(robot: &BaxterLeft, task: &symdyn_controller::QuinticTrajectory<7>) {
+    use symdyn_controller::plant::{Adjusted, GravityCompensated};
+    use symdyn_controller::robust::{COULOMB_SMOOTHING, FirmwareGravity, JointFriction};
+    use symdyn_controller::{Controller, ControllerConfig, Gains, InitialInput, SampledDelay};
+    let q0 = symdyn_controller::Trajectory::sample(task, 0.0).q;
+    let cc = |observer: Option<f64>| {
+        let mut cc = ControllerConfig::new(
+            SampledDelay::new(1.0, 0.01).unwrap(),
+            Gains::uniform(3.0, 3.0).unwrap(),
+        );
+        cc.initial_input = InitialInput::Zero;
+        cc.prediction_observer = observer;
+        cc
+    };
+    fn time<M: Robot<7>>(name: &str, model: &M, task: &symdyn_controller::QuinticTrajectory<7>, cc: ControllerConfig<7>, q0: &[f64; 7]) {
+        let mut c = Controller::new(model, task, cc, q0).unwrap();
+        for k in 0..200 {
+            std::hint::black_box(c.step(k as f64 * 0.01, q0, &[0.0; 7]));
+        }
+        let n = 1000;
+        let t0 = std::time::Instant::now();
+        for k in 200..200 + n {
+            std::hint::black_box(c.step(k as f64 * 0.01, q0, &[0.0; 7]));
+        }
+        println!("{name:<48} {:>8.1} µs per control step (D = 1 s, N = 100)", t0.elapsed().as_secs_f64() * 1e6 / n as f64);
+    }
+    let g = GravityCompensated::new(robot, true);
+    time("generated Baxter, paper", &g, task, cc(None), &q0);
+    time("generated Baxter, paper + observer", &g, task, cc(Some(1.9)), &q0);
+    let friction = JointFriction { viscous: [0.1; 7], coulomb: [0.1; 7], smoothing: COULOMB_SMOOTHING };
+    let wf = Adjusted::with(robot, friction);
+    let fw = Adjusted::with(&wf, FirmwareGravity { firmware: robot });
+    let gf = GravityCompensated::new(&fw, true);
+    time("generated Baxter + friction + firmware, observer", &gf, task, cc(Some(1.9)), &q0);
+    let compiled = symdyn_generated::robot("baxter_left").unwrap();
+    let files: Vec<(&str, &str)> = compiled.source_files().iter().map(|f| (f.path, f.text)).collect();
+    let model = load_robot_file_from(Path::new(compiled.source()), &Embedded(&files)).unwrap();
+    let num = symdyn_controller::numeric::NumericRobot::<7>::new(model).unwrap();
+    let wf = Adjusted::with(&num, friction);
+    let fw = Adjusted::with(&wf, FirmwareGravity { firmware: robot });
+    let gn = GravityCompensated::new(&fw, true);
+    time("numeric reference (identified model), observer", &gn, task, cc(Some(1.9)), &q0);
 }

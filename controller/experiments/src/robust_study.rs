@@ -111,16 +111,20 @@ pub enum Method {
     Identified,
     /// The identified model and the prediction-error observer.
     IdentifiedObserver,
+    /// Reference, not a causal method: the plant's own model (before a pick-up), friction
+    /// included; what an exact model gives in the same loop.
+    Exact,
 }
 
 impl Method {
     /// Every column.
-    pub const ALL: [Method; 5] = [
+    pub const ALL: [Method; 6] = [
         Method::Paper,
         Method::PaperOneStep,
         Method::PaperObserver,
         Method::Identified,
         Method::IdentifiedObserver,
+        Method::Exact,
     ];
 
     /// The column name.
@@ -131,6 +135,7 @@ impl Method {
             Method::PaperObserver => "paper + observer",
             Method::Identified => "identified",
             Method::IdentifiedObserver => "identified + observer",
+            Method::Exact => "exact plant model (ref)",
         }
     }
 
@@ -390,6 +395,14 @@ pub fn run_case<R: Robot<7>>(
     } else {
         None
     };
+    let exact = IdentifiedModel {
+        viscous: std::array::from_fn(|j| before.joints()[j].drive.viscous),
+        coulomb: std::array::from_fn(|j| before.joints()[j].drive.coulomb),
+        rms: 0.0,
+        file_residual: 0.0,
+        model: None,
+    };
+    let exact_r = NumericRobot::<7>::new(before.without_drives())?;
     let before_r = NumericRobot::<7>::new(before)?;
     let after_r = after.map(NumericRobot::<7>::new).transpose()?;
     let id_robot = identified
@@ -402,8 +415,13 @@ pub fn run_case<R: Robot<7>>(
     let mut cells = Vec::new();
     for &method in methods {
         let plant_run = |plant: &dyn Robot<7>| -> Result<(Summary, f64), ControlError> {
-            match (&identified, &id_robot, method.identified()) {
-                (Some(id), Some(r), true) => {
+            let chosen = match (&identified, &id_robot) {
+                _ if method == Method::Exact => Some((&exact, &exact_r)),
+                (Some(id), Some(r)) if method.identified() => Some((id, r)),
+                _ => None,
+            };
+            match chosen {
+                Some((id, r)) => {
                     let friction = JointFriction {
                         viscous: id.viscous,
                         coulomb: id.coulomb,
@@ -418,7 +436,7 @@ pub fn run_case<R: Robot<7>>(
                     );
                     run_one(&model, plant, setup.task, delay, duration, method)
                 }
-                _ => run_one(setup.nominal, plant, setup.task, delay, duration, method),
+                None => run_one(setup.nominal, plant, setup.task, delay, duration, method),
             }
         };
         let (summary, step_us) = match (&after_r, case) {
@@ -437,4 +455,71 @@ pub fn run_case<R: Robot<7>>(
         identified,
         cells,
     })
+}
+
+/// The target: max |e₁| over the last second (rad).
+pub const TARGET: f64 = 1e-2;
+
+/// A one-parameter family of plants, for the largest tolerated error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Family {
+    /// Parameter error ±x, seed 1.
+    ParamError,
+    /// Viscous friction x on every joint (no Coulomb).
+    Viscous,
+    /// A payload of x kg from the start.
+    Payload,
+}
+
+impl Family {
+    fn case(&self, x: f64) -> Case {
+        match self {
+            Family::ParamError => Case::ParamError(x, 1),
+            Family::Viscous => Case::Friction(x, 0.0),
+            Family::Payload => Case::Payload(x),
+        }
+    }
+}
+
+/// Whether `method` meets [`TARGET`] on the plant `family(x)` at `delay`.
+pub fn passes<R: Robot<7>>(
+    setup: &Setup<'_, R>,
+    family: Family,
+    x: f64,
+    method: Method,
+    delay: f64,
+    trajectory: &[TrajectoryPoint],
+) -> Result<bool, ControlError> {
+    let row = run_case(setup, family.case(x), &[method], delay, trajectory)?;
+    let s = &row.cells[0].summary;
+    Ok(!s.diverged && s.max_err_window.is_some_and(|e| e <= TARGET))
+}
+
+/// The largest x in `[lo, hi]` (geometric bisection, `steps` halvings of the ratio) for which
+/// `method` meets the target at `delay`: `lo` if even `lo` fails (then `None`).
+pub fn largest_tolerated<R: Robot<7>>(
+    setup: &Setup<'_, R>,
+    family: Family,
+    method: Method,
+    delay: f64,
+    (lo, hi): (f64, f64),
+    steps: usize,
+    trajectory: &[TrajectoryPoint],
+) -> Result<Option<f64>, ControlError> {
+    if !passes(setup, family, lo, method, delay, trajectory)? {
+        return Ok(None);
+    }
+    if passes(setup, family, hi, method, delay, trajectory)? {
+        return Ok(Some(hi));
+    }
+    let (mut a, mut b) = (lo, hi);
+    for _ in 0..steps {
+        let m = (a * b).sqrt();
+        if passes(setup, family, m, method, delay, trajectory)? {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    Ok(Some(a))
 }
