@@ -36,6 +36,12 @@
 //! several hundred percent. No constant-d̂ scheme removes that: a friction the model does not
 //! carry must be identified ([`crate::robust::JointFriction`]); the observer is for what remains.
 //!
+//! **Measured** (`symdyn_experiments::robust_study`, Baxter, D = 1 s): the loop's crossover
+//! `1/T_f ≈ 0.5 rad/s` makes it settle in ≈ 10 s, so within a 6 s task it mostly adds the ringing
+//! of the large transients (the arm falling during `[0, D)`) to the tracking error; it reduces
+//! the error of a payload picked up at 3 s (0.2 kg: 0.71 → 0.47 rad by 7–8 s) but does not reach
+//! 1e-2 rad. It removes a constant torque exactly in steady state (tests/observer.rs).
+//!
 //! Allocation-free after construction (the window of predicted velocities is preallocated).
 
 use symdyn_runtime::Robot;

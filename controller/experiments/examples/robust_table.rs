@@ -47,6 +47,21 @@ fn main() {
     let t0 = std::time::Instant::now();
     let traj = excitation(compiled, setup.excitation_seconds).unwrap();
     eprintln!("excitation designed in {:?}", t0.elapsed());
+    if what == "bound" {
+        bound(&setup);
+        return;
+    }
+    let rows = if what == "extra" {
+        vec![
+            Case::Friction(0.1, 0.0),
+            Case::Friction(0.0, 0.1),
+            Case::Pickup(0.05, 3.0),
+            Case::Pickup(0.1, 3.0),
+            Case::Pickup(0.2, 3.0),
+        ]
+    } else {
+        Case::targets()
+    };
     if what == "curve" {
         curve(&setup, &traj);
         return;
@@ -57,7 +72,7 @@ fn main() {
         print!("{:>24}", m.name());
     }
     println!();
-    for case in Case::targets() {
+    for case in rows {
         let row = run_case(&setup, case, &Method::ALL, delay, &traj).unwrap();
         print!("{:<28}", row.label);
         for c in &row.cells {
@@ -147,4 +162,34 @@ fn timing(robot: &BaxterLeft, task: &symdyn_controller::QuinticTrajectory<7>) {
     let fw = Adjusted::with(&wf, FirmwareGravity { firmware: robot });
     let gn = GravityCompensated::new(&fw, true);
     time("numeric reference (identified model), observer", &gn, task, cc(Some(1.9)), &q0);
+}
+
+/// The closed-form bound: a torque change Δd at t0 is answered at t0 + D at the earliest
+/// (every command acting before then was sent before t0), so the arm deviates from the
+/// undisturbed run by the free response ½ M⁻¹Δd D² (to first order) whatever the controller.
+fn bound<R: Robot<7>>(setup: &Setup<'_, R>) {
+    use symdyn_controller::Trajectory;
+    use symdyn_controller::numeric::NumericRobot;
+    use symdyn_controller::perturb::{perturbed, with_payload};
+    let report = |label: &str, plant: symdyn_model::Model, t0: f64| {
+        let p = NumericRobot::<7>::new(plant).unwrap();
+        let q = setup.task.sample(t0).q;
+        let (gp, gn) = (p.gravity(&q), setup.nominal.gravity(&q));
+        let dd: [f64; 7] = std::array::from_fn(|i| gp[i] - gn[i]);
+        let minv = p.mass_matrix_inverse(&q);
+        let a: Vec<f64> = (0..7).map(|i| (0..7).map(|j| minv[i][j] * dd[j]).sum::<f64>()).collect();
+        let amax = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        print!("{label:<26} max|M^-1 dG| = {amax:7.3} rad/s^2; 0.5 a D^2:");
+        for d in [0.2, 0.5, 0.8, 1.0] {
+            print!("  D={d}: {:.3} rad", 0.5 * amax * d * d);
+        }
+        println!();
+    };
+    for s in 1..=5 {
+        report(&format!("params 10 % seed {s} (t=0)"), perturbed(setup.model, 0.1, s).unwrap(), 0.0);
+    }
+    report("payload 0.5 kg (t=0)", with_payload(setup.model, 0.5).unwrap(), 0.0);
+    for kg in [0.05, 0.1, 0.2, 1.0] {
+        report(&format!("pick up {kg} kg (t=3)"), with_payload(setup.model, kg).unwrap(), 3.0);
+    }
 }

@@ -17,6 +17,39 @@
 //!
 //! The pick-up case identifies the arm before the pick-up (the payload is unknown until it is
 //! picked up); its plant switches to the loaded arm at `t = at` ([`Pickup`]).
+//!
+//! # Results (release build, `examples/robust_table.rs`)
+//!
+//! max |e₁| over the last second (rad), D = 1 s, identification data 30 s at 100 Hz with torque
+//! noise σ = 0.01 N·m (`abort@t`: the e-stop at π rad):
+//!
+//! | case                       | paper     | + d̂ 1-step | + observer | identified | identified + obs. | exact (ref) |
+//! |----------------------------|-----------|------------|------------|------------|-------------------|-------------|
+//! | viscous 0.1 + Coulomb 0.1  | abort@5.5 | abort@4.1  | abort@5.4  | 5.28e-2    | 5.26e-2           | 5.09e-2     |
+//! | viscous 0.1                | 5.12e-1   | abort@5.6  | 5.17e-1    | 8.68e-4    | 1.83e-3           | 4.86e-5     |
+//! | Coulomb 0.1                | 1.38      | abort@4.1  | 1.82       | 1.56e-1    | 1.50e-1           | 1.30e-1     |
+//! | params ±10 % seed 1        | abort@1.9 | abort@1.8  | abort@1.9  | 2.34e-3    | 2.08e-1           | 2.37e-4     |
+//! | params ±10 % seed 2        | abort@1.9 | abort@1.7  | abort@1.9  | 4.76e-3    | 3.80e-2           | 1.19e-4     |
+//! | params ±10 % seed 3        | abort@1.2 | abort@1.2  | abort@1.2  | 1.04e-2    | 6.65e-2           | 2.53e-4     |
+//! | params ±10 % seed 4        | abort@1.8 | abort@2.9  | abort@1.8  | 4.22e-3    | 1.87e-2           | 1.76e-4     |
+//! | params ±10 % seed 5        | abort@2.6 | abort@2.5  | abort@2.7  | 1.18e-3    | 4.46e-3           | 1.32e-4     |
+//! | payload 0.5 kg             | 1.41      | abort@4.8  | abort@5.8  | 1.52e-3    | 7.56e-3           | 1.39e-4     |
+//! | pick up 0.05 kg at 3 s     | 1.87e-1   | 6.45e-2    | 1.89e-1    | 1.87e-1    | 1.92e-1           | 1.87e-1     |
+//! | pick up 0.1 kg at 3 s      | 3.16e-1   | 1.00e-1    | 1.91e-1    | 3.13e-1    | 1.93e-1           | 3.16e-1     |
+//! | pick up 0.2 kg at 3 s      | 7.11e-1   | 6.95e-1    | 4.70e-1    | 7.12e-1    | 4.67e-1           | 7.11e-1     |
+//! | pick up 1 kg at 3 s        | abort@4.5 | abort@4.2  | abort@4.5  | abort@4.6  | abort@4.6         | abort@4.5   |
+//!
+//! With σ = 0.1 N·m the identified column is 2.5e-1, 2.5e-1, 4.5e-1, 2.0e-1, 1.2e-2 (params) and
+//! 2.1e-2 (payload): the identified model is the method, and its accuracy is the limit.
+//!
+//! What is out of reach, and why: (1) a step torque change at t₀ is answered at t₀ + D at the
+//! earliest, so over `[t₀, t₀ + D]` every causal controller leaves the same free response,
+//! ≈ ½ M⁻¹Δd D² — for the 1 kg pick-up 3.5 rad at D = 1 s (0.87 at 0.5 s, 0.14 at 0.2 s): the
+//! e-stop at π is unavoidable; (2) an integral estimate through the delay is stable only for
+//! `T_f > 2D/π` and settles in several `T_f`, ≈ 10 s at D = 1 s, longer than the 4 s the pick-up
+//! case leaves; (3) Coulomb friction on Baxter's light wrist: the smooth sign that keeps the
+//! predictor's RK4 stable at Ts = 10 ms differs from the plant's sign by up to c near every
+//! velocity reversal, ≈ 10 rad/s² on a 0.01 kg·m² link — even the exact model gives 0.13 rad.
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
