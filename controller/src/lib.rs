@@ -17,6 +17,9 @@
 //! * [`effects`]: what the plant has and the model does not (friction, a push, encoder
 //!   quantization).
 //! * [`disturbance`]: the optional estimate d̂ of a constant unmodelled torque.
+//! * [`observer`]: the prediction-error disturbance observer, stable through the delay.
+//! * [`robust`]: joint friction in the controller's model and an identified model under the
+//!   firmware's nominal gravity compensation.
 //! * [`linear`]: the Smith-predictor-style linearized prediction (a baseline).
 //! * [`delay`]: [`SampledDelay`], a delay as a whole number of sampling periods.
 //! * [`plant`], [`sim`], [`summary`]: the delayed plant (RK4, zero-order hold, model and delay mismatch,
@@ -48,11 +51,13 @@ pub mod linear;
 pub mod margin;
 #[cfg(feature = "numeric")]
 pub mod numeric;
+pub mod observer;
 #[cfg(feature = "numeric")]
 pub mod perturb;
 pub mod plant;
 pub mod predictor;
 pub mod rng;
+pub mod robust;
 pub mod sample;
 pub mod servo;
 pub mod sim;

@@ -16,6 +16,9 @@
 //! * `model_error` (feature `numeric`): the robustness table of docs/src/guide/controller.md, every plant
 //!   perturbation against every way of running the robot (the paper's torque mode, its
 //!   open-loop ablation, torque-mode variants, the robot-side loop closed and open loop).
+//! * `robust_study` (feature `numeric`): what makes feedback through the
+//!   delay survive friction, parameter errors and payloads in torque mode (identified model,
+//!   prediction-error observer), every case against every method.
 //! * [`bench`](mod@bench): the timing of one control step for `symdyn bench`.
 
 pub mod bench;
@@ -24,6 +27,8 @@ pub mod model_error;
 pub mod paper;
 pub mod reproduce;
 pub mod robustness;
+#[cfg(feature = "numeric")]
+pub mod robust_study;
 pub mod run;
 pub mod schemes;
 pub mod sweep;

@@ -21,6 +21,7 @@ mod linear;
 mod margin;
 mod missing_limits;
 mod nan;
+mod observer;
 mod plant;
 mod predictor;
 mod servo;

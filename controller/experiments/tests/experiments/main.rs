@@ -8,6 +8,7 @@
 
 mod any_arm;
 mod baxter;
+mod honest;
 mod paper;
 mod robustness_default;
 mod servo;
