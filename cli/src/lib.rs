@@ -81,7 +81,7 @@ enum Command {
         millis: u64,
     },
     /// One closed-loop run of a delayed arm (any compiled-in 6- or 7-joint robot, any task).
-    Simulate(control_cmds::SimulateArgs),
+    Simulate(Box<control_cmds::SimulateArgs>),
     /// The paper's experiments: CSV, SVG figures and summary.json per case.
     Reproduce(control_cmds::ReproduceArgs),
     /// Tracking error against delay, robustness to mismatch, and the two predictor schemes.
@@ -118,7 +118,7 @@ pub fn parse_simulate_args<I: IntoIterator<Item = String>>(
     match Cli::try_parse_from(argv) {
         Ok(Cli {
             command: Command::Simulate(a),
-        }) => Ok(a),
+        }) => Ok(*a),
         Ok(_) => Err(CliError::Usage("not a simulate command".into())),
         Err(e) => Err(CliError::Usage(
             e.render().to_string().trim_end().to_string(),

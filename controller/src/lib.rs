@@ -68,13 +68,13 @@ pub mod trajectory;
 
 pub use controller::{Controller, ControllerConfig, InitialInput};
 pub use delay::SampledDelay;
+pub use effects::{JointFriction, PlantEffects, Push};
 pub use error::ControlError;
 pub use gains::Gains;
 pub use law::{ErrorState, TrackingLaw};
 pub use predictor::{Predictor, Scheme};
 pub use sample::Sample;
 pub use servo::{Command, JointPd, RobotSideLoop, ServoSettings};
-pub use effects::{JointFriction, PlantEffects, Push};
 pub use sim::{SimConfig, SimResult, simulate, simulate_plant, simulate_plants};
 pub use summary::{RunInfo, Summary};
 pub use trajectory::{DesiredState, QuinticTrajectory, Trajectory};

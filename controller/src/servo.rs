@@ -278,8 +278,9 @@ impl RobotSideLoop {
         let (kp, kd) = servo.diagonal_gains().expect("a per-joint loop");
         let minv = model.mass_matrix_inverse(q0);
         let largest = |k: &[f64; N]| {
-            let mut a: [[f64; N]; N] =
-                std::array::from_fn(|i| std::array::from_fn(|j| k[i].sqrt() * minv[i][j] * k[j].sqrt()));
+            let mut a: [[f64; N]; N] = std::array::from_fn(|i| {
+                std::array::from_fn(|j| k[i].sqrt() * minv[i][j] * k[j].sqrt())
+            });
             crate::stiffness::jacobi_eigenvalues(&mut a)[N - 1]
         };
         let (lp, ld) = (largest(&kp), largest(&kd));

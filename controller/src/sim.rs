@@ -6,10 +6,10 @@ use symdyn_runtime::Robot;
 pub use crate::actuator::HOLD_BANDWIDTH;
 use crate::actuator::{Actuator, ActuatorSetup, HoldLoop};
 use crate::delay::SampledDelay;
-use crate::linalg::max_abs;
 use crate::disturbance::TorqueOffset;
-pub use crate::effects::PlantEffects;
 use crate::effects::Friction;
+pub use crate::effects::PlantEffects;
+use crate::linalg::max_abs;
 use crate::plant::{Adjusted, Firmware, GravityCompensated, Scaled};
 use crate::rng::Rng;
 pub use crate::sample::Sample;
@@ -394,11 +394,22 @@ where
             Some((at, p)) if t >= *at - 1e-9 => {
                 act.period(p, &model, &firmware, effects, &commands, k, &mut q, &mut qd)
             }
-            _ => act.period(&plant, &model, &firmware, effects, &commands, k, &mut q, &mut qd),
+            _ => act.period(
+                &plant, &model, &firmware, effects, &commands, k, &mut q, &mut qd,
+            ),
         }
         if let Some((tq, tqd, ta)) = twin.as_mut() {
             let offset = Adjusted::with(robot, TorqueOffset(ctrl.disturbance_estimate()));
-            ta.period(&offset, &model, &firmware, &no_effects, &commands, k, tq, tqd);
+            ta.period(
+                &offset,
+                &model,
+                &firmware,
+                &no_effects,
+                &commands,
+                k,
+                tq,
+                tqd,
+            );
         }
     }
     let summary = summarize(config, robot.limits(), &setup, &samples, aborted);

@@ -4,9 +4,9 @@ use serde::Serialize;
 use symdyn_runtime::JointLimits;
 
 use crate::ControllerConfig;
-use crate::servo::RobotSideLoop;
 use crate::linalg::max_abs;
 use crate::sample::Sample;
+use crate::servo::RobotSideLoop;
 
 /// Settling band for [`Summary::settle_time`] (rad).
 pub const SETTLE_BAND: f64 = 1e-3;

@@ -116,10 +116,10 @@ fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> PyResult<()
         "duration" => s.duration = number(key, v)?,
         "initial" => {
             let name = text(key, v)?;
-            s.initial = Some(
-                initial_input_from_name(&name)
-                    .ok_or_else(|| bad(key, format!("`{name}`: one of gravity-hold, zero, hold")))?,
-            );
+            s.initial =
+                Some(initial_input_from_name(&name).ok_or_else(|| {
+                    bad(key, format!("`{name}`: one of gravity-hold, zero, hold"))
+                })?);
         }
         "plant_model" => s.plant_model = Some(text(key, v)?),
         "param_error" => s.param_error = number(key, v)?,

@@ -306,14 +306,9 @@ pub fn simulate_run<const N: usize, R: Robot<N>>(
     let (plant, after, spec) = crate::plant::resolve::<N>(robot.name(), settings)?;
     let after = after.as_ref().map(|(t, p)| (*t, p.as_ref()));
     Ok(match &plant {
-        Some(p) => symdyn_experiments::simulate_task_switched(
-            robot,
-            p.as_ref(),
-            after,
-            spec,
-            &task,
-            &run,
-        )?,
+        Some(p) => {
+            symdyn_experiments::simulate_task_switched(robot, p.as_ref(), after, spec, &task, &run)?
+        }
         None => symdyn_experiments::simulate_task_switched(robot, robot, after, spec, &task, &run)?,
     })
 }

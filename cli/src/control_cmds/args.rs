@@ -248,7 +248,11 @@ impl SimulateArgs {
             v: &[f64],
             f: fn(&[f64]) -> Result<T, symdyn_session::Error>,
         ) -> Result<Option<T>, symdyn_session::Error> {
-            if v.is_empty() { Ok(None) } else { f(v).map(Some) }
+            if v.is_empty() {
+                Ok(None)
+            } else {
+                f(v).map(Some)
+            }
         }
         Ok(SimulateSettings {
             robot: self.robot.clone(),

@@ -176,7 +176,15 @@ fn bad_plant_and_mode_flags_are_errors_and_write_nothing() {
         (&["--robot-side-loop", "foo:3"], "robot-side loop"),
         (&["--robot-side-loop", "mhat:x"], "not a number"),
     ] {
-        let mut a = vec!["simulate", "--delay", "0.1", "--duration", "0.3", "--out", o];
+        let mut a = vec![
+            "simulate",
+            "--delay",
+            "0.1",
+            "--duration",
+            "0.3",
+            "--out",
+            o,
+        ];
         a.extend_from_slice(flags);
         refused(&symdyn(&a), &[needle]);
     }

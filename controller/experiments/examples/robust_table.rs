@@ -66,7 +66,9 @@ fn main() {
         curve(&setup, &traj);
         return;
     }
-    println!("D = {delay} s, identification noise σ = {sigma} N·m; max |e1| over the last second (rad), 'abort@t' = e-stop at π rad");
+    println!(
+        "D = {delay} s, identification noise σ = {sigma} N·m; max |e1| over the last second (rad), 'abort@t' = e-stop at π rad"
+    );
     print!("{:<28}", "case");
     for m in Method::ALL {
         print!("{:>24}", m.name());
@@ -93,7 +95,10 @@ fn main() {
                 id.file_residual,
                 id.viscous.map(|x| (x * 1e3).round() / 1e3),
                 id.coulomb.map(|x| (x * 1e3).round() / 1e3),
-                row.cells.iter().map(|c| c.step_us.round()).collect::<Vec<_>>()
+                row.cells
+                    .iter()
+                    .map(|c| c.step_us.round())
+                    .collect::<Vec<_>>()
             );
         }
     }
@@ -102,13 +107,20 @@ fn main() {
 
 fn curve<R: Robot<7>>(setup: &Setup<'_, R>, traj: &[symdyn_identify::excite::TrajectoryPoint]) {
     use symdyn_experiments::robust_study::{Family, largest_tolerated};
-    println!("largest tolerated plant error for max |e1| <= 1e-2 rad over the last second ('<lo' = not even the smallest)");
+    println!(
+        "largest tolerated plant error for max |e1| <= 1e-2 rad over the last second ('<lo' = not even the smallest)"
+    );
     for (family, range) in [
         (Family::ParamError, (0.001, 0.3)),
         (Family::Viscous, (0.001, 1.0)),
         (Family::Payload, (0.01, 5.0)),
     ] {
-        for method in [Method::Paper, Method::PaperObserver, Method::Identified, Method::IdentifiedObserver] {
+        for method in [
+            Method::Paper,
+            Method::PaperObserver,
+            Method::Identified,
+            Method::IdentifiedObserver,
+        ] {
             print!("{:<12} {:<24}", format!("{family:?}"), method.name());
             for delay in [0.2, 0.5, 0.8, 1.0] {
                 let v = largest_tolerated(setup, family, method, delay, range, 5, traj).unwrap();
@@ -134,7 +146,13 @@ fn timing(robot: &BaxterLeft, task: &symdyn_controller::QuinticTrajectory<7>) {
         cc.prediction_observer = observer;
         cc
     };
-    fn time<M: Robot<7>>(name: &str, model: &M, task: &symdyn_controller::QuinticTrajectory<7>, cc: ControllerConfig<7>, q0: &[f64; 7]) {
+    fn time<M: Robot<7>>(
+        name: &str,
+        model: &M,
+        task: &symdyn_controller::QuinticTrajectory<7>,
+        cc: ControllerConfig<7>,
+        q0: &[f64; 7],
+    ) {
         let mut c = Controller::new(model, task, cc, q0).unwrap();
         for k in 0..200 {
             std::hint::black_box(c.step(k as f64 * 0.01, q0, &[0.0; 7]));
@@ -144,24 +162,53 @@ fn timing(robot: &BaxterLeft, task: &symdyn_controller::QuinticTrajectory<7>) {
         for k in 200..200 + n {
             std::hint::black_box(c.step(k as f64 * 0.01, q0, &[0.0; 7]));
         }
-        println!("{name:<48} {:>8.1} µs per control step (D = 1 s, N = 100)", t0.elapsed().as_secs_f64() * 1e6 / n as f64);
+        println!(
+            "{name:<48} {:>8.1} µs per control step (D = 1 s, N = 100)",
+            t0.elapsed().as_secs_f64() * 1e6 / n as f64
+        );
     }
     let g = GravityCompensated::new(robot, true);
     time("generated Baxter, paper", &g, task, cc(None), &q0);
-    time("generated Baxter, paper + observer", &g, task, cc(Some(1.9)), &q0);
-    let friction = JointFriction { viscous: [0.1; 7], coulomb: [0.1; 7], smoothing: COULOMB_SMOOTHING };
+    time(
+        "generated Baxter, paper + observer",
+        &g,
+        task,
+        cc(Some(1.9)),
+        &q0,
+    );
+    let friction = JointFriction {
+        viscous: [0.1; 7],
+        coulomb: [0.1; 7],
+        smoothing: COULOMB_SMOOTHING,
+    };
     let wf = Adjusted::with(robot, friction);
     let fw = Adjusted::with(&wf, FirmwareGravity { firmware: robot });
     let gf = GravityCompensated::new(&fw, true);
-    time("generated Baxter + friction + firmware, observer", &gf, task, cc(Some(1.9)), &q0);
+    time(
+        "generated Baxter + friction + firmware, observer",
+        &gf,
+        task,
+        cc(Some(1.9)),
+        &q0,
+    );
     let compiled = symdyn_generated::robot("baxter_left").unwrap();
-    let files: Vec<(&str, &str)> = compiled.source_files().iter().map(|f| (f.path, f.text)).collect();
+    let files: Vec<(&str, &str)> = compiled
+        .source_files()
+        .iter()
+        .map(|f| (f.path, f.text))
+        .collect();
     let model = load_robot_file_from(Path::new(compiled.source()), &Embedded(&files)).unwrap();
     let num = symdyn_controller::numeric::NumericRobot::<7>::new(model).unwrap();
     let wf = Adjusted::with(&num, friction);
     let fw = Adjusted::with(&wf, FirmwareGravity { firmware: robot });
     let gn = GravityCompensated::new(&fw, true);
-    time("numeric reference (identified model), observer", &gn, task, cc(Some(1.9)), &q0);
+    time(
+        "numeric reference (identified model), observer",
+        &gn,
+        task,
+        cc(Some(1.9)),
+        &q0,
+    );
 }
 
 /// The closed-form bound: a torque change Δd at t0 is answered at t0 + D at the earliest
@@ -177,7 +224,9 @@ fn bound<R: Robot<7>>(setup: &Setup<'_, R>) {
         let (gp, gn) = (p.gravity(&q), setup.nominal.gravity(&q));
         let dd: [f64; 7] = std::array::from_fn(|i| gp[i] - gn[i]);
         let minv = p.mass_matrix_inverse(&q);
-        let a: Vec<f64> = (0..7).map(|i| (0..7).map(|j| minv[i][j] * dd[j]).sum::<f64>()).collect();
+        let a: Vec<f64> = (0..7)
+            .map(|i| (0..7).map(|j| minv[i][j] * dd[j]).sum::<f64>())
+            .collect();
         let amax = a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         print!("{label:<26} max|M^-1 dG| = {amax:7.3} rad/s^2; 0.5 a D^2:");
         for d in [0.2, 0.5, 0.8, 1.0] {
@@ -186,10 +235,22 @@ fn bound<R: Robot<7>>(setup: &Setup<'_, R>) {
         println!();
     };
     for s in 1..=5 {
-        report(&format!("params 10 % seed {s} (t=0)"), perturbed(setup.model, 0.1, s).unwrap(), 0.0);
+        report(
+            &format!("params 10 % seed {s} (t=0)"),
+            perturbed(setup.model, 0.1, s).unwrap(),
+            0.0,
+        );
     }
-    report("payload 0.5 kg (t=0)", with_payload(setup.model, 0.5).unwrap(), 0.0);
+    report(
+        "payload 0.5 kg (t=0)",
+        with_payload(setup.model, 0.5).unwrap(),
+        0.0,
+    );
     for kg in [0.05, 0.1, 0.2, 1.0] {
-        report(&format!("pick up {kg} kg (t=3)"), with_payload(setup.model, kg).unwrap(), 3.0);
+        report(
+            &format!("pick up {kg} kg (t=3)"),
+            with_payload(setup.model, kg).unwrap(),
+            3.0,
+        );
     }
 }

@@ -5,7 +5,7 @@ use std::time::Instant;
 use symdyn_runtime::Robot;
 
 use symdyn_controller::{
-    Controller, ControllerConfig, Gains, InitialInput, SampledDelay, Scheme, RobotSideLoop,
+    Controller, ControllerConfig, Gains, InitialInput, RobotSideLoop, SampledDelay, Scheme,
     Trajectory,
 };
 

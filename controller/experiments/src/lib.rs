@@ -26,9 +26,9 @@ pub mod bench;
 pub mod model_error;
 pub mod paper;
 pub mod reproduce;
-pub mod robustness;
 #[cfg(feature = "numeric")]
 pub mod robust_study;
+pub mod robustness;
 pub mod run;
 pub mod schemes;
 pub mod sweep;

@@ -6,11 +6,11 @@
 //! disturbance estimate, gravity-holding history; the robot-side loop closed, open loop and
 //! with the estimate.
 
+use rayon::prelude::*;
 use serde::Serialize;
 use symdyn_controller::numeric::NumericRobot;
 use symdyn_controller::perturb::{perturbed, with_payload};
 use symdyn_controller::sim::Noise;
-use rayon::prelude::*;
 use symdyn_controller::{
     ControlError, InitialInput, JointFriction, Push, QuinticTrajectory, RobotSideLoop, Summary,
 };
@@ -38,13 +38,31 @@ pub struct Mode {
 /// variants, then the robot-side loop closed and open loop (what the predictor's feedback adds
 /// on top of the undelayed loop is the difference of those two).
 pub const MODES: [Mode; 8] = [
-    mode("paper (torque, zero)", InitialInput::Zero, false, false, false),
+    mode(
+        "paper (torque, zero)",
+        InitialInput::Zero,
+        false,
+        false,
+        false,
+    ),
     mode("open loop", InitialInput::Zero, false, false, true),
     mode("hold", InitialInput::Hold, false, false, false),
     mode("hold + d̂", InitialInput::Hold, true, false, false),
-    mode("gravity-hold", InitialInput::GravityHold, false, false, false),
+    mode(
+        "gravity-hold",
+        InitialInput::GravityHold,
+        false,
+        false,
+        false,
+    ),
     mode("robot-side loop", InitialInput::Hold, false, true, false),
-    mode("robot-side loop, open loop", InitialInput::Hold, false, true, true),
+    mode(
+        "robot-side loop, open loop",
+        InitialInput::Hold,
+        false,
+        true,
+        true,
+    ),
     mode("robot-side loop + d̂", InitialInput::Hold, true, true, false),
 ];
 

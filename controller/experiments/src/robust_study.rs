@@ -296,8 +296,8 @@ pub fn identify_plant(
     seed: u64,
 ) -> Result<IdentifiedModel, ControlError> {
     let bad = |what: &str, e: String| ControlError::InvalidConfig(format!("{what}: {e}"));
-    let meas =
-        synthesize(&ModelTorques(plant), trajectory, sigma, seed).map_err(|e| bad("measure", e.to_string()))?;
+    let meas = synthesize(&ModelTorques(plant), trajectory, sigma, seed)
+        .map_err(|e| bad("measure", e.to_string()))?;
     let samples: Vec<Sample> = meas
         .into_iter()
         .map(|m| Sample {
@@ -424,7 +424,13 @@ pub fn run_case<R: Robot<7>>(
 ) -> Result<Row, ControlError> {
     let (before, after) = case.plants(setup.model)?;
     let identified = if methods.iter().any(Method::identified) {
-        Some(identify_plant(setup.compiled, &before, trajectory, setup.sigma, 1)?)
+        Some(identify_plant(
+            setup.compiled,
+            &before,
+            trajectory,
+            setup.sigma,
+            1,
+        )?)
     } else {
         None
     };

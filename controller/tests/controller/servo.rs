@@ -4,8 +4,8 @@
 use symdyn_controller::servo::{Command, MAX_OMEGA_STEP, Servo};
 use symdyn_controller::test_arms::TwoLinkArm;
 use symdyn_controller::{
-    Controller, ControllerConfig, Gains, InitialInput, QuinticTrajectory, SampledDelay, Scheme,
-    RobotSideLoop, ServoSettings, SimConfig, simulate,
+    Controller, ControllerConfig, Gains, InitialInput, QuinticTrajectory, RobotSideLoop,
+    SampledDelay, Scheme, ServoSettings, SimConfig, simulate,
 };
 use symdyn_runtime::Robot;
 
@@ -53,11 +53,7 @@ fn the_servo_torque_is_the_inertia_shaped_pd_law() {
     let tau = servo.torque(&arm, &cmd, 0.5, 0.01, &q, &qd);
     for i in 0..2 {
         let want = m[i][0] * v[0] + m[i][1] * v[1];
-        assert!(
-            (tau[i] - want).abs() < 1e-12,
-            "{i}: {} vs {want}",
-            tau[i]
-        );
+        assert!((tau[i] - want).abs() < 1e-12, "{i}: {} vs {want}", tau[i]);
     }
 }
 

@@ -117,7 +117,10 @@ fn the_summary_says_what_feedback_passes_through_the_delay() {
             s.open_loop = open;
             s.disturbance_estimate = dhat.then_some(0.5);
             let run = simulate_task(&BaxterLeft, &BaxterLeft, spec(), &traj, &s).unwrap();
-            assert_eq!(run.summary.feedback_through_delay, want, "{l:?} {open} {dhat}");
+            assert_eq!(
+                run.summary.feedback_through_delay, want,
+                "{l:?} {open} {dhat}"
+            );
             assert_eq!(run.summary.robot_side_loop, l);
             let json = serde_json::to_value(&run).unwrap();
             assert_eq!(json["summary"]["feedback_through_delay"], want);
@@ -144,7 +147,9 @@ fn the_total_torque_never_exceeds_an_effort_limit() {
     let effort: Vec<f64> = BaxterLeft.limits().iter().map(|l| l.effort).collect();
     let plant = NumericRobot::<7>::new(with_payload(&baxter_model(), 1.0).unwrap()).unwrap();
     let mhat = Some(RobotSideLoop::mhat());
-    let diag = Some(RobotSideLoop::DiagonalInertia(ServoSettings::from_omega(10.0)));
+    let diag = Some(RobotSideLoop::DiagonalInertia(ServoSettings::from_omega(
+        10.0,
+    )));
     let pd = Some(RobotSideLoop::Diagonal(JointPd { kp: 20.0, kd: 2.0 }));
     let mut cases: Vec<(String, RunSettings<7>)> = Vec::new();
     let mut plain = RunSettings::new(0.02, symdyn_controller::Gains::uniform(30.0, 30.0).unwrap());
@@ -175,15 +180,13 @@ fn the_total_torque_never_exceeds_an_effort_limit() {
         // A payload the model does not know, and gains that ask for more than the motors give.
         let run = simulate_task(&BaxterLeft, &plant, spec(), &traj, &s).unwrap();
         for x in &run.samples {
-            for i in 0..7 {
+            for (i, (&tau, &limit)) in x.tau.iter().zip(&effort).enumerate() {
                 assert!(
-                    x.tau[i].abs() <= effort[i] * (1.0 + 1e-12),
-                    "{name}: joint {i} at {} s applies {} N·m (limit {})",
+                    tau.abs() <= limit * (1.0 + 1e-12),
+                    "{name}: joint {i} at {} s applies {tau} N·m (limit {limit})",
                     x.t,
-                    x.tau[i],
-                    effort[i]
                 );
-                saturated_somewhere |= x.tau[i].abs() >= effort[i] * (1.0 - 1e-9);
+                saturated_somewhere |= tau.abs() >= limit * (1.0 - 1e-9);
             }
         }
     }
@@ -196,7 +199,9 @@ fn the_total_torque_never_exceeds_an_effort_limit() {
 #[test]
 fn the_per_joint_loop_is_nominally_silent() {
     let traj = baxter_pick_and_place(BaxterLeft.joint_names(), BaxterLeft.limits()).unwrap();
-    let diag = Some(RobotSideLoop::DiagonalInertia(ServoSettings::from_omega(10.0)));
+    let diag = Some(RobotSideLoop::DiagonalInertia(ServoSettings::from_omega(
+        10.0,
+    )));
     let mut looped = RunSettings::paper(1.0).unwrap().with_robot_side_loop(diag);
     looped.duration = 3.0;
     let mut torque = looped;

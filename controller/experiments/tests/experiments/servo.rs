@@ -3,9 +3,9 @@
 
 use std::path::Path;
 
-use symdyn_controller::{RobotSideLoop, ServoSettings};
 use symdyn_controller::numeric::NumericRobot;
 use symdyn_controller::perturb::with_payload;
+use symdyn_controller::{RobotSideLoop, ServoSettings};
 use symdyn_experiments::{PlantSpec, RunSettings, baxter_pick_and_place, simulate_task};
 use symdyn_generated::Robot;
 use symdyn_generated::baxter_left::BaxterLeft;
