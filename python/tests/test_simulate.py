@@ -27,11 +27,15 @@ def test_a_run_returns_arrays_and_the_summary():
 
 
 def test_the_torque_acts_after_the_delay():
-    s = symdyn.simulate(delay=0.05, duration=0.3, no_predictor=True, initial="zero",
+    # `tau` is the total joint torque the plant applies; with `initial="gravity-hold"` the
+    # robot adds no gravity compensation of its own, so it is the command, one delay later
+    # (with `zero`, the default, it also holds the firmware's gravity compensation).
+    s = symdyn.simulate(delay=0.05, duration=0.3, no_predictor=True, initial="gravity-hold",
                         alpha=[5.0] * 7, beta=5)
     d = 5  # samples
     assert np.array_equal(s["tau"][d:], s["tau_cmd"][:-d])
     assert s["summary"]["predictor"] is False
+    assert s["summary"]["feedback_through_delay"] == "state"
 
 
 def test_another_plant():
