@@ -2,7 +2,7 @@
 //! as CSV, `t,q1..qn,qd1..qn,qdd1..qn`.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use symdyn_identify::excite::{
@@ -10,7 +10,7 @@ use symdyn_identify::excite::{
 };
 
 use crate::CliError;
-use symdyn_session::output::check_output_path;
+use symdyn_session::output::{check_output_path, write_staged};
 use symdyn_session::select;
 
 /// Arguments of `symdyn excite`.
@@ -127,27 +127,5 @@ fn write_trajectory(
         }
         w.write_all(b"\n")?;
     }
-    Ok(())
-}
-
-/// Writes `path` through a temporary file beside it, renamed into place only when complete:
-/// a failed run leaves nothing, and never a half-written file in place of the user's.
-pub(crate) fn write_staged(
-    path: &Path,
-    write: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-) -> Result<(), CliError> {
-    let io = |source| CliError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let tmp = tempfile::NamedTempFile::new_in(dir).map_err(io)?;
-    let mut w = std::io::BufWriter::new(tmp);
-    write(&mut w).map_err(io)?;
-    let tmp = w.into_inner().map_err(|e| io(e.into_error()))?;
-    tmp.persist(path).map_err(|e| io(e.error))?;
     Ok(())
 }
