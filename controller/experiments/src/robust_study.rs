@@ -1,4 +1,4 @@
-//! Issue 22, item 3: feedback through the delay that survives. Baxter, D = 1 s, torque mode (the
+//! Feedback through the delay that survives (an extension beyond the paper). Baxter, D = 1 s, torque mode (the
 //! firmware compensates gravity with the *nominal* model, no control torque before D:
 //! [`InitialInput::Zero`]), no joint servo, the measured state fed back through the delay. Every
 //! case (a plant the controller does not know) against every method (a column):
