@@ -20,3 +20,14 @@ mod soa;
 pub use catalogue::{UNCATALOGUED, catalogue_function};
 pub use function::{FnSpec, Generic, Input, Output, emit_function, emit_generic};
 pub use robot::{EmitOptions, FunctionStats, emit_robot, function_specs, type_name};
+
+/// The operations that evaluating `roots` takes, in the order the emitter writes them (operands
+/// before users, depth-first from the outputs, sin/cos of inputs first; constants and
+/// variables left out): what another back end (the JIT) follows to get the same code shape.
+pub fn schedule(g: &crate::expr::Graph, roots: &[crate::expr::Id]) -> Vec<crate::expr::Id> {
+    schedule::schedule(g, roots)
+}
+
+/// The default largest number of operations in one emitted function body
+/// ([`EmitOptions::max_ops_per_function`]).
+pub const MAX_OPS_PER_FUNCTION: usize = 1500;

@@ -36,7 +36,7 @@ impl Default for EmitOptions {
     fn default() -> Self {
         EmitOptions {
             runtime: "::symdyn_runtime".into(),
-            max_ops_per_function: 1500,
+            max_ops_per_function: super::MAX_OPS_PER_FUNCTION,
             source: String::new(),
             embedded: Vec::new(),
             batch: false,

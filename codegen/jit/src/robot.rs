@@ -1,0 +1,234 @@
+//! Every catalogue function of an expansion, compiled.
+
+use std::time::Duration;
+
+use symdyn_codegen::dynamics::Expansion;
+use symdyn_codegen::expr::Id;
+use symdyn_runtime::{Argument, CallError, DimensionError, Function};
+
+use crate::{Jit, JitError, JitFunction, Options, Spec};
+
+/// The roots of `f`'s compiled function, concatenated in output order: the graph's results of
+/// the generated function (the base regressor cut from the regressor's). The forward-dynamics
+/// derivatives are the graph's ∂τ/∂q, ∂τ/∂q̇ at q̈ = FD(q, q̇, τ) and the packed LDLᵀ factors
+/// of M, which [`JitRobot::eval`] solves with as the generated wrapper does. Empty for a
+/// function the expansion does not have (M⁻¹ of a singular M).
+pub fn roots(e: &Expansion, f: Function) -> Vec<Id> {
+    let (k, d) = (&e.kinematics, &e.derivatives);
+    match f {
+        Function::MassMatrix => e.m.clone(),
+        Function::CoriolisMatrix => e.c.clone(),
+        Function::Gravity => e.g.clone(),
+        Function::MassMatrixInverse => e.minv.clone(),
+        Function::Bias => e.bias.clone(),
+        Function::Friction => e.friction.clone(),
+        Function::InverseDynamics => d.inverse_dynamics.clone(),
+        Function::ForwardDynamics => e.qdd.clone(),
+        Function::Dynamics => [&e.m[..], &e.c, &e.g, &e.minv].concat(),
+        Function::ToolPose => k.tool_pose.clone(),
+        Function::ToolJacobian => k.tool_jacobian.clone(),
+        Function::ToolPoseJacobian => [&k.tool_pose[..], &k.tool_jacobian].concat(),
+        Function::LinkPoses => k.link_poses.clone(),
+        Function::ToolJacobianDotQd => k.tool_jacobian_dot_qd.clone(),
+        Function::InverseDynamicsDerivatives => [&d.dtau_dq[..], &d.dtau_dqd].concat(),
+        Function::ForwardDynamicsDerivatives => {
+            [&d.fd_dtau_dq[..], &d.fd_dtau_dqd, &d.ldl_factor].concat()
+        }
+        Function::Regressor => e.regressor.clone(),
+        Function::BaseRegressor => (0..e.n)
+            .flat_map(|j| {
+                e.base
+                    .columns
+                    .iter()
+                    .map(move |&c| e.regressor[j * 10 * e.n + c])
+            })
+            .collect(),
+    }
+}
+
+/// Values kept on the stack by [`JitRobot::eval`] (inputs, a multi-result function's results,
+/// the LDLᵀ factors); larger robots use the heap.
+const STACK: usize = 2048;
+
+/// Runs `f` on a zeroed scratch array of `len` values: on the stack when it fits (in an array
+/// not much longer, so that zeroing it costs little).
+fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
+    fn on_stack<const K: usize, R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
+        let mut buf = [0.0f64; K];
+        f(&mut buf[..len])
+    }
+    match len {
+        0..=32 => on_stack::<32, R>(len, f),
+        33..=128 => on_stack::<128, R>(len, f),
+        129..=512 => on_stack::<512, R>(len, f),
+        513..=STACK => on_stack::<STACK, R>(len, f),
+        _ => f(&mut vec![0.0; len]),
+    }
+}
+
+/// Every catalogue function of a robot's expansion, compiled to native code.
+#[derive(Debug)]
+pub struct JitRobot {
+    jit: Jit,
+    n: usize,
+    base_count: usize,
+    name: &'static str,
+    /// The compiled function of each catalogue entry, by its index in `Function::ALL`.
+    index: [Option<usize>; Function::ALL.len()],
+}
+
+fn position(f: Function) -> usize {
+    Function::ALL
+        .iter()
+        .position(|&x| x == f)
+        .expect("every function is in Function::ALL")
+}
+
+impl JitRobot {
+    /// Compiles every function `e` has, with the default [`Options`]; `name` is the robot's
+    /// (for errors).
+    pub fn new(e: &Expansion, name: &'static str) -> Result<JitRobot, JitError> {
+        JitRobot::with_options(e, name, &Options::default())
+    }
+
+    /// [`JitRobot::new`] with `opts`.
+    pub fn with_options(
+        e: &Expansion,
+        name: &'static str,
+        opts: &Options,
+    ) -> Result<JitRobot, JitError> {
+        let regular = !e.minv.is_empty();
+        let mut index = [None; Function::ALL.len()];
+        let mut specs = Vec::new();
+        for f in Function::ALL {
+            if f.needs_forward_dynamics() && !regular {
+                continue;
+            }
+            index[position(f)] = Some(specs.len());
+            specs.push(Spec {
+                name: f.name().to_string(),
+                roots: roots(e, f),
+            });
+        }
+        let jit = Jit::compile(&e.graph, 4 * e.n, &specs, opts)?;
+        Ok(JitRobot {
+            jit,
+            n: e.n,
+            base_count: e.base.count(),
+            name,
+            index,
+        })
+    }
+
+    /// Degrees of freedom.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    /// Whether the robot has `f` (a singular M has no M⁻¹, forward dynamics, kinematics or
+    /// derivatives).
+    pub fn has(&self, f: Function) -> bool {
+        self.index[position(f)].is_some()
+    }
+
+    /// The compiled function behind `f`, if the robot has it.
+    pub fn function(&self, f: Function) -> Option<JitFunction<'_>> {
+        self.index[position(f)].map(|k| self.jit.function(k))
+    }
+
+    /// Every compiled function with its catalogue entry.
+    pub fn functions(&self) -> impl Iterator<Item = (Function, JitFunction<'_>)> {
+        Function::ALL
+            .into_iter()
+            .filter_map(|f| self.function(f).map(|j| (f, j)))
+    }
+
+    /// The whole compile time: every function, and linking.
+    pub fn compile_time(&self) -> Duration {
+        self.jit.functions().map(|f| f.compile_time()).sum::<Duration>() + self.jit.finalize_time()
+    }
+
+    /// The underlying compiled functions.
+    pub fn jit(&self) -> &Jit {
+        &self.jit
+    }
+
+    /// Evaluates `f` at one state: `args` in the order of [`Function::arguments`], `out` one
+    /// slice per result of [`Function::outputs`] (row-major). Allocates nothing for robots of
+    /// up to 26 joints.
+    pub fn eval(&self, f: Function, args: &[&[f64]], out: &mut [&mut [f64]]) -> Result<(), CallError> {
+        let n = self.n;
+        let Some(code) = self.function(f) else {
+            return Err(CallError::NoForwardDynamics { robot: self.name });
+        };
+        let dim = |argument, expected, found| {
+            CallError::Dimension(DimensionError {
+                argument,
+                expected,
+                found,
+            })
+        };
+        if args.len() != f.arguments().len() {
+            return Err(dim("args", f.arguments().len(), args.len()));
+        }
+        for (a, v) in f.arguments().iter().zip(args) {
+            if v.len() != n {
+                return Err(dim(a.name(), n, v.len()));
+            }
+        }
+        let outputs = f.outputs();
+        if out.len() != outputs.len() {
+            return Err(dim("out", outputs.len(), out.len()));
+        }
+        for (o, s) in outputs.iter().zip(out.iter()) {
+            let expected = o.shape.dims(n, self.base_count).len();
+            if s.len() != expected {
+                return Err(dim(o.name, expected, s.len()));
+            }
+        }
+        let call = |inputs: &[f64], o: &mut [f64]| {
+            code.call(inputs, o)
+                .map_err(|e| dim(e.array, e.expected, e.found))
+        };
+        with_scratch(4 * n, |inputs| {
+            for (a, v) in f.arguments().iter().zip(args) {
+                let block = match a {
+                    Argument::Q => 0,
+                    Argument::Qd => 1,
+                    Argument::Tau => 2,
+                    Argument::Qdd => 3,
+                };
+                inputs[block * n..(block + 1) * n].copy_from_slice(v);
+            }
+            match (f, out) {
+                (Function::ForwardDynamicsDerivatives, [dq, dqd, dtau]) => {
+                    with_scratch(3 * n * n, |t| {
+                        call(inputs, t)?;
+                        let (d, factor) = t.split_at(2 * n * n);
+                        dq.copy_from_slice(&d[..n * n]);
+                        dqd.copy_from_slice(&d[n * n..]);
+                        // As the generated wrapper (`forward_dynamics_derivatives_from_ldl`).
+                        symdyn_runtime::ldl_solve_flat(n, factor, dq);
+                        symdyn_runtime::ldl_solve_flat(n, factor, dqd);
+                        for (k, v) in dtau.iter_mut().enumerate() {
+                            *v = f64::from(k / n == k % n);
+                        }
+                        symdyn_runtime::ldl_solve_flat(n, factor, dtau);
+                        dq.iter_mut().chain(dqd.iter_mut()).for_each(|v| *v = -*v);
+                        Ok(())
+                    })
+                }
+                (_, [o]) => call(inputs, o),
+                (_, out) => with_scratch(code.outputs(), |t| {
+                    call(inputs, t)?;
+                    let mut at = 0;
+                    for o in out.iter_mut() {
+                        o.copy_from_slice(&t[at..at + o.len()]);
+                        at += o.len();
+                    }
+                    Ok(())
+                }),
+            }
+        })
+    }
+}
