@@ -14,22 +14,33 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
 /// Prints the rows as JSON or as a table.
 fn print_rows(b: &Bench, json: bool) -> Result<(), CliError> {
     let rows = &b.rows;
+    // The JIT's and the interpreter's timings, where measured.
+    let backends = |o: &mut serde_json::Map<String, serde_json::Value>, r: &symdyn_session::bench::Row| {
+        for (k, v) in [("jit_ns", r.jit_ns), ("interpreted_ns", r.interpreted_ns)] {
+            if v.is_finite() {
+                o.insert(k.into(), v.into());
+            }
+        }
+    };
     if json {
         let list: Vec<serde_json::Value> = rows
             .iter()
             .map(|r| {
-                if let Some(isa) = r.instruction_set {
-                    serde_json::json!({"name": r.name, "generated_ns": r.generated_ns, "numeric_ns": r.numeric_ns, "instruction_set": isa})
-                } else if r.extra.is_empty() {
-                    serde_json::json!({"name": r.name, "generated_ns": r.generated_ns, "numeric_ns": r.numeric_ns})
+                let mut o = serde_json::Map::new();
+                o.insert("name".into(), r.name.clone().into());
+                if r.extra.is_empty() {
+                    o.insert("generated_ns".into(), r.generated_ns.into());
+                    o.insert("numeric_ns".into(), r.numeric_ns.into());
+                    backends(&mut o, r);
+                    if let Some(isa) = r.instruction_set {
+                        o.insert("instruction_set".into(), isa.into());
+                    }
                 } else {
-                    let mut o = serde_json::Map::new();
-                    o.insert("name".into(), r.name.clone().into());
                     for (k, v) in &r.extra {
                         o.insert((*k).into(), (*v).into());
                     }
-                    serde_json::Value::Object(o)
                 }
+                serde_json::Value::Object(o)
             })
             .collect();
         let text =
@@ -42,18 +53,28 @@ fn print_rows(b: &Bench, json: bool) -> Result<(), CliError> {
     );
     let _ = writeln!(
         o,
-        "{:<30} {:>12} {:>12} {:>9}",
-        "function", "generated", "numeric", "speed-up"
+        "{:<30} {:>12} {:>12} {:>12} {:>12} {:>9}",
+        "function", "generated", b.jit_backend, "interpreted", "numeric", "speed-up"
     );
-    for r in rows {
-        // Rows without a numeric counterpart (the latency percentiles) show none, not NaN.
-        let (numeric, ratio) = if r.numeric_ns.is_finite() {
-            (
-                format!("{:.1}", r.numeric_ns),
-                format!("{:.1}x", r.numeric_ns / r.generated_ns),
-            )
+    // A missing figure (no numeric counterpart, a robot not compiled in) shows as `-`.
+    let cell = |v: f64| {
+        if v.is_finite() {
+            format!("{v:.1}")
         } else {
-            ("-".to_string(), "-".to_string())
+            "-".to_string()
+        }
+    };
+    for r in rows {
+        // The speed-up of the fastest measured code over the numeric reference.
+        let fastest = if r.generated_ns.is_finite() {
+            r.generated_ns
+        } else {
+            r.jit_ns
+        };
+        let ratio = if r.numeric_ns.is_finite() && fastest.is_finite() {
+            format!("{:.1}x", r.numeric_ns / fastest)
+        } else {
+            "-".to_string()
         };
         let name = match r.instruction_set {
             Some(isa) => format!("{} ({isa})", r.name),
@@ -61,8 +82,13 @@ fn print_rows(b: &Bench, json: bool) -> Result<(), CliError> {
         };
         let _ = writeln!(
             o,
-            "{:<30} {:>12.1} {:>12} {:>9}",
-            name, r.generated_ns, numeric, ratio
+            "{:<30} {:>12} {:>12} {:>12} {:>12} {:>9}",
+            name,
+            cell(r.generated_ns),
+            cell(r.jit_ns),
+            cell(r.interpreted_ns),
+            cell(r.numeric_ns),
+            ratio
         );
     }
     crate::stdout::print(&o)

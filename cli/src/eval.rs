@@ -2,15 +2,27 @@
 
 use std::path::Path;
 
-use symdyn_session::{Evaluator, eval_states, parse_only, select};
+use symdyn_session::{BackendChoice, Evaluator, eval_states, parse_only, select};
 
 use crate::CliError;
 use crate::stdout::Stdout;
 
-/// `symdyn eval`; `only` is the `--only` list (every field when `None`).
-pub fn eval(robot: &str, states: &Path, numeric: bool, only: Option<&str>) -> Result<(), CliError> {
+/// `symdyn eval`; `numeric` is `--numeric` (`--backend numeric`), `only` the `--only` list
+/// (every field when `None`).
+pub fn eval(
+    robot: &str,
+    states: &Path,
+    numeric: bool,
+    backend: BackendChoice,
+    only: Option<&str>,
+) -> Result<(), CliError> {
     let only = parse_only(only)?;
-    let robot = Evaluator::of(select(robot)?, numeric)?;
+    let backend = if numeric {
+        BackendChoice::Numeric
+    } else {
+        backend
+    };
+    let robot = Evaluator::with_backend(select(robot)?, backend)?;
     let mut out = Stdout::new();
     eval_states(&robot, states, &only, &mut out)?;
     out.finish()

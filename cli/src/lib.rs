@@ -61,9 +61,15 @@ enum Command {
         /// JSON file `{"states": [{"q": [...], "qd": [...], "qdd": [...]}, ...]}`.
         #[arg(long)]
         states: PathBuf,
-        /// Use the numeric reference (recursive Newton–Euler) instead of the generated code.
+        /// Use the numeric reference (recursive Newton–Euler) instead of the generated code
+        /// (the same as `--backend numeric`).
         #[arg(long)]
         numeric: bool,
+        /// How the robot is evaluated: `auto` (its compiled code if it is compiled in, else
+        /// the JIT), `compiled`, `jit` (the robot file's expansion compiled at run time),
+        /// `interpret` (the expansion interpreted) or `numeric` (the numeric reference).
+        #[arg(long, default_value = "auto", value_parser = parse_backend)]
+        backend: symdyn_session::BackendChoice,
         /// Write only these comma-separated fields: M, C, G, Minv, F, tau, T_tip, J_tip, dtau_dq,
         /// dtau_dqd, dqdd_dq, dqdd_dqd, dqdd_dtau, Y, pi, Yb, pib (default: all).
         #[arg(long)]
@@ -71,7 +77,8 @@ enum Command {
     },
     /// Time each generated function against the numeric reference, in the same run.
     Bench {
-        /// A compiled-in robot name.
+        /// A compiled-in robot name, or a robot file (its JIT and interpreted expansion timed
+        /// against the numeric reference, and against its compiled code if it is compiled in).
         robot: String,
         /// Print a JSON list of {"name", "generated_ns", "numeric_ns"}.
         #[arg(long)]
@@ -97,6 +104,17 @@ enum Command {
     /// Synthetic torque measurements along a trajectory CSV: the robot's inverse dynamics and
     /// friction plus Gaussian noise.
     Measure(measure_cmd::MeasureArgs),
+}
+
+/// `--backend`'s value.
+fn parse_backend(s: &str) -> Result<symdyn_session::BackendChoice, String> {
+    symdyn_session::BackendChoice::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = symdyn_session::BackendChoice::NAMES
+            .iter()
+            .map(|(n, _)| *n)
+            .collect();
+        format!("unknown backend `{s}` (one of {})", names.join(", "))
+    })
 }
 
 fn control_error(e: control_cmds::ControlCmdError) -> CliError {
@@ -146,8 +164,9 @@ pub fn run() -> ExitCode {
             robot,
             states,
             numeric,
+            backend,
             only,
-        } => eval::eval(&robot, &states, numeric, only.as_deref()),
+        } => eval::eval(&robot, &states, numeric, backend, only.as_deref()),
         Command::Bench {
             robot,
             json,
@@ -155,7 +174,7 @@ pub fn run() -> ExitCode {
         } => bench::bench(&robot, json, millis),
         Command::Simulate(a) => control_cmds::simulate_cmd(&a).map_err(control_error),
         Command::Reproduce(a) => {
-            symdyn_session::with_arm!(&a.robot, |r| { control_cmds::reproduce_cmd(r, &a) })
+            symdyn_session::with_arm!(&a.robot, |r| control_cmds::reproduce_cmd(r, &a))
                 .map_err(control_error)
         }
         Command::Sweep(a) => {
@@ -163,7 +182,7 @@ pub fn run() -> ExitCode {
                 .map_err(control_error)
         }
         Command::Robustness(a) => {
-            symdyn_session::with_any_arm!(&a.robot, |r| { control_cmds::robustness_cmd(r, &a) })
+            symdyn_session::with_any_arm!(&a.robot, |r| control_cmds::robustness_cmd(r, &a))
                 .map_err(control_error)
         }
         Command::Identify(a) => identify_cmd::identify_cmd(&a),

@@ -119,6 +119,7 @@ pub fn stats(robot: &str) -> Result<(), CliError> {
             c.total()
         );
     }
+    jit_stats(&sel.model, &mut o);
     let base = &s.base_parameters;
     o.push('\n');
     let _ = writeln!(
@@ -139,6 +140,46 @@ pub fn stats(robot: &str) -> Result<(), CliError> {
         }
     }
     crate::stdout::print(&o)
+}
+
+/// The JIT's compile time per function (the expansion compiled to native code at run time,
+/// as `eval`, `bench` and Python's `load` do for a robot file), appended to `o`.
+fn jit_stats(model: &symdyn_model::Model, o: &mut String) {
+    let start = std::time::Instant::now();
+    let e = symdyn_codegen::dynamics::expand(model);
+    let expand = start.elapsed();
+    o.push('\n');
+    let jit = match symdyn_session::JitRobot::new(&e, "robot") {
+        Ok(j) => j,
+        Err(err) => {
+            let _ = writeln!(o, "JIT          not available: {err}");
+            return;
+        }
+    };
+    let _ = writeln!(
+        o,
+        "JIT compile  {:.1} ms for {} functions (Cranelift; after the {:.1} ms expansion; \
+         linking {:.2} ms)",
+        jit.compile_time().as_secs_f64() * 1e3,
+        jit.jit().len(),
+        expand.as_secs_f64() * 1e3,
+        jit.jit().finalize_time().as_secs_f64() * 1e3
+    );
+    let _ = writeln!(
+        o,
+        "{:<30} {:>7} {:>5} {:>10}",
+        "JIT function", "ops", "parts", "compile ms"
+    );
+    for (f, j) in jit.functions() {
+        let _ = writeln!(
+            o,
+            "{:<30} {:>7} {:>5} {:>10.2}",
+            f.name(),
+            j.ops(),
+            j.parts(),
+            j.compile_time().as_secs_f64() * 1e3
+        );
+    }
 }
 
 /// `symdyn robots`.

@@ -28,8 +28,10 @@ fn robots() -> Vec<&'static str> {
 }
 
 /// Opens a robot file (a DH table or a URDF pointer, TOML) through the same symbolic expansion
-/// the generated code is emitted from, evaluated by an interpreter: no compiler at run time,
-/// bit-for-bit the same expressions (sin and cos from the platform's libm), slower.
+/// the generated code is emitted from, compiled to native code at run time by the JIT
+/// (Cranelift): no compiler needed, the same expressions and the same math as the generated
+/// code. Where the JIT does not run, the expansion is interpreted (sin and cos from the
+/// platform's libm), slower.
 #[pyfunction]
 fn load(path: std::path::PathBuf) -> PyResult<PyRobot> {
     PyRobot::load(&path.display().to_string())

@@ -1,5 +1,5 @@
-//! `symdyn.Robot`: a compiled-in robot, a robot file interpreted, or the numeric reference of
-//! either, with every function taking numpy arrays of one state or a batch.
+//! `symdyn.Robot`: a compiled-in robot, a robot file compiled at run time (the JIT), or the
+//! numeric reference of either, with every function taking numpy arrays of one state or a batch.
 
 use std::sync::Arc;
 
@@ -14,8 +14,10 @@ use crate::errors::{SymdynError, session_error};
 /// A robot arm: its dynamics, kinematics, derivatives and regressors on numpy arrays.
 ///
 /// `Robot(name)` opens a compiled-in robot (see `robots()`) or, like the `symdyn` command, a
-/// robot file path (the compiled code if it is the very model compiled in, else interpreted);
-/// `load(path)` always interprets; `robot.numeric()` is the numeric reference of the same model.
+/// robot file path (the compiled code if it is the very model compiled in, else compiled at
+/// run time by the JIT); `load(path)` always compiles the robot file with the JIT (the
+/// interpreter where the JIT does not run); `robot.numeric()` is the numeric reference of the
+/// same model.
 ///
 /// Every function takes one state (arrays of shape `(n,)`) or a batch (`(k, n)`, every argument
 /// with the same k) and returns arrays of the result's shape, or `(k, …)` for a batch. Integer
@@ -28,12 +30,13 @@ pub struct PyRobot {
 }
 
 impl PyRobot {
-    /// A robot file, interpreted (`symdyn.load`).
+    /// A robot file, compiled at run time (`symdyn.load`; interpreted where the JIT does not
+    /// run).
     pub fn load(path: &str) -> PyResult<PyRobot> {
         let model = symdyn_model::load_robot_file(std::path::Path::new(path))
             .map_err(|e| session_error(e.into()))?;
         Ok(PyRobot {
-            data: Arc::new(Evaluator::interpreted(model, path.to_string())),
+            data: Arc::new(Evaluator::jit(model, path.to_string())),
         })
     }
 
@@ -77,7 +80,7 @@ impl PyRobot {
     fn dof(&self) -> usize {
         self.data.dof
     }
-    /// `"compiled"`, `"interpreted"` or `"numeric"`.
+    /// `"compiled"`, `"jit"`, `"interpreted"` or `"numeric"`.
     #[getter]
     fn kind(&self) -> &'static str {
         self.data.backend.name()

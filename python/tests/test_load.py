@@ -1,6 +1,7 @@
-"""``symdyn.load``: robot files through the interpreted symbolic expansion, against their
-compiled-in twins (≤ 1e-12: the same expressions, sin and cos from the platform instead of
-symdyn's own), and the numeric reference against the generated code."""
+"""``symdyn.load``: robot files through the symbolic expansion compiled at run time (the JIT),
+against their compiled-in twins (≤ 1e-12; the JIT computes the same expressions with the same
+math, so in practice they agree bit for bit), and the numeric reference against the generated
+code."""
 
 import shutil
 
@@ -20,7 +21,7 @@ def test_a_loaded_robot_file_matches_its_compiled_twin(expected, opened, root, f
     args, results = FUNCTIONS[function]
     for name, e in expected.items():
         loaded = symdyn.load(root / "generated" / e["source"])
-        assert loaded.kind == "interpreted" and loaded.name == name
+        assert loaded.kind == "jit" and loaded.name == name
         states = e["states"][:4]
         values = [stacked(states, a) for a in args]
         got = as_tuple(getattr(loaded, function)(*values))
@@ -48,7 +49,7 @@ def test_robot_of_a_path_uses_the_compiled_code_only_for_the_same_model(root, tm
     text = path.read_text()
     assert "mass = 3.7" in text
     edited.write_text(text.replace("mass = 3.7", "mass = 3.8", 1))
-    assert symdyn.Robot(str(edited)).kind == "interpreted"
+    assert symdyn.Robot(str(edited)).kind == "jit"
 
 
 NUMERIC = ["mass_matrix", "coriolis_matrix", "gravity", "mass_matrix_inverse", "bias",

@@ -1,4 +1,5 @@
-//! `symdyn bench`: generated functions against the numeric reference, in the same run.
+//! `symdyn bench`: generated functions, the JIT and the interpreter against the numeric
+//! reference, in the same run.
 
 use std::time::{Duration, Instant};
 
@@ -6,6 +7,7 @@ use symdyn_generated::Function;
 use symdyn_model::numeric::{self, Workspace};
 
 use crate::Error;
+use crate::evaluate::Evaluator;
 use crate::source::select;
 use symdyn_generated::AnyRobot;
 
@@ -106,6 +108,25 @@ pub struct Row {
     pub extra: Vec<(&'static str, f64)>,
     /// The instruction set of a batched row (`sse2`, `avx2`, `avx512`).
     pub instruction_set: Option<&'static str>,
+    /// The robot file's expansion compiled at run time (the JIT), ns per call (NaN: not
+    /// measured; `generated_ns` is NaN for a robot that is not compiled in).
+    pub jit_ns: f64,
+    /// The robot file's expansion interpreted, ns per call (NaN: not measured).
+    pub interpreted_ns: f64,
+}
+
+impl Default for Row {
+    fn default() -> Self {
+        Row {
+            name: String::new(),
+            generated_ns: f64::NAN,
+            numeric_ns: f64::NAN,
+            extra: Vec::new(),
+            instruction_set: None,
+            jit_ns: f64::NAN,
+            interpreted_ns: f64::NAN,
+        }
+    }
 }
 
 /// `STATES` random states of `model` as consecutive `[q, qd, tau]` blocks: angles inside the
@@ -187,44 +208,96 @@ pub struct Bench {
     pub dof: usize,
     /// States per timed batch.
     pub states: usize,
+    /// The backend of the `jit` column (`interpreted` where the JIT does not run).
+    pub jit_backend: &'static str,
     /// The rows, in report order.
     pub rows: Vec<Row>,
 }
 
-/// `symdyn bench`: every generated function of the compiled-in `robot` timed against the
-/// numeric reference in the same run, about `millis` ms per measurement.
+/// Time per call of `f` through an evaluator (the JIT or the interpreter: the slice
+/// interface, one output slice per result) over `states` (the third block is τ or q̈).
+fn evaluator_ns(ev: &Evaluator, f: Function, states: &[f64], budget: Duration) -> f64 {
+    let n = ev.dof;
+    let mut bufs: Vec<Vec<f64>> = ev.output_lengths(f).map(|l| vec![0.0; l]).collect();
+    let mut e = ev.evaluation();
+    time_per_call(STATES, budget, || {
+        let mut sum = 0.0;
+        for s in states.chunks_exact(3 * n) {
+            let args: [&[f64]; 3] = [&s[..n], &s[n..2 * n], &s[2 * n..]];
+            let args = std::hint::black_box(&args[..f.arguments().len()]);
+            let mut out: [&mut [f64]; 4] = Default::default();
+            for (o, b) in out.iter_mut().zip(bufs.iter_mut()) {
+                *o = &mut b[..];
+            }
+            let done = e.eval(f, args, &mut out[..f.outputs().len()]);
+            sum += if done.is_ok() { out[0][0] } else { f64::NAN };
+        }
+        sum
+    })
+}
+
+/// `symdyn bench`: every function of `robot` timed in the same run, about `millis` ms per
+/// measurement: its generated code if it is compiled in, its robot file's expansion compiled
+/// at run time (the JIT) and interpreted, and the numeric reference.
 pub fn bench(robot: &str, millis: u64) -> Result<Bench, Error> {
     let sel = select(robot)?;
-    let r = sel.compiled.ok_or_else(|| {
-        Error::Usage(format!("`{robot}` is not compiled in; `symdyn bench` times compiled-in robots (see `symdyn robots`)"))
-    })?;
     let model = &sel.model;
     let budget = Duration::from_millis(millis.max(10));
     let states = random_states(model);
+    let source = sel.path.display().to_string();
+    let jit = Evaluator::jit(model.clone(), source.clone());
+    let interpreted = Evaluator::interpreted(model.clone(), source);
     let mut rows = Vec::new();
     for f in Function::ALL.into_iter().filter(|f| f.is_timed()) {
         // A singular robot has no M⁻¹ or forward dynamics to time.
-        if f.needs_forward_dynamics() && !r.has_forward_dynamics() {
+        if f.needs_forward_dynamics() && !model.has_forward_dynamics() {
             continue;
         }
-        let generated_ns = time_per_call(STATES, budget, || {
-            r.run_states(f, &states).unwrap_or(f64::NAN)
-        });
+        let generated_ns = match sel.compiled {
+            Some(r) => time_per_call(STATES, budget, || {
+                r.run_states(f, &states).unwrap_or(f64::NAN)
+            }),
+            None => f64::NAN,
+        };
         rows.push(Row {
             name: f.bench_row().to_string(),
             generated_ns,
             numeric_ns: numeric_ns(model, f, &states, budget),
-            extra: Vec::new(),
-            instruction_set: None,
+            jit_ns: evaluator_ns(&jit, f, &states, budget),
+            interpreted_ns: evaluator_ns(&interpreted, f, &states, budget),
+            ..Row::default()
         });
     }
-    rows.extend(aba_rows(model, &states, budget));
-    rows.extend(regressor_rows(r, &states, budget));
-    rows.extend(extra_rows(robot, budget)?);
+    match sel.compiled {
+        Some(r) => {
+            rows.extend(aba_rows(model, &states, budget));
+            rows.extend(regressor_rows(r, &states, budget));
+            for (row, f) in rows
+                .iter_mut()
+                .rev()
+                .take(2)
+                .zip([Function::BaseRegressor, Function::Regressor])
+            {
+                row.jit_ns = evaluator_ns(&jit, f, &states, budget);
+            }
+            rows.extend(extra_rows(robot, budget)?);
+        }
+        None => {
+            for f in [Function::Regressor, Function::BaseRegressor] {
+                rows.push(Row {
+                    name: f.name().into(),
+                    jit_ns: evaluator_ns(&jit, f, &states, budget),
+                    interpreted_ns: evaluator_ns(&interpreted, f, &states, budget),
+                    ..Row::default()
+                });
+            }
+        }
+    }
     Ok(Bench {
         robot: model.name().to_string(),
         dof: model.dof(),
         states: STATES,
+        jit_backend: jit.backend.name(),
         rows,
     })
 }
@@ -256,6 +329,7 @@ fn regressor_rows(r: &dyn AnyRobot, states: &[f64], budget: Duration) -> Vec<Row
             numeric_ns: f64::NAN,
             extra: Vec::new(),
             instruction_set: None,
+            ..Row::default()
         });
     }
     rows
@@ -295,6 +369,7 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
             numeric_ns,
             extra: Vec::new(),
             instruction_set: None,
+            ..Row::default()
         },
         latency_row("control_step_latency", &l),
         latency_row("control_step_latency_servo", &ls),
@@ -304,6 +379,7 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
             numeric_ns: f64::NAN,
             extra: Vec::new(),
             instruction_set: None,
+            ..Row::default()
         },
         latency_row("control_step_latency_aba", &aba),
     ]);
@@ -323,6 +399,7 @@ fn latency_row(name: &str, l: &symdyn_experiments::bench::Latency) -> Row {
             ("period_ns", l.period_ns),
         ],
         instruction_set: None,
+        ..Row::default()
     }
 }
 

@@ -34,7 +34,8 @@ pub use error::Error;
 pub use eval::{
     Field, NOT_FIELDS, StateResults, check_finite, eval_states, field_names, fields, parse_only,
 };
-pub use evaluate::{Args, Backend, Evaluation, Evaluator, Failure};
+pub use evaluate::{Args, Backend, BackendChoice, Evaluation, Evaluator, Failure};
+pub use symdyn_jit::JitRobot;
 pub use identified_file::write_identified_robot_file;
 pub use plant::PlantBox;
 pub use regressor::{Interpreted as InterpretedRegressor, select_regressor};

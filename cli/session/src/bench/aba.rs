@@ -81,6 +81,7 @@ pub(super) fn aba_rows(model: &symdyn_model::Model, states: &[f64], budget: Dura
             numeric_ns: f64::NAN,
             extra: Vec::new(),
             instruction_set: None,
+            ..Row::default()
         },
         Row {
             name: "forward_dynamics_vs_aba".into(),
@@ -88,6 +89,7 @@ pub(super) fn aba_rows(model: &symdyn_model::Model, states: &[f64], budget: Dura
             numeric_ns: f64::NAN,
             extra: vec![("fd_ns", fd), ("aba_ns", aba), ("ratio", aba / fd)],
             instruction_set: None,
+            ..Row::default()
         },
     ]
 }

@@ -33,6 +33,7 @@ fn row(name: &str, ns: f64, isa: Option<&'static str>) -> Row {
         numeric_ns: f64::NAN,
         extra: Vec::new(),
         instruction_set: isa,
+        ..Row::default()
     }
 }
 

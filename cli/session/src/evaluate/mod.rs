@@ -1,18 +1,21 @@
-//! One evaluator over the three ways a robot is evaluated, keyed by the runtime's catalogue of
+//! One evaluator over the four ways a robot is evaluated, keyed by the runtime's catalogue of
 //! functions ([`Function`]): the compiled-in generated code ([`AnyRobot`]), the symbolic
-//! expansion of a robot file interpreted (no compiler at run time: the very graph the code is
-//! emitted from), and the numeric reference (RNEA, CRBA; independent of the expansion).
+//! expansion of a robot file compiled to native code at run time (the JIT, [`JitRobot`]: the
+//! very graph the code is emitted from, no compiler needed) or interpreted (the fallback where
+//! the JIT does not run), and the numeric reference (RNEA, CRBA; independent of the expansion).
 //!
 //! `symdyn eval`, the Python package and the fuzz targets all call [`Evaluation::eval`].
 
 mod compiled;
 mod interpreted;
+mod jit;
 mod numeric;
 
 use std::sync::Arc;
 
 use symdyn_codegen::dynamics::{Expansion, expand};
 use symdyn_generated::{AnyRobot, CallError, Function};
+use symdyn_jit::JitRobot;
 use symdyn_model::Model;
 use symdyn_model::numeric::{NumericError, Workspace};
 
@@ -57,6 +60,8 @@ pub enum Backend {
     Compiled(&'static dyn AnyRobot),
     /// A robot file's symbolic expansion, interpreted.
     Interpreted(Box<Expansion>),
+    /// A robot file's symbolic expansion, compiled to native code at run time.
+    Jit(Box<JitRobot>),
     /// The numeric reference on the model.
     Numeric,
 }
@@ -67,8 +72,43 @@ impl Backend {
         match self {
             Backend::Compiled(_) => "compiled",
             Backend::Interpreted(_) => "interpreted",
+            Backend::Jit(_) => "jit",
             Backend::Numeric => "numeric",
         }
+    }
+}
+
+/// Which backend evaluates a selected robot ([`Evaluator::with_backend`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BackendChoice {
+    /// The compiled code of a compiled-in robot, else the JIT.
+    Auto,
+    /// The compiled-in generated code (an error for a robot that is not compiled in).
+    Compiled,
+    /// The expansion compiled at run time (the interpreter where the JIT does not run).
+    Jit,
+    /// The expansion interpreted.
+    Interpret,
+    /// The numeric reference.
+    Numeric,
+}
+
+impl BackendChoice {
+    /// The choices by name, as `--backend` takes them.
+    pub const NAMES: [(&'static str, BackendChoice); 5] = [
+        ("auto", BackendChoice::Auto),
+        ("compiled", BackendChoice::Compiled),
+        ("jit", BackendChoice::Jit),
+        ("interpret", BackendChoice::Interpret),
+        ("numeric", BackendChoice::Numeric),
+    ];
+
+    /// The choice named `name` ([`BackendChoice::NAMES`]).
+    pub fn from_name(name: &str) -> Option<BackendChoice> {
+        BackendChoice::NAMES
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|&(_, c)| c)
     }
 }
 
@@ -120,30 +160,79 @@ impl Evaluator {
     /// `model`'s symbolic expansion, interpreted (`source` is its robot file, for reports).
     pub fn interpreted(model: Model, source: String) -> Evaluator {
         let e = expand(&model);
+        Evaluator::of_expansion(model, source, e, |e, _| Backend::Interpreted(Box::new(e)))
+    }
+
+    /// `model`'s symbolic expansion compiled to native code (`source` is its robot file, for
+    /// reports); interpreted instead where the JIT cannot compile it (a machine Cranelift does
+    /// not support).
+    pub fn jit(model: Model, source: String) -> Evaluator {
+        let e = expand(&model);
+        Evaluator::of_expansion(model, source, e, |e, name| {
+            match JitRobot::new(&e, name) {
+                Ok(j) => Backend::Jit(Box::new(j)),
+                Err(_) => Backend::Interpreted(Box::new(e)),
+            }
+        })
+    }
+
+    /// An evaluator of `model` from its expansion `e`, the backend made by `backend` (from the
+    /// expansion and the robot's name).
+    fn of_expansion(
+        model: Model,
+        source: String,
+        e: Expansion,
+        backend: impl FnOnce(Expansion, &'static str) -> Backend,
+    ) -> Evaluator {
         let parameters = model.standard_parameters();
+        let name: &'static str = Box::leak(model.name().to_string().into_boxed_str());
+        let (base_count, base_parameters, base_parameter_names) = (
+            e.base.count(),
+            e.base.reduce(&parameters),
+            e.base.names.clone(),
+        );
         Evaluator {
-            name: Box::leak(model.name().to_string().into_boxed_str()),
+            name,
             dof: model.dof(),
-            base_count: e.base.count(),
-            base_parameters: e.base.reduce(&parameters),
-            base_parameter_names: e.base.names.clone(),
+            base_count,
+            base_parameters,
+            base_parameter_names,
             parameters,
-            backend: Backend::Interpreted(Box::new(e)),
+            backend: backend(e, name),
             model: Arc::new(model),
             source,
         }
     }
 
-    /// A selected robot: its compiled code if it has one, else its expansion interpreted; with
-    /// `numeric`, the numeric reference of its model.
+    /// A selected robot: its compiled code if it has one, else its expansion compiled by the
+    /// JIT (interpreted where the JIT does not run); with `numeric`, the numeric reference of
+    /// its model.
     pub fn of(sel: Selected, numeric: bool) -> Result<Evaluator, Error> {
+        Evaluator::with_backend(
+            sel,
+            if numeric {
+                BackendChoice::Numeric
+            } else {
+                BackendChoice::Auto
+            },
+        )
+    }
+
+    /// A selected robot through the backend `choice` ([`BackendChoice`]).
+    pub fn with_backend(sel: Selected, choice: BackendChoice) -> Result<Evaluator, Error> {
         let source = sel.path.display().to_string();
-        let e = match sel.compiled {
-            Some(r) => Evaluator::compiled(r)?,
-            None if numeric => Evaluator::numeric_of(Arc::new(sel.model), source),
-            None => Evaluator::interpreted(sel.model, source),
-        };
-        Ok(if numeric { e.numeric() } else { e })
+        Ok(match (choice, sel.compiled) {
+            (BackendChoice::Auto | BackendChoice::Compiled, Some(r)) => Evaluator::compiled(r)?,
+            (BackendChoice::Compiled, None) => {
+                return Err(Error::Usage(format!(
+                    "`{source}` is not compiled in (see `symdyn robots`); use `--backend jit`"
+                )));
+            }
+            (BackendChoice::Auto | BackendChoice::Jit, _) => Evaluator::jit(sel.model, source),
+            (BackendChoice::Interpret, _) => Evaluator::interpreted(sel.model, source),
+            (BackendChoice::Numeric, Some(r)) => Evaluator::compiled(r)?.numeric(),
+            (BackendChoice::Numeric, None) => Evaluator::numeric_of(Arc::new(sel.model), source),
+        })
     }
 
     fn numeric_of(model: Arc<Model>, source: String) -> Evaluator {
@@ -237,6 +326,7 @@ impl<'a> Evaluation<'a> {
         match &r.backend {
             Backend::Compiled(c) => compiled::eval(*c, f, args, out).map_err(Failure::from),
             Backend::Interpreted(e) => interpreted::eval(e, f, args, out),
+            Backend::Jit(j) => jit::eval(j, f, args, out),
             Backend::Numeric => {
                 let ws = self
                     .workspace
