@@ -1,18 +1,22 @@
 //! The [`BaseRegressor`] of a selected robot: the generated code of a compiled-in robot, or
-//! the symbolic expansion interpreted for a robot file that is not compiled in (the same
-//! regressor and base parameters, slower).
+//! the symbolic expansion of a robot file that is not compiled in, compiled at run time by the
+//! JIT (interpreted where the JIT does not run): the same regressor and base parameters.
 
 use symdyn_codegen::dynamics::{Expansion, GraphInputs, expand};
 use symdyn_codegen::expr::Id;
 use symdyn_identify::{BaseRegressor, Compiled};
+use symdyn_jit::{Jit, Options, Spec};
 use symdyn_runtime::JointLimits;
 
 use crate::Error;
 use crate::source::Selected;
 
-/// A robot file's base regressor, interpreted from its symbolic expansion.
+/// A robot file's base regressor from its symbolic expansion: compiled by the JIT, or
+/// interpreted where the JIT does not run.
 pub struct Interpreted {
     expansion: Expansion,
+    /// Y_b compiled (`None`: interpreted).
+    jit: Option<Jit>,
     /// Y_b's roots, row-major n × b.
     roots: Vec<Id>,
     standard: Vec<f64>,
@@ -44,7 +48,13 @@ impl Interpreted {
                 effort: j.limits.effort,
             })
             .collect();
+        let spec = Spec {
+            name: "base_regressor".into(),
+            roots: roots.clone(),
+        };
+        let jit = Jit::compile(&expansion.graph, 4 * n, &[spec], &Options::default()).ok();
         Interpreted {
+            jit,
             roots,
             standard: sel.model.standard_parameters(),
             limits,
@@ -64,6 +74,20 @@ impl BaseRegressor for Interpreted {
         self.expansion.base.names[k].clone()
     }
     fn base_regressor(&self, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
+        if let Some(jit) = &self.jit {
+            let n = self.expansion.n;
+            let mut vars = vec![0.0; 4 * n];
+            let lengths_fit = q.len() == n && qd.len() == n && qdd.len() == n;
+            if lengths_fit {
+                vars[..n].copy_from_slice(q);
+                vars[n..2 * n].copy_from_slice(qd);
+                vars[3 * n..].copy_from_slice(qdd);
+            }
+            if !lengths_fit || jit.function(0).call(&vars, out).is_err() {
+                out.fill(f64::NAN);
+            }
+            return;
+        }
         let inputs = GraphInputs {
             q,
             qd,

@@ -71,6 +71,9 @@ pub struct Options {
     pub opt_level: OptLevel,
     /// Run Cranelift's IR verifier on every function (slower compiles).
     pub verify: bool,
+    /// Write the runtime's `sin_cos` out in the IR (the same operations, so the same values;
+    /// its rare fallback still a call) instead of calling it: no call, no spilled registers.
+    pub inline_sin_cos: bool,
 }
 
 impl Default for Options {
@@ -79,6 +82,7 @@ impl Default for Options {
             max_ops_per_part: symdyn_codegen::emit::MAX_OPS_PER_FUNCTION,
             opt_level: OptLevel::Speed,
             verify: cfg!(debug_assertions),
+            inline_sin_cos: true,
         }
     }
 }
@@ -252,7 +256,7 @@ impl Jit {
                 g,
                 &spec.roots,
                 &spec.name,
-                opts.max_ops_per_part,
+                opts,
             )?;
             ids.push(id);
             functions.push(Compiled {

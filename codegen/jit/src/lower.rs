@@ -143,10 +143,12 @@ pub(crate) struct Target<'a> {
     pub outputs_of: HashMap<Id, Vec<usize>>,
     /// For each argument of a scheduled sin or cos, the sin and cos nodes scheduled.
     pub trig: HashMap<Id, (Option<Id>, Option<Id>)>,
+    /// Write the runtime's `sin_cos` out instead of calling it.
+    pub inline_sin_cos: bool,
 }
 
 impl<'a> Target<'a> {
-    pub fn new(g: &'a Graph, roots: &'a [Id], order: &[Id]) -> Target<'a> {
+    pub fn new(g: &'a Graph, roots: &'a [Id], order: &[Id], inline_sin_cos: bool) -> Target<'a> {
         let mut outputs_of: HashMap<Id, Vec<usize>> = HashMap::new();
         for (k, &r) in roots.iter().enumerate() {
             outputs_of.entry(r).or_default().push(k);
@@ -164,6 +166,7 @@ impl<'a> Target<'a> {
             roots,
             outputs_of,
             trig,
+            inline_sin_cos,
         }
     }
 }
@@ -249,22 +252,25 @@ impl Body<'_, '_> {
                     let a = self.value(a)?;
                     self.bcx.ins().fneg(a)
                 }
+                Node::Sin(a) | Node::Cos(a) if self.t.inline_sin_cos => {
+                    let x = self.value(a)?;
+                    let (s, c) = self.inline_sin_cos(x)?;
+                    let (sin, cos) = self.t.trig.get(&a).copied().unwrap_or_default();
+                    if let Some(sin) = sin {
+                        self.values.insert(sin, s);
+                    }
+                    if let Some(cos) = cos {
+                        self.values.insert(cos, c);
+                    }
+                    if matches!(self.t.g.node(id), Node::Sin(_)) {
+                        s
+                    } else {
+                        c
+                    }
+                }
                 Node::Sin(a) | Node::Cos(a) => {
                     let x = self.value(a)?;
-                    let pair = match self.pair {
-                        Some(p) => p,
-                        None => {
-                            let ptr = self.bcx.func.dfg.value_type(self.inputs);
-                            let ss = self.bcx.create_sized_stack_slot(StackSlotData::new(
-                                StackSlotKind::ExplicitSlot,
-                                16,
-                                3,
-                            ));
-                            let p = self.bcx.ins().stack_addr(ptr, ss, 0);
-                            self.pair = Some(p);
-                            p
-                        }
-                    };
+                    let pair = self.pair_slot();
                     self.bcx.ins().call(self.sin_cos, &[x, pair]);
                     let s = self.bcx.ins().load(types::F64, flags(), pair, 0);
                     let c = self.bcx.ins().load(types::F64, flags(), pair, 8);
@@ -309,6 +315,126 @@ impl Body<'_, '_> {
             self.bcx.ins().store(flags(), v, scratch, offset(k)?);
         }
         self.store_result(id, v)
+    }
+
+    /// The address of 16 bytes of this function's frame for `sin_cos`'s results.
+    fn pair_slot(&mut self) -> Value {
+        if let Some(p) = self.pair {
+            return p;
+        }
+        let ptr = self.bcx.func.dfg.value_type(self.inputs);
+        let ss = self.bcx.create_sized_stack_slot(StackSlotData::new(
+            StackSlotKind::ExplicitSlot,
+            16,
+            3,
+        ));
+        let p = self.bcx.ins().stack_addr(ptr, ss, 0);
+        self.pair = Some(p);
+        p
+    }
+
+    /// The runtime's `sin_cos` written out (`symdyn_runtime::math::sin_cos_reduced`, operation
+    /// for operation), with its fallback (NaN, |x| ≥ 10⁵) a call of the runtime in a cold
+    /// block.
+    fn inline_sin_cos(&mut self, x: Value) -> Result<(Value, Value), JitError> {
+        use cranelift_codegen::ir::condcodes::FloatCC;
+        const P1: f64 = 1.5707963267341256;
+        const P2: f64 = 6.077100506303966e-11;
+        const P3: f64 = 2.0222662487959506e-21;
+        const ROUND: f64 = 6755399441055744.0;
+        const SIN: [f64; 8] = [
+            -1.6666666666666666e-1,
+            8.333333333333333e-3,
+            -1.984126984126984e-4,
+            2.7557319223985893e-6,
+            -2.505210838544172e-8,
+            1.6059043836821613e-10,
+            -7.647163731819816e-13,
+            2.8114572543455206e-15,
+        ];
+        const COS: [f64; 8] = [
+            -0.5,
+            4.1666666666666664e-2,
+            -1.388888888888889e-3,
+            2.48015873015873e-5,
+            -2.755731922398589e-7,
+            2.08767569878681e-9,
+            -1.1470745597729725e-11,
+            4.779477332387385e-14,
+        ];
+        let pair = self.pair_slot();
+        let b = &mut self.bcx;
+        let ax = b.ins().fabs(x);
+        let limit = b.ins().f64const(1.0e5);
+        let far = b.ins().fcmp(FloatCC::UnorderedOrGreaterThanOrEqual, ax, limit);
+        let cold = b.create_block();
+        let hot = b.create_block();
+        let join = b.create_block();
+        b.append_block_param(join, types::F64);
+        b.append_block_param(join, types::F64);
+        b.set_cold_block(cold);
+        b.ins().brif(far, cold, &[], hot, &[]);
+        // Cold: the runtime's own sin_cos (its libm fallback).
+        b.switch_to_block(cold);
+        b.ins().call(self.sin_cos, &[x, pair]);
+        let s = b.ins().load(types::F64, flags(), pair, 0);
+        let c = b.ins().load(types::F64, flags(), pair, 8);
+        b.ins().jump(join, &[s.into(), c.into()]);
+        // Hot: the reduction and the polynomials.
+        b.switch_to_block(hot);
+        let c2pi = b.ins().f64const(core::f64::consts::FRAC_2_PI);
+        let round = b.ins().f64const(ROUND);
+        let t = b.ins().fmul(x, c2pi);
+        let shifted = b.ins().fadd(t, round);
+        let k = b.ins().fsub(shifted, round);
+        let mut r = x;
+        for p in [P1, P2, P3] {
+            let pc = b.ins().f64const(p);
+            let kp = b.ins().fmul(k, pc);
+            r = b.ins().fsub(r, kp);
+        }
+        let r2 = b.ins().fmul(r, r);
+        let horner = |b: &mut FunctionBuilder, coefs: &[f64; 8]| {
+            let mut acc = b.ins().f64const(coefs[7]);
+            for &c in coefs[..7].iter().rev() {
+                let m = b.ins().fmul(r2, acc);
+                let cc = b.ins().f64const(c);
+                acc = b.ins().fadd(cc, m);
+            }
+            acc
+        };
+        let ps = horner(b, &SIN);
+        let rr2 = b.ins().fmul(r, r2);
+        let rps = b.ins().fmul(rr2, ps);
+        let sv = b.ins().fadd(r, rps);
+        let pc = horner(b, &COS);
+        let one = b.ins().f64const(1.0);
+        let r2pc = b.ins().fmul(r2, pc);
+        let cv = b.ins().fadd(one, r2pc);
+        let bits = |b: &mut FunctionBuilder, v| b.ins().bitcast(types::I64, MemFlags::new(), v);
+        let q = bits(b, shifted);
+        let odd = b.ins().band_imm(q, 1);
+        let swap = b.ins().ineg(odd);
+        let (sb, cb) = (bits(b, sv), bits(b, cv));
+        let s_keep = b.ins().band_not(sb, swap);
+        let s_take = b.ins().band(cb, swap);
+        let s1 = b.ins().bor(s_keep, s_take);
+        let c_keep = b.ins().band_not(cb, swap);
+        let c_take = b.ins().band(sb, swap);
+        let c1 = b.ins().bor(c_keep, c_take);
+        let q2 = b.ins().band_imm(q, 2);
+        let sin_sign = b.ins().ishl_imm(q2, 62);
+        let q1 = b.ins().iadd_imm(q, 1);
+        let q12 = b.ins().band_imm(q1, 2);
+        let cos_sign = b.ins().ishl_imm(q12, 62);
+        let s2 = b.ins().bxor(s1, sin_sign);
+        let c2 = b.ins().bxor(c1, cos_sign);
+        let s = b.ins().bitcast(types::F64, MemFlags::new(), s2);
+        let c = b.ins().bitcast(types::F64, MemFlags::new(), c2);
+        b.ins().jump(join, &[s.into(), c.into()]);
+        b.switch_to_block(join);
+        let params = b.block_params(join);
+        Ok((params[0], params[1]))
     }
 
     /// Stores `v` at every output position of `id`.
@@ -399,11 +525,11 @@ pub(crate) fn lower<M: Module>(
     g: &Graph,
     roots: &[Id],
     name: &str,
-    max_ops: usize,
+    opts: &crate::Options,
 ) -> Result<(FuncId, usize), JitError> {
     let order = symdyn_codegen::emit::schedule(g, roots);
-    let plan = Plan::new(g, &order, max_ops);
-    let t = Target::new(g, roots, &order);
+    let plan = Plan::new(g, &order, opts.max_ops_per_part);
+    let t = Target::new(g, roots, &order, opts.inline_sin_cos);
     let main = module
         .declare_function(name, Linkage::Local, &signature(module, 2))
         .map_err(JitError::module)?;

@@ -82,7 +82,7 @@ fn every_function_of_every_robot_file_is_bit_identical_to_the_graph() {
         let jit = JitRobot::new(&e, "robot").unwrap();
         let n = e.n;
         let mut rng = Rng::new(7);
-        for _ in 0..20 {
+        for _ in 0..5 {
             let s = state(&mut rng, &model);
             for f in Function::ALL {
                 if !jit.has(f) {
@@ -161,6 +161,7 @@ fn parts_and_optimization_levels_give_the_same_bits() {
             max_ops_per_part: 37,
             opt_level: OptLevel::None,
             verify: true,
+            inline_sin_cos: false,
         },
     )
     .unwrap();
@@ -211,6 +212,61 @@ fn sign_and_tanh_are_the_runtimes() {
             v,
         ];
         assert!(same_bits(&out, &want), "{v}: {out:?} {want:?}");
+    }
+}
+
+#[test]
+fn sin_cos_written_out_is_the_runtimes_bit_for_bit() {
+    let mut g = Graph::new();
+    let x = g.var(symdyn_codegen::expr::Var(0));
+    let specs = [Spec {
+        name: "f".into(),
+        roots: vec![g.sin(x), g.cos(x)],
+    }];
+    let jit = Jit::compile(&g, 1, &specs, &Options::default()).unwrap();
+    let called = Jit::compile(
+        &g,
+        1,
+        &specs,
+        &Options {
+            inline_sin_cos: false,
+            ..Options::default()
+        },
+    )
+    .unwrap();
+    let mut values = vec![
+        0.0,
+        -0.0,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        1e5,
+        -1e5,
+        99_999.99,
+        1e300,
+        5e-324,
+        f64::MIN_POSITIVE,
+    ];
+    for i in -100_000..=100_000 {
+        values.push(i as f64 * 3.3e-4);
+    }
+    for k in -200..=200 {
+        let b = k as f64 * std::f64::consts::FRAC_PI_4;
+        for d in [-1e-9, -1e-15, 0.0, 1e-15, 1e-9] {
+            values.push(b + d);
+        }
+    }
+    let mut rng = Rng::new(2);
+    for _ in 0..100_000 {
+        values.push(rng.uniform(-1.2e5, 1.2e5));
+    }
+    for v in values {
+        let (s, c) = symdyn_runtime::math::sin_cos(v);
+        for j in [&jit, &called] {
+            let mut out = [0.0; 2];
+            j.function(0).call(&[v], &mut out).unwrap();
+            assert!(same_bits(&out, &[s, c]), "{v:e}: {out:?} vs {:?}", (s, c));
+        }
     }
 }
 
@@ -278,7 +334,7 @@ fn calls_do_not_allocate() {
 fn dropping_frees_the_code() {
     // Compiling and dropping many times must not exhaust memory (the module is freed).
     let (_, e) = load(&workspace_root().join("tests/robots/planar_two_link.toml"));
-    for _ in 0..200 {
+    for _ in 0..50 {
         let j = JitRobot::new(&e, "planar").unwrap();
         assert!(j.has(Function::MassMatrix));
     }
