@@ -38,7 +38,8 @@ def robots() -> List[str]:
     """The compiled-in robots' names."""
 
 def load(path: Union[str, PathLike[str]]) -> Robot:
-    """A robot file (DH or URDF pointer), its symbolic expansion interpreted."""
+    """A robot file (DH or URDF pointer), its symbolic expansion compiled at run time (the JIT;
+    interpreted where the JIT does not run)."""
 
 def instruction_set() -> str:
     """The instruction set of the batched entry points: ``sse2``, ``avx2`` or ``avx512``."""
@@ -50,11 +51,11 @@ def simulate(**flags: Any) -> Dict[str, Any]:
     ``q_des``, ``qd_des``, ``e1``, ``tau_cmd``, ``tau``, ``q_pred`` (s, n)."""
 
 class Robot:
-    """A robot arm: compiled-in (``Robot(name)``), interpreted (``load``) or numeric."""
+    """A robot arm: compiled-in (``Robot(name)``), JIT-compiled (``load``) or numeric."""
 
     def __init__(self, name: str) -> None:
         """A compiled-in robot, or a robot file path (compiled code if it is the very model
-        compiled in, else interpreted)."""
+        compiled in, else JIT-compiled)."""
     def numeric(self) -> Robot:
         """The numeric reference (RNEA, CRBA, central differences) on the same model."""
     @property
@@ -63,7 +64,7 @@ class Robot:
     def dof(self) -> int: ...
     @property
     def kind(self) -> str:
-        """``"compiled"``, ``"interpreted"`` or ``"numeric"``."""
+        """``"compiled"``, ``"jit"``, ``"interpreted"`` or ``"numeric"``."""
     @property
     def source(self) -> str: ...
     @property

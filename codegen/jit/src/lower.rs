@@ -517,6 +517,7 @@ fn store_leaves(body: &mut Body) -> Result<(), JitError> {
 
 /// Lowers the function `roots` of `g` into `module` as `name`, parts included; returns its id
 /// and its number of parts.
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn lower<M: Module>(
     module: &mut M,
     ctx: &mut cranelift_codegen::Context,
