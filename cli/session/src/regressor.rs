@@ -28,7 +28,7 @@ impl Interpreted {
     pub fn new(sel: &Selected) -> Interpreted {
         let expansion = expand(&sel.model);
         let n = expansion.n;
-        let roots = (0..n)
+        let roots: Vec<Id> = (0..n)
             .flat_map(|j| {
                 let e = &expansion;
                 e.base
