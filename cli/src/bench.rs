@@ -15,7 +15,8 @@ pub fn bench(robot: &str, json: bool, millis: u64) -> Result<(), CliError> {
 fn print_rows(b: &Bench, json: bool) -> Result<(), CliError> {
     let rows = &b.rows;
     // The JIT's and the interpreter's timings, where measured.
-    let backends = |o: &mut serde_json::Map<String, serde_json::Value>, r: &symdyn_session::bench::Row| {
+    let backends = |o: &mut serde_json::Map<String, serde_json::Value>,
+                    r: &symdyn_session::bench::Row| {
         for (k, v) in [("jit_ns", r.jit_ns), ("interpreted_ns", r.interpreted_ns)] {
             if v.is_finite() {
                 o.insert(k.into(), v.into());

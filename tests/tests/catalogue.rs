@@ -42,8 +42,15 @@ fn the_emitter_names_every_function_after_the_catalogue() {
     let uncatalogued: BTreeSet<String> = UNCATALOGUED.iter().map(|(n, _)| n.to_string()).collect();
     let baxter = symdyn_session::select("baxter_left").unwrap().model;
     let (cat, other) = emitted(&baxter);
-    assert_eq!(cat, catalogue(), "a regular robot has every catalogue function");
-    assert_eq!(other, uncatalogued, "emitted functions outside the catalogue");
+    assert_eq!(
+        cat,
+        catalogue(),
+        "a regular robot has every catalogue function"
+    );
+    assert_eq!(
+        other, uncatalogued,
+        "emitted functions outside the catalogue"
+    );
     // A singular M: the functions every robot has, less inverse dynamics, which such a robot
     // gets from the runtime's `InverseDynamics` default (M q̈ + C q̇ + G of its generated parts).
     let (cat, other) = emitted(&singular_model());
@@ -62,7 +69,11 @@ fn the_emitter_names_every_function_after_the_catalogue() {
 fn every_result_is_an_eval_field_or_says_why_not() {
     let in_fields: BTreeSet<&str> = fields().iter().map(|f| f.function().name()).collect();
     let not: BTreeSet<&str> = NOT_FIELDS.iter().map(|(f, _)| f.name()).collect();
-    assert!(in_fields.is_disjoint(&not), "{:?}", in_fields.intersection(&not));
+    assert!(
+        in_fields.is_disjoint(&not),
+        "{:?}",
+        in_fields.intersection(&not)
+    );
     let both: BTreeSet<&str> = in_fields.union(&not).copied().collect();
     assert_eq!(both, catalogue());
     // The field names are the catalogue's result names (plus the parameters beside the
@@ -139,7 +150,11 @@ fn every_function_agrees_on_the_three_backends() {
             let i = eval(&interpreted, f, &args).unwrap();
             for (k, (a, b)) in c.iter().zip(&i).enumerate() {
                 let e = rel_err(a, b, 1.0);
-                assert!(e < 1e-12, "{} result {k}: compiled vs interpreted {e:e}", f.name());
+                assert!(
+                    e < 1e-12,
+                    "{} result {k}: compiled vs interpreted {e:e}",
+                    f.name()
+                );
             }
             match eval(&numeric, f, &args) {
                 Ok(r) => {
@@ -151,7 +166,11 @@ fn every_function_agrees_on_the_three_backends() {
                     let tol = if derivative { 1e-5 } else { 1e-9 };
                     for (k, (a, b)) in c.iter().zip(&r).enumerate() {
                         let e = rel_err(a, b, 1.0);
-                        assert!(e < tol, "{} result {k}: compiled vs numeric {e:e}", f.name());
+                        assert!(
+                            e < tol,
+                            "{} result {k}: compiled vs numeric {e:e}",
+                            f.name()
+                        );
                     }
                 }
                 Err(Failure::NotAvailable(_)) => {

@@ -30,7 +30,12 @@ fn state(rng: &mut Rng, model: &symdyn_model::Model) -> [Vec<f64>; 4] {
         .iter()
         .map(|j| rng.uniform(j.limits.lower.max(-3.0), j.limits.upper.min(3.0)))
         .collect();
-    [q, rng.vec(n, -2.0, 2.0), rng.vec(n, -20.0, 20.0), rng.vec(n, -3.0, 3.0)]
+    [
+        q,
+        rng.vec(n, -2.0, 2.0),
+        rng.vec(n, -20.0, 20.0),
+        rng.vec(n, -3.0, 3.0),
+    ]
 }
 
 fn arguments(f: Function, s: &[Vec<f64>; 4]) -> Vec<&[f64]> {
@@ -105,7 +110,11 @@ fn against_interpreter_and_numeric(path: &std::path::Path) {
             };
             for (k, (a, b)) in j.iter().zip(&i).enumerate() {
                 let e = rel_err(a, b, 1.0);
-                assert!(e < 1e-12, "{path:?} {} result {k}: jit vs interpreted {e:e}", f.name());
+                assert!(
+                    e < 1e-12,
+                    "{path:?} {} result {k}: jit vs interpreted {e:e}",
+                    f.name()
+                );
             }
             if let Ok(r) = eval(&numeric, f, &args) {
                 let derivative = matches!(
@@ -115,7 +124,11 @@ fn against_interpreter_and_numeric(path: &std::path::Path) {
                 let tol = if derivative { 1e-5 } else { 1e-9 };
                 for (k, (a, b)) in j.iter().zip(&r).enumerate() {
                     let e = rel_err(a, b, 1.0);
-                    assert!(e < tol, "{path:?} {} result {k}: jit vs numeric {e:e}", f.name());
+                    assert!(
+                        e < tol,
+                        "{path:?} {} result {k}: jit vs numeric {e:e}",
+                        f.name()
+                    );
                 }
             }
         }
@@ -177,9 +190,7 @@ fn bad_states_give_the_errors_of_the_generated_code() {
     assert_eq!(got, compiled);
     let q = [0.0; 7];
     let qd_short = [0.0; 8];
-    let compiled = r
-        .coriolis_matrix_into(&q, &qd_short, &mut m)
-        .unwrap_err();
+    let compiled = r.coriolis_matrix_into(&q, &qd_short, &mut m).unwrap_err();
     let got = jit
         .eval(Function::CoriolisMatrix, &[&q, &qd_short], &mut [&mut m])
         .unwrap_err();

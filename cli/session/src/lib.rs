@@ -35,7 +35,6 @@ pub use eval::{
     Field, NOT_FIELDS, StateResults, check_finite, eval_states, field_names, fields, parse_only,
 };
 pub use evaluate::{Args, Backend, BackendChoice, Evaluation, Evaluator, Failure};
-pub use symdyn_jit::JitRobot;
 pub use identified_file::write_identified_robot_file;
 pub use plant::PlantBox;
 pub use regressor::{Interpreted as InterpretedRegressor, select_regressor};
@@ -45,6 +44,7 @@ pub use simulate::{
 };
 pub use source::{Selected, compiled_model, robots, select};
 pub use symdyn_generated::Function;
+pub use symdyn_jit::JitRobot;
 
 #[doc(hidden)]
 pub use symdyn_generated as __generated;

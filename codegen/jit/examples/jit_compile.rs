@@ -69,7 +69,9 @@ fn main() {
             rng ^= rng << 17;
             (rng >> 11) as f64 / (1u64 << 53) as f64 * 3.0 - 1.5
         };
-        let states: Vec<Vec<f64>> = (0..16).map(|_| (0..4 * n).map(|_| next()).collect()).collect();
+        let states: Vec<Vec<f64>> = (0..16)
+            .map(|_| (0..4 * n).map(|_| next()).collect())
+            .collect();
         let m = jit.function(Function::MassMatrix).expect("M");
         let mut out = vec![0.0; n * n];
         let reps = 20_000;
@@ -92,7 +94,16 @@ fn main() {
     let reps = 200;
     let t = Instant::now();
     for _ in 0..reps {
-        std::hint::black_box(e.evaluate(&roots, &GraphInputs { q: &q, ..Default::default() }).ok());
+        std::hint::black_box(
+            e.evaluate(
+                &roots,
+                &GraphInputs {
+                    q: &q,
+                    ..Default::default()
+                },
+            )
+            .ok(),
+        );
     }
     println!(
         "M per state (interpreter): {:.1} ns",

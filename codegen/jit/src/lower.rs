@@ -16,8 +16,7 @@
 use std::collections::HashMap;
 
 use cranelift_codegen::ir::{
-    AbiParam, FuncRef, InstBuilder, MemFlags, Signature, StackSlotData, StackSlotKind, Value,
-    types,
+    AbiParam, FuncRef, InstBuilder, MemFlags, Signature, StackSlotData, StackSlotKind, Value, types,
 };
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_module::{FuncId, Linkage, Module};
@@ -218,7 +217,9 @@ impl Body<'_, '_> {
                         id.0
                     )));
                 };
-                self.bcx.ins().load(types::F64, flags(), scratch, offset(k)?)
+                self.bcx
+                    .ins()
+                    .load(types::F64, flags(), scratch, offset(k)?)
             }
         };
         // Constants are not kept: Cranelift materializes each where it is used.
@@ -366,7 +367,9 @@ impl Body<'_, '_> {
         let b = &mut self.bcx;
         let ax = b.ins().fabs(x);
         let limit = b.ins().f64const(1.0e5);
-        let far = b.ins().fcmp(FloatCC::UnorderedOrGreaterThanOrEqual, ax, limit);
+        let far = b
+            .ins()
+            .fcmp(FloatCC::UnorderedOrGreaterThanOrEqual, ax, limit);
         let cold = b.create_block();
         let hot = b.create_block();
         let join = b.create_block();
@@ -541,7 +544,11 @@ pub(crate) fn lower<M: Module>(
     let mut parts = Vec::new();
     for p in 0..plan.parts.len() {
         let id = module
-            .declare_function(&format!("{name}_part{p}"), Linkage::Local, &signature(module, 3))
+            .declare_function(
+                &format!("{name}_part{p}"),
+                Linkage::Local,
+                &signature(module, 3),
+            )
             .map_err(JitError::module)?;
         define_body(module, ctx, fctx, callees, &t, &plan, p, id, false)?;
         parts.push(id);
@@ -565,11 +572,8 @@ pub(crate) fn lower<M: Module>(
         let ptr = module.target_config().pointer_type();
         let bytes = u32::try_from(plan.slot.len().max(1) * 8)
             .map_err(|_| JitError::Compile("the scratch array exceeds 4 GiB".into()))?;
-        let ss = bcx.create_sized_stack_slot(StackSlotData::new(
-            StackSlotKind::ExplicitSlot,
-            bytes,
-            3,
-        ));
+        let ss =
+            bcx.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, bytes, 3));
         let scratch = bcx.ins().stack_addr(ptr, ss, 0);
         for f in refs {
             bcx.ins().call(f, &[params[0], params[1], scratch]);

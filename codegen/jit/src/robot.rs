@@ -145,7 +145,11 @@ impl JitRobot {
 
     /// The whole compile time: every function, and linking.
     pub fn compile_time(&self) -> Duration {
-        self.jit.functions().map(|f| f.compile_time()).sum::<Duration>() + self.jit.finalize_time()
+        self.jit
+            .functions()
+            .map(|f| f.compile_time())
+            .sum::<Duration>()
+            + self.jit.finalize_time()
     }
 
     /// The underlying compiled functions.
@@ -156,7 +160,12 @@ impl JitRobot {
     /// Evaluates `f` at one state: `args` in the order of [`Function::arguments`], `out` one
     /// slice per result of [`Function::outputs`] (row-major). Allocates nothing for robots of
     /// up to 26 joints.
-    pub fn eval(&self, f: Function, args: &[&[f64]], out: &mut [&mut [f64]]) -> Result<(), CallError> {
+    pub fn eval(
+        &self,
+        f: Function,
+        args: &[&[f64]],
+        out: &mut [&mut [f64]],
+    ) -> Result<(), CallError> {
         let n = self.n;
         let Some(code) = self.function(f) else {
             return Err(CallError::NoForwardDynamics { robot: self.name });

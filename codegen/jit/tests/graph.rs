@@ -126,7 +126,10 @@ fn every_function_of_every_robot_file_is_bit_identical_to_the_graph() {
                         symdyn_runtime::ldl_solve_flat(n, factor, b);
                     }
                     dq.iter_mut().chain(dqd.iter_mut()).for_each(|v| *v = -*v);
-                    assert!(same_bits(&bufs.concat(), &[dq, dqd, dtau].concat()), "{p:?}");
+                    assert!(
+                        same_bits(&bufs.concat(), &[dq, dqd, dtau].concat()),
+                        "{p:?}"
+                    );
                 }
             }
         }

@@ -3,9 +3,9 @@
 //! singular mass matrix or not: identification needs only inverse dynamics.
 
 use super::catalogue::flat;
-use symdyn_runtime::Function;
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
+use symdyn_runtime::Function;
 
 use crate::dynamics::Expansion;
 use crate::model::Model;

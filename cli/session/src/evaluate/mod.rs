@@ -168,11 +168,9 @@ impl Evaluator {
     /// not support).
     pub fn jit(model: Model, source: String) -> Evaluator {
         let e = expand(&model);
-        Evaluator::of_expansion(model, source, e, |e, name| {
-            match JitRobot::new(&e, name) {
-                Ok(j) => Backend::Jit(Box::new(j)),
-                Err(_) => Backend::Interpreted(Box::new(e)),
-            }
+        Evaluator::of_expansion(model, source, e, |e, name| match JitRobot::new(&e, name) {
+            Ok(j) => Backend::Jit(Box::new(j)),
+            Err(_) => Backend::Interpreted(Box::new(e)),
         })
     }
 
