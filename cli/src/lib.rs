@@ -6,6 +6,10 @@
 //! [`parse_simulate_args`] is public so that a test can hold the command's defaults to the
 //! session's [`symdyn_session::SimulateSettings::new`].
 
+// Each command returns the session's `Error` once, on its way out: its size (clippy's
+// `result_large_err`, ≥ 128 bytes) costs nothing here.
+#![allow(clippy::result_large_err)]
+
 mod bench;
 mod control_cmds;
 mod eval;
@@ -61,9 +65,15 @@ enum Command {
         /// JSON file `{"states": [{"q": [...], "qd": [...], "qdd": [...]}, ...]}`.
         #[arg(long)]
         states: PathBuf,
-        /// Use the numeric reference (recursive Newton–Euler) instead of the generated code.
+        /// Use the numeric reference (recursive Newton–Euler) instead of the generated code
+        /// (the same as `--backend numeric`).
         #[arg(long)]
         numeric: bool,
+        /// How the robot is evaluated: `auto` (its compiled code if it is compiled in, else
+        /// the JIT), `compiled`, `jit` (the robot file's expansion compiled at run time),
+        /// `interpret` (the expansion interpreted) or `numeric` (the numeric reference).
+        #[arg(long, default_value = "auto", value_parser = parse_backend)]
+        backend: symdyn_session::BackendChoice,
         /// Write only these comma-separated fields: M, C, G, Minv, F, tau, T_tip, J_tip, dtau_dq,
         /// dtau_dqd, dqdd_dq, dqdd_dqd, dqdd_dtau, Y, pi, Yb, pib (default: all).
         #[arg(long)]
@@ -71,7 +81,8 @@ enum Command {
     },
     /// Time each generated function against the numeric reference, in the same run.
     Bench {
-        /// A compiled-in robot name.
+        /// A compiled-in robot name, or a robot file (its JIT and interpreted expansion timed
+        /// against the numeric reference, and against its compiled code if it is compiled in).
         robot: String,
         /// Print a JSON list of {"name", "generated_ns", "numeric_ns"}.
         #[arg(long)]
@@ -98,6 +109,17 @@ enum Command {
     /// Synthetic torque measurements along a trajectory CSV: the robot's inverse dynamics and
     /// friction plus Gaussian noise.
     Measure(measure_cmd::MeasureArgs),
+}
+
+/// `--backend`'s value.
+fn parse_backend(s: &str) -> Result<symdyn_session::BackendChoice, String> {
+    symdyn_session::BackendChoice::from_name(s).ok_or_else(|| {
+        let names: Vec<&str> = symdyn_session::BackendChoice::NAMES
+            .iter()
+            .map(|(n, _)| *n)
+            .collect();
+        format!("unknown backend `{s}` (one of {})", names.join(", "))
+    })
 }
 
 fn control_error(e: control_cmds::ControlCmdError) -> CliError {
@@ -147,8 +169,9 @@ pub fn run() -> ExitCode {
             robot,
             states,
             numeric,
+            backend,
             only,
-        } => eval::eval(&robot, &states, numeric, only.as_deref()),
+        } => eval::eval(&robot, &states, numeric, backend, only.as_deref()),
         Command::Bench {
             robot,
             json,
