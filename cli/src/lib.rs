@@ -6,10 +6,6 @@
 //! [`parse_simulate_args`] is public so that a test can hold the command's defaults to the
 //! session's [`symdyn_session::SimulateSettings::new`].
 
-// Each command returns the session's `Error` once, on its way out: its size (clippy's
-// `result_large_err`, ≥ 128 bytes) costs nothing here.
-#![allow(clippy::result_large_err)]
-
 mod bench;
 mod control_cmds;
 mod eval;

@@ -58,6 +58,14 @@ create_exception!(
     "Invalid settings of `simulate` (the messages of `symdyn simulate`)."
 );
 
+create_exception!(
+    symdyn,
+    TimingError,
+    SymdynError,
+    "A `Controller.step` called at a time other than its sample time (early, late, or a time \
+     that goes backwards), beyond the controller's tolerance."
+);
+
 /// A session library error as the matching exception.
 pub fn session_error(e: symdyn_session::Error) -> PyErr {
     use symdyn_session::Error as E;

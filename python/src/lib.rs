@@ -1,6 +1,7 @@
 //! The `symdyn` Python package's extension module, `symdyn._symdyn`: the compiled-in robots
 //! (generated code, batched where generated so), any robot file through the interpreted
-//! symbolic expansion, the numeric reference, and the delay controller's `simulate`.
+//! symbolic expansion, the numeric reference, the delay controller's `simulate`, and the controller itself
+//! (`Controller`) stepped by the caller's loop.
 //!
 //! A thin layer over `symdyn-session`: robot resolution and the one evaluator keyed by the
 //! runtime's function catalogue (compiled, interpreted, numeric), the batched entry points of
@@ -13,6 +14,7 @@
 mod arrays;
 mod batched;
 mod call;
+mod controller;
 mod errors;
 mod robot;
 mod simulate;
@@ -47,6 +49,7 @@ fn instruction_set() -> &'static str {
 fn _symdyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<PyRobot>()?;
+    m.add_class::<controller::PyController>()?;
     m.add_function(wrap_pyfunction!(robots, m)?)?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(instruction_set, m)?)?;
@@ -60,5 +63,6 @@ fn _symdyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RobotFileError", py.get_type::<RobotFileError>())?;
     m.add("NotAvailableError", py.get_type::<NotAvailableError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
+    m.add("TimingError", py.get_type::<TimingError>())?;
     Ok(())
 }

@@ -40,6 +40,11 @@ impl PyRobot {
         })
     }
 
+    /// The evaluator behind the robot (shared).
+    pub fn evaluator(&self) -> Arc<Evaluator> {
+        Arc::clone(&self.data)
+    }
+
     fn run<'py>(
         &self,
         py: Python<'py>,

@@ -91,7 +91,7 @@ fn text(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
 }
 
 /// Sets the field `key` of `s` from the Python value `v` (`None`: the default).
-fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
+pub(crate) fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
     if v.is_none() {
         return Ok(());
     }

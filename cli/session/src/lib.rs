@@ -10,12 +10,14 @@
 //! - **Files**: the states reader ([`states`]), the measured-samples reader ([`measured`]), and
 //!   [`output`], which checks output paths and writes files whole.
 //! - **Entry points**: [`eval_states`] (`symdyn eval`), [`simulate`] (`symdyn simulate`,
-//!   `symdyn.simulate`), [`bench`](mod@bench) (`symdyn bench`), the base regressor of a robot for
+//!   `symdyn.simulate`), [`StepController`] (`symdyn.Controller`: the delay controller stepped
+//!   by the caller's loop), [`bench`](mod@bench) (`symdyn bench`), the base regressor of a robot for
 //!   identification ([`select_regressor`]) and the identified robot file
 //!   ([`write_identified_robot_file`]).
 
 mod arm;
 pub mod bench;
+mod controller;
 mod erased;
 mod error;
 mod eval;
@@ -29,6 +31,8 @@ mod simulate;
 mod source;
 pub mod states;
 
+pub use arm::{MAX_CONTROLLED_JOINTS, controlled_arm, unsupported_joint_count};
+pub use controller::{CommandOut, StepController, StepError};
 pub use erased::Erased;
 pub use error::Error;
 pub use eval::{

@@ -17,8 +17,8 @@ fn usage(e: impl std::fmt::Display) -> Error {
 }
 
 /// The plant `args` ask for on an `N`-joint arm named `robot`: `None` for the model itself;
-/// a compiled-in robot through its generated code; a robot file, or any robot with parameter
-/// errors or a payload, through the numeric reference. With `--payload-at T` the payload is
+/// a compiled-in robot through its generated code, a robot file through the JIT; any robot
+/// with parameter errors or a payload through the numeric reference. With `--payload-at T` the payload is
 /// picked up at T: the plant is the one without it, and the second value is `(T, the plant
 /// with it)`.
 #[allow(clippy::type_complexity)]
@@ -42,8 +42,8 @@ pub fn resolve<const N: usize>(
     if !changed && args.plant_model.is_none() {
         return Ok((None, after, spec));
     }
-    if !changed && let Some(any) = symdyn_generated::robot(base) {
-        let arm = Erased::<N>::new(any)?;
+    if !changed {
+        let arm = Erased::<N>::new(crate::controlled_arm(base)?)?;
         return Ok((Some(Box::new(arm)), after, spec));
     }
     let plant = numeric_plant::<N>(base, args, carried, &mut spec)?;

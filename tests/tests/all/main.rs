@@ -25,6 +25,7 @@ mod drive_terms;
 mod generated_vs_numeric;
 mod generic;
 mod identities;
+mod jit;
 mod kinematics;
 mod lagrangian;
 mod no_std;
