@@ -34,6 +34,10 @@ class NotAvailableError(SymdynError):
 class SimulationError(SymdynError):
     """Invalid ``simulate`` settings (the messages of ``symdyn simulate``)."""
 
+class TimingError(SymdynError):
+    """A ``Controller.step`` at a time other than its sample time (early, late, or not
+    advancing), beyond the controller's tolerance."""
+
 def robots() -> List[str]:
     """The compiled-in robots' names."""
 
@@ -55,6 +59,56 @@ def simulate(**flags: Any) -> Dict[str, Any]:
     ``encoder_resolution=rad``.
     Returns ``summary``, ``report``, ``joint_names`` and arrays ``t`` (s,), ``q``, ``qd``,
     ``q_des``, ``qd_des``, ``e1``, ``tau_cmd``, ``tau``, ``q_pred`` (s, n)."""
+
+class Controller:
+    """The paper's delay controller (a predictor and the feedback-linearizing tracking law),
+    stepped by your own loop against your own plant.
+
+    ``Controller(robot="baxter_left", delay=1.0, **settings)``: ``robot`` is a compiled-in name,
+    a robot file (JIT) or a ``Robot``. Settings are ``simulate``'s controller keywords
+    (``trajectory``, ``no_predictor``, ``scheme``, ``no_midpoint``, ``alpha``, ``beta``,
+    ``initial``, ``disturbance_estimate``, ``disturbance_filter``, ``robot_side_loop``) with its
+    defaults (Baxter: the paper's task, torque mode, gravity compensated by the robot), and
+    ``tolerance`` (s; default ``ts / 10``). Plant keywords raise ``SimulationError``."""
+
+    def __init__(
+        self,
+        robot: Union[str, PathLike[str], "Robot", None] = None,
+        delay: float = 1.0,
+        **settings: Any,
+    ) -> None: ...
+    def step(self, t: float, q: ArrayLike, qd: ArrayLike, effort: ArrayLike | None = None) -> Array:
+        """One control step at ``t = steps * ts`` with the measured ``q``, ``qd`` (``(n,)``):
+        the torque to send now, applied by the robot at ``t + D``. Raises ``ShapeError``,
+        ``NonFiniteError``, ``TimingError``."""
+    def reset(self) -> None:
+        """Starts over: the initial input history, the next step at t = 0."""
+    @property
+    def prediction(self) -> Tuple[Array, Array]:
+        """``(q, qd)`` the last step predicted for ``t + D``."""
+    @property
+    def setpoint(self) -> Tuple[Array, Array, Array, Array] | None:
+        """With a robot-side loop: the last command's ``(q_start, qd_start, q_end, qd_end)``."""
+    @property
+    def initial_torque(self) -> Array:
+        """The torque the robot applies over ``[0, D)``."""
+    @property
+    def ts(self) -> float: ...
+    @property
+    def delay(self) -> float: ...
+    @property
+    def dof(self) -> int: ...
+    @property
+    def robot(self) -> str: ...
+    @property
+    def joint_names(self) -> List[str]: ...
+    @property
+    def robot_compensates_gravity(self) -> bool:
+        """Whether the robot adds its own gravity compensation to the commands."""
+    @property
+    def steps(self) -> int: ...
+    @property
+    def tolerance(self) -> float: ...
 
 class Robot:
     """A robot arm: compiled-in (``Robot(name)``), JIT-compiled (``load``) or numeric."""

@@ -35,3 +35,4 @@ mod python;
 mod reference_examples;
 mod regressor;
 mod robot_file_errors;
+mod step_controller;
