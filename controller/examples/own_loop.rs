@@ -40,9 +40,9 @@ impl Plant {
     fn step(&mut self, tau: &[f64; 7], h: f64) {
         let friction: [f64; 7] = std::array::from_fn(|i| tau[i] - self.damping * self.qd[i]);
         let qdd = BaxterLeft.forward_dynamics(&self.q, &self.qd, &friction);
-        for i in 0..7 {
-            self.qd[i] += h * qdd[i];
-            self.q[i] += h * self.qd[i];
+        for ((q, qd), a) in self.q.iter_mut().zip(&mut self.qd).zip(qdd) {
+            *qd += h * a;
+            *q += h * *qd;
         }
     }
 }
