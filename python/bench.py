@@ -3,8 +3,8 @@
 Install the release wheel first (see docs/src/guide/python.md), then
 ``python python/bench.py`` from the workspace root. Prints ns per state for a batch of 10 000
 Baxter states (M + C + G + M⁻¹ as four calls and as one batched call), the overhead of one call
-on one state, the interpreted robot file against the compiled code, and Pinocchio if its
-Python bindings are installed.
+on one state, the controller's step from Python against Rust, the JIT-compiled robot file
+against the compiled code, and Pinocchio if its Python bindings are installed.
 """
 
 import os
@@ -95,6 +95,22 @@ def main():
         compiled = best_ns(lambda: getattr(r, name)(*a), few, repeat=7)
         print(f"load() interpreted vs compiled, {name}: {interp / 1e3:.1f} µs vs "
               f"{compiled:.0f} ns per state: {interp / compiled:.0f}× slower")
+
+    # The controller's step: Python's call against the same steps taken in Rust (D = 1 s, the
+    # paper's setting: 100 re-simulated periods per step).
+    c = symdyn.Controller("baxter_left", delay=1.0)
+    q0c, qd0c = c.prediction[0].copy(), np.zeros(7)
+    steps = 300
+    rust_step = min(c.time_rust_steps(q0c, qd0c, steps) for _ in range(5))
+
+    def stepping():
+        c.reset()
+        for k in range(steps):
+            c.step(k * c.ts, q0c, qd0c)
+
+    py_step = best_ns(stepping, steps, repeat=5)
+    print(f"Controller.step (D = 1 s): {py_step / 1e3:.1f} µs per step from Python, Rust "
+          f"{rust_step / 1e3:.1f} µs: overhead {(py_step - rust_step) / 1e3:.2f} µs per step")
 
     try:
         import pinocchio  # noqa: F401

@@ -277,6 +277,35 @@ impl PyController {
         self.inner.tolerance
     }
 
+    /// Benchmark aid: ns per step of `count` steps taken in Rust alone (no Python in the loop)
+    /// at the state `(q, qd)` from a reset, so that `bench.py` can give the Python call's
+    /// overhead in the same run. Resets the controller afterwards.
+    fn time_rust_steps(
+        &mut self,
+        py: Python<'_>,
+        q: &Bound<'_, PyAny>,
+        qd: &Bound<'_, PyAny>,
+        count: usize,
+    ) -> PyResult<f64> {
+        let n = self.inner.dof();
+        let (q, qd) = (joint_vector(q, "q", n)?, joint_vector(qd, "qd", n)?);
+        let (q, qd) = (q.values(n)?.values.into_owned(), qd.values(n)?.values.into_owned());
+        self.inner.reset();
+        let (inner, out) = (&mut self.inner, &mut self.out);
+        let elapsed = py.detach(|| {
+            let start = std::time::Instant::now();
+            for k in 0..count {
+                let t = k as f64 * inner.ts;
+                inner.command(t, &q, &qd, None, out)?;
+            }
+            Ok::<_, StepError>(start.elapsed())
+        });
+        self.inner.reset();
+        self.last = None;
+        let elapsed = elapsed.map_err(step_error)?;
+        Ok(elapsed.as_nanos() as f64 / count.max(1) as f64)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Controller({:?}, delay={}, ts={}, dof={})",

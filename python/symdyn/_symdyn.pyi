@@ -109,6 +109,9 @@ class Controller:
     def steps(self) -> int: ...
     @property
     def tolerance(self) -> float: ...
+    def time_rust_steps(self, q: ArrayLike, qd: ArrayLike, count: int) -> float:
+        """Benchmark aid: ns per step of ``count`` steps taken in Rust alone from a reset (the
+        controller is reset afterwards)."""
 
 class Robot:
     """A robot arm: compiled-in (``Robot(name)``), JIT-compiled (``load``) or numeric."""
