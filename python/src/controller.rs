@@ -289,7 +289,10 @@ impl PyController {
     ) -> PyResult<f64> {
         let n = self.inner.dof();
         let (q, qd) = (joint_vector(q, "q", n)?, joint_vector(qd, "qd", n)?);
-        let (q, qd) = (q.values(n)?.values.into_owned(), qd.values(n)?.values.into_owned());
+        let (q, qd) = (
+            q.values(n)?.values.into_owned(),
+            qd.values(n)?.values.into_owned(),
+        );
         self.inner.reset();
         let (inner, out) = (&mut self.inner, &mut self.out);
         let elapsed = py.detach(|| {

@@ -339,7 +339,9 @@ fn regressor_rows(r: &dyn AnyRobot, states: &[f64], budget: Duration) -> Vec<Row
 /// batches (`batch_rows`), the controller's `control_step` (D = 1 s,
 /// N = 100, RK4) for the Baxter arm, and `control_step_latency` (median, 99.9th percentile and
 /// worst case of 100 000 single steps, next to the 10 ms period), in torque mode and, as
-/// `control_step_latency_servo`, with the robot-side loop (inertia-shaped, its default).
+/// `control_step_latency_servo`, with the robot-side loop (inertia-shaped, its default); the
+/// step with the articulated-body forward dynamics (`control_step_aba`) and with the model
+/// compiled at run time by the JIT (`control_step_jit`).
 fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Error> {
     use symdyn_generated::baxter_left::BaxterLeft;
     let sel = select(robot)?;
@@ -361,6 +363,13 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
     // The same with the articulated-body forward dynamics, back to back.
     let aba_ns = symdyn_experiments::bench::bench_baxter_control_step_ns(&BaxterAba, iters);
     let aba = symdyn_experiments::bench::control_step_latency(&BaxterAba, &traj, 100_000);
+    // The same step on the same model compiled at run time (a robot file's path through the
+    // controller), back to back with the compiled-in code.
+    let jit = crate::Erased::<7>::new(std::sync::Arc::new(crate::Evaluator::jit(
+        sel.model.clone(),
+        sel.path.display().to_string(),
+    )))?;
+    let jit_ns = symdyn_experiments::bench::bench_baxter_control_step_ns(&jit, iters);
     let mut rows = batch_rows("baxter_left", budget);
     rows.extend([
         Row {
@@ -382,6 +391,14 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
             ..Row::default()
         },
         latency_row("control_step_latency_aba", &aba),
+        Row {
+            name: "control_step_jit".into(),
+            generated_ns: jit_ns,
+            numeric_ns: f64::NAN,
+            extra: Vec::new(),
+            instruction_set: None,
+            ..Row::default()
+        },
     ]);
     Ok(rows)
 }
