@@ -87,7 +87,7 @@ enum Command {
         #[arg(long, default_value_t = 300)]
         millis: u64,
     },
-    /// One closed-loop run of a delayed arm (any compiled-in 6- or 7-joint robot, any task).
+    /// One closed-loop run of a delayed arm (any compiled-in robot or robot file of 1 to 10 joints, any task).
     Simulate(Box<control_cmds::SimulateArgs>),
     /// The paper's experiments: CSV, SVG figures and summary.json per case.
     Reproduce(control_cmds::ReproduceArgs),

@@ -98,7 +98,7 @@ pub fn push_from(v: &[f64]) -> Result<Push, Error> {
 /// the command's flags and the Python keyword arguments are these fields.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulateSettings {
-    /// Compiled-in robot to control, 6 or 7 joints.
+    /// Robot to control: a compiled-in name or a robot file (JIT), 1 to 10 joints.
     pub robot: String,
     /// Task file (default: the robot's built-in task; required for robots without one).
     pub trajectory: Option<PathBuf>,
@@ -355,7 +355,8 @@ impl Simulation {
     }
 }
 
-/// One run of the arm `settings.robot` (a compiled-in 6- or 7-joint robot), returned as columns.
+/// One run of the arm `settings.robot` (a compiled-in robot or a robot file, 1 to 10 joints),
+/// returned as columns.
 pub fn simulate(settings: &SimulateSettings) -> Result<Simulation, Error> {
     crate::with_any_arm!(&settings.robot, |r| {
         simulate_run(r, settings).and_then(|run| Simulation::from_run(&run, r.joint_names()))

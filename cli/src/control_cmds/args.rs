@@ -67,7 +67,7 @@ pub fn parse_loop(s: &str) -> Result<LoopArg, String> {
 /// Arguments of `symdyn simulate`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct SimulateArgs {
-    /// Compiled-in robot to control, 6 or 7 joints (see `symdyn robots`).
+    /// Robot to control: a compiled-in name or a robot file (JIT), 1 to 10 joints.
     #[arg(long, default_value = "baxter_left")]
     pub robot: String,
     /// Task file: TOML `[[waypoint]]` tables with `t` (s), `q` (rad) and optional `qd`, `qdd`
@@ -166,7 +166,7 @@ pub struct SimulateArgs {
 /// Arguments of `symdyn robustness`.
 #[derive(Debug, Clone, clap::Args)]
 pub struct RobustnessArgs {
-    /// Compiled-in robot to control, 6 or 7 joints (see `symdyn robots`).
+    /// Robot to control: a compiled-in name or a robot file (JIT), 1 to 10 joints.
     #[arg(long, default_value = "baxter_left")]
     pub robot: String,
     /// Task file (default: the robot's built-in task; required for robots without one).
