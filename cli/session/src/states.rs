@@ -206,3 +206,66 @@ impl<'de> Visitor<'de> for StatesSeed<'_, '_> {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use symdyn_test_support::Rng;
+
+    /// A random decimal of exactly 17 significant digits, `d.dddddddddddddddde±XX`, with an
+    /// exponent over most of f64's normal range.
+    fn seventeen_digits(rng: &mut Rng) -> String {
+        let mantissa = 10_000_000_000_000_000 + rng.next_u64() % 90_000_000_000_000_000;
+        let digits = mantissa.to_string();
+        let exp = (rng.next_u64() % 601) as i64 - 300;
+        let sign = if rng.next_u64() % 2 == 0 { "" } else { "-" };
+        format!("{sign}{}.{}e{exp}", &digits[..1], &digits[1..])
+    }
+
+    /// Every number of a states file (and of a measured-samples file, read by the same
+    /// reader) is the correctly rounded f64 of its text: Rust's `str::parse` is correctly
+    /// rounded, so it is the independent reference. Without serde_json's `float_roundtrip`,
+    /// about 12 % of these came back one ulp off.
+    #[test]
+    fn seventeen_digit_numbers_are_read_exactly() {
+        const STATES: usize = 2000;
+        let mut rng = Rng::new(0x1717);
+        let n = 3;
+        let texts: Vec<[String; 4]> = (0..STATES)
+            .map(|_| std::array::from_fn(|_| seventeen_digits(&mut rng)))
+            .collect();
+        let row = |t: &String| format!("[{t}, {t}, {t}]");
+        let body: Vec<String> = texts
+            .iter()
+            .map(|[q, qd, qdd, tau]| {
+                let (q, qd, qdd, tau) = (row(q), row(qd), row(qdd), row(tau));
+                format!(r#"{{"q": {q}, "qd": {qd}, "qdd": {qdd}, "tau": {tau}}}"#)
+            })
+            .collect();
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("states.json");
+        std::fs::write(&path, format!(r#"{{"states": [{}]}}"#, body.join(",\n"))).unwrap();
+        let exact = |t: &String| t.parse::<f64>().unwrap().to_bits();
+
+        let mut read = Vec::new();
+        stream_states(&path, n, &mut |item| {
+            if let Item::State(_, s, _) = item {
+                read.push(s);
+            }
+            Ok(())
+        })
+        .unwrap();
+        assert_eq!(read.len(), STATES);
+        let samples = crate::measured::read_samples(&path, n).unwrap();
+        for (i, (s, [q, qd, qdd, tau])) in read.iter().zip(&texts).enumerate() {
+            for (field, got, text) in [("q", &s.q, q), ("qd", &s.qd, qd), ("qdd", &s.qdd, qdd)] {
+                for v in got {
+                    assert_eq!(v.to_bits(), exact(text), "states[{i}].{field}: {text}");
+                }
+            }
+            for v in &samples[i].tau {
+                assert_eq!(v.to_bits(), exact(tau), "measured states[{i}].tau: {tau}");
+            }
+        }
+    }
+}

@@ -25,6 +25,12 @@ pub const MAX_VISCOUS: f64 = 1e6;
 pub const MAX_COULOMB: f64 = 1e6;
 /// Largest angle in a DH table (rad): beyond it the angle is almost certainly a unit mistake.
 pub const MAX_ANGLE: f64 = 1e3;
+/// Inertia entries smaller in magnitude than this (kg·m²) are read as 0, with a
+/// [`crate::WarningKind::InertiaNoise`] warning: they are rounding noise of the tool that wrote
+/// the file (a locked link with `ixz = 2.4e-35` and every other entry 0), and the tensor's own
+/// relative tolerance cannot pass them. 1e-20 kg·m² is a milligram at 0.1 µm, far below any body
+/// part, and far above the noise of double-precision transforms of real inertias.
+pub const INERTIA_NOISE_FLOOR: f64 = 1e-20;
 /// Smallest and largest `friction_smoothing` ε (rad/s or m/s).
 pub const SMOOTHING_RANGE: (f64, f64) = (1e-9, 1e3);
 

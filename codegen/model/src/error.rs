@@ -287,12 +287,18 @@ pub enum UrdfReason {
          `xacro robot.urdf.xacro > robot.urdf`, and point `urdf` at the result"
     )]
     XacroPath,
-    /// The file contains unexpanded xacro elements or substitutions.
+    /// The file contains unexpanded xacro elements or substitutions (in a tag: comments and
+    /// CDATA are not read).
     #[error(
-        "this is a xacro file, not plain URDF; expand it first, e.g. \
+        "line {line}: {found}: this is a xacro file, not plain URDF; expand it first, e.g. \
          `xacro robot.urdf.xacro > robot.urdf`"
     )]
-    XacroContent,
+    XacroContent {
+        /// The 1-based line of the tag.
+        line: usize,
+        /// What was found: the xacro element, or the substitution and the element it is in.
+        found: String,
+    },
     /// The XML parser rejected the file.
     #[error("not well-formed XML: {message}")]
     NotWellFormedXml {

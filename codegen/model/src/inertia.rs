@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, SymmetricEigen, Vector3};
 
-use super::bounds::{self, MAX_INERTIA, MAX_LENGTH, MAX_MASS};
+use super::bounds::{self, INERTIA_NOISE_FLOOR, MAX_INERTIA, MAX_LENGTH, MAX_MASS};
 use super::{Frame, InvalidReason, ModelError, Warning, WarningKind};
 
 /// Mass, centre of mass and rotational inertia of a rigid body.
@@ -59,6 +59,40 @@ impl Inertial {
             com,
             inertia: shift(self) + shift(other),
         }
+    }
+
+    /// The same body with every inertia entry below [`INERTIA_NOISE_FLOOR`] in magnitude (and
+    /// not 0) set to 0, and a warning for each such entry above the diagonal or on it, named by
+    /// `field(row, col)` (symmetric entries are read as one).
+    pub(crate) fn without_noise(
+        mut self,
+        file: &str,
+        element: &str,
+        field: &dyn Fn(usize, usize) -> String,
+    ) -> (Inertial, Vec<Warning>) {
+        let mut warnings = Vec::new();
+        for r in 0..3 {
+            for c in r..3 {
+                let (upper, lower) = (self.inertia[(r, c)], self.inertia[(c, r)]);
+                let small = |v: f64| v.abs() < INERTIA_NOISE_FLOOR;
+                if !(small(upper) && small(lower)) || (upper == 0.0 && lower == 0.0) {
+                    continue;
+                }
+                self.inertia[(r, c)] = 0.0;
+                self.inertia[(c, r)] = 0.0;
+                let value = if upper != 0.0 { upper } else { lower };
+                warnings.push(Warning {
+                    file: file.to_string(),
+                    element: element.to_string(),
+                    field: field(r, c),
+                    kind: WarningKind::InertiaNoise {
+                        value,
+                        floor: INERTIA_NOISE_FLOOR,
+                    },
+                });
+            }
+        }
+        (self, warnings)
     }
 
     /// Checks the body: errors for impossible figures (non-finite, out of [`crate::bounds`],

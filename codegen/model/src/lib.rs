@@ -51,7 +51,9 @@ pub use robot_file::{
     load_robot_file, load_robot_file_from, parse_robot_str, parse_robot_str_from,
 };
 pub use singular::Singularity;
-pub use warning::{ACKNOWLEDGE_KEY, Warning, WarningCode, WarningCodes, WarningKind};
+pub use warning::{
+    ACKNOWLEDGE_KEY, DegenerateLimit, Warning, WarningCode, WarningCodes, WarningKind,
+};
 
 use nalgebra::Vector3;
 
@@ -155,6 +157,18 @@ impl Default for ModelOptions {
 /// Coulomb value at 0.01 rad/s and 99.9 % at 0.04 rad/s.
 pub const DEFAULT_FRICTION_SMOOTHING: f64 = 0.01;
 
+/// The parts of a [`Model`] before validation (for [`Model::assemble`]).
+pub(crate) struct Parts<'a> {
+    /// The robot's name.
+    pub name: &'a str,
+    /// Gravity in the base frame.
+    pub gravity: Vector3<f64>,
+    /// The joints from base to tip.
+    pub joints: Vec<Joint>,
+    /// Where the model came from.
+    pub provenance: Provenance,
+}
+
 /// A validated serial chain: joints from base to tip, gravity in the base frame.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
@@ -202,8 +216,32 @@ impl Model {
         provenance: Provenance,
         options: &ModelOptions,
     ) -> Result<Model, ModelError> {
+        let parts = Parts {
+            name,
+            gravity,
+            joints,
+            provenance,
+        };
+        Model::assemble(context, parts, options, Vec::new())
+    }
+
+    /// [`Model::new_with`] with the warnings a reader found in figures the model no longer
+    /// holds as written (an inertia entry read as 0, a limit read as none): reported,
+    /// acknowledged and refused by `strict` like the model's own.
+    pub(crate) fn assemble(
+        context: &str,
+        parts: Parts<'_>,
+        options: &ModelOptions,
+        prior: Vec<Warning>,
+    ) -> Result<Model, ModelError> {
+        let Parts {
+            name,
+            gravity,
+            joints,
+            provenance,
+        } = parts;
         let (acknowledged, warnings) =
-            validate::validate(context, name, &gravity, &joints, options)?
+            validate::validate(context, name, &gravity, &joints, options, prior)?
                 .into_iter()
                 .partition(|w| options.acknowledge.contains(w.code()));
         let mut model = Model {

@@ -14,7 +14,7 @@ use super::error::{Entries, InvalidReason};
 use super::urdf::UrdfSpec;
 use super::{
     Disk, Drive, Files, Inertial, InputFile, InputKind, JointKind, Limits, Model, ModelError,
-    ModelOptions, Provenance, Reduction,
+    ModelOptions, Parts, Provenance, Reduction, Warning,
 };
 use crate::bounds::{self, MAX_ANGLE, MAX_LENGTH};
 
@@ -177,12 +177,13 @@ pub fn parse_robot_str_from(
             return Err(ModelError::invalid(context, "robot", "convention", reason));
         }
     };
-    let links = file
-        .link
-        .iter()
-        .enumerate()
-        .map(|(i, l)| dh_link(context, text, &format!("link {} ({})", i + 1, l.joint), l))
-        .collect::<Result<Vec<_>, _>>()?;
+    let mut noise = Vec::new();
+    let mut links = Vec::with_capacity(file.link.len());
+    for (i, l) in file.link.iter().enumerate() {
+        let (link, warnings) = dh_link(context, text, &format!("link {} ({})", i + 1, l.joint), l)?;
+        links.push(link);
+        noise.extend(warnings);
+    }
     let gravity_site = Site {
         file: context,
         element: "robot",
@@ -208,19 +209,23 @@ pub fn parse_robot_str_from(
             .unwrap_or(crate::DEFAULT_FRICTION_SMOOTHING),
         acknowledge: crate::WarningCodes::parse(context, &file.acknowledge_warnings)?,
     };
-    Model::new_with(
-        context,
-        &file.name,
-        Vector3::from(gravity),
+    let parts = Parts {
+        name: &file.name,
+        gravity: Vector3::from(gravity),
         joints,
         provenance,
-        &options,
-    )?
-    .with_tool(context, tool)
+    };
+    Model::assemble(context, parts, &options, noise)?.with_tool(context, tool)
 }
 
-/// One `[[link]]` entry, checked, as a DH row; `elem` names it in errors.
-fn dh_link(context: &str, text: &str, elem: &str, l: &LinkEntry) -> Result<DhLink, ModelError> {
+/// One `[[link]]` entry, checked, as a DH row, and the warnings for inertia entries read as 0
+/// (below [`crate::bounds::INERTIA_NOISE_FLOOR`]); `elem` names it in errors.
+fn dh_link(
+    context: &str,
+    text: &str,
+    elem: &str,
+    l: &LinkEntry,
+) -> Result<(DhLink, Vec<Warning>), ModelError> {
     let bad = |field: &str, reason| Err(ModelError::invalid(context, elem, field, reason));
     let kind = match l.kind.as_str() {
         "revolute" => JointKind::Revolute,
@@ -266,11 +271,12 @@ fn dh_link(context: &str, text: &str, elem: &str, l: &LinkEntry) -> Result<DhLin
             return bad(field, InvalidReason::NotANumber);
         }
     }
-    let body = Inertial {
+    let (body, noise) = Inertial {
         mass: l.mass,
         com: Vector3::from(com),
         inertia,
-    };
+    }
+    .without_noise(context, elem, &|r, c| format!("inertia[{r}][{c}]"));
     // Validate in the DH frame the user wrote, so errors refer to the numbers in the file.
     // (Its warnings are collected once, by `Model::new_with`.)
     body.validate(context, elem)?;
@@ -280,7 +286,7 @@ fn dh_link(context: &str, text: &str, elem: &str, l: &LinkEntry) -> Result<DhLin
         coulomb: l.coulomb,
     };
     drive.validate(context, elem, "")?;
-    Ok(DhLink {
+    let link = DhLink {
         joint: l.joint.clone(),
         kind,
         a: l.a,
@@ -295,7 +301,8 @@ fn dh_link(context: &str, text: &str, elem: &str, l: &LinkEntry) -> Result<DhLin
             effort,
         },
         drive,
-    })
+    };
+    Ok((link, noise))
 }
 
 /// A 3×3 inertia given as rows, each checked for length.

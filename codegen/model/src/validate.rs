@@ -6,14 +6,15 @@ use nalgebra::Vector3;
 use crate::bounds::{self, MAX_GRAVITY, MAX_LENGTH, SMOOTHING_RANGE};
 use crate::{InvalidReason, Joint, MAX_DOF, ModelError, ModelOptions, Warning, names};
 
-/// Checks everything but the mass matrix's rank; returns the warnings (with `strict`, only those
-/// of acknowledged kinds).
+/// Checks everything but the mass matrix's rank; returns `prior` (the reader's warnings) and the
+/// model's own warnings (with `strict`, only those of acknowledged kinds).
 pub(crate) fn validate(
     context: &str,
     name: &str,
     gravity: &Vector3<f64>,
     joints: &[Joint],
     options: &ModelOptions,
+    prior: Vec<Warning>,
 ) -> Result<Vec<Warning>, ModelError> {
     names::validate_robot_name(context, "name", name)?;
     if joints.is_empty() {
@@ -57,7 +58,7 @@ pub(crate) fn validate(
         ));
     }
     let mut seen = std::collections::HashSet::new();
-    let mut warnings = Vec::new();
+    let mut warnings = prior;
     for (i, j) in joints.iter().enumerate() {
         let elem = format!("joint {} ({})", i + 1, j.name);
         if j.name.is_empty() {

@@ -24,6 +24,68 @@ pub enum WarningKind {
         /// The body's mass.
         mass: f64,
     },
+    /// An inertia entry below [`crate::bounds::INERTIA_NOISE_FLOOR`] in magnitude, read as 0.
+    #[error(
+        "{value:e} kg·m² is below the noise floor of {floor:e} kg·m² and is read as 0 \
+         (see docs/src/reference/limits.md)"
+    )]
+    InertiaNoise {
+        /// The entry as written.
+        value: f64,
+        /// The floor.
+        floor: f64,
+    },
+    /// A joint limit that bounds nothing sensible (a position range `[x, x]`, a velocity or
+    /// effort limit that is not positive), and what was made of it.
+    #[error("{limit}")]
+    DegenerateLimit {
+        /// Which limit, its figures and what it was read as.
+        limit: DegenerateLimit,
+    },
+}
+
+/// A degenerate joint limit ([`WarningKind::DegenerateLimit`]). URDF's `lower` and `upper`
+/// default to 0, so `<limit effort="…" velocity="…"/>` on a revolute joint is `[0, 0]`: the
+/// writer meant no position limit, and that is how it is read.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DegenerateLimit {
+    /// `lower == upper`: the joint would have no range; read as no position limit (±∞).
+    Position {
+        /// The lower limit as written.
+        lower: f64,
+        /// The upper limit as written.
+        upper: f64,
+    },
+    /// A velocity limit that is not positive; read as no velocity limit (+∞).
+    Velocity {
+        /// The limit as written.
+        value: f64,
+    },
+    /// An effort limit that is not positive; read as no effort limit (+∞).
+    Effort {
+        /// The limit as written.
+        value: f64,
+    },
+}
+
+impl std::fmt::Display for DegenerateLimit {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DegenerateLimit::Position { lower, upper } => write!(
+                f,
+                "position limits [{lower}, {upper}] leave the joint no range; \
+                 read as no position limit (±∞)"
+            ),
+            DegenerateLimit::Velocity { value } => write!(
+                f,
+                "velocity limit {value} is not positive; read as no velocity limit (+∞)"
+            ),
+            DegenerateLimit::Effort { value } => write!(
+                f,
+                "effort limit {value} is not positive; read as no effort limit (+∞)"
+            ),
+        }
+    }
 }
 
 /// One warning, naming the file, the element (link or joint) and the field, like an error.
@@ -63,14 +125,20 @@ pub enum WarningCode {
     MasslessWithInertia,
     /// [`WarningKind::PointMass`]: `"point_mass"`.
     PointMass,
+    /// [`WarningKind::InertiaNoise`]: `"inertia_noise"`.
+    InertiaNoise,
+    /// [`WarningKind::DegenerateLimit`]: `"degenerate_limit"`.
+    DegenerateLimit,
 }
 
 impl WarningCode {
     /// Every kind, in declaration order.
-    pub const ALL: [WarningCode; 3] = [
+    pub const ALL: [WarningCode; 5] = [
         WarningCode::TriangleInequality,
         WarningCode::MasslessWithInertia,
         WarningCode::PointMass,
+        WarningCode::InertiaNoise,
+        WarningCode::DegenerateLimit,
     ];
 
     /// The name a robot file uses in `acknowledge_warnings`.
@@ -79,6 +147,8 @@ impl WarningCode {
             WarningCode::TriangleInequality => "triangle_inequality",
             WarningCode::MasslessWithInertia => "massless_with_inertia",
             WarningCode::PointMass => "point_mass",
+            WarningCode::InertiaNoise => "inertia_noise",
+            WarningCode::DegenerateLimit => "degenerate_limit",
         }
     }
 
@@ -105,6 +175,8 @@ impl WarningKind {
             WarningKind::TriangleInequality { .. } => WarningCode::TriangleInequality,
             WarningKind::MasslessWithInertia => WarningCode::MasslessWithInertia,
             WarningKind::PointMass { .. } => WarningCode::PointMass,
+            WarningKind::InertiaNoise { .. } => WarningCode::InertiaNoise,
+            WarningKind::DegenerateLimit { .. } => WarningCode::DegenerateLimit,
         }
     }
 }

@@ -9,9 +9,11 @@
 //! positions. Subtrees that hang off the fixed base (other arm, head) are left out. The
 //! reduction is recorded in [`Provenance::steps`](crate::Provenance::steps).
 
+mod lex;
 mod reduce;
 mod scan;
 mod spec;
+mod strip;
 mod tree;
 
 use std::path::Path;
@@ -105,7 +107,7 @@ pub fn load_chain(
     }
     let text = files.read(&path)?;
     let scan = scan::scan(&file, &text)?;
-    let robot = urdf_rs::read_from_string(&text).map_err(|e| {
+    let robot = urdf_rs::read_from_string(&scan.kinematic).map_err(|e| {
         let message = e.to_string();
         ModelError::urdf(&file, "robot", UrdfReason::Malformed { message })
     })?;

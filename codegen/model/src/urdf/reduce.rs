@@ -11,8 +11,8 @@ use super::scan::Scan;
 use super::tree::Tree;
 use super::{UrdfSpec, held, pose_frame, type_name, unit_axis};
 use crate::{
-    Drive, Frame, Inertial, Joint, JointKind, Limits, Model, ModelError, Provenance, Reduction,
-    UrdfReason,
+    DegenerateLimit, Drive, Frame, Inertial, Joint, JointKind, Limits, Model, ModelError, Parts,
+    Provenance, Reduction, UrdfReason, Warning, WarningKind,
 };
 
 /// Which body a link moves with.
@@ -44,6 +44,8 @@ struct Reducer<'a> {
     /// The nearest locked joint above each link (below its chain body), if any.
     locked_by: Vec<Option<usize>>,
     joints: Vec<Joint>,
+    /// What the reduction read other than as written (inertia noise, degenerate limits).
+    warnings: Vec<Warning>,
 }
 
 /// Reduces the URDF `robot` at `urdf` to the chain `spec` selects; `context` is the robot file.
@@ -69,6 +71,7 @@ pub(super) fn reduce(
         pose: vec![Frame::identity(); nl],
         locked_by: vec![None; nl],
         joints: Vec::new(),
+        warnings: Vec::new(),
         file,
         spec,
         scan,
@@ -83,15 +86,32 @@ pub(super) fn reduce(
     r.note_left_out();
     r.apply_drives(context)?;
     let gravity = Vector3::from(spec.gravity(context)?);
+    let tool = r.tool_frame();
     let provenance = Provenance {
         inputs: Vec::new(),
         steps: r.steps,
     };
     let options = spec.options(context)?;
-    Model::new_with(&r.file, &spec.name, gravity, r.joints, provenance, &options)
+    let parts = Parts {
+        name: &spec.name,
+        gravity,
+        joints: r.joints,
+        provenance,
+    };
+    Model::assemble(&r.file, parts, &options, r.warnings)?.with_tool(&r.file, tool)
 }
 
 impl Reducer<'_> {
+    /// The `tip_link` frame in the last body's frame: the fixed joints after the last moving
+    /// joint, composed by [`Reducer::chain`] (identity when the tip is that joint's child).
+    fn tool_frame(&self) -> Frame {
+        let tip = self.path.last().map(|&j| self.tree.child_of(j));
+        match tip.map(|t| (self.owner[t], t)) {
+            Some((Owner::Body(_), t)) => self.pose[t].snapped(),
+            _ => Frame::identity(),
+        }
+    }
+
     /// Applies the robot file's `drives` table: every key must name a chain joint, and every
     /// value must be a valid drive term (errors name the robot file, the joint and the key).
     fn apply_drives(&mut self, context: &str) -> Result<(), ModelError> {
@@ -206,7 +226,9 @@ impl Reducer<'_> {
         Ok(Some(kind))
     }
 
-    /// A chain joint's limits (unbounded without `<limit>`, which is noted).
+    /// A chain joint's limits (unbounded without `<limit>`, which is noted); a degenerate
+    /// limit (`lower == upper`, a velocity or effort that is not positive) is read as none, with
+    /// a warning.
     fn chain_limits(&mut self, j: &urdf_rs::Joint) -> Limits {
         let continuous = j.joint_type == JointType::Continuous;
         if !self.scan.has_limit.contains(&j.name) {
@@ -216,17 +238,45 @@ impl Reducer<'_> {
             }
             return Limits::UNBOUNDED;
         }
-        let positive = |v: f64| if v > 0.0 { v } else { f64::INFINITY };
-        let (lower, upper) = if continuous {
-            (f64::NEG_INFINITY, f64::INFINITY)
-        } else {
-            (j.limit.lower, j.limit.upper)
+        let l = &j.limit;
+        let mut degenerate = Vec::new();
+        let (mut lower, mut upper) = (l.lower, l.upper);
+        if continuous {
+            (lower, upper) = (f64::NEG_INFINITY, f64::INFINITY);
+        } else if lower == upper {
+            degenerate.push(("lower", DegenerateLimit::Position { lower, upper }));
+            (lower, upper) = (f64::NEG_INFINITY, f64::INFINITY);
+        }
+        let mut positive = |v: f64, field: &'static str, what: DegenerateLimit| {
+            if v > 0.0 {
+                return v;
+            }
+            degenerate.push((field, what));
+            f64::INFINITY
         };
+        let velocity = positive(
+            l.velocity,
+            "velocity",
+            DegenerateLimit::Velocity { value: l.velocity },
+        );
+        let effort = positive(
+            l.effort,
+            "effort",
+            DegenerateLimit::Effort { value: l.effort },
+        );
+        for (field, limit) in degenerate {
+            self.warnings.push(Warning {
+                file: self.file.clone(),
+                element: format!("joint \"{}\" <limit>", j.name),
+                field: field.to_string(),
+                kind: WarningKind::DegenerateLimit { limit },
+            });
+        }
         Limits {
             lower,
             upper,
-            velocity: positive(j.limit.velocity),
-            effort: positive(j.limit.effort),
+            velocity,
+            effort,
         }
     }
 
@@ -310,7 +360,11 @@ impl Reducer<'_> {
                 massless.push(link.name.clone());
                 continue;
             }
-            let local = local_inertial(&link.inertial);
+            let elem = format!("link \"{}\" <inertial> <inertia>", link.name);
+            let (local, noise) =
+                local_inertial(&link.inertial)
+                    .without_noise(&self.file, &elem, &|r, c| INERTIA_ATTRS[r][c].to_string());
+            self.warnings.extend(noise);
             // Errors name the URDF link; warnings are those of the lumped chain body, which
             // `Model::new_with` reports (a point-mass sensor inside a body is not unusual).
             local.validate(&self.file, &format!("link \"{}\" <inertial>", link.name))?;
@@ -361,7 +415,13 @@ impl Reducer<'_> {
     }
 }
 
-/// A link's `<inertial>` in its own inertial frame.
+/// The `<inertia>` attribute of each entry of the tensor.
+const INERTIA_ATTRS: [[&str; 3]; 3] = [
+    ["ixx", "ixy", "ixz"],
+    ["ixy", "iyy", "iyz"],
+    ["ixz", "iyz", "izz"],
+];
+
 /// The drive terms of a URDF joint's `<dynamics damping friction>` (viscous, Coulomb).
 fn urdf_drive(j: &urdf_rs::Joint) -> Drive {
     j.dynamics.as_ref().map_or(Drive::NONE, |d| Drive {
@@ -371,6 +431,7 @@ fn urdf_drive(j: &urdf_rs::Joint) -> Drive {
     })
 }
 
+/// A link's `<inertial>` in its own inertial frame.
 fn local_inertial(i: &urdf_rs::Inertial) -> Inertial {
     let t = &i.inertia;
     Inertial {

@@ -9,7 +9,7 @@ use std::collections::{HashMap, HashSet};
 
 use xml::{Element, Xml};
 
-use super::{JOINT_TYPES, MAX_DEPTH, MAX_ELEMENTS};
+use super::{JOINT_TYPES, MAX_ELEMENTS};
 use crate::{ModelError, UrdfReason};
 
 /// What the scan learnt beyond urdf-rs's data.
@@ -21,6 +21,9 @@ pub(super) struct Scan {
     pub has_limit: HashSet<String>,
     /// Joints that have a `<mimic>` element, with the joint they mimic.
     pub mimic: HashMap<String, String>,
+    /// The elements the reduction reads, as the text urdf-rs is handed
+    /// ([`super::strip::kinematic_xml`]).
+    pub kinematic: String,
 }
 
 fn err(file: &str, element: &str, reason: UrdfReason) -> ModelError {
@@ -127,64 +130,6 @@ fn version(root: &Element) -> (u32, u32) {
         .unwrap_or((1, 0))
 }
 
-/// Refuses element nesting deeper than [`MAX_DEPTH`] before any parser sees the text: the
-/// XML and URDF parsers recurse per level, so 30 000 nested elements would overflow the stack.
-/// A lexical pass: comments, CDATA, processing instructions and declarations are skipped, and
-/// quoted attribute values may hold `>`.
-fn check_depth(file: &str, text: &str) -> Result<(), ModelError> {
-    let b = text.as_bytes();
-    let (mut i, mut depth) = (0, 0usize);
-    let skip_to = |from: usize, end: &str| -> usize {
-        text[from..]
-            .find(end)
-            .map_or(b.len(), |k| from + k + end.len())
-    };
-    while let Some(k) = text[i..].find('<') {
-        i += k;
-        let rest = &text[i..];
-        if rest.starts_with("<!--") {
-            i = skip_to(i, "-->");
-        } else if rest.starts_with("<![CDATA[") {
-            i = skip_to(i, "]]>");
-        } else if rest.starts_with("<?") {
-            i = skip_to(i, "?>");
-        } else if rest.starts_with("<!") {
-            i = skip_to(i, ">");
-        } else if rest.starts_with("</") {
-            depth = depth.saturating_sub(1);
-            i = skip_to(i, ">");
-        } else {
-            // An opening tag: find its end outside quotes; `/>` closes it at once.
-            let (mut j, mut quote) = (i + 1, None);
-            while j < b.len() {
-                match (quote, b[j]) {
-                    (None, b'"' | b'\'') => quote = Some(b[j]),
-                    (Some(q), c) if c == q => quote = None,
-                    (None, b'>') => break,
-                    _ => {}
-                }
-                j += 1;
-            }
-            if j > i + 1 && b[j.min(b.len()) - 1] != b'/' {
-                depth += 1;
-                if depth > MAX_DEPTH {
-                    let line = text[..i].matches('\n').count() + 1;
-                    let reason = UrdfReason::TooDeep {
-                        max: MAX_DEPTH,
-                        line,
-                    };
-                    return Err(err(file, "XML", reason));
-                }
-            }
-            i = j + 1;
-        }
-        if i >= b.len() {
-            break;
-        }
-    }
-    Ok(())
-}
-
 /// A joint's optional `<dynamics damping friction>`: finite numbers (negative values are
 /// refused by the model's drive validation, naming the joint and the key).
 fn dynamics(file: &str, elem: &str, joint: &Element) -> Result<(), ModelError> {
@@ -201,12 +146,7 @@ fn dynamics(file: &str, elem: &str, joint: &Element) -> Result<(), ModelError> {
 
 /// Checks the XML structure of a URDF; `file` names it in errors.
 pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
-    // Expanded xacro output often keeps the `xmlns:xacro` declaration, so only xacro elements
-    // and substitutions mark unexpanded input.
-    if text.contains("<xacro:") || text.contains("=\"${") || text.contains("$(find ") {
-        return Err(err(file, "robot", UrdfReason::XacroContent));
-    }
-    check_depth(file, text)?;
+    super::lex::check(file, text)?;
     let root: Element = text.parse().map_err(|e: xml::BuilderError| {
         let message = e.to_string();
         err(file, "XML", UrdfReason::NotWellFormedXml { message })
@@ -318,5 +258,6 @@ pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
             out.mimic.insert(name.to_string(), target.to_string());
         }
     }
+    out.kinematic = super::strip::kinematic_xml(&root);
     Ok(out)
 }

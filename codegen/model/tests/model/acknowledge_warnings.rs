@@ -88,7 +88,8 @@ fn an_unknown_kind_is_an_error_naming_the_file_and_the_key() {
     assert_eq!(
         e.to_string(),
         "arm.toml: robot: field `acknowledge_warnings`: unknown warning kind `triangle`; expected \
-         one of \"triangle_inequality\", \"massless_with_inertia\", \"point_mass\""
+         one of \"triangle_inequality\", \"massless_with_inertia\", \"point_mass\", \
+         \"inertia_noise\", \"degenerate_limit\""
     );
     assert!(matches!(
         e,

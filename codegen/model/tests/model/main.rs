@@ -21,3 +21,5 @@ mod robot_files;
 mod urdf_errors;
 mod urdf_load;
 mod urdf_numeric;
+mod urdf_real;
+mod urdf_tool_frame;
