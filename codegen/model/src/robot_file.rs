@@ -13,8 +13,8 @@ use super::dh::{DhConvention, DhLink, dh_to_joints, dh_tool};
 use super::error::{Entries, InvalidReason};
 use super::urdf::UrdfSpec;
 use super::{
-    Disk, Drive, Files, Inertial, InputFile, InputKind, JointKind, Limits, Model, ModelError,
-    ModelOptions, Parts, Provenance, Reduction, Warning,
+    Disk, Drive, Files, Frame, Inertial, InputFile, InputKind, JointKind, Limits, Model,
+    ModelError, ModelOptions, Parts, Provenance, Reduction, Warning,
 };
 use crate::bounds::{self, MAX_ANGLE, MAX_LENGTH};
 
@@ -36,8 +36,22 @@ struct DhFile {
     /// Warning kinds that are known and documented for this file ([`crate::WarningCode`]).
     #[serde(default)]
     acknowledge_warnings: Vec<String>,
+    /// The tool frame after DH frame n (a flange, a TCP); default none.
+    #[serde(default)]
+    tool: Option<ToolEntry>,
     #[serde(default)]
     link: Vec<LinkEntry>,
+}
+
+/// The `tool` key of a DH robot file: the tool frame in DH frame n, as a URDF `<origin>`
+/// (`T = Tr(xyz) · Rz(yaw) Ry(pitch) Rx(roll)`); each key optional, default 0.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ToolEntry {
+    #[serde(default)]
+    xyz: Option<Spanned<Vec<f64>>>,
+    #[serde(default)]
+    rpy: Option<Spanned<Vec<f64>>>,
 }
 
 #[derive(Deserialize)]
@@ -200,8 +214,8 @@ pub fn parse_robot_str_from(
         }],
     };
     // The tool frame of a DH table is DH frame n (for the standard convention, the last
-    // row's Tz(d) Tx(a) Rx(α) after the last body frame).
-    let tool = dh_tool(convention, &links);
+    // row's Tz(d) Tx(a) Rx(α) after the last body frame), moved by the `tool` key if any.
+    let tool = dh_tool(convention, &links).then(&tool_key(context, text, file.tool.as_ref())?);
     let options = ModelOptions {
         strict: file.strict,
         friction_smoothing: file
@@ -216,6 +230,33 @@ pub fn parse_robot_str_from(
         provenance,
     };
     Model::assemble(context, parts, &options, noise)?.with_tool(context, tool)
+}
+
+/// The `tool` key's transform from DH frame n (identity without the key); `xyz` within
+/// [`MAX_LENGTH`], `rpy` within [`MAX_ANGLE`], three finite numbers each.
+fn tool_key(context: &str, text: &str, tool: Option<&ToolEntry>) -> Result<Frame, ModelError> {
+    let Some(tool) = tool else {
+        return Ok(Frame::identity());
+    };
+    let read = |field: &str, v: &Option<Spanned<Vec<f64>>>, max: f64| {
+        let Some(v) = v else {
+            return Ok([0.0; 3]);
+        };
+        let site = Site {
+            file: context,
+            element: "tool",
+            field,
+            line: line_of(text, v.span().start),
+        };
+        let a = exactly::<3, f64>(&site, Entries::Values, v.get_ref())?;
+        for (k, x) in a.iter().enumerate() {
+            bounds::check(context, "tool", &format!("{field}[{k}]"), *x, max)?;
+        }
+        Ok::<_, ModelError>(a)
+    };
+    let xyz = read("xyz", &tool.xyz, MAX_LENGTH)?;
+    let rpy = read("rpy", &tool.rpy, MAX_ANGLE)?;
+    Ok(Frame::from_rpy_xyz(rpy, xyz))
 }
 
 /// One `[[link]]` entry, checked, as a DH row, and the warnings for inertia entries read as 0

@@ -232,3 +232,57 @@ fn tool_frame_is_validated() {
         .unwrap();
     assert_eq!(moved.tool().translation[2], 0.1);
 }
+
+fn numbers(v: &serde_json::Value) -> Vec<f64> {
+    match v {
+        serde_json::Value::Array(a) => a.iter().flat_map(numbers).collect(),
+        v => vec![v.as_f64().expect("a number")],
+    }
+}
+
+/// The symbolic kinematics (the graph every backend runs) of the UR5 and Panda URDF robot files
+/// place the tool frame at the `tip_link` (`tool0`, `panda_hand_tcp`): pose and Jacobian
+/// against Pinocchio's frame placement and frame Jacobian, stored as figures in
+/// `tests/support/fixtures/tool_frames_pinocchio.json`. (The numeric reference is held to the
+/// same figures in symdyn-model's tests: the two no longer share an unchecked reduction.)
+#[test]
+fn urdf_tool_frame_in_the_expansion_matches_pinocchio() {
+    use symdyn_codegen::dynamics::{frames, kinematics, q_var, qd_var};
+    use symdyn_codegen::expr::Graph;
+    let fixture = symdyn_test_support::fixture("tool_frames_pinocchio.json");
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap();
+    for robot in doc["robots"].as_array().unwrap() {
+        let name = robot["name"].as_str().unwrap();
+        let path = symdyn_test_support::fixture(&format!("{name}.toml"));
+        let model = symdyn_model::load_robot_file(&path).unwrap();
+        let n = model.dof();
+        let mut g = Graph::new();
+        let q: Vec<_> = (0..n).map(|i| g.var(q_var(i))).collect();
+        let qd: Vec<_> = (0..n).map(|i| g.var(qd_var(n, i))).collect();
+        let links = kinematics::joint_transforms(&mut g, &model, &q);
+        let k = frames::tool_kinematics(&mut g, &model, &links, &qd);
+        for s in robot["states"].as_array().unwrap() {
+            let mut x = numbers(&s["q"]);
+            x.resize(2 * n, 0.0);
+            let pose = g.eval(&k.tool_pose, &x);
+            let want = Matrix4::from_fn(|r, c| match (r, c) {
+                (3, 3) => 1.0,
+                (3, _) => 0.0,
+                (r, 3) => numbers(&s["translation"])[r],
+                (r, c) => numbers(&s["rotation"])[3 * r + c],
+            });
+            // `want` is column-major; the graph's pose is row-major.
+            let want: Vec<f64> = want.transpose().iter().copied().collect();
+            assert_close(&format!("{name}: tool pose"), &pose, &want, 1e-12, 1.0);
+            let jac = g.eval(&k.tool_jacobian, &x);
+            assert_close(
+                &format!("{name}: tool Jacobian"),
+                &jac,
+                &numbers(&s["jacobian"]),
+                1e-12,
+                1.0,
+            );
+        }
+    }
+}

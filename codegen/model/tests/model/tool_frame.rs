@@ -1,4 +1,5 @@
-//! The tool frame of a URDF robot file is its `tip_link`, fixed joints after the last moving
+//! The tool frame. Of a DH robot file: DH frame n moved by the `tool` key, against the closed
+//! form of a planar arm. Of a URDF robot file: its `tip_link`, fixed joints after the last moving
 //! joint included: the numeric reference's tool pose and Jacobian against Pinocchio's frame
 //! placement and frame Jacobian of the `tip_link` on the UR5 (`tool0`, 8.2 cm and 90° past
 //! wrist 3) and the Panda (`panda_hand_tcp`, 21 cm and 45° past joint 7), figures stored in
@@ -7,7 +8,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
 use symdyn_model::numeric::{self, Workspace};
-use symdyn_model::{Frame, load_robot_file};
+use symdyn_model::{Frame, load_robot_file, parse_robot_str};
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/support/fixtures");
 const FIGURES: &str = include_str!("../../../../tests/support/fixtures/tool_frames_pinocchio.json");
@@ -101,4 +102,87 @@ fn urdf_tool_frame_is_the_tip_link_as_pinocchio_places_it() {
             "{name}: tool rotation trace {angle}"
         );
     }
+}
+
+/// A planar standard-DH arm (a1 = 0.5, a2 = 0.4 about parallel z axes) with
+/// `tool = { xyz = [0.1, 0.05, 0.2], rpy = [0, 0, pi/2] }`: the tool origin is
+/// `(0.5 c1 + 0.4 c12 + 0.1 c12 − 0.05 s12, 0.5 s1 + 0.4 s12 + 0.1 s12 + 0.05 c12, 0.2)`, its
+/// rotation `Rz(q1 + q2 + π/2)`, and the Jacobian's columns `z × (p − o_i)` with `o_1 = 0`,
+/// `o_2 = (0.5 c1, 0.5 s1, 0)`.
+#[test]
+fn dh_tool_key_moves_the_tool_frame_as_the_closed_form() {
+    let file = |tool: &str| {
+        format!(
+            "name = \"planar\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n{tool}\n\
+             [[link]]\njoint = \"j1\"\ntype = \"revolute\"\na = 0.5\nd = 0.0\nalpha = 0.0\n\
+             theta_offset = 0.0\nmass = 1.0\ncom = [-0.25, 0.0, 0.0]\n\
+             inertia = [[0.01, 0.0, 0.0], [0.0, 0.02, 0.0], [0.0, 0.0, 0.02]]\n\
+             [[link]]\njoint = \"j2\"\ntype = \"revolute\"\na = 0.4\nd = 0.0\nalpha = 0.0\n\
+             theta_offset = 0.0\nmass = 1.0\ncom = [-0.2, 0.0, 0.0]\n\
+             inertia = [[0.01, 0.0, 0.0], [0.0, 0.02, 0.0], [0.0, 0.0, 0.02]]\n"
+        )
+    };
+    let load = |t: &str| parse_robot_str("planar.toml", ".".as_ref(), &file(t));
+    let tool = "tool = { xyz = [0.1, 0.05, 0.2], rpy = [0.0, 0.0, 1.5707963267948966] }";
+    let model = load(tool).unwrap();
+    let mut ws = Workspace::new(&model);
+    for q in [[0.0_f64, 0.0], [0.3, -1.1], [2.5, 0.7], [-1.9, 3.0]] {
+        let (c1, s1) = (q[0].cos(), q[0].sin());
+        let (c12, s12) = ((q[0] + q[1]).cos(), (q[0] + q[1]).sin());
+        let p = Vector3::new(
+            0.5 * c1 + 0.5 * c12 - 0.05 * s12,
+            0.5 * s1 + 0.5 * s12 + 0.05 * c12,
+            0.2,
+        );
+        let pose = numeric::tool_pose(&model, &mut ws, &q).unwrap();
+        let what = format!("q = {q:?}");
+        close(
+            &format!("{what}: position"),
+            pose.translation.as_slice(),
+            p.as_slice(),
+        );
+        let yaw = q[0] + q[1] + std::f64::consts::FRAC_PI_2;
+        let r = Matrix3::new(
+            yaw.cos(),
+            -yaw.sin(),
+            0.0,
+            yaw.sin(),
+            yaw.cos(),
+            0.0,
+            0.0,
+            0.0,
+            1.0,
+        );
+        close(
+            &format!("{what}: rotation"),
+            pose.rotation.as_slice(),
+            r.as_slice(),
+        );
+        let mut jac = vec![0.0; 12];
+        numeric::tool_jacobian(&model, &mut ws, &q, &mut jac).unwrap();
+        let o2 = Vector3::new(0.5 * c1, 0.5 * s1, 0.0);
+        let (v1, v2) = (Vector3::z().cross(&p), Vector3::z().cross(&(p - o2)));
+        let want = [
+            v1[0], v2[0], v1[1], v2[1], v1[2], v2[2], 0.0, 0.0, 0.0, 0.0, 1.0, 1.0,
+        ];
+        close(&format!("{what}: jacobian"), &jac, &want);
+    }
+    // Without the key the tool is DH frame 2; a bad key names the file, `tool` and the field.
+    assert_eq!(
+        load("").unwrap().tool().translation,
+        Vector3::new(0.4, 0.0, 0.0)
+    );
+    let e = load("tool = { xyz = [0.1, 0.0] }").unwrap_err().to_string();
+    assert!(
+        e.contains("planar.toml") && e.contains("tool") && e.contains("xyz"),
+        "{e}"
+    );
+    let e = load("tool = { rpy = [0.0, 0.0, 1e9] }")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("tool") && e.contains("rpy[2]"), "{e}");
+    let e = load("tool = { xyz = [0.0, 0.0, 0.0], scale = 2 }")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("scale"), "{e}");
 }
