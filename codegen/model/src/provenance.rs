@@ -77,6 +77,16 @@ pub enum Reduction {
         /// The fixed joints, base first.
         fixed: Vec<String>,
     },
+    /// Fixed joints between the last moving joint and `tip_link` make up the tool frame
+    /// ([`crate::Model::tool`]).
+    ToolFrame {
+        /// The tip link: the tool frame.
+        tip: String,
+        /// The last moving joint, whose body frame the tool frame is fixed in.
+        joint: String,
+        /// The fixed joints, in chain order.
+        fixed: Vec<String>,
+    },
     /// A joint off the chain was locked and its child link lumped into a chain body.
     Locked {
         /// The locked joint.
@@ -139,6 +149,11 @@ impl fmt::Display for Reduction {
                 f,
                 "fixed joints between {base} and the first moving joint folded into the origin \
                  of {joint}: {}",
+                fixed.join(", ")
+            ),
+            Reduction::ToolFrame { tip, joint, fixed } => write!(
+                f,
+                "tool frame {tip}: fixed joints after {joint} make up the tool transform: {}",
                 fixed.join(", ")
             ),
             Reduction::Locked {

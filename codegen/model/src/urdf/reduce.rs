@@ -169,6 +169,7 @@ impl Reducer<'_> {
     fn chain(&mut self, base: usize) -> Result<(), ModelError> {
         self.owner[base] = Owner::Base;
         let mut folded = Vec::new();
+        let mut after_last = Vec::new();
         for &ji in &self.path.clone() {
             let j = &self.tree.robot.joints[ji];
             let (p, c) = (self.tree.parent_of(ji), self.tree.child_of(ji));
@@ -178,9 +179,12 @@ impl Reducer<'_> {
                 self.pose[c] = to_joint;
                 if self.owner[p] == Owner::Base {
                     folded.push(j.name.clone());
+                } else {
+                    after_last.push(j.name.clone());
                 }
                 continue;
             };
+            after_last.clear();
             let limits = self.chain_limits(j);
             if !folded.is_empty() && self.joints.is_empty() {
                 self.steps.push(Reduction::FixedFolded {
@@ -200,6 +204,13 @@ impl Reducer<'_> {
             });
             self.owner[c] = Owner::Body(self.joints.len() - 1);
             self.pose[c] = Frame::identity();
+        }
+        if let (false, Some(last)) = (after_last.is_empty(), self.joints.last()) {
+            self.steps.push(Reduction::ToolFrame {
+                tip: self.spec.tip_link.clone(),
+                joint: last.name.clone(),
+                fixed: after_last,
+            });
         }
         Ok(())
     }

@@ -30,12 +30,14 @@ fn err(file: &str, element: &str, reason: UrdfReason) -> ModelError {
     ModelError::urdf(file, element, reason)
 }
 
+/// The children of `e` called `name` in `e`'s own namespace (an extension's `<gz:link>` is not
+/// a link).
 fn children<'a, 'b>(
     e: &'a Element,
     name: &'b str,
 ) -> impl Iterator<Item = &'a Element> + use<'a, 'b> {
     e.children.iter().filter_map(move |c| match c {
-        Xml::ElementNode(el) if el.name == name => Some(el),
+        Xml::ElementNode(el) if el.name == name && el.ns == e.ns => Some(el),
         _ => None,
     })
 }

@@ -30,14 +30,15 @@ pub(super) fn kinematic_xml(root: &Element) -> String {
     out
 }
 
-/// Appends `e` (its attributes outside every namespace and its kept children) to `out`.
+/// Appends `e` (its attributes outside every namespace and its kept children) to `out`; the
+/// namespace itself is dropped, as urdf-rs reads plain names.
 fn write(out: &mut String, e: &Element) {
     out.push('<');
     out.push_str(&e.name);
     let mut attrs: Vec<(&str, &str)> = e
         .attributes
         .iter()
-        .filter(|((_, ns), _)| ns.is_none())
+        .filter(|((name, ns), _)| ns.is_none() && name != "xmlns")
         .map(|((name, _), value)| (name.as_str(), value.as_str()))
         .collect();
     // Hash-map order is not stable; sorted, the text is the same on every run.
@@ -53,7 +54,8 @@ fn write(out: &mut String, e: &Element) {
         .children
         .iter()
         .filter_map(|c| match c {
-            Xml::ElementNode(c) if c.ns.is_none() && kept.contains(&c.name.as_str()) => Some(c),
+            // In the robot's own namespace (none, or a default `xmlns`), not an extension's.
+            Xml::ElementNode(c) if c.ns == e.ns && kept.contains(&c.name.as_str()) => Some(c),
             _ => None,
         })
         .collect();

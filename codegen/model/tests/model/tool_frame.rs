@@ -8,7 +8,7 @@
 use nalgebra::{Matrix3, Vector3};
 use serde_json::Value;
 use symdyn_model::numeric::{self, Workspace};
-use symdyn_model::{Frame, load_robot_file, parse_robot_str};
+use symdyn_model::{Frame, Reduction, load_robot_file, parse_robot_str};
 
 const FIXTURES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/support/fixtures");
 const FIGURES: &str = include_str!("../../../../tests/support/fixtures/tool_frames_pinocchio.json");
@@ -82,6 +82,19 @@ fn urdf_tool_frame_is_the_tip_link_as_pinocchio_places_it() {
             let off = (frames[n - 1].translation - Vector3::from_column_slice(&t)).norm();
             last_body_offset = last_body_offset.min(off);
         }
+        // `symdyn stats` says which fixed joints make up the tool frame.
+        let fixed: &[&str] = match name {
+            "ur5" => &["wrist_3_link-tool0_fixed_joint"],
+            _ => &["panda_joint8", "panda_hand_joint", "panda_hand_tcp_joint"],
+        };
+        let note = model.provenance().steps.iter().find_map(|s| match s {
+            Reduction::ToolFrame { fixed, .. } => Some(fixed.clone()),
+            _ => None,
+        });
+        assert_eq!(
+            note.as_deref(),
+            Some(&fixed.iter().map(|f| f.to_string()).collect::<Vec<_>>()[..])
+        );
         let expected = match name {
             "ur5" => 0.0823,
             "panda" => 0.107 + 0.1034,

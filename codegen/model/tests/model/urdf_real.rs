@@ -83,6 +83,14 @@ fn visual_and_extension_elements_never_refuse_a_urdf() {
     let m = load_urdf_str("decor", &arm(&decor, extra), "base", "b", "").unwrap();
     assert_eq!(m.joints(), plain().joints());
     assert_eq!(m.dof(), 2);
+    // A default namespace and extension namespaces on the root change nothing either.
+    let spaced = arm(&decor, extra).replace(
+        "<robot name=\"r\">",
+        "<robot name=\"r\" xmlns=\"http://example.org/urdf\" \
+         xmlns:gz=\"http://example.org/gz\"><gz:link name=\"a\"><gz:texture/></gz:link>",
+    );
+    let m = load_urdf_str("spaced", &spaced, "base", "b", "").unwrap();
+    assert_eq!(m.joints(), plain().joints());
 }
 
 /// `arm` with a finger hanging off link `b` through a prismatic joint (locked at 0) whose
