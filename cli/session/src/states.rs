@@ -218,7 +218,7 @@ mod tests {
         let mantissa = 10_000_000_000_000_000 + rng.next_u64() % 90_000_000_000_000_000;
         let digits = mantissa.to_string();
         let exp = (rng.next_u64() % 601) as i64 - 300;
-        let sign = if rng.next_u64() % 2 == 0 { "" } else { "-" };
+        let sign = if rng.next_u64() & 1 == 0 { "" } else { "-" };
         format!("{sign}{}.{}e{exp}", &digits[..1], &digits[1..])
     }
 
