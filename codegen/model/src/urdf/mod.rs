@@ -6,8 +6,14 @@
 //! inertia, honouring `<inertial><origin rpy>`): links attached through fixed joints (also after
 //! the tip: hand, sensors), and subtrees hanging off a moving body through joints that are not
 //! on the chain (gripper fingers), which are locked at 0 or at the robot file's `locked`
-//! positions. Subtrees that hang off the fixed base (other arm, head) are left out. The
-//! reduction is recorded in [`Provenance::steps`](crate::Provenance::steps).
+//! positions. Subtrees that hang off the fixed base (other arm, head) are left out. The fixed
+//! joints between the last moving joint and `tip_link` make up the tool frame
+//! ([`Model::tool`]), so the tool is the frame the robot file names. The reduction is recorded
+//! in [`Provenance::steps`](crate::Provenance::steps).
+//!
+//! Only the kinematic and inertial elements reach urdf-rs (`strip`): geometry, materials and
+//! extension elements never refuse a file. Xacro and nesting are checked on tags alone (`lex`),
+//! so comments and CDATA are never read as markup.
 
 mod lex;
 mod reduce;
@@ -25,7 +31,6 @@ pub use spec::UrdfSpec;
 
 use crate::{Frame, InputFile, InputKind, Model, ModelError, UrdfReason};
 
-/// The joint types URDF defines.
 /// The deepest element nesting a URDF may have (a URDF needs 4 levels: robot, link, inertial,
 /// origin). The XML parsers recurse per level; this keeps them far from the stack's end.
 pub const MAX_DEPTH: usize = 64;
