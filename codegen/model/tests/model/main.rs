@@ -18,6 +18,8 @@ mod numeric_baxter;
 mod numeric_closed_form;
 mod numeric_identities;
 mod robot_files;
+mod tool_frame;
 mod urdf_errors;
 mod urdf_load;
 mod urdf_numeric;
+mod urdf_real;
