@@ -2,7 +2,8 @@
 //! predictor-based controller. The experiments themselves are library functions of
 //! `symdyn-experiments`; each command parses its arguments ([`args`]), calls one of them and
 //! writes the result: CSV ([`tables`]), SVG ([`figures`], drawn by [`plot`]) and JSON, into an
-//! output directory staged beside the target and renamed into place when complete ([`output`]).
+//! output directory staged beside the target and moved into place when complete, after the
+//! report has been printed ([`output`]).
 //!
 //! Every command validates its arguments before writing anything.
 
@@ -80,15 +81,22 @@ fn write_run<const N: usize, R: Robot<N>>(
     args: &SimulateArgs,
     settings: &symdyn_session::SimulateSettings,
 ) -> Result<(), ControlCmdError> {
+    // The folder is checked before the run, against every file the run reads.
+    let dir = match &args.out {
+        Some(out) => Some(StagedDir::new(out, &settings.inputs())?),
+        None => None,
+    };
     let run = symdyn_session::simulate_run(robot, settings)?;
-    if let Some(out) = &args.out {
-        let dir = StagedDir::new(out)?;
+    if let Some(dir) = dir {
         let names = robot.joint_names();
         tables::samples(&dir.path("simulation.csv"), names, &run.samples)?;
         dir.write_json("summary.json", &run)?;
         figures::run(&dir, "", &run_title(&run.summary), names, &run.samples)?;
-        let path = dir.commit()?;
-        eprintln!("wrote {}", path.display());
+        // The report first: if standard output fails, the staged folder is dropped and no
+        // output is left behind.
+        print_json(&run)?;
+        output::report(&dir.commit()?);
+        return Ok(());
     }
     print_json(&run)
 }
@@ -138,9 +146,9 @@ pub fn robustness_cmd<const N: usize, R: Robot<N>>(
 /// the overlays of Figs. 4–8 (and 9: simulated errors at 0.8 s), and summary.json with the
 /// computed delay margin next to the simulated onset of instability. Prints a table.
 pub fn reproduce_cmd<R: Robot<7>>(robot: &R, args: &ReproduceArgs) -> Result<(), ControlCmdError> {
+    let dir = StagedDir::new(&args.out, &output::robot_inputs(&args.robot))?;
     let rep = symdyn_experiments::reproduce(robot, args.initial.into())?;
     let names = robot.joint_names();
-    let dir = StagedDir::new(&args.out)?;
     for c in &rep.cases {
         let name = &c.case.name;
         tables::samples(&dir.path(&format!("{name}.csv")), names, &c.samples)?;
@@ -149,10 +157,9 @@ pub fn reproduce_cmd<R: Robot<7>>(robot: &R, args: &ReproduceArgs) -> Result<(),
     }
     figures::paper(&dir, names, &rep)?;
     dir.write_json("summary.json", &rep)?;
-    let path = dir.commit()?;
     crate::stdout::print(&report::reproduction(&rep))
         .map_err(|e| ControlCmdError::Output(e.to_string()))?;
-    eprintln!("wrote {}", path.display());
+    output::report(&dir.commit()?);
     Ok(())
 }
 
@@ -163,7 +170,7 @@ pub fn sweep_cmd<R: Robot<7>>(robot: &R, args: &SweepArgs) -> Result<(), Control
     let settings = args.settings()?;
     // Validate the output location before the long runs; a signal removes the partial output.
     output::install_signal_cleanup();
-    let dir = StagedDir::new(&args.out)?;
+    let dir = StagedDir::new(&args.out, &output::robot_inputs(&args.robot))?;
     let bar = if args.quiet {
         indicatif::ProgressBar::hidden()
     } else {
@@ -186,10 +193,9 @@ pub fn sweep_cmd<R: Robot<7>>(robot: &R, args: &SweepArgs) -> Result<(), Control
     tables::schemes(&dir.path("schemes.csv"), &study.schemes)?;
     figures::sweep(&dir, &study)?;
     dir.write_json("summary.json", &study)?;
-    let path = dir.commit()?;
     crate::stdout::print(&report::sweep(&study))
         .map_err(|e| ControlCmdError::Output(e.to_string()))?;
-    eprintln!("wrote {}", path.display());
+    output::report(&dir.commit()?);
     Ok(())
 }
 
@@ -282,7 +288,9 @@ mod tests {
         std::fs::write(foreign.join("notes.txt"), "keep").unwrap();
         assert!(matches!(
             simulate_cmd(&args(0.0, foreign.clone())),
-            Err(ControlCmdError::Output(_))
+            Err(ControlCmdError::Session(
+                symdyn_session::Error::ForeignEntry { .. }
+            ))
         ));
         assert_eq!(
             std::fs::read_to_string(foreign.join("notes.txt")).unwrap(),

@@ -10,7 +10,7 @@ use symdyn_identify::excite::{
 };
 
 use crate::CliError;
-use symdyn_session::output::{check_output_path, write_staged};
+use symdyn_session::output::{Inputs, Outputs, stage};
 use symdyn_session::select;
 
 /// Arguments of `symdyn excite`.
@@ -47,7 +47,10 @@ pub struct ExciteArgs {
 /// `symdyn excite`.
 pub fn excite(a: &ExciteArgs) -> Result<(), CliError> {
     let sel = select(&a.robot)?;
-    check_output_path(&a.out, &[&sel.path])?;
+    let mut inputs = Inputs::new();
+    inputs.add_selected(&sel);
+    let mut outputs = Outputs::new(inputs);
+    outputs.file(&a.out)?;
     let robot = symdyn_session::select_regressor(&sel)?;
     let mut o = ExciteOptions::new(a.duration);
     o.harmonics = a.harmonics;
@@ -61,7 +64,9 @@ pub fn excite(a: &ExciteArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Usage(format!("excite: {e}")))?;
     let seconds = start.elapsed().as_secs_f64();
     let n = robot.dof();
-    write_staged(&a.out, |w| write_trajectory(w, n, &e.trajectory))?;
+    let staged = stage(&a.out, outputs.inputs(), |w| {
+        write_trajectory(w, n, &e.trajectory)
+    })?;
     let text = format!(
         "excite {}: {n} joints, {} base parameters, {} harmonics, period {} s\n\
          condition number {:.4} (best random start {:.4}), {} evaluations in {seconds:.2} s\n\
@@ -78,7 +83,9 @@ pub fn excite(a: &ExciteArgs) -> Result<(), CliError> {
         a.out.display(),
         defaults_note(&e.ranges, &o),
     );
-    crate::stdout::print(&text)
+    // The report first: if standard output fails, the staged file is dropped, not left behind.
+    crate::stdout::print(&text)?;
+    staged.commit()
 }
 
 /// Which joints had no limit and what was used instead.

@@ -15,7 +15,7 @@ use symdyn_identify::{DriveTerms, Friction, Identification, IdentifyError, Optio
 
 use crate::CliError;
 use symdyn_session::measured::read_samples;
-use symdyn_session::output::{check_output_path, write_atomically};
+use symdyn_session::output::{Inputs, Outputs, stage};
 use symdyn_session::select;
 use symdyn_session::select_regressor;
 
@@ -58,9 +58,16 @@ pub struct IdentifyArgs {
 /// `symdyn identify`.
 pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
     let sel = select(&args.robot)?;
-    check_output_path(&args.out, &[&args.data, &args.validate, &sel.path])?;
+    // Every input by identity; `--out` and `--robot-file` are neither an input nor each other.
+    let mut inputs = Inputs::new();
+    inputs
+        .add_selected(&sel)
+        .add(&args.data)
+        .add(&args.validate);
+    let mut outputs = Outputs::new(inputs);
+    outputs.file(&args.out)?;
     if let Some(rf) = &args.robot_file {
-        check_output_path(rf, &[&args.data, &args.validate, &sel.path, &args.out])?;
+        outputs.file(rf)?;
     }
     let n = sel.model.dof();
     let train = read_samples(&args.data, n)?;
@@ -97,27 +104,34 @@ pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
     json.push('\n');
     // The robot file first: it is the step that can refuse (a URDF robot file), and then
     // nothing at all is written.
-    let robot_file_note = match &args.robot_file {
+    let robot_file = match &args.robot_file {
         Some(rf) => {
             let pi_b: Vec<f64> = id.base_parameters.iter().map(|p| p.value).collect();
             let data = [args.data.as_path(), args.validate.as_path()];
-            Some(symdyn_session::write_identified_robot_file(
+            Some(symdyn_session::stage_identified_robot_file(
                 &sel,
                 robot.as_ref(),
                 &pi_b,
                 &data,
+                outputs.inputs(),
                 rf,
             )?)
         }
         None => None,
     };
-    write_atomically(&args.out, json.as_bytes())?;
+    let staged = stage(&args.out, outputs.inputs(), |w| {
+        w.write_all(json.as_bytes())
+    })?;
     for w in &id.warnings {
         eprintln!("warning: {w}");
     }
+    // The report first: if standard output fails, the staged files are dropped, not left
+    // behind.
     crate::stdout::print(&table(&id))?;
+    staged.commit()?;
     eprintln!("wrote {}", args.out.display());
-    if let Some(note) = robot_file_note {
+    if let Some((file, note)) = robot_file {
+        file.commit()?;
         eprint!("{note}");
     }
     Ok(())

@@ -12,8 +12,7 @@ use symdyn_identify::synthesize::{
 };
 
 use crate::CliError;
-use symdyn_session::output::check_output_path;
-use symdyn_session::output::write_staged;
+use symdyn_session::output::{Inputs, Outputs, stage};
 use symdyn_session::select;
 
 /// Arguments of `symdyn measure`.
@@ -40,7 +39,10 @@ pub struct MeasureArgs {
 /// `symdyn measure`.
 pub fn measure(a: &MeasureArgs) -> Result<(), CliError> {
     let sel = select(&a.robot)?;
-    check_output_path(&a.out, &[&sel.path, &a.trajectory])?;
+    let mut inputs = Inputs::new();
+    inputs.add_selected(&sel).add(&a.trajectory);
+    let mut outputs = Outputs::new(inputs);
+    outputs.file(&a.out)?;
     if !(a.noise.is_finite() && a.noise >= 0.0) {
         return Err(CliError::Usage(format!(
             "--noise {}: must be a finite number ≥ 0",
@@ -58,7 +60,8 @@ pub fn measure(a: &MeasureArgs) -> Result<(), CliError> {
             path: a.trajectory.clone(),
             what: e.to_string(),
         })?;
-    write_staged(&a.out, |w| write_data(w, n, has_t, &data))?;
+    let staged = stage(&a.out, outputs.inputs(), |w| write_data(w, n, has_t, &data))?;
+    // The report first: if standard output fails, the staged file is dropped, not left behind.
     crate::stdout::print(&format!(
         "measure {}: {} samples, torque noise σ = {} (seed {}), wrote {}\n",
         sel.model.name(),
@@ -66,7 +69,8 @@ pub fn measure(a: &MeasureArgs) -> Result<(), CliError> {
         a.noise,
         a.seed,
         a.out.display()
-    ))
+    ))?;
+    staged.commit()
 }
 
 /// The columns of a trajectory file: where `t` is, and where each of q, q̇, q̈ of each joint is.

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use symdyn_codegen::emit::EmitOptions;
 
-use symdyn_session::output::{check_output_path, write_atomically};
+use symdyn_session::output::{Inputs, Outputs, stage};
 use symdyn_session::select;
 
 use crate::CliError;
@@ -17,17 +17,22 @@ pub fn generate(file: &Path, out: Option<&Path>, runtime: &str) -> Result<(), Cl
         source: source_label(file),
         ..EmitOptions::default()
     };
-    let g = symdyn_codegen::generate_file(file, &opts)?;
+    let model = symdyn_codegen::model::load_robot_file(file)?;
+    // The robot file and the URDF it points at, by identity: `-o` may be neither.
+    let mut inputs = Inputs::new();
+    inputs.add(file).add_model(&model);
+    let mut outputs = Outputs::new(inputs);
+    if let Some(path) = out {
+        outputs.file(path)?;
+    }
+    let g = symdyn_codegen::generate_loaded(&model, file, &opts)?;
     // Never silent, and never mixed into the code on standard output.
     for line in notices(&g.stats) {
         eprintln!("symdyn: {line}");
     }
     match out {
         None => crate::stdout::print(&g.code),
-        Some(path) => {
-            check_output_path(path, &[file])?;
-            write_atomically(path, g.code.as_bytes())
-        }
+        Some(path) => stage(path, outputs.inputs(), |w| w.write_all(g.code.as_bytes()))?.commit(),
     }
 }
 

@@ -172,8 +172,9 @@ pub fn generate_file(path: &Path, opts: &EmitOptions) -> Result<Generated, Gener
     generate_loaded(&model, path, opts)
 }
 
-/// [`generate_file`] for a model already loaded from the robot file at `path`.
-pub(crate) fn generate_loaded(
+/// [`generate_file`] for a model already loaded from the robot file at `path` (a caller that
+/// needs the model first, e.g. to protect its input files, reads them once).
+pub fn generate_loaded(
     model: &Model,
     path: &Path,
     opts: &EmitOptions,

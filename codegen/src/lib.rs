@@ -24,4 +24,6 @@ mod builder;
 mod generate;
 
 pub use builder::{BuildError, Builder};
-pub use generate::{FunctionStats, GenerateError, Generated, Stats, generate, generate_file};
+pub use generate::{
+    FunctionStats, GenerateError, Generated, Stats, generate, generate_file, generate_loaded,
+};

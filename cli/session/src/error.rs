@@ -33,6 +33,49 @@ pub enum Error {
         /// Why it is refused.
         why: String,
     },
+    /// An output path that is, by file identity, a file the command read (however it is
+    /// spelt: another relative path, an absolute one, a hard link).
+    #[error("{}: is {}, an input of this command; refusing to overwrite it", path.display(), input.display())]
+    OutputIsInput {
+        /// The output path.
+        path: PathBuf,
+        /// The input, as its path was given.
+        input: PathBuf,
+    },
+    /// An output folder that holds a file the command read (replacing the folder could remove
+    /// it).
+    #[error("{}: holds {}, an input of this command; refusing to replace the folder", path.display(), input.display())]
+    OutputHoldsInput {
+        /// The output folder.
+        path: PathBuf,
+        /// The input, as its path was given.
+        input: PathBuf,
+    },
+    /// Two outputs of one command at one path (one would be lost).
+    #[error("{}: is also the path of {}; give each output its own path", path.display(), other.display())]
+    SameOutput {
+        /// The later output.
+        path: PathBuf,
+        /// The output claimed first.
+        other: PathBuf,
+    },
+    /// The manifest of an existing output folder is not one symdyn writes (a line that is not
+    /// a plain file name, binary, too large, not a regular file): nothing is replaced.
+    #[error("{}: {what}; refusing to replace the folder", path.display())]
+    Manifest {
+        /// The manifest.
+        path: PathBuf,
+        /// Which line is wrong and how.
+        what: String,
+    },
+    /// An existing output folder holds an entry its manifest does not list (the user's file).
+    #[error("{} was not written by symdyn (not in its .symdyn-manifest); refusing to replace {}", path.display(), folder.display())]
+    ForeignEntry {
+        /// The entry.
+        path: PathBuf,
+        /// The output folder.
+        folder: PathBuf,
+    },
     /// A states file is malformed.
     #[error("{}: {what}", path.display())]
     States {

@@ -7,24 +7,24 @@ use symdyn_identify::BaseRegressor;
 use symdyn_identify::robot_file::identify_robot_file;
 
 use crate::Error;
-use crate::output::{check_output_path, write_atomically};
+use crate::output::{Inputs, StagedFile, stage};
 use crate::source::Selected;
 
-/// Writes the robot file whose figures reproduce `pi_b` (physically consistent, see
-/// `symdyn_identify::physical`) to `out`, and returns the line to print: its name, residual and
-/// adjusted links. The source text is the robot file on disk if there is one at `sel.path`, else
-/// the one embedded in the compiled-in robot. Refuses `out` if it is an input (the robot file or
-/// a data file) or not a regular file; writes nothing on error.
-pub fn write_identified_robot_file(
+/// Stages the robot file whose figures reproduce `pi_b` (physically consistent, see
+/// `symdyn_identify::physical`) beside `out`, and returns it with the line to print: its name,
+/// residual and adjusted links. The source text is the robot file on disk if there is one at
+/// `sel.path`, else the one embedded in the compiled-in robot; the header names the `data`
+/// files. Refuses `out` if it is one of `inputs` (by identity) or not a regular file; nothing
+/// is at `out` until the caller commits the file.
+pub fn stage_identified_robot_file(
     sel: &Selected,
     robot: &dyn BaseRegressor,
     pi_b: &[f64],
     data: &[&Path],
+    inputs: &Inputs,
     out: &Path,
-) -> Result<String, Error> {
-    let mut inputs: Vec<&Path> = vec![&sel.path];
-    inputs.extend_from_slice(data);
-    check_output_path(out, &inputs)?;
+) -> Result<(StagedFile, String), Error> {
+    crate::output::check_output_file(out, inputs)?;
     let text = if sel.path.is_file() {
         std::fs::read_to_string(&sel.path).map_err(|source| Error::Io {
             path: sel.path.clone(),
@@ -46,7 +46,7 @@ pub fn write_identified_robot_file(
     let source = sel.path.display().to_string();
     let (file, fit) = identify_robot_file(&text, robot, pi_b, &source, &names)
         .map_err(|e| Error::Usage(format!("--robot-file {}: {e}", out.display())))?;
-    write_atomically(out, file.text.as_bytes())?;
+    let staged = stage(out, inputs, |w| w.write_all(file.text.as_bytes()))?;
     let adjusted: Vec<String> = (0..fit.links.len())
         .filter(|&i| fit.links[i].adjusted)
         .map(|i| (i + 1).to_string())
@@ -56,7 +56,7 @@ pub fn write_identified_robot_file(
     } else {
         format!("links {}", adjusted.join(", "))
     };
-    Ok(format!(
+    let note = format!(
         "robot file {} ({}): residual |K pi - pi_b| / |pi_b| = {:.3e}, {adjusted} adjusted for physical consistency{}\n",
         out.display(),
         file.name,
@@ -66,7 +66,8 @@ pub fn write_identified_robot_file(
         } else {
             " (no consistent parameters reproduce the identified ones exactly: best effort)"
         },
-    ))
+    );
+    Ok((staged, note))
 }
 
 #[cfg(test)]
@@ -87,12 +88,17 @@ mod tests {
         let data = dir.path().join("d.csv");
         std::fs::write(&data, "x").unwrap();
         let out = dir.path().join("id.toml");
-        let line =
-            write_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[&data], &out).unwrap();
+        let mut inputs = Inputs::from_paths(&[&data]);
+        inputs.add_selected(&sel);
+        let (staged, line) =
+            stage_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[&data], &inputs, &out)
+                .unwrap();
+        assert!(!out.exists(), "nothing in place before the commit");
+        staged.commit().unwrap();
         assert!(line.contains("puma560_identified"), "{line}");
         let model = symdyn_model::load_robot_file(&out).unwrap();
         assert_eq!(model.name(), "puma560_identified");
-        let e = write_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[&data], &data);
+        let e = stage_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[&data], &inputs, &data);
         assert!(e.unwrap_err().to_string().contains("input"));
         assert_eq!(std::fs::read_to_string(&data).unwrap(), "x");
 
@@ -100,7 +106,7 @@ mod tests {
         let robot = crate::regressor::select_regressor(&urdf).unwrap();
         let pi_b = vec![0.0; robot.base_count()];
         let out = dir.path().join("u.toml");
-        let e = write_identified_robot_file(&urdf, robot.as_ref(), &pi_b, &[&data], &out);
+        let e = stage_identified_robot_file(&urdf, robot.as_ref(), &pi_b, &[&data], &inputs, &out);
         assert!(e.unwrap_err().to_string().contains("URDF"));
         assert!(!out.exists());
     }

@@ -8,11 +8,12 @@
 //!   any function of the runtime's catalogue ([`Function`]) on the compiled code, the
 //!   interpreted expansion or the numeric reference.
 //! - **Files**: the states reader ([`states`]), the measured-samples reader ([`measured`]), and
-//!   [`output`], which checks output paths and writes files whole.
+//!   [`output`], which protects every input by identity and writes output files and folders
+//!   whole, never deleting or overwriting a file of the user's.
 //! - **Entry points**: [`eval_states`] (`symdyn eval`), [`simulate`] (`symdyn simulate`,
 //!   `symdyn.simulate`), [`bench`](mod@bench) (`symdyn bench`), the base regressor of a robot for
 //!   identification ([`select_regressor`]) and the identified robot file
-//!   ([`write_identified_robot_file`]).
+//!   ([`stage_identified_robot_file`]).
 
 mod arm;
 pub mod bench;
@@ -35,7 +36,7 @@ pub use eval::{
     Field, NOT_FIELDS, StateResults, check_finite, eval_states, field_names, fields, parse_only,
 };
 pub use evaluate::{Args, Backend, BackendChoice, Evaluation, Evaluator, Failure};
-pub use identified_file::write_identified_robot_file;
+pub use identified_file::stage_identified_robot_file;
 pub use plant::PlantBox;
 pub use regressor::{Interpreted as InterpretedRegressor, select_regressor};
 pub use simulate::{

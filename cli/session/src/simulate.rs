@@ -190,6 +190,23 @@ impl SimulateSettings {
         }
     }
 
+    /// Every file the run reads: the task file, and the robot files (and the URDFs they point
+    /// at) of the robot and of the plant. An output of the run must replace none of them and an
+    /// output folder must hold none ([`crate::output`]).
+    pub fn inputs(&self) -> crate::output::Inputs {
+        let mut inputs = crate::output::Inputs::new();
+        if let Some(t) = &self.trajectory {
+            inputs.add(t);
+        }
+        for name in std::iter::once(&self.robot).chain(&self.plant_model) {
+            // An unknown robot is the run's own error, reported where it is resolved.
+            if let Ok(sel) = crate::source::select(name) {
+                inputs.add_selected(&sel);
+            }
+        }
+        inputs
+    }
+
     /// The run's settings (the delay and plant settings are validated by the run itself).
     pub fn run_settings<const N: usize>(&self) -> Result<RunSettings<N>, Error> {
         let default_gain = if self.no_predictor {
