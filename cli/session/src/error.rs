@@ -35,7 +35,7 @@ pub enum Error {
     },
     /// An output path that is, by file identity, a file the command read (however it is
     /// spelt: another relative path, an absolute one, a hard link).
-    #[error("{}: is {}, an input of this command; refusing to overwrite it", path.display(), input.display())]
+    #[error("{}: is an input of this command (the same file as {}); refusing to overwrite it", path.display(), input.display())]
     OutputIsInput {
         /// The output path.
         path: PathBuf,

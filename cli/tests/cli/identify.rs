@@ -255,7 +255,7 @@ fn unknown_friction_terms_are_usage_errors() {
 
 /// Random states of `robot` with torques from its generated inverse dynamics plus viscous
 /// (0.4) and Coulomb (0.25) friction per joint.
-fn measured(
+pub fn measured(
     robot: &dyn symdyn_generated::AnyRobot,
     count: usize,
     seed: u64,
@@ -284,7 +284,7 @@ fn measured(
         .collect()
 }
 
-fn write_json(path: &Path, rows: &[[Vec<f64>; 4]]) {
+pub fn write_json(path: &Path, rows: &[[Vec<f64>; 4]]) {
     let states: Vec<Value> = rows
         .iter()
         .map(|[q, qd, qdd, tau]| json!({"q": q, "qd": qd, "qdd": qdd, "tau": tau, "note": "extra fields are ignored"}))

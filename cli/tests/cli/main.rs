@@ -12,6 +12,7 @@ mod cli;
 mod control;
 mod eval_derived;
 mod excite;
+mod files_trust;
 mod hardening;
 mod identify;
 mod real_arms;
