@@ -2,8 +2,8 @@
 //!
 //! Parses the arguments, reads the two sample files ([`crate::measured`]), makes the one
 //! library call [`symdyn_identify::identify`] and writes the result: `--out` as JSON (staged
-//! and renamed into place, after every input has been read and the identification has
-//! succeeded, so that a failure writes nothing), a table on standard output and the warnings
+//! and renamed into place, after every input has been read, the identification has
+//! succeeded and the table is printed, so that a failure writes nothing), a table on standard output and the warnings
 //! on standard error.
 
 use std::fmt::Write as _;
