@@ -133,7 +133,8 @@ fn build(u: &mut Unstructured, root: &Path, target: &Path) -> Result<(Case, bool
         let p = target.join(&n);
         let file = match u.int_in_range(0..=5)? {
             0 | 1 => {
-                if std::fs::write(&p, u.bytes(u.int_in_range(0..=8)?)?).is_err() {
+                let len = u.int_in_range(0..=8)?;
+                if std::fs::write(&p, u.bytes(len)?).is_err() {
                     continue;
                 }
                 true
@@ -180,7 +181,8 @@ fn build(u: &mut Unstructured, root: &Path, target: &Path) -> Result<(Case, bool
             ok = false;
         }
         2 => {
-            let bytes = u.bytes(u.int_in_range(0..=64)?)?.to_vec();
+            let len = u.int_in_range(0..=64)?;
+            let bytes = u.bytes(len)?.to_vec();
             ok &= lists_all(&bytes, &names);
             std::fs::write(target.join(MANIFEST), bytes).unwrap();
         }
