@@ -4,8 +4,9 @@
 //! from the generated code (`AnyRobot`, scalar), so that pytest holds the package's results,
 //! batched or not, to them bit for bit.
 //!
-//! Needs `python3` with `venv` and `pip`, and PyPI for maturin, numpy and pytest (installed once
-//! into the virtual environment). `SYMDYN_SKIP_PYTHON=1` skips it, saying so; without it a
+//! Needs `python3` with `venv` and `pip`, and PyPI for maturin, numpy, pytest and mujoco (the
+//! independent dynamics check and plant of `test_mujoco.py`; installed once into the virtual
+//! environment). `SYMDYN_SKIP_PYTHON=1` skips it, saying so; without it a
 //! missing interpreter is a failure, never a silent skip. `SYMDYN_PYTHON` names another
 //! interpreter. The wheel is a debug build (f64 results are bit-identical to release: Rust
 //! never contracts FMAs) in its own target dir: the outer `cargo test` holds the lock on the
@@ -34,7 +35,8 @@ fn run(c: &mut Command, what: &str) -> String {
     text
 }
 
-/// The virtual environment's interpreter, created (and given maturin, numpy, pytest) if needed.
+/// The virtual environment's interpreter, created (and given maturin, numpy, pytest, mujoco) if
+/// needed.
 fn venv(work: &Path) -> PathBuf {
     let python = std::env::var("SYMDYN_PYTHON").unwrap_or_else(|_| "python3".into());
     let venv = work.join("venv");
@@ -52,7 +54,7 @@ fn venv(work: &Path) -> PathBuf {
         );
     }
     let ready = Command::new(&bin)
-        .args(["-c", "import numpy, pytest, maturin"])
+        .args(["-c", "import numpy, pytest, maturin, mujoco"])
         .output()
         .is_ok_and(|o| o.status.success());
     if !ready {
@@ -65,8 +67,9 @@ fn venv(work: &Path) -> PathBuf {
                 "maturin>=1.16,<2",
                 "numpy>=2",
                 "pytest",
+                "mujoco>=3.2,<5",
             ]),
-            "pip install maturin numpy pytest (needs PyPI)",
+            "pip install maturin numpy pytest mujoco (needs PyPI)",
         );
     }
     bin

@@ -1,0 +1,161 @@
+"""MuJoCo as a second independent dynamics check, and its delayed plant harness.
+
+The arms are loaded into MuJoCo by ``mujoco_arm.load_arm`` (Baxter from its URDF, the Panda and
+the UR5 from a URDF written from their DH robot files), with geometry, damping, friction loss,
+armature and limits removed. At random states MuJoCo's mass matrix (``mj_fullM``), bias
+(``qfrc_bias`` = C(q, q̇) q̇ + G(q)) and gravity torque (``qfrc_gravcomp``) are held to the
+generated code's ``mass_matrix``, ``bias`` and ``gravity``: the largest difference over the
+largest entry of MuJoCo's result, per state, at most 1e-10. The harness (``run_delayed``) is
+exercised with a joint-space PD controller whose convergence is known in closed form.
+"""
+
+import mujoco
+import numpy as np
+import pytest
+
+import symdyn
+from mujoco_arm import dynamics, joint_names, load_arm, run_delayed
+
+# (robot, MuJoCo model from): Baxter twice — its URDF, and its DH file through `dh_urdf`.
+ARMS = ["baxter_left_urdf", "baxter_left", "panda", "ur5"]
+STATES = 200
+TOL = 1e-10
+
+
+def rel(a, b):
+    """Per state: the largest |a − b| over the largest |b|."""
+    k = a.shape[0]
+    return (np.abs(a - b).reshape(k, -1).max(axis=1)
+            / np.abs(b).reshape(k, -1).max(axis=1))
+
+
+def mujoco_dynamics(model, q, qd):
+    data = mujoco.MjData(model)
+    model.body_gravcomp[:] = 1.0  # qfrc_gravcomp: G(q) as MuJoCo's gravity compensation
+    try:
+        out = [dynamics(model, data, a, b) for a, b in zip(q, qd)]
+        gc = []
+        for a in q:
+            data.qpos[:] = a
+            data.qvel[:] = 0.0
+            mujoco.mj_forward(model, data)
+            gc.append(data.qfrc_gravcomp.copy())
+    finally:
+        model.body_gravcomp[:] = 0.0
+    m, bias, g = (np.array(x) for x in zip(*out))
+    return m, bias, g, np.array(gc)
+
+
+@pytest.fixture(scope="module")
+def models():
+    return {name: load_arm(name) for name in ARMS}
+
+
+@pytest.mark.parametrize("name", ARMS)
+def test_joints_gravity_and_settings_correspond(models, name):
+    model, robot = models[name], symdyn.Robot(name)
+    assert joint_names(model) == robot.joint_names
+    assert model.nq == model.nv == robot.dof
+    assert np.array_equal(model.opt.gravity, robot.gravity_vector)
+    assert model.opt.timestep == 0.001
+    assert not model.dof_armature.any() and not model.dof_damping.any()
+    assert not model.dof_frictionloss.any() and not model.jnt_limited.any()
+    assert (model.jnt_type == mujoco.mjtJoint.mjJNT_HINGE).all()
+
+
+@pytest.mark.parametrize("name", ARMS)
+def test_mass_matrix_bias_and_gravity_match_mujoco(models, name):
+    model, robot = models[name], symdyn.Robot(name)
+    rng = np.random.default_rng(20261220)
+    q = rng.uniform(-np.pi, np.pi, (STATES, robot.dof))
+    qd = rng.uniform(-2.0, 2.0, (STATES, robot.dof))
+    m, bias, g, gc = mujoco_dynamics(model, q, qd)
+    assert rel(robot.mass_matrix(q), m).max() <= TOL
+    assert rel(robot.bias(q, qd), bias).max() <= TOL
+    assert rel(robot.gravity(q), g).max() <= TOL
+    # MuJoCo's gravity compensation is its bias at rest (what the plant harness applies).
+    assert rel(gc, g).max() <= 1e-12
+
+
+def test_the_check_sees_a_part_per_billion_of_one_mass(models):
+    # The comparison is sharp: 1e-9 more mass on Baxter's forearm shows above the tolerance.
+    model, robot = load_arm("baxter_left_urdf"), symdyn.Robot("baxter_left_urdf")
+    model.body_mass[model.body("left_upper_forearm").id] *= 1 + 1e-9
+    q = np.random.default_rng(1).uniform(-np.pi, np.pi, (20, 7))
+    qd = np.ones((20, 7))
+    m, bias, _, _ = mujoco_dynamics(model, q, qd)
+    assert rel(robot.mass_matrix(q), m).max() > TOL
+    assert rel(robot.bias(q, qd), bias).max() > TOL
+
+
+def test_the_baxter_urdf_keeps_the_chain_and_leaves_out_the_head(models):
+    model = models["baxter_left_urdf"]
+    bodies = [model.body(i).name for i in range(model.nbody)]
+    assert "head" not in bodies and "left_hand" not in bodies  # left out; fused into the wrist
+    wrist = model.body("left_wrist").id
+    assert model.body_mass[wrist] == pytest.approx(0.55268 + 0.35, rel=1e-15)
+
+
+# --- the plant harness ---------------------------------------------------------------------------
+
+Q0 = np.array([0.55, 0.10, -0.20, 1.30, 0.15, 1.05, -0.30])  # the paper's task, t = 0
+TARGET = Q0 + np.array([0.2, -0.2, 0.15, -0.2, 0.25, -0.2, 0.3])
+
+
+def pd(robot, omega, add_gravity):
+    """Joint-space PD (plus the model's G(q)), its gains scaled by M(q₀)'s diagonal:
+    each joint alone is critically damped at ``omega``."""
+    mdiag = np.diag(robot.mass_matrix(Q0))
+    kp, kd = mdiag * omega**2, 2.0 * mdiag * omega
+
+    def step(t, q, qd):
+        tau = kp * (TARGET - q) - kd * qd
+        return tau + robot.gravity(q) if add_gravity else tau
+
+    return step
+
+
+@pytest.mark.parametrize("robot_compensates", [True, False])
+def test_pd_converges_on_the_mujoco_plant_without_delay(models, robot_compensates):
+    # With the robot's gravity compensation (qfrc_gravcomp), the plain PD; without it, PD + the
+    # model's G(q). Either way q → TARGET (PD + exact gravity is globally convergent).
+    robot = symdyn.Robot("baxter_left_urdf")
+    run = run_delayed(models["baxter_left_urdf"], pd(robot, 4.0, not robot_compensates),
+                      delay=0.0, ts=0.01, duration=6.0, q0=Q0,
+                      gravity_compensation=robot_compensates)
+    assert run["q"].shape == (601, 7) and run["t"][-1] == pytest.approx(6.0)
+    assert np.abs(run["q"][0] - Q0).max() == 0.0
+    assert np.abs(run["q"][-1] - TARGET).max() < 1e-6
+    assert np.abs(run["qd"][-1]).max() < 1e-5
+    assert np.array_equal(run["tau"], run["tau_cmd"])  # D = 0: applied at once
+    if robot_compensates:
+        g = robot.gravity(run["q"])
+        assert rel(run["gravcomp"], g).max() <= 1e-10
+    else:
+        assert not run["gravcomp"].any()
+
+
+def test_the_delay_line_holds_the_initial_torque_then_shifts_the_commands(models):
+    robot = symdyn.Robot("baxter_left_urdf")
+    d = 5  # samples: D = 0.05 s
+    run = run_delayed(models["baxter_left_urdf"], pd(robot, 4.0, False), delay=0.05, ts=0.01,
+                      duration=3.0, q0=Q0)
+    assert np.array_equal(run["tau"][d:], run["tau_cmd"][:-d])
+    assert not run["tau"][:d].any()
+    # Zero torque and the robot's gravity compensation over [0, D): the arm stays at rest.
+    assert np.abs(run["q"][: d + 1] - Q0).max() < 1e-12
+    assert np.abs(run["q"][d + 2] - Q0).max() > 1e-6  # the first command has arrived
+    # A small delay at these gains (ωD = 0.2 rad of phase) still converges.
+    assert np.abs(run["q"][-1] - TARGET).max() < 1e-3
+
+
+def test_harness_rejects_bad_timing_and_bad_commands(models):
+    model = models["ur5"]
+    ok = lambda t, q, qd: np.zeros(6)  # noqa: E731
+    with pytest.raises(ValueError, match="whole number of samples"):
+        run_delayed(model, ok, delay=0.015, ts=0.01, duration=1.0, q0=np.zeros(6))
+    with pytest.raises(ValueError, match="plant steps"):
+        run_delayed(model, ok, delay=0.0, ts=0.0105, duration=1.0, q0=np.zeros(6))
+    with pytest.raises(ValueError, match="6 finite values"):
+        run_delayed(model, lambda t, q, qd: np.full(6, np.nan), delay=0.0, ts=0.01,
+                    duration=0.1, q0=np.zeros(6))
