@@ -1,7 +1,7 @@
 """MuJoCo as the plant of symdyn's delay controller: Baxter's left arm, the paper's 6 s task.
 
     python python/examples/mujoco_delay.py                  # D = 0.8 s and 1 s, symdyn.Controller
-    python python/examples/mujoco_delay.py --controller pd  # the harness with a plain PD
+    python python/examples/mujoco_delay.py --controller pd --delay 0 0.05   # a plain PD
 
 MuJoCo (``pip install mujoco``) loads Baxter's left arm from ``generated/robots/baxter_left.urdf``
 (``mujoco_arm.load_arm``: geometry stripped, the head left out, no damping, armature or limits,
@@ -37,20 +37,23 @@ WINDOW = (4.0, 6.0)
 def symdyn_controller(delay):
     """The delay controller in the paper's setting: (step, Ts, torque over [−D, 0)). The only
     place that knows the controller: swap it for another ``step(t, q, qd) -> tau``."""
+    if not hasattr(symdyn, "Controller"):
+        sys.exit("this symdyn has no symdyn.Controller yet: run with --controller pd")
     c = symdyn.Controller(ROBOT, delay=delay)
     return c.step, c.ts, np.asarray(c.initial_torque, dtype=float)
 
 
 def pd_controller(delay, q_des, robot):
-    """A joint-space PD towards the task's path (no delay compensation), gains scaled by the
-    diagonal of M(q₀): each joint alone critically damped at 4 rad/s. The robot compensates
-    gravity, so the command is the PD torque alone."""
-    mdiag = np.diag(robot.mass_matrix(q_des[0]))
-    kp, kd, ts = mdiag * 16.0, mdiag * 8.0, 0.01
+    """A joint-space PD towards the task's path (no delay compensation), with the constant gain
+    matrices K_p = ω² M(q₀), K_d = 2ω M(q₀) at ω = 4 rad/s (near q₀ every mode critically
+    damped). The robot compensates gravity, so the command is the PD torque alone. It tolerates
+    small delays only (ωD ≪ 1): try ``--delay 0 0.05``."""
+    m0 = robot.mass_matrix(q_des[0])
+    kp, kd, ts = 16.0 * m0, 8.0 * m0, 0.01
 
     def step(t, q, qd):
         k = min(int(round(t / ts)), len(q_des) - 1)
-        return kp * (q_des[k] - q) - kd * qd
+        return kp @ (q_des[k] - q) - kd @ qd
 
     return step, ts, np.zeros(robot.dof)
 
@@ -74,8 +77,12 @@ def main():
             step, ts, tau0 = symdyn_controller(delay)
         else:
             step, ts, tau0 = pd_controller(delay, ref["q_des"], robot)
-        run = run_delayed(model, step, delay, ts, args.duration, q0,
-                          gravity_compensation=True, initial_torque=tau0)
+        try:
+            run = run_delayed(model, step, delay, ts, args.duration, q0,
+                              gravity_compensation=True, initial_torque=tau0)
+        except RuntimeError as e:  # MuJoCo found the closed loop unstable
+            print(f"D = {delay:g} s, {args.controller} controller on MuJoCo: {e}")
+            continue
         e1 = ref["q_des"] - run["q"]
         inside = (run["t"] >= WINDOW[0] - 1e-9) & (run["t"] <= WINDOW[1] + 1e-9)
         print(f"D = {delay:g} s, {args.controller} controller on MuJoCo: "

@@ -346,6 +346,7 @@ def run_delayed(model, controller_step, delay, ts, duration, q0, qd0=None, *,
     Returns ``t`` (s,), ``q``, ``qd`` (s, n) measured at the samples, ``tau_cmd`` (s, n) the
     command computed at t_k, ``tau`` (s, n) the command acting over [t_k, t_k + ts), and
     ``gravcomp`` (s, n) the robot's compensation at t_k (zeros without it), s = duration/ts + 1.
+    A run that MuJoCo finds unstable (and resets) raises ``RuntimeError``.
     """
     h = model.opt.timestep
     sub = round(ts / h)
@@ -368,9 +369,11 @@ def run_delayed(model, controller_step, delay, ts, duration, q0, qd0=None, *,
     line = deque(initial.copy() for _ in range(d))
     out = {k: np.zeros((samples + 1, n)) for k in ("q", "qd", "tau_cmd", "tau", "gravcomp")}
     out["t"] = ts * np.arange(samples + 1)
-    mujoco.mj_forward(model, data)
     for k in range(samples + 1):
         t = out["t"][k]
+        # The derived quantities at the sample's state (after an RK4 step MuJoCo's are those of
+        # its last stage): the gravity compensation recorded here.
+        mujoco.mj_forward(model, data)
         q, qd = data.qpos.copy(), data.qvel.copy()
         tau = np.asarray(controller_step(t, q, qd), dtype=float)
         if tau.shape != (n,) or not np.isfinite(tau).all():
@@ -384,5 +387,11 @@ def run_delayed(model, controller_step, delay, ts, duration, q0, qd0=None, *,
         data.qfrc_applied[:] = acting
         for _ in range(sub):
             mujoco.mj_step(model, data)
+        bad = [w for w in (mujoco.mjtWarning.mjWARN_BADQPOS, mujoco.mjtWarning.mjWARN_BADQVEL,
+                           mujoco.mjtWarning.mjWARN_BADQACC) if data.warning[w].number]
+        if bad:  # MuJoCo has reset the state: never go on with it
+            model.body_gravcomp[:] = 0.0
+            raise RuntimeError(f"the MuJoCo simulation became unstable before t = "
+                               f"{t + ts:g} s ({', '.join(w.name for w in bad)}) and was reset")
     model.body_gravcomp[:] = 0.0
     return out

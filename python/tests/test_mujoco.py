@@ -103,13 +103,15 @@ TARGET = Q0 + np.array([0.2, -0.2, 0.15, -0.2, 0.25, -0.2, 0.3])
 
 
 def pd(robot, omega, add_gravity):
-    """Joint-space PD (plus the model's G(q)), its gains scaled by M(q₀)'s diagonal:
-    each joint alone is critically damped at ``omega``."""
-    mdiag = np.diag(robot.mass_matrix(Q0))
-    kp, kd = mdiag * omega**2, 2.0 * mdiag * omega
+    """Joint-space PD (plus the model's G(q)) with the constant gain matrices
+    K_p = ω² M(q₀), K_d = 2ω M(q₀), symmetric positive definite: with exact gravity
+    compensation it converges from anywhere (Lyapunov: kinetic energy + ½ eᵀK_p e), and near q₀
+    every mode is critically damped at ω."""
+    m0 = robot.mass_matrix(Q0)
+    kp, kd = omega**2 * m0, 2.0 * omega * m0
 
     def step(t, q, qd):
-        tau = kp * (TARGET - q) - kd * qd
+        tau = kp @ (TARGET - q) - kd @ qd
         return tau + robot.gravity(q) if add_gravity else tau
 
     return step
@@ -159,3 +161,19 @@ def test_harness_rejects_bad_timing_and_bad_commands(models):
     with pytest.raises(ValueError, match="6 finite values"):
         run_delayed(model, lambda t, q, qd: np.full(6, np.nan), delay=0.0, ts=0.01,
                     duration=0.1, q0=np.zeros(6))
+
+
+def test_symdyns_delayed_commands_replayed_on_mujoco_give_symdyns_run(models):
+    # The paper's run at D = 1 s on symdyn's plant (the DH model, RK4 at 1 kHz, the firmware's
+    # gravity compensation); its commands replayed open loop through the harness's delay line
+    # on MuJoCo's plant (the URDF, MuJoCo's RK4 and qfrc_gravcomp) give the same motion: the two
+    # plants, delay lines and holds agree.
+    ref = symdyn.simulate(delay=1.0)
+    commands = ref["tau_cmd"]
+    run = run_delayed(models["baxter_left_urdf"], lambda t, q, qd: commands[round(t / 0.01)],
+                      delay=1.0, ts=0.01, duration=6.0, q0=ref["q"][0])
+    assert np.array_equal(run["t"], ref["t"])
+    assert np.abs(run["q"] - ref["q"]).max() < 1e-10
+    assert np.abs(run["qd"] - ref["qd"]).max() < 1e-9
+    # symdyn's `tau` is the total torque: the command acting plus the firmware's G(q).
+    assert np.abs(run["tau"] + run["gravcomp"] - ref["tau"]).max() < 1e-9
