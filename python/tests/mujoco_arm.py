@@ -19,9 +19,11 @@ In both, visual and collision elements are removed, ``<dynamics>`` (damping, fri
 ``<limit>`` are dropped unless asked for, and a ``<mujoco>`` extension element sets the
 compiler so that the inertial figures are taken as written (no inertias from geometry, no
 balancing, no mass or inertia bounds) and the options: the robot file's gravity (in the base
-frame, which is MuJoCo's world frame here), the time step and the integrator. MuJoCo adds no
-armature to a URDF joint; ``load_arm`` checks that damping, armature and friction loss are 0
-unless ``damping=True``. Every body has ``gravcomp = 1`` compiled in (``qfrc_gravcomp`` is the
+frame, which is MuJoCo's world frame here), the time step and the integrator. MuJoCo's URDF
+importer adds no armature; the robot file's armature (a ``drives`` table or DH ``armature``
+keys) is set on MuJoCo's joints, so M is the same matrix, and ``load_arm`` checks that damping
+and friction loss are 0 unless ``damping=True`` (then the URDF's, overridden by the file's
+``viscous`` and ``coulomb``). Every body has ``gravcomp = 1`` compiled in (``qfrc_gravcomp`` is the
 model's G(q)), switched on or off per run by :func:`run_delayed`.
 """
 
@@ -112,11 +114,13 @@ def dh_urdf(robot):
     link per DH row whose frame is its joint frame (joint i moves about its z axis), with the
     row's mass, centre of mass and inertia (given in DH frame i) moved into that frame.
 
-    Standard DH, ``T = Rz(θ) Tz(d) Tx(a) Rx(α)``: link i's frame is DH frame i−1 turned by θᵢ
-    (revolute) or moved by dᵢ (prismatic), joint i's origin is the previous row's fixed part
-    ``Tz(d) Tx(a) Rx(α)`` (revolute; ``Rz(θ) Tx(a) Rx(α)`` … for prismatic) followed by the
-    offset, and DH frame i is ``Tz(dᵢ) Tx(aᵢ) Rx(αᵢ)`` (revolute) from it. Modified DH,
-    ``T = Rx(α) Tx(a) Rz(θ) Tz(d)``: link i's frame is DH frame i itself.
+    Standard DH, ``T = Rz(θ) Tz(d) Tx(a) Rx(α)``: link i's frame is DH frame i−1 followed by
+    the joint variable's motion (``Rz(q)``, or ``Tz(q)`` for a prismatic joint), so joint i's
+    origin is the previous row's part after its variable (revolute: ``Tz(d) Tx(a) Rx(α)``;
+    prismatic: ``Tx(a) Rx(α)``) times this row's offset (``Rz(θ)``; prismatic: ``Rz(θ) Tz(d)``),
+    and DH frame i is the rest of the row from link i's frame. Modified DH,
+    ``T = Rx(α) Tx(a) Rz(θ) Tz(d)``: link i's frame is DH frame i itself, joint i's origin
+    the whole row at q = 0.
     """
     convention = robot.get("convention", "standard")
     if convention not in ("standard", "modified"):
@@ -242,19 +246,19 @@ def prune_urdf(urdf, base, tip, locked=None):
 
 def arm_urdf(name, *, damping=False, limits=False):
     """The URDF (an ``ET.Element``) of robot ``name`` as :func:`load_arm` builds it, with its
-    chain's joint names and the robot file's gravity."""
+    chain's joint names, the robot file's gravity and its drive terms (``{joint: {"armature":
+    …, "viscous": …, "coulomb": …}}``, the keys the file gives)."""
     robot = robot_file(name)
     gravity = robot.get("gravity", [0.0, 0.0, -9.81])
     if "urdf" in robot:
         urdf = ET.parse(robot["path"].parent / robot["urdf"]).getroot()
         names = prune_urdf(urdf, robot["base_link"], robot["tip_link"], robot.get("locked"))
-        if robot.get("drives"):
-            raise ValueError(f"{name}: drive terms of a `drives` table are not carried over")
+        drives = dict(robot.get("drives", {}))
     else:
         urdf = dh_urdf(robot)
         names = [row["joint"] for row in robot["link"]]
-        if any(row.get(k, 0.0) for row in robot["link"] for k in ("armature", "viscous", "coulomb")):
-            raise ValueError(f"{name}: drive terms are not carried over into MuJoCo")
+        drives = {row["joint"]: {k: row[k] for k in ("armature", "viscous", "coulomb") if k in row}
+                  for row in robot["link"]}
     for element in list(urdf):
         if element.tag not in ("link", "joint"):
             urdf.remove(element)  # materials, transmissions, gazebo tags, an old <mujoco>
@@ -268,7 +272,7 @@ def arm_urdf(name, *, damping=False, limits=False):
             for e in joint.findall(tag):
                 if not keep:
                     joint.remove(e)
-    return urdf, names, gravity
+    return urdf, names, gravity, drives
 
 
 def load_arm(name, *, timestep=0.001, integrator="RK4", damping=False, limits=False,
@@ -276,7 +280,7 @@ def load_arm(name, *, timestep=0.001, integrator="RK4", damping=False, limits=Fa
     """An ``mujoco.MjModel`` of robot ``name`` (a robot file of ``generated/robots/``): see the
     module. ``damping``: keep the URDF's ``<dynamics damping friction>`` (MuJoCo's damping and
     frictionloss); ``limits``: keep its joint limits (MuJoCo's joint ranges)."""
-    urdf, names, gravity = arm_urdf(name, damping=damping, limits=limits)
+    urdf, names, gravity, drives = arm_urdf(name, damping=damping, limits=limits)
     ext = ET.Element("mujoco")
     urdf.insert(0, ext)
     ET.SubElement(ext, "compiler", angle="radian", balanceinertia="false", discardvisual="true",
@@ -287,6 +291,16 @@ def load_arm(name, *, timestep=0.001, integrator="RK4", damping=False, limits=Fa
     spec = mujoco.MjSpec.from_string(ET.tostring(urdf, encoding="unicode"))
     for body in spec.bodies:
         body.gravcomp = 1.0
+    # The robot file's drive terms: armature (added to M's diagonal by MuJoCo as by symdyn);
+    # with `damping`, viscous and Coulomb friction over the URDF's (damping, frictionloss).
+    armature = np.zeros(len(names))
+    for joint in spec.joints:
+        drive = drives.get(joint.name, {})
+        joint.armature = armature[names.index(joint.name)] = drive.get("armature", 0.0)
+        if damping and "viscous" in drive:
+            joint.damping = drive["viscous"]
+        if damping and "coulomb" in drive:
+            joint.frictionloss = drive["coulomb"]
     model = spec.compile()
     got = [model.joint(i).name for i in range(model.njnt)]
     if got != names:
@@ -294,8 +308,9 @@ def load_arm(name, *, timestep=0.001, integrator="RK4", damping=False, limits=Fa
     if model.nv != len(names) or model.nq != len(names):
         raise ValueError(f"{name}: MuJoCo has nq = {model.nq}, nv = {model.nv}, the chain "
                          f"{len(names)} joints")
-    if np.any(model.dof_armature != 0):
-        raise ValueError(f"{name}: MuJoCo added armature {model.dof_armature}")
+    if not np.array_equal(model.dof_armature, armature):
+        raise ValueError(f"{name}: MuJoCo's armature {model.dof_armature} is not the robot "
+                         f"file's {armature}")
     if not damping and (np.any(model.dof_damping != 0) or np.any(model.dof_frictionloss != 0)):
         raise ValueError(f"{name}: joint damping or friction loss left in the model")
     # Gravity compensation is off until a run asks for it (see run_delayed).

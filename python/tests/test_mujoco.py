@@ -1,12 +1,13 @@
 """MuJoCo as a second independent dynamics check, and its delayed plant harness.
 
 The arms are loaded into MuJoCo by ``mujoco_arm.load_arm`` (Baxter from its URDF, the Panda and
-the UR5 from a URDF written from their DH robot files), with geometry, damping, friction loss,
-armature and limits removed. At random states MuJoCo's mass matrix (``mj_fullM``), bias
-(``qfrc_bias`` = C(q, q̇) q̇ + G(q)) and gravity torque (``qfrc_gravcomp``) are held to the
-generated code's ``mass_matrix``, ``bias`` and ``gravity``: the largest difference over the
-largest entry of MuJoCo's result, per state, at most 1e-10. The harness (``run_delayed``) is
-exercised with a joint-space PD controller whose convergence is known in closed form.
+the UR5 from a URDF written from their DH robot files), with geometry, damping, friction loss
+and limits removed and the robot files' armature set. At random states MuJoCo's mass matrix
+(``mj_fullM``), bias (``qfrc_bias`` = C(q, q̇) q̇ + G(q)) and gravity torque (``qfrc_bias`` at
+rest, and ``qfrc_gravcomp``) are held to the generated code's ``mass_matrix``, ``bias`` and
+``gravity``: the largest difference over the largest entry of MuJoCo's result, per state, at
+most 1e-10. The harness (``run_delayed``) is exercised with a joint-space PD controller whose
+convergence is known, and by replaying symdyn's own delayed run.
 """
 
 import mujoco
@@ -16,8 +17,10 @@ import pytest
 import symdyn
 from mujoco_arm import dynamics, joint_names, load_arm, run_delayed
 
-# (robot, MuJoCo model from): Baxter twice — its URDF, and its DH file through `dh_urdf`.
-ARMS = ["baxter_left_urdf", "baxter_left", "panda", "ur5"]
+# Baxter from its URDF (and with the illustrative armature of a `drives` table), from its DH
+# file through `dh_urdf`; the Panda and the UR5 through `dh_urdf`. (The Puma 560 and the Stanford
+# arm have singular link inertias, which MuJoCo rejects.)
+ARMS = ["baxter_left_urdf", "baxter_left_armature", "baxter_left", "panda", "ur5"]
 STATES = 200
 TOL = 1e-10
 
@@ -58,7 +61,8 @@ def test_joints_gravity_and_settings_correspond(models, name):
     assert model.nq == model.nv == robot.dof
     assert np.array_equal(model.opt.gravity, robot.gravity_vector)
     assert model.opt.timestep == 0.001
-    assert not model.dof_armature.any() and not model.dof_damping.any()
+    assert (model.dof_armature > 0).all() == (name == "baxter_left_armature")
+    assert not model.dof_damping.any()
     assert not model.dof_frictionloss.any() and not model.jnt_limited.any()
     assert (model.jnt_type == mujoco.mjtJoint.mjJNT_HINGE).all()
 
