@@ -1,6 +1,7 @@
 """MuJoCo as the plant of symdyn's delay controller: Baxter's left arm, the paper's 6 s task.
 
     python python/examples/mujoco_delay.py                  # D = 0.8 s and 1 s, symdyn.Controller
+    python python/examples/mujoco_delay.py --controller replay  # symdyn's own commands
     python python/examples/mujoco_delay.py --controller pd --delay 0 0.05   # a plain PD
 
 MuJoCo (``pip install mujoco``) loads Baxter's left arm from ``generated/robots/baxter_left.urdf``
@@ -13,7 +14,8 @@ the line holds the controller's ``initial_torque`` (the paper's: zero).
 
 Each run is printed beside ``symdyn.simulate`` on the same settings (symdyn's own plant: the
 same model, RK4 at 1 kHz, the firmware's gravity compensation): the tracking error over the
-paper's window 4–6 s and the largest joint-angle difference between the two plants. With
+summary's window (the last second) and the largest joint-angle difference between the two
+plants. With
 ``--out DIR`` the arrays are written to ``DIR/mujoco_dD.npz`` and, if matplotlib is installed,
 a figure of e₁(t) to ``DIR/mujoco_dD.png``.
 """
@@ -31,7 +33,6 @@ import symdyn  # noqa: E402
 
 ROBOT = "baxter_left"  # the controller's model
 PLANT = "baxter_left_urdf"  # the same arm from its URDF, loaded into MuJoCo
-WINDOW = (4.0, 6.0)
 
 
 def symdyn_controller(delay):
@@ -41,6 +42,13 @@ def symdyn_controller(delay):
         sys.exit("this symdyn has no symdyn.Controller yet: run with --controller pd")
     c = symdyn.Controller(ROBOT, delay=delay)
     return c.step, c.ts, np.asarray(c.initial_torque, dtype=float)
+
+
+def replay_controller(ref):
+    """symdyn.simulate's commands of the same run, replayed open loop (the measured state is
+    not read): MuJoCo's motion is then symdyn's plant's if the two plants agree."""
+    commands, ts = ref["tau_cmd"], float(ref["t"][1] - ref["t"][0])
+    return (lambda t, q, qd: commands[round(t / ts)]), ts, np.zeros(commands.shape[1])
 
 
 def pd_controller(delay, q_des, robot):
@@ -62,7 +70,8 @@ def main():
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--delay", type=float, nargs="+", default=[0.8, 1.0], help="D (s)")
     p.add_argument("--duration", type=float, default=6.0)
-    p.add_argument("--controller", choices=["symdyn", "pd"], default="symdyn")
+    p.add_argument("--controller", choices=["symdyn", "replay", "pd"], default="symdyn",
+                   help="symdyn.Controller; symdyn.simulate's commands replayed open loop; a PD")
     p.add_argument("--damping", action="store_true",
                    help="keep the URDF's <dynamics damping friction> (Baxter's URDF has none)")
     p.add_argument("--out", type=Path, help="folder for the arrays and figures")
@@ -75,6 +84,8 @@ def main():
         q0 = ref["q"][0]
         if args.controller == "symdyn":
             step, ts, tau0 = symdyn_controller(delay)
+        elif args.controller == "replay":  # symdyn's commands, open loop: the plants compared
+            step, ts, tau0 = replay_controller(ref)
         else:
             step, ts, tau0 = pd_controller(delay, ref["q_des"], robot)
         try:
@@ -84,12 +95,13 @@ def main():
             print(f"D = {delay:g} s, {args.controller} controller on MuJoCo: {e}")
             continue
         e1 = ref["q_des"] - run["q"]
-        inside = (run["t"] >= WINDOW[0] - 1e-9) & (run["t"] <= WINDOW[1] + 1e-9)
+        t0, t1 = ref["summary"]["window"]  # symdyn's error window: the run's last second
+        inside = (run["t"] >= t0 - 1e-9) & (run["t"] <= t1 + 1e-9)
         print(f"D = {delay:g} s, {args.controller} controller on MuJoCo: "
-              f"max |e1| over {WINDOW[0]:g}-{WINDOW[1]:g} s = {np.abs(e1[inside]).max():.3e} rad, "
+              f"max |e1| over {t0:g}-{t1:g} s = {np.abs(e1[inside]).max():.3e} rad, "
               f"final |e1| = {np.abs(e1[-1]).max():.3e} rad, "
               f"peak |tau| = {np.abs(run['tau'] + run['gravcomp']).max():.1f} N m")
-        if args.controller == "symdyn":
+        if args.controller != "pd":
             print(f"  symdyn's plant: max |e1| over the window = "
                   f"{ref['summary']['max_err_window']:.3e} rad; "
                   f"max |q_mujoco - q_symdyn| = {np.abs(run['q'] - ref['q']).max():.3e} rad, "
@@ -97,7 +109,7 @@ def main():
         if args.out:
             args.out.mkdir(parents=True, exist_ok=True)
             stem = args.out / f"mujoco_d{delay:g}"
-            np.savez(stem.with_suffix(".npz"), e1=e1, q_des=ref["q_des"], q_symdyn=ref["q"],
+            np.savez(f"{stem}.npz", e1=e1, q_des=ref["q_des"], q_symdyn=ref["q"],
                      **run)
             try:
                 import matplotlib
@@ -111,7 +123,7 @@ def main():
                    title=f"{ROBOT} on MuJoCo, D = {delay:g} s ({args.controller})")
             ax.legend(robot.joint_names, fontsize=7, ncol=4)
             fig.tight_layout()
-            fig.savefig(stem.with_suffix(".png"), dpi=120)
+            fig.savefig(f"{stem}.png", dpi=120)
             plt.close(fig)
 
 
