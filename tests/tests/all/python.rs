@@ -53,8 +53,10 @@ fn venv(work: &Path) -> PathBuf {
             "python3 -m venv",
         );
     }
+    // `mujoco.MjSpec`, not just `import mujoco`: a half-removed mujoco (its split packages
+    // left behind) still imports as an empty namespace package.
     let ready = Command::new(&bin)
-        .args(["-c", "import numpy, pytest, maturin, mujoco"])
+        .args(["-c", "import numpy, pytest, maturin, mujoco; mujoco.MjSpec"])
         .output()
         .is_ok_and(|o| o.status.success());
     if !ready {
@@ -67,7 +69,7 @@ fn venv(work: &Path) -> PathBuf {
                 "maturin>=1.16,<2",
                 "numpy>=2",
                 "pytest",
-                "mujoco>=3.2,<5",
+                "mujoco>=3.3,<5",
             ]),
             "pip install maturin numpy pytest mujoco (needs PyPI)",
         );
