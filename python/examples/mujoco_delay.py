@@ -38,8 +38,6 @@ PLANT = "baxter_left_urdf"  # the same arm from its URDF, loaded into MuJoCo
 def symdyn_controller(delay):
     """The delay controller in the paper's setting: (step, Ts, torque over [−D, 0)). The only
     place that knows the controller: swap it for another ``step(t, q, qd) -> tau``."""
-    if not hasattr(symdyn, "Controller"):
-        sys.exit("this symdyn has no symdyn.Controller yet: run with --controller pd")
     c = symdyn.Controller(ROBOT, delay=delay)
     return c.step, c.ts, np.asarray(c.initial_torque, dtype=float)
 

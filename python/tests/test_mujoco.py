@@ -181,3 +181,23 @@ def test_symdyns_delayed_commands_replayed_on_mujoco_give_symdyns_run(models):
     assert np.abs(run["qd"] - ref["qd"]).max() < 1e-9
     # symdyn's `tau` is the total torque: the command acting plus the firmware's G(q).
     assert np.abs(run["tau"] + run["gravcomp"] - ref["tau"]).max() < 1e-9
+
+
+@pytest.mark.parametrize("delay", [0.8, 1.0])
+def test_the_controller_converges_on_the_mujoco_plant(models, delay):
+    # The paper's controller (symdyn.Controller, the paper's task and setting) in the harness's
+    # loop: MuJoCo's plant from Baxter's real URDF (MuJoCo's RK4 at 1 kHz, its gravcomp as the
+    # robot's own compensation), the commands through the delay line. The controller's model is
+    # the DH robot file, MuJoCo's the URDF: the two agree to ~1e-14 (above), so the run must be
+    # symdyn's own closed loop on its own plant, to a small multiple of that.
+    c = symdyn.Controller("baxter_left", delay=delay)
+    ref = symdyn.simulate(delay=delay)
+    run = run_delayed(models["baxter_left_urdf"], c.step, delay=delay, ts=c.ts, duration=6.0,
+                      q0=ref["q"][0], initial_torque=c.initial_torque)
+    final = np.abs(run["q"][-1] - ref["q_des"][-1]).max()
+    window = run["t"] >= 5.0 - 1e-9
+    assert np.abs(run["q"][window] - ref["q_des"][window]).max() < 1e-3, final
+    # The same closed loop as symdyn's simulator, to well within the tracking error.
+    # (Measured: 8.7e-15 rad and 5.2e-14 N·m at D = 0.8 s, 1.0e-14 and 6.4e-14 at 1 s.)
+    assert np.abs(run["q"] - ref["q"]).max() < 1e-10
+    assert np.abs(run["tau_cmd"] - ref["tau_cmd"]).max() < 1e-9
