@@ -134,6 +134,25 @@ fn plant_settings_given(s: &SimulateSettings) -> Vec<&'static str> {
         .collect()
 }
 
+/// `v`, the measurement `argument`, has `n` finite values.
+fn check_vector(argument: &'static str, v: &[f64], n: usize) -> Result<(), StepError> {
+    if v.len() != n {
+        return Err(StepError::Shape {
+            argument,
+            expected: n,
+            found: v.len(),
+        });
+    }
+    match v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+        Some((j, &value)) => Err(StepError::NonFinite {
+            argument,
+            joint: j + 1,
+            value,
+        }),
+        None => Ok(()),
+    }
+}
+
 /// The error of plant settings given to a controller.
 fn plant_settings_refused(given: &[&str]) -> Error {
     Error::Usage(format!(
@@ -246,25 +265,18 @@ impl StepController {
         out: &mut CommandOut,
     ) -> Result<(), StepError> {
         let n = self.dof();
-        let mut inputs: [(&'static str, &[f64]); 3] = [("q", q), ("qd", qd), ("effort", &[])];
+        check_vector("q", q, n)?;
+        check_vector("qd", qd, n)?;
         if let Some(e) = effort {
-            inputs[2].1 = e;
+            check_vector("effort", e, n)?;
         }
-        for (argument, v) in inputs.iter().take(2 + usize::from(effort.is_some())) {
-            if v.len() != n {
-                return Err(StepError::Shape {
-                    argument,
-                    expected: n,
-                    found: v.len(),
-                });
-            }
-            if let Some((j, &value)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
-                return Err(StepError::NonFinite {
-                    argument,
-                    joint: j + 1,
-                    value,
-                });
-            }
+        let lengths = [&out.tau, &out.start.0, &out.start.1, &out.end.0, &out.end.1];
+        if let Some(v) = lengths.iter().find(|v| v.len() != n) {
+            return Err(StepError::Shape {
+                argument: "out",
+                expected: n,
+                found: v.len(),
+            });
         }
         let expected = self.steps as f64 * self.ts;
         // NaN-aware: a NaN time is late.

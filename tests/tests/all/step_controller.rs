@@ -180,6 +180,19 @@ fn bad_steps_are_refused_naming_the_cause() {
         );
     }
     assert_eq!(c.steps(), 1);
+    let err = c
+        .command(0.01, &q, &qd, None, &mut CommandOut::new(6))
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            StepError::Shape {
+                argument: "out",
+                ..
+            }
+        ),
+        "{err}"
+    );
     c.reset();
     c.command(0.0, &q, &qd, None, &mut out).unwrap();
 }
