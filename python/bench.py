@@ -93,24 +93,28 @@ def main():
         a = (qq, vv, vv) if name == "inverse_dynamics" else args_of(name, qq, vv)
         interp = best_ns(lambda: getattr(loaded, name)(*a), few, repeat=3)
         compiled = best_ns(lambda: getattr(r, name)(*a), few, repeat=7)
-        print(f"load() interpreted vs compiled, {name}: {interp / 1e3:.1f} µs vs "
-              f"{compiled:.0f} ns per state: {interp / compiled:.0f}× slower")
+        print(f"load() (JIT) vs compiled, {name}: {interp:.0f} ns vs "
+              f"{compiled:.0f} ns per state: {interp / compiled:.1f}× slower")
 
-    # The controller's step: Python's call against the same steps taken in Rust (D = 1 s, the
-    # paper's setting: 100 re-simulated periods per step).
-    c = symdyn.Controller("baxter_left", delay=1.0)
-    q0c, qd0c = c.prediction[0].copy(), np.zeros(7)
-    steps = 300
-    rust_step = min(c.time_rust_steps(q0c, qd0c, steps) for _ in range(5))
+    # The controller's step: Python's call against the same steps taken in Rust. At D = 1 s
+    # (the paper's setting: 100 re-simulated periods per step) the step's own run-to-run spread
+    # is larger than the call's overhead; at D = 0.01 s (one period) the overhead stands out.
+    for delay in (1.0, 0.01):
+        c = symdyn.Controller("baxter_left", delay=delay)
+        q0c, qd0c = c.prediction[0].copy(), np.zeros(7)
+        steps = 300
+        ts = c.ts
+        rust_step = min(c.time_rust_steps(q0c, qd0c, steps) for _ in range(7))
 
-    def stepping():
-        c.reset()
-        for k in range(steps):
-            c.step(k * c.ts, q0c, qd0c)
+        def stepping():
+            c.reset()
+            for k in range(steps):
+                c.step(k * ts, q0c, qd0c)
 
-    py_step = best_ns(stepping, steps, repeat=5)
-    print(f"Controller.step (D = 1 s): {py_step / 1e3:.1f} µs per step from Python, Rust "
-          f"{rust_step / 1e3:.1f} µs: overhead {(py_step - rust_step) / 1e3:.2f} µs per step")
+        py_step = best_ns(stepping, steps, repeat=7)
+        print(f"Controller.step (D = {delay} s): {py_step / 1e3:.2f} µs per step from Python, "
+              f"Rust {rust_step / 1e3:.2f} µs: overhead {(py_step - rust_step) / 1e3:.2f} µs "
+              "per step")
 
     try:
         import pinocchio  # noqa: F401
