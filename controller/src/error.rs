@@ -30,7 +30,8 @@ pub enum ControlError {
     },
     /// A gain was not positive and finite, so the gain matrix is not positive definite.
     #[error(
-        "gain {name}[{joint}] = {value} is not positive and finite: {name} must be a positive-definite (diagonal) matrix"
+        "gain {name} of joint {} = {value:?} is not positive and finite: {name} must be a positive-definite (diagonal) matrix",
+        .joint + 1
     )]
     InvalidGain {
         /// `alpha` or `beta`.
@@ -42,7 +43,8 @@ pub enum ControlError {
     },
     /// The desired trajectory leaves a joint's position or velocity limits.
     #[error(
-        "desired trajectory violates the {quantity} limits of joint {joint} ({name}) at t = {t:.3} s: {value:.4} not in [{lower}, {upper}]"
+        "desired trajectory violates the {quantity} limits of joint {} ({name}) at t = {t:?} s: {value:?} not in [{lower:?}, {upper:?}]",
+        .joint + 1
     )]
     TrajectoryOutsideLimits {
         /// Joint index (0-based).
@@ -59,6 +61,14 @@ pub enum ControlError {
         lower: f64,
         /// Upper limit.
         upper: f64,
+    },
+    /// A plant's mass matrix is singular: it has no forward dynamics to simulate.
+    #[error("model `{model}` cannot be simulated as a plant: {why}")]
+    SingularPlant {
+        /// The model's name.
+        model: String,
+        /// Which joints move no inertia (the model's own explanation).
+        why: String,
     },
     /// Waypoints or knot times of a trajectory are malformed.
     #[error("invalid trajectory: {0}")]

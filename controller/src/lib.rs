@@ -55,6 +55,7 @@ pub mod observer;
 #[cfg(feature = "numeric")]
 pub mod perturb;
 pub mod plant;
+mod poly;
 pub mod predictor;
 pub mod rng;
 pub mod robust;

@@ -21,8 +21,11 @@ pub struct NumericRobot<const N: usize> {
 }
 
 impl<const N: usize> NumericRobot<N> {
-    /// Wraps `model`; error unless it has exactly N joints. Leaks the model's name, joint
-    /// names and limits once (the trait hands out `'static` references).
+    /// Wraps `model`; error unless it has exactly N joints and a regular mass matrix (a
+    /// plant is simulated through its forward dynamics, which a singular M does not have: it
+    /// would give huge or non-finite accelerations and a run reported unstable for a reason
+    /// that is the model's, not the loop's). Leaks the model's name, joint names and limits
+    /// once (the trait hands out `'static` references).
     pub fn new(model: Model) -> Result<Self, ControlError> {
         if model.dof() != N {
             return Err(ControlError::InvalidConfig(format!(
@@ -30,6 +33,12 @@ impl<const N: usize> NumericRobot<N> {
                 model.name(),
                 model.dof()
             )));
+        }
+        if let Some(why) = model.singularity() {
+            return Err(ControlError::SingularPlant {
+                model: model.name().to_string(),
+                why: why.to_string(),
+            });
         }
         let name: &'static str = Box::leak(model.name().to_string().into_boxed_str());
         let names: [&'static str; N] = core::array::from_fn(|i| {

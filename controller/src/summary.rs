@@ -13,6 +13,12 @@ pub const SETTLE_BAND: f64 = 1e-3;
 /// Fraction of the last second's samples with a saturated joint above which a bounded run whose
 /// error exceeds 10 × [`SETTLE_BAND`] counts as a saturation-bounded limit cycle.
 pub const LIMIT_CYCLE_SATURATION: f64 = 0.2;
+/// How long the error must stay below the divergence threshold for an excursion above it to
+/// count as recovered (s), and the span at the end of a run that decides divergence: the last
+/// second, as [`Summary::final_err`]. An excursion is not divergence by itself: under a delay
+/// D the plant holds still while the task moves on for the first D seconds, so a stable run at
+/// D ≥ 5 s leaves the 1 rad band on the paper's task and comes back.
+pub const RECOVERY_TIME: f64 = 1.0;
 
 /// The gains in a summary.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -56,10 +62,13 @@ pub struct Summary {
     /// Per joint, the largest |τ| acting on the joints (N·m): the total motor torque,
     /// gravity compensation included.
     pub peak_torque: Vec<f64>,
-    /// Whether max |e₁| exceeded the divergence threshold, or the state or a torque became
+    /// Whether max |e₁| was above the divergence threshold in the last [`RECOVERY_TIME`] of
+    /// the run (it left the band and never came back), or the state or a torque became
     /// non-finite, or the run was aborted.
     pub diverged: bool,
-    /// When it first did (s).
+    /// When the excursion that never recovered began: the first time above the threshold
+    /// with no [`RECOVERY_TIME`] below it afterwards (s); or the time of the first non-finite
+    /// sample.
     pub diverged_at: Option<f64>,
     /// First time after which max |e₁| stays below [`SETTLE_BAND`] to the end (s).
     pub settle_time: Option<f64>,
@@ -106,7 +115,10 @@ struct Stats {
     peak: Vec<f64>,
     sq: f64,
     count: usize,
-    diverged_at: Option<f64>,
+    /// Start of the current excursion above the divergence threshold.
+    excursion: Option<f64>,
+    /// Time of the last sample above it.
+    last_above: Option<f64>,
     in_window: Option<f64>,
     last_outside: Option<usize>,
     final_err: f64,
@@ -122,7 +134,8 @@ impl Stats {
             peak: vec![0.0; N],
             sq: 0.0,
             count: 0,
-            diverged_at: None,
+            excursion: None,
+            last_above: None,
             in_window: None,
             last_outside: None,
             final_err: 0.0,
@@ -137,8 +150,13 @@ impl Stats {
                 st.sq += s.e1[i] * s.e1[i];
                 st.count += 1;
             }
-            if st.diverged_at.is_none() && err > info.divergence_threshold {
-                st.diverged_at = Some(s.t);
+            if err > info.divergence_threshold {
+                // A new excursion begins unless the previous one is less than the recovery
+                // time ago.
+                if st.last_above.is_none_or(|t| s.t - t > RECOVERY_TIME) {
+                    st.excursion = Some(s.t);
+                }
+                st.last_above = Some(s.t);
             }
             if s.t >= t0 - 1e-9 && s.t <= t1 + 1e-9 {
                 st.in_window = Some(st.in_window.unwrap_or(0.0).max(err));
@@ -155,6 +173,15 @@ impl Stats {
             }
         }
         st
+    }
+
+    /// The start of an excursion that lasted into the final [`RECOVERY_TIME`] of a run ending
+    /// at `end`.
+    fn diverged_at(&self, end: f64) -> Option<f64> {
+        match self.last_above {
+            Some(t) if t >= end - RECOVERY_TIME - 1e-9 => self.excursion,
+            _ => None,
+        }
     }
 }
 
@@ -175,7 +202,7 @@ impl Summary {
                 .filter(|t| t.is_finite())
                 .unwrap_or(last_good_t)
         });
-        let diverged_at = st.diverged_at.or(bad_t);
+        let diverged_at = st.diverged_at(last_good_t).or(bad_t);
         let end = bad_t.unwrap_or_else(|| samples.last().map_or(0.0, |s| s.t));
         let settle_time = match st.last_outside {
             None if !aborted => good.first().map(|s| s.t),

@@ -4,6 +4,7 @@
 use symdyn_runtime::JointLimits;
 
 use crate::ControlError;
+use crate::poly;
 
 /// Desired position, velocity and acceleration at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -128,46 +129,63 @@ impl<const N: usize> QuinticTrajectory<N> {
         &self.points
     }
 
-    /// Checks positions (and speeds, against the velocity limits) every millisecond over the
-    /// whole trajectory; error naming the first violation.
+    /// Checks positions and speeds (against the velocity limits) over the whole trajectory;
+    /// error naming the first violation. Each segment's extremes are found exactly (the roots
+    /// of its derivative), so a segment of any length is checked at a cost independent of its
+    /// duration: sampling on a fixed grid missed segments shorter than its step and cost time
+    /// in proportion to the task's length (a waypoint at t = 1e20 s never finished).
     pub fn validate(
         &self,
         names: &'static [&'static str; N],
         limits: &[JointLimits; N],
     ) -> Result<(), ControlError> {
-        let t0 = self.times[0];
-        let t1 = self.end_time();
-        let steps = ((t1 - t0) / 1e-3).ceil() as usize;
-        for k in 0..=steps {
-            let t = (t0 + k as f64 * 1e-3).min(t1);
-            let s = self.sample(t);
+        for k in 0..self.times.len() - 1 {
+            let (t0, h) = (self.times[k], self.times[k + 1] - self.times[k]);
             for j in 0..N {
                 let l = &limits[j];
-                if !(s.q[j] >= l.lower && s.q[j] <= l.upper) {
-                    return Err(ControlError::TrajectoryOutsideLimits {
-                        joint: j,
-                        name: names[j],
-                        quantity: "position",
-                        t,
-                        value: s.q[j],
-                        lower: l.lower,
-                        upper: l.upper,
-                    });
-                }
-                if s.qd[j].abs() > l.velocity {
-                    return Err(ControlError::TrajectoryOutsideLimits {
-                        joint: j,
-                        name: names[j],
-                        quantity: "velocity",
-                        t,
-                        value: s.qd[j],
-                        lower: -l.velocity,
-                        upper: l.velocity,
-                    });
+                let q = self.coefficients(k, j);
+                let qd = poly::derivative(&q);
+                let outside = |quantity, p: &poly::Poly, lower: f64, upper: f64| {
+                    poly::critical_points(p, 0.0, h).into_iter().find_map(|s| {
+                        let value = poly::eval(p, s);
+                        (!(value >= lower && value <= upper)).then_some(
+                            ControlError::TrajectoryOutsideLimits {
+                                joint: j,
+                                name: names[j],
+                                quantity,
+                                t: t0 + s,
+                                value,
+                                lower,
+                                upper,
+                            },
+                        )
+                    })
+                };
+                if let Some(e) = outside("position", &q, l.lower, l.upper)
+                    .or_else(|| outside("velocity", &qd, -l.velocity, l.velocity))
+                {
+                    return Err(e);
                 }
             }
         }
         Ok(())
+    }
+
+    /// The polynomial of joint `j` on segment `k`, in the time `s` since the segment's start:
+    /// q(s) = p0 + v0 s + a0 s²/2 + c3 s³ + c4 s⁴ + c5 s⁵, matching p1, v1, a1 at its end.
+    fn coefficients(&self, k: usize, j: usize) -> poly::Poly {
+        let h = self.times[k + 1] - self.times[k];
+        let p0 = self.points[k][j];
+        let p1 = self.points[k + 1][j];
+        let (v0, v1) = (self.velocities[k][j], self.velocities[k + 1][j]);
+        let (a0, a1) = (self.accelerations[k][j], self.accelerations[k + 1][j]);
+        let a = p1 - p0 - v0 * h - 0.5 * a0 * h * h;
+        let b = v1 - v0 - a0 * h;
+        let c = a1 - a0;
+        let c3 = (20.0 * a - 8.0 * b * h + c * h * h) / (2.0 * h.powi(3));
+        let c4 = (-30.0 * a + 14.0 * b * h - 2.0 * c * h * h) / (2.0 * h.powi(4));
+        let c5 = (12.0 * a - 6.0 * b * h + c * h * h) / (2.0 * h.powi(5));
+        [p0, v0, 0.5 * a0, c3, c4, c5]
     }
 }
 
@@ -185,26 +203,16 @@ impl<const N: usize> Trajectory<N> for QuinticTrajectory<N> {
         if t >= self.times[n - 1] {
             return rest(self.points[n - 1]);
         }
-        let mut k = 0;
-        while self.times[k + 1] <= t {
-            k += 1;
-        }
-        let h = self.times[k + 1] - self.times[k];
+        // The segment holding t: the last knot at or before it (binary search, so a task
+        // with many waypoints costs no more per sample than one with two).
+        let k = self.times.partition_point(|&x| x <= t) - 1;
         let s = t - self.times[k];
         let mut out = rest([0.0; N]);
         for j in 0..N {
-            let p0 = self.points[k][j];
-            let p1 = self.points[k + 1][j];
-            let (v0, v1) = (self.velocities[k][j], self.velocities[k + 1][j]);
-            let (a0, a1) = (self.accelerations[k][j], self.accelerations[k + 1][j]);
-            // q(s) = p0 + v0 s + a0 s²/2 + c3 s³ + c4 s⁴ + c5 s⁵ matching p1, v1, a1 at s = h.
-            let a = p1 - p0 - v0 * h - 0.5 * a0 * h * h;
-            let b = v1 - v0 - a0 * h;
-            let c = a1 - a0;
-            let c3 = (20.0 * a - 8.0 * b * h + c * h * h) / (2.0 * h.powi(3));
-            let c4 = (-30.0 * a + 14.0 * b * h - 2.0 * c * h * h) / (2.0 * h.powi(4));
-            let c5 = (12.0 * a - 6.0 * b * h + c * h * h) / (2.0 * h.powi(5));
-            out.q[j] = p0 + s * (v0 + s * (0.5 * a0 + s * (c3 + s * (c4 + s * c5))));
+            // Written out (not `poly::eval`) to keep the rounding of earlier releases.
+            let [p0, v0, half_a0, c3, c4, c5] = self.coefficients(k, j);
+            let a0 = self.accelerations[k][j];
+            out.q[j] = p0 + s * (v0 + s * (half_a0 + s * (c3 + s * (c4 + s * c5))));
             out.qd[j] = v0 + s * (a0 + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)));
             out.qdd[j] = a0 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5));
         }

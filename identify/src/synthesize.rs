@@ -101,7 +101,7 @@ pub enum SynthesizeError {
     #[error("noise σ = {0}: must be a finite number ≥ 0")]
     Sigma(f64),
     /// A trajectory point has a state of the wrong length.
-    #[error("sample {row}: {field} has {found} values, the robot has {expected} joints")]
+    #[error("sample {}: {field} has {found} values, the robot has {expected} joints", .row + 1)]
     Length {
         /// The sample (0-based).
         row: usize,
@@ -113,7 +113,7 @@ pub enum SynthesizeError {
         expected: usize,
     },
     /// A trajectory point has a non-finite time or state value.
-    #[error("sample {row}: {field} is not finite ({value})")]
+    #[error("sample {}: {field} is not finite ({value:?})", .row + 1)]
     NotFinite {
         /// The sample (0-based).
         row: usize,
@@ -123,13 +123,30 @@ pub enum SynthesizeError {
         value: f64,
     },
     /// The model gave a non-finite torque.
-    #[error("sample {row}: the torque of joint {joint} is not finite ({value})")]
+    #[error("sample {}: the torque of joint {} is not finite ({value:?})", .row + 1, .joint + 1)]
     Torque {
         /// The sample (0-based).
         row: usize,
         /// The joint (0-based).
         joint: usize,
         /// Its value.
+        value: f64,
+    },
+    /// The torque plus its noise overflowed: σ is so large that a draw of the noise is not a
+    /// finite number (`--noise 1e308`).
+    #[error(
+        "sample {}: the torque of joint {} plus noise of σ = {sigma:e} is not finite ({value:?}); \
+         use a smaller σ",
+        .row + 1, .joint + 1
+    )]
+    NoiseOverflow {
+        /// The sample (0-based).
+        row: usize,
+        /// The joint (0-based).
+        joint: usize,
+        /// The noise's standard deviation.
+        sigma: f64,
+        /// The noisy torque.
         value: f64,
     },
 }
@@ -164,6 +181,14 @@ pub fn synthesize(
                     });
                 }
                 *t += sigma * rng.normal();
+                if !t.is_finite() {
+                    return Err(SynthesizeError::NoiseOverflow {
+                        row,
+                        joint,
+                        sigma,
+                        value: *t,
+                    });
+                }
             }
             Ok(Measurement {
                 t: p.t,

@@ -58,9 +58,31 @@ pub fn load_task<const N: usize>(
     limits: &[JointLimits; N],
 ) -> Result<QuinticTrajectory<N>, ControlError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| ControlError::InvalidTrajectory(format!("{file}: {e}")))?;
+    let text =
+        read_capped(path).map_err(|e| ControlError::InvalidTrajectory(format!("{file}: {e}")))?;
     parse_task(&file, &text, names, limits)
+}
+
+/// The largest task file read (16 MiB, about 100 000 waypoints of a 7-joint arm): a device or
+/// an endless pipe (`--trajectory /dev/zero`) is refused after this many bytes instead of
+/// filling memory.
+pub const MAX_TASK_FILE_BYTES: u64 = 16 << 20;
+
+/// The file's text, read once and at most [`MAX_TASK_FILE_BYTES`] + 1 bytes of it, so that the
+/// cap is checked before anything larger is held.
+fn read_capped(path: &Path) -> Result<String, String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path).map_err(|e| e.to_string())?;
+    let mut bytes = Vec::new();
+    file.take(MAX_TASK_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| e.to_string())?;
+    if bytes.len() as u64 > MAX_TASK_FILE_BYTES {
+        return Err(format!(
+            "larger than the limit of {MAX_TASK_FILE_BYTES} bytes for task files"
+        ));
+    }
+    String::from_utf8(bytes).map_err(|e| format!("not UTF-8 text: {e}"))
 }
 
 /// Parses and checks a task file's `text` (`file` names it in errors).
@@ -83,13 +105,13 @@ pub fn parse_task<const N: usize>(
     for (k, w) in task.waypoint.iter().enumerate() {
         let n = k + 1;
         if !w.t.is_finite() {
-            return Err(at.err(n, "t", format!("{} is not a finite time", w.t)));
+            return Err(at.err(n, "t", format!("{:?} is not a finite time", w.t)));
         }
         if k == 0 && w.t != 0.0 {
             return Err(at.err(
                 n,
                 "t",
-                format!("the first waypoint must be at t = 0, not {}", w.t),
+                format!("the first waypoint must be at t = 0, not {:?}", w.t),
             ));
         }
         if let Some(&prev) = times.last()
@@ -98,7 +120,10 @@ pub fn parse_task<const N: usize>(
             return Err(at.err(
                 n,
                 "t",
-                format!("{} s is not after the previous waypoint's {prev} s", w.t),
+                format!(
+                    "{:?} s is not after the previous waypoint's {prev:?} s",
+                    w.t
+                ),
             ));
         }
         times.push(w.t);
@@ -134,7 +159,7 @@ fn vector<const N: usize>(
         return Err(at.err(
             n,
             field,
-            format!("joint {} ({}) is {}, not finite", j + 1, names[j], arr[j]),
+            format!("joint {} ({}) is {:?}, not finite", j + 1, names[j], arr[j]),
         ));
     }
     Ok(arr)
@@ -155,7 +180,7 @@ fn check_waypoint<const N: usize>(
                 n,
                 "q",
                 format!(
-                    "joint {} ({}) = {} rad is outside its position limits [{}, {}]",
+                    "joint {} ({}) = {:?} rad is outside its position limits [{:?}, {:?}]",
                     j + 1,
                     names[j],
                     q[j],
@@ -169,7 +194,7 @@ fn check_waypoint<const N: usize>(
                 n,
                 "qd",
                 format!(
-                    "joint {} ({}) = {} rad/s exceeds its velocity limit {}",
+                    "joint {} ({}) = {:?} rad/s exceeds its velocity limit {:?}",
                     j + 1,
                     names[j],
                     qd[j],

@@ -13,6 +13,7 @@
 static GLOBAL: symdyn_test_support::CountingAlloc = symdyn_test_support::CountingAlloc;
 
 mod alloc;
+mod bounds;
 mod convergence;
 mod disturbance;
 mod energy;
