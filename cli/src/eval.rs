@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use symdyn_session::{BackendChoice, Evaluator, eval_states, parse_only, select};
+use symdyn_session::{BackendChoice, Evaluator, check_available, eval_states, parse_only, select};
 
 use crate::CliError;
 use crate::stdout::Stdout;
@@ -16,6 +16,7 @@ pub fn eval(
     backend: BackendChoice,
     only: Option<&str>,
 ) -> Result<(), CliError> {
+    let named = only.is_some();
     let only = parse_only(only)?;
     let backend = if numeric {
         BackendChoice::Numeric
@@ -23,6 +24,9 @@ pub fn eval(
         backend
     };
     let robot = Evaluator::with_backend(select(robot)?, backend)?;
+    if named {
+        check_available(&robot, &only)?;
+    }
     let mut out = Stdout::new();
     eval_states(&robot, states, &only, &mut out)?;
     out.finish()

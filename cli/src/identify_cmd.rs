@@ -63,8 +63,14 @@ pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
         check_output_path(rf, &[&args.data, &args.validate, &sel.path, &args.out])?;
     }
     let n = sel.model.dof();
+    let same = same_file(&args.data, &args.validate);
     let train = read_samples(&args.data, n)?;
-    let validate = read_samples(&args.validate, n)?;
+    // One file given twice is read once (a pipe could not be read again).
+    let validate = if same {
+        train.clone()
+    } else {
+        read_samples(&args.validate, n)?
+    };
     let robot = select_regressor(&sel)?;
     let options = Options {
         friction: Friction {
@@ -88,7 +94,7 @@ pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
     let id = identify(robot.as_ref(), &train, &validate, &options, &mut |k| {
         bar.set_position(k as u64)
     })
-    .map_err(|e| identify_error(e, args))?;
+    .map_err(|e| identify_error(e, args, &train, &validate))?;
     bar.finish_and_clear();
     let mut json = serde_json::to_string_pretty(&id).map_err(|e| CliError::Output {
         path: args.out.clone(),
@@ -105,6 +111,7 @@ pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
                 &sel,
                 robot.as_ref(),
                 &pi_b,
+                &id.friction,
                 &data,
                 rf,
             )?)
@@ -112,6 +119,13 @@ pub fn identify_cmd(args: &IdentifyArgs) -> Result<(), CliError> {
         None => None,
     };
     write_atomically(&args.out, json.as_bytes())?;
+    if same {
+        eprintln!(
+            "warning: --validate {} is the --data file: the validation RMS is measured on the \
+             training samples, not on unseen data",
+            args.validate.display()
+        );
+    }
     for w in &id.warnings {
         eprintln!("warning: {w}");
     }
@@ -138,8 +152,37 @@ fn progress_bar(total: usize) -> indicatif::ProgressBar {
     bar
 }
 
-/// Errors about a sample name the file it came from.
-fn identify_error(e: IdentifyError, args: &IdentifyArgs) -> CliError {
+/// Whether `a` and `b` name one file (by its canonical path: `x.csv` and `./x.csv` too).
+fn same_file(a: &std::path::Path, b: &std::path::Path) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => a == b,
+    }
+}
+
+/// The sample holding the number of largest magnitude: `(its index, field, joint, value)`.
+fn largest(samples: &[symdyn_identify::Sample]) -> Option<(usize, &'static str, usize, f64)> {
+    let mut best: Option<(usize, &'static str, usize, f64)> = None;
+    for (i, s) in samples.iter().enumerate() {
+        for (field, v) in [("q", &s.q), ("qd", &s.qd), ("qdd", &s.qdd), ("tau", &s.tau)] {
+            for (j, &x) in v.iter().enumerate() {
+                if best.is_none_or(|b| x.abs() > b.3.abs()) {
+                    best = Some((i, field, j, x));
+                }
+            }
+        }
+    }
+    best
+}
+
+/// Errors about a sample name the file it came from; an overflow names the file, sample and
+/// column of the largest number in the data (the likely cause).
+fn identify_error(
+    e: IdentifyError,
+    args: &IdentifyArgs,
+    train: &[symdyn_identify::Sample],
+    validate: &[symdyn_identify::Sample],
+) -> CliError {
     let file = |set: DataSet| match set {
         DataSet::Train => &args.data,
         DataSet::Validate => &args.validate,
@@ -151,8 +194,30 @@ fn identify_error(e: IdentifyError, args: &IdentifyArgs) -> CliError {
         },
         IdentifyError::RegressorNotFinite { set, index } => CliError::States {
             path: file(*set).clone(),
-            what: format!("sample {index}: the robot's base regressor is not finite there"),
+            what: format!(
+                "sample {}: the robot's base regressor is not finite there",
+                index + 1
+            ),
         },
+        IdentifyError::NotFinite => {
+            let (t, v) = (largest(train), largest(validate));
+            let (set, (i, field, j, x)) = match (t, v) {
+                (Some(t), Some(v)) if v.3.abs() > t.3.abs() => (DataSet::Validate, v),
+                (Some(t), _) => (DataSet::Train, t),
+                (None, Some(v)) => (DataSet::Validate, v),
+                (None, None) => return CliError::Identify(e),
+            };
+            CliError::States {
+                path: file(set).clone(),
+                what: format!(
+                    "the identified parameters are not finite: the data overflow double \
+                     precision in the least squares; the largest number is {x:e} in sample {} \
+                     (`{field}{}`)",
+                    i + 1,
+                    j + 1
+                ),
+            }
+        }
         _ => CliError::Identify(e),
     }
 }

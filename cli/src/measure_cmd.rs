@@ -12,9 +12,11 @@ use symdyn_identify::synthesize::{
 };
 
 use crate::CliError;
+use symdyn_session::input::Bounded;
 use symdyn_session::output::check_output_path;
 use symdyn_session::output::write_staged;
 use symdyn_session::select;
+use symdyn_session::states::MAX_STATES_FILE_BYTES;
 
 /// Arguments of `symdyn measure`.
 #[derive(clap::Args)]
@@ -128,9 +130,15 @@ fn read_trajectory(path: &Path, n: usize) -> Result<(Vec<TrajectoryPoint>, bool)
         path: path.to_path_buf(),
         source,
     })?;
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(true)
-        .from_reader(file);
+    // Bounded like identify's readers: `/dev/zero` has no newline and would grow one record
+    // without end.
+    let mut reader =
+        csv::ReaderBuilder::new()
+            .has_headers(true)
+            .from_reader(std::io::BufReader::new(Bounded::lines(
+                file,
+                MAX_STATES_FILE_BYTES,
+            )));
     let header = reader
         .headers()
         .map_err(|e| bad(format!("header: {e}")))?

@@ -68,7 +68,10 @@ impl Sample {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum DataError {
     /// A field does not hold one number per joint.
-    #[error("sample {index}: `{field}` has {found} numbers, expected {expected} (one per joint)")]
+    #[error(
+        "sample {}: `{field}` has {found} numbers, expected {expected} (one per joint)",
+        .index + 1
+    )]
     Length {
         /// The sample's index (0-based).
         index: usize,
@@ -80,7 +83,10 @@ pub enum DataError {
         found: usize,
     },
     /// A field holds a NaN or an infinity.
-    #[error("sample {index}: `{field}[{element}]` is {value}, expected a finite number")]
+    #[error(
+        "sample {}: `{field}{}` is {value:?}, expected a finite number",
+        .index + 1, .element + 1
+    )]
     NotFinite {
         /// The sample's index (0-based).
         index: usize,

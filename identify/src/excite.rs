@@ -166,7 +166,8 @@ pub enum ExciteError {
     },
     /// A joint's range is empty (or its speed limit is not positive).
     #[error(
-        "joint {joint}: limits [{lower}, {upper}] with speed {velocity} leave nothing to move in"
+        "joint {}: limits [{lower:?}, {upper:?}] with speed {velocity:?} leave nothing to move in",
+        .joint + 1
     )]
     EmptyRange {
         /// The joint (0-based).

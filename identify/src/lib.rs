@@ -19,7 +19,7 @@ pub mod synthesize;
 
 pub use compiled::Compiled;
 pub use data::Sample;
-pub use report::Identification;
+pub use report::{Identification, JointFriction};
 pub use solve::{DriveTerms, Friction, IdentifyError, Options, identify};
 
 use symdyn_runtime::JointLimits;

@@ -100,7 +100,7 @@ pub enum PhysicalError {
         expected: usize,
     },
     /// A base parameter is NaN or infinite.
-    #[error("base parameter {index} is not finite ({value})")]
+    #[error("base parameter {} is not finite ({value:?})", .index + 1)]
     NotFinite {
         /// Its index.
         index: usize,

@@ -19,7 +19,7 @@ use std::fmt::Write as _;
 use symdyn_model::{Frame, Inertial};
 use toml_edit::{Array, DocumentMut, Item, Value};
 
-use crate::BaseRegressor;
+use crate::{BaseRegressor, JointFriction};
 
 /// Masses at most this fraction of the heaviest link's are written as massless (centre of mass
 /// at the origin, inertia about it kept): a centre of mass `h/m` of a vanishing mass is
@@ -93,7 +93,7 @@ pub enum RobotFileError {
         expected: &'static str,
     },
     /// A parameter is not finite.
-    #[error("parameter {index} is not finite ({value})")]
+    #[error("parameter {} is not finite ({value:?})", .index + 1)]
     NotFinite {
         /// Its index into π.
         index: usize,
@@ -105,11 +105,13 @@ pub enum RobotFileError {
 /// The whole step from identified base parameters to the robot file: a physically consistent π
 /// by [`physical_parameters`](crate::physical::physical_parameters), then
 /// [`identified_robot_file`] (the links it adjusted are named in the header). `source`, `data`:
-/// the names the header gives for the robot file and the data files.
+/// the names the header gives for the robot file and the data files; `drives`: the drive
+/// terms identified with the base parameters (written too, see [`identified_robot_file`]).
 pub fn identify_robot_file(
     source_text: &str,
     robot: &dyn BaseRegressor,
     pi_b: &[f64],
+    drives: &[JointFriction],
     source: &str,
     data: &[&str],
 ) -> Result<(IdentifiedFile, crate::physical::PhysicalFit), IdentifiedFileError> {
@@ -122,7 +124,7 @@ pub fn identify_robot_file(
         data,
         adjusted: &adjusted,
     };
-    let file = identified_robot_file(source_text, robot, &fit.pi, pi_b, &provenance)?;
+    let file = identified_robot_file(source_text, robot, &fit.pi, pi_b, drives, &provenance)?;
     Ok((file, fit))
 }
 
@@ -140,11 +142,16 @@ pub enum IdentifiedFileError {
 /// Renders the robot file `source_text` with the links' inertial figures from `pi` (10 n,
 /// consistent, from [`physical_parameters`](crate::physical::physical_parameters)), the name
 /// `<name>_identified`, and a header stating the provenance and the residual against `pi_b`.
+/// Each identified drive term of `drives` (viscous, Coulomb, armature: those the data
+/// determine) replaces the link's key of that name, so that the file reproduces the torques
+/// the identification fitted; a negative value (noise on a term near zero) is written as 0,
+/// the least a robot file accepts, and the header names the terms written.
 pub fn identified_robot_file(
     source_text: &str,
     robot: &dyn BaseRegressor,
     pi: &[f64],
     pi_b: &[f64],
+    drives: &[JointFriction],
     provenance: &Provenance<'_>,
 ) -> Result<IdentifiedFile, RobotFileError> {
     let file = provenance.source.to_string();
@@ -173,6 +180,7 @@ pub fn identified_robot_file(
         .collect();
     let name = rename(&mut doc, &file)?;
     set_links(&mut doc, &file, &in_file)?;
+    let drive_terms = set_drives(&mut doc, drives);
     // What the model will read back: the file's figures re-expressed as the reader does.
     let written: Vec<f64> = in_file
         .iter()
@@ -180,7 +188,11 @@ pub fn identified_robot_file(
         .flat_map(|(b, post)| b.transformed(post).standard_parameters())
         .collect();
     let residual = residual(robot, &written, pi_b);
-    let text = format!("{}{}", header(provenance, residual, &name), doc);
+    let text = format!(
+        "{}{}",
+        header(provenance, residual, &name, &drive_terms),
+        doc
+    );
     Ok(IdentifiedFile {
         text,
         name,
@@ -215,7 +227,7 @@ fn residual(robot: &dyn BaseRegressor, pi: &[f64], pi_b: &[f64]) -> f64 {
     if t > 0.0 { (d / t).sqrt() } else { d.sqrt() }
 }
 
-fn header(p: &Provenance<'_>, residual: f64, name: &str) -> String {
+fn header(p: &Provenance<'_>, residual: f64, name: &str, drive_terms: &[String]) -> String {
     let mut h = String::new();
     let _ = writeln!(
         h,
@@ -242,6 +254,13 @@ fn header(p: &Provenance<'_>, residual: f64, name: &str) -> String {
         links.join(", ")
     };
     let _ = writeln!(h, "# Links adjusted for physical consistency: {adjusted}.");
+    if !drive_terms.is_empty() {
+        let _ = writeln!(
+            h,
+            "# Identified drive terms written (a negative one as 0): {}.",
+            drive_terms.join(", ")
+        );
+    }
     h.push_str("#\n");
     h
 }
@@ -374,6 +393,38 @@ fn set_links(doc: &mut DocumentMut, file: &str, bodies: &[Inertial]) -> Result<(
         set_rows(inertia, body).ok_or_else(|| key("inertia", "3 rows of 3 numbers"))?;
     }
     Ok(())
+}
+
+/// Writes the identified drive terms of `drives` into their links' `viscous`, `coulomb` and
+/// `armature` keys (added where missing); returns their names (`fv1`, `fc2`, `ia3`, …).
+fn set_drives(doc: &mut DocumentMut, drives: &[JointFriction]) -> Vec<String> {
+    let mut written = Vec::new();
+    let Some(links) = doc.get_mut("link").and_then(Item::as_array_of_tables_mut) else {
+        return written;
+    };
+    for d in drives {
+        let Some(table) = d.joint.checked_sub(1).and_then(|i| links.get_mut(i)) else {
+            continue;
+        };
+        for (key, label, c) in [
+            ("viscous", "fv", &d.viscous),
+            ("coulomb", "fc", &d.coulomb),
+            ("armature", "ia", &d.armature),
+        ] {
+            let Some(c) = c.as_ref().filter(|c| c.identified && c.value.is_finite()) else {
+                continue;
+            };
+            let value = Value::from(c.value.max(0.0));
+            match table.get_mut(key).and_then(Item::as_value_mut) {
+                Some(slot) => replace_value(slot, value),
+                None => {
+                    table.insert(key, Item::Value(value));
+                }
+            }
+            written.push(format!("{label}{}", d.joint));
+        }
+    }
+    written
 }
 
 /// Writes the inertia about the centre of mass into the existing rows, keeping their layout.

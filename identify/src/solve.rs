@@ -136,7 +136,7 @@ pub enum IdentifyError {
         source: DataError,
     },
     /// The robot's regressor is not finite at a sample.
-    #[error("{set}: sample {index}: the base regressor is not finite there")]
+    #[error("{set}: sample {}: the base regressor is not finite there", .index + 1)]
     RegressorNotFinite {
         /// Which data set.
         set: DataSet,
@@ -154,7 +154,7 @@ pub enum IdentifyError {
         found: usize,
     },
     /// The robot file's nominal base parameter is not finite.
-    #[error("the robot file's base parameter {index} (K π) is not finite")]
+    #[error("the robot file's base parameter {} (K π) is not finite", .index + 1)]
     NominalNotFinite {
         /// The base parameter (0-based).
         index: usize,

@@ -221,7 +221,7 @@ fn check_point(row: usize, p: &TrajectoryPoint, n: usize) -> Result<(), Synthesi
         if let Some(i) = v.iter().position(|x| !x.is_finite()) {
             return Err(SynthesizeError::NotFinite {
                 row,
-                field: format!("{field}[{i}]"),
+                field: format!("{field}{}", i + 1),
                 value: v[i],
             });
         }

@@ -51,6 +51,14 @@ pub enum Error {
     /// A bad argument combination or value.
     #[error("{0}")]
     Usage(String),
+    /// A field asked for by name that this robot or backend cannot give.
+    #[error("--only {field}: not available: {why}")]
+    FieldUnavailable {
+        /// The field.
+        field: &'static str,
+        /// Why not.
+        why: &'static str,
+    },
 }
 
 impl From<symdyn_controller::ControlError> for Error {

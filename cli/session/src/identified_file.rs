@@ -3,15 +3,15 @@
 
 use std::path::Path;
 
-use symdyn_identify::BaseRegressor;
 use symdyn_identify::robot_file::identify_robot_file;
+use symdyn_identify::{BaseRegressor, JointFriction};
 
 use crate::Error;
 use crate::output::{check_output_path, write_atomically};
 use crate::source::Selected;
 
 /// Writes the robot file whose figures reproduce `pi_b` (physically consistent, see
-/// `symdyn_identify::physical`) to `out`, and returns the line to print: its name, residual and
+/// `symdyn_identify::physical`) and carry the identified drive terms `drives` to `out`, and returns the line to print: its name, residual and
 /// adjusted links. The source text is the robot file on disk if there is one at `sel.path`, else
 /// the one embedded in the compiled-in robot. Refuses `out` if it is an input (the robot file or
 /// a data file) or not a regular file; writes nothing on error.
@@ -19,6 +19,7 @@ pub fn write_identified_robot_file(
     sel: &Selected,
     robot: &dyn BaseRegressor,
     pi_b: &[f64],
+    drives: &[JointFriction],
     data: &[&Path],
     out: &Path,
 ) -> Result<String, Error> {
@@ -44,7 +45,7 @@ pub fn write_identified_robot_file(
     let names: Vec<String> = data.iter().map(|p| p.display().to_string()).collect();
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     let source = sel.path.display().to_string();
-    let (file, fit) = identify_robot_file(&text, robot, pi_b, &source, &names)
+    let (file, fit) = identify_robot_file(&text, robot, pi_b, drives, &source, &names)
         .map_err(|e| Error::Usage(format!("--robot-file {}: {e}", out.display())))?;
     write_atomically(out, file.text.as_bytes())?;
     let adjusted: Vec<String> = (0..fit.links.len())

@@ -21,6 +21,7 @@ mod error;
 mod eval;
 mod evaluate;
 mod identified_file;
+pub mod input;
 pub mod measured;
 pub mod output;
 mod plant;
@@ -32,7 +33,8 @@ pub mod states;
 pub use erased::Erased;
 pub use error::Error;
 pub use eval::{
-    Field, NOT_FIELDS, StateResults, check_finite, eval_states, field_names, fields, parse_only,
+    Field, MAX_PIPED_STATES_BYTES, NOT_FIELDS, StateResults, check_available, check_finite,
+    eval_states, field_names, fields, parse_only,
 };
 pub use evaluate::{Args, Backend, BackendChoice, Evaluation, Evaluator, Failure};
 pub use identified_file::write_identified_robot_file;

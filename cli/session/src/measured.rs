@@ -1,6 +1,6 @@
 //! Readers of measured samples for `symdyn identify`: the `eval` states schema with a `tau`
 //! per state (JSON), or CSV with a header naming the columns `q1…qn, qd1…qn, qdd1…qn,
-//! tau1…taun` in any order (and optionally `t`, ignored).
+//! tau1…taun` in any order (and optionally `t`: checked to be a number, otherwise unused).
 //!
 //! Every error names the file, the state index or CSV row (and its line), and the field.
 
@@ -12,7 +12,8 @@ use symdyn_identify::Sample;
 use symdyn_identify::data::Field;
 
 use crate::Error;
-use crate::states::{Item, MAX_STATES_FILE_BYTES, stream_states};
+use crate::input::Bounded;
+use crate::states::{Item, MAX_STATES_FILE_BYTES, stream_states_from};
 
 /// The two formats.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -23,17 +24,27 @@ pub enum Format {
     Csv,
 }
 
+/// The most samples one file may hold (10⁷, as `symdyn_identify::excite::MAX_SAMPLES`):
+/// checked before each sample is stored, so that memory stays bounded whatever the input.
+pub const MAX_SAMPLES: usize = symdyn_identify::excite::MAX_SAMPLES;
+
 /// Reads the samples of an `n`-joint arm from `path` (JSON or CSV: by the extension, else by
-/// the first character, `{` for JSON). At least one sample is required.
+/// the first character, `{` for JSON). At least one sample is required, at most
+/// [`MAX_SAMPLES`]. The file is opened and read once, so a pipe works (`--data /dev/stdin`).
 pub fn read_samples(path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
     let bad = |what: String| Error::States {
         path: path.to_path_buf(),
         what,
     };
-    let format = detect(path)?;
+    let io = |source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let (head, reader) = crate::input::peek(crate::input::open(path)?, 4096).map_err(io)?;
+    let format = detect(path, &head)?;
     let samples = match format {
-        Format::Json => read_json(path, n)?,
-        Format::Csv => read_csv(path, n)?,
+        Format::Json => read_json(reader, path, n)?,
+        Format::Csv => read_csv(reader, path, n)?,
     };
     if samples.is_empty() {
         return Err(bad(match format {
@@ -44,18 +55,9 @@ pub fn read_samples(path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
     Ok(samples)
 }
 
-/// Picks the format; an empty file is an error here.
-fn detect(path: &Path) -> Result<Format, Error> {
-    let io = |source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut head = Vec::new();
-    std::fs::File::open(path)
-        .map_err(io)?
-        .take(4096)
-        .read_to_end(&mut head)
-        .map_err(io)?;
+/// Picks the format from the extension or the file's first bytes `head`; an empty file is an
+/// error here.
+fn detect(path: &Path, head: &[u8]) -> Result<Format, Error> {
     let first = head.iter().find(|b| !b.is_ascii_whitespace());
     let Some(&first) = first else {
         return Err(Error::States {
@@ -74,10 +76,21 @@ fn detect(path: &Path) -> Result<Format, Error> {
     })
 }
 
-fn read_json(path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
+/// The error for one sample more than [`MAX_SAMPLES`].
+fn too_many(path: &Path) -> Error {
+    Error::States {
+        path: path.to_path_buf(),
+        what: format!("more than {MAX_SAMPLES} samples (the limit of one file)"),
+    }
+}
+
+fn read_json(reader: impl Read, path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
     let mut out = Vec::new();
-    stream_states(path, n, &mut |item| {
+    stream_states_from(reader, path, n, &mut |item| {
         if let Item::State(i, s, obj) = item {
+            if out.len() >= MAX_SAMPLES {
+                return Err(too_many(path));
+            }
             let tau = tau_of(path, n, i, &obj)?;
             out.push(Sample {
                 q: s.q,
@@ -127,7 +140,7 @@ fn tau_of(path: &Path, n: usize, i: usize, obj: &Map<String, Value>) -> Result<V
 enum Column {
     /// `field` of joint `joint` (0-based).
     Value(Field, usize),
-    /// Time, ignored.
+    /// Time: checked, otherwise unused.
     Time,
 }
 
@@ -146,19 +159,18 @@ fn parse_column(name: &str, n: usize) -> Option<Column> {
         .then_some(Column::Value(field, joint - 1))
 }
 
-fn read_csv(path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
+fn read_csv(reader: impl Read, path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
     let bad = |what: String| Error::States {
         path: path.to_path_buf(),
         what,
     };
-    let file = std::fs::File::open(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(true)
         .trim(csv::Trim::All)
-        .from_reader(std::io::BufReader::new(file.take(MAX_STATES_FILE_BYTES)));
+        .from_reader(std::io::BufReader::new(Bounded::lines(
+            reader,
+            MAX_STATES_FILE_BYTES,
+        )));
     let header = reader
         .headers()
         .map_err(|e| bad(format!("header: {e}")))?
@@ -167,6 +179,9 @@ fn read_csv(path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
     let mut out = Vec::new();
     for (row, record) in reader.records().enumerate() {
         let record = record.map_err(|e| bad(format!("row {}: {e}", row + 1)))?;
+        if out.len() >= MAX_SAMPLES {
+            return Err(too_many(path));
+        }
         let line = record.position().map_or(row + 2, |p| p.line() as usize);
         if record.len() != columns.len() {
             return Err(bad(format!(
@@ -183,15 +198,17 @@ fn read_csv(path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
             tau: vec![0.0; n],
         };
         for ((text, col), name) in record.iter().zip(&columns).zip(header.iter()) {
-            let Column::Value(field, j) = *col else {
-                continue;
-            };
+            // Every column is checked, `t` too: a time that is not a number is a sign of a
+            // file that is not what it seems, even though identification does not use it.
             let x = text.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| {
                 bad(format!(
                     "row {} (line {line}), column `{name}`: expected a finite number, found `{text}`",
                     row + 1
                 ))
             })?;
+            let Column::Value(field, j) = *col else {
+                continue;
+            };
             let slot = match field {
                 Field::Q => &mut s.q,
                 Field::Qd => &mut s.qd,

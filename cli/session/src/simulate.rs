@@ -272,13 +272,17 @@ pub fn gains_from<const N: usize>(
     Ok(Gains::new(a, b)?)
 }
 
-/// A run's duration: positive, at most 600 s.
+/// A run's duration: at least one sampling period (a shorter run has no sample after t = 0
+/// and an empty summary window, so its summary would say nothing), at most 600 s.
 pub fn check_duration(d: f64) -> Result<(), Error> {
-    if d.is_finite() && d > 0.0 && d <= 600.0 {
+    let ts = symdyn_experiments::PAPER_TS;
+    if d.is_finite() && d >= ts && d <= symdyn_experiments::MAX_DURATION {
         Ok(())
     } else {
         Err(Error::Usage(format!(
-            "--duration {d} must be a positive number of seconds, at most 600"
+            "--duration {d:?} must be a number of seconds from one sampling period ({ts} s) \
+             to {}",
+            symdyn_experiments::MAX_DURATION
         )))
     }
 }

@@ -13,6 +13,7 @@ use serde::de::{self, DeserializeSeed, MapAccess, SeqAccess, Visitor};
 use serde_json::{Map, Value};
 
 use crate::Error;
+use crate::input::Bounded;
 
 /// The largest states file `eval` reads (16 GiB): far beyond any real use, small enough that a
 /// runaway input (a device, a pipe that never ends) is stopped with a clear error.
@@ -49,11 +50,18 @@ pub fn stream_states(
     n: usize,
     visit: &mut dyn FnMut(Item) -> Result<(), Error>,
 ) -> Result<(), Error> {
-    let file = std::fs::File::open(path).map_err(|source| Error::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let reader = BufReader::with_capacity(1 << 16, file.take(MAX_STATES_FILE_BYTES));
+    stream_states_from(crate::input::open(path)?, path, n, visit)
+}
+
+/// As [`stream_states`], from `reader` (the file `path` already opened, or its bytes: a pipe
+/// can be read only once). At most [`MAX_STATES_FILE_BYTES`] are read.
+pub fn stream_states_from(
+    reader: impl Read,
+    path: &Path,
+    n: usize,
+    visit: &mut dyn FnMut(Item) -> Result<(), Error>,
+) -> Result<(), Error> {
+    let reader = BufReader::with_capacity(1 << 16, Bounded::new(reader, MAX_STATES_FILE_BYTES));
     let mut de = serde_json::Deserializer::from_reader(reader);
     let mut ctx = Ctx {
         path: path.to_path_buf(),
@@ -68,10 +76,9 @@ pub fn stream_states(
         return Err(e);
     }
     parsed.map_err(|e| {
-        let what = if e.is_eof()
-            && std::fs::metadata(path).is_ok_and(|m| m.len() >= MAX_STATES_FILE_BYTES)
-        {
-            format!("larger than the limit of {MAX_STATES_FILE_BYTES} bytes")
+        let what = if e.is_io() {
+            // The byte cap (or a read error): its own message, not "not valid JSON".
+            e.to_string()
         } else {
             format!("not valid JSON for a states file: {e}")
         };
@@ -196,7 +203,11 @@ impl<'de> Visitor<'de> for StatesSeed<'_, '_> {
     fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
         let ctx = self.0;
         let mut i = 0;
-        while let Some(v) = seq.next_element::<Value>()? {
+        while let Some(v) = seq.next_element_seed(StateSeed {
+            index: i,
+            duplicate: &mut ctx.failure,
+            path: &ctx.path,
+        })? {
             let r = ctx
                 .check_state(i, v)
                 .and_then(|(s, obj)| (ctx.visit)(Item::State(i, s, obj)));
@@ -204,5 +215,65 @@ impl<'de> Visitor<'de> for StatesSeed<'_, '_> {
             i += 1;
         }
         Ok(())
+    }
+}
+
+/// One element of `states`: its JSON object, refusing a key given twice (serde_json's `Map`
+/// would keep the last silently, so `"q"` twice would evaluate a state the user did not mean).
+/// Anything but an object is read as `null` (refused by the state's check).
+struct StateSeed<'c> {
+    index: usize,
+    duplicate: &'c mut Option<Error>,
+    path: &'c Path,
+}
+
+impl<'de> DeserializeSeed<'de> for StateSeed<'_> {
+    type Value = Value;
+    fn deserialize<D: de::Deserializer<'de>>(self, d: D) -> Result<Value, D::Error> {
+        d.deserialize_any(self)
+    }
+}
+
+impl<'de> Visitor<'de> for StateSeed<'_> {
+    type Value = Value;
+    fn expecting(&self, f: &mut fmt::Formatter) -> fmt::Result {
+        f.write_str("a state object")
+    }
+    fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Value, A::Error> {
+        let mut obj = Map::new();
+        while let Some(key) = map.next_key::<String>()? {
+            if obj.contains_key(&key) {
+                *self.duplicate = Some(Error::States {
+                    path: self.path.to_path_buf(),
+                    what: format!("states[{}]: field `{key}` appears twice", self.index),
+                });
+                return Err(de::Error::custom("aborted"));
+            }
+            let v: Value = map.next_value()?;
+            obj.insert(key, v);
+        }
+        Ok(Value::Object(obj))
+    }
+    fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Value, A::Error> {
+        while seq.next_element::<de::IgnoredAny>()?.is_some() {}
+        Ok(Value::Null)
+    }
+    fn visit_bool<E: de::Error>(self, _: bool) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_i64<E: de::Error>(self, _: i64) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_u64<E: de::Error>(self, _: u64) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_f64<E: de::Error>(self, _: f64) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_str<E: de::Error>(self, _: &str) -> Result<Value, E> {
+        Ok(Value::Null)
+    }
+    fn visit_unit<E: de::Error>(self) -> Result<Value, E> {
+        Ok(Value::Null)
     }
 }

@@ -328,6 +328,7 @@ pub fn identify_plant(
         source.text,
         &regressor,
         &pi_b,
+        &id.friction,
         compiled.source(),
         &["synthesized"],
     )

@@ -73,7 +73,9 @@ fn bad_input_names_the_sample_and_field() {
     }
     traj[7].qd[1] = f64::NAN;
     let e = synthesize(&zero, &traj, 0.1, 0).unwrap_err();
-    assert!(e.to_string().contains("sample 7: qd[1]"), "{e}");
+    // Counted from 1, as humans count and as the CSV columns are named: the eighth sample's
+    // second velocity.
+    assert!(e.to_string().contains("sample 8: qd2"), "{e}");
     traj[7].qd[1] = 0.0;
     traj[3].qdd.pop();
     let e = synthesize(&zero, &traj, 0.1, 0).unwrap_err();
@@ -98,4 +100,16 @@ fn bad_input_names_the_sample_and_field() {
             ..
         })
     ));
+}
+
+#[test]
+fn noise_that_overflows_is_an_error_not_an_infinite_torque() {
+    let (_, traj) = setup();
+    let zero = FnTorques(2, |_: &[f64], _: &[f64], _: &[f64], t: &mut [f64]| {
+        t.fill(0.0)
+    });
+    // σ = 1e308 is finite, but a draw beyond 1.8 σ is not.
+    let e = synthesize(&zero, &traj, 1e308, 0).unwrap_err();
+    assert!(matches!(e, SynthesizeError::NoiseOverflow { .. }), "{e}");
+    assert!(e.to_string().contains("1e308"), "{e}");
 }

@@ -86,7 +86,7 @@ fn baxter_from_excitation_to_identified_robot_file() {
         data: &["data.csv"],
         adjusted: &adjusted,
     };
-    let file = identified_robot_file(text, &robot, &fit.pi, &pib, &prov).unwrap();
+    let file = identified_robot_file(text, &robot, &fit.pi, &pib, &[], &prov).unwrap();
     let loaded = parse_robot_str("id.toml", Path::new("."), &file.text).unwrap();
     let pi_loaded = loaded.standard_parameters();
     let back = base_of(&robot, &pi_loaded);

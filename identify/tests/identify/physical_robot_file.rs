@@ -66,7 +66,7 @@ fn identified_puma_file_loads_and_reproduces_the_base_parameters() {
         data: &["train.csv", "validate.csv"],
         adjusted: &adjusted,
     };
-    let out = identified_robot_file(text, &robot, &fit.pi, &pi_b, &prov).unwrap();
+    let out = identified_robot_file(text, &robot, &fit.pi, &pi_b, &[], &prov).unwrap();
     assert!(out.residual < 1e-9, "residual {}", out.residual);
     println!(
         "puma: {} Dykstra iterations, adjusted {adjusted:?}, residual {:.2e}\n{}",
@@ -112,7 +112,7 @@ fn urdf_pointer_files_and_mismatched_parameters_are_refused() {
         adjusted: &[],
     };
     let text = baxter.source_files()[0].text;
-    let e = identified_robot_file(text, &robot, &pi, &pi_b, &prov).unwrap_err();
+    let e = identified_robot_file(text, &robot, &pi, &pi_b, &[], &prov).unwrap_err();
     assert!(matches!(e, RobotFileError::Urdf { .. }), "{e}");
     assert!(e.to_string().contains("baxter_left_urdf.toml"));
 
@@ -120,11 +120,11 @@ fn urdf_pointer_files_and_mismatched_parameters_are_refused() {
     let robot = Compiled(puma);
     let text = puma.source_files()[0].text;
     let short = &robot.parameters()[..50];
-    let e = identified_robot_file(text, &robot, short, &pi_b, &prov).unwrap_err();
+    let e = identified_robot_file(text, &robot, short, &pi_b, &[], &prov).unwrap_err();
     assert!(matches!(e, RobotFileError::Links { found: 6, .. }), "{e}");
     let mut bad = robot.parameters().to_vec();
     bad[13] = f64::NAN;
-    let e = identified_robot_file(text, &robot, &bad, &pi_b, &prov).unwrap_err();
+    let e = identified_robot_file(text, &robot, &bad, &pi_b, &[], &prov).unwrap_err();
     assert!(
         matches!(e, RobotFileError::NotFinite { index: 13, .. }),
         "{e}"
@@ -169,7 +169,7 @@ fn every_compiled_dh_robot_round_trips_through_its_identified_file() {
             data: &["d.csv"],
             adjusted: &[],
         };
-        let out = identified_robot_file(text, &robot, &fit.pi, &pi_b, &prov).unwrap();
+        let out = identified_robot_file(text, &robot, &fit.pi, &pi_b, &[], &prov).unwrap();
         let loaded = parse_robot_str("id.toml", Path::new("."), &out.text)
             .unwrap_or_else(|e| panic!("{}: {e}", any.name()));
         let r = rel(&base_of(&robot, &pi_of(&loaded)), &pi_b);

@@ -8,9 +8,11 @@
 //!
 //! States are streamed (memory does not grow with their number) in two passes: the first reads,
 //! evaluates and checks every state and writes nothing, so that a bad state or a result that is
-//! not finite is an error before any output; the second writes.
+//! not finite is an error before any output; the second writes. The file is opened once: a
+//! regular file is read again from its start through the same handle; a pipe or device, which
+//! can be read only once, is held in memory (at most [`MAX_PIPED_STATES_BYTES`]).
 
-use std::io::Write;
+use std::io::{Read, Seek, Write};
 use std::path::Path;
 
 use symdyn_generated::{Function, Shape};
@@ -24,7 +26,12 @@ use json::{JsonLines, write_state};
 
 use crate::Error;
 use crate::evaluate::{Evaluation, Evaluator, Failure};
-use crate::states::{Item, State, stream_states};
+use crate::input::Bounded;
+use crate::states::{Item, State, stream_states_from};
+
+/// The largest states input `eval` holds in memory (1 GiB): a pipe or device, which cannot be
+/// read twice. A regular file is streamed, up to [`crate::states::MAX_STATES_FILE_BYTES`].
+pub const MAX_PIPED_STATES_BYTES: u64 = 1 << 30;
 
 /// M, C, G, M⁻¹ (None for a singular robot), F and τ = M q̈ + C q̇ + G at one state: always
 /// computed and checked, whatever the fields asked for.
@@ -147,6 +154,27 @@ fn columns(robot: &Evaluator, field: Field) -> usize {
     }
 }
 
+/// Refuses fields of `only` that `robot` cannot give (for `--only`, where the user named
+/// them: writing nothing for them and exiting 0 would look like success). Without `--only`
+/// the fields a robot lacks are left out, as documented.
+pub fn check_available(robot: &Evaluator, only: &[Field]) -> Result<(), Error> {
+    let missing = only
+        .iter()
+        .find(|f| !(f.function() == Function::Dynamics || robot.has(f.function())));
+    match missing {
+        None => Ok(()),
+        Some(f) => Err(Error::FieldUnavailable {
+            field: f.name(),
+            why: if matches!(f.function(), Function::Regressor | Function::BaseRegressor) {
+                "the numeric reference computes no regressor (use the default backend)"
+            } else {
+                "the robot's mass matrix is singular, so it has no forward dynamics, \
+                 kinematics or derivatives"
+            },
+        }),
+    }
+}
+
 /// The fields `robot` writes of those asked for: a singular robot has no kinematics or
 /// derivatives, the numeric reference no regressor.
 fn available(robot: &Evaluator, only: &[Field]) -> Vec<Field> {
@@ -224,6 +252,7 @@ fn evaluate_state(
 fn pass(
     robot: &Evaluator,
     path: &Path,
+    input: impl Read,
     only: &[Field],
     out: Option<&mut dyn Write>,
 ) -> Result<(), Error> {
@@ -232,7 +261,7 @@ fn pass(
     let writing = out.is_some();
     let mut w = JsonLines::new(out.unwrap_or(&mut sink));
     let names: Vec<&str> = only.iter().map(|f| f.name()).collect();
-    stream_states(path, robot.dof, &mut |item| {
+    stream_states_from(input, path, robot.dof, &mut |item| {
         let Item::State(i, s, obj) = &item else {
             return w.item(&item);
         };
@@ -259,6 +288,23 @@ pub fn eval_states(
     out: &mut dyn Write,
 ) -> Result<(), Error> {
     let only = available(robot, only);
-    pass(robot, states, &only, None)?;
-    pass(robot, states, &only, Some(out))
+    let io = |source| Error::Io {
+        path: states.to_path_buf(),
+        source,
+    };
+    let mut file = crate::input::open(states)?;
+    if file.metadata().is_ok_and(|m| m.is_file()) {
+        pass(robot, states, &mut file, &only, None)?;
+        file.rewind().map_err(io)?;
+        return pass(robot, states, &mut file, &only, Some(out));
+    }
+    let mut bytes = Vec::new();
+    Bounded::new(file, MAX_PIPED_STATES_BYTES)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::States {
+            path: states.to_path_buf(),
+            what: format!("{e} for a pipe or device (write it to a file to stream more)"),
+        })?;
+    pass(robot, states, &bytes[..], &only, None)?;
+    pass(robot, states, &bytes[..], &only, Some(out))
 }
