@@ -8,6 +8,7 @@
 
 mod common;
 
+mod bounds;
 mod cli;
 mod control;
 mod eval_derived;
