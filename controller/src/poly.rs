@@ -19,6 +19,18 @@ pub(crate) fn derivative(p: &Poly) -> Poly {
     d
 }
 
+/// Bounds `[min, max]` on `p` over `[0, h]` (h ≥ 0) from its coefficients alone: cheap, and
+/// tight enough that most segments need no roots found.
+pub(crate) fn coarse_range(p: &Poly, h: f64) -> (f64, f64) {
+    let mut spread = 0.0;
+    let mut hi = 1.0;
+    for c in &p[1..] {
+        hi *= h;
+        spread += c.abs() * hi;
+    }
+    (p[0] - spread, p[0] + spread)
+}
+
 /// The points of `[lo, hi]` where `p` can take its extremes on the interval: both ends and
 /// the real roots of p′ inside, in increasing order. At most six points.
 pub(crate) fn critical_points(p: &Poly, lo: f64, hi: f64) -> Vec<f64> {
@@ -54,9 +66,10 @@ fn roots(p: &Poly, lo: f64, hi: f64, degree: usize) -> Vec<f64> {
 
 /// The root of `p` in `(a, b)` where `p(a) = fa` and `p(b)` have opposite signs.
 fn bisect(p: &Poly, mut a: f64, mut b: f64, fa: f64) -> f64 {
-    // 200 halvings reach adjacent doubles from any finite bracket (the exponent range is
-    // about 2100 binades, but the bracket is at most a segment's length wide).
-    for _ in 0..200 {
+    // Down to a bracket 1e-15 of its starting width (about 50 halvings): the extreme value
+    // there is exact to rounding, since p′ vanishes at the root.
+    let tolerance = (b - a) * 1e-15;
+    while b - a > tolerance {
         let m = 0.5 * (a + b);
         if m <= a || m >= b {
             break;

@@ -146,6 +146,10 @@ impl<const N: usize> QuinticTrajectory<N> {
                 let q = self.coefficients(k, j);
                 let qd = poly::derivative(&q);
                 let outside = |quantity, p: &poly::Poly, lower: f64, upper: f64| {
+                    let (min, max) = poly::coarse_range(p, h);
+                    if min >= lower && max <= upper {
+                        return None;
+                    }
                     poly::critical_points(p, 0.0, h).into_iter().find_map(|s| {
                         let value = poly::eval(p, s);
                         (!(value >= lower && value <= upper)).then_some(

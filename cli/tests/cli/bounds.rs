@@ -88,10 +88,7 @@ fn endless_inputs_are_refused_at_once() {
     let out = d.join("x.json");
     let start = Instant::now();
     let o = symdyn(&["simulate", "--delay", "0.1", "--trajectory", "/dev/zero"]);
-    refused(
-        &o,
-        &["/dev/zero", "larger than the limit of 16777216 bytes"],
-    );
+    refused(&o, &["/dev/zero", "larger than the limit of 4194304 bytes"]);
     let good = d.join("good.csv");
     std::fs::write(&good, "q1\n").unwrap();
     let o = symdyn(&[

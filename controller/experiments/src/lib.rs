@@ -45,4 +45,4 @@ pub use run::{
 pub use schemes::{SchemeComparison, compare_schemes};
 pub use sweep::{Progress, SweepPoint, SweepSettings, SweepStudy, sweep};
 pub use task::{PAPER_TS, PAPER_WINDOW, TASK_DURATION, baxter_pick_and_place, default_task};
-pub use task_file::{load_task, parse_task, require_limits};
+pub use task_file::{MAX_TASK_FILE_BYTES, load_task, parse_task, require_limits};

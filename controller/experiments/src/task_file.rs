@@ -63,10 +63,11 @@ pub fn load_task<const N: usize>(
     parse_task(&file, &text, names, limits)
 }
 
-/// The largest task file read (16 MiB, about 100 000 waypoints of a 7-joint arm): a device or
+/// The largest task file read (4 MiB, about 40 000 waypoints of a 7-joint arm; parsing takes
+/// about 40 bytes of memory per byte of TOML, 160 MB at the cap): a device or
 /// an endless pipe (`--trajectory /dev/zero`) is refused after this many bytes instead of
 /// filling memory.
-pub const MAX_TASK_FILE_BYTES: u64 = 16 << 20;
+pub const MAX_TASK_FILE_BYTES: u64 = 4 << 20;
 
 /// The file's text, read once and at most [`MAX_TASK_FILE_BYTES`] + 1 bytes of it, so that the
 /// cap is checked before anything larger is held.

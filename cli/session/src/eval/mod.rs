@@ -298,13 +298,32 @@ pub fn eval_states(
         file.rewind().map_err(io)?;
         return pass(robot, states, &mut file, &only, Some(out));
     }
-    let mut bytes = Vec::new();
-    Bounded::new(file, MAX_PIPED_STATES_BYTES)
-        .read_to_end(&mut bytes)
-        .map_err(|e| Error::States {
-            path: states.to_path_buf(),
-            what: format!("{e} for a pipe or device (write it to a file to stream more)"),
-        })?;
-    pass(robot, states, &bytes[..], &only, None)?;
-    pass(robot, states, &bytes[..], &only, Some(out))
+    // A pipe or device: the first pass keeps what it reads (so `/dev/zero` still fails at its
+    // first byte, not after filling the buffer), the second reads the copy.
+    let mut tee = Tee {
+        inner: Bounded::new(file, MAX_PIPED_STATES_BYTES),
+        copy: Vec::new(),
+    };
+    pass(robot, states, &mut tee, &only, None).map_err(|e| match e {
+        Error::States { path, what } if what.contains("larger than the limit") => Error::States {
+            path,
+            what: format!("{what} for a pipe or device (write it to a file to stream more)"),
+        },
+        e => e,
+    })?;
+    pass(robot, states, &tee.copy[..], &only, Some(out))
+}
+
+/// A reader that keeps a copy of everything read through it.
+struct Tee<R> {
+    inner: R,
+    copy: Vec<u8>,
+}
+
+impl<R: Read> Read for Tee<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.copy.extend_from_slice(&buf[..n]);
+        Ok(n)
+    }
 }
