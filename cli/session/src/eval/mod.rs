@@ -184,8 +184,8 @@ fn available(robot: &Evaluator, only: &[Field]) -> Vec<Field> {
         .collect()
 }
 
-/// The arguments of `f` at state `s`; the forward-dynamics derivatives are taken at the
-/// state's own inverse dynamics τ, so that their q̈ is the state's.
+/// The arguments of `f` at state `s`; the forward-dynamics derivatives are taken at `tau`,
+/// the state's inverse dynamics plus its friction, so that their q̈ is the state's.
 fn arguments<'a>(f: Function, s: &'a State, tau: &'a [f64]) -> Vec<&'a [f64]> {
     use symdyn_generated::Argument;
     f.arguments()
@@ -227,7 +227,10 @@ fn evaluate_state(
                     let mut outs: Vec<Vec<f64>> =
                         robot.output_lengths(f).map(|l| vec![0.0; l]).collect();
                     let mut slices: Vec<&mut [f64]> = outs.iter_mut().map(|v| &mut v[..]).collect();
-                    let args = arguments(f, s, &c.tau);
+                    // τ + F: the torque under which the forward dynamics (friction
+                    // included) give back the state's own q̈.
+                    let driving: Vec<f64> = c.tau.iter().zip(&c.f).map(|(t, f)| t + f).collect();
+                    let args = arguments(f, s, &driving);
                     ev.eval(f, &args, &mut slices).map_err(failed)?;
                     let names = f.outputs().iter().map(|o| o.name);
                     if let Err(why) = check_finite(names.zip(outs.iter().map(|v| &v[..]))) {

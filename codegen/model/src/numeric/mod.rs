@@ -151,6 +151,10 @@ pub struct Workspace {
     dx: Vec<f64>,
     fplus: Vec<f64>,
     fminus: Vec<f64>,
+    /// The differentiated point with revolute angles wrapped, and a torque argument adjusted
+    /// for the Coulomb convention, n each (see `derivatives`).
+    x0: Vec<f64>,
+    tau_adj: Vec<f64>,
 }
 
 impl Workspace {
@@ -186,6 +190,8 @@ impl Workspace {
             dx: vec![0.0; n],
             fplus: vec![0.0; n],
             fminus: vec![0.0; n],
+            x0: vec![0.0; n],
+            tau_adj: vec![0.0; n],
         }
     }
 

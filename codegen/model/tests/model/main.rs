@@ -16,6 +16,7 @@ mod drives_and_warnings;
 mod numeric_alloc;
 mod numeric_baxter;
 mod numeric_closed_form;
+mod numeric_derivative_conventions;
 mod numeric_identities;
 mod robot_files;
 mod urdf_errors;
