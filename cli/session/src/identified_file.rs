@@ -89,11 +89,11 @@ mod tests {
         std::fs::write(&data, "x").unwrap();
         let out = dir.path().join("id.toml");
         let line =
-            write_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[&data], &out).unwrap();
+            write_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[], &[&data], &out).unwrap();
         assert!(line.contains("puma560_identified"), "{line}");
         let model = symdyn_model::load_robot_file(&out).unwrap();
         assert_eq!(model.name(), "puma560_identified");
-        let e = write_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[&data], &data);
+        let e = write_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[], &[&data], &data);
         assert!(e.unwrap_err().to_string().contains("input"));
         assert_eq!(std::fs::read_to_string(&data).unwrap(), "x");
 
@@ -101,7 +101,7 @@ mod tests {
         let robot = crate::regressor::select_regressor(&urdf).unwrap();
         let pi_b = vec![0.0; robot.base_count()];
         let out = dir.path().join("u.toml");
-        let e = write_identified_robot_file(&urdf, robot.as_ref(), &pi_b, &[&data], &out);
+        let e = write_identified_robot_file(&urdf, robot.as_ref(), &pi_b, &[], &[&data], &out);
         assert!(e.unwrap_err().to_string().contains("URDF"));
         assert!(!out.exists());
     }

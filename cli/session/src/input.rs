@@ -82,12 +82,12 @@ pub(crate) fn open(path: &Path) -> Result<std::fs::File, Error> {
     })
 }
 
+/// A reader that yields bytes already read, then the rest of the input.
+pub(crate) type Replay<R> = io::Chain<io::Cursor<Vec<u8>>, R>;
+
 /// The first up to `n` bytes of `r`, and a reader that yields them again followed by the rest:
 /// looking ahead without reading the file a second time.
-pub(crate) fn peek<R: Read>(
-    mut r: R,
-    n: usize,
-) -> io::Result<(Vec<u8>, io::Chain<io::Cursor<Vec<u8>>, R>)> {
+pub(crate) fn peek<R: Read>(mut r: R, n: usize) -> io::Result<(Vec<u8>, Replay<R>)> {
     let mut head = vec![0; n];
     let mut len = 0;
     while len < n {

@@ -173,6 +173,14 @@ fn regressor_fields_reproduce_tau() {
         }
     }
     assert_eq!(pib_of[0].len(), 43);
-    let numeric = eval("baxter_left", &[only, "--numeric"]);
-    assert!(numeric[0].get("Y").is_none() && numeric[0].get("tau").is_some());
+    // The numeric reference has no regressor: without `--only` it leaves Y out, but asked for
+    // by name it is an error, not a silent omission.
+    let f = root().join("tests/support/fixtures/baxter_left_examples.json");
+    let states = f.to_str().unwrap();
+    let numeric = symdyn(&["eval", "baxter_left", "--states", states, "--numeric"]);
+    assert!(numeric.status.success(), "{}", stderr(&numeric));
+    let v: Value = serde_json::from_slice(&numeric.stdout).unwrap();
+    assert!(v["states"][0].get("Y").is_none() && v["states"][0].get("tau").is_some());
+    let named = symdyn(&["eval", "baxter_left", "--states", states, only, "--numeric"]);
+    refused(&named, &["--only Y", "numeric reference"]);
 }
