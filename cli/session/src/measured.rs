@@ -32,6 +32,11 @@ pub const MAX_SAMPLES: usize = symdyn_identify::excite::MAX_SAMPLES;
 /// the first character, `{` for JSON). At least one sample is required, at most
 /// [`MAX_SAMPLES`]. The file is opened and read once, so a pipe works (`--data /dev/stdin`).
 pub fn read_samples(path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
+    read_samples_capped(path, n, MAX_SAMPLES)
+}
+
+/// [`read_samples`] with a cap of `cap` samples (the tests use a small one).
+fn read_samples_capped(path: &Path, n: usize, cap: usize) -> Result<Vec<Sample>, Error> {
     let bad = |what: String| Error::States {
         path: path.to_path_buf(),
         what,
@@ -43,8 +48,8 @@ pub fn read_samples(path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
     let (head, reader) = crate::input::peek(crate::input::open(path)?, 4096).map_err(io)?;
     let format = detect(path, &head)?;
     let samples = match format {
-        Format::Json => read_json(reader, path, n)?,
-        Format::Csv => read_csv(reader, path, n)?,
+        Format::Json => read_json(reader, path, n, cap)?,
+        Format::Csv => read_csv(reader, path, n, cap)?,
     };
     if samples.is_empty() {
         return Err(bad(match format {
@@ -76,20 +81,20 @@ fn detect(path: &Path, head: &[u8]) -> Result<Format, Error> {
     })
 }
 
-/// The error for one sample more than [`MAX_SAMPLES`].
-fn too_many(path: &Path) -> Error {
+/// The error for one sample more than `cap`.
+fn too_many(path: &Path, cap: usize) -> Error {
     Error::States {
         path: path.to_path_buf(),
-        what: format!("more than {MAX_SAMPLES} samples (the limit of one file)"),
+        what: format!("more than {cap} samples (the limit of one file)"),
     }
 }
 
-fn read_json(reader: impl Read, path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
+fn read_json(reader: impl Read, path: &Path, n: usize, cap: usize) -> Result<Vec<Sample>, Error> {
     let mut out = Vec::new();
     stream_states_from(reader, path, n, &mut |item| {
         if let Item::State(i, s, obj) = item {
-            if out.len() >= MAX_SAMPLES {
-                return Err(too_many(path));
+            if out.len() >= cap {
+                return Err(too_many(path, cap));
             }
             let tau = tau_of(path, n, i, &obj)?;
             out.push(Sample {
@@ -159,7 +164,7 @@ fn parse_column(name: &str, n: usize) -> Option<Column> {
         .then_some(Column::Value(field, joint - 1))
 }
 
-fn read_csv(reader: impl Read, path: &Path, n: usize) -> Result<Vec<Sample>, Error> {
+fn read_csv(reader: impl Read, path: &Path, n: usize, cap: usize) -> Result<Vec<Sample>, Error> {
     let bad = |what: String| Error::States {
         path: path.to_path_buf(),
         what,
@@ -179,8 +184,8 @@ fn read_csv(reader: impl Read, path: &Path, n: usize) -> Result<Vec<Sample>, Err
     let mut out = Vec::new();
     for (row, record) in reader.records().enumerate() {
         let record = record.map_err(|e| bad(format!("row {}: {e}", row + 1)))?;
-        if out.len() >= MAX_SAMPLES {
-            return Err(too_many(path));
+        if out.len() >= cap {
+            return Err(too_many(path, cap));
         }
         let line = record.position().map_or(row + 2, |p| p.line() as usize);
         if record.len() != columns.len() {
@@ -244,4 +249,33 @@ fn csv_columns(header: &csv::StringRecord, n: usize) -> Result<Vec<Column>, Stri
         }
     }
     Ok(columns)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Exactly the cap passes, one more is refused before it is stored, in both formats.
+    #[test]
+    fn the_sample_cap_is_exact() {
+        let dir = std::env::temp_dir().join(format!("symdyn-cap-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let csv = |rows: usize| {
+            let mut s = "q1,qd1,qdd1,tau1\n".to_string();
+            s += &"0,0,0,0\n".repeat(rows);
+            s
+        };
+        let json = |rows: usize| {
+            let state = r#"{"q":[0],"qd":[0],"qdd":[0],"tau":[0]}"#;
+            format!("{{\"states\": [{}]}}", vec![state; rows].join(","))
+        };
+        for (ext, text) in [("csv", &csv as &dyn Fn(usize) -> String), ("json", &json)] {
+            let p = dir.join(format!("s.{ext}"));
+            std::fs::write(&p, text(3)).unwrap();
+            assert_eq!(read_samples_capped(&p, 1, 3).unwrap().len(), 3);
+            std::fs::write(&p, text(4)).unwrap();
+            let e = read_samples_capped(&p, 1, 3).unwrap_err();
+            assert!(e.to_string().contains("more than 3 samples"), "{e}");
+        }
+    }
 }
