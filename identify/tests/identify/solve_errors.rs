@@ -59,7 +59,8 @@ fn wrong_length_names_set_sample_and_field() {
     );
     assert_eq!(
         e.to_string(),
-        "validation data: sample 4: `qdd` has 3 numbers, expected 2 (one per joint)"
+        // Index 4 is the fifth sample: messages count from 1.
+        "validation data: sample 5: `qdd` has 3 numbers, expected 2 (one per joint)"
     );
 }
 
@@ -82,7 +83,8 @@ fn nan_names_set_sample_field_and_joint() {
     ));
     assert_eq!(
         e.to_string(),
-        "training data: sample 7: `tau[1]` is NaN, expected a finite number"
+        // The eighth sample's second torque, named as its CSV column.
+        "training data: sample 8: `tau2` is NaN, expected a finite number"
     );
 }
 
