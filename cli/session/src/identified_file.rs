@@ -3,23 +3,24 @@
 
 use std::path::Path;
 
-use symdyn_identify::BaseRegressor;
 use symdyn_identify::robot_file::identify_robot_file;
+use symdyn_identify::{BaseRegressor, JointFriction};
 
 use crate::Error;
 use crate::output::{Inputs, StagedFile, stage};
 use crate::source::Selected;
 
 /// Stages the robot file whose figures reproduce `pi_b` (physically consistent, see
-/// `symdyn_identify::physical`) beside `out`, and returns it with the line to print: its name,
-/// residual and adjusted links. The source text is the robot file on disk if there is one at
-/// `sel.path`, else the one embedded in the compiled-in robot; the header names the `data`
-/// files. Refuses `out` if it is one of `inputs` (by identity) or not a regular file; nothing
-/// is at `out` until the caller commits the file.
+/// `symdyn_identify::physical`) and carry the identified drive terms `drives` beside `out`, and
+/// returns it with the line to print: its name, residual and adjusted links. The source text is
+/// the robot file on disk if there is one at `sel.path`, else the one embedded in the
+/// compiled-in robot; the header names the `data` files. Refuses `out` if it is one of `inputs`
+/// (by identity) or not a regular file; nothing is at `out` until the caller commits the file.
 pub fn stage_identified_robot_file(
     sel: &Selected,
     robot: &dyn BaseRegressor,
     pi_b: &[f64],
+    drives: &[JointFriction],
     data: &[&Path],
     inputs: &Inputs,
     out: &Path,
@@ -44,7 +45,7 @@ pub fn stage_identified_robot_file(
     let names: Vec<String> = data.iter().map(|p| p.display().to_string()).collect();
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
     let source = sel.path.display().to_string();
-    let (file, fit) = identify_robot_file(&text, robot, pi_b, &source, &names)
+    let (file, fit) = identify_robot_file(&text, robot, pi_b, drives, &source, &names)
         .map_err(|e| Error::Usage(format!("--robot-file {}: {e}", out.display())))?;
     let staged = stage(out, inputs, |w| w.write_all(file.text.as_bytes()))?;
     let adjusted: Vec<String> = (0..fit.links.len())
@@ -91,14 +92,14 @@ mod tests {
         let mut inputs = Inputs::from_paths(&[&data]);
         inputs.add_selected(&sel);
         let (staged, line) =
-            stage_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[&data], &inputs, &out)
+            stage_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[], &[&data], &inputs, &out)
                 .unwrap();
         assert!(!out.exists(), "nothing in place before the commit");
         staged.commit().unwrap();
         assert!(line.contains("puma560_identified"), "{line}");
         let model = symdyn_model::load_robot_file(&out).unwrap();
         assert_eq!(model.name(), "puma560_identified");
-        let e = stage_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[&data], &inputs, &data);
+        let e = stage_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[], &[&data], &inputs, &data);
         assert!(e.unwrap_err().to_string().contains("input"));
         assert_eq!(std::fs::read_to_string(&data).unwrap(), "x");
 
@@ -106,7 +107,7 @@ mod tests {
         let robot = crate::regressor::select_regressor(&urdf).unwrap();
         let pi_b = vec![0.0; robot.base_count()];
         let out = dir.path().join("u.toml");
-        let e = stage_identified_robot_file(&urdf, robot.as_ref(), &pi_b, &[&data], &inputs, &out);
+        let e = stage_identified_robot_file(&urdf, robot.as_ref(), &pi_b, &[], &[&data], &inputs, &out);
         assert!(e.unwrap_err().to_string().contains("URDF"));
         assert!(!out.exists());
     }

@@ -8,9 +8,11 @@
 //!
 //! States are streamed (memory does not grow with their number) in two passes: the first reads,
 //! evaluates and checks every state and writes nothing, so that a bad state or a result that is
-//! not finite is an error before any output; the second writes.
+//! not finite is an error before any output; the second writes. The file is opened once: a
+//! regular file is read again from its start through the same handle; a pipe or device, which
+//! can be read only once, is held in memory (at most [`MAX_PIPED_STATES_BYTES`]).
 
-use std::io::Write;
+use std::io::{Read, Seek, Write};
 use std::path::Path;
 
 use symdyn_generated::{Function, Shape};
@@ -24,7 +26,12 @@ use json::{JsonLines, write_state};
 
 use crate::Error;
 use crate::evaluate::{Evaluation, Evaluator, Failure};
-use crate::states::{Item, State, stream_states};
+use crate::input::Bounded;
+use crate::states::{Item, State, stream_states_from};
+
+/// The largest states input `eval` holds in memory (1 GiB): a pipe or device, which cannot be
+/// read twice. A regular file is streamed, up to [`crate::states::MAX_STATES_FILE_BYTES`].
+pub const MAX_PIPED_STATES_BYTES: u64 = 1 << 30;
 
 /// M, C, G, M⁻¹ (None for a singular robot), F and τ = M q̈ + C q̇ + G at one state: always
 /// computed and checked, whatever the fields asked for.
@@ -147,6 +154,27 @@ fn columns(robot: &Evaluator, field: Field) -> usize {
     }
 }
 
+/// Refuses fields of `only` that `robot` cannot give (for `--only`, where the user named
+/// them: writing nothing for them and exiting 0 would look like success). Without `--only`
+/// the fields a robot lacks are left out, as documented.
+pub fn check_available(robot: &Evaluator, only: &[Field]) -> Result<(), Error> {
+    let missing = only
+        .iter()
+        .find(|f| !(f.function() == Function::Dynamics || robot.has(f.function())));
+    match missing {
+        None => Ok(()),
+        Some(f) => Err(Error::FieldUnavailable {
+            field: f.name(),
+            why: if matches!(f.function(), Function::Regressor | Function::BaseRegressor) {
+                "the numeric reference computes no regressor (use the default backend)"
+            } else {
+                "the robot's mass matrix is singular, so it has no forward dynamics, \
+                 kinematics or derivatives"
+            },
+        }),
+    }
+}
+
 /// The fields `robot` writes of those asked for: a singular robot has no kinematics or
 /// derivatives, the numeric reference no regressor.
 fn available(robot: &Evaluator, only: &[Field]) -> Vec<Field> {
@@ -156,8 +184,8 @@ fn available(robot: &Evaluator, only: &[Field]) -> Vec<Field> {
         .collect()
 }
 
-/// The arguments of `f` at state `s`; the forward-dynamics derivatives are taken at the
-/// state's own inverse dynamics τ, so that their q̈ is the state's.
+/// The arguments of `f` at state `s`; the forward-dynamics derivatives are taken at `tau`,
+/// the state's inverse dynamics plus its friction, so that their q̈ is the state's.
 fn arguments<'a>(f: Function, s: &'a State, tau: &'a [f64]) -> Vec<&'a [f64]> {
     use symdyn_generated::Argument;
     f.arguments()
@@ -199,7 +227,10 @@ fn evaluate_state(
                     let mut outs: Vec<Vec<f64>> =
                         robot.output_lengths(f).map(|l| vec![0.0; l]).collect();
                     let mut slices: Vec<&mut [f64]> = outs.iter_mut().map(|v| &mut v[..]).collect();
-                    let args = arguments(f, s, &c.tau);
+                    // τ + F: the torque under which the forward dynamics (friction
+                    // included) give back the state's own q̈.
+                    let driving: Vec<f64> = c.tau.iter().zip(&c.f).map(|(t, f)| t + f).collect();
+                    let args = arguments(f, s, &driving);
                     ev.eval(f, &args, &mut slices).map_err(failed)?;
                     let names = f.outputs().iter().map(|o| o.name);
                     if let Err(why) = check_finite(names.zip(outs.iter().map(|v| &v[..]))) {
@@ -224,6 +255,7 @@ fn evaluate_state(
 fn pass(
     robot: &Evaluator,
     path: &Path,
+    input: impl Read,
     only: &[Field],
     out: Option<&mut dyn Write>,
 ) -> Result<(), Error> {
@@ -232,7 +264,7 @@ fn pass(
     let writing = out.is_some();
     let mut w = JsonLines::new(out.unwrap_or(&mut sink));
     let names: Vec<&str> = only.iter().map(|f| f.name()).collect();
-    stream_states(path, robot.dof, &mut |item| {
+    stream_states_from(input, path, robot.dof, &mut |item| {
         let Item::State(i, s, obj) = &item else {
             return w.item(&item);
         };
@@ -259,6 +291,42 @@ pub fn eval_states(
     out: &mut dyn Write,
 ) -> Result<(), Error> {
     let only = available(robot, only);
-    pass(robot, states, &only, None)?;
-    pass(robot, states, &only, Some(out))
+    let io = |source| Error::Io {
+        path: states.to_path_buf(),
+        source,
+    };
+    let mut file = crate::input::open(states)?;
+    if file.metadata().is_ok_and(|m| m.is_file()) {
+        pass(robot, states, &mut file, &only, None)?;
+        file.rewind().map_err(io)?;
+        return pass(robot, states, &mut file, &only, Some(out));
+    }
+    // A pipe or device: the first pass keeps what it reads (so `/dev/zero` still fails at its
+    // first byte, not after filling the buffer), the second reads the copy.
+    let mut tee = Tee {
+        inner: Bounded::new(file, MAX_PIPED_STATES_BYTES),
+        copy: Vec::new(),
+    };
+    pass(robot, states, &mut tee, &only, None).map_err(|e| match e {
+        Error::States { path, what } if what.contains("larger than the limit") => Error::States {
+            path,
+            what: format!("{what} for a pipe or device (write it to a file to stream more)"),
+        },
+        e => e,
+    })?;
+    pass(robot, states, &tee.copy[..], &only, Some(out))
+}
+
+/// A reader that keeps a copy of everything read through it.
+struct Tee<R> {
+    inner: R,
+    copy: Vec<u8>,
+}
+
+impl<R: Read> Read for Tee<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        self.copy.extend_from_slice(&buf[..n]);
+        Ok(n)
+    }
 }
