@@ -12,8 +12,8 @@ use symdyn_identify::synthesize::{
 };
 
 use crate::CliError;
-use symdyn_session::output::{Inputs, Outputs, stage};
 use symdyn_session::input::Bounded;
+use symdyn_session::output::{Inputs, Outputs, stage};
 use symdyn_session::select;
 use symdyn_session::states::MAX_STATES_FILE_BYTES;
 

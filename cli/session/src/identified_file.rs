@@ -99,7 +99,8 @@ mod tests {
         assert!(line.contains("puma560_identified"), "{line}");
         let model = symdyn_model::load_robot_file(&out).unwrap();
         assert_eq!(model.name(), "puma560_identified");
-        let e = stage_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[], &[&data], &inputs, &data);
+        let e =
+            stage_identified_robot_file(&sel, robot.as_ref(), &pi_b, &[], &[&data], &inputs, &data);
         assert!(e.unwrap_err().to_string().contains("input"));
         assert_eq!(std::fs::read_to_string(&data).unwrap(), "x");
 
@@ -107,7 +108,8 @@ mod tests {
         let robot = crate::regressor::select_regressor(&urdf).unwrap();
         let pi_b = vec![0.0; robot.base_count()];
         let out = dir.path().join("u.toml");
-        let e = stage_identified_robot_file(&urdf, robot.as_ref(), &pi_b, &[], &[&data], &inputs, &out);
+        let e =
+            stage_identified_robot_file(&urdf, robot.as_ref(), &pi_b, &[], &[&data], &inputs, &out);
         assert!(e.unwrap_err().to_string().contains("URDF"));
         assert!(!out.exists());
     }
