@@ -201,3 +201,15 @@ def test_the_controller_converges_on_the_mujoco_plant(models, delay):
     # (Measured: 8.7e-15 rad and 5.2e-14 N·m at D = 0.8 s, 1.0e-14 and 6.4e-14 at 1 s.)
     assert np.abs(run["q"] - ref["q"]).max() < 1e-10
     assert np.abs(run["tau_cmd"] - ref["tau_cmd"]).max() < 1e-9
+
+
+def test_the_readmes_mujoco_loop_converges(root, capsys, monkeypatch):
+    # The README's 20-line loop, run as written (from the workspace root): it must print a
+    # final error below a millirad, as its comment says it does.
+    text = (root / "README.md").read_text()
+    start = text.index('import sys; sys.path.insert(0, "python/tests")')
+    block = text[start:text.index("```", start)]
+    monkeypatch.chdir(root)
+    exec(compile(block, "README.md", "exec"), {})
+    printed = float(capsys.readouterr().out.split()[-1])
+    assert printed < 1e-3, printed
