@@ -8,42 +8,10 @@ use symdyn_runtime::{Argument, CallError, DimensionError, Function};
 
 use crate::{Jit, JitError, JitFunction, Options, Spec};
 
-/// The roots of `f`'s compiled function, concatenated in output order: the graph's results of
-/// the generated function (the base regressor cut from the regressor's). The forward-dynamics
-/// derivatives are the graph's ∂τ/∂q, ∂τ/∂q̇ at q̈ = FD(q, q̇, τ) and the packed LDLᵀ factors
-/// of M, which [`JitRobot::eval`] solves with as the generated wrapper does. Empty for a
-/// function the expansion does not have (M⁻¹ of a singular M).
+/// The roots of `f`'s compiled function ([`Expansion::catalogue_roots`]): the forward-dynamics
+/// derivatives' are solved by [`JitRobot::eval`] as the generated wrapper does.
 pub fn roots(e: &Expansion, f: Function) -> Vec<Id> {
-    let (k, d) = (&e.kinematics, &e.derivatives);
-    match f {
-        Function::MassMatrix => e.m.clone(),
-        Function::CoriolisMatrix => e.c.clone(),
-        Function::Gravity => e.g.clone(),
-        Function::MassMatrixInverse => e.minv.clone(),
-        Function::Bias => e.bias.clone(),
-        Function::Friction => e.friction.clone(),
-        Function::InverseDynamics => d.inverse_dynamics.clone(),
-        Function::ForwardDynamics => e.qdd.clone(),
-        Function::Dynamics => [&e.m[..], &e.c, &e.g, &e.minv].concat(),
-        Function::ToolPose => k.tool_pose.clone(),
-        Function::ToolJacobian => k.tool_jacobian.clone(),
-        Function::ToolPoseJacobian => [&k.tool_pose[..], &k.tool_jacobian].concat(),
-        Function::LinkPoses => k.link_poses.clone(),
-        Function::ToolJacobianDotQd => k.tool_jacobian_dot_qd.clone(),
-        Function::InverseDynamicsDerivatives => [&d.dtau_dq[..], &d.dtau_dqd].concat(),
-        Function::ForwardDynamicsDerivatives => {
-            [&d.fd_dtau_dq[..], &d.fd_dtau_dqd, &d.ldl_factor].concat()
-        }
-        Function::Regressor => e.regressor.clone(),
-        Function::BaseRegressor => (0..e.n)
-            .flat_map(|j| {
-                e.base
-                    .columns
-                    .iter()
-                    .map(move |&c| e.regressor[j * 10 * e.n + c])
-            })
-            .collect(),
-    }
+    e.catalogue_roots(f)
 }
 
 /// Values kept on the stack by [`JitRobot::eval`] (inputs, a multi-result function's results,

@@ -27,6 +27,7 @@ pub mod kinematics;
 pub mod ldl;
 pub mod mass;
 pub mod regressor;
+mod roots;
 pub mod sym;
 
 use crate::expr::{Graph, Id, Var};

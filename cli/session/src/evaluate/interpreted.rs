@@ -2,7 +2,6 @@
 //! from, evaluated node by node ([`Expansion::evaluate`]).
 
 use symdyn_codegen::dynamics::{Expansion, GraphInputs};
-use symdyn_codegen::expr::Id;
 use symdyn_generated::{Argument, Function};
 
 use super::{Args, Failure, wrong_outputs};
@@ -21,40 +20,6 @@ fn inputs<'a>(f: Function, a: &Args<'a>) -> GraphInputs<'a> {
     g
 }
 
-/// The roots of `f`'s results, concatenated in output order (the base regressor is cut from
-/// the regressor's).
-fn roots(e: &Expansion, f: Function) -> Vec<Id> {
-    let (k, d) = (&e.kinematics, &e.derivatives);
-    match f {
-        Function::MassMatrix => e.m.clone(),
-        Function::CoriolisMatrix => e.c.clone(),
-        Function::Gravity => e.g.clone(),
-        Function::MassMatrixInverse => e.minv.clone(),
-        Function::Bias => e.bias.clone(),
-        Function::Friction => e.friction.clone(),
-        Function::InverseDynamics => d.inverse_dynamics.clone(),
-        Function::ForwardDynamics => e.qdd.clone(),
-        Function::Dynamics => [&e.m[..], &e.c, &e.g, &e.minv].concat(),
-        Function::ToolPose => k.tool_pose.clone(),
-        Function::ToolJacobian => k.tool_jacobian.clone(),
-        Function::ToolPoseJacobian => [&k.tool_pose[..], &k.tool_jacobian].concat(),
-        Function::LinkPoses => k.link_poses.clone(),
-        Function::ToolJacobianDotQd => k.tool_jacobian_dot_qd.clone(),
-        Function::InverseDynamicsDerivatives => [&d.dtau_dq[..], &d.dtau_dqd].concat(),
-        Function::Regressor => e.regressor.clone(),
-        Function::BaseRegressor => (0..e.n)
-            .flat_map(|j| {
-                e.base
-                    .columns
-                    .iter()
-                    .map(move |&c| e.regressor[j * 10 * e.n + c])
-            })
-            .collect(),
-        // Solved below, from the graph's ∂τ/∂x and LDLᵀ factors.
-        Function::ForwardDynamicsDerivatives => Vec::new(),
-    }
-}
-
 /// Evaluates `f` of `e` at one state.
 pub(super) fn eval(
     e: &Expansion,
@@ -66,7 +31,7 @@ pub(super) fn eval(
     if f == Function::ForwardDynamicsDerivatives {
         return forward_dynamics_derivatives(e, &inputs, out);
     }
-    let values = e.evaluate(&roots(e, f), &inputs)?;
+    let values = e.evaluate(&e.catalogue_roots(f), &inputs)?;
     if out.iter().map(|o| o.len()).sum::<usize>() != values.len() {
         return Err(wrong_outputs(f));
     }
