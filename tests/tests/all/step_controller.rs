@@ -2,8 +2,8 @@
 //! `symdyn.Controller`) against `symdyn simulate`'s own closed loop: fed the measured states of
 //! a simulated run, it must send exactly the commands the simulator's controller sent, bit for
 //! bit, on Baxter's compiled code, on a robot file through the JIT and with a robot-side loop.
-//! Also: no allocation per step, the documented errors, and the controller on arms of 5 and 4
-//! joints (robot files, through the JIT) converging on their example tasks.
+//! Also: no allocation per step, the documented errors, and the controller on arms of 5, 4 and
+//! 10 joints (robot files, through the JIT) converging on their example tasks.
 
 use symdyn_session::{
     CommandOut, SimulateSettings, StepController, StepError, parse_robot_side_loop, simulate,
@@ -207,9 +207,9 @@ fn plant_settings_are_refused() {
 }
 
 #[test]
-fn arms_of_five_and_four_joints_converge_on_their_tasks() {
-    for (name, dof) in [("arm5", 5), ("scara4", 4)] {
-        let run = simulate(&example_arm(name, 0.5)).expect("the run");
+fn arms_of_five_four_and_ten_joints_converge_on_their_tasks() {
+    for (name, dof, delay) in [("arm5", 5, 0.5), ("scara4", 4, 0.5), ("arm10", 10, 1.0)] {
+        let run = simulate(&example_arm(name, delay)).expect("the run");
         assert_eq!(run.joint_names.len(), dof);
         let summary = &run.report["summary"];
         let err = summary["max_err_window"].as_f64().unwrap();
