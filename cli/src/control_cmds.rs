@@ -116,7 +116,8 @@ pub fn robustness_cmd<const N: usize, R: Robot<N>>(
     let (base, servo) = args.settings::<N>()?;
     let task = symdyn_session::task(robot, args.trajectory.as_deref())?;
     let usage = |e: String| ControlCmdError::Usage(e);
-    let nominal = symdyn_session::select(robot.name())?.model;
+    // The argument, not `robot.name()`: a robot file's name is not a path to it.
+    let nominal = symdyn_session::select(&args.robot)?.model;
     let mut boxes = Vec::new();
     for name in &args.other_plant {
         let model = symdyn_session::select(name)?.model;

@@ -43,7 +43,8 @@ pub fn resolve<const N: usize>(
         return Ok((None, after, spec));
     }
     if !changed {
-        let arm = Erased::<N>::new(crate::controlled_arm(base)?)?;
+        let arm = Erased::<N>::new(crate::controlled_arm(base)?)
+            .map_err(|e| usage(format!("--plant-model {base}: {e}")))?;
         return Ok((Some(Box::new(arm)), after, spec));
     }
     let plant = numeric_plant::<N>(base, args, carried, &mut spec)?;
