@@ -18,7 +18,9 @@
 //! tanh its `tanh`, both called through registered symbols, and sign is the runtime's
 //! branch-free `sign`.
 
+mod calls;
 mod lower;
+mod plan;
 mod robot;
 
 use std::time::{Duration, Instant};

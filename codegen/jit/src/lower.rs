@@ -3,10 +3,10 @@
 //!
 //! The operations are those of [`symdyn_codegen::emit::schedule`] (the order the emitted Rust
 //! binds its `let`s in), cut into parts of at most `max_ops` operations like the emitter's
-//! `#[inline(never)]` parts: each part is a function of its own that loads the values earlier
-//! parts left in a scratch array and stores the values later parts read; the public function
-//! holds the scratch array in its stack frame and calls the parts in turn. Results are stored
-//! into the output array as soon as they are computed.
+//! `#[inline(never)]` parts ([`crate::plan::Plan`]): each part is a function of its own that
+//! loads the values earlier parts left in a scratch array and stores the values later parts
+//! read; the public function holds the scratch array in its stack frame and calls the parts in
+//! turn. Results are stored into the output array as soon as they are computed.
 //!
 //! Each node is one IEEE operation on its operands' values (no fusion, no reassociation:
 //! Cranelift does neither), so the values are those of the emitted Rust whatever the order;
@@ -16,7 +16,7 @@
 use std::collections::HashMap;
 
 use cranelift_codegen::ir::{
-    AbiParam, FuncRef, InstBuilder, MemFlags, Signature, StackSlotData, StackSlotKind, Value, types,
+    FuncRef, InstBuilder, MemFlags, StackSlotData, StackSlotKind, Value, types,
 };
 use cranelift_frontend::{FunctionBuilder, FunctionBuilderContext};
 use cranelift_module::{FuncId, Linkage, Module};
@@ -24,115 +24,8 @@ use symdyn_codegen::expr::{Graph, Id, Node};
 
 use crate::JitError;
 
-/// The symbol of the `sin_cos` the JIT code calls.
-pub(crate) const SIN_COS: &str = "symdyn_jit_sin_cos";
-/// The symbol of the `tanh` the JIT code calls.
-pub(crate) const TANH: &str = "symdyn_jit_tanh";
-
-/// `(sin x, cos x)` of the runtime, written to `out[0]`, `out[1]`.
-///
-/// # Safety
-/// `out` is valid for two writes.
-pub(crate) unsafe extern "C" fn sin_cos(x: f64, out: *mut f64) {
-    let (s, c) = symdyn_runtime::math::sin_cos(x);
-    // SAFETY: the JIT code passes a 16-byte stack slot of its own.
-    unsafe {
-        out.write(s);
-        out.add(1).write(c);
-    }
-}
-
-/// The runtime's `tanh`.
-pub(crate) extern "C" fn tanh(x: f64) -> f64 {
-    symdyn_runtime::math::tanh(x)
-}
-
-/// The operations of a function cut into parts, and the scratch slots of the values carried
-/// from one part to a later one.
-pub(crate) struct Plan {
-    /// The operations of each part, in order.
-    pub parts: Vec<Vec<Id>>,
-    /// The scratch slot of each value a later part reads.
-    pub slot: HashMap<Id, usize>,
-}
-
-impl Plan {
-    /// Cuts `order` into parts of at most `max_ops` operations.
-    pub fn new(g: &Graph, order: &[Id], max_ops: usize) -> Plan {
-        let max_ops = max_ops.max(1);
-        let parts: Vec<Vec<Id>> = if order.is_empty() {
-            vec![Vec::new()]
-        } else {
-            order.chunks(max_ops).map(<[Id]>::to_vec).collect()
-        };
-        let mut part_of = HashMap::new();
-        for (p, ids) in parts.iter().enumerate() {
-            for &id in ids {
-                part_of.insert(id, p);
-            }
-        }
-        let mut slot = HashMap::new();
-        if parts.len() > 1 {
-            let mut carried = Vec::new();
-            for (p, ids) in parts.iter().enumerate() {
-                for &id in ids {
-                    for o in g.node(id).operands() {
-                        if part_of.get(&o).is_some_and(|&q| q < p) {
-                            carried.push(o);
-                        }
-                    }
-                }
-            }
-            let carried: std::collections::HashSet<Id> = carried.into_iter().collect();
-            // Slots in schedule order, as the emitter numbers them.
-            for &id in order.iter().filter(|id| carried.contains(id)) {
-                let k = slot.len();
-                slot.insert(id, k);
-            }
-        }
-        Plan { parts, slot }
-    }
-}
-
-/// The functions every lowered function calls.
-pub(crate) struct Callees {
-    /// `sin_cos(x, out)`.
-    pub sin_cos: FuncId,
-    /// `tanh(x)`.
-    pub tanh: FuncId,
-}
-
-impl Callees {
-    /// Declares the runtime's functions in `module`.
-    pub fn declare<M: Module>(module: &mut M) -> Result<Callees, JitError> {
-        let ptr = module.target_config().pointer_type();
-        let mut sc = module.make_signature();
-        sc.params.push(AbiParam::new(types::F64));
-        sc.params.push(AbiParam::new(ptr));
-        let mut th = module.make_signature();
-        th.params.push(AbiParam::new(types::F64));
-        th.returns.push(AbiParam::new(types::F64));
-        Ok(Callees {
-            sin_cos: module
-                .declare_function(SIN_COS, Linkage::Import, &sc)
-                .map_err(JitError::module)?,
-            tanh: module
-                .declare_function(TANH, Linkage::Import, &th)
-                .map_err(JitError::module)?,
-        })
-    }
-}
-
-/// The signature `extern "C" fn(inputs: *const f64, outputs: *mut f64)` (and a third pointer,
-/// the scratch array, for parts).
-pub(crate) fn signature<M: Module>(module: &M, pointers: usize) -> Signature {
-    let ptr = module.target_config().pointer_type();
-    let mut s = module.make_signature();
-    for _ in 0..pointers {
-        s.params.push(AbiParam::new(ptr));
-    }
-    s
-}
+pub(crate) use crate::calls::{Callees, SIN_COS, TANH, signature, sin_cos, tanh};
+pub(crate) use crate::plan::Plan;
 
 /// What one function computes: its roots, and the output positions of each.
 pub(crate) struct Target<'a> {
