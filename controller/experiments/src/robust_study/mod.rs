@@ -51,8 +51,6 @@
 //! predictor's RK4 stable at Ts = 10 ms differs from the plant's sign by up to c near every
 //! velocity reversal, ≈ 10 rad/s² on a 0.01 kg·m² link — even the exact model gives 0.13 rad.
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use serde::Serialize;
 use symdyn_controller::numeric::NumericRobot;
 use symdyn_controller::observer::filter_for_delay;
@@ -60,13 +58,17 @@ use symdyn_controller::perturb::{perturbed, with_payload};
 use symdyn_controller::plant::Adjusted;
 use symdyn_controller::robust::{COULOMB_SMOOTHING, FirmwareGravity, JointFriction};
 use symdyn_controller::{ControlError, InitialInput, QuinticTrajectory, Summary, simulate_plant};
-use symdyn_identify::excite::{ExciteOptions, TrajectoryPoint, design_excitation};
-use symdyn_identify::synthesize::{ModelTorques, synthesize};
-use symdyn_identify::{Compiled, DriveTerms, Friction, Options, Sample, identify};
+use symdyn_identify::excite::TrajectoryPoint;
 use symdyn_model::{Drive, Model};
-use symdyn_runtime::{AnyRobot, Dynamics, JointLimits, Robot};
+use symdyn_runtime::{AnyRobot, Robot};
 
 use crate::run::RunSettings;
+
+mod identified;
+mod pickup;
+
+pub use identified::{IdentifiedModel, excitation, identify_plant};
+pub use pickup::Pickup;
 
 /// A plant the controller does not know: a row of the table.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -177,71 +179,6 @@ impl Method {
     }
 }
 
-/// A plant that becomes another at a given time (a payload picked up). The simulator integrates
-/// its plant by RK4 only (four forward-dynamics calls per plant step, nothing else calls the
-/// plant), so the time is counted in forward-dynamics calls: a new `Pickup` per run.
-pub struct Pickup<'a, const N: usize> {
-    before: &'a dyn Robot<N>,
-    after: &'a dyn Robot<N>,
-    calls: AtomicUsize,
-    switch_at: usize,
-}
-
-impl<'a, const N: usize> Pickup<'a, N> {
-    /// `before` until `at` s, then `after`, for a plant integrated at step `h` s.
-    pub fn new(before: &'a dyn Robot<N>, after: &'a dyn Robot<N>, at: f64, h: f64) -> Self {
-        Self {
-            before,
-            after,
-            calls: AtomicUsize::new(0),
-            switch_at: 4 * (at / h).round() as usize,
-        }
-    }
-
-    fn now(&self) -> &'a dyn Robot<N> {
-        if self.calls.load(Ordering::Relaxed) < self.switch_at {
-            self.before
-        } else {
-            self.after
-        }
-    }
-}
-
-impl<const N: usize> Robot<N> for Pickup<'_, N> {
-    fn name(&self) -> &'static str {
-        self.before.name()
-    }
-    fn joint_names(&self) -> &'static [&'static str; N] {
-        self.before.joint_names()
-    }
-    fn limits(&self) -> &'static [JointLimits; N] {
-        self.before.limits()
-    }
-    fn mass_matrix(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        self.now().mass_matrix(q)
-    }
-    fn coriolis_matrix(&self, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
-        self.now().coriolis_matrix(q, qd)
-    }
-    fn gravity(&self, q: &[f64; N]) -> [f64; N] {
-        self.now().gravity(q)
-    }
-    fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        self.now().mass_matrix_inverse(q)
-    }
-    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
-        self.now().bias(q, qd)
-    }
-    fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
-        let r = self.now().forward_dynamics(q, qd, tau);
-        self.calls.fetch_add(1, Ordering::Relaxed);
-        r
-    }
-    fn dynamics(&self, q: &[f64; N], qd: &[f64; N]) -> Dynamics<N> {
-        self.now().dynamics(q, qd)
-    }
-}
-
 /// What the study needs of the robot: the compiled-in nominal arm (the firmware's model and the
 /// `paper` columns' model), its robot file as a [`Model`] and its base regressor.
 pub struct Setup<'a, R: Robot<7>> {
@@ -257,95 +194,6 @@ pub struct Setup<'a, R: Robot<7>> {
     pub sigma: f64,
     /// Duration of the excitation (s, sampled at 100 Hz).
     pub excitation_seconds: f64,
-}
-
-/// The result of identifying one plant.
-#[derive(Debug, Clone, Serialize)]
-pub struct IdentifiedModel {
-    /// The identified viscous coefficients.
-    pub viscous: [f64; 7],
-    /// The identified Coulomb torques.
-    pub coulomb: [f64; 7],
-    /// RMS torque residual on the data (N·m).
-    pub rms: f64,
-    /// `|K π − π_b| / |π_b|` of the physically consistent robot file.
-    pub file_residual: f64,
-    /// The identified robot file's model (no drive terms: the friction is in the two arrays).
-    #[serde(skip)]
-    pub model: Option<Model>,
-}
-
-/// The excitation trajectory: designed once on the nominal base regressor.
-pub fn excitation(
-    compiled: &'static dyn AnyRobot,
-    seconds: f64,
-) -> Result<Vec<TrajectoryPoint>, ControlError> {
-    let opts = ExciteOptions::new(seconds);
-    design_excitation(&Compiled(compiled), &opts)
-        .map(|e| e.trajectory)
-        .map_err(|e| ControlError::InvalidConfig(format!("excitation: {e}")))
-}
-
-/// Identifies `plant` (its torques along `trajectory` plus noise σ, seeded): base parameters,
-/// viscous and Coulomb friction, then the physically consistent robot file.
-pub fn identify_plant(
-    compiled: &'static dyn AnyRobot,
-    plant: &Model,
-    trajectory: &[TrajectoryPoint],
-    sigma: f64,
-    seed: u64,
-) -> Result<IdentifiedModel, ControlError> {
-    let bad = |what: &str, e: String| ControlError::InvalidConfig(format!("{what}: {e}"));
-    let meas = synthesize(&ModelTorques(plant), trajectory, sigma, seed)
-        .map_err(|e| bad("measure", e.to_string()))?;
-    let samples: Vec<Sample> = meas
-        .into_iter()
-        .map(|m| Sample {
-            q: m.q,
-            qd: m.qd,
-            qdd: m.qdd,
-            tau: m.tau,
-        })
-        .collect();
-    let regressor = Compiled(compiled);
-    let options = Options {
-        friction: Friction {
-            viscous: true,
-            coulomb: true,
-            armature: false,
-        },
-        known_drive: vec![DriveTerms::default(); 7],
-        ..Options::default()
-    };
-    let id = identify(&regressor, &samples, &[], &options, &mut |_| {})
-        .map_err(|e| bad("identify", e.to_string()))?;
-    let pi_b: Vec<f64> = id.base_parameters.iter().map(|p| p.value).collect();
-    let source = compiled
-        .source_files()
-        .first()
-        .ok_or_else(|| bad("identify", "no robot file text".into()))?;
-    let (file, _) = symdyn_identify::robot_file::identify_robot_file(
-        source.text,
-        &regressor,
-        &pi_b,
-        &id.friction,
-        compiled.source(),
-        &["synthesized"],
-    )
-    .map_err(|e| bad("robot file", e.to_string()))?;
-    let model = symdyn_model::parse_robot_str("identified", std::path::Path::new("."), &file.text)
-        .map_err(|e| bad("identified robot file", e.to_string()))?
-        .without_drives();
-    let coef = |j: usize, f: fn(&symdyn_identify::report::JointFriction) -> Option<f64>| {
-        id.friction.get(j).and_then(f).unwrap_or(0.0).max(0.0)
-    };
-    Ok(IdentifiedModel {
-        viscous: std::array::from_fn(|j| coef(j, |f| f.viscous.as_ref().map(|c| c.value))),
-        coulomb: std::array::from_fn(|j| coef(j, |f| f.coulomb.as_ref().map(|c| c.value))),
-        rms: id.rms_train,
-        file_residual: file.residual,
-        model: Some(model),
-    })
 }
 
 /// One cell.
