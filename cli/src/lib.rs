@@ -155,7 +155,7 @@ pub fn run() -> ExitCode {
         } => bench::bench(&robot, json, millis),
         Command::Simulate(a) => control_cmds::simulate_cmd(&a).map_err(control_error),
         Command::Reproduce(a) => {
-            symdyn_session::with_arm!(&a.robot, |r| { control_cmds::reproduce_cmd(r, &a) })
+            symdyn_session::with_arm!(&a.robot, |r| control_cmds::reproduce_cmd(r, &a))
                 .map_err(control_error)
         }
         Command::Sweep(a) => {
@@ -163,7 +163,7 @@ pub fn run() -> ExitCode {
                 .map_err(control_error)
         }
         Command::Robustness(a) => {
-            symdyn_session::with_any_arm!(&a.robot, |r| { control_cmds::robustness_cmd(r, &a) })
+            symdyn_session::with_any_arm!(&a.robot, |r| control_cmds::robustness_cmd(r, &a))
                 .map_err(control_error)
         }
         Command::Identify(a) => identify_cmd::identify_cmd(&a),

@@ -5,7 +5,7 @@ use std::sync::Mutex;
 
 use symdyn_model::Model;
 use symdyn_model::numeric::{self, Workspace};
-use symdyn_runtime::{JointLimits, Robot};
+use symdyn_runtime::{InverseDynamics, JointLimits, Robot};
 
 use crate::ControlError;
 
@@ -77,7 +77,7 @@ where
     }
 }
 
-impl<const N: usize> Robot<N> for NumericRobot<N> {
+impl<const N: usize> InverseDynamics<N> for NumericRobot<N> {
     fn name(&self) -> &'static str {
         self.name
     }
@@ -106,6 +106,16 @@ impl<const N: usize> Robot<N> for NumericRobot<N> {
         nan_on_error(r, &mut g, f64::NAN);
         g
     }
+    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
+        let mut b = [0.0; N];
+        let r = self.with_ws(|model, ws| numeric::bias(model, ws, q, qd, &mut b));
+        nan_on_error(r, &mut b, f64::NAN);
+        b
+    }
+    // `dynamics`: the trait default (M, C, G and M⁻¹ from the four functions above).
+}
+
+impl<const N: usize> Robot<N> for NumericRobot<N> {
     fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
         let mut m = [[0.0; N]; N];
         let r = self
@@ -113,17 +123,10 @@ impl<const N: usize> Robot<N> for NumericRobot<N> {
         nan_on_error(r, m.as_flattened_mut(), f64::NAN);
         m
     }
-    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
-        let mut b = [0.0; N];
-        let r = self.with_ws(|model, ws| numeric::bias(model, ws, q, qd, &mut b));
-        nan_on_error(r, &mut b, f64::NAN);
-        b
-    }
     fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
         let mut a = [0.0; N];
         let r = self.with_ws(|model, ws| numeric::forward_dynamics(model, ws, q, qd, tau, &mut a));
         nan_on_error(r, &mut a, f64::NAN);
         a
     }
-    // `dynamics`: the trait default (M, C, G and M⁻¹ from the four functions above).
 }

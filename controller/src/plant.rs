@@ -2,7 +2,7 @@
 //! [`Adjusted`], with the two changes the simulator needs: model mismatch ([`Scaled`]) and ideal
 //! gravity compensation ([`GravityCompensated`]).
 
-use symdyn_runtime::{Dynamics, JointLimits, Robot};
+use symdyn_runtime::{Dynamics, InverseDynamics, JointLimits, Robot};
 
 /// One classical RK4 step of the joint state under a torque held constant over `h`.
 #[inline]
@@ -122,7 +122,9 @@ impl<'a, R: ?Sized, A> Adjusted<'a, R, A> {
     }
 }
 
-impl<const N: usize, R: Robot<N> + ?Sized, A: Adjustment<N>> Robot<N> for Adjusted<'_, R, A> {
+impl<const N: usize, R: Robot<N> + ?Sized, A: Adjustment<N>> InverseDynamics<N>
+    for Adjusted<'_, R, A>
+{
     fn name(&self) -> &'static str {
         self.robot.name()
     }
@@ -141,11 +143,14 @@ impl<const N: usize, R: Robot<N> + ?Sized, A: Adjustment<N>> Robot<N> for Adjust
     fn gravity(&self, q: &[f64; N]) -> [f64; N] {
         self.adjustment.gravity(self.robot, q)
     }
-    fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        self.adjustment.mass_matrix_inverse(self.robot, q)
-    }
     fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
         self.adjustment.bias(self.robot, q, qd)
+    }
+}
+
+impl<const N: usize, R: Robot<N> + ?Sized, A: Adjustment<N>> Robot<N> for Adjusted<'_, R, A> {
+    fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        self.adjustment.mass_matrix_inverse(self.robot, q)
     }
     fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
         self.adjustment.forward_dynamics(self.robot, q, qd, tau)
@@ -228,7 +233,7 @@ impl<const N: usize> Adjustment<N> for MassScale {
 }
 
 /// An ideal gravity compensator (when enabled): it adds `G(q)` to every commanded torque, so the
-/// commanded torque sees `M q̈ + C q̇ = τ` and [`Robot::gravity`] is zero. This is how Baxter runs
+/// commanded torque sees `M q̈ + C q̇ = τ` and [`InverseDynamics::gravity`] is zero. This is how Baxter runs
 /// in torque mode ("no control torque before t = D" leaves it stationary). Disabled, it changes
 /// nothing.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

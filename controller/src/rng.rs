@@ -1,9 +1,13 @@
-//! A small seeded PRNG (SplitMix64) with Gaussian samples, for reproducible measurement noise.
+//! Gaussian samples for reproducible measurement noise and perturbed plants, drawn from the
+//! runtime's seeded generator ([`SplitMix64`]).
 
-/// SplitMix64 generator with a Box–Muller normal sampler.
+use symdyn_runtime::rng::SplitMix64;
+
+/// The runtime's [`SplitMix64`] with a Box–Muller normal sampler (the second deviate of each
+/// pair is kept for the next call).
 #[derive(Debug, Clone)]
 pub struct Rng {
-    state: u64,
+    bits: SplitMix64,
     spare: Option<f64>,
 }
 
@@ -11,23 +15,19 @@ impl Rng {
     /// A generator from a seed (equal seeds give equal streams).
     pub fn new(seed: u64) -> Self {
         Self {
-            state: seed,
+            bits: SplitMix64::new(seed),
             spare: None,
         }
     }
 
     /// Next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
-        self.state = self.state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        self.bits.next_u64()
     }
 
-    /// Uniform in (0, 1).
+    /// Uniform in (0, 1) ([`SplitMix64::unit_open`]).
     pub fn uniform(&mut self) -> f64 {
-        ((self.next_u64() >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        self.bits.unit_open()
     }
 
     /// Standard normal sample.

@@ -1,7 +1,7 @@
 //! Hand-written arms with closed-form dynamics, for tests and benchmarks: a 1-DOF pendulum and a
 //! 2-link planar arm in a vertical plane.
 
-use symdyn_runtime::{Dynamics, JointLimits, Robot};
+use symdyn_runtime::{Dynamics, InverseDynamics, JointLimits, Robot};
 
 const WIDE: JointLimits = JointLimits {
     lower: -10.0,
@@ -35,7 +35,7 @@ impl Pendulum {
     };
 }
 
-impl Robot<1> for Pendulum {
+impl InverseDynamics<1> for Pendulum {
     fn name(&self) -> &'static str {
         "pendulum"
     }
@@ -54,11 +54,14 @@ impl Robot<1> for Pendulum {
     fn gravity(&self, q: &[f64; 1]) -> [f64; 1] {
         [self.m * self.g * self.l * q[0].sin()]
     }
-    fn mass_matrix_inverse(&self, _q: &[f64; 1]) -> [[f64; 1]; 1] {
-        [[1.0 / (self.m * self.l * self.l)]]
-    }
     fn bias(&self, q: &[f64; 1], _qd: &[f64; 1]) -> [f64; 1] {
         self.gravity(q)
+    }
+}
+
+impl Robot<1> for Pendulum {
+    fn mass_matrix_inverse(&self, _q: &[f64; 1]) -> [[f64; 1]; 1] {
+        [[1.0 / (self.m * self.l * self.l)]]
     }
     fn forward_dynamics(&self, q: &[f64; 1], _qd: &[f64; 1], tau: &[f64; 1]) -> [f64; 1] {
         [(tau[0] - self.gravity(q)[0]) / (self.m * self.l * self.l)]
@@ -107,7 +110,7 @@ impl TwoLinkArm {
     }
 }
 
-impl Robot<2> for TwoLinkArm {
+impl InverseDynamics<2> for TwoLinkArm {
     fn name(&self) -> &'static str {
         "two_link"
     }
@@ -138,11 +141,6 @@ impl Robot<2> for TwoLinkArm {
             + self.m[1] * self.lc[1] * self.g * c12;
         [g1, self.m[1] * self.lc[1] * self.g * c12]
     }
-    fn mass_matrix_inverse(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
-        let [[a, b], [_, d]] = self.mass_matrix(q);
-        let det = a * d - b * b;
-        [[d / det, -b / det], [-b / det, a / det]]
-    }
     fn bias(&self, q: &[f64; 2], qd: &[f64; 2]) -> [f64; 2] {
         let c = self.coriolis_matrix(q, qd);
         let g = self.gravity(q);
@@ -150,6 +148,14 @@ impl Robot<2> for TwoLinkArm {
             c[0][0] * qd[0] + c[0][1] * qd[1] + g[0],
             c[1][0] * qd[0] + c[1][1] * qd[1] + g[1],
         ]
+    }
+}
+
+impl Robot<2> for TwoLinkArm {
+    fn mass_matrix_inverse(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
+        let [[a, b], [_, d]] = self.mass_matrix(q);
+        let det = a * d - b * b;
+        [[d / det, -b / det], [-b / det, a / det]]
     }
     fn forward_dynamics(&self, q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2]) -> [f64; 2] {
         let mi = self.mass_matrix_inverse(q);

@@ -50,7 +50,7 @@ fn control_step_does_not_allocate() {
 
 #[test]
 fn baxter_control_step_does_not_allocate() {
-    use symdyn_generated::Robot;
+    use symdyn_generated::InverseDynamics;
     let robot = symdyn_generated::baxter_left::BaxterLeft;
     // Two poses well inside Baxter's limits; the paper's task lives in symdyn-experiments.
     let traj = QuinticTrajectory::new(

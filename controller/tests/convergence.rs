@@ -7,7 +7,7 @@ use symdyn_controller::{
     ControllerConfig, ErrorState, Gains, QuinticTrajectory, SimConfig, TrackingLaw, Trajectory,
     simulate,
 };
-use symdyn_generated::Robot;
+use symdyn_generated::InverseDynamics;
 
 #[test]
 fn delay_free_loop_converges_at_the_rate_the_gains_set() {

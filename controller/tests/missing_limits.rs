@@ -5,7 +5,7 @@ use symdyn_controller::test_arms::TwoLinkArm;
 use symdyn_controller::{
     ControlError, Controller, ControllerConfig, Gains, QuinticTrajectory, SampledDelay,
 };
-use symdyn_generated::{JointLimits, Robot};
+use symdyn_generated::{InverseDynamics, JointLimits, Robot};
 
 /// The standard two-link arm with no effort limit on its elbow.
 #[derive(Debug)]
@@ -26,7 +26,7 @@ static LIMITS: [JointLimits; 2] = [
     },
 ];
 
-impl Robot<2> for NoElbowEffort {
+impl InverseDynamics<2> for NoElbowEffort {
     fn name(&self) -> &'static str {
         "no_elbow_effort"
     }
@@ -45,6 +45,9 @@ impl Robot<2> for NoElbowEffort {
     fn gravity(&self, q: &[f64; 2]) -> [f64; 2] {
         self.0.gravity(q)
     }
+}
+
+impl Robot<2> for NoElbowEffort {
     fn mass_matrix_inverse(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
         self.0.mass_matrix_inverse(q)
     }

@@ -5,7 +5,7 @@ use symdyn_controller::linalg::max_abs;
 use symdyn_controller::summary::RunInfo;
 use symdyn_controller::test_arms::TwoLinkArm;
 use symdyn_controller::{ControllerConfig, Gains, Sample, SampledDelay, Summary};
-use symdyn_generated::Robot;
+use symdyn_generated::{InverseDynamics, Robot};
 
 fn sample(t: f64, e: f64, tau: f64) -> Sample<2> {
     Sample {
@@ -105,7 +105,7 @@ fn a_nan_first_sample_leaves_no_nan_fields() {
 /// A model whose bias is NaN: the first commanded torque is NaN.
 struct NanBias(TwoLinkArm);
 
-impl Robot<2> for NanBias {
+impl InverseDynamics<2> for NanBias {
     fn name(&self) -> &'static str {
         "nan_bias"
     }
@@ -124,11 +124,14 @@ impl Robot<2> for NanBias {
     fn gravity(&self, q: &[f64; 2]) -> [f64; 2] {
         self.0.gravity(q)
     }
-    fn mass_matrix_inverse(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
-        self.0.mass_matrix_inverse(q)
-    }
     fn bias(&self, _q: &[f64; 2], _qd: &[f64; 2]) -> [f64; 2] {
         [f64::NAN; 2]
+    }
+}
+
+impl Robot<2> for NanBias {
+    fn mass_matrix_inverse(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
+        self.0.mass_matrix_inverse(q)
     }
 }
 

@@ -5,7 +5,7 @@
 
 use symdyn_controller::plant::{GravityCompensated, Scaled};
 use symdyn_controller::test_arms::TwoLinkArm;
-use symdyn_generated::Robot;
+use symdyn_generated::{InverseDynamics, Robot};
 
 #[test]
 fn scaled_arm_equals_arm_with_scaled_inertial_parameters() {
@@ -62,7 +62,7 @@ fn gravity_compensated_arm_is_the_arm_without_gravity() {
 /// `forward_dynamics` and `dynamics` must equal the arm's own closed forms.
 struct RequiredOnly(TwoLinkArm);
 
-impl Robot<2> for RequiredOnly {
+impl InverseDynamics<2> for RequiredOnly {
     fn name(&self) -> &'static str {
         "required_only"
     }
@@ -81,6 +81,9 @@ impl Robot<2> for RequiredOnly {
     fn gravity(&self, q: &[f64; 2]) -> [f64; 2] {
         self.0.gravity(q)
     }
+}
+
+impl Robot<2> for RequiredOnly {
     fn mass_matrix_inverse(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
         self.0.mass_matrix_inverse(q)
     }

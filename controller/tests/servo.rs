@@ -7,7 +7,7 @@ use symdyn_controller::{
     Controller, ControllerConfig, Gains, InitialInput, QuinticTrajectory, SampledDelay, Scheme,
     ServoSettings, SimConfig, simulate,
 };
-use symdyn_runtime::Robot;
+use symdyn_runtime::InverseDynamics;
 
 /// A cubic Hermite curve reproduces any cubic exactly: positions and velocities of
 /// `p(s) = a + b s + c s² + d s³` at the segment's ends give back p and p' inside it.

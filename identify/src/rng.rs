@@ -1,32 +1,26 @@
-//! The seeded generator behind the random restarts and the synthetic noise: the library needs
-//! its own (the test-support crate is a dev-dependency) and the same stream on every platform.
+//! The normal deviates behind the random restarts and the synthetic noise, drawn from the
+//! runtime's seeded generator ([`SplitMix64`]): the same stream on every platform.
 
-/// SplitMix64 with Box–Muller normals: small, seeded, reproducible.
+use symdyn_runtime::rng::SplitMix64;
+
+/// The runtime's [`SplitMix64`] with Box–Muller normals.
 #[derive(Debug, Clone)]
-pub(crate) struct Rng(u64);
+pub(crate) struct Rng(SplitMix64);
 
 impl Rng {
     /// A generator with the given seed (equal seeds give equal streams).
     pub(crate) fn new(seed: u64) -> Rng {
-        Rng(seed)
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        Rng(SplitMix64::new(seed))
     }
 
     /// Uniform in [0, 1).
     pub(crate) fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+        self.0.unit()
     }
 
     /// Uniform in [lo, hi).
     pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.unit()
+        self.0.uniform(lo, hi)
     }
 
     /// A standard normal deviate (Box–Muller; one of the pair is dropped so that each call

@@ -2244,7 +2244,7 @@ pub mod generic {
 /// The `planar_two_link` robot (2 joints), generated from `robots/planar_two_link.toml`.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct PlanarTwoLink;
-impl ::symdyn_runtime::Robot<2> for PlanarTwoLink {
+impl ::symdyn_runtime::InverseDynamics<2> for PlanarTwoLink {
     fn name(&self) -> &'static str {
         "planar_two_link"
     }
@@ -2263,26 +2263,28 @@ impl ::symdyn_runtime::Robot<2> for PlanarTwoLink {
     fn gravity(&self, q: &[f64; 2]) -> [f64; 2] {
         gravity(q)
     }
-    fn mass_matrix_inverse(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
-        mass_matrix_inverse(q)
-    }
     fn bias(&self, q: &[f64; 2], qd: &[f64; 2]) -> [f64; 2] {
         bias(q, qd)
-    }
-    fn forward_dynamics(&self, q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2]) -> [f64; 2] {
-        forward_dynamics(q, qd, tau)
-    }
-    fn dynamics(&self, q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_runtime::Dynamics<2> {
-        dynamics(q, qd)
-    }
-    fn inverse_dynamics(&self, q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 2] {
-        inverse_dynamics(q, qd, qdd)
     }
     fn friction(&self, qd: &[f64; 2]) -> [f64; 2] {
         friction(qd)
     }
     fn friction_smooth(&self, qd: &[f64; 2]) -> [f64; 2] {
         friction_smooth(qd)
+    }
+    fn inverse_dynamics(&self, q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 2] {
+        inverse_dynamics(q, qd, qdd)
+    }
+}
+impl ::symdyn_runtime::Robot<2> for PlanarTwoLink {
+    fn mass_matrix_inverse(&self, q: &[f64; 2]) -> [[f64; 2]; 2] {
+        mass_matrix_inverse(q)
+    }
+    fn forward_dynamics(&self, q: &[f64; 2], qd: &[f64; 2], tau: &[f64; 2]) -> [f64; 2] {
+        forward_dynamics(q, qd, tau)
+    }
+    fn dynamics(&self, q: &[f64; 2], qd: &[f64; 2]) -> ::symdyn_runtime::Dynamics<2> {
+        dynamics(q, qd)
     }
 }
 ::symdyn_runtime::impl_any_robot!(

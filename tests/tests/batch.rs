@@ -5,7 +5,7 @@
 
 use symdyn_generated::batch;
 use symdyn_generated::baxter_left::{self as bl, BaxterLeft};
-use symdyn_generated::{Robot, Scalar};
+use symdyn_generated::{InverseDynamics, Robot, Scalar};
 use symdyn_tests::*;
 
 const N: usize = 7;

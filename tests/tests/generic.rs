@@ -1,7 +1,7 @@
 //! Every robot's `generic` module against its plain f64 functions: with `S = f64` bit-identical
 //! (the same operations in the same order), with `S = f32` within single precision's reach.
 
-use symdyn_generated::{Kinematics, Robot};
+use symdyn_generated::{InverseDynamics, Kinematics};
 use symdyn_tests::*;
 
 /// max |a − b| / max(‖b‖∞, 1) for f32 results against f64 ones.
@@ -22,7 +22,7 @@ fn generic_f64_is_bit_identical_and_f32_is_close() {
             let r = m::$ty;
             let mut rng = Rng::new(21);
             for _ in 0..200 {
-                let s = random_state(&mut rng, Robot::limits(&r));
+                let s = random_state(&mut rng, InverseDynamics::limits(&r));
                 let q: [f64; $n] = s.q.clone().try_into().unwrap();
                 let qd: [f64; $n] = s.qd.clone().try_into().unwrap();
                 let tau: [f64; $n] = s.tau.clone().try_into().unwrap();

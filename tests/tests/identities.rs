@@ -3,7 +3,7 @@
 //! energies (computed from link motion, not from M or G), and algebraic identities.
 
 use nalgebra::{DMatrix, SMatrix, SVector};
-use symdyn_generated::{Robot, RobotNalgebra};
+use symdyn_generated::{InverseDynamics, Robot, RobotNalgebra};
 use symdyn_model::numeric::{self, Workspace};
 use symdyn_tests::*;
 

@@ -43,7 +43,7 @@ fn generated_inverse_dynamics_match_the_lagrangian() {
 /// Lagrangian of the model without drive terms: the textbook figures load and mean what they say.
 #[test]
 fn puma560_without_drive_terms_matches_the_lagrangian() {
-    use symdyn_generated::Robot;
+    use symdyn_generated::InverseDynamics;
     use symdyn_generated::puma560::Puma560;
     let model = symdyn_tests::load_model(&Puma560);
     let rigid = model.without_drives();

@@ -17,7 +17,7 @@ use std::path::{Path, PathBuf};
 
 use symdyn_codegen::dynamics::expand;
 use symdyn_codegen::emit::EmitOptions;
-use symdyn_generated::Robot;
+use symdyn_generated::InverseDynamics;
 use symdyn_model::numeric::{self, Workspace};
 use symdyn_model::{Model, parse_robot_str};
 use symdyn_tests::planar::planar_two_link as compiled;

@@ -112,9 +112,9 @@ pub struct Row {
 /// limits (and ±3 rad), speeds within ±1.5 rad/s, torques within ±10 N·m.
 fn random_states(model: &symdyn_model::Model) -> Vec<f64> {
     let n = model.dof();
-    // The controller's seeded generator, so runs are repeatable.
-    let mut rng = symdyn_controller::rng::Rng::new(0x5eed);
-    let mut uniform = |lo: f64, hi: f64| lo + (hi - lo) * rng.uniform();
+    // The runtime's seeded generator, so runs are repeatable.
+    let mut rng = symdyn_runtime::rng::SplitMix64::new(0x5eed);
+    let mut uniform = |lo: f64, hi: f64| lo + (hi - lo) * rng.unit_open();
     let mut states = Vec::with_capacity(STATES * 3 * n);
     for _ in 0..STATES {
         for j in model.joints() {
@@ -276,8 +276,8 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
     let iters = ((budget.as_secs_f64() / 4e-4) as usize).max(20);
     let (generated_ns, numeric_ns) = control_step_ns(&BaxterLeft, &sel.model, iters)?;
     let traj = symdyn_experiments::baxter_pick_and_place(
-        symdyn_generated::Robot::joint_names(&BaxterLeft),
-        symdyn_generated::Robot::limits(&BaxterLeft),
+        symdyn_generated::InverseDynamics::joint_names(&BaxterLeft),
+        symdyn_generated::InverseDynamics::limits(&BaxterLeft),
     )
     .map_err(|e| Error::Usage(e.to_string()))?;
     let l = symdyn_experiments::bench::control_step_latency(&BaxterLeft, &traj, 100_000);

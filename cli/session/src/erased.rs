@@ -1,7 +1,7 @@
 //! A registry robot (`&dyn AnyRobot`, slices) seen as a typed `Robot<N>`, so that the controller
 //! commands can run on any compiled-in N-joint arm chosen by name at run time.
 
-use symdyn_generated::{AnyRobot, Dynamics, JointLimits, Robot};
+use symdyn_generated::{AnyRobot, Dynamics, InverseDynamics, JointLimits, Robot};
 
 use crate::Error;
 
@@ -33,7 +33,7 @@ impl<const N: usize> Erased<N> {
     }
 }
 
-impl<const N: usize> Robot<N> for Erased<N> {
+impl<const N: usize> InverseDynamics<N> for Erased<N> {
     fn name(&self) -> &'static str {
         self.robot.name()
     }
@@ -52,6 +52,9 @@ impl<const N: usize> Robot<N> for Erased<N> {
     fn gravity(&self, q: &[f64; N]) -> [f64; N] {
         self.dynamics(q, &[0.0; N]).g
     }
+}
+
+impl<const N: usize> Robot<N> for Erased<N> {
     fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
         self.dynamics(q, &[0.0; N]).minv
     }

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use symdyn_controller::sim::Noise;
 use symdyn_controller::{Gains, InitialInput, Scheme, ServoSettings};
 use symdyn_experiments::{NO_PREDICTOR_GAIN, PREDICTOR_GAIN, RunSettings, TASK_DURATION};
-use symdyn_generated::Robot;
+use symdyn_generated::{InverseDynamics, Robot};
 
 use crate::Error;
 

@@ -36,8 +36,6 @@ pub const BESIDE_MODULES: &[&str] = &[
     "Function",
     "RobotNalgebra",
     "impl_any_robot",
-    "impl_any_robot_inverse",
-    "__any_robot_common",
     "InertialParameters",
 ];
 

@@ -44,21 +44,13 @@ impl std::fmt::Display for Singularity {
     }
 }
 
-/// A deterministic generator (SplitMix64), so that detection is reproducible.
-fn next_unit(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-}
-
 /// `None` if M(q) is regular at some sampled configuration, else why it is singular.
 pub(crate) fn detect(model: &Model) -> Option<Singularity> {
     let n = model.dof();
     let mut ws = numeric::Workspace::new(model);
     let mut m = vec![0.0; n * n];
-    let mut state = 0x5EED_u64;
+    // The runtime's seeded generator, so that detection is reproducible.
+    let mut rng = symdyn_runtime::rng::SplitMix64::new(0x5EED);
     let mut worst = f64::NEG_INFINITY;
     let mut null = vec![0.0; n];
     for _ in 0..SAMPLES {
@@ -68,7 +60,7 @@ pub(crate) fn detect(model: &Model) -> Option<Singularity> {
             .map(|j| {
                 let (lo, hi) = (j.limits.lower.max(-3.0), j.limits.upper.min(3.0));
                 let (lo, hi) = if lo < hi { (lo, hi) } else { (-3.0, 3.0) };
-                lo + (hi - lo) * next_unit(&mut state)
+                rng.uniform(lo, hi)
             })
             .collect();
         numeric::mass_matrix(model, &mut ws, &q, &mut m).ok()?;

@@ -60,26 +60,12 @@ impl BaseParameters {
     }
 }
 
-/// A small deterministic generator (SplitMix64): the base set must not depend on anything
-/// but the model.
-struct SplitMix(u64);
-
-impl SplitMix {
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-    }
-}
-
 /// The regressor `y` (row-major n × 10n roots in `g`) stacked over [`STATES`] states.
 fn stacked(g: &Graph, model: &Model, y: &[Id]) -> DMatrix<f64> {
     let n = model.dof();
     let cols = PER_BODY * n;
-    let mut rng = SplitMix(0x005E_ED0F_BA5E);
+    // The runtime's seeded generator: the base set must not depend on anything but the model.
+    let mut rng = symdyn_runtime::rng::SplitMix64::new(0x005E_ED0F_BA5E);
     let mut w = DMatrix::zeros(n * STATES, cols);
     let mut inputs = vec![0.0; 4 * n];
     for s in 0..STATES {

@@ -358,8 +358,9 @@ fn generic_module(
     }
 }
 
-/// The `Robot` implementation (and `AnyRobot` through `impl_any_robot!`) of a robot with a
-/// regular mass matrix, or the `InverseDynamics` one (`impl_any_robot_inverse!`) of a singular.
+/// The `InverseDynamics` implementation of a robot (every robot has one), its `Robot`
+/// implementation if its mass matrix is regular, and `AnyRobot` through `impl_any_robot!`
+/// (`impl_any_robot!(inverse: …)` for a singular robot).
 fn robot_impl(
     model: &Model,
     rt: &TokenStream,
@@ -368,52 +369,50 @@ fn robot_impl(
     source: &str,
 ) -> TokenStream {
     let robot_name = model.name();
-    let common = quote! {
-        fn name(&self) -> &'static str { #robot_name }
-        fn joint_names(&self) -> &'static [&'static str; #nl] { &JOINT_NAMES }
-        fn limits(&self) -> &'static [#rt::JointLimits; #nl] { &LIMITS }
-        fn mass_matrix(&self, q: &[f64; #nl]) -> [[f64; #nl]; #nl] { mass_matrix(q) }
-        fn coriolis_matrix(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [[f64; #nl]; #nl] { coriolis_matrix(q, qd) }
-        fn gravity(&self, q: &[f64; #nl]) -> [f64; #nl] { gravity(q) }
-    };
-    let bias = quote! {
-        fn bias(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [f64; #nl] { bias(q, qd) }
-    };
-    let friction = quote! {
-        fn friction(&self, qd: &[f64; #nl]) -> [f64; #nl] { friction(qd) }
-        fn friction_smooth(&self, qd: &[f64; #nl]) -> [f64; #nl] { friction_smooth(qd) }
-    };
-    if !model.has_forward_dynamics() {
-        return quote! {
-            impl #rt::InverseDynamics<#nl> for #ty {
-                #common
-                #bias
-                #friction
+    let forward = model.has_forward_dynamics();
+    // A singular robot has no generated `inverse_dynamics` function: the trait's default
+    // (M q̈ + bias) is its inverse dynamics.
+    let inverse_dynamics = forward.then(|| {
+        quote! {
+            fn inverse_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], qdd: &[f64; #nl]) -> [f64; #nl] {
+                inverse_dynamics(q, qd, qdd)
             }
+        }
+    });
+    let inverse = quote! {
+        impl #rt::InverseDynamics<#nl> for #ty {
+            fn name(&self) -> &'static str { #robot_name }
+            fn joint_names(&self) -> &'static [&'static str; #nl] { &JOINT_NAMES }
+            fn limits(&self) -> &'static [#rt::JointLimits; #nl] { &LIMITS }
+            fn mass_matrix(&self, q: &[f64; #nl]) -> [[f64; #nl]; #nl] { mass_matrix(q) }
+            fn coriolis_matrix(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [[f64; #nl]; #nl] { coriolis_matrix(q, qd) }
+            fn gravity(&self, q: &[f64; #nl]) -> [f64; #nl] { gravity(q) }
+            fn bias(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> [f64; #nl] { bias(q, qd) }
+            fn friction(&self, qd: &[f64; #nl]) -> [f64; #nl] { friction(qd) }
+            fn friction_smooth(&self, qd: &[f64; #nl]) -> [f64; #nl] { friction_smooth(qd) }
+            #inverse_dynamics
+        }
+    };
+    let any = quote!(#ty, #nl, #source, &SOURCE_FILES, &INERTIAL_PARAMETERS, regressor_flat, base_regressor_flat);
+    if !forward {
+        return quote! {
+            #inverse
 
-            #rt::impl_any_robot_inverse!(
-                #ty, #nl, #source, &SOURCE_FILES, &INERTIAL_PARAMETERS, regressor_flat, base_regressor_flat
-            );
+            #rt::impl_any_robot!(inverse: #any);
         };
     }
     quote! {
+        #inverse
+
         impl #rt::Robot<#nl> for #ty {
-            #common
             fn mass_matrix_inverse(&self, q: &[f64; #nl]) -> [[f64; #nl]; #nl] { mass_matrix_inverse(q) }
-            #bias
             fn forward_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], tau: &[f64; #nl]) -> [f64; #nl] {
                 forward_dynamics(q, qd, tau)
             }
             fn dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl]) -> #rt::Dynamics<#nl> { dynamics(q, qd) }
-            fn inverse_dynamics(&self, q: &[f64; #nl], qd: &[f64; #nl], qdd: &[f64; #nl]) -> [f64; #nl] {
-                inverse_dynamics(q, qd, qdd)
-            }
-            #friction
         }
 
-        #rt::impl_any_robot!(
-            #ty, #nl, #source, &SOURCE_FILES, &INERTIAL_PARAMETERS, regressor_flat, base_regressor_flat
-        );
+        #rt::impl_any_robot!(#any);
     }
 }
 

@@ -7,8 +7,8 @@ use symdyn_controller::{
     Controller, ControllerConfig, Gains, QuinticTrajectory, Scheme, Trajectory,
 };
 use symdyn_experiments::task::baxter_pick_and_place;
-use symdyn_generated::Robot;
 use symdyn_generated::baxter_left::BaxterLeft;
+use symdyn_generated::{InverseDynamics, Robot};
 
 fn main() {
     divan::main();

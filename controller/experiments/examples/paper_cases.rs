@@ -8,7 +8,7 @@ use symdyn_experiments::task::baxter_pick_and_place;
 use symdyn_experiments::{
     PAPER_TS, PAPER_WINDOW, PREDICTOR_GAIN, compare_schemes, reproduce, robustness,
 };
-use symdyn_generated::Robot;
+use symdyn_generated::InverseDynamics;
 use symdyn_generated::baxter_left::BaxterLeft;
 
 fn d(seconds: f64) -> SampledDelay {

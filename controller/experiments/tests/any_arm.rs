@@ -5,11 +5,11 @@ use std::path::{Path, PathBuf};
 
 use symdyn_controller::Gains;
 use symdyn_experiments::{PlantSpec, RunSettings, load_task, parse_task, simulate_task};
-use symdyn_generated::Robot;
 use symdyn_generated::baxter_left::BaxterLeft;
 use symdyn_generated::baxter_left_urdf::BaxterLeftUrdf;
 use symdyn_generated::panda::Panda;
 use symdyn_generated::ur5::Ur5;
+use symdyn_generated::{InverseDynamics, Robot};
 
 fn task_path(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../../examples/tasks/{name}_task.toml"))

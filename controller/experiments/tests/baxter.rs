@@ -2,7 +2,7 @@
 
 use symdyn_controller::{ControllerConfig, Gains, SimConfig, Trajectory, simulate};
 use symdyn_experiments::task::baxter_pick_and_place;
-use symdyn_generated::Robot;
+use symdyn_generated::InverseDynamics;
 use symdyn_generated::baxter_left::BaxterLeft;
 
 #[test]

@@ -7,7 +7,7 @@ use std::path::Path;
 use symdyn_controller::numeric::NumericRobot;
 use symdyn_controller::perturb::perturbed;
 use symdyn_experiments::{PlantSpec, RunSettings, baxter_pick_and_place, simulate_task};
-use symdyn_generated::Robot;
+use symdyn_generated::InverseDynamics;
 use symdyn_generated::baxter_left::BaxterLeft;
 
 fn baxter_model() -> symdyn_model::Model {

@@ -7,8 +7,8 @@ use symdyn_controller::ServoSettings;
 use symdyn_controller::numeric::NumericRobot;
 use symdyn_controller::perturb::with_payload;
 use symdyn_experiments::{PlantSpec, RunSettings, baxter_pick_and_place, simulate_task};
-use symdyn_generated::Robot;
 use symdyn_generated::baxter_left::BaxterLeft;
+use symdyn_generated::{InverseDynamics, Robot};
 
 fn baxter_model() -> symdyn_model::Model {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../generated/robots/baxter_left.toml");

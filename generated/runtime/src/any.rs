@@ -197,11 +197,18 @@ pub fn check_len(argument: &'static str, s: &[f64], expected: usize) -> Result<(
     }
 }
 
-/// The [`AnyRobot`] methods every robot has, through its [`InverseDynamics`](crate::InverseDynamics).
+/// Implements [`AnyRobot`] for a generated robot type: `impl_any_robot!(Ty, n, source, files,
+/// parameters, regressor, base_regressor)` for a type implementing [`Robot<N>`](crate::Robot)
+/// (and `Kinematics<N>`, `Derivatives<N>`), `impl_any_robot!(inverse: Ty, …)` for a type
+/// implementing only [`InverseDynamics<N>`](crate::InverseDynamics) (a singular mass matrix),
+/// whose M⁻¹, forward dynamics, kinematics and derivatives return
+/// [`CallError::NoForwardDynamics`]. The arms beginning with `@` are internal: `@common` (what
+/// every robot has, through its `InverseDynamics`) and `@forward` (the forward-dynamics part,
+/// `yes` or `no`).
 #[doc(hidden)]
 #[macro_export]
-macro_rules! __any_robot_common {
-    ($ty:ty, $n:expr, $source:expr, $files:expr, $params:expr, $regressor:path, $base_regressor:path) => {
+macro_rules! impl_any_robot {
+    (@common $ty:ty, $n:expr, $source:expr, $files:expr, $params:expr, $regressor:path, $base_regressor:path) => {
         fn inertial_parameters(&self) -> &'static $crate::InertialParameters {
             $params
         }
@@ -327,152 +334,128 @@ macro_rules! __any_robot_common {
             Ok(())
         }
     };
-}
-
-/// Implements [`AnyRobot`] for a type implementing [`Robot<N>`](crate::Robot).
-#[doc(hidden)]
-#[macro_export]
-macro_rules! impl_any_robot {
-    ($ty:ty, $n:expr, $source:expr, $files:expr, $params:expr, $regressor:path, $base_regressor:path) => {
-        impl $crate::AnyRobot for $ty {
-            $crate::__any_robot_common!(
-                $ty,
-                $n,
-                $source,
-                $files,
-                $params,
-                $regressor,
-                $base_regressor
-            );
-            $crate::__impl_any_robot_derived!($ty, $n);
-            fn has_forward_dynamics(&self) -> bool {
-                true
-            }
-            fn mass_matrix_inverse_into(
-                &self,
-                q: &[f64],
-                minv: &mut [f64],
-            ) -> Result<(), $crate::CallError> {
-                let q = $crate::__as_array::<$n>("q", q)?;
-                $crate::__check_len("minv", minv, $n * $n)?;
-                let m = <$ty as $crate::Robot<$n>>::mass_matrix_inverse(self, q);
-                minv.copy_from_slice(m.as_flattened());
-                Ok(())
-            }
-            fn dynamics_into(
-                &self,
-                q: &[f64],
-                qd: &[f64],
-                m: &mut [f64],
-                c: &mut [f64],
-                g: &mut [f64],
-                minv: &mut [f64],
-            ) -> Result<(), $crate::CallError> {
-                let q = $crate::__as_array::<$n>("q", q)?;
-                let qd = $crate::__as_array::<$n>("qd", qd)?;
-                $crate::__check_len("m", m, $n * $n)?;
-                $crate::__check_len("c", c, $n * $n)?;
-                $crate::__check_len("g", g, $n)?;
-                $crate::__check_len("minv", minv, $n * $n)?;
-                let d = <$ty as $crate::Robot<$n>>::dynamics(self, q, qd);
-                for i in 0..$n {
-                    g[i] = d.g[i];
-                    for j in 0..$n {
-                        m[i * $n + j] = d.m[i][j];
-                        c[i * $n + j] = d.c[i][j];
-                        minv[i * $n + j] = d.minv[i][j];
-                    }
+    (@forward yes $ty:ty, $n:expr) => {
+        $crate::__impl_any_robot_derived!($ty, $n);
+        fn has_forward_dynamics(&self) -> bool {
+            true
+        }
+        fn mass_matrix_inverse_into(
+            &self,
+            q: &[f64],
+            minv: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            $crate::__check_len("minv", minv, $n * $n)?;
+            let m = <$ty as $crate::Robot<$n>>::mass_matrix_inverse(self, q);
+            minv.copy_from_slice(m.as_flattened());
+            Ok(())
+        }
+        fn dynamics_into(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            m: &mut [f64],
+            c: &mut [f64],
+            g: &mut [f64],
+            minv: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            let qd = $crate::__as_array::<$n>("qd", qd)?;
+            $crate::__check_len("m", m, $n * $n)?;
+            $crate::__check_len("c", c, $n * $n)?;
+            $crate::__check_len("g", g, $n)?;
+            $crate::__check_len("minv", minv, $n * $n)?;
+            let d = <$ty as $crate::Robot<$n>>::dynamics(self, q, qd);
+            for i in 0..$n {
+                g[i] = d.g[i];
+                for j in 0..$n {
+                    m[i * $n + j] = d.m[i][j];
+                    c[i * $n + j] = d.c[i][j];
+                    minv[i * $n + j] = d.minv[i][j];
                 }
-                Ok(())
             }
-            fn forward_dynamics_into(
-                &self,
-                q: &[f64],
-                qd: &[f64],
-                tau: &[f64],
-                qdd: &mut [f64],
-            ) -> Result<(), $crate::CallError> {
-                let q = $crate::__as_array::<$n>("q", q)?;
-                let qd = $crate::__as_array::<$n>("qd", qd)?;
-                let tau = $crate::__as_array::<$n>("tau", tau)?;
-                $crate::__check_len("qdd", qdd, $n)?;
-                qdd.copy_from_slice(&<$ty as $crate::Robot<$n>>::forward_dynamics(
-                    self, q, qd, tau,
-                ));
-                Ok(())
-            }
-            fn run_states(
-                &self,
-                function: $crate::Function,
-                states: &[f64],
-            ) -> Result<f64, $crate::CallError> {
-                Ok($crate::__run_states::<$n, $ty>(self, function, states)?)
-            }
+            Ok(())
+        }
+        fn forward_dynamics_into(
+            &self,
+            q: &[f64],
+            qd: &[f64],
+            tau: &[f64],
+            qdd: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            let q = $crate::__as_array::<$n>("q", q)?;
+            let qd = $crate::__as_array::<$n>("qd", qd)?;
+            let tau = $crate::__as_array::<$n>("tau", tau)?;
+            $crate::__check_len("qdd", qdd, $n)?;
+            qdd.copy_from_slice(&<$ty as $crate::Robot<$n>>::forward_dynamics(
+                self, q, qd, tau,
+            ));
+            Ok(())
+        }
+        fn run_states(
+            &self,
+            function: $crate::Function,
+            states: &[f64],
+        ) -> Result<f64, $crate::CallError> {
+            Ok($crate::__run_states::<$n, $ty>(self, function, states)?)
         }
     };
-}
-
-/// Implements [`AnyRobot`] for a type implementing only
-/// [`InverseDynamics<N>`](crate::InverseDynamics) (a singular mass matrix): M⁻¹ and forward
-/// dynamics return [`CallError::NoForwardDynamics`].
-#[doc(hidden)]
-#[macro_export]
-macro_rules! impl_any_robot_inverse {
+    (@forward no $ty:ty, $n:expr) => {
+        $crate::__impl_any_robot_no_derived!($ty, $n);
+        fn has_forward_dynamics(&self) -> bool {
+            false
+        }
+        fn mass_matrix_inverse_into(
+            &self,
+            _q: &[f64],
+            _minv: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            Err($crate::CallError::NoForwardDynamics {
+                robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+            })
+        }
+        fn dynamics_into(
+            &self,
+            _q: &[f64],
+            _qd: &[f64],
+            _m: &mut [f64],
+            _c: &mut [f64],
+            _g: &mut [f64],
+            _minv: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            Err($crate::CallError::NoForwardDynamics {
+                robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+            })
+        }
+        fn forward_dynamics_into(
+            &self,
+            _q: &[f64],
+            _qd: &[f64],
+            _tau: &[f64],
+            _qdd: &mut [f64],
+        ) -> Result<(), $crate::CallError> {
+            Err($crate::CallError::NoForwardDynamics {
+                robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
+            })
+        }
+        fn run_states(
+            &self,
+            function: $crate::Function,
+            states: &[f64],
+        ) -> Result<f64, $crate::CallError> {
+            $crate::__run_inverse_states::<$n, $ty>(self, function, states)
+        }
+    };
+    (inverse: $ty:ty, $n:expr, $source:expr, $files:expr, $params:expr, $regressor:path, $base_regressor:path) => {
+        impl $crate::AnyRobot for $ty {
+            $crate::impl_any_robot!(@common $ty, $n, $source, $files, $params, $regressor, $base_regressor);
+            $crate::impl_any_robot!(@forward no $ty, $n);
+        }
+    };
     ($ty:ty, $n:expr, $source:expr, $files:expr, $params:expr, $regressor:path, $base_regressor:path) => {
         impl $crate::AnyRobot for $ty {
-            $crate::__any_robot_common!(
-                $ty,
-                $n,
-                $source,
-                $files,
-                $params,
-                $regressor,
-                $base_regressor
-            );
-            $crate::__impl_any_robot_no_derived!($ty, $n);
-            fn has_forward_dynamics(&self) -> bool {
-                false
-            }
-            fn mass_matrix_inverse_into(
-                &self,
-                _q: &[f64],
-                _minv: &mut [f64],
-            ) -> Result<(), $crate::CallError> {
-                Err($crate::CallError::NoForwardDynamics {
-                    robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
-                })
-            }
-            fn dynamics_into(
-                &self,
-                _q: &[f64],
-                _qd: &[f64],
-                _m: &mut [f64],
-                _c: &mut [f64],
-                _g: &mut [f64],
-                _minv: &mut [f64],
-            ) -> Result<(), $crate::CallError> {
-                Err($crate::CallError::NoForwardDynamics {
-                    robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
-                })
-            }
-            fn forward_dynamics_into(
-                &self,
-                _q: &[f64],
-                _qd: &[f64],
-                _tau: &[f64],
-                _qdd: &mut [f64],
-            ) -> Result<(), $crate::CallError> {
-                Err($crate::CallError::NoForwardDynamics {
-                    robot: <$ty as $crate::InverseDynamics<$n>>::name(self),
-                })
-            }
-            fn run_states(
-                &self,
-                function: $crate::Function,
-                states: &[f64],
-            ) -> Result<f64, $crate::CallError> {
-                $crate::__run_inverse_states::<$n, $ty>(self, function, states)
-            }
+            $crate::impl_any_robot!(@common $ty, $n, $source, $files, $params, $regressor, $base_regressor);
+            $crate::impl_any_robot!(@forward yes $ty, $n);
         }
     };
 }

@@ -101,25 +101,27 @@ pub fn instruction_set() -> InstructionSet {
         return isa;
     }
     let best = supported();
-    let mut isa = best;
     #[cfg(feature = "std")]
-    {
-        extern crate std;
-        if let Ok(v) = std::env::var("SYMDYN_ISA") {
-            let asked = [
-                InstructionSet::Sse2,
-                InstructionSet::Avx2,
-                InstructionSet::Avx512,
-            ]
-            .into_iter()
-            .find(|i| i.name() == v.trim());
-            if let Some(a) = asked.filter(|a| *a <= best) {
-                isa = a;
-            }
-        }
-    }
+    let isa = asked_instruction_set(best).unwrap_or(best);
+    #[cfg(not(feature = "std"))]
+    let isa = best;
     CHOSEN.store(isa.to_u8(), Ordering::Relaxed);
     isa
+}
+
+/// `SYMDYN_ISA`'s instruction set, if it names one no wider than `best`.
+#[cfg(feature = "std")]
+fn asked_instruction_set(best: InstructionSet) -> Option<InstructionSet> {
+    extern crate std;
+    let v = std::env::var("SYMDYN_ISA").ok()?;
+    [
+        InstructionSet::Sse2,
+        InstructionSet::Avx2,
+        InstructionSet::Avx512,
+    ]
+    .into_iter()
+    .find(|i| i.name() == v.trim())
+    .filter(|a| *a <= best)
 }
 
 /// Makes batched calls use `isa` from now on; refused (returns the one in use) if the CPU

@@ -136,15 +136,15 @@ pub enum Availability {
 /// A generated function.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Function {
-    /// [`Robot::mass_matrix`](crate::Robot::mass_matrix).
+    /// [`InverseDynamics::mass_matrix`](crate::InverseDynamics::mass_matrix).
     MassMatrix,
-    /// [`Robot::coriolis_matrix`](crate::Robot::coriolis_matrix).
+    /// [`InverseDynamics::coriolis_matrix`](crate::InverseDynamics::coriolis_matrix).
     CoriolisMatrix,
-    /// [`Robot::gravity`](crate::Robot::gravity).
+    /// [`InverseDynamics::gravity`](crate::InverseDynamics::gravity).
     Gravity,
     /// [`Robot::mass_matrix_inverse`](crate::Robot::mass_matrix_inverse).
     MassMatrixInverse,
-    /// [`Robot::bias`](crate::Robot::bias).
+    /// [`InverseDynamics::bias`](crate::InverseDynamics::bias).
     Bias,
     /// [`Robot::forward_dynamics`](crate::Robot::forward_dynamics).
     ForwardDynamics,
@@ -160,13 +160,13 @@ pub enum Function {
     LinkPoses,
     /// [`crate::Kinematics::tool_jacobian_dot_qd`].
     ToolJacobianDotQd,
-    /// [`Robot::inverse_dynamics`](crate::Robot::inverse_dynamics).
+    /// [`InverseDynamics::inverse_dynamics`](crate::InverseDynamics::inverse_dynamics).
     InverseDynamics,
     /// [`crate::Derivatives::inverse_dynamics_derivatives`].
     InverseDynamicsDerivatives,
     /// [`crate::Derivatives::forward_dynamics_derivatives`].
     ForwardDynamicsDerivatives,
-    /// [`Robot::friction`](crate::Robot::friction).
+    /// [`InverseDynamics::friction`](crate::InverseDynamics::friction).
     Friction,
     /// The regressor Y(q, q̇, q̈) of τ = Y π ([`crate::AnyRobot::regressor_into`]).
     Regressor,

@@ -3,16 +3,15 @@
 //! dynamics.
 
 use crate::Function;
-use crate::robot::{DimensionError, JointLimits, Robot};
+use crate::robot::{DimensionError, JointLimits};
 
 /// Inverse dynamics of an N-joint serial arm: M, C, G, the bias, friction and
 /// `τ = M q̈ + C q̇ + G` (M including the drives' armature; friction F is a separate term).
 ///
-/// Implemented by every [`Robot<N>`] (blanket implementation, delegating to it) and by the
-/// generated robots whose M(q) is singular for every q, which do not implement `Robot<N>`.
-/// Generic code that only needs inverse dynamics (computed torque, identification) should be
-/// generic over this trait. The method names are those of [`Robot`]; import one trait or the
-/// other in a scope, not both (calls would be ambiguous for types that implement both).
+/// Implemented by every robot: [`Robot<N>`](crate::Robot) is its subtrait (M⁻¹ and forward
+/// dynamics added), and the generated robots whose M(q) is singular for every q implement this
+/// trait only. Generic code that only needs inverse dynamics (computed torque, identification)
+/// should be generic over this trait.
 pub trait InverseDynamics<const N: usize>: Sync {
     /// The robot's name.
     fn name(&self) -> &'static str;
@@ -57,39 +56,6 @@ pub trait InverseDynamics<const N: usize>: Sync {
             }
         }
         tau
-    }
-}
-
-impl<const N: usize, R: Robot<N> + ?Sized> InverseDynamics<N> for R {
-    fn name(&self) -> &'static str {
-        Robot::name(self)
-    }
-    fn joint_names(&self) -> &'static [&'static str; N] {
-        Robot::joint_names(self)
-    }
-    fn limits(&self) -> &'static [JointLimits; N] {
-        Robot::limits(self)
-    }
-    fn mass_matrix(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        Robot::mass_matrix(self, q)
-    }
-    fn coriolis_matrix(&self, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N] {
-        Robot::coriolis_matrix(self, q, qd)
-    }
-    fn gravity(&self, q: &[f64; N]) -> [f64; N] {
-        Robot::gravity(self, q)
-    }
-    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
-        Robot::bias(self, q, qd)
-    }
-    fn friction(&self, qd: &[f64; N]) -> [f64; N] {
-        Robot::friction(self, qd)
-    }
-    fn friction_smooth(&self, qd: &[f64; N]) -> [f64; N] {
-        Robot::friction_smooth(self, qd)
-    }
-    fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
-        Robot::inverse_dynamics(self, q, qd, qdd)
     }
 }
 

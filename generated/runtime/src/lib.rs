@@ -31,6 +31,7 @@ pub mod lanes;
 pub mod math;
 mod math32;
 mod parameters;
+pub mod rng;
 mod robot;
 mod scalar;
 mod transpose;

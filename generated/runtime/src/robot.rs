@@ -1,6 +1,6 @@
 //! The interface every generated robot implements.
 
-use crate::Function;
+use crate::{Function, InverseDynamics};
 
 /// Position, velocity and effort limits of one joint (rad or m; rad/s or m/s; N·m or N).
 ///
@@ -50,10 +50,11 @@ pub struct Dynamics<const N: usize> {
 /// The dynamics of an N-joint serial arm with forward dynamics (a regular mass matrix):
 /// `tau = M(q) q̈ + C(q, q̇) q̇ + G(q)`, and `q̈ = M⁻¹(τ − C q̇ − G − F)` with joint friction F.
 ///
-/// Also exported as [`ForwardDynamics`](crate::ForwardDynamics). Every `Robot<N>` is an
-/// [`InverseDynamics<N>`](crate::InverseDynamics) (blanket implementation); robots whose mass
-/// matrix is structurally singular implement only the latter, so that M⁻¹ and forward dynamics
-/// cannot be called on them:
+/// Also exported as [`ForwardDynamics`](crate::ForwardDynamics). A `Robot<N>` is an
+/// [`InverseDynamics<N>`] with M⁻¹ and forward dynamics added: the names, limits, M, C, G, the
+/// bias, friction and inverse dynamics are that trait's methods. Robots whose mass matrix is
+/// structurally singular implement only [`InverseDynamics<N>`], so that M⁻¹ and forward
+/// dynamics cannot be called on them:
 ///
 /// ```compile_fail
 /// use symdyn_runtime::{InverseDynamics, JointLimits, Robot};
@@ -72,56 +73,46 @@ pub struct Dynamics<const N: usize> {
 /// simulate(&Singular); // error: `Singular` has no forward dynamics
 /// ```
 ///
-/// The required methods are the names, limits, M, C, G and M⁻¹; [`bias`](Self::bias),
-/// [`forward_dynamics`](Self::forward_dynamics), [`dynamics`](Self::dynamics) and
-/// [`inverse_dynamics`](Self::inverse_dynamics) have default implementations in terms of them,
-/// which generated robots override with their shared-subexpression code.
+/// A robot with forward dynamics implements both traits: [`InverseDynamics<N>`] (names,
+/// limits, M, C, G; the bias, friction and inverse dynamics have defaults) and this one, whose
+/// one required method is M⁻¹; [`forward_dynamics`](Self::forward_dynamics) and
+/// [`dynamics`](Self::dynamics) have default implementations in terms of them, which generated
+/// robots override with their shared-subexpression code:
 ///
-/// Implemented by every generated robot (unit types, calls straight into generated code) and by
-/// anything else with the same interface (the numeric reference, a plant with scaled
-/// parameters), so controllers and simulators can be generic over it.
-pub trait Robot<const N: usize>: Sync {
-    /// The robot's name (its robot file's stem for generated robots).
-    fn name(&self) -> &'static str;
-    /// Joint names from base to tip.
-    fn joint_names(&self) -> &'static [&'static str; N];
-    /// Joint limits from base to tip.
-    fn limits(&self) -> &'static [JointLimits; N];
-    /// Mass matrix M(q).
-    fn mass_matrix(&self, q: &[f64; N]) -> [[f64; N]; N];
-    /// Christoffel Coriolis matrix C(q, q̇).
-    fn coriolis_matrix(&self, q: &[f64; N], qd: &[f64; N]) -> [[f64; N]; N];
-    /// Gravity vector G(q).
-    fn gravity(&self, q: &[f64; N]) -> [f64; N];
+/// ```
+/// use symdyn_runtime::{InverseDynamics, JointLimits, Robot};
+/// /// A unit point mass on a prismatic joint, without gravity.
+/// struct Slider;
+/// impl InverseDynamics<1> for Slider {
+///     fn name(&self) -> &'static str { "slider" }
+///     fn joint_names(&self) -> &'static [&'static str; 1] { &["x"] }
+///     fn limits(&self) -> &'static [JointLimits; 1] {
+///         &[JointLimits { lower: -1.0, upper: 1.0, velocity: 1.0, effort: 1.0 }]
+///     }
+///     fn mass_matrix(&self, _: &[f64; 1]) -> [[f64; 1]; 1] { [[1.0]] }
+///     fn coriolis_matrix(&self, _: &[f64; 1], _: &[f64; 1]) -> [[f64; 1]; 1] { [[0.0]] }
+///     fn gravity(&self, _: &[f64; 1]) -> [f64; 1] { [0.0] }
+/// }
+/// impl Robot<1> for Slider {
+///     fn mass_matrix_inverse(&self, _: &[f64; 1]) -> [[f64; 1]; 1] { [[1.0]] }
+/// }
+/// assert_eq!(Slider.forward_dynamics(&[0.0], &[0.0], &[2.0]), [2.0]);
+/// assert_eq!(Slider.inverse_dynamics(&[0.0], &[0.0], &[2.0]), [2.0]);
+/// ```
+///
+/// Calling M, C, G (the [`InverseDynamics`] methods) on a concrete type needs that trait in
+/// scope too (`use symdyn_runtime::{InverseDynamics, Robot};`); in code generic over
+/// `R: Robot<N>` the bound brings them.
+///
+/// Implemented by every generated robot with a regular M (unit types, calls straight into
+/// generated code) and by anything else with the same interface (the numeric reference, a
+/// plant with scaled parameters), so controllers and simulators can be generic over it.
+pub trait Robot<const N: usize>: InverseDynamics<N> {
     /// Inverse mass matrix M⁻¹(q).
     fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N];
-    /// Bias vector C(q, q̇) q̇ + G(q). Defaults to computing it from
-    /// [`coriolis_matrix`](Self::coriolis_matrix) and [`gravity`](Self::gravity).
-    fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
-        let c = self.coriolis_matrix(q, qd);
-        let mut b = self.gravity(q);
-        for i in 0..N {
-            for j in 0..N {
-                b[i] += c[i][j] * qd[j];
-            }
-        }
-        b
-    }
-    /// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), sign(0) = 0. Defaults to zero
-    /// (no friction).
-    fn friction(&self, qd: &[f64; N]) -> [f64; N] {
-        let _ = qd;
-        [0.0; N]
-    }
-    /// Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε), for integrators. Defaults to
-    /// zero (no friction).
-    fn friction_smooth(&self, qd: &[f64; N]) -> [f64; N] {
-        let _ = qd;
-        [0.0; N]
-    }
     /// Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F). Defaults to computing it from
-    /// [`mass_matrix_inverse`](Self::mass_matrix_inverse), [`bias`](Self::bias) and
-    /// [`friction`](Self::friction).
+    /// [`mass_matrix_inverse`](Self::mass_matrix_inverse), [`bias`](InverseDynamics::bias) and
+    /// [`friction`](InverseDynamics::friction).
     fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
         let minv = self.mass_matrix_inverse(q);
         let b = self.bias(q, qd);
@@ -142,17 +133,6 @@ pub trait Robot<const N: usize>: Sync {
             g: self.gravity(q),
             minv: self.mass_matrix_inverse(q),
         }
-    }
-    /// Inverse dynamics τ = M q̈ + C q̇ + G.
-    fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
-        let m = self.mass_matrix(q);
-        let mut tau = self.bias(q, qd);
-        for i in 0..N {
-            for j in 0..N {
-                tau[i] += m[i][j] * qdd[j];
-            }
-        }
-        tau
     }
 }
 

@@ -96,15 +96,15 @@ pub(super) fn aba_rows(model: &symdyn_model::Model, states: &[f64], budget: Dura
 /// generated robot's: the same-run alternative of the `control_step` rows.
 pub struct BaxterAba;
 
-impl symdyn_generated::Robot<7> for BaxterAba {
+impl symdyn_generated::InverseDynamics<7> for BaxterAba {
     fn name(&self) -> &'static str {
         "baxter_left"
     }
     fn joint_names(&self) -> &'static [&'static str; 7] {
-        symdyn_generated::Robot::joint_names(&symdyn_generated::baxter_left::BaxterLeft)
+        symdyn_generated::InverseDynamics::joint_names(&symdyn_generated::baxter_left::BaxterLeft)
     }
     fn limits(&self) -> &'static [symdyn_generated::JointLimits; 7] {
-        symdyn_generated::Robot::limits(&symdyn_generated::baxter_left::BaxterLeft)
+        symdyn_generated::InverseDynamics::limits(&symdyn_generated::baxter_left::BaxterLeft)
     }
     fn mass_matrix(&self, q: &[f64; 7]) -> [[f64; 7]; 7] {
         symdyn_generated::baxter_left::mass_matrix(q)
@@ -115,9 +115,6 @@ impl symdyn_generated::Robot<7> for BaxterAba {
     fn gravity(&self, q: &[f64; 7]) -> [f64; 7] {
         symdyn_generated::baxter_left::gravity(q)
     }
-    fn mass_matrix_inverse(&self, q: &[f64; 7]) -> [[f64; 7]; 7] {
-        symdyn_generated::baxter_left::mass_matrix_inverse(q)
-    }
     fn bias(&self, q: &[f64; 7], qd: &[f64; 7]) -> [f64; 7] {
         symdyn_generated::baxter_left::bias(q, qd)
     }
@@ -127,13 +124,19 @@ impl symdyn_generated::Robot<7> for BaxterAba {
     fn friction_smooth(&self, qd: &[f64; 7]) -> [f64; 7] {
         symdyn_generated::baxter_left::friction_smooth(qd)
     }
+    fn inverse_dynamics(&self, q: &[f64; 7], qd: &[f64; 7], qdd: &[f64; 7]) -> [f64; 7] {
+        symdyn_generated::baxter_left::inverse_dynamics(q, qd, qdd)
+    }
+}
+
+impl symdyn_generated::Robot<7> for BaxterAba {
+    fn mass_matrix_inverse(&self, q: &[f64; 7]) -> [[f64; 7]; 7] {
+        symdyn_generated::baxter_left::mass_matrix_inverse(q)
+    }
     fn forward_dynamics(&self, q: &[f64; 7], qd: &[f64; 7], tau: &[f64; 7]) -> [f64; 7] {
         symdyn_generated::baxter_left::forward_dynamics_aba(q, qd, tau)
     }
     fn dynamics(&self, q: &[f64; 7], qd: &[f64; 7]) -> symdyn_generated::Dynamics<7> {
         symdyn_generated::baxter_left::dynamics(q, qd)
-    }
-    fn inverse_dynamics(&self, q: &[f64; 7], qd: &[f64; 7], qdd: &[f64; 7]) -> [f64; 7] {
-        symdyn_generated::baxter_left::inverse_dynamics(q, qd, qdd)
     }
 }
