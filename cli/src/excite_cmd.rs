@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use symdyn_identify::excite::{
+use symdyn_identify::{
     DEFAULT_HARMONICS, DEFAULT_RATE, ExciteOptions, JointRange, TrajectoryPoint, design_excitation,
 };
 

@@ -10,7 +10,7 @@ use std::fmt::Write as _;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 
-use symdyn_identify::solve::{DataSet, work};
+use symdyn_identify::{DataSet, work};
 use symdyn_identify::{DriveTerms, Friction, Identification, IdentifyError, Options, identify};
 
 use crate::CliError;

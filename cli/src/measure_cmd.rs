@@ -6,10 +6,8 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use symdyn_identify::excite::{MAX_SAMPLES, TrajectoryPoint};
-use symdyn_identify::synthesize::{
-    Measurement, ModelTorques, RobotTorques, TorqueModel, synthesize,
-};
+use symdyn_identify::{MAX_SAMPLES, TrajectoryPoint};
+use symdyn_identify::{Measurement, ModelTorques, RobotTorques, TorqueModel, synthesize};
 
 use crate::CliError;
 use symdyn_session::output::check_output_path;

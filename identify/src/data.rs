@@ -94,7 +94,7 @@ pub enum DataError {
 }
 
 /// Checks that every sample holds `n` finite numbers in each field.
-pub fn validate(samples: &[Sample], n: usize) -> Result<(), DataError> {
+pub(crate) fn validate(samples: &[Sample], n: usize) -> Result<(), DataError> {
     for (index, s) in samples.iter().enumerate() {
         for field in Field::ALL {
             let v = s.field(field);

@@ -254,7 +254,7 @@ pub fn design_excitation(
 }
 
 /// Samples `series` at `options.rate` over `[0, T)`.
-pub fn sample(series: &FourierSeries, options: &ExciteOptions) -> Vec<TrajectoryPoint> {
+pub(crate) fn sample(series: &FourierSeries, options: &ExciteOptions) -> Vec<TrajectoryPoint> {
     let n = series.dof();
     let count = (options.duration * options.rate - 1e-9).ceil().max(1.0) as usize;
     (0..count)

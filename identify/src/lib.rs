@@ -8,19 +8,31 @@
 //! line reads the data and writes the results.
 
 mod compiled;
-pub mod data;
-pub mod excite;
-pub mod physical;
-pub mod report;
+mod data;
+mod excite;
+mod physical;
+mod report;
 mod rng;
-pub mod robot_file;
-pub mod solve;
-pub mod synthesize;
+mod robot_file;
+mod solve;
+mod synthesize;
 
 pub use compiled::Compiled;
-pub use data::Sample;
-pub use report::Identification;
-pub use solve::{DriveTerms, Friction, IdentifyError, Options, identify};
+pub use data::{DataError, Field, Sample};
+pub use excite::{
+    DEFAULT_HARMONICS, DEFAULT_RATE, Excitation, ExciteError, ExciteOptions, FourierSeries,
+    JointRange, MAX_HARMONICS, MAX_SAMPLES, TrajectoryPoint, design_excitation,
+};
+pub use physical::{FitMethod, LinkFit, PhysicalError, PhysicalFit, physical_parameters};
+pub use report::{Coefficient, Identification, JointFriction, Parameter, Residuals, Warning};
+pub use robot_file::{
+    IdentifiedFile, IdentifiedFileError, MASSLESS_FRACTION, Provenance, RobotFileError,
+    identified_robot_file, identify_robot_file,
+};
+pub use solve::{DataSet, DriveTerms, Friction, IdentifyError, Options, identify, work};
+pub use synthesize::{
+    FnTorques, Measurement, ModelTorques, RobotTorques, SynthesizeError, TorqueModel, synthesize,
+};
 
 use symdyn_runtime::JointLimits;
 

@@ -40,13 +40,13 @@ use crate::BaseRegressor;
 
 /// How far inside the consistent set the projections aim, relative to the largest link's
 /// pseudo-inertia: the smallest eigenvalue of an adjusted link's J ends up between 0 and this.
-pub const FLOOR: f64 = 1e-6;
+pub(crate) const FLOOR: f64 = 1e-6;
 
 /// Dykstra iterations between checks that the consistent iterate still moves.
 const STALL_CHECK: usize = 1000;
 
 /// Most Dykstra iterations.
-pub const MAX_ITERATIONS: usize = 20_000;
+pub(crate) const MAX_ITERATIONS: usize = 20_000;
 
 /// A physically consistent π for identified base parameters.
 #[derive(Debug, Clone, PartialEq, Serialize)]

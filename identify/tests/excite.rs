@@ -7,7 +7,7 @@ mod support;
 use nalgebra::DMatrix;
 use support::{G0, Pendulum, Planar2R, base_of};
 use symdyn_identify::BaseRegressor;
-use symdyn_identify::excite::{Excitation, ExciteError, ExciteOptions, design_excitation};
+use symdyn_identify::{Excitation, ExciteError, ExciteOptions, design_excitation};
 
 fn design(robot: &dyn BaseRegressor, duration: f64, seed: u64) -> Excitation {
     let mut o = ExciteOptions::new(duration);

@@ -5,8 +5,8 @@ mod support;
 
 use support::{Planar2R, base_of};
 use symdyn_identify::BaseRegressor;
-use symdyn_identify::excite::{ExciteOptions, TrajectoryPoint, design_excitation};
-use symdyn_identify::synthesize::{FnTorques, SynthesizeError, synthesize};
+use symdyn_identify::{ExciteOptions, TrajectoryPoint, design_excitation};
+use symdyn_identify::{FnTorques, SynthesizeError, synthesize};
 
 fn setup() -> (Planar2R, Vec<TrajectoryPoint>) {
     let r = Planar2R::bounded();

@@ -9,11 +9,11 @@ use std::time::Instant;
 
 use nalgebra::{DMatrix, DVector};
 use support::base_of;
-use symdyn_identify::excite::{ExciteOptions, design_excitation};
-use symdyn_identify::physical::physical_parameters;
-use symdyn_identify::robot_file::{Provenance, identified_robot_file};
-use symdyn_identify::synthesize::{FnTorques, synthesize};
+use symdyn_identify::physical_parameters;
 use symdyn_identify::{BaseRegressor, Compiled};
+use symdyn_identify::{ExciteOptions, design_excitation};
+use symdyn_identify::{FnTorques, synthesize};
+use symdyn_identify::{Provenance, identified_robot_file};
 use symdyn_model::parse_robot_str;
 
 #[test]

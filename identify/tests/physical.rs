@@ -6,7 +6,7 @@ mod support;
 
 use nalgebra::{Matrix3, Matrix4, SymmetricEigen, Vector3};
 use support::{Planar2R, base_of, link_pi};
-use symdyn_identify::physical::{FitMethod, PhysicalError, physical_parameters};
+use symdyn_identify::{FitMethod, PhysicalError, physical_parameters};
 
 /// Mass, centre of mass and inertia about it of one link's π.
 fn link_physics(p: &[f64]) -> (f64, Vector3<f64>, Matrix3<f64>) {

@@ -8,9 +8,9 @@ use std::path::Path;
 
 use nalgebra::{Matrix3, SymmetricEigen};
 use support::base_of;
-use symdyn_identify::physical::physical_parameters;
-use symdyn_identify::robot_file::{Provenance, RobotFileError, identified_robot_file};
+use symdyn_identify::physical_parameters;
 use symdyn_identify::{BaseRegressor, Compiled};
+use symdyn_identify::{Provenance, RobotFileError, identified_robot_file};
 use symdyn_model::{Model, parse_robot_str};
 
 /// π of a loaded model, from each body's mass, centre of mass and inertia about it.

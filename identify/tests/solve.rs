@@ -3,8 +3,8 @@
 mod support;
 
 use support::*;
-use symdyn_identify::report::Warning;
-use symdyn_identify::solve::work;
+use symdyn_identify::Warning;
+use symdyn_identify::work;
 use symdyn_identify::{Friction, Identification, Options, identify};
 use symdyn_test_support::Rng;
 

@@ -3,9 +3,9 @@
 mod support;
 
 use support::*;
-use symdyn_identify::data::{DataError, Field};
-use symdyn_identify::solve::DataSet;
+use symdyn_identify::DataSet;
 use symdyn_identify::{BaseRegressor, IdentifyError, Options, Sample, identify};
+use symdyn_identify::{DataError, Field};
 use symdyn_runtime::JointLimits;
 use symdyn_test_support::Rng;
 
@@ -172,7 +172,7 @@ fn too_few_samples_warn_that_std_devs_are_undefined() {
     assert!(id.base_parameters.iter().all(|p| p.std_dev.is_none()));
     assert!(id.warnings.iter().any(|w| matches!(
         w,
-        symdyn_identify::report::Warning::NoResidualDegreesOfFreedom {
+        symdyn_identify::Warning::NoResidualDegreesOfFreedom {
             equations: 6,
             rank: 6
         }

@@ -4,14 +4,14 @@
 use std::path::Path;
 
 use symdyn_identify::BaseRegressor;
-use symdyn_identify::robot_file::identify_robot_file;
+use symdyn_identify::identify_robot_file;
 
 use crate::Error;
 use crate::output::{check_output_path, write_atomically};
 use crate::source::Selected;
 
 /// Writes the robot file whose figures reproduce `pi_b` (physically consistent, see
-/// `symdyn_identify::physical`) to `out`, and returns the line to print: its name, residual and
+/// `symdyn_identify::physical_parameters`) to `out`, and returns the line to print: its name, residual and
 /// adjusted links. The source text is the robot file on disk if there is one at `sel.path`, else
 /// the one embedded in the compiled-in robot. Refuses `out` if it is an input (the robot file or
 /// a data file) or not a regular file; writes nothing on error.

@@ -8,8 +8,8 @@ use std::io::Read;
 use std::path::Path;
 
 use serde_json::{Map, Value};
+use symdyn_identify::Field;
 use symdyn_identify::Sample;
-use symdyn_identify::data::Field;
 
 use crate::Error;
 use crate::states::{Item, MAX_STATES_FILE_BYTES, stream_states};

@@ -14,8 +14,9 @@ use quote::{format_ident, quote};
 use crate::dynamics::Expansion;
 
 use super::derived::FLAT;
-use super::function::{FnSpec, Input, Output};
-use super::soa::{Soa, emit_soa, scratch_const};
+use super::soa::{emit_soa, scratch_const};
+use super::spec::Soa;
+use super::spec::{FnSpec, Input, Output};
 
 /// The functions with batched entry points, by their name in the `generic` module.
 pub const BATCHED: [&str; 8] = [
@@ -52,7 +53,7 @@ pub(super) fn dynamics_flat(e: &Expansion) -> FnSpec {
 
 /// The specifications of the batched functions this robot has (in [`BATCHED`] order).
 fn batched_specs(e: &Expansion) -> Vec<FnSpec> {
-    let mut all = super::robot::function_specs(e);
+    let mut all = super::quantities::function_specs(e);
     if !e.minv.is_empty() {
         all.push(dynamics_flat(e));
     }

@@ -11,7 +11,7 @@ use quote::quote;
 use crate::dynamics::Expansion;
 use crate::expr::Id;
 
-use super::function::{FnSpec, Input, Output};
+use super::spec::{FnSpec, Input, Output};
 
 /// The suffix of generated functions that a wrapper reshapes.
 pub const FLAT: &str = "_flat";

@@ -9,43 +9,7 @@ use crate::expr::{Graph, Id, Node, Var};
 
 use super::schedule::{Parts, schedule};
 use super::signature::{Signature, shape_result, uses_input};
-
-/// A function argument: a `&[f64; N]` array whose element i is variable `first_var + i`.
-#[derive(Debug, Clone)]
-pub struct Input {
-    /// Argument name.
-    pub name: &'static str,
-    /// Variable of element 0.
-    pub first_var: u32,
-    /// Array length.
-    pub len: usize,
-}
-
-/// The shape of a function's result.
-#[derive(Debug, Clone, Copy)]
-pub enum Output {
-    /// `[f64; n]`.
-    Vector(usize),
-    /// `[[f64; n]; n]`, row-major.
-    Matrix(usize),
-    /// `Dynamics<n>` from four blocks: M (n²), C (n²), G (n), M⁻¹ (n²).
-    Dynamics(usize),
-}
-
-/// What to emit.
-#[derive(Debug, Clone)]
-pub struct FnSpec {
-    /// Function name.
-    pub name: String,
-    /// Doc comment lines.
-    pub doc: Vec<String>,
-    /// Arguments.
-    pub inputs: Vec<Input>,
-    /// Result shape.
-    pub output: Output,
-    /// Result values, flattened in the order of `output`.
-    pub roots: Vec<Id>,
-}
+use super::spec::{FnSpec, Soa};
 
 /// How a value is referred to in emitted code.
 #[derive(Clone)]
@@ -131,7 +95,7 @@ pub(super) struct Emitter<'a> {
     generic: Option<Generic>,
     /// Lanes of a structure-of-arrays loop (`emit::soa`): inputs are read as `q[i][l]` and
     /// `sin_cos` is the branch-free lane version.
-    pub(super) soa: Option<super::soa::Soa>,
+    pub(super) soa: Option<Soa>,
 }
 
 impl<'a> Emitter<'a> {
@@ -209,6 +173,11 @@ impl<'a> Emitter<'a> {
             }
             _ => Atom::Local(self.names[&id].clone()),
         }
+    }
+
+    /// The graph the function is emitted from.
+    pub(super) fn graph(&self) -> &'a Graph {
+        self.g
     }
 
     /// The operations in emission order.

@@ -10,11 +10,15 @@
 mod batch;
 mod derived;
 mod function;
+mod quantities;
 mod regressor;
 mod robot;
 mod schedule;
 mod signature;
 mod soa;
+mod spec;
 
-pub use function::{FnSpec, Generic, Input, Output, emit_function, emit_generic};
-pub use robot::{EmitOptions, FunctionStats, emit_robot, function_specs, type_name};
+pub use function::{Generic, emit_function, emit_generic};
+pub use quantities::function_specs;
+pub use robot::{EmitOptions, FunctionStats, emit_robot, type_name};
+pub use spec::{FnSpec, Input, Output};

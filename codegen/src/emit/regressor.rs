@@ -8,7 +8,7 @@ use quote::quote;
 use crate::dynamics::Expansion;
 use crate::model::Model;
 
-use super::function::{FnSpec, Input, Output};
+use super::spec::{FnSpec, Input, Output};
 
 fn state_inputs(n: usize) -> Vec<Input> {
     let input = |name, block: usize| Input {

@@ -7,7 +7,9 @@ use crate::dynamics::Expansion;
 use crate::expr::OpCount;
 use crate::model::Model;
 
-use super::function::{FnSpec, Input, Output, emit_function};
+use super::function::emit_function;
+use super::quantities::function_specs;
+use super::spec::FnSpec;
 
 /// Options of the emitter.
 #[derive(Debug, Clone)]
@@ -53,145 +55,6 @@ pub struct FunctionStats {
     pub ops: OpCount,
 }
 
-/// The function specifications of a robot, with their op counts.
-pub fn function_specs(e: &Expansion) -> Vec<FnSpec> {
-    let n = e.n;
-    let q = Input {
-        name: "q",
-        first_var: 0,
-        len: n,
-    };
-    let qd = Input {
-        name: "qd",
-        first_var: n as u32,
-        len: n,
-    };
-    let tau = Input {
-        name: "tau",
-        first_var: 2 * n as u32,
-        len: n,
-    };
-    let conv = "Matrices are row-major: `m[i][j]` is row i, column j.";
-    // A structurally singular M has no inverse: M⁻¹, forward dynamics and `dynamics` (which
-    // includes M⁻¹) are not generated for it.
-    let regular = !e.minv.is_empty();
-    let mut specs = vec![
-        FnSpec {
-            name: "mass_matrix".into(),
-            doc: vec!["Mass matrix M(q) (kg·m², symmetric positive semi-definite; the drives' armature is on its diagonal).".into(), conv.into()],
-            inputs: vec![q.clone()],
-            output: Output::Matrix(n),
-            roots: e.m.clone(),
-        },
-        FnSpec {
-            name: "coriolis_matrix".into(),
-            doc: vec![
-                "Coriolis matrix C(q, q̇) from Christoffel symbols of the first kind, so that Ṁ − 2C is skew-symmetric.".into(),
-                conv.into(),
-            ],
-            inputs: vec![q.clone(), qd.clone()],
-            output: Output::Matrix(n),
-            roots: e.c.clone(),
-        },
-        FnSpec {
-            name: "gravity".into(),
-            doc: vec!["Gravity vector G(q) = ∂V/∂q (N·m or N).".into()],
-            inputs: vec![q.clone()],
-            output: Output::Vector(n),
-            roots: e.g.clone(),
-        },
-    ];
-    specs.push(FnSpec {
-        name: "bias".into(),
-        doc: vec![
-            "Bias vector C(q, q̇) q̇ + G(q): the torque that holds the arm at zero acceleration."
-                .into(),
-        ],
-        inputs: vec![q.clone(), qd.clone()],
-        output: Output::Vector(n),
-        roots: e.bias.clone(),
-    });
-    if regular {
-        let [minv, fd, aba, together] = forward_specs(e, &q, &qd, tau);
-        specs.insert(3, minv);
-        specs.extend([fd, aba, together]);
-    }
-    specs.extend(friction_specs(e, &qd));
-    specs.extend(super::regressor::specs(e));
-    // Kinematics and derivatives (`Kinematics`, `Derivatives`) are generated for robots with
-    // forward dynamics: the forward-dynamics derivatives need the LDLᵀ of a regular M.
-    if regular {
-        specs.extend(super::derived::kinematics_specs(e));
-        specs.extend(super::derived::derivative_specs(e));
-    }
-    specs
-}
-
-/// M⁻¹, forward dynamics and `dynamics` (M, C, G and M⁻¹ together): the functions that only a
-/// robot with a regular mass matrix has.
-fn forward_specs(e: &Expansion, q: &Input, qd: &Input, tau: Input) -> [FnSpec; 4] {
-    let n = e.n;
-    let conv = "Matrices are row-major: `m[i][j]` is row i, column j.";
-    let mut all = e.m.clone();
-    all.extend(&e.c);
-    all.extend(&e.g);
-    all.extend(&e.minv);
-    [
-        FnSpec {
-            name: "mass_matrix_inverse".into(),
-            doc: vec![
-                "Inverse mass matrix M⁻¹(q), through an unrolled LDLᵀ factorization of M.".into(),
-                conv.into(),
-            ],
-            inputs: vec![q.clone()],
-            output: Output::Matrix(n),
-            roots: e.minv.clone(),
-        },
-        FnSpec {
-            name: "forward_dynamics".into(),
-            doc: vec!["Forward dynamics q̈ = M⁻¹(τ − C q̇ − G − F) with joint friction F, solved through the LDLᵀ factors of M.".into()],
-            inputs: vec![q.clone(), qd.clone(), tau.clone()],
-            output: Output::Vector(n),
-            roots: e.qdd.clone(),
-        },
-        FnSpec {
-            name: "forward_dynamics_aba".into(),
-            doc: vec!["The same forward dynamics by the articulated-body algorithm (M never formed): the alternative `symdyn bench` times against `forward_dynamics`, which is cheaper on the robots here.".into()],
-            inputs: vec![q.clone(), qd.clone(), tau],
-            output: Output::Vector(n),
-            roots: e.qdd_aba.clone(),
-        },
-        FnSpec {
-            name: "dynamics".into(),
-            doc: vec!["M, C, G and M⁻¹ together, sharing their common subexpressions.".into()],
-            inputs: vec![q.clone(), qd.clone()],
-            output: Output::Dynamics(n),
-            roots: all,
-        },
-    ]
-}
-
-/// The friction functions (every robot has them, zero for joints without friction).
-fn friction_specs(e: &Expansion, qd: &Input) -> [FnSpec; 2] {
-    let n = e.n;
-    [
-        FnSpec {
-            name: "friction".into(),
-            doc: vec!["Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇), with sign(0) = 0 (N·m or N).".into()],
-            inputs: vec![qd.clone()],
-            output: Output::Vector(n),
-            roots: e.friction.clone(),
-        },
-        FnSpec {
-            name: "friction_smooth".into(),
-            doc: vec!["Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε), for integrators (N·m or N).".into()],
-            inputs: vec![qd.clone()],
-            output: Output::Vector(n),
-            roots: e.friction_smooth.clone(),
-        },
-    ]
-}
-
 /// Emits the module body for `model` (to be placed in `pub mod <name> { … }`), and the op
 /// count of every public function.
 pub fn emit_robot(
@@ -205,60 +68,13 @@ pub fn emit_robot(
         .unwrap_or_else(|_| quote!(::symdyn_runtime));
     let n = e.n;
     let nl = Literal::usize_unsuffixed(n);
-    let specs = function_specs(e);
-    let mut stats = Vec::new();
-    let mut fns = Vec::new();
-    for mut spec in specs {
-        let ops = e.graph.count(&spec.roots);
-        spec.doc.push(String::new());
-        spec.doc.push(format!("Operations: {ops}."));
-        stats.push(FunctionStats {
-            // A flat function's cost is its public wrapper's (the reshape is a copy).
-            name: spec.name.trim_end_matches(super::derived::FLAT).to_string(),
-            ops,
-        });
-        fns.push(emit_function(
-            &e.graph,
-            &spec,
-            &rt,
-            opts.max_ops_per_function,
-        ));
-    }
-    let names = model.joints().iter().map(|j| j.name.as_str());
-    let limits = model.joints().iter().map(|j| {
-        let f = |v: f64| -> TokenStream {
-            if v == f64::INFINITY {
-                quote!(f64::INFINITY)
-            } else if v == f64::NEG_INFINITY {
-                quote!(f64::NEG_INFINITY)
-            } else {
-                let l = Literal::f64_unsuffixed(v);
-                quote!(#l)
-            }
-        };
-        let (lo, hi, v, ef) = (
-            f(j.limits.lower),
-            f(j.limits.upper),
-            f(j.limits.velocity),
-            f(j.limits.effort),
-        );
-        quote!(#rt::JointLimits { lower: #lo, upper: #hi, velocity: #v, effort: #ef })
-    });
-    let gravity = model
-        .gravity()
-        .iter()
-        .map(|&v| Literal::f64_unsuffixed(v))
-        .collect::<Vec<_>>();
+    let (fns, stats) = functions(e, &rt, opts.max_ops_per_function);
+    let constants = constants(model, opts, &rt, &nl);
     let ty = format_ident!("{}", type_name(model.name()));
     let robot_name = model.name();
     let source = &opts.source;
     let ty_doc = format!(" The `{robot_name}` robot ({n} joints), generated from `{source}`.");
     let trait_impl = robot_impl(model, &rt, &ty, &nl, source);
-    let files = opts
-        .embedded
-        .iter()
-        .map(|(path, text)| quote!(#rt::SourceFile { path: #path, text: #text }));
-    let n_files = Literal::usize_unsuffixed(opts.embedded.len());
     let (wrappers, derived_impls) = if model.has_forward_dynamics() {
         (
             super::derived::wrappers(n, &rt),
@@ -268,37 +84,9 @@ pub fn emit_robot(
         (TokenStream::new(), TokenStream::new())
     };
     let identification = super::regressor::items(model, e, &rt);
-    // A batched robot without the `generic` option still needs the f32 fallbacks of its
-    // batches: only those are emitted (each costs the front end time).
-    let generic = if opts.generic {
-        generic_module(e, &rt, opts.max_ops_per_function, None)
-    } else if opts.batch {
-        generic_module(
-            e,
-            &rt,
-            opts.max_ops_per_function,
-            Some(&super::batch::BATCHED),
-        )
-    } else {
-        TokenStream::new()
-    };
-    let batch = if opts.batch {
-        super::batch::items(e, &rt, opts.max_ops_per_function)
-    } else {
-        TokenStream::new()
-    };
+    let (generic, batch) = generic_and_batch(e, opts, &rt);
     let tokens = quote! {
-        /// Degrees of freedom.
-        pub const DOF: usize = #nl;
-        /// Joint names, base to tip.
-        pub static JOINT_NAMES: [&str; #nl] = [#(#names),*];
-        /// Joint limits, base to tip.
-        pub static LIMITS: [#rt::JointLimits; #nl] = [#(#limits),*];
-        /// Gravity acceleration in the base frame (m/s²).
-        pub const GRAVITY: [f64; 3] = [#(#gravity),*];
-        /// The robot file and the files it points at, as they were when this code was
-        /// generated (what `symdyn` rebuilds the model from at run time).
-        pub static SOURCE_FILES: [#rt::SourceFile; #n_files] = [#(#files),*];
+        #constants
 
         #(#fns)*
         #wrappers
@@ -317,6 +105,101 @@ pub fn emit_robot(
     (tokens, stats)
 }
 
+/// Every function of [`function_specs`], its doc ending in its operation count, and the counts.
+fn functions(
+    e: &Expansion,
+    rt: &TokenStream,
+    max_ops: usize,
+) -> (Vec<TokenStream>, Vec<FunctionStats>) {
+    let mut stats = Vec::new();
+    let mut fns = Vec::new();
+    for mut spec in function_specs(e) {
+        let ops = e.graph.count(&spec.roots);
+        spec.doc.push(String::new());
+        spec.doc.push(format!("Operations: {ops}."));
+        stats.push(FunctionStats {
+            // A flat function's cost is its public wrapper's (the reshape is a copy).
+            name: spec.name.trim_end_matches(super::derived::FLAT).to_string(),
+            ops,
+        });
+        fns.push(emit_function(&e.graph, &spec, rt, max_ops));
+    }
+    (fns, stats)
+}
+
+/// `DOF`, `JOINT_NAMES`, `LIMITS`, `GRAVITY` and the embedded `SOURCE_FILES`.
+fn constants(model: &Model, opts: &EmitOptions, rt: &TokenStream, nl: &Literal) -> TokenStream {
+    let names = model.joints().iter().map(|j| j.name.as_str());
+    let limits = model.joints().iter().map(|j| {
+        let (lo, hi, v, ef) = (
+            limit(j.limits.lower),
+            limit(j.limits.upper),
+            limit(j.limits.velocity),
+            limit(j.limits.effort),
+        );
+        quote!(#rt::JointLimits { lower: #lo, upper: #hi, velocity: #v, effort: #ef })
+    });
+    let gravity = model
+        .gravity()
+        .iter()
+        .map(|&v| Literal::f64_unsuffixed(v))
+        .collect::<Vec<_>>();
+    let files = opts
+        .embedded
+        .iter()
+        .map(|(path, text)| quote!(#rt::SourceFile { path: #path, text: #text }));
+    let n_files = Literal::usize_unsuffixed(opts.embedded.len());
+    quote! {
+        /// Degrees of freedom.
+        pub const DOF: usize = #nl;
+        /// Joint names, base to tip.
+        pub static JOINT_NAMES: [&str; #nl] = [#(#names),*];
+        /// Joint limits, base to tip.
+        pub static LIMITS: [#rt::JointLimits; #nl] = [#(#limits),*];
+        /// Gravity acceleration in the base frame (m/s²).
+        pub const GRAVITY: [f64; 3] = [#(#gravity),*];
+        /// The robot file and the files it points at, as they were when this code was
+        /// generated (what `symdyn` rebuilds the model from at run time).
+        pub static SOURCE_FILES: [#rt::SourceFile; #n_files] = [#(#files),*];
+    }
+}
+
+/// One joint limit as a literal, `f64::INFINITY` or `f64::NEG_INFINITY`.
+fn limit(v: f64) -> TokenStream {
+    if v == f64::INFINITY {
+        quote!(f64::INFINITY)
+    } else if v == f64::NEG_INFINITY {
+        quote!(f64::NEG_INFINITY)
+    } else {
+        let l = Literal::f64_unsuffixed(v);
+        quote!(#l)
+    }
+}
+
+/// The `generic` module and the batches, as `opts` asks for them.
+fn generic_and_batch(
+    e: &Expansion,
+    opts: &EmitOptions,
+    rt: &TokenStream,
+) -> (TokenStream, TokenStream) {
+    let max_ops = opts.max_ops_per_function;
+    // A batched robot without the `generic` option still needs the f32 fallbacks of its
+    // batches: only those are emitted (each costs the front end time).
+    let generic = if opts.generic {
+        generic_module(e, rt, max_ops, None)
+    } else if opts.batch {
+        generic_module(e, rt, max_ops, Some(&super::batch::BATCHED))
+    } else {
+        TokenStream::new()
+    };
+    let batch = if opts.batch {
+        super::batch::items(e, rt, max_ops)
+    } else {
+        TokenStream::new()
+    };
+    (generic, batch)
+}
+
 /// Every function of the robot generic over the runtime's `Scalar` (f32, dual numbers, lane
 /// types), in `pub mod generic`: the same names, arrays of `S` in and out (`dynamics` is
 /// `dynamics_flat` there: M, C, G, M⁻¹ in one array). Generic code is compiled only where it
@@ -330,7 +213,7 @@ fn generic_module(
 ) -> TokenStream {
     let mut specs: Vec<FnSpec> = function_specs(e)
         .into_iter()
-        .filter(|s| !matches!(s.output, super::function::Output::Dynamics(_)))
+        .filter(|s| !matches!(s.output, super::spec::Output::Dynamics(_)))
         .collect();
     if !e.minv.is_empty() {
         specs.push(super::batch::dynamics_flat(e));

@@ -4,7 +4,7 @@ use std::collections::{HashMap, HashSet};
 
 use crate::expr::{Graph, Id, Node};
 
-use super::function::FnSpec;
+use super::spec::FnSpec;
 
 /// The operations split into function parts, and the values carried between them.
 pub(super) struct Parts {
@@ -167,7 +167,7 @@ fn postorder(g: &Graph, roots: &[Id]) -> Vec<Id> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::emit::function::{Input, Output};
+    use crate::emit::spec::{Input, Output};
     use crate::expr::Var;
 
     /// A function of 40 inputs whose 40 results each read every input: one part of it touches

@@ -7,7 +7,7 @@ use std::collections::HashMap;
 
 use crate::expr::{Graph, Id, Node, Var};
 
-use super::function::{FnSpec, Output};
+use super::spec::{FnSpec, Output};
 
 /// The public signature: name, docs, arguments and result type.
 pub(super) struct Signature {

@@ -17,41 +17,14 @@ use quote::{format_ident, quote};
 
 use crate::expr::{Graph, Id};
 
-use super::function::{Emitter, FnSpec};
+use super::function::Emitter;
 use super::schedule::Parts;
+use super::spec::{FnSpec, Soa};
 
 /// The most distinct memory locations one lane loop may touch: below LLVM's alias-set
 /// saturation threshold of 250 pointers (see [`Parts::split_for_lanes`]), with room for the
 /// loop's own bookkeeping.
 const MAX_ACCESSES: usize = 200;
-
-/// The lanes and precision of a lane loop.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Soa {
-    /// States per call.
-    pub lanes: usize,
-    /// f32 instead of f64.
-    pub single: bool,
-}
-
-impl Soa {
-    /// The branch-free `sin_cos` of the lane's precision.
-    pub(super) fn sin_cos(&self, rt: &TokenStream) -> TokenStream {
-        if self.single {
-            quote!(#rt::__sin_cos_f32_lane)
-        } else {
-            quote!(#rt::__sin_cos_f64_lane)
-        }
-    }
-
-    fn scalar(&self) -> TokenStream {
-        if self.single {
-            quote!(f32)
-        } else {
-            quote!(f64)
-        }
-    }
-}
 
 /// The name of the constant that holds the scratch slots a lane function needs.
 pub(super) fn scratch_const(name: &str) -> proc_macro2::Ident {
@@ -74,109 +47,32 @@ pub fn emit_soa(
     let mut e = Emitter::new(g, spec, rt);
     e.soa = Some(soa);
     let parts = Parts::split_for_lanes(g, spec, e.order(), max_ops, MAX_ACCESSES);
-    let t = soa.scalar();
-    let lanes = Literal::usize_unsuffixed(soa.lanes);
-    let k = Literal::usize_unsuffixed(spec.roots.len());
-    let features = match feature {
-        Some(f) => quote!(#[target_feature(enable = #f)]),
-        None => TokenStream::new(),
-    };
-    let name = format_ident!("{}", spec.name);
-    let scratch = scratch_const(&spec.name);
-    let nslots = Literal::usize_unsuffixed(parts.slot.len());
-    let arg_names: Vec<_> = spec
-        .inputs
-        .iter()
-        .map(|i| format_ident!("{}", i.name))
-        .collect();
-    let args: Vec<TokenStream> = spec
-        .inputs
-        .iter()
-        .map(|i| {
-            let (a, n) = (
-                format_ident!("{}", i.name),
-                Literal::usize_unsuffixed(i.len),
-            );
-            quote!(#a: &[[#t; #lanes]; #n])
-        })
-        .collect();
-    let uses = |ids: &[Id]| -> Vec<TokenStream> {
-        arg_names
-            .iter()
-            .filter(|a| !e.reads(ids, &[], a))
-            .map(|a| quote!(let _ = #a;))
-            .collect()
-    };
-    // Where each result goes (a value can be several results, e.g. both halves of M).
-    let mut result_of: HashMap<Id, Vec<usize>> = HashMap::new();
-    for (k, &r) in spec.roots.iter().enumerate() {
-        result_of.entry(r).or_default().push(k);
-    }
+    let sig = LaneSignature::of(spec, soa, feature);
+    let results = result_indices(spec);
     let mut part_fns = Vec::new();
     let mut calls = Vec::new();
-    for (p, ids) in parts.ids.iter().enumerate() {
+    for p in 0..parts.ids.len() {
         let part_name = format_ident!("{}_part{}", spec.name, p);
-        let mut needed: Vec<Id> = ids
-            .iter()
-            .flat_map(|&id| g.node(id).operands())
-            .filter(|o| parts.part_of.get(o).is_some_and(|&q| q < p))
-            .collect();
-        needed.sort_unstable();
-        needed.dedup();
-        let mut body: Vec<TokenStream> = needed
-            .into_iter()
-            .map(|o| {
-                let (n, s) = (e.name(o), Literal::usize_unsuffixed(parts.slot[&o]));
-                quote!(let #n = t[#s][l];)
-            })
-            .collect();
-        let mut pairs = HashSet::new();
-        for &id in ids {
-            e.bind(id, &mut body, &mut pairs);
-            let n = e.name(id);
-            if let Some(&s) = parts.slot.get(&id) {
-                let s = Literal::usize_unsuffixed(s);
-                body.push(quote!(t[#s][l] = #n;));
-            }
-            for &k in result_of.get(&id).into_iter().flatten() {
-                let k = Literal::usize_unsuffixed(k);
-                body.push(quote!(out[#k][l] = #n;));
-            }
-        }
-        let unused = uses(ids);
-        part_fns.push(quote! {
-            #[inline(never)]
-            #features
-            fn #part_name(#(#args,)* out: &mut [[#t; #lanes]; #k], t: &mut [[#t; #lanes]; #scratch]) {
-                #(#unused)*
-                let _ = (&out, &t);
-                for l in 0..#lanes {
-                    #(#body)*
-                }
-            }
-        });
+        part_fns.push(lane_part(&e, &sig, &parts, p, &part_name, &results));
+        let arg_names = &sig.arg_names;
         calls.push(quote!(#part_name(#(#arg_names,)* out, t);));
     }
-    // Results that no part computes: constants and inputs.
-    let direct: Vec<TokenStream> = spec
-        .roots
-        .iter()
-        .enumerate()
-        .filter(|(_, r)| !parts.part_of.contains_key(r))
-        .map(|(k, &r)| {
-            let (k, v) = (Literal::usize_unsuffixed(k), e.tok(r));
-            quote!(out[#k][l] = #v;)
-        })
-        .collect();
-    let direct = if direct.is_empty() {
-        TokenStream::new()
-    } else {
-        quote!(for l in 0..#lanes { #(#direct)* })
-    };
+    let direct = direct_results(&e, spec, &parts, &sig.lanes);
     let doc = format!(
-        " `{}` on {} lanes (structure of arrays); `t` is scratch of `{scratch}` slots.",
-        spec.name, soa.lanes
+        " `{}` on {} lanes (structure of arrays); `t` is scratch of `{}` slots.",
+        spec.name, soa.lanes, sig.scratch
     );
+    let LaneSignature {
+        args,
+        t,
+        lanes,
+        k,
+        features,
+        scratch,
+        ..
+    } = &sig;
+    let name = format_ident!("{}", spec.name);
+    let nslots = Literal::usize_unsuffixed(parts.slot.len());
     quote! {
         /// Scratch slots of the lane function below.
         pub(super) const #scratch: usize = #nslots;
@@ -187,5 +83,156 @@ pub fn emit_soa(
             #direct
         }
         #(#part_fns)*
+    }
+}
+
+/// What the lane function and its parts share: the lane type `[T; L]` of each argument, the
+/// result count, the target features and the scratch constant.
+struct LaneSignature {
+    /// Argument names (`q`, `qd`, …).
+    arg_names: Vec<proc_macro2::Ident>,
+    /// `q: &[[T; L]; n]`, ….
+    args: Vec<TokenStream>,
+    /// The scalar `T`.
+    t: TokenStream,
+    /// `L`.
+    lanes: Literal,
+    /// The number of results k.
+    k: Literal,
+    /// `#[target_feature(enable = …)]`, or nothing.
+    features: TokenStream,
+    /// The name of the scratch-size constant.
+    scratch: proc_macro2::Ident,
+}
+
+impl LaneSignature {
+    fn of(spec: &FnSpec, soa: Soa, feature: Option<&str>) -> LaneSignature {
+        let t = soa.scalar();
+        let lanes = Literal::usize_unsuffixed(soa.lanes);
+        let args = spec
+            .inputs
+            .iter()
+            .map(|i| {
+                let (a, n) = (
+                    format_ident!("{}", i.name),
+                    Literal::usize_unsuffixed(i.len),
+                );
+                quote!(#a: &[[#t; #lanes]; #n])
+            })
+            .collect();
+        LaneSignature {
+            arg_names: spec
+                .inputs
+                .iter()
+                .map(|i| format_ident!("{}", i.name))
+                .collect(),
+            args,
+            t,
+            lanes,
+            k: Literal::usize_unsuffixed(spec.roots.len()),
+            features: match feature {
+                Some(f) => quote!(#[target_feature(enable = #f)]),
+                None => TokenStream::new(),
+            },
+            scratch: scratch_const(&spec.name),
+        }
+    }
+}
+
+/// Where each result goes: the indices into `out` of every root (a value can be several
+/// results, e.g. both halves of M).
+fn result_indices(spec: &FnSpec) -> HashMap<Id, Vec<usize>> {
+    let mut result_of: HashMap<Id, Vec<usize>> = HashMap::new();
+    for (k, &r) in spec.roots.iter().enumerate() {
+        result_of.entry(r).or_default().push(k);
+    }
+    result_of
+}
+
+/// Part `p` of the lane function: loads the carried values it reads from the scratch, computes
+/// its operations in the lane loop, stores the values later parts need and the results it
+/// computes.
+fn lane_part(
+    e: &Emitter<'_>,
+    sig: &LaneSignature,
+    parts: &Parts,
+    p: usize,
+    part_name: &proc_macro2::Ident,
+    results: &HashMap<Id, Vec<usize>>,
+) -> TokenStream {
+    let ids = &parts.ids[p];
+    let g = e.graph();
+    let mut needed: Vec<Id> = ids
+        .iter()
+        .flat_map(|&id| g.node(id).operands())
+        .filter(|o| parts.part_of.get(o).is_some_and(|&q| q < p))
+        .collect();
+    needed.sort_unstable();
+    needed.dedup();
+    let mut body: Vec<TokenStream> = needed
+        .into_iter()
+        .map(|o| {
+            let (n, s) = (e.name(o), Literal::usize_unsuffixed(parts.slot[&o]));
+            quote!(let #n = t[#s][l];)
+        })
+        .collect();
+    let mut pairs = HashSet::new();
+    for &id in ids {
+        e.bind(id, &mut body, &mut pairs);
+        let n = e.name(id);
+        if let Some(&s) = parts.slot.get(&id) {
+            let s = Literal::usize_unsuffixed(s);
+            body.push(quote!(t[#s][l] = #n;));
+        }
+        for &k in results.get(&id).into_iter().flatten() {
+            let k = Literal::usize_unsuffixed(k);
+            body.push(quote!(out[#k][l] = #n;));
+        }
+    }
+    let unused: Vec<TokenStream> = sig
+        .arg_names
+        .iter()
+        .filter(|a| !e.reads(ids, &[], a))
+        .map(|a| quote!(let _ = #a;))
+        .collect();
+    let LaneSignature {
+        args,
+        t,
+        lanes,
+        k,
+        features,
+        scratch,
+        ..
+    } = sig;
+    quote! {
+        #[inline(never)]
+        #features
+        fn #part_name(#(#args,)* out: &mut [[#t; #lanes]; #k], t: &mut [[#t; #lanes]; #scratch]) {
+            #(#unused)*
+            let _ = (&out, &t);
+            for l in 0..#lanes {
+                #(#body)*
+            }
+        }
+    }
+}
+
+/// The results that no part computes (constants and inputs), written in a lane loop of their
+/// own; nothing if there are none.
+fn direct_results(e: &Emitter<'_>, spec: &FnSpec, parts: &Parts, lanes: &Literal) -> TokenStream {
+    let direct: Vec<TokenStream> = spec
+        .roots
+        .iter()
+        .enumerate()
+        .filter(|(_, r)| !parts.part_of.contains_key(r))
+        .map(|(k, &r)| {
+            let (k, v) = (Literal::usize_unsuffixed(k), e.tok(r));
+            quote!(out[#k][l] = #v;)
+        })
+        .collect();
+    if direct.is_empty() {
+        TokenStream::new()
+    } else {
+        quote!(for l in 0..#lanes { #(#direct)* })
     }
 }

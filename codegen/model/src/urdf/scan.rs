@@ -201,6 +201,44 @@ fn dynamics(file: &str, elem: &str, joint: &Element) -> Result<(), ModelError> {
 
 /// Checks the XML structure of a URDF; `file` names it in errors.
 pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
+    let root = parse_root(file, text)?;
+    let v12 = version(&root) >= (1, 2);
+    let mut out = Scan::default();
+    let mut links = HashSet::new();
+    for (k, link) in children(&root, "link").enumerate() {
+        let name = required(file, &format!("link #{}", k + 1), link, "name")?;
+        let elem = format!("link \"{name}\"");
+        if !links.insert(name.to_string()) {
+            return Err(err(file, &elem, UrdfReason::DuplicateLink));
+        }
+        if let Some(inertial) = child(file, &elem, link, "inertial")? {
+            check_inertial(file, &format!("{elem} <inertial>"), inertial)?;
+            out.has_inertial.insert(name.to_string());
+        }
+    }
+    let mut joints = HashSet::new();
+    for (k, joint) in children(&root, "joint").enumerate() {
+        let name = required(file, &format!("joint #{}", k + 1), joint, "name")?;
+        let elem = format!("joint \"{name}\"");
+        if !joints.insert(name.to_string()) {
+            return Err(err(file, &elem, UrdfReason::DuplicateJoint));
+        }
+        check_joint(file, &elem, joint)?;
+        if let Some(limit) = child(file, &elem, joint, "limit")? {
+            check_limit(file, &format!("{elem} <limit>"), limit, v12)?;
+            out.has_limit.insert(name.to_string());
+        }
+        dynamics(file, &elem, joint)?;
+        if let Some(m) = child(file, &elem, joint, "mimic")? {
+            let target = check_mimic(file, &format!("{elem} <mimic>"), m)?;
+            out.mimic.insert(name.to_string(), target.to_string());
+        }
+    }
+    Ok(out)
+}
+
+/// The `<robot>` root of well-formed, expanded (no xacro) XML of bounded depth and size.
+fn parse_root(file: &str, text: &str) -> Result<Element, ModelError> {
     // Expanded xacro output often keeps the `xmlns:xacro` declaration, so only xacro elements
     // and substitutions mark unexpanded input.
     if text.contains("<xacro:") || text.contains("=\"${") || text.contains("$(find ") {
@@ -229,94 +267,85 @@ pub(super) fn scan(file: &str, text: &str) -> Result<Scan, ModelError> {
             return Err(err(file, "robot", reason));
         }
     }
-    let v12 = version(&root) >= (1, 2);
-    let mut out = Scan::default();
-    let mut links = HashSet::new();
-    let mut joints = HashSet::new();
-    for (k, link) in children(&root, "link").enumerate() {
-        let name = required(file, &format!("link #{}", k + 1), link, "name")?;
-        let elem = format!("link \"{name}\"");
-        if !links.insert(name.to_string()) {
-            return Err(err(file, &elem, UrdfReason::DuplicateLink));
-        }
-        if let Some(inertial) = child(file, &elem, link, "inertial")? {
-            let elem = format!("{elem} <inertial>");
-            origin(file, &elem, inertial)?;
-            let mass = child(file, &elem, inertial, "mass")?
-                .ok_or_else(|| err(file, &elem, UrdfReason::MissingElement { tag: "mass" }))?;
-            let mel = format!("{elem} <mass>");
-            number(
-                file,
-                &mel,
-                "value",
-                required(file, &mel, mass, "value")?,
-                true,
-            )?;
-            let inertia = child(file, &elem, inertial, "inertia")?
-                .ok_or_else(|| err(file, &elem, UrdfReason::MissingElement { tag: "inertia" }))?;
-            let iel = format!("{elem} <inertia>");
-            for a in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
-                number(file, &iel, a, required(file, &iel, inertia, a)?, true)?;
-            }
-            out.has_inertial.insert(name.to_string());
-        }
+    Ok(root)
+}
+
+/// A link's `<inertial>` (named `elem` in errors): its origin, one `<mass value>` and one
+/// `<inertia>` with all six finite moments.
+fn check_inertial(file: &str, elem: &str, inertial: &Element) -> Result<(), ModelError> {
+    origin(file, elem, inertial)?;
+    let mass = child(file, elem, inertial, "mass")?
+        .ok_or_else(|| err(file, elem, UrdfReason::MissingElement { tag: "mass" }))?;
+    let mel = format!("{elem} <mass>");
+    number(
+        file,
+        &mel,
+        "value",
+        required(file, &mel, mass, "value")?,
+        true,
+    )?;
+    let inertia = child(file, elem, inertial, "inertia")?
+        .ok_or_else(|| err(file, elem, UrdfReason::MissingElement { tag: "inertia" }))?;
+    let iel = format!("{elem} <inertia>");
+    for a in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
+        number(file, &iel, a, required(file, &iel, inertia, a)?, true)?;
     }
-    for (k, joint) in children(&root, "joint").enumerate() {
-        let name = required(file, &format!("joint #{}", k + 1), joint, "name")?;
-        let elem = format!("joint \"{name}\"");
-        if !joints.insert(name.to_string()) {
-            return Err(err(file, &elem, UrdfReason::DuplicateJoint));
-        }
-        let ty = required(file, &elem, joint, "type")?;
-        if !JOINT_TYPES.contains(&ty) {
+    Ok(())
+}
+
+/// A joint's type, `<parent>` and `<child>` links, origin and optional `<axis xyz>`.
+fn check_joint(file: &str, elem: &str, joint: &Element) -> Result<(), ModelError> {
+    let ty = required(file, elem, joint, "type")?;
+    if !JOINT_TYPES.contains(&ty) {
+        return Err(err(
+            file,
+            elem,
+            UrdfReason::UnknownJointType {
+                found: ty.to_string(),
+            },
+        ));
+    }
+    for tag in ["parent", "child"] {
+        let e = child(file, elem, joint, tag)?
+            .ok_or_else(|| err(file, elem, UrdfReason::MissingElement { tag }))?;
+        required(file, &format!("{elem} <{tag}>"), e, "link")?;
+    }
+    origin(file, elem, joint)?;
+    if let Some(axis) = child(file, elem, joint, "axis")? {
+        let ael = format!("{elem} <axis>");
+        required(file, &ael, axis, "xyz")?;
+        vec3_attr(file, &ael, axis, "xyz")?;
+    }
+    Ok(())
+}
+
+/// A joint's `<limit>` (named `elem`): numbers where given; `velocity` required before URDF
+/// 1.2 (`v12` false).
+fn check_limit(file: &str, elem: &str, limit: &Element, v12: bool) -> Result<(), ModelError> {
+    for a in ["lower", "upper", "effort", "velocity"] {
+        if let Some(v) = limit.get_attribute(a, None) {
+            number(file, elem, a, v, false)?;
+        } else if a == "velocity" && !v12 {
             return Err(err(
                 file,
-                &elem,
-                UrdfReason::UnknownJointType {
-                    found: ty.to_string(),
+                elem,
+                UrdfReason::MissingAttribute {
+                    tag: "limit".into(),
+                    attr: "velocity".into(),
                 },
             ));
         }
-        for tag in ["parent", "child"] {
-            let e = child(file, &elem, joint, tag)?
-                .ok_or_else(|| err(file, &elem, UrdfReason::MissingElement { tag }))?;
-            required(file, &format!("{elem} <{tag}>"), e, "link")?;
-        }
-        origin(file, &elem, joint)?;
-        if let Some(axis) = child(file, &elem, joint, "axis")? {
-            let ael = format!("{elem} <axis>");
-            required(file, &ael, axis, "xyz")?;
-            vec3_attr(file, &ael, axis, "xyz")?;
-        }
-        if let Some(limit) = child(file, &elem, joint, "limit")? {
-            let lel = format!("{elem} <limit>");
-            for a in ["lower", "upper", "effort", "velocity"] {
-                if let Some(v) = limit.get_attribute(a, None) {
-                    number(file, &lel, a, v, false)?;
-                } else if a == "velocity" && !v12 {
-                    return Err(err(
-                        file,
-                        &lel,
-                        UrdfReason::MissingAttribute {
-                            tag: "limit".into(),
-                            attr: "velocity".into(),
-                        },
-                    ));
-                }
-            }
-            out.has_limit.insert(name.to_string());
-        }
-        dynamics(file, &elem, joint)?;
-        if let Some(m) = child(file, &elem, joint, "mimic")? {
-            let mel = format!("{elem} <mimic>");
-            let target = required(file, &mel, m, "joint")?;
-            for a in ["multiplier", "offset"] {
-                if let Some(v) = m.get_attribute(a, None) {
-                    number(file, &mel, a, v, true)?;
-                }
-            }
-            out.mimic.insert(name.to_string(), target.to_string());
+    }
+    Ok(())
+}
+
+/// A joint's `<mimic>` (named `elem`): the joint it mimics, finite multiplier and offset.
+fn check_mimic<'a>(file: &str, elem: &str, m: &'a Element) -> Result<&'a str, ModelError> {
+    let target = required(file, elem, m, "joint")?;
+    for a in ["multiplier", "offset"] {
+        if let Some(v) = m.get_attribute(a, None) {
+            number(file, elem, a, v, true)?;
         }
     }
-    Ok(out)
+    Ok(target)
 }
