@@ -66,7 +66,7 @@ pub struct Stats {
     /// Why the mass matrix is singular (no M⁻¹ or forward dynamics generated), if it is.
     pub singularity: Option<Singularity>,
     /// The base parameters: `Y_b`'s columns of Y, K and each combination's name.
-    pub base_parameters: crate::dynamics::base::BaseParameters,
+    pub base_parameters: crate::dynamics::BaseParameters,
 }
 
 impl Stats {

@@ -1,5 +1,7 @@
-//! The crate graph of ARCHITECTURE.md holds: the no_std runtime, the controller and the
-//! experiments never depend on the code emitter (syn, quote, prettyplease) or on the generator.
+//! The crate graph of ARCHITECTURE.md holds: the no_std runtime, the controller, the
+//! experiments and identification never depend on the code emitter (syn, quote, prettyplease)
+//! or on the generator; identify depends on the runtime and the model, the model on the
+//! runtime only.
 
 use std::process::Command;
 
@@ -50,6 +52,7 @@ fn run_time_crates_do_not_depend_on_the_emitter() {
         ("symdyn-generated", &[][..]),
         ("symdyn-controller", &["numeric"][..]),
         ("symdyn-experiments", &["numeric"][..]),
+        ("symdyn-identify", &[][..]),
     ] {
         let t = tree(package, features);
         let names = crates(&t);
@@ -87,4 +90,33 @@ fn the_runtime_depends_on_no_symdyn_crate_and_the_model_emits_nothing() {
             "symdyn-model depends on {banned}"
         );
     }
+}
+
+/// The symdyn crates `package` depends on (normal dependencies, itself left out).
+fn own_dependencies(package: &str) -> Vec<String> {
+    let t = tree(package, &[]);
+    let mut own: Vec<String> = crates(&t)
+        .into_iter()
+        .filter(|c| c.starts_with("symdyn") && *c != package)
+        .map(str::to_string)
+        .collect();
+    own.sort();
+    own.dedup();
+    own
+}
+
+#[test]
+fn identify_depends_on_the_runtime_and_the_model_only() {
+    // ARCHITECTURE.md: the runtime, and symdyn-model for the robot-file writer and the
+    // numeric-reference measurements.
+    assert_eq!(
+        own_dependencies("symdyn-identify"),
+        ["symdyn-model", "symdyn-runtime"],
+    );
+}
+
+#[test]
+fn the_model_depends_on_the_runtime_only() {
+    // ARCHITECTURE.md: the model uses the runtime's seeded generator, nothing else of symdyn.
+    assert_eq!(own_dependencies("symdyn-model"), ["symdyn-runtime"]);
 }

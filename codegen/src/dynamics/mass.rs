@@ -32,8 +32,6 @@ pub struct SpatialInertia {
 pub struct Composite {
     /// Each body's own inertia about its frame origin.
     pub own: Vec<SpatialInertia>,
-    /// Composite inertia of bodies i..n in body i's frame.
-    pub bodies: Vec<SpatialInertia>,
     /// The composite of all bodies in the base frame.
     pub base: SpatialInertia,
     /// Mass matrix, row-major, symmetric entries shared.
@@ -166,7 +164,6 @@ pub fn composite(g: &mut Graph, model: &Model, links: &[LinkTransform]) -> Compo
     }
     Composite {
         own,
-        bodies,
         base,
         mass_matrix: m,
     }

@@ -2,32 +2,36 @@
 //!
 //! `τ = M(q) q̈ + C(q, q̇) q̇ + G(q)` with
 //! - M(q) from the composite-rigid-body form of `Σ mᵢ Jᵥᵢᵀ Jᵥᵢ + Jωᵢᵀ Rᵢ Iᵢ Rᵢᵀ Jωᵢ`
-//!   ([`mass`]; each entry is that sum, grouped by the bodies outboard of both joints);
-//! - G(q) = ∂V/∂q by symbolic differentiation of the potential energy ([`gravity`]);
-//! - C(q, q̇) from the Christoffel symbols of the first kind ([`coriolis`]);
+//!   (`mass.rs`; each entry is that sum, grouped by the bodies outboard of both joints);
+//! - G(q) = ∂V/∂q by symbolic differentiation of the potential energy (`gravity.rs`);
+//! - C(q, q̇) from the Christoffel symbols of the first kind (`coriolis.rs`);
 //! - the armature of each drive added to M's diagonal, joint friction F(q̇) and its smooth
-//!   variant ([`friction`]);
+//!   variant (`friction.rs`);
 //! - M⁻¹ and forward dynamics `M⁻¹(τ − C q̇ − G − F)` through an unrolled LDLᵀ factorization
-//!   ([`ldl`]), only for models whose M is regular ([`Model::has_forward_dynamics`]);
-//! - the same forward dynamics by the articulated-body algorithm ([`aba`]), the measured
+//!   (`ldl.rs`), only for models whose M is regular ([`Model::has_forward_dynamics`]);
+//! - the same forward dynamics by the articulated-body algorithm (`aba.rs`), the measured
 //!   alternative to the LDLᵀ solve.
 //!
 //! All quantities live in one [`Graph`], so they share subexpressions (sin/cos of each joint,
 //! rotations, composite inertias).
 
-pub mod aba;
-pub mod base;
-pub mod bias;
-pub mod coriolis;
-pub mod derivatives;
-pub mod frames;
-pub mod friction;
-pub mod gravity;
-pub mod kinematics;
-pub mod ldl;
-pub mod mass;
-pub mod regressor;
-pub mod sym;
+mod aba;
+mod base;
+mod bias;
+mod coriolis;
+mod derivatives;
+mod frames;
+mod friction;
+mod gravity;
+mod kinematics;
+mod ldl;
+mod mass;
+mod regressor;
+mod sym;
+
+pub use base::BaseParameters;
+pub use derivatives::DynamicsDerivatives;
+pub use frames::ToolKinematics;
 
 use crate::expr::{Graph, Id, Var};
 use crate::model::Model;
@@ -60,18 +64,18 @@ pub struct Expansion {
     pub minv: Vec<Id>,
     /// Bias vector C q̇ + G.
     pub bias: Vec<Id>,
-    /// Forward dynamics M⁻¹(τ − C q̇ − G − F) through the LDLᵀ factors of M ([`ldl`]); empty
+    /// Forward dynamics M⁻¹(τ − C q̇ − G − F) through the LDLᵀ factors of M (`ldl.rs`); empty
     /// when M is structurally singular.
     pub qdd: Vec<Id>,
-    /// The same forward dynamics by the articulated-body algorithm ([`aba`]), M never formed:
+    /// The same forward dynamics by the articulated-body algorithm (`aba.rs`), M never formed:
     /// the measured alternative (more operations on the robots here, see the README's "Speed").
     pub qdd_aba: Vec<Id>,
     /// Joint accelerations (inputs of inverse dynamics and its derivatives).
     pub qdd_in: Vec<Id>,
     /// Poses, tool Jacobian and its drift term.
-    pub kinematics: frames::ToolKinematics,
+    pub kinematics: ToolKinematics,
     /// Inverse dynamics, its derivatives, and the parts of the forward-dynamics derivatives.
-    pub derivatives: derivatives::DynamicsDerivatives,
+    pub derivatives: DynamicsDerivatives,
     /// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇).
     pub friction: Vec<Id>,
     /// Smooth joint friction viscous ⊙ q̇ + coulomb ⊙ tanh(q̇ / ε).
@@ -80,7 +84,7 @@ pub struct Expansion {
     /// = Y π`).
     pub regressor: Vec<Id>,
     /// The base parameters: Y_b is the columns `base.columns` of Y.
-    pub base: base::BaseParameters,
+    pub base: BaseParameters,
 }
 
 /// Variable of `q_i`.
