@@ -4,7 +4,7 @@
 
 use std::sync::Arc;
 
-use symdyn_generated::{Dynamics, Function, JointLimits, Robot};
+use symdyn_generated::{Dynamics, Function, InverseDynamics, JointLimits, Robot};
 
 use crate::Error;
 use crate::evaluate::{Backend, Evaluator};
@@ -95,7 +95,7 @@ impl<const N: usize> Erased<N> {
     }
 }
 
-impl<const N: usize> Robot<N> for Erased<N> {
+impl<const N: usize> InverseDynamics<N> for Erased<N> {
     fn name(&self) -> &'static str {
         self.robot.name
     }
@@ -124,15 +124,6 @@ impl<const N: usize> Robot<N> for Erased<N> {
         self.call(Function::Gravity, &[q], &mut [&mut g]);
         g
     }
-    fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        let mut m = [[0.0; N]; N];
-        self.call(
-            Function::MassMatrixInverse,
-            &[q],
-            &mut [m.as_flattened_mut()],
-        );
-        m
-    }
     fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
         let mut b = [0.0; N];
         self.call(Function::Bias, &[q, qd], &mut [&mut b]);
@@ -142,6 +133,23 @@ impl<const N: usize> Robot<N> for Erased<N> {
         let mut f = [0.0; N];
         self.call(Function::Friction, &[qd], &mut [&mut f]);
         f
+    }
+    fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
+        let mut tau = [0.0; N];
+        self.call(Function::InverseDynamics, &[q, qd, qdd], &mut [&mut tau]);
+        tau
+    }
+}
+
+impl<const N: usize> Robot<N> for Erased<N> {
+    fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        let mut m = [[0.0; N]; N];
+        self.call(
+            Function::MassMatrixInverse,
+            &[q],
+            &mut [m.as_flattened_mut()],
+        );
+        m
     }
     fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
         let mut qdd = [0.0; N];
@@ -166,10 +174,5 @@ impl<const N: usize> Robot<N> for Erased<N> {
             ],
         );
         d
-    }
-    fn inverse_dynamics(&self, q: &[f64; N], qd: &[f64; N], qdd: &[f64; N]) -> [f64; N] {
-        let mut tau = [0.0; N];
-        self.call(Function::InverseDynamics, &[q, qd, qdd], &mut [&mut tau]);
-        tau
     }
 }

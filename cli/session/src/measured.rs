@@ -8,8 +8,8 @@ use std::io::Read;
 use std::path::Path;
 
 use serde_json::{Map, Value};
+use symdyn_identify::Field;
 use symdyn_identify::Sample;
-use symdyn_identify::data::Field;
 
 use crate::Error;
 use crate::input::Bounded;
@@ -24,9 +24,9 @@ pub enum Format {
     Csv,
 }
 
-/// The most samples one file may hold (10⁷, as `symdyn_identify::excite::MAX_SAMPLES`):
+/// The most samples one file may hold (10⁷, as `symdyn_identify::MAX_SAMPLES`):
 /// checked before each sample is stored, so that memory stays bounded whatever the input.
-pub const MAX_SAMPLES: usize = symdyn_identify::excite::MAX_SAMPLES;
+pub const MAX_SAMPLES: usize = symdyn_identify::MAX_SAMPLES;
 
 /// Reads the samples of an `n`-joint arm from `path` (JSON or CSV: by the extension, else by
 /// the first character, `{` for JSON). At least one sample is required, at most

@@ -9,7 +9,7 @@ use symdyn_controller::{
     Gains, InitialInput, JointFriction, PlantEffects, Push, RobotSideLoop, Scheme,
 };
 use symdyn_experiments::{NO_PREDICTOR_GAIN, PREDICTOR_GAIN, RunSettings, TASK_DURATION};
-use symdyn_generated::Robot;
+use symdyn_generated::{InverseDynamics, Robot};
 
 use crate::Error;
 

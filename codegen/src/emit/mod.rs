@@ -12,16 +12,20 @@ mod catalogue;
 mod derived;
 mod function;
 mod index;
+mod quantities;
 mod regressor;
 mod robot;
 mod schedule;
 mod signature;
 mod soa;
+mod spec;
 
 pub use catalogue::{UNCATALOGUED, catalogue_function};
-pub use function::{FnSpec, Generic, Input, Output, emit_function, emit_generic};
+pub use function::{Generic, emit_function, emit_generic};
 pub use index::{IndexEntry, emit_index};
-pub use robot::{EmitOptions, FunctionStats, emit_robot, function_specs, type_name};
+pub use quantities::function_specs;
+pub use robot::{EmitOptions, FunctionStats, emit_robot, type_name};
+pub use spec::{FnSpec, Input, Output};
 
 /// The operations that evaluating `roots` takes, in the order the emitter writes them (operands
 /// before users, depth-first from the outputs, sin/cos of inputs first; constants and

@@ -9,8 +9,8 @@ use std::path::Path;
 
 use symdyn_experiments::robust_study::{Case, Method, Setup, excitation, run_case};
 use symdyn_experiments::task::baxter_pick_and_place;
-use symdyn_generated::Robot;
 use symdyn_generated::baxter_left::BaxterLeft;
+use symdyn_generated::{InverseDynamics, Robot};
 use symdyn_model::{Embedded, load_robot_file_from};
 
 fn main() {
@@ -105,7 +105,7 @@ fn main() {
     eprintln!("total {:?}", t0.elapsed());
 }
 
-fn curve<R: Robot<7>>(setup: &Setup<'_, R>, traj: &[symdyn_identify::excite::TrajectoryPoint]) {
+fn curve<R: Robot<7>>(setup: &Setup<'_, R>, traj: &[symdyn_identify::TrajectoryPoint]) {
     use symdyn_experiments::robust_study::{Family, largest_tolerated};
     println!(
         "largest tolerated plant error for max |e1| <= 1e-2 rad over the last second ('<lo' = not even the smallest)"

@@ -48,7 +48,7 @@ fn control_step_does_not_allocate() {
 
 #[test]
 fn baxter_control_step_does_not_allocate() {
-    use symdyn_generated::Robot;
+    use symdyn_generated::InverseDynamics;
     let robot = symdyn_generated::baxter_left::BaxterLeft;
     // Two poses well inside Baxter's limits; the paper's task lives in symdyn-experiments.
     let traj = QuinticTrajectory::new(
@@ -104,7 +104,7 @@ fn baxter_control_step_does_not_allocate() {
 fn baxter_robust_modes_do_not_allocate() {
     use symdyn_controller::plant::Adjusted;
     use symdyn_controller::robust::{COULOMB_SMOOTHING, FirmwareGravity, JointFriction};
-    use symdyn_generated::Robot;
+    use symdyn_generated::InverseDynamics;
     let robot = symdyn_generated::baxter_left::BaxterLeft;
     let traj = QuinticTrajectory::new(
         vec![0.0, 3.0],

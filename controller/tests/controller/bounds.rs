@@ -9,7 +9,7 @@ use symdyn_controller::test_arms::TwoLinkArm;
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, QuinticTrajectory, Sample, SampledDelay, Summary,
 };
-use symdyn_generated::Robot;
+use symdyn_generated::InverseDynamics;
 use symdyn_runtime::JointLimits;
 
 const NAMES: &[&str; 2] = &["a", "b"];

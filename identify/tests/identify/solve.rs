@@ -1,8 +1,8 @@
 //! Least-squares identification on robots whose base parameters are known in closed form.
 
 use crate::support::*;
-use symdyn_identify::report::Warning;
-use symdyn_identify::solve::work;
+use symdyn_identify::Warning;
+use symdyn_identify::work;
 use symdyn_identify::{Friction, Identification, Options, identify};
 use symdyn_test_support::Rng;
 

@@ -247,8 +247,7 @@ fn numbers(v: &serde_json::Value) -> Vec<f64> {
 /// same figures in symdyn-model's tests: the two no longer share an unchecked reduction.)
 #[test]
 fn urdf_tool_frame_in_the_expansion_matches_pinocchio() {
-    use symdyn_codegen::dynamics::{frames, kinematics, q_var, qd_var};
-    use symdyn_codegen::expr::Graph;
+    use symdyn_codegen::dynamics::expand;
     let fixture = symdyn_test_support::fixture("tool_frames_pinocchio.json");
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(fixture).unwrap()).unwrap();
@@ -257,14 +256,12 @@ fn urdf_tool_frame_in_the_expansion_matches_pinocchio() {
         let path = symdyn_test_support::fixture(&format!("{name}.toml"));
         let model = symdyn_model::load_robot_file(&path).unwrap();
         let n = model.dof();
-        let mut g = Graph::new();
-        let q: Vec<_> = (0..n).map(|i| g.var(q_var(i))).collect();
-        let qd: Vec<_> = (0..n).map(|i| g.var(qd_var(n, i))).collect();
-        let links = kinematics::joint_transforms(&mut g, &model, &q);
-        let k = frames::tool_kinematics(&mut g, &model, &links, &qd);
+        let e = expand(&model);
+        let (g, k) = (&e.graph, &e.kinematics);
         for s in robot["states"].as_array().unwrap() {
             let mut x = numbers(&s["q"]);
-            x.resize(2 * n, 0.0);
+            // The graph's inputs are q, q̇, τ, q̈; the pose and Jacobian read q only.
+            x.resize(4 * n, 0.0);
             let pose = g.eval(&k.tool_pose, &x);
             let want = Matrix4::from_fn(|r, c| match (r, c) {
                 (3, 3) => 1.0,

@@ -58,7 +58,7 @@ use symdyn_controller::perturb::{perturbed, with_payload};
 use symdyn_controller::plant::Adjusted;
 use symdyn_controller::robust::{COULOMB_SMOOTHING, FirmwareGravity, JointFriction};
 use symdyn_controller::{ControlError, InitialInput, QuinticTrajectory, Summary, simulate_plant};
-use symdyn_identify::excite::TrajectoryPoint;
+use symdyn_identify::TrajectoryPoint;
 use symdyn_model::{Drive, Model};
 use symdyn_runtime::{AnyRobot, Robot};
 

@@ -11,7 +11,7 @@ use symdyn_controller::{InitialInput, JointPd, RobotSideLoop, Sample, ServoSetti
 use symdyn_experiments::{
     PlantSpec, RunSettings, baxter_pick_and_place, simulate_task, simulate_task_switched,
 };
-use symdyn_generated::Robot;
+use symdyn_generated::InverseDynamics;
 use symdyn_generated::baxter_left::BaxterLeft;
 
 fn baxter_model() -> symdyn_model::Model {
