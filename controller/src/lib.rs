@@ -5,50 +5,52 @@
 //! *Time delay control of a high-DOF robot manipulator through feedback linearization based
 //! predictor* (sections 3 and 4).
 //!
-//! * [`trajectory`]: desired joint trajectories (quintic segments through waypoints).
-//! * [`gains`], [`law`]: the error coordinates `e₁ = q_des − q`, `e₂ = ė₁ + αe₁` and the law
-//!   `κ(E) = M(h + (β + α)e₂)` that makes `ė₂ = −βe₂`.
-//! * [`history`], [`predictor`], [`controller`]: the ring buffer of applied torques, the two
-//!   prediction schemes (anchored re-simulation, the paper's Eq. (9)) and the allocation-free
-//!   control step.
-//! * [`servo`]: the robot-side loop ([`RobotSideLoop`]; off by default), an undelayed joint
-//!   loop in the robot's firmware that executes set-point commands (inertia-shaped or per
-//!   joint), and its model in the predictor.
-//! * [`effects`]: what the plant has and the model does not (friction, a push, encoder
-//!   quantization).
-//! * [`disturbance`]: the optional estimate d̂ of a constant unmodelled torque.
-//! * [`observer`]: the prediction-error disturbance observer, stable through the delay.
-//! * [`robust`]: joint friction in the controller's model and an identified model under the
-//!   firmware's nominal gravity compensation.
-//! * [`linear`]: the Smith-predictor-style linearized prediction (a baseline).
-//! * [`delay`]: [`SampledDelay`], a delay as a whole number of sampling periods.
-//! * [`plant`], [`sim`], [`summary`]: the delayed plant (RK4, zero-order hold, model and delay mismatch,
-//!   measurement noise), the closed-loop simulator and
-//!   the figures of merit of a run (NaN-aware: a non-finite sample ends the run as diverged).
-//! * `perturb` (feature `numeric`): a plant with inertial-parameter errors or a payload.
-//! * [`margin`]: the delay margin of the linearized loop without a predictor.
-//! * [`stiffness`]: the gravity stiffness of an arm (eigenvalues of M⁻¹∂G/∂q) and the delay
-//!   margin it leaves.
-//! * [`test_arms`]: hand-written arms with closed-form dynamics for tests and benchmarks.
+//! The face is flat: the controller, its settings and the simulator are at the root, one path
+//! per item; what has a concept of its own is a module.
+//!
+//! * The task: [`QuinticTrajectory`] (quintic segments through waypoints), any [`Trajectory`].
+//! * The law: [`Gains`], [`ErrorState`] and [`TrackingLaw`], the error coordinates
+//!   `e₁ = q_des − q`, `e₂ = ė₁ + αe₁` and `κ(E) = M(h + (β + α)e₂)` that makes `ė₂ = −βe₂`.
+//! * The control step: [`Controller`] (allocation-free) with its [`ControllerConfig`], the
+//!   [`Predictor`] and its two [`Scheme`]s (anchored re-simulation, the paper's Eq. (9)),
+//!   [`SampledDelay`] (a delay as a whole number of sampling periods), [`InitialInput`].
+//! * The robot-side loop ([`RobotSideLoop`]; off by default): an undelayed joint loop in the
+//!   robot's firmware that executes set-point [`Command`]s (inertia-shaped [`ServoSettings`] or
+//!   per joint [`JointPd`]), and its model in the predictor ([`Servo`]).
+//! * The disturbance estimate d̂ of a constant unmodelled torque ([`DisturbanceObserver`]).
+//! * The plant and the run: [`PlantEffects`] (what the plant has and the model does not:
+//!   [`JointFriction`], a [`Push`], encoder quantization), [`simulate`], [`simulate_plant`] and
+//!   [`simulate_plants`] with [`SimConfig`] and measurement [`Noise`], and the figures of merit
+//!   of a run, [`Summary`] (NaN-aware: a non-finite sample ends the run as diverged).
+//! * [`plant`]: the delayed plant's models (RK4, zero-order hold, model and delay mismatch, the
+//!   firmware's gravity compensation).
+//! * [`robust`] and [`observer`]: what makes feedback through the delay survive a plant that is
+//!   not the model (joint friction in the model, an identified model under the firmware's
+//!   nominal gravity compensation, the prediction-error observer).
+//! * [`analysis`]: the delay margin of the linearized loop without a predictor, the gravity
+//!   stiffness of an arm (eigenvalues of M⁻¹∂G/∂q) and the delay margin it leaves, and the
+//!   Smith-predictor-style linearized prediction (a baseline).
+//! * `numeric` and `perturb` (feature `numeric`): the numeric reference as a robot, and a plant
+//!   with inertial-parameter errors or a payload.
 //!
 //! Everything is generic over [`symdyn_runtime::Robot`], so the same code drives the generated
-//! Baxter dynamics, a numeric reference or a test arm.
+//! Baxter dynamics, a numeric reference or a test arm (`symdyn_test_support::arms`).
 #![warn(missing_docs)]
 // Fixed-size numerical kernels index several arrays with one joint index.
 #![allow(clippy::needless_range_loop)]
 
 mod actuator;
-pub mod controller;
-pub mod delay;
-pub mod disturbance;
-pub mod effects;
-pub mod error;
-pub mod gains;
-pub mod history;
-pub mod law;
-pub mod linalg;
-pub mod linear;
-pub mod margin;
+mod controller;
+mod delay;
+mod disturbance;
+mod effects;
+mod error;
+mod gains;
+mod history;
+mod law;
+mod linalg;
+mod linear;
+mod margin;
 #[cfg(feature = "numeric")]
 pub mod numeric;
 pub mod observer;
@@ -56,26 +58,47 @@ pub mod observer;
 pub mod perturb;
 pub mod plant;
 mod poly;
-pub mod predictor;
-pub mod rng;
+mod predictor;
+mod rng;
 pub mod robust;
-pub mod sample;
-pub mod servo;
-pub mod sim;
-pub mod stiffness;
-pub mod summary;
-pub mod test_arms;
-pub mod trajectory;
+mod sample;
+mod servo;
+mod sim;
+mod stiffness;
+mod summary;
+mod trajectory;
 
 pub use controller::{Controller, ControllerConfig, InitialInput};
-pub use delay::SampledDelay;
-pub use effects::{JointFriction, PlantEffects, Push};
+pub use delay::{SampledDelay, delay_samples};
+pub use disturbance::{DEFAULT_FILTER, DisturbanceObserver, HOLD_FILTER, Offset, TorqueOffset};
+pub use effects::{
+    FRICTION_SMOOTHING, Friction, JointFriction, MAX_ENCODER_RESOLUTION, MAX_FRICTION,
+    PlantEffects, Push, WithFriction,
+};
 pub use error::ControlError;
 pub use gains::Gains;
-pub use law::{ErrorState, TrackingLaw};
+pub use law::{ErrorState, TrackingLaw, saturate};
 pub use predictor::{Predictor, Scheme};
 pub use sample::Sample;
-pub use servo::{Command, JointPd, RobotSideLoop, ServoSettings};
-pub use sim::{SimConfig, SimResult, simulate, simulate_plant, simulate_plants};
-pub use summary::{RunInfo, Summary};
+pub use servo::{
+    Command, DEFAULT_DAMPING, DEFAULT_OMEGA, FIRMWARE_STEP, JointPd, MAX_DAMPING_STEP,
+    MAX_OMEGA_STEP, RobotSideLoop, Servo, ServoSettings, rk4_step_servo,
+};
+pub use sim::{
+    MAX_SAMPLING_PERIOD, MAX_STEPS, MIN_SAMPLING_PERIOD, Noise, SimConfig, SimResult, simulate,
+    simulate_plant, simulate_plants,
+};
+pub use summary::{
+    GainsSummary, LIMIT_CYCLE_SATURATION, RECOVERY_TIME, RunInfo, SETTLE_BAND, Summary,
+    feedback_through_delay,
+};
 pub use trajectory::{DesiredState, QuinticTrajectory, Trajectory};
+
+/// Analysis of the delayed loop: the delay margin of the linearized loop without a predictor,
+/// the gravity stiffness of an arm (eigenvalues of M⁻¹∂G/∂q) and the delay margin it leaves,
+/// and the Smith-predictor-style linearized prediction (a baseline the tests compare with).
+pub mod analysis {
+    pub use crate::linear::Linearized;
+    pub use crate::margin::{DelayMargin, delay_margin, joint_delay_margins, min_delay_margin};
+    pub use crate::stiffness::{delay_margin_with_gravity, gravity_stiffness, jacobi_eigenvalues};
+}

@@ -24,6 +24,12 @@ pub struct Sample<const N: usize> {
 }
 
 impl<const N: usize> Sample<N> {
+    /// The largest |e₁| over the joints, NaN if any joint's error is NaN (`f64::max` would drop
+    /// it, and a diverged sample must not read as a small error).
+    pub fn max_abs_e1(&self) -> f64 {
+        crate::linalg::max_abs(&self.e1)
+    }
+
     /// The sample at `t` of the joint state `(q, q̇)` against the desired `des`, with the torque
     /// sent (`tau_cmd`), the torque acting (`tau`) and the predicted angles.
     pub fn at(

@@ -4,7 +4,7 @@
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
-use symdyn_controller::sim::Noise;
+use symdyn_controller::Noise;
 use symdyn_controller::{Gains, InitialInput, Scheme};
 use symdyn_experiments::RunSettings;
 use symdyn_generated::baxter_left::BaxterLeft;
@@ -53,7 +53,7 @@ fuzz_target!(|data: &[u8]| {
     } else if flags & 128 != 0 {
         s.predictor = Some(Scheme::Eq9);
     }
-    // The product refuses runs beyond `symdyn_controller::sim::MAX_STEPS`; the harness keeps
+    // The product refuses runs beyond `symdyn_controller::MAX_STEPS`; the harness keeps
     // to small ones so that the fuzzer explores settings, not long simulations.
     let samples = s.duration / s.ts;
     if !(samples * (s.delay / s.ts).max(1.0) <= 2e4) {

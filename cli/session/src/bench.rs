@@ -356,20 +356,20 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
         symdyn_generated::InverseDynamics::limits(&BaxterLeft),
     )
     .map_err(|e| Error::Usage(e.to_string()))?;
-    let l = symdyn_experiments::bench::control_step_latency(&BaxterLeft, &traj, 100_000);
+    let l = symdyn_experiments::control_step_latency(&BaxterLeft, &traj, 100_000);
     let servo = Some(symdyn_controller::RobotSideLoop::mhat());
     let ls =
-        symdyn_experiments::bench::control_step_latency_with(&BaxterLeft, &traj, 100_000, servo);
+        symdyn_experiments::control_step_latency_with(&BaxterLeft, &traj, 100_000, servo);
     // The same with the articulated-body forward dynamics, back to back.
-    let aba_ns = symdyn_experiments::bench::bench_baxter_control_step_ns(&BaxterAba, iters);
-    let aba = symdyn_experiments::bench::control_step_latency(&BaxterAba, &traj, 100_000);
+    let aba_ns = symdyn_experiments::bench_baxter_control_step_ns(&BaxterAba, iters);
+    let aba = symdyn_experiments::control_step_latency(&BaxterAba, &traj, 100_000);
     // The same step on the same model compiled at run time (a robot file's path through the
     // controller), back to back with the compiled-in code.
     let jit = crate::Erased::<7>::new(std::sync::Arc::new(crate::Evaluator::jit(
         sel.model.clone(),
         sel.path.display().to_string(),
     )))?;
-    let jit_ns = symdyn_experiments::bench::bench_baxter_control_step_ns(&jit, iters);
+    let jit_ns = symdyn_experiments::bench_baxter_control_step_ns(&jit, iters);
     let mut rows = batch_rows("baxter_left", budget);
     rows.extend([
         Row {
@@ -404,7 +404,7 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
 }
 
 /// A bench row of control-step latency percentiles (no numeric counterpart).
-fn latency_row(name: &str, l: &symdyn_experiments::bench::Latency) -> Row {
+fn latency_row(name: &str, l: &symdyn_experiments::Latency) -> Row {
     Row {
         name: name.into(),
         generated_ns: l.p50_ns,
@@ -429,7 +429,7 @@ fn control_step_ns<R: symdyn_generated::Robot<7>>(
     iters: usize,
 ) -> Result<(f64, f64), Error> {
     let numeric = symdyn_controller::numeric::NumericRobot::<7>::new(model.clone())?;
-    let generated = symdyn_experiments::bench::bench_baxter_control_step_ns(robot, iters);
-    let numeric = symdyn_experiments::bench::bench_baxter_control_step_ns(&numeric, iters);
+    let generated = symdyn_experiments::bench_baxter_control_step_ns(robot, iters);
+    let numeric = symdyn_experiments::bench_baxter_control_step_ns(&numeric, iters);
     Ok((generated, numeric))
 }

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use symdyn_controller::sim::Noise;
+use symdyn_controller::Noise;
 use symdyn_controller::{
     Gains, InitialInput, JointFriction, PlantEffects, Push, RobotSideLoop, Scheme,
 };
@@ -181,7 +181,7 @@ impl SimulateSettings {
             open_loop: false,
             torque_lag: None,
             disturbance_estimate: false,
-            disturbance_filter: symdyn_controller::disturbance::DEFAULT_FILTER,
+            disturbance_filter: symdyn_controller::DEFAULT_FILTER,
             mass_scale: 1.0,
             plant_delay: None,
             noise: 0.0,

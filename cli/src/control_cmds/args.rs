@@ -136,7 +136,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub disturbance_estimate: bool,
     /// Time constant of the disturbance estimate's filter (s).
-    #[arg(long, default_value_t = symdyn_controller::disturbance::DEFAULT_FILTER, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = symdyn_controller::DEFAULT_FILTER, allow_negative_numbers = true)]
     pub disturbance_filter: f64,
     /// Plant masses and inertias relative to the model (model mismatch).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]

@@ -33,7 +33,7 @@ pub mod numeric;
 pub mod parameters;
 mod provenance;
 mod robot_file;
-pub mod singular;
+mod singular;
 pub mod urdf;
 mod validate;
 mod warning;

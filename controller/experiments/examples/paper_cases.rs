@@ -4,7 +4,7 @@
 use symdyn_controller::Gains;
 use symdyn_controller::InitialInput;
 use symdyn_controller::SampledDelay;
-use symdyn_experiments::task::baxter_pick_and_place;
+use symdyn_experiments::baxter_pick_and_place;
 use symdyn_experiments::{
     PAPER_TS, PAPER_WINDOW, PREDICTOR_GAIN, compare_schemes, reproduce, robustness,
 };

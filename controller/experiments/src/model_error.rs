@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use serde::Serialize;
 use symdyn_controller::numeric::NumericRobot;
 use symdyn_controller::perturb::{perturbed, with_payload};
-use symdyn_controller::sim::Noise;
+use symdyn_controller::Noise;
 use symdyn_controller::{
     ControlError, InitialInput, JointFriction, Push, QuinticTrajectory, RobotSideLoop, Summary,
 };
@@ -270,7 +270,7 @@ fn cell<const N: usize, R: Robot<N>>(
     s.initial_input = m.initial;
     s.disturbance_estimate = m
         .disturbance_estimate
-        .then_some(symdyn_controller::disturbance::DEFAULT_FILTER);
+        .then_some(symdyn_controller::DEFAULT_FILTER);
     s.robot_side_loop = m.robot_side_loop.then_some(robot_side_loop);
     s.open_loop = m.open_loop;
     match p {

@@ -1,7 +1,7 @@
 //! The paper's cases: its gains, its delays and one run per case.
 //!
 //! Gains. With an exact model the loop without a predictor is far more delay-tolerant than the
-//! paper's hardware: at α = β = 5 its delay margin is 0.13 s (see [`symdyn_controller::margin`]), so the
+//! paper's hardware: at α = β = 5 its delay margin is 0.13 s (see [`symdyn_controller::analysis`]), so the
 //! claim "stable at 0.01 s, unstable at 0.02 s" only reproduces with high gains.
 //! * [`NO_PREDICTOR_GAIN`] (α = β = 30, margin 0.0216 s): puts the continuous-time margin between
 //!   the paper's two cases once the zero-order hold's extra lag of about Ts/2 = 5 ms is added —
@@ -26,7 +26,7 @@ use serde::Serialize;
 use symdyn_runtime::Robot;
 
 use crate::task::{PAPER_TS, PAPER_WINDOW, TASK_DURATION};
-use symdyn_controller::margin::min_delay_margin;
+use symdyn_controller::analysis::min_delay_margin;
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, InitialInput, Sample, SampledDelay, Scheme, SimConfig,
     Summary, Trajectory, simulate,

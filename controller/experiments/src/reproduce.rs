@@ -6,8 +6,8 @@ use symdyn_runtime::Robot;
 
 use crate::paper::{CaseResult, NO_PREDICTOR_GAIN, paper_cases, run_case};
 use crate::task::{PAPER_TS, TASK_DURATION, baxter_pick_and_place};
-use symdyn_controller::margin::{DelayMargin, joint_delay_margins, min_delay_margin};
-use symdyn_controller::stiffness::{delay_margin_with_gravity, gravity_stiffness};
+use symdyn_controller::analysis::{DelayMargin, joint_delay_margins, min_delay_margin};
+use symdyn_controller::analysis::{delay_margin_with_gravity, gravity_stiffness};
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, InitialInput, SampledDelay, SimConfig, Trajectory,
     simulate,

@@ -3,8 +3,7 @@
 use serde::Serialize;
 use symdyn_runtime::Robot;
 
-use symdyn_controller::linalg::max_abs;
-use symdyn_controller::sim::Noise;
+use symdyn_controller::Noise;
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, InitialInput, SampledDelay, SimConfig, Summary,
     Trajectory, simulate,
@@ -90,7 +89,7 @@ pub fn robustness<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Size
                 mass_scale: k,
                 plant_delay: dp,
                 summary: run.summary,
-                error_curve: run.samples.iter().map(|s| (s.t, max_abs(&s.e1))).collect(),
+                error_curve: run.samples.iter().map(|s| (s.t, s.max_abs_e1())).collect(),
             })
         })
         .collect()

@@ -6,8 +6,8 @@ use symdyn_runtime::Robot;
 
 use crate::paper::PREDICTOR_GAIN;
 use crate::task::{PAPER_TS, TASK_DURATION, baxter_pick_and_place};
-use symdyn_controller::margin::min_delay_margin;
-use symdyn_controller::sim::Noise;
+use symdyn_controller::analysis::min_delay_margin;
+use symdyn_controller::Noise;
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, InitialInput, PlantEffects, QuinticTrajectory,
     RobotSideLoop, Sample, SampledDelay, Scheme, SimConfig, Summary,
@@ -45,10 +45,10 @@ pub struct RunSettings<const N: usize> {
     /// Time constant of the plant's first-order torque loop (s), if any.
     pub torque_lag: Option<f64>,
     /// Estimate and compensate a constant unmodelled torque with this filter time constant (s)
-    /// ([`symdyn_controller::disturbance`]); `None`: no estimate.
+    /// ([`symdyn_controller::DisturbanceObserver`]); `None`: no estimate.
     pub disturbance_estimate: Option<f64>,
     /// The robot executes the commands with a joint loop on its side of the delay
-    /// ([`symdyn_controller::servo`]); `None` (default): torque mode, the paper's setting.
+    /// ([`symdyn_controller::RobotSideLoop`]); `None` (default): torque mode, the paper's setting.
     /// Needs the re-simulation predictor and [`InitialInput::Hold`]
     /// ([`with_robot_side_loop`](Self::with_robot_side_loop) sets both).
     pub robot_side_loop: Option<RobotSideLoop>,

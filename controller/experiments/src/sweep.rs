@@ -8,7 +8,7 @@ use crate::paper::PREDICTOR_GAIN;
 use crate::robustness::{RobustnessPoint, robustness};
 use crate::schemes::{SCHEME_DELAYS, SchemeComparison, compare_schemes};
 use crate::task::{PAPER_TS, PAPER_WINDOW, TASK_DURATION, baxter_pick_and_place};
-use symdyn_controller::margin::min_delay_margin;
+use symdyn_controller::analysis::min_delay_margin;
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, InitialInput, SampledDelay, Scheme, SimConfig, Summary,
     Trajectory, simulate,

@@ -1,7 +1,7 @@
 //! The control step makes no heap allocation after construction (the counting global allocator
 //! of symdyn-test-support, counting per thread).
 
-use symdyn_controller::test_arms::TwoLinkArm;
+use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{Controller, ControllerConfig, Gains, QuinticTrajectory, Scheme};
 use symdyn_test_support::allocations;
 

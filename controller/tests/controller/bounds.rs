@@ -4,8 +4,8 @@
 
 use std::time::Instant;
 
-use symdyn_controller::summary::RunInfo;
-use symdyn_controller::test_arms::TwoLinkArm;
+use symdyn_controller::RunInfo;
+use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, QuinticTrajectory, Sample, SampledDelay, Summary,
 };

@@ -2,7 +2,7 @@
 //! ė₂ = −βe₂ ⇒ e₂(t) = e₂(0)e^{−βt}, and ė₁ = e₂ − αe₁ ⇒
 //! e₁(t) = e₁(0)e^{−αt} + e₂(0)(e^{−βt} − e^{−αt})/(α − β).
 
-use symdyn_controller::test_arms::TwoLinkArm;
+use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     ControllerConfig, ErrorState, Gains, QuinticTrajectory, SimConfig, TrackingLaw, Trajectory,
     simulate,

@@ -1,9 +1,9 @@
 //! A constant unmodelled torque: the steady error the predictor loop leaves (a closed form), and
 //! the disturbance estimate removing it.
 
-use symdyn_controller::disturbance::TorqueOffset;
+use symdyn_controller::TorqueOffset;
 use symdyn_controller::plant::Adjusted;
-use symdyn_controller::test_arms::Pendulum;
+use symdyn_test_support::arms::Pendulum;
 use symdyn_controller::{
     ControllerConfig, Gains, InitialInput, QuinticTrajectory, SampledDelay, Scheme, SimConfig,
     simulate_plant,

@@ -2,7 +2,7 @@
 //! 1 kHz RK4.
 
 use symdyn_controller::plant::rk4_step;
-use symdyn_controller::test_arms::TwoLinkArm;
+use symdyn_test_support::arms::TwoLinkArm;
 
 fn energy(arm: &TwoLinkArm, q: &[f64; 2], qd: &[f64; 2]) -> f64 {
     // Closed form, written out independently of the arm's implementation.

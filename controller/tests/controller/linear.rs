@@ -1,8 +1,8 @@
 //! The Smith-style linearized prediction is exact for a linear plant and differs from the
 //! re-simulation for a nonlinear one.
 
-use symdyn_controller::linear::Linearized;
-use symdyn_controller::test_arms::Pendulum;
+use symdyn_controller::analysis::Linearized;
+use symdyn_test_support::arms::Pendulum;
 
 #[test]
 fn linearized_prediction_is_exact_for_a_pure_inertia_and_first_order_for_a_pendulum() {

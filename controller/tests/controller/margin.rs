@@ -1,8 +1,8 @@
 //! The delay margin: formula checked against the characteristic equation, and a pendulum loop
 //! without a predictor stable just below it and unstable just above.
 
-use symdyn_controller::margin::{delay_margin, min_delay_margin};
-use symdyn_controller::test_arms::Pendulum;
+use symdyn_controller::analysis::{delay_margin, min_delay_margin};
+use symdyn_test_support::arms::Pendulum;
 use symdyn_controller::{ControllerConfig, Gains, QuinticTrajectory, SimConfig, simulate};
 
 /// |s² + ((α+β)s + αβ)e^{−sD}| at s = jω.

@@ -1,7 +1,7 @@
 //! A robot file may leave limits out (they are infinite); the controller refuses to saturate a
 //! robot that has no effort limit, naming the robot, the joint and the limit.
 
-use symdyn_controller::test_arms::TwoLinkArm;
+use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     ControlError, Controller, ControllerConfig, Gains, QuinticTrajectory, SampledDelay,
 };

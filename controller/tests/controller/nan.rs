@@ -1,9 +1,8 @@
 //! NaN-safety: a non-finite sample ends the run as unstable at its time, and no figure of merit
 //! is computed from it (checked against closed forms over the finite samples).
 
-use symdyn_controller::linalg::max_abs;
-use symdyn_controller::summary::RunInfo;
-use symdyn_controller::test_arms::TwoLinkArm;
+use symdyn_controller::RunInfo;
+use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{ControllerConfig, Gains, Sample, SampledDelay, Summary};
 use symdyn_generated::{InverseDynamics, Robot};
 
@@ -41,10 +40,21 @@ fn summarize(samples: &[Sample<2>], aborted: bool) -> Summary {
 
 #[test]
 fn max_abs_keeps_nan() {
-    assert_eq!(max_abs(&[-3.0, 2.0]), 3.0);
-    assert!(max_abs(&[1.0, f64::NAN, 2.0]).is_nan());
-    assert!(max_abs(&[f64::NAN, 5.0]).is_nan());
-    assert_eq!(max_abs(&[f64::NEG_INFINITY, 1.0]), f64::INFINITY);
+    let with_e1 = |e1: [f64; 3]| Sample {
+        t: 0.0,
+        q: [0.0; 3],
+        qd: [0.0; 3],
+        q_des: [0.0; 3],
+        qd_des: [0.0; 3],
+        e1,
+        tau_cmd: [0.0; 3],
+        tau: [0.0; 3],
+        q_pred: [0.0; 3],
+    };
+    assert_eq!(with_e1([-3.0, 2.0, 0.0]).max_abs_e1(), 3.0);
+    assert!(with_e1([1.0, f64::NAN, 2.0]).max_abs_e1().is_nan());
+    assert!(with_e1([f64::NAN, 5.0, 0.0]).max_abs_e1().is_nan());
+    assert_eq!(with_e1([f64::NEG_INFINITY, 1.0, 0.0]).max_abs_e1(), f64::INFINITY);
 }
 
 #[test]

@@ -2,10 +2,10 @@
 //! inertia) with input delay, in torque mode: a constant torque disturbance is removed, and the
 //! estimate's loop `e^{−sD}/(s T_f)` is stable exactly above `T_f = 2D/π`.
 
-use symdyn_controller::disturbance::TorqueOffset;
+use symdyn_controller::TorqueOffset;
 use symdyn_controller::observer::{critical_filter, filter_for_delay};
 use symdyn_controller::plant::Adjusted;
-use symdyn_controller::test_arms::Pendulum;
+use symdyn_test_support::arms::Pendulum;
 use symdyn_controller::{
     ControllerConfig, Gains, InitialInput, QuinticTrajectory, SampledDelay, Scheme, SimConfig,
     simulate_plant,

@@ -4,7 +4,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use symdyn_controller::plant::{GravityCompensated, Scaled};
-use symdyn_controller::test_arms::TwoLinkArm;
+use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_generated::{InverseDynamics, Robot};
 
 #[test]

@@ -1,6 +1,6 @@
 //! With the exact model the re-simulation predictor's P(t) is the plant's state at t + D.
 
-use symdyn_controller::test_arms::TwoLinkArm;
+use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     ControllerConfig, Gains, QuinticTrajectory, Scheme, SimConfig, Trajectory, simulate,
 };

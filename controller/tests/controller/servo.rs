@@ -1,8 +1,8 @@
 //! The joint servo's pieces against closed forms: the set-point curve, the settings' checks,
 //! the configurations it refuses, and on a two-link arm the servo run against the torque run.
 
-use symdyn_controller::servo::{Command, MAX_OMEGA_STEP, Servo};
-use symdyn_controller::test_arms::TwoLinkArm;
+use symdyn_controller::{Command, MAX_OMEGA_STEP, Servo};
+use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     Controller, ControllerConfig, Gains, InitialInput, QuinticTrajectory, RobotSideLoop,
     SampledDelay, Scheme, ServoSettings, SimConfig, simulate,

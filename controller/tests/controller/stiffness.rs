@@ -1,11 +1,11 @@
 //! The gravity stiffness against the pendulum's closed form, and the delay margin with gravity
 //! against the characteristic equation it solves.
 
-use symdyn_controller::margin::delay_margin;
-use symdyn_controller::stiffness::{
+use symdyn_controller::analysis::delay_margin;
+use symdyn_controller::analysis::{
     delay_margin_with_gravity, gravity_stiffness, jacobi_eigenvalues,
 };
-use symdyn_controller::test_arms::Pendulum;
+use symdyn_test_support::arms::Pendulum;
 
 #[test]
 fn pendulum_stiffness_is_g_cos_q_over_l() {

@@ -2,7 +2,7 @@
 
 #![allow(clippy::needless_range_loop, clippy::approx_constant)]
 
-use symdyn_controller::test_arms::TwoLinkArm;
+use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     ControlError, Controller, ControllerConfig, Gains, QuinticTrajectory, SampledDelay, Scheme,
 };

@@ -2,11 +2,14 @@
 //!
 //! Test scaffolding shared by every crate of the workspace, written once: a seeded PRNG
 //! ([`Rng`]), a counting global allocator ([`CountingAlloc`], [`allocations`]) for the
-//! zero-allocation tests, and the paths of the workspace's fixtures and robot files.
+//! zero-allocation tests, the paths of the workspace's fixtures and robot files, and hand-written
+//! arms with closed-form dynamics ([`arms`]).
 //!
-//! It depends on no symdyn crate, so that any crate can use it as a dev-dependency.
+//! It depends on the runtime only (its traits and its seeded generator), so that any crate
+//! above the runtime can use it as a dev-dependency.
 
 mod alloc;
+pub mod arms;
 mod paths;
 mod rng;
 

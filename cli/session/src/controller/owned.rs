@@ -18,7 +18,7 @@ struct Parts<const N: usize, R> {
 }
 
 /// The model the controller sees: `R` with its gravity compensated by the robot when the
-/// settings say so (as `symdyn_controller::sim` builds it).
+/// settings say so (as `symdyn_controller::simulate` builds it).
 type Model<'a, R> = GravityCompensated<'a, R>;
 
 /// The typed controller, borrowing the model and the task.

@@ -4,7 +4,7 @@
 //! case (a plant the controller does not know) against every method (a column):
 //!
 //! * `paper`: the nominal model, nothing else.
-//! * `paper + d̂ 1-step`: the one-step estimate of [`symdyn_controller::disturbance`] (T_f 0.5 s).
+//! * `paper + d̂ 1-step`: the one-step estimate of [`symdyn_controller::DisturbanceObserver`] (T_f 0.5 s).
 //! * `paper + observer`: the prediction-error observer ([`symdyn_controller::observer`],
 //!   T_f = 6D/π from its delay margin).
 //! * `identified`: the controller's model identified on the plant (excitation designed on the
@@ -228,7 +228,7 @@ pub fn settings(delay: f64, duration: f64, method: Method) -> Result<RunSettings
     s.initial_input = InitialInput::Zero;
     s.duration = duration;
     if method == Method::PaperOneStep {
-        s.disturbance_estimate = Some(symdyn_controller::disturbance::DEFAULT_FILTER);
+        s.disturbance_estimate = Some(symdyn_controller::DEFAULT_FILTER);
     }
     Ok(s)
 }

@@ -1,7 +1,7 @@
 //! The controller on the generated Baxter arm (debug-mode friendly: short runs).
 
 use symdyn_controller::{ControllerConfig, Gains, SimConfig, Trajectory, simulate};
-use symdyn_experiments::task::baxter_pick_and_place;
+use symdyn_experiments::baxter_pick_and_place;
 use symdyn_generated::InverseDynamics;
 use symdyn_generated::baxter_left::BaxterLeft;
 

@@ -76,7 +76,7 @@ fn a_payload_leaves_the_closed_form_steady_error_and_the_estimate_removes_it() {
         let err = (e1 - want).abs();
         assert!(err < 1e-4 * scale, "joint {i}: e1 {e1} vs {want}");
     }
-    s.disturbance_estimate = Some(symdyn_controller::disturbance::DEFAULT_FILTER);
+    s.disturbance_estimate = Some(symdyn_controller::DEFAULT_FILTER);
     let run = simulate_task(&BaxterLeft, &plant, PlantSpec::nominal("p"), &traj, &s).unwrap();
     let e = run.summary.max_err_window.unwrap();
     assert!(

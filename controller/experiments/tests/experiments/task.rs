@@ -5,7 +5,7 @@
 #![allow(clippy::approx_constant)] // joint limits copied from the robot file
 
 use symdyn_controller::{ControlError, QuinticTrajectory, Trajectory};
-use symdyn_experiments::task::{BAXTER_TASK_TIMES, BAXTER_TASK_WAYPOINTS, baxter_pick_and_place};
+use symdyn_experiments::{BAXTER_TASK_TIMES, BAXTER_TASK_WAYPOINTS, baxter_pick_and_place};
 use symdyn_runtime::JointLimits;
 
 /// The limits of `generated/robots/baxter_left.toml`, copied by hand.

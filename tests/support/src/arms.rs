@@ -1,5 +1,6 @@
 //! Hand-written arms with closed-form dynamics, for tests and benchmarks: a 1-DOF pendulum and a
-//! 2-link planar arm in a vertical plane.
+//! 2-link planar arm in a vertical plane (`Robot<N>` implementations the controller's tests and
+//! benches drive, independent of the generated code).
 
 use symdyn_runtime::{Dynamics, InverseDynamics, JointLimits, Robot};
 
