@@ -68,6 +68,7 @@ mod stiffness;
 mod summary;
 mod trajectory;
 
+pub use actuator::HOLD_BANDWIDTH;
 pub use controller::{Controller, ControllerConfig, InitialInput};
 pub use delay::{SampledDelay, delay_samples};
 pub use disturbance::{DEFAULT_FILTER, DisturbanceObserver, HOLD_FILTER, Offset, TorqueOffset};

@@ -3,16 +3,15 @@
 
 use symdyn_runtime::Robot;
 
-pub use crate::actuator::HOLD_BANDWIDTH;
 use crate::actuator::{Actuator, ActuatorSetup, HoldLoop};
 use crate::delay::SampledDelay;
 use crate::disturbance::TorqueOffset;
 use crate::effects::Friction;
-pub use crate::effects::PlantEffects;
+use crate::effects::PlantEffects;
 use crate::linalg::max_abs;
 use crate::plant::{Adjusted, Firmware, GravityCompensated, Scaled};
 use crate::rng::Rng;
-pub use crate::sample::Sample;
+use crate::sample::Sample;
 use crate::servo::Command;
 use crate::summary::{RunInfo, Summary};
 use crate::{ControlError, Controller, ControllerConfig, InitialInput, Trajectory};

@@ -358,8 +358,7 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
     .map_err(|e| Error::Usage(e.to_string()))?;
     let l = symdyn_experiments::control_step_latency(&BaxterLeft, &traj, 100_000);
     let servo = Some(symdyn_controller::RobotSideLoop::mhat());
-    let ls =
-        symdyn_experiments::control_step_latency_with(&BaxterLeft, &traj, 100_000, servo);
+    let ls = symdyn_experiments::control_step_latency_with(&BaxterLeft, &traj, 100_000, servo);
     // The same with the articulated-body forward dynamics, back to back.
     let aba_ns = symdyn_experiments::bench_baxter_control_step_ns(&BaxterAba, iters);
     let aba = symdyn_experiments::control_step_latency(&BaxterAba, &traj, 100_000);

@@ -2,13 +2,13 @@
 //! torques), RK4 at Ts. Run with `cargo bench -p symdyn-controller` (add `--features numeric`
 //! for the numeric-reference Baxter).
 
-use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     Controller, ControllerConfig, Gains, QuinticTrajectory, Scheme, Trajectory,
 };
 use symdyn_experiments::baxter_pick_and_place;
 use symdyn_generated::baxter_left::BaxterLeft;
 use symdyn_generated::{InverseDynamics, Robot};
+use symdyn_test_support::arms::TwoLinkArm;
 
 fn main() {
     divan::main();

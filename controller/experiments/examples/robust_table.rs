@@ -7,8 +7,8 @@
 
 use std::path::Path;
 
-use symdyn_experiments::robust_study::{Case, Method, Setup, excitation, run_case};
 use symdyn_experiments::baxter_pick_and_place;
+use symdyn_experiments::robust_study::{Case, Method, Setup, excitation, run_case};
 use symdyn_generated::baxter_left::BaxterLeft;
 use symdyn_generated::{InverseDynamics, Robot};
 use symdyn_model::{Embedded, load_robot_file_from};

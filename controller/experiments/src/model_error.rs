@@ -8,9 +8,9 @@
 
 use rayon::prelude::*;
 use serde::Serialize;
+use symdyn_controller::Noise;
 use symdyn_controller::numeric::NumericRobot;
 use symdyn_controller::perturb::{perturbed, with_payload};
-use symdyn_controller::Noise;
 use symdyn_controller::{
     ControlError, InitialInput, JointFriction, Push, QuinticTrajectory, RobotSideLoop, Summary,
 };

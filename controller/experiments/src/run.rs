@@ -6,8 +6,8 @@ use symdyn_runtime::Robot;
 
 use crate::paper::PREDICTOR_GAIN;
 use crate::task::{PAPER_TS, TASK_DURATION, baxter_pick_and_place};
-use symdyn_controller::analysis::min_delay_margin;
 use symdyn_controller::Noise;
+use symdyn_controller::analysis::min_delay_margin;
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, InitialInput, PlantEffects, QuinticTrajectory,
     RobotSideLoop, Sample, SampledDelay, Scheme, SimConfig, Summary,

@@ -1,9 +1,9 @@
 //! The control step makes no heap allocation after construction (the counting global allocator
 //! of symdyn-test-support, counting per thread).
 
-use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{Controller, ControllerConfig, Gains, QuinticTrajectory, Scheme};
 use symdyn_test_support::allocations;
+use symdyn_test_support::arms::TwoLinkArm;
 
 // The counting allocator is the global allocator of the whole test binary (main.rs).
 #[test]

@@ -5,12 +5,12 @@
 use std::time::Instant;
 
 use symdyn_controller::RunInfo;
-use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     ControlError, ControllerConfig, Gains, QuinticTrajectory, Sample, SampledDelay, Summary,
 };
 use symdyn_generated::InverseDynamics;
 use symdyn_runtime::JointLimits;
+use symdyn_test_support::arms::TwoLinkArm;
 
 const NAMES: &[&str; 2] = &["a", "b"];
 

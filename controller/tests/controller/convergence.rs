@@ -2,12 +2,12 @@
 //! ė₂ = −βe₂ ⇒ e₂(t) = e₂(0)e^{−βt}, and ė₁ = e₂ − αe₁ ⇒
 //! e₁(t) = e₁(0)e^{−αt} + e₂(0)(e^{−βt} − e^{−αt})/(α − β).
 
-use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     ControllerConfig, ErrorState, Gains, QuinticTrajectory, SimConfig, TrackingLaw, Trajectory,
     simulate,
 };
 use symdyn_generated::InverseDynamics;
+use symdyn_test_support::arms::TwoLinkArm;
 
 #[test]
 fn delay_free_loop_converges_at_the_rate_the_gains_set() {

@@ -3,11 +3,11 @@
 
 use symdyn_controller::TorqueOffset;
 use symdyn_controller::plant::Adjusted;
-use symdyn_test_support::arms::Pendulum;
 use symdyn_controller::{
     ControllerConfig, Gains, InitialInput, QuinticTrajectory, SampledDelay, Scheme, SimConfig,
     simulate_plant,
 };
+use symdyn_test_support::arms::Pendulum;
 
 /// A pure inertia (no gravity) held at rest at q = 0.3 rad.
 fn setup(delay: f64) -> (Pendulum, QuinticTrajectory<1>, ControllerConfig<1>) {

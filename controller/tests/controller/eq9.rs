@@ -3,8 +3,8 @@
 //! λ = √(g/l) (the pendulum balanced upright), which has a growing mode s = λ(1 − e^{−sD}) with
 //! s > 0 exactly when λD > 1. Re-simulation has no such mode.
 
-use symdyn_test_support::arms::Pendulum;
 use symdyn_controller::{ControllerConfig, Gains, QuinticTrajectory, Scheme, SimConfig, simulate};
+use symdyn_test_support::arms::Pendulum;
 
 fn run(delay: f64, scheme: Scheme) -> bool {
     let p = Pendulum {

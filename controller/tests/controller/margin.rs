@@ -2,8 +2,8 @@
 //! without a predictor stable just below it and unstable just above.
 
 use symdyn_controller::analysis::{delay_margin, min_delay_margin};
-use symdyn_test_support::arms::Pendulum;
 use symdyn_controller::{ControllerConfig, Gains, QuinticTrajectory, SimConfig, simulate};
+use symdyn_test_support::arms::Pendulum;
 
 /// |s² + ((α+β)s + αβ)e^{−sD}| at s = jω.
 fn residual(alpha: f64, beta: f64, omega: f64, d: f64) -> f64 {

@@ -1,11 +1,11 @@
 //! A robot file may leave limits out (they are infinite); the controller refuses to saturate a
 //! robot that has no effort limit, naming the robot, the joint and the limit.
 
-use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     ControlError, Controller, ControllerConfig, Gains, QuinticTrajectory, SampledDelay,
 };
 use symdyn_generated::{InverseDynamics, JointLimits, Robot};
+use symdyn_test_support::arms::TwoLinkArm;
 
 /// The standard two-link arm with no effort limit on its elbow.
 #[derive(Debug)]

@@ -2,9 +2,9 @@
 //! is computed from it (checked against closed forms over the finite samples).
 
 use symdyn_controller::RunInfo;
-use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{ControllerConfig, Gains, Sample, SampledDelay, Summary};
 use symdyn_generated::{InverseDynamics, Robot};
+use symdyn_test_support::arms::TwoLinkArm;
 
 fn sample(t: f64, e: f64, tau: f64) -> Sample<2> {
     Sample {
@@ -54,7 +54,10 @@ fn max_abs_keeps_nan() {
     assert_eq!(with_e1([-3.0, 2.0, 0.0]).max_abs_e1(), 3.0);
     assert!(with_e1([1.0, f64::NAN, 2.0]).max_abs_e1().is_nan());
     assert!(with_e1([f64::NAN, 5.0, 0.0]).max_abs_e1().is_nan());
-    assert_eq!(with_e1([f64::NEG_INFINITY, 1.0, 0.0]).max_abs_e1(), f64::INFINITY);
+    assert_eq!(
+        with_e1([f64::NEG_INFINITY, 1.0, 0.0]).max_abs_e1(),
+        f64::INFINITY
+    );
 }
 
 #[test]

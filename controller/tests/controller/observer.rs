@@ -5,11 +5,11 @@
 use symdyn_controller::TorqueOffset;
 use symdyn_controller::observer::{critical_filter, filter_for_delay};
 use symdyn_controller::plant::Adjusted;
-use symdyn_test_support::arms::Pendulum;
 use symdyn_controller::{
     ControllerConfig, Gains, InitialInput, QuinticTrajectory, SampledDelay, Scheme, SimConfig,
     simulate_plant,
 };
+use symdyn_test_support::arms::Pendulum;
 
 const ARM: Pendulum = Pendulum {
     m: 2.0,

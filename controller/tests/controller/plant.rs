@@ -4,8 +4,8 @@
 #![allow(clippy::needless_range_loop)]
 
 use symdyn_controller::plant::{GravityCompensated, Scaled};
-use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_generated::{InverseDynamics, Robot};
+use symdyn_test_support::arms::TwoLinkArm;
 
 #[test]
 fn scaled_arm_equals_arm_with_scaled_inertial_parameters() {

@@ -1,9 +1,9 @@
 //! With the exact model the re-simulation predictor's P(t) is the plant's state at t + D.
 
-use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     ControllerConfig, Gains, QuinticTrajectory, Scheme, SimConfig, Trajectory, simulate,
 };
+use symdyn_test_support::arms::TwoLinkArm;
 
 fn run(substeps: usize) -> f64 {
     let arm = TwoLinkArm::STANDARD;

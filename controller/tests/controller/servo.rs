@@ -2,12 +2,12 @@
 //! the configurations it refuses, and on a two-link arm the servo run against the torque run.
 
 use symdyn_controller::{Command, MAX_OMEGA_STEP, Servo};
-use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     Controller, ControllerConfig, Gains, InitialInput, QuinticTrajectory, RobotSideLoop,
     SampledDelay, Scheme, ServoSettings, SimConfig, simulate,
 };
 use symdyn_runtime::InverseDynamics;
+use symdyn_test_support::arms::TwoLinkArm;
 
 /// A cubic Hermite curve reproduces any cubic exactly: positions and velocities of
 /// `p(s) = a + b s + c s² + d s³` at the segment's ends give back p and p' inside it.

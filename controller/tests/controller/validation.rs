@@ -2,10 +2,10 @@
 
 #![allow(clippy::needless_range_loop, clippy::approx_constant)]
 
-use symdyn_test_support::arms::TwoLinkArm;
 use symdyn_controller::{
     ControlError, Controller, ControllerConfig, Gains, QuinticTrajectory, SampledDelay, Scheme,
 };
+use symdyn_test_support::arms::TwoLinkArm;
 
 fn controller_err(delay: f64) -> ControlError {
     let arm = TwoLinkArm::STANDARD;
