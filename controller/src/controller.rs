@@ -48,7 +48,7 @@ pub struct ControllerConfig<const N: usize> {
     /// Torque over `[−D, 0)`.
     pub initial_input: InitialInput,
     /// Estimate a constant unmodelled torque d̂ and add it to the model in the predictor and
-    /// the law ([`crate::disturbance`]): the estimate's filter time constant (s), `None` for no
+    /// the law ([`DisturbanceObserver`](crate::DisturbanceObserver)): the estimate's filter time constant (s), `None` for no
     /// estimate. Needs the re-simulation predictor and D > 0.
     pub disturbance_filter: Option<f64>,
     /// The robot executes each command with a joint loop on its side of the delay

@@ -26,7 +26,7 @@
 //! ([`critical_filter`]); [`filter_for_delay`] takes a 60° phase margin, `T_f = 6D/π`
 //! (≈ 1.9 s at D = 1 s). A constant d is then removed exactly in steady state, whatever D.
 //!
-//! **Why the one-step estimate of [`crate::disturbance`] destabilizes at D = 1 s.** Its raw
+//! **Why the one-step estimate of [`DisturbanceObserver`](crate::DisturbanceObserver) destabilizes at D = 1 s.** Its raw
 //! estimate is undelayed, but its compensation is not: a residual that depends on the state
 //! (viscous friction `−b q̇`, an inertia error `−ΔM q̈`, a gravity-stiffness error) is estimated
 //! at t and cancelled at `t + D`, which leaves `r(t + D) − F(s) r(t)` instead of `r(t + D)`; near

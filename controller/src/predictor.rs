@@ -47,7 +47,7 @@ pub enum Scheme {
     /// The paper's Eq. (9) as a discrete sum over stored past predictions.
     Eq9,
     /// Smith-predictor-style baseline: the model linearized at the measured state
-    /// ([`crate::linear`]), RK4 at Ts over the buffered torques, κ at t + D.
+    /// ([`Linearized`](crate::analysis::Linearized)), RK4 at Ts over the buffered torques, κ at t + D.
     Linear,
 }
 

@@ -5,7 +5,7 @@
 //!   see `symdyn_identify`), in the law's bias and in the predictor's forward dynamics.
 //! * [`FirmwareGravity`]: an identified model as the controller sees it when the robot's
 //!   firmware compensates gravity with *another* (the nominal) model: the simulator's torque
-//!   mode compensates [`Robot::gravity`], so that reports the firmware's gravity, while the bias
+//!   mode compensates [`InverseDynamics::gravity`](symdyn_runtime::InverseDynamics::gravity), so that reports the firmware's gravity, while the bias
 //!   and the forward dynamics keep the identified gravity. The difference, the gravity residual
 //!   the firmware leaves, is then known to the predictor and the law.
 //! * the prediction-error disturbance observer ([`crate::observer`]) for what changes during the
@@ -69,7 +69,7 @@ impl<const N: usize> Adjustment<N> for JointFriction<N> {
 /// A model with known joint friction ([`JointFriction`]).
 pub type WithFriction<'a, R, const N: usize> = Adjusted<'a, R, JointFriction<N>>;
 
-/// Reports the firmware's gravity model as [`Robot::gravity`] while the bias, the forward
+/// Reports the firmware's gravity model as [`InverseDynamics::gravity`](symdyn_runtime::InverseDynamics::gravity) while the bias, the forward
 /// dynamics and M stay the wrapped (identified) robot's: in the simulator's torque mode
 /// ([`InitialInput::Zero`](crate::InitialInput::Zero)) the firmware adds `gravity()` to every
 /// command and the controller's model loses `gravity()`, so the controller then models the

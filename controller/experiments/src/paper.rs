@@ -1,26 +1,6 @@
 //! The paper's cases: its gains, its delays and one run per case.
 //!
-//! Gains. With an exact model the loop without a predictor is far more delay-tolerant than the
-//! paper's hardware: at α = β = 5 its delay margin is 0.13 s (see [`symdyn_controller::analysis`]), so the
-//! claim "stable at 0.01 s, unstable at 0.02 s" only reproduces with high gains.
-//! * [`NO_PREDICTOR_GAIN`] (α = β = 30, margin 0.0216 s): puts the continuous-time margin between
-//!   the paper's two cases once the zero-order hold's extra lag of about Ts/2 = 5 ms is added —
-//!   0.01 s + 5 ms is inside the margin, 0.02 s + 5 ms is outside.
-//! * [`PREDICTOR_GAIN`] (α = β = 3): the predictor removes the delay, so the gains only set the
-//!   convergence after t = D (e₂ ~ e^{−3t}: below 1e-3 rad by ≈ 3.8 s, before the paper's 4 s
-//!   mark) and the catch-up torque at t = D (s1 peaks at ≈ 49 of its 50 N·m with the
-//!   gravity-holding history). Robustness decides against higher gains: the predicted feedback
-//!   is `K e^{AD}` applied to the measured state, whose derivative gain `(α+β) + αβD` grows with
-//!   D, so a delay mismatch δ acts like an uncompensated delay on a gain of `αβD`; with Baxter's
-//!   own gravity compensation ±5 % delay mismatch at D = 1 s is stable at α = β = 3 and
-//!   unstable at 4–5 (simulated), ±10 % mass mismatch is stable at all of them.
-//!
-//! Measured on the generated Baxter arm (1 kHz plant, exact model, gravity-holding history):
-//! without a predictor at α = β = 30 the task is tracked at D = 0 and 0.01 s (max |e₁| over
-//! 4–6 s 8e-5 and 2.7e-4 rad), a saturation-bounded limit cycle at 0.02 s (0.37 rad) and
-//! diverges at 0.04 s (|e₁| > 1 rad at 0.67 s); with the predictor at α = β = 3, D = 0.8, 0.9,
-//! 1.0 s settle into 1e-3 rad at 3.56, 3.70, 3.83 s. Eq. (9) fails from D = 0.3 s; the
-//! re-simulation works to 2 s. See `tests/paper.rs`.
+//! (Why these gains, and what they give on Baxter, is in [`paper_cases`].)
 
 use serde::Serialize;
 use symdyn_runtime::Robot;
@@ -32,9 +12,9 @@ use symdyn_controller::{
     Summary, Trajectory, simulate,
 };
 
-/// α = β for the paper's no-predictor cases (see the [module documentation](self)).
+/// α = β for the paper's no-predictor cases (why: see [`paper_cases`]).
 pub const NO_PREDICTOR_GAIN: f64 = 30.0;
-/// α = β for the paper's predictor cases (see the [module documentation](self)).
+/// α = β for the paper's predictor cases (why: see [`paper_cases`]).
 pub const PREDICTOR_GAIN: f64 = 3.0;
 /// Delays of the paper's no-predictor cases (s).
 pub const NO_PREDICTOR_DELAYS: [f64; 4] = [0.0, 0.01, 0.02, 0.04];
@@ -96,6 +76,28 @@ pub struct CaseResult<const N: usize> {
 /// The paper's seven cases for a 7-joint arm at Ts = [`PAPER_TS`]: no predictor at
 /// D ∈ {0, 0.01, 0.02, 0.04} s with α = β = [`NO_PREDICTOR_GAIN`], the re-simulation predictor
 /// at D ∈ {0.8, 0.9, 1.0} s with α = β = [`PREDICTOR_GAIN`]; errors over 4–6 s.
+///
+/// Gains. With an exact model the loop without a predictor is far more delay-tolerant than the
+/// paper's hardware: at α = β = 5 its delay margin is 0.13 s (see [`symdyn_controller::analysis`]), so the
+/// claim "stable at 0.01 s, unstable at 0.02 s" only reproduces with high gains.
+/// * [`NO_PREDICTOR_GAIN`] (α = β = 30, margin 0.0216 s): puts the continuous-time margin between
+///   the paper's two cases once the zero-order hold's extra lag of about Ts/2 = 5 ms is added —
+///   0.01 s + 5 ms is inside the margin, 0.02 s + 5 ms is outside.
+/// * [`PREDICTOR_GAIN`] (α = β = 3): the predictor removes the delay, so the gains only set the
+///   convergence after t = D (e₂ ~ e^{−3t}: below 1e-3 rad by ≈ 3.8 s, before the paper's 4 s
+///   mark) and the catch-up torque at t = D (s1 peaks at ≈ 49 of its 50 N·m with the
+///   gravity-holding history). Robustness decides against higher gains: the predicted feedback
+///   is `K e^{AD}` applied to the measured state, whose derivative gain `(α+β) + αβD` grows with
+///   D, so a delay mismatch δ acts like an uncompensated delay on a gain of `αβD`; with Baxter's
+///   own gravity compensation ±5 % delay mismatch at D = 1 s is stable at α = β = 3 and
+///   unstable at 4–5 (simulated), ±10 % mass mismatch is stable at all of them.
+///
+/// Measured on the generated Baxter arm (1 kHz plant, exact model, gravity-holding history):
+/// without a predictor at α = β = 30 the task is tracked at D = 0 and 0.01 s (max |e₁| over
+/// 4–6 s 8e-5 and 2.7e-4 rad), a saturation-bounded limit cycle at 0.02 s (0.37 rad) and
+/// diverges at 0.04 s (|e₁| > 1 rad at 0.67 s); with the predictor at α = β = 3, D = 0.8, 0.9,
+/// 1.0 s settle into 1e-3 rad at 3.56, 3.70, 3.83 s. Eq. (9) fails from D = 0.3 s; the
+/// re-simulation works to 2 s. See `tests/paper.rs`.
 pub fn paper_cases(initial_input: InitialInput) -> Result<Vec<Case<7>>, ControlError> {
     let hi = Gains::uniform(NO_PREDICTOR_GAIN, NO_PREDICTOR_GAIN)?;
     let lo = Gains::uniform(PREDICTOR_GAIN, PREDICTOR_GAIN)?;
