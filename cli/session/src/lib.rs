@@ -12,7 +12,8 @@
 //!   whole, never deleting or overwriting a file of the user's.
 //! - **Entry points**: [`eval_states`] (`symdyn eval`), [`simulate`] (`symdyn simulate`,
 //!   `symdyn.simulate`), [`StepController`] (`symdyn.Controller`: the delay controller stepped
-//!   by the caller's loop), [`bench`](mod@bench) (`symdyn bench`), the base regressor of a robot for
+//!   by the caller's loop), [`bench`](mod@bench) (`symdyn bench`), [`stats()`] (`symdyn stats`:
+//!   a [`StatsReport`] whose `Display` is the report), the base regressor of a robot for
 //!   identification ([`select_regressor`]) and the identified robot file
 //!   ([`stage_identified_robot_file`]).
 
@@ -32,6 +33,7 @@ mod regressor;
 mod simulate;
 mod source;
 pub mod states;
+mod stats;
 
 pub use arm::{MAX_CONTROLLED_JOINTS, controlled_arm, unsupported_joint_count};
 pub use controller::{CommandOut, StepController, StepError};
@@ -50,6 +52,7 @@ pub use simulate::{
     initial_input_from_name, parse_robot_side_loop, push_from, simulate, simulate_run, task,
 };
 pub use source::{Selected, compiled_model, robots, select};
+pub use stats::{JitFunctionRow, JitReport, StatsReport, stats};
 pub use symdyn_generated::Function;
 pub use symdyn_jit::JitRobot;
 
