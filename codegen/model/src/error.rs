@@ -442,15 +442,44 @@ pub enum UrdfReason {
         /// The URDF joint type.
         kind: &'static str,
     },
-    /// A chain joint that mimics another joint.
-    #[error(
-        "mimics joint `{target}`; mimic joints in the chain are not supported (symdyn needs \
-         independent coordinates)"
-    )]
-    MimicInChain {
+    /// A chain joint whose `<mimic>` names a joint the URDF does not have.
+    #[error("mimics joint `{target}`, which the URDF {urdf} does not have")]
+    MimicOfMissing {
+        /// The URDF file.
+        urdf: String,
         /// The mimicked joint.
         target: String,
     },
+    /// A chain joint that mimics a joint which is not a moving joint of the chain (a joint
+    /// off the chain, or a fixed one): its coordinate would not be one of the robot's.
+    #[error(
+        "mimics joint `{target}`, which is not a moving joint of the chain {chain}; a \
+         mimic joint in the chain must follow a revolute, continuous or prismatic joint of the \
+         same chain"
+    )]
+    MimicOffChain {
+        /// The mimicked joint.
+        target: String,
+        /// The chain, `base_link -> tip_link`.
+        chain: String,
+    },
+    /// A chain joint that mimics a mimic joint (itself included: a cycle).
+    #[error(
+        "mimics joint `{target}`, which is itself a mimic joint (of `{its_target}`); a mimic \
+         joint must follow an independent joint (mimic the joint it mimics instead)"
+    )]
+    MimicOfMimic {
+        /// The mimicked joint.
+        target: String,
+        /// The joint that one mimics.
+        its_target: String,
+    },
+    /// A `<mimic multiplier="0">`: the joint would not move with its coordinate at all.
+    #[error(
+        "multiplier 0 holds the joint at its offset; write it as a fixed joint (or a locked one) \
+         instead"
+    )]
+    MimicZeroMultiplier,
     /// A `locked` or `drives` key naming no joint of the URDF.
     #[error("the URDF {urdf} has no joint named `{joint}`")]
     NoSuchJoint {

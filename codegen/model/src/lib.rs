@@ -22,6 +22,7 @@
 //! so code generators and the numeric reference may rely on its invariants.
 
 pub mod bounds;
+mod coupling;
 mod dh;
 mod drive;
 mod error;
@@ -38,6 +39,7 @@ pub mod urdf;
 mod validate;
 mod warning;
 
+pub use coupling::{Coordinate, Coupling, Mimic};
 pub use dh::dh_tool;
 pub use dh::{DhConvention, DhLink};
 pub use drive::Drive;
@@ -170,11 +172,19 @@ pub(crate) struct Parts<'a> {
 }
 
 /// A validated serial chain: joints from base to tip, gravity in the base frame.
+///
+/// A chain with mimic joints ([`Model::coupling`]) has the independent joints as its
+/// coordinates: [`Model::joints`] and [`Model::dof`] are theirs, and [`Model::chain`] is the
+/// chain with every moving joint, which the dynamics is computed on and reduced from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
     name: String,
     gravity: Vector3<f64>,
+    /// The joints of the robot's coordinates (the independent ones of a coupled chain).
     joints: Vec<Joint>,
+    /// Of a chain with mimic joints: the whole chain (uncoupled), the map from the coordinates
+    /// to its joints and the couplings as written.
+    coupled: Option<Box<Coupled>>,
     provenance: Provenance,
     /// From the last body frame to the tool frame (identity unless set with `with_tool`).
     tool: Frame,
@@ -182,6 +192,15 @@ pub struct Model {
     acknowledged: Vec<Warning>,
     singular: Option<Singularity>,
     friction_smoothing: f64,
+}
+
+/// What a [`Model`] with mimic joints holds beyond its independent joints.
+#[derive(Debug, Clone, PartialEq)]
+struct Coupled {
+    /// Every moving joint of the chain, each a coordinate of its own.
+    chain: Model,
+    coupling: Coupling,
+    mimics: Vec<Mimic>,
 }
 
 impl Model {
@@ -248,6 +267,7 @@ impl Model {
             name: name.to_string(),
             gravity,
             joints,
+            coupled: None,
             provenance,
             tool: Frame::identity(),
             warnings,
@@ -267,13 +287,55 @@ impl Model {
     pub fn gravity(&self) -> Vector3<f64> {
         self.gravity
     }
-    /// The joints from base to tip.
+    /// The joints of the robot's coordinates, from base to tip: every moving joint of the chain,
+    /// or of a chain with mimic joints the independent ones (see [`Model::chain`]).
     pub fn joints(&self) -> &[Joint] {
         &self.joints
     }
-    /// Number of degrees of freedom.
+    /// Number of degrees of freedom (the independent joints).
     pub fn dof(&self) -> usize {
         self.joints.len()
+    }
+    /// The chain with every moving joint a coordinate of its own, uncoupled: this model itself
+    /// unless it has mimic joints. Its dynamics reduced by [`Model::coupling`] is this model's.
+    pub fn chain(&self) -> &Model {
+        self.coupled.as_ref().map_or(self, |c| &c.chain)
+    }
+    /// The map from this model's coordinates to the joints of [`Model::chain`], if the chain
+    /// has mimic joints.
+    pub fn coupling(&self) -> Option<&Coupling> {
+        self.coupled.as_ref().map(|c| &c.coupling)
+    }
+    /// The mimic couplings as the robot description states them (empty without mimic joints).
+    pub fn mimics(&self) -> &[Mimic] {
+        self.coupled.as_ref().map_or(&[], |c| &c.mimics)
+    }
+
+    /// The model in the coordinates of `coupling` of the uncoupled chain `chain`: its joints
+    /// are the independent ones, everything else the chain's; the singularity is detected in
+    /// the reduced coordinates.
+    pub(crate) fn coupled(chain: Model, coupling: Coupling, mimics: Vec<Mimic>) -> Model {
+        let mut m = chain.clone();
+        m.joints = coupling
+            .independent()
+            .iter()
+            .map(|&k| chain.joints[k].clone())
+            .collect();
+        m.coupled = Some(Box::new(Coupled {
+            chain,
+            coupling,
+            mimics,
+        }));
+        m.singular = singular::detect(&m);
+        m
+    }
+
+    /// Applies `edit` to every joint of the model and, for a coupled chain, of the chain.
+    fn edit_all_joints(&mut self, edit: impl Fn(&mut Joint)) {
+        self.joints.iter_mut().for_each(&edit);
+        if let Some(c) = &mut self.coupled {
+            c.chain.joints.iter_mut().for_each(&edit);
+        }
     }
     /// Where the model came from and how it was reduced.
     pub fn provenance(&self) -> &Provenance {
@@ -304,15 +366,14 @@ impl Model {
     }
     /// Whether any joint has armature or friction.
     pub fn has_drive_terms(&self) -> bool {
-        self.joints.iter().any(|j| !j.drive.is_none())
+        // A mimic joint's own drive counts: it acts on the coordinate it follows.
+        self.chain().joints.iter().any(|j| !j.drive.is_none())
     }
 
     /// A copy without armature and friction (for comparisons with rigid-body references).
     pub fn without_drives(&self) -> Model {
         let mut m = self.clone();
-        for j in &mut m.joints {
-            j.drive = Drive::NONE;
-        }
+        m.edit_all_joints(|j| j.drive = Drive::NONE);
         m.singular = singular::detect(&m);
         m
     }
@@ -324,8 +385,12 @@ impl Model {
             drive.armature >= 0.0 && drive.viscous >= 0.0 && drive.coulomb >= 0.0,
             "drive terms must not be negative"
         );
+        assert!(index < self.dof(), "joint index out of range");
         let mut m = self.clone();
         m.joints[index].drive = drive;
+        if let Some(c) = &mut m.coupled {
+            c.chain.joints[c.coupling.independent()[index]].drive = drive;
+        }
         m.singular = singular::detect(&m);
         m
     }
@@ -335,11 +400,11 @@ impl Model {
     /// scale by the same factor.
     pub fn scaled_inertia(&self, factor: f64) -> Model {
         let mut m = self.clone();
-        for j in &mut m.joints {
+        m.edit_all_joints(|j| {
             j.body.mass *= factor;
             j.body.inertia *= factor;
             j.drive.armature *= factor;
-        }
+        });
         m
     }
 
@@ -380,6 +445,9 @@ impl Model {
             ));
         }
         self.tool = tool;
+        if let Some(c) = &mut self.coupled {
+            c.chain.tool = tool;
+        }
         Ok(self)
     }
 
@@ -387,6 +455,9 @@ impl Model {
     pub fn with_gravity(&self, gravity: Vector3<f64>) -> Model {
         let mut m = self.clone();
         m.gravity = gravity;
+        if let Some(c) = &mut m.coupled {
+            c.chain.gravity = gravity;
+        }
         m
     }
 }

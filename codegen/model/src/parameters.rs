@@ -87,9 +87,11 @@ impl Inertial {
 }
 
 impl Model {
-    /// π of the whole model (10 per body, base to tip), the robot file's figures.
+    /// π of the whole model (10 per body, base to tip), the robot file's figures; with mimic
+    /// joints, of every body of the chain ([`Model::chain`]).
     pub fn standard_parameters(&self) -> Vec<f64> {
-        self.joints()
+        self.chain()
+            .joints()
             .iter()
             .flat_map(|j| j.body.standard_parameters())
             .collect()

@@ -87,6 +87,17 @@ pub enum Reduction {
         /// The fixed joints, in chain order.
         fixed: Vec<String>,
     },
+    /// A chain joint follows another (`<mimic>`): it has no coordinate of its own.
+    Mimic {
+        /// The mimicking joint.
+        joint: String,
+        /// The independent chain joint it follows.
+        mimicked: String,
+        /// `q_joint = multiplier · q_mimicked + offset`.
+        multiplier: f64,
+        /// See `multiplier`.
+        offset: f64,
+    },
     /// A joint off the chain was locked and its child link lumped into a chain body.
     Locked {
         /// The locked joint.
@@ -174,6 +185,16 @@ impl fmt::Display for Reduction {
                 }
                 write!(f, "; link {link} lumped into the body of {body}")
             }
+            Reduction::Mimic {
+                joint,
+                mimicked,
+                multiplier,
+                offset,
+            } => write!(
+                f,
+                "joint {joint} mimics {mimicked}: q = {multiplier} · q({mimicked}) + {offset} \
+                 (no coordinate of its own)"
+            ),
             Reduction::LockedIgnored { joint } => write!(
                 f,
                 "locked joint {joint} does not move with the chain (its subtree is left out); \

@@ -53,6 +53,10 @@ fn sign(x: f64) -> f64 {
 /// unchanged for a prismatic one.
 fn wrapped(model: &Model, j: usize, x: f64) -> f64 {
     use std::f64::consts::TAU;
+    // A mimic joint following `j` by a multiplier that is not an integer is not 2π-periodic.
+    if model.coupling().is_some() {
+        return x;
+    }
     match model.joints()[j].kind {
         JointKind::Revolute => x - TAU * (x / TAU).round(),
         JointKind::Prismatic => x,
@@ -104,7 +108,7 @@ fn central(
         } else {
             STEP * x0[j].abs().max(1.0)
         };
-        let coulomb = model.joints()[j].drive.coulomb;
+        let coulomb = super::coupled::coulomb(model, j);
         // Richardson: out = (4 D(h/2) − D(h)) / 3, accumulated as −D(h)/3 then + 4 D(h/2)/3.
         for (step, weight) in [(h, -1.0 / 3.0), (0.5 * h, 4.0 / 3.0)] {
             for (dir, buf) in [(1.0, &mut plus), (-1.0, &mut minus)] {

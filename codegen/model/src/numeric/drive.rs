@@ -18,10 +18,9 @@ fn sign(x: f64) -> f64 {
 }
 
 /// Friction without length checks (`out` has n entries).
+/// (A chain with mimic joints feels `Aᵀ F_chain(A q̇)`: each joint's own drive at its own rate.)
 pub(super) fn friction_into(model: &Model, qd: &[f64], out: &mut [f64]) {
-    for ((o, j), v) in out.iter_mut().zip(model.joints()).zip(qd) {
-        *o = j.drive.viscous * v + j.drive.coulomb * sign(*v);
-    }
+    super::coupled::friction(model, qd, out, |d, v| d.viscous * v + d.coulomb * sign(v));
 }
 
 /// Joint friction F(q̇) = viscous ⊙ q̇ + coulomb ⊙ sign(q̇) (sign(0) = 0), written to `f`.
@@ -40,8 +39,8 @@ pub fn friction_smooth(model: &Model, qd: &[f64], f: &mut [f64]) -> Result<(), N
     check_len("qd", qd.len(), n)?;
     check_len("f", f.len(), n)?;
     let eps = model.friction_smoothing();
-    for ((o, j), v) in f.iter_mut().zip(model.joints()).zip(qd) {
-        *o = j.drive.viscous * v + j.drive.coulomb * (v / eps).tanh();
-    }
+    super::coupled::friction(model, qd, f, |d, v| {
+        d.viscous * v + d.coulomb * (v / eps).tanh()
+    });
     Ok(())
 }

@@ -16,12 +16,15 @@ pub fn kinetic_energy(
     check_len("q", q.len(), n)?;
     check_len("qd", qd.len(), n)?;
     kinematics(model, &mut ws.bodies, q);
+    let mut buf = std::mem::take(&mut ws.bodies.chain.qd);
+    let qd = coupled::chain_rates(model, qd, &mut buf);
     let b = &ws.bodies;
     let mut w = Vector3::zeros();
     let mut v = Vector3::zeros(); // velocity of the previous body's origin
     let mut prev = Vector3::zeros();
     let mut energy = 0.0;
-    for (i, joint) in model.joints().iter().enumerate() {
+    // Every body of the chain, mimic joints' included, at the chain's rates.
+    for (i, joint) in model.chain().joints().iter().enumerate() {
         // Carried rigidly by the parent, plus the joint's own rate.
         v += w.cross(&(b.pos[i] - prev));
         match joint.kind {
@@ -34,6 +37,7 @@ pub fn kinetic_energy(
         // The rotor spinning at the joint rate times the gear ratio: ½ armature q̇².
         energy += 0.5 * joint.drive.armature * qd[i] * qd[i];
     }
+    ws.bodies.chain.qd = buf;
     Ok(energy)
 }
 
@@ -45,6 +49,7 @@ pub fn potential_energy(model: &Model, ws: &mut Workspace, q: &[f64]) -> Result<
     kinematics(model, &mut ws.bodies, q);
     let g = model.gravity();
     Ok(model
+        .chain()
         .joints()
         .iter()
         .zip(&ws.bodies.com)
@@ -52,7 +57,8 @@ pub fn potential_energy(model: &Model, ws: &mut Workspace, q: &[f64]) -> Result<
         .sum())
 }
 
-/// The pose of every body frame in the base frame, `T_0i`, into `poses` (length n).
+/// The pose of every body frame in the base frame, `T_0i`, into `poses` (length n; of a chain
+/// with mimic joints, the bodies of the independent joints).
 pub fn link_poses(
     model: &Model,
     ws: &mut Workspace,
@@ -63,16 +69,18 @@ pub fn link_poses(
     check_len("q", q.len(), n)?;
     check_len("poses", poses.len(), n)?;
     kinematics(model, &mut ws.bodies, q);
-    for ((p, r), t) in poses.iter_mut().zip(&ws.bodies.rot).zip(&ws.bodies.pos) {
+    for (i, p) in poses.iter_mut().enumerate() {
+        let k = coupled::body_of(model, i);
         *p = Frame {
-            rotation: *r,
-            translation: *t,
+            rotation: ws.bodies.rot[k],
+            translation: ws.bodies.pos[k],
         };
     }
     Ok(())
 }
 
-/// Every body's centre of mass in the base frame into `coms` (length n).
+/// Every body's centre of mass in the base frame into `coms` (length n; of a chain with mimic
+/// joints, the bodies of the independent joints).
 pub fn com_positions(
     model: &Model,
     ws: &mut Workspace,
@@ -83,6 +91,8 @@ pub fn com_positions(
     check_len("q", q.len(), n)?;
     check_len("coms", coms.len(), n)?;
     kinematics(model, &mut ws.bodies, q);
-    coms.copy_from_slice(&ws.bodies.com);
+    for (i, c) in coms.iter_mut().enumerate() {
+        *c = ws.bodies.com[coupled::body_of(model, i)];
+    }
     Ok(())
 }

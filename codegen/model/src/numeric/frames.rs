@@ -7,6 +7,7 @@
 
 use nalgebra::Vector3;
 
+use super::coupled::chain_rates;
 use super::{NumericError, Workspace, check_len, dof, kinematics};
 use crate::{Frame, JointKind, Model};
 
@@ -15,13 +16,14 @@ pub fn tool_pose(model: &Model, ws: &mut Workspace, q: &[f64]) -> Result<Frame, 
     let n = dof(model, ws)?;
     check_len("q", q.len(), n)?;
     kinematics(model, &mut ws.bodies, q);
-    Ok(last_pose(ws, n).then(model.tool()))
+    Ok(last_pose(ws).then(model.tool()))
 }
 
-fn last_pose(ws: &Workspace, n: usize) -> Frame {
+/// The pose of the chain's last body (the tool frame's parent).
+fn last_pose(ws: &Workspace) -> Frame {
     Frame {
-        rotation: ws.bodies.rot[n - 1],
-        translation: ws.bodies.pos[n - 1],
+        rotation: ws.bodies.rot[ws.nc - 1],
+        translation: ws.bodies.pos[ws.nc - 1],
     }
 }
 
@@ -37,19 +39,33 @@ pub fn tool_jacobian(
     check_len("q", q.len(), n)?;
     check_len("jacobian", jacobian.len(), 6 * n)?;
     kinematics(model, &mut ws.bodies, q);
-    let tip = last_pose(ws, n).then(model.tool()).translation;
-    for (i, joint) in model.joints().iter().enumerate() {
+    let tip = last_pose(ws).then(model.tool()).translation;
+    // The chain's Jacobian, reduced by A for a chain with mimic joints (J A).
+    let Some(a) = model.coupling() else {
+        chain_jacobian(model, ws, tip, jacobian);
+        return Ok(());
+    };
+    let mut full = std::mem::take(&mut ws.bodies.chain.jacobian);
+    chain_jacobian(model.chain(), ws, tip, &mut full);
+    a.columns(&full, 6, jacobian);
+    ws.bodies.chain.jacobian = full;
+    Ok(())
+}
+
+/// The Jacobian of the point `tip` with one column per joint of `chain` (6 × nc).
+fn chain_jacobian(chain: &Model, ws: &Workspace, tip: Vector3<f64>, jacobian: &mut [f64]) {
+    let nc = chain.dof();
+    for (i, joint) in chain.joints().iter().enumerate() {
         let z = ws.bodies.axis[i];
         let (lin, ang) = match joint.kind {
             JointKind::Revolute => (z.cross(&(tip - ws.bodies.pos[i])), z),
             JointKind::Prismatic => (z, Vector3::zeros()),
         };
         for r in 0..3 {
-            jacobian[r * n + i] = lin[r];
-            jacobian[(r + 3) * n + i] = ang[r];
+            jacobian[r * nc + i] = lin[r];
+            jacobian[(r + 3) * nc + i] = ang[r];
         }
     }
-    Ok(())
 }
 
 /// `J̇(q, q̇) q̇` of the tool origin into `out` (6; same rows as [`tool_jacobian`]): the classical
@@ -66,11 +82,13 @@ pub fn tool_jacobian_dot_qd(
     check_len("qd", qd.len(), n)?;
     check_len("out", out.len(), 6)?;
     kinematics(model, &mut ws.bodies, q);
+    let mut buf = std::mem::take(&mut ws.bodies.chain.qd);
+    let qd = chain_rates(model, qd, &mut buf);
     let b = &ws.bodies;
     // Angular velocity and acceleration of the previous body, acceleration of its origin.
     let (mut w, mut wd, mut a) = (Vector3::zeros(), Vector3::zeros(), Vector3::zeros());
     let mut prev = Vector3::zeros();
-    for (i, joint) in model.joints().iter().enumerate() {
+    for (i, joint) in model.chain().joints().iter().enumerate() {
         let (s, r) = (b.axis[i], b.pos[i] - prev);
         a += wd.cross(&r) + w.cross(&w.cross(&r));
         match joint.kind {
@@ -84,7 +102,8 @@ pub fn tool_jacobian_dot_qd(
         }
         prev = b.pos[i];
     }
-    let tip = last_pose(ws, n).then(model.tool()).translation;
+    ws.bodies.chain.qd = buf;
+    let tip = last_pose(ws).then(model.tool()).translation;
     let r = tip - prev;
     let a_tip = a + wd.cross(&r) + w.cross(&w.cross(&r));
     out[..3].copy_from_slice(a_tip.as_slice());

@@ -19,6 +19,10 @@
 //! * kinetic and potential energy from the link motion itself, not from M
 //!   ([`kinetic_energy`], [`potential_energy`]), so that energy identities test M and G.
 //!
+//! A chain with mimic joints ([`Model::coupling`]) is computed whole, every moving joint a
+//! coordinate, at `q_chain = A q + b` and reduced by A to the independent coordinates
+//! (`coupled`): `M = Aᵀ M_chain A`, `τ = Aᵀ τ_chain`, `J = J_chain A`.
+//!
 //! # Layout
 //!
 //! In the style of Pinocchio, the constant [`Model`] is kept apart from a [`Workspace`] of
@@ -58,6 +62,7 @@
 //! Matrices are flat row-major slices of length n², `m[i * n + j]` being row i, column j.
 //! Gravity is [`Model::gravity`]; the `*_without_gravity` variants drop it.
 
+mod coupled;
 mod derivatives;
 mod drive;
 mod energy;
@@ -75,7 +80,7 @@ use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 
 use crate::{Frame, JointKind, Model};
 
-use kernels::{crba, kinematics, newton_euler};
+use coupled::{crba, kinematics, newton_euler};
 
 /// Why a numeric computation was refused.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -127,6 +132,21 @@ struct Bodies {
     force: Vec<Vector3<f64>>,
     /// Net moment on body i about its centre of mass (Euler).
     moment: Vec<Vector3<f64>>,
+    /// The chain's arguments and results of a model with mimic joints (`coupled`).
+    chain: ChainScratch,
+}
+
+/// Scratch of the whole chain of a model with mimic joints, sized by its joints (nc): the
+/// chain's positions, rates, accelerations, joint forces (nc each), mass matrix (nc²) and a
+/// tool Jacobian (6 nc).
+#[derive(Debug, Clone)]
+struct ChainScratch {
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdd: Vec<f64>,
+    tau: Vec<f64>,
+    m: Vec<f64>,
+    jacobian: Vec<f64>,
 }
 
 /// Preallocated buffers for the algorithms of this module, sized for one number of joints.
@@ -136,6 +156,8 @@ struct Bodies {
 #[derive(Debug, Clone)]
 pub struct Workspace {
     n: usize,
+    /// The joints of the whole chain (n without mimic joints).
+    nc: usize,
     bodies: Bodies,
     /// M, then its Cholesky factor (lower triangle), n².
     m: Vec<f64>,
@@ -162,16 +184,24 @@ impl Workspace {
     /// joints).
     #[must_use]
     pub fn new(model: &Model) -> Workspace {
-        Workspace::with_dof(model.dof())
+        Workspace::sized(model.dof(), model.chain().dof())
     }
 
-    /// Allocates buffers for `n` joints.
+    /// Allocates buffers for `n` joints (of a model without mimic joints).
     #[must_use]
     pub fn with_dof(n: usize) -> Workspace {
-        let v3 = vec![Vector3::zeros(); n];
-        let m3 = vec![Matrix3::zeros(); n];
+        Workspace::sized(n, n)
+    }
+
+    /// Buffers for `n` coordinates of a chain of `nc` joints.
+    fn sized(n: usize, nc: usize) -> Workspace {
+        let v3 = vec![Vector3::zeros(); nc];
+        let m3 = vec![Matrix3::zeros(); nc];
+        // A chain without mimic joints never reads the chain scratch.
+        let c = if nc == n { 0 } else { nc };
         Workspace {
             n,
+            nc,
             bodies: Bodies {
                 rot: m3.clone(),
                 pos: v3.clone(),
@@ -180,6 +210,14 @@ impl Workspace {
                 inertia: m3,
                 force: v3.clone(),
                 moment: v3,
+                chain: ChainScratch {
+                    q: vec![0.0; c],
+                    qd: vec![0.0; c],
+                    qdd: vec![0.0; c],
+                    tau: vec![0.0; c],
+                    m: vec![0.0; c * c],
+                    jacobian: vec![0.0; 6 * c],
+                },
             },
             m: vec![0.0; n * n],
             linv: vec![0.0; n * n],
@@ -204,7 +242,10 @@ impl Workspace {
 
 /// Checks that the workspace fits the model, returning n.
 fn dof(model: &Model, ws: &Workspace) -> Result<usize, NumericError> {
-    if model.dof() == ws.n {
+    let nc = model.chain().dof();
+    // A model with mimic joints needs the scratch of its whole chain too.
+    let chain_fits = nc == ws.nc && (model.coupling().is_none() || ws.bodies.chain.q.len() == nc);
+    if model.dof() == ws.n && chain_fits {
         Ok(ws.n)
     } else {
         Err(NumericError::Workspace {
@@ -315,7 +356,7 @@ pub fn mass_matrix(
     check_len("q", q.len(), n)?;
     check_len("m", m.len(), n * n)?;
     kinematics(model, &mut ws.bodies, q);
-    crba(model, &ws.bodies, m);
+    crba(model, &mut ws.bodies, m);
     Ok(())
 }
 
@@ -384,7 +425,7 @@ pub fn mass_matrix_inverse(
     check_len("q", q.len(), n)?;
     check_len("minv", minv.len(), n * n)?;
     kinematics(model, &mut ws.bodies, q);
-    crba(model, &ws.bodies, &mut ws.m);
+    crba(model, &mut ws.bodies, &mut ws.m);
     linalg::cholesky_in_place(&mut ws.m, n)?;
     linalg::inverse_from_cholesky(&ws.m, n, &mut ws.linv, minv);
     Ok(())
@@ -415,7 +456,7 @@ pub fn forward_dynamics(
         model.gravity(),
         &mut ws.r0,
     );
-    crba(model, &ws.bodies, &mut ws.m);
+    crba(model, &mut ws.bodies, &mut ws.m);
     linalg::cholesky_in_place(&mut ws.m, n)?;
     drive::friction_into(model, qd, &mut ws.r1);
     for (((a, t), b), fr) in qdd.iter_mut().zip(tau).zip(&ws.r0).zip(&ws.r1) {

@@ -16,6 +16,7 @@
 //! so comments and CDATA are never read as markup.
 
 mod lex;
+mod mimic;
 mod reduce;
 mod scan;
 mod spec;

@@ -98,7 +98,8 @@ pub(super) fn reduce(
         joints: r.joints,
         provenance,
     };
-    Model::assemble(&r.file, parts, &options, r.warnings)?.with_tool(&r.file, tool)
+    let chain = Model::assemble(&r.file, parts, &options, r.warnings)?.with_tool(&r.file, tool)?;
+    super::mimic::couple(&r.file, spec, robot, chain)
 }
 
 impl Reducer<'_> {
@@ -215,8 +216,8 @@ impl Reducer<'_> {
         Ok(())
     }
 
-    /// The model joint kind of a chain joint, `None` for a fixed one; other types and mimic
-    /// joints are errors.
+    /// The model joint kind of a chain joint, `None` for a fixed one; other types are errors
+    /// (mimic joints are coupled afterwards, `super::mimic`).
     fn chain_kind(&self, j: &urdf_rs::Joint) -> Result<Option<JointKind>, ModelError> {
         let elem = format!("joint \"{}\"", j.name);
         let kind = match j.joint_type {
@@ -228,12 +229,6 @@ impl Reducer<'_> {
                 return Err(ModelError::urdf(&self.file, &elem, reason));
             }
         };
-        if let Some(target) = self.scan.mimic.get(&j.name) {
-            let reason = UrdfReason::MimicInChain {
-                target: target.clone(),
-            };
-            return Err(ModelError::urdf(&self.file, &elem, reason));
-        }
         Ok(Some(kind))
     }
 

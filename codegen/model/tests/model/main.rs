@@ -22,5 +22,6 @@ mod robot_files;
 mod tool_frame;
 mod urdf_errors;
 mod urdf_load;
+mod urdf_mimic;
 mod urdf_numeric;
 mod urdf_real;

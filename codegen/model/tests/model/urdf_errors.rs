@@ -46,21 +46,6 @@ fn valid_template_loads() {
 }
 
 #[test]
-fn mimic_joint_in_chain() {
-    let u = robot("").replace(
-        "<child link=\"b\"/>",
-        "<child link=\"b\"/><mimic joint=\"j1\" multiplier=\"2\"/>",
-    );
-    expect_err(
-        "mimic",
-        &u,
-        "b",
-        "",
-        &["robot.urdf", "joint \"j2\"", "mimic"],
-    );
-}
-
-#[test]
 fn floating_joint_in_chain() {
     let u = robot("").replace(
         "name=\"j2\" type=\"revolute\"",
