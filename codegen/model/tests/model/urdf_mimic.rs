@@ -406,3 +406,35 @@ fn locked_mimic_joint_off_the_chain_still_loads() {
         "{text:?}"
     );
 }
+
+/// The reduction takes the chain's scratch from the workspace: a coupled model's hot paths
+/// allocate nothing either, and a workspace of an uncoupled model with as many coordinates is
+/// refused (its chain scratch is missing).
+#[test]
+fn coupled_hot_paths_do_not_allocate() {
+    use symdyn_test_support::allocations;
+    let model = load_robot_file(format!("{FIXTURES}/pr2_finger_scaled.toml").as_ref()).unwrap();
+    let n = model.dof();
+    let mut ws = Workspace::new(&model);
+    let (q, qd) = (vec![0.3; n], vec![-0.4; n]);
+    let (mut v, mut w, mut m, mut jac) = (
+        vec![0.0; n],
+        vec![0.0; n],
+        vec![0.0; n * n],
+        vec![0.0; 6 * n],
+    );
+    let mut six = [0.0; 6];
+    let count = allocations(|| {
+        numeric::rnea(&model, &mut ws, &q, &qd, &qd, &mut v).unwrap();
+        numeric::mass_matrix(&model, &mut ws, &q, &mut m).unwrap();
+        numeric::coriolis_matrix(&model, &mut ws, &q, &qd, &mut m).unwrap();
+        numeric::forward_dynamics(&model, &mut ws, &q, &qd, &v, &mut w).unwrap();
+        numeric::friction(&model, &qd, &mut w).unwrap();
+        numeric::tool_jacobian(&model, &mut ws, &q, &mut jac).unwrap();
+        numeric::tool_jacobian_dot_qd(&model, &mut ws, &q, &qd, &mut six).unwrap();
+        numeric::kinetic_energy(&model, &mut ws, &q, &qd).unwrap();
+    });
+    assert_eq!(count, 0, "coupled hot paths allocated {count} times");
+    let mut other = Workspace::with_dof(n);
+    assert!(numeric::mass_matrix(&model, &mut other, &q, &mut m).is_err());
+}
