@@ -1,5 +1,6 @@
-//! 1. Generates `robots/planar_two_link.toml` and the point-mass UR5 fixtures (singular, and
-//!    regular with armature) into OUT_DIR through the downstream `Builder`
+//! 1. Generates `robots/planar_two_link.toml`, the point-mass UR5 fixtures (singular, and
+//!    regular with armature) and the arms with mimic joints (`planar_mimic`, `mimic_slider`)
+//!    into OUT_DIR through the downstream `Builder`
 //!    flow (runtime `::symdyn_runtime`), so the tests can `include!` and call the compiled
 //!    functions (`symdyn_tests::planar`).
 //! 2. Writes `OUT_DIR/for_each_robot.rs`: a macro `for_each_robot!(m)` that expands to
@@ -18,6 +19,8 @@ fn main() {
         .robot(manifest.join("robots/planar_two_link.toml"))
         .robot(manifest.join("robots/ur5_point_mass.toml"))
         .robot(manifest.join("robots/ur5_point_mass_armature.toml"))
+        .robot(manifest.join("robots/planar_mimic.toml"))
+        .robot(manifest.join("robots/mimic_slider.toml"))
         .generate();
     if let Err(e) = result {
         for line in e.to_string().lines() {

@@ -83,6 +83,15 @@ pub fn with_payload(model: &Model, kg: f64) -> Result<Model, ControlError> {
 }
 
 fn rebuild(model: &Model, joints: Vec<symdyn_model::Joint>) -> Result<Model, ControlError> {
+    // The joints of a chain with mimic joints are its independent ones only: rebuilt from
+    // them, the plant would be another robot.
+    if model.coupling().is_some() {
+        return Err(ControlError::InvalidConfig(format!(
+            "perturbed model: {} has mimic joints; perturbed plants of coupled chains are not \
+             supported",
+            model.name()
+        )));
+    }
     Model::new(
         model.name(),
         model.name(),

@@ -18,7 +18,7 @@ use nalgebra::DMatrix;
 
 use crate::expr::{Graph, Id};
 use crate::model::Model;
-use crate::model::parameters::{PER_BODY, parameter_name};
+use crate::model::parameters::parameter_name;
 
 /// Number of states whose regressors are stacked.
 pub const STATES: usize = 100;
@@ -78,7 +78,8 @@ impl SplitMix {
 /// The regressor `y` (row-major n × 10n roots in `g`) stacked over [`STATES`] states.
 fn stacked(g: &Graph, model: &Model, y: &[Id]) -> DMatrix<f64> {
     let n = model.dof();
-    let cols = PER_BODY * n;
+    // Ten columns per body of the chain (a mimic joint's body has its own, its joint no row).
+    let cols = y.len() / n;
     let mut rng = SplitMix(0x005E_ED0F_BA5E);
     let mut w = DMatrix::zeros(n * STATES, cols);
     let mut inputs = vec![0.0; 4 * n];

@@ -95,16 +95,18 @@ fn jacobian_columns(
         .collect()
 }
 
-/// Builds the kinematic outputs of `model` from its joint transforms.
+/// Builds the kinematic outputs of `model` from its joint transforms (those of
+/// [`Model::chain`], whose Jacobian is reduced to `model`'s coordinates, of which `qd` holds
+/// the rates).
 pub fn tool_kinematics(
     g: &mut Graph,
     model: &Model,
     links: &[LinkTransform],
     qd: &[Id],
 ) -> ToolKinematics {
-    let n = links.len();
+    let n = model.dof();
     let poses = body_poses(g, links);
-    let last = poses[n - 1];
+    let last = poses[links.len() - 1];
     let tool_rot = m3_const(g, &model.tool().rotation);
     let tool_pos = v3_const(g, &model.tool().translation);
     let offset = m3_mul_v3(g, &last.rot, &tool_pos);
@@ -113,9 +115,9 @@ pub fn tool_kinematics(
         pos: v3_add(g, &last.pos, &offset),
     };
     let cols = jacobian_columns(g, links, &poses, &tool.pos);
-    // Row-major 6×n: rows 0..3 linear, 3..6 angular.
-    let tool_jacobian: Vec<Id> = (0..6)
-        .flat_map(|r| (0..n).map(move |c| (r, c)))
+    // Row-major 6×nc: rows 0..3 linear, 3..6 angular; then J A for mimic joints.
+    let chain: Vec<Id> = (0..6)
+        .flat_map(|r| (0..links.len()).map(move |c| (r, c)))
         .map(|(r, c)| {
             if r < 3 {
                 cols[c].0[r]
@@ -124,6 +126,7 @@ pub fn tool_kinematics(
             }
         })
         .collect();
+    let tool_jacobian = super::coupled::columns(g, model, &chain, 6);
     let velocity: Vec<Id> = (0..6)
         .map(|r| g.dot(&tool_jacobian[r * n..(r + 1) * n], qd))
         .collect();
@@ -131,7 +134,15 @@ pub fn tool_kinematics(
     let seeds: Vec<_> = (0..n).map(|i| (q_var(i), qd[i])).collect();
     let mut along = Derivatives::directional(&seeds);
     let tool_jacobian_dot_qd = velocity.iter().map(|&v| along.of(g, v)).collect();
-    let link_poses = poses.iter().flat_map(|p| homogeneous(g, p)).collect();
+    // One frame per coordinate: a mimic joint's body has none of its own.
+    let bodies: Vec<usize> = match model.coupling() {
+        None => (0..n).collect(),
+        Some(a) => a.independent().to_vec(),
+    };
+    let link_poses = bodies
+        .iter()
+        .flat_map(|&k| homogeneous(g, &poses[k]))
+        .collect();
     ToolKinematics {
         link_poses,
         tool_pose: homogeneous(g, &tool),

@@ -38,12 +38,13 @@ pub fn plus_armature(g: &mut Graph, model: &Model, tau: &[Id], qdd: &[Id]) -> Ve
         .collect()
 }
 
-/// Adds `viscous` to the diagonal of the n×n row-major `m` (∂F/∂q̇ away from q̇ = 0).
+/// Adds `viscous` to the diagonal of the n×n row-major `m` (∂F/∂q̇ away from q̇ = 0; with
+/// mimic joints, `Aᵀ diag(viscous) A`, which is diagonal too).
 pub fn add_viscous_diagonal(g: &mut Graph, model: &Model, m: &mut [Id]) {
     let n = model.dof();
-    for (i, j) in model.joints().iter().enumerate() {
-        if j.drive.viscous != 0.0 {
-            let b = g.c(j.drive.viscous);
+    for (i, v) in super::coupled::viscous(model).into_iter().enumerate() {
+        if v != 0.0 {
+            let b = g.c(v);
             m[i * n + i] = g.add(m[i * n + i], b);
         }
     }

@@ -19,6 +19,7 @@ pub mod aba;
 pub mod base;
 pub mod bias;
 pub mod coriolis;
+pub mod coupled;
 pub mod derivatives;
 pub mod frames;
 pub mod friction;
@@ -171,21 +172,34 @@ pub fn expand(model: &Model) -> Expansion {
     let qd: Vec<Id> = (0..n).map(|i| g.var(qd_var(n, i))).collect();
     let tau: Vec<Id> = (0..n).map(|i| g.var(tau_var(n, i))).collect();
 
-    let links = kinematics::joint_transforms(&mut g, model, &q);
-    let crba = mass::composite(&mut g, model, &links);
-    let m = friction::with_armature(&mut g, model, &crba.mass_matrix);
-    let potential = gravity::potential_energy(&mut g, model, &links, &crba);
+    let qdd_in: Vec<Id> = (0..n).map(|i| g.var(qdd_var(n, i))).collect();
+    // The chain (with mimic joints: every moving joint) at its joints' values, each quantity
+    // reduced to the coordinates (`coupled`; the identity without mimic joints).
+    let chain = model.chain();
+    let qc = coupled::chain_values(&mut g, model, &q, true);
+    let qdc = coupled::chain_values(&mut g, model, &qd, false);
+    let qddc = coupled::chain_values(&mut g, model, &qdd_in, false);
+    let links = kinematics::joint_transforms(&mut g, chain, &qc);
+    let crba = mass::composite(&mut g, chain, &links);
+    let m = friction::with_armature(&mut g, chain, &crba.mass_matrix);
+    let m = coupled::congruence(&mut g, model, &m);
+    let potential = gravity::potential_energy(&mut g, chain, &links, &crba);
     let gvec = gravity::gravity_vector(&mut g, potential, n);
     let c = coriolis::christoffel_matrix(&mut g, &m, &q, &qd, n);
-    let bias = bias::bias_vector(&mut g, model, &links, &crba.own, &qd);
-    let fr = friction::friction(&mut g, model, &qd);
-    let friction_smooth = friction::friction_smooth(&mut g, model, &qd);
-    let qdd_in: Vec<Id> = (0..n).map(|i| g.var(qdd_var(n, i))).collect();
+    let bias = bias::bias_vector(&mut g, chain, &links, &crba.own, &qdc);
+    let bias = coupled::forces(&mut g, model, &bias);
+    let fr = friction::friction(&mut g, chain, &qdc);
+    let fr = coupled::forces(&mut g, model, &fr);
+    let friction_smooth = friction::friction_smooth(&mut g, chain, &qdc);
+    let friction_smooth = coupled::forces(&mut g, model, &friction_smooth);
     let kin = frames::tool_kinematics(&mut g, model, &links, &qd);
     // τ = M q̈ + C q̇ + G with the armature on M's diagonal (friction is separate, F(q̇)).
-    let rigid = bias::inverse_dynamics(&mut g, model, &links, &crba.own, &qd, &qdd_in);
-    let tau_id = friction::plus_armature(&mut g, model, &rigid, &qdd_in);
-    let regressor = regressor::regressor(&mut g, model, &links, &qd, &qdd_in);
+    let rigid = bias::inverse_dynamics(&mut g, chain, &links, &crba.own, &qdc, &qddc);
+    let tau_id = friction::plus_armature(&mut g, chain, &rigid, &qddc);
+    let tau_id = coupled::forces(&mut g, model, &tau_id);
+    let regressor = regressor::regressor(&mut g, chain, &links, &qdc, &qddc);
+    let cols = regressor.len() / chain.dof();
+    let regressor = coupled::rows(&mut g, model, &regressor, cols);
     let base = base::base_parameters(&g, model, &regressor);
     // A singular M has no LDLᵀ factors (a zero pivot would fold into 1/0 constants), so it
     // has no M⁻¹, forward dynamics or their derivatives.
@@ -211,10 +225,14 @@ pub fn expand(model: &Model) -> Expansion {
             derivatives::DynamicsDerivatives::only_inverse(tau_id),
         )
     };
-    let qdd_aba = if model.has_forward_dynamics() {
-        aba::forward_dynamics(&mut g, model, &links, &crba.own, &qd, &tau, &fr)
-    } else {
+    // The articulated-body algorithm needs a joint per coordinate: a chain with mimic joints
+    // has no articulated inertias of its own, and its `forward_dynamics_aba` is the LDLᵀ solve.
+    let qdd_aba = if !model.has_forward_dynamics() {
         Vec::new()
+    } else if model.coupling().is_some() {
+        qdd.clone()
+    } else {
+        aba::forward_dynamics(&mut g, model, &links, &crba.own, &qd, &tau, &fr)
     };
 
     Expansion {

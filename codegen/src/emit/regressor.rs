@@ -24,7 +24,8 @@ fn state_inputs(n: usize) -> Vec<Input> {
 /// The flat regressor functions (reshaped by [`wrappers`]).
 pub fn specs(e: &Expansion) -> Vec<FnSpec> {
     let n = e.n;
-    let cols = 10 * n;
+    // Ten columns per body: 10n, or 10 per chain body with mimic joints.
+    let cols = e.regressor.len() / n;
     let base: Vec<_> = (0..n)
         .flat_map(|j| {
             e.base
@@ -63,7 +64,7 @@ pub fn items(model: &Model, e: &Expansion, rt: &TokenStream) -> TokenStream {
     let b = e.base.count();
     let (nl, cl, bl) = (
         Literal::usize_unsuffixed(n),
-        Literal::usize_unsuffixed(10 * n),
+        Literal::usize_unsuffixed(e.regressor.len() / n),
         Literal::usize_unsuffixed(b),
     );
     let standard = model.standard_parameters();

@@ -215,7 +215,8 @@ macro_rules! __any_robot_common {
             let q = $crate::__as_array::<$n>("q", q)?;
             let qd = $crate::__as_array::<$n>("qd", qd)?;
             let qdd = $crate::__as_array::<$n>("qdd", qdd)?;
-            $crate::__check_len("y", y, 10 * $n * $n)?;
+            // 10n columns, or ten per chain body of a robot with mimic joints.
+            $crate::__check_len("y", y, $n * ($params).standard.len())?;
             y.copy_from_slice(&$regressor(q, qd, qdd));
             Ok(())
         }

@@ -28,6 +28,7 @@ mod identities;
 mod jit;
 mod kinematics;
 mod lagrangian;
+mod mimic;
 mod no_std;
 mod planar_kinematics;
 mod planar_two_link;

@@ -122,8 +122,8 @@ fn compiled_builder_output_matches_closed_form() {
     assert_eq!(r.joint_names(), &["shoulder", "elbow"]);
     assert_eq!(r.limits()[1].lower, -2.5);
     assert_eq!(r.limits()[0].effort, 40.0);
-    // tests/build.rs also compiles the point-mass UR5 fixtures, after the arm.
-    assert_eq!(planar::ROBOTS.len(), 3);
+    // tests/build.rs also compiles the point-mass UR5 fixtures and the mimic arms, after it.
+    assert_eq!(planar::ROBOTS.len(), 5);
     assert_eq!(planar::ROBOTS[0].source(), "robots/planar_two_link.toml");
     for (q, qd, tau) in states() {
         let ctx = |f: &str| format!("compiled: {f} at q = {q:?}, qd = {qd:?}");
