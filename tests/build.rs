@@ -19,8 +19,8 @@ fn main() {
         .robot(manifest.join("robots/planar_two_link.toml"))
         .robot(manifest.join("robots/ur5_point_mass.toml"))
         .robot(manifest.join("robots/ur5_point_mass_armature.toml"))
-        .robot(manifest.join("robots/planar_mimic.toml"))
-        .robot(manifest.join("robots/mimic_slider.toml"))
+        .robot(manifest.join("robots/mimic/planar_mimic.toml"))
+        .robot(manifest.join("robots/mimic/mimic_slider.toml"))
         .generate();
     if let Err(e) = result {
         for line in e.to_string().lines() {

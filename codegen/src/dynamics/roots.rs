@@ -35,12 +35,14 @@ impl Expansion {
                 [&d.fd_dtau_dq[..], &d.fd_dtau_dqd, &d.ldl_factor].concat()
             }
             Function::Regressor => e.regressor.clone(),
+            // Ten columns per body: per chain body with mimic joints.
             Function::BaseRegressor => (0..e.n)
                 .flat_map(|j| {
+                    let cols = e.regressor.len() / e.n;
                     e.base
                         .columns
                         .iter()
-                        .map(move |&c| e.regressor[j * 10 * e.n + c])
+                        .map(move |&c| e.regressor[j * cols + c])
                 })
                 .collect(),
         }

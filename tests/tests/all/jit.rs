@@ -14,7 +14,11 @@ use symdyn_test_support::{Rng, workspace_root};
 use symdyn_tests::rel_err;
 
 /// Evaluates `f` at one state, one fresh buffer per result.
-fn eval(robot: &Evaluator, f: Function, args: &[&[f64]]) -> Result<Vec<Vec<f64>>, Failure> {
+pub(crate) fn eval(
+    robot: &Evaluator,
+    f: Function,
+    args: &[&[f64]],
+) -> Result<Vec<Vec<f64>>, Failure> {
     let mut outs: Vec<Vec<f64>> = robot.output_lengths(f).map(|l| vec![f64::NAN; l]).collect();
     let mut slices: Vec<&mut [f64]> = outs.iter_mut().map(|v| &mut v[..]).collect();
     robot.evaluation().eval(f, args, &mut slices)?;
@@ -23,7 +27,7 @@ fn eval(robot: &Evaluator, f: Function, args: &[&[f64]]) -> Result<Vec<Vec<f64>>
 
 /// A random state of `model`: angles inside the limits (and ±3 rad), speeds, torques and
 /// accelerations.
-fn state(rng: &mut Rng, model: &symdyn_model::Model) -> [Vec<f64>; 4] {
+pub(crate) fn state(rng: &mut Rng, model: &symdyn_model::Model) -> [Vec<f64>; 4] {
     let n = model.dof();
     let q = model
         .joints()
@@ -38,7 +42,7 @@ fn state(rng: &mut Rng, model: &symdyn_model::Model) -> [Vec<f64>; 4] {
     ]
 }
 
-fn arguments(f: Function, s: &[Vec<f64>; 4]) -> Vec<&[f64]> {
+pub(crate) fn arguments(f: Function, s: &[Vec<f64>; 4]) -> Vec<&[f64]> {
     f.arguments()
         .iter()
         .map(|a| match a {

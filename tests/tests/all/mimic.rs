@@ -26,7 +26,7 @@ const HAND: f64 = 0.6;
 const TOL: f64 = 1e-12;
 
 fn test_robot(name: &str) -> Model {
-    load_robot_file(&workspace_root().join(format!("tests/robots/{name}.toml"))).unwrap()
+    load_robot_file(&workspace_root().join(format!("tests/robots/mimic/{name}.toml"))).unwrap()
 }
 
 /// The planar arm's closed form at coordinate q: M_r, C_r, G_r, the tool position and the
@@ -428,4 +428,76 @@ fn mimic_expansion_matches_pinocchio() {
             assert_close(&what("J"), &jac, &numbers(&s["jacobian"]), 1e-12, 1.0);
         }
     }
+}
+
+/// Through the session, the JIT of a robot file with mimic joints against the numeric
+/// reference on every catalogue function but the regressors, which it refuses with an error
+/// (the catalogue's regressor is n × 10n; a coupled chain's has ten columns per chain body).
+#[test]
+fn the_jit_of_a_mimic_robot_matches_the_numeric_reference() {
+    use crate::jit::{arguments, eval, state};
+    use symdyn_generated::Function;
+    use symdyn_session::Evaluator;
+    for name in ["mimic_slider", "planar_mimic"] {
+        let path = workspace_root().join(format!("tests/robots/mimic/{name}.toml"));
+        let model = load_robot_file(&path).unwrap();
+        let jit = Evaluator::jit(model.clone(), path.display().to_string());
+        assert_eq!(jit.backend.name(), "jit");
+        let numeric = jit.numeric();
+        let mut rng = Rng::new(9);
+        for _ in 0..20 {
+            let s = state(&mut rng, &model);
+            for f in Function::ALL {
+                let args = arguments(f, &s);
+                let got = eval(&jit, f, &args);
+                if f == Function::Regressor {
+                    assert!(got.is_err(), "{name}: the regressor is refused");
+                    continue;
+                }
+                if f == Function::BaseRegressor {
+                    // Y_b π_b = τ − (Aᵀ diag(armature) A) q̈, τ by the numeric reference.
+                    let yb = &got.expect("the base regressor")[0];
+                    let fb = rect_matvec(yb, &jit.base_parameters);
+                    let id = Function::InverseDynamics;
+                    let tau = &eval(&numeric, id, &arguments(id, &s)).unwrap()[0];
+                    let arm = armature(&model);
+                    let want: Vec<f64> = (0..model.dof())
+                        .map(|i| tau[i] - arm[i] * s[3][i])
+                        .collect();
+                    assert_close(&format!("{name}: Yb pib"), &fb, &want, 1e-9, 1.0);
+                    continue;
+                }
+                let (Ok(got), Ok(want)) = (got, eval(&numeric, f, &args)) else {
+                    continue;
+                };
+                let derivative = matches!(
+                    f,
+                    Function::InverseDynamicsDerivatives | Function::ForwardDynamicsDerivatives
+                );
+                let tol = if derivative { 1e-5 } else { 1e-9 };
+                for (k, (a, b)) in got.iter().zip(&want).enumerate() {
+                    let e = rel_err(a, b, 1.0);
+                    assert!(
+                        e < tol,
+                        "{name} {} result {k}: jit vs numeric {e:e}",
+                        f.name()
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The armature each coordinate feels, `(Aᵀ diag(armature) A)ᵢᵢ = Σ m² armature` (diagonal:
+/// each chain joint follows one coordinate).
+fn armature(model: &Model) -> Vec<f64> {
+    let chain = model.chain().joints();
+    let Some(a) = model.coupling() else {
+        return chain.iter().map(|j| j.drive.armature).collect();
+    };
+    let mut out = vec![0.0; model.dof()];
+    for (r, j) in a.rows().iter().zip(chain) {
+        out[r.source] += r.multiplier * r.multiplier * j.drive.armature;
+    }
+    out
 }
