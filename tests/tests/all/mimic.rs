@@ -1,15 +1,10 @@
 //! Mimic joints in the generated code: the chain expanded at `q_chain = A q + b` and reduced
 //! by A, against numbers it does not compute.
 //!
-//! - `planar_mimic` (the planar two-link arm whose elbow follows the shoulder, `q_elbow =
-//!   −0.5 q + 0.3`), compiled by `tests/build.rs` and expanded, against the two-link closed form
-//!   (`symdyn_tests::two_link`) reduced by hand;
-//! - `mimic_slider` (four moving joints, two coordinates, a prismatic joint followed by a
-//!   revolute one, drives on the mimic joints) and real chains cut from example-robot-data,
-//!   compiled and expanded, against the numeric reference (the whole chain by RNEA and CRBA,
-//!   reduced by A) on random states, and against Pinocchio's figures
-//!   (`tests/support/fixtures/mimic_pinocchio.json`);
-//! - the identity Ṁ − 2C skew-symmetric in the coordinates, by central differences of M.
+//! `planar_mimic` (the two-link arm, `q_elbow = −0.5 q + 0.3`) against the two-link closed form
+//! reduced by hand; `mimic_slider` (four moving joints, two coordinates, drives on the mimic
+//! joints) and real chains cut from example-robot-data against the numeric reference (the whole
+//! chain by RNEA and CRBA, reduced by A) and Pinocchio (`mimic_pinocchio.json`); Ṁ − 2C skew.
 
 use symdyn_codegen::dynamics::{Expansion, GraphInputs, expand};
 use symdyn_model::numeric::{self, Workspace};
