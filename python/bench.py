@@ -88,9 +88,10 @@ def main():
 
     loaded = symdyn.load(ROOT / "generated/robots/baxter_left.toml")
     few = 200
-    for name in ["mass_matrix", "gravity", "dynamics", "inverse_dynamics"]:
+    for name in ["mass_matrix", "gravity", "dynamics", "forward_dynamics", "inverse_dynamics"]:
         qq, vv = q[:few], qd[:few]
-        a = (qq, vv, vv) if name == "inverse_dynamics" else args_of(name, qq, vv)
+        a = {"inverse_dynamics": (qq, vv, vv), "forward_dynamics": (qq, vv, tau[:few])}.get(
+            name, args_of(name, qq, vv))
         interp = best_ns(lambda: getattr(loaded, name)(*a), few, repeat=3)
         compiled = best_ns(lambda: getattr(r, name)(*a), few, repeat=7)
         print(f"load() (JIT) vs compiled, {name}: {interp:.0f} ns vs "
@@ -116,11 +117,67 @@ def main():
               f"Rust {rust_step / 1e3:.2f} µs: overhead {(py_step - rust_step) / 1e3:.2f} µs "
               "per step")
 
+    pinocchio_comparison(r, rng)
+
+
+# The joints of the chain baxter_left_urdf.toml cuts from its URDF (torso -> left_wrist).
+CHAIN = ["left_s0", "left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2"]
+
+
+def pinocchio_comparison(r, rng):
+    """Pinocchio's Python `crba` and `rnea`, one call per state, against symdyn's `load()`
+    (the JIT) and `Robot()` (compiled) per state and batched, on Baxter's left arm from the
+    repository's URDF, in the same process. Skipped when Pinocchio is not installed."""
     try:
-        import pinocchio  # noqa: F401
-        print("pinocchio is installed: not compared yet")
+        import pinocchio as pin
     except ImportError:
-        print("pinocchio: not installed (no comparison)")
+        print("pinocchio: not installed (pip install pin), no comparison")
+        return
+    full = pin.buildModelFromUrdf(str(ROOT / "generated/robots/baxter_left.urdf"))
+    # The same chain as the robot file: every joint off it (the head's pan) locked at 0.
+    lock = [full.getJointId(name) for name in full.names[1:] if name not in CHAIN]
+    model = pin.buildReducedModel(full, lock, pin.neutral(full))
+    assert list(model.names[1:]) == CHAIN, list(model.names)
+    data = model.createData()
+    loaded = symdyn.load(ROOT / "generated/robots/baxter_left_urdf.toml")
+    k = 2000
+    q, qd, qdd = rng.uniform(-2.0, 2.0, (3, k, 7))
+
+    def crba(i):
+        m = pin.crba(model, data, q[i])
+        return np.triu(m) + np.triu(m, 1).T  # crba fills the upper triangle
+
+    err_m = max(np.abs(crba(i) - loaded.mass_matrix(q[i])).max() / np.abs(crba(i)).max()
+                for i in range(50))
+    err_t = max(np.abs(pin.rnea(model, data, q[i], qd[i], qdd[i])
+                       - loaded.inverse_dynamics(q[i], qd[i], qdd[i])).max()
+                for i in range(50))
+    print(f"pinocchio {pin.__version__} on baxter_left.urdf (reduced to the chain): M agrees "
+          f"with load()'s to {err_m:.1e} (relative), tau to {err_t:.1e} N m")
+    assert err_m < 1e-12 and err_t < 1e-9
+
+    def loop(f, *arrays):
+        def run():
+            for i in range(k):
+                f(*(a[i] for a in arrays))
+        return run
+
+    rows = [
+        ("M: pin.crba per state", loop(lambda x: pin.crba(model, data, x), q)),
+        ("M: load() per state", loop(loaded.mass_matrix, q)),
+        ("M: Robot() per state", loop(r.mass_matrix, q)),
+        ("M: load() batched", lambda: loaded.mass_matrix(q)),
+        ("M: Robot() batched", lambda: r.mass_matrix(q)),
+        ("tau: pin.rnea per state", loop(lambda x, v, a: pin.rnea(model, data, x, v, a), q, qd, qdd)),
+        ("tau: load() per state", loop(loaded.inverse_dynamics, q, qd, qdd)),
+        ("tau: Robot() per state", loop(r.inverse_dynamics, q, qd, qdd)),
+        ("tau: load() batched", lambda: loaded.inverse_dynamics(q, qd, qdd)),
+        ("tau: Robot() batched", lambda: r.inverse_dynamics(q, qd, qdd)),
+    ]
+    times = {name: best_ns(f, k, repeat=7) for name, f in rows}
+    for name, t in times.items():
+        base = "M: pin.crba per state" if name.startswith("M") else "tau: pin.rnea per state"
+        print(f"  {name}: {t:.0f} ns/state ({times[base] / t:.1f}x faster than Pinocchio's loop)")
 
 
 if __name__ == "__main__":

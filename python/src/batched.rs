@@ -1,9 +1,10 @@
 //! The batched entry points of the robots generated with them (`Builder::batched`: Baxter's
 //! left arm and the UR5): M, C, G, M⁻¹ together, forward and inverse dynamics, the bias,
 //! gravity, M, the tool pose and Jacobian and the base regressor over many states, on the lanes the CPU has,
-//! bit-identical to the scalar code.
+//! bit-identical to the scalar code; and a robot file's JIT lane functions
+//! ([`Evaluation::eval_batch`]).
 
-use symdyn_session::{Backend, Evaluator, Function};
+use symdyn_session::{Backend, Evaluation, Evaluator, Function};
 
 use crate::arrays::Arg;
 
@@ -92,8 +93,26 @@ macro_rules! batched {
 /// Evaluates `q` over the batch through a batched entry point into `buffers`, if the robot has
 /// one for it; returns whether it did (else the caller loops over the states).
 pub fn try_batched(robot: &Evaluator, f: Function, args: &[Arg], buffers: &mut [Vec<f64>]) -> bool {
-    let Backend::Compiled(r) = &robot.backend else {
-        return false;
+    let r = match &robot.backend {
+        Backend::Compiled(r) => r,
+        // A robot file's JIT: its lane functions (an error falls back to the state-by-state
+        // loop, which names the state).
+        Backend::Jit(_) => {
+            let mut state: [&[f64]; 4] = [&[]; 4];
+            for (slot, a) in state.iter_mut().zip(args) {
+                *slot = &a.values;
+            }
+            let mut outs: [&mut [f64]; 4] = Default::default();
+            for (slot, b) in outs.iter_mut().zip(buffers.iter_mut()) {
+                *slot = b;
+            }
+            let (args, outs) = (&state[..args.len()], &mut outs[..buffers.len()]);
+            return matches!(
+                Evaluation::new(robot).eval_batch(f, args, outs),
+                Some(Ok(()))
+            );
+        }
+        _ => return false,
     };
     match r.name() {
         "baxter_left" => batched!(baxter_left, f, args, buffers),

@@ -29,6 +29,34 @@ pub(crate) extern "C" fn tanh(x: f64) -> f64 {
     symdyn_runtime::math::tanh(x)
 }
 
+// The constants of the runtime's `sin_cos_reduced` (`symdyn_runtime::math`), which the JIT writes
+// out (`Options::inline_sin_cos`) in its scalar and its lane code: π/2 in three parts, the
+// rounding shift and the two polynomials.
+pub(crate) const P1: f64 = 1.5707963267341256;
+pub(crate) const P2: f64 = 6.077100506303966e-11;
+pub(crate) const P3: f64 = 2.0222662487959506e-21;
+pub(crate) const ROUND: f64 = 6755399441055744.0;
+pub(crate) const SIN: [f64; 8] = [
+    -1.6666666666666666e-1,
+    8.333333333333333e-3,
+    -1.984126984126984e-4,
+    2.7557319223985893e-6,
+    -2.505210838544172e-8,
+    1.6059043836821613e-10,
+    -7.647163731819816e-13,
+    2.8114572543455206e-15,
+];
+pub(crate) const COS: [f64; 8] = [
+    -0.5,
+    4.1666666666666664e-2,
+    -1.388888888888889e-3,
+    2.48015873015873e-5,
+    -2.755731922398589e-7,
+    2.08767569878681e-9,
+    -1.1470745597729725e-11,
+    4.779477332387385e-14,
+];
+
 /// The functions every lowered function calls.
 pub(crate) struct Callees {
     /// `sin_cos(x, out)`.

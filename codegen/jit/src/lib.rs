@@ -17,8 +17,14 @@
 //! (Cranelift neither fuses nor reassociates), sin and cos are the runtime's `sin_cos` and
 //! tanh its `tanh`, both called through registered symbols, and sign is the runtime's
 //! branch-free `sign`.
+//!
+//! With [`Options::lanes`] every function also gets a lane function ([`JitFunction::call_lanes`]):
+//! the same schedule over [`LANES`] states at once in vector registers, each lane's values the
+//! scalar function's bit for bit (`lanes`).
 
+mod batch;
 mod calls;
+mod lanes;
 mod lower;
 mod plan;
 mod robot;
@@ -31,6 +37,7 @@ use cranelift_jit::{JITBuilder, JITModule};
 use cranelift_module::{FuncId, Module};
 use symdyn_codegen::expr::{Graph, Id, Node};
 
+pub use lanes::LANES;
 pub use robot::{JitRobot, roots};
 
 #[cfg(doc)]
@@ -49,7 +56,8 @@ pub enum JitError {
 
 impl JitError {
     fn module(e: cranelift_module::ModuleError) -> JitError {
-        JitError::Compile(e.to_string())
+        // The debug form: the display of a verifier error leaves out which instruction.
+        JitError::Compile(format!("{e:?}"))
     }
 }
 
@@ -76,6 +84,9 @@ pub struct Options {
     /// Write the runtime's `sin_cos` out in the IR (the same operations, so the same values;
     /// its rare fallback still a call) instead of calling it: no call, no spilled registers.
     pub inline_sin_cos: bool,
+    /// Also compile each function's lane function ([`JitFunction::call_lanes`]: [`LANES`]
+    /// states per call), about doubling the compile time.
+    pub lanes: bool,
 }
 
 impl Default for Options {
@@ -85,6 +96,7 @@ impl Default for Options {
             opt_level: OptLevel::Speed,
             verify: cfg!(debug_assertions),
             inline_sin_cos: true,
+            lanes: true,
         }
     }
 }
@@ -106,6 +118,8 @@ type RawFn = unsafe extern "C" fn(*const f64, *mut f64);
 struct Compiled {
     name: String,
     code: RawFn,
+    /// The lane function, if compiled.
+    lanes: Option<RawFn>,
     outputs: usize,
     ops: usize,
     parts: usize,
@@ -212,10 +226,14 @@ impl Jit {
             unsafe { module.free_memory() };
             return Err(JitError::module(e));
         }
-        for (f, id) in functions.iter_mut().zip(ids) {
-            let ptr = module.get_finalized_function(id);
-            // SAFETY: `id` was defined with the signature `(ptr, ptr) -> ()` of `RawFn`.
-            f.code = unsafe { std::mem::transmute::<*const u8, RawFn>(ptr) };
+        for (f, (id, lanes)) in functions.iter_mut().zip(ids) {
+            let raw = |id| {
+                let ptr = module.get_finalized_function(id);
+                // SAFETY: `id` was defined with the signature `(ptr, ptr) -> ()` of `RawFn`.
+                unsafe { std::mem::transmute::<*const u8, RawFn>(ptr) }
+            };
+            f.code = raw(id);
+            f.lanes = lanes.map(raw);
         }
         Ok(Jit {
             module: Some(module),
@@ -231,7 +249,7 @@ impl Jit {
         inputs: usize,
         specs: &[Spec],
         opts: &Options,
-    ) -> Result<(Vec<FuncId>, Vec<Compiled>), JitError> {
+    ) -> Result<(Vec<(FuncId, Option<FuncId>)>, Vec<Compiled>), JitError> {
         let callees = lower::Callees::declare(module)?;
         let mut ctx = module.make_context();
         let mut fctx = FunctionBuilderContext::new();
@@ -260,10 +278,27 @@ impl Jit {
                 &spec.name,
                 opts,
             )?;
-            ids.push(id);
+            let lanes = if opts.lanes {
+                let name = format!("{}_lanes", spec.name);
+                Some(lanes::lower_lanes(
+                    module,
+                    &mut ctx,
+                    &mut fctx,
+                    &callees,
+                    g,
+                    &spec.roots,
+                    &name,
+                    opts,
+                    inputs,
+                )?)
+            } else {
+                None
+            };
+            ids.push((id, lanes));
             functions.push(Compiled {
                 name: spec.name.clone(),
                 code: placeholder,
+                lanes: None,
                 outputs: spec.roots.len(),
                 ops,
                 parts,
@@ -348,6 +383,51 @@ impl JitFunction<'_> {
         // it at compile time) and writes `outputs[..self.f.outputs]`, both checked above.
         unsafe { (self.f.code)(inputs.as_ptr(), outputs.as_mut_ptr()) };
         Ok(())
+    }
+
+    /// Evaluates the function at [`LANES`] states at once: `inputs` holds each state's
+    /// [`JitFunction::inputs`] values one after the other, `outputs` receives each state's
+    /// results one after the other, each state's bit for bit those of [`JitFunction::call`].
+    /// Runs the lane function where it was compiled ([`Options::lanes`]), else the scalar
+    /// function once per state. Allocates nothing.
+    pub fn call_lanes(&self, inputs: &[f64], outputs: &mut [f64]) -> Result<(), LengthError> {
+        let (i, o) = (self.inputs, self.f.outputs);
+        if inputs.len() != LANES * i {
+            return Err(LengthError {
+                array: "inputs",
+                expected: LANES * i,
+                found: inputs.len(),
+            });
+        }
+        if outputs.len() != LANES * o {
+            return Err(LengthError {
+                array: "outputs",
+                expected: LANES * o,
+                found: outputs.len(),
+            });
+        }
+        match self.f.lanes {
+            // SAFETY: lane `l` of the code reads `inputs[l * i..][..i]` (every variable is
+            // below `i`, checked at compile time) and writes `outputs[l * o..][..o]`, both
+            // inside the lengths checked above.
+            Some(code) => unsafe { code(inputs.as_ptr(), outputs.as_mut_ptr()) },
+            None => {
+                for l in 0..LANES {
+                    let (x, y) = (
+                        &inputs[l * i..(l + 1) * i],
+                        &mut outputs[l * o..(l + 1) * o],
+                    );
+                    // SAFETY: as in `call`: each state's slices have the lengths it needs.
+                    unsafe { (self.f.code)(x.as_ptr(), y.as_mut_ptr()) };
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether the function has a lane function ([`Options::lanes`]).
+    pub fn has_lanes(&self) -> bool {
+        self.f.lanes.is_some()
     }
 
     /// The function's name.

@@ -78,12 +78,12 @@ struct Body<'a, 'b> {
     pair: Option<Value>,
 }
 
-fn flags() -> MemFlags {
+pub(crate) fn flags() -> MemFlags {
     MemFlags::trusted()
 }
 
 /// The byte offset of element `k` of an f64 array.
-fn offset(k: usize) -> Result<i32, JitError> {
+pub(crate) fn offset(k: usize) -> Result<i32, JitError> {
     k.checked_mul(8)
         .and_then(|o| i32::try_from(o).ok())
         .ok_or_else(|| JitError::Compile("an array offset exceeds 2 GiB".into()))
@@ -231,31 +231,8 @@ impl Body<'_, '_> {
     /// for operation), with its fallback (NaN, |x| ≥ 10⁵) a call of the runtime in a cold
     /// block.
     fn inline_sin_cos(&mut self, x: Value) -> Result<(Value, Value), JitError> {
+        use crate::calls::{COS, P1, P2, P3, ROUND, SIN};
         use cranelift_codegen::ir::condcodes::FloatCC;
-        const P1: f64 = 1.5707963267341256;
-        const P2: f64 = 6.077100506303966e-11;
-        const P3: f64 = 2.0222662487959506e-21;
-        const ROUND: f64 = 6755399441055744.0;
-        const SIN: [f64; 8] = [
-            -1.6666666666666666e-1,
-            8.333333333333333e-3,
-            -1.984126984126984e-4,
-            2.7557319223985893e-6,
-            -2.505210838544172e-8,
-            1.6059043836821613e-10,
-            -7.647163731819816e-13,
-            2.8114572543455206e-15,
-        ];
-        const COS: [f64; 8] = [
-            -0.5,
-            4.1666666666666664e-2,
-            -1.388888888888889e-3,
-            2.48015873015873e-5,
-            -2.755731922398589e-7,
-            2.08767569878681e-9,
-            -1.1470745597729725e-11,
-            4.779477332387385e-14,
-        ];
         let pair = self.pair_slot();
         let b = &mut self.bcx;
         let ax = b.ins().fabs(x);

@@ -6,7 +6,7 @@ use symdyn_codegen::dynamics::Expansion;
 use symdyn_codegen::expr::Id;
 use symdyn_runtime::{Argument, CallError, DimensionError, Function};
 
-use crate::{Jit, JitError, JitFunction, Options, Spec};
+use crate::{Jit, JitError, JitFunction, LANES, Options, Spec, batch};
 
 /// The roots of `f`'s compiled function ([`Expansion::catalogue_roots`]): the forward-dynamics
 /// derivatives' are solved by [`JitRobot::eval`] as the generated wrapper does.
@@ -20,7 +20,7 @@ const STACK: usize = 2048;
 
 /// Runs `f` on a zeroed scratch array of `len` values: on the stack when it fits (in an array
 /// not much longer, so that zeroing it costs little).
-fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
+pub(crate) fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
     fn on_stack<const K: usize, R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R {
         let mut buf = [0.0f64; K];
         f(&mut buf[..len])
@@ -125,6 +125,101 @@ impl JitRobot {
         &self.jit
     }
 
+    /// Evaluates `f` at every state of a batch: `args` in the order of [`Function::arguments`],
+    /// each the states' vectors one after the other (`states · n` values), `out` one slice per
+    /// result of [`Function::outputs`], each the states' results one after the other. The
+    /// states go through the lane functions [`LANES`] at a time (the last `states % LANES` one
+    /// by one through [`JitRobot::eval`]); each state's results are [`JitRobot::eval`]'s bit for
+    /// bit. Allocates nothing for robots of up to 26 joints.
+    pub fn eval_batch(
+        &self,
+        f: Function,
+        args: &[&[f64]],
+        out: &mut [&mut [f64]],
+    ) -> Result<(), CallError> {
+        let Some(code) = self.function(f) else {
+            return Err(CallError::NoForwardDynamics { robot: self.name });
+        };
+        let states = batch::check(f, self.n, self.base_count, args, out)?;
+        let lanes = states - states % LANES;
+        let n = self.n;
+        let sizes = batch::Sizes::of(f, n, self.base_count);
+        with_scratch(LANES * 4 * n, |inputs| {
+            with_scratch(LANES * code.outputs(), |results| {
+                for s in (0..lanes).step_by(LANES) {
+                    batch::gather(f, n, args, s, inputs);
+                    self.run_lanes(f, &code, &sizes, inputs, results, out, s)?;
+                }
+                Ok::<(), CallError>(())
+            })
+        })?;
+        for s in lanes..states {
+            let mut state: [&[f64]; 4] = [&[]; 4];
+            for (slot, a) in state.iter_mut().zip(args) {
+                *slot = &a[s * n..(s + 1) * n];
+            }
+            let mut outs: [&mut [f64]; 4] = Default::default();
+            for ((slot, o), len) in outs.iter_mut().zip(out.iter_mut()).zip(sizes.iter()) {
+                *slot = &mut o[s * len..(s + 1) * len];
+            }
+            self.eval(f, &state[..args.len()], &mut outs[..sizes.len()])?;
+        }
+        Ok(())
+    }
+
+    /// The lane function of `f` at states `s..s + LANES` (their inputs gathered in `inputs`),
+    /// its results written into `out` (through `results`, unless `f` has one result, which the
+    /// lane function writes in place).
+    #[allow(clippy::too_many_arguments)]
+    fn run_lanes(
+        &self,
+        f: Function,
+        code: &JitFunction<'_>,
+        sizes: &batch::Sizes,
+        inputs: &[f64],
+        results: &mut [f64],
+        out: &mut [&mut [f64]],
+        s: usize,
+    ) -> Result<(), CallError> {
+        let dim = |e: crate::LengthError| {
+            CallError::Dimension(DimensionError {
+                argument: e.array,
+                expected: e.expected,
+                found: e.found,
+            })
+        };
+        let n = self.n;
+        match (f, out) {
+            (Function::ForwardDynamicsDerivatives, [dq, dqd, dtau]) => {
+                code.call_lanes(inputs, results).map_err(dim)?;
+                let nn = n * n;
+                for (l, t) in results.chunks_exact(3 * nn).enumerate() {
+                    let at = (s + l) * nn..(s + l + 1) * nn;
+                    let (dq, dqd, dtau) =
+                        (&mut dq[at.clone()], &mut dqd[at.clone()], &mut dtau[at]);
+                    solve_derivatives(n, t, dq, dqd, dtau);
+                }
+                Ok(())
+            }
+            (_, [o]) => {
+                let len = sizes[0];
+                code.call_lanes(inputs, &mut o[s * len..(s + LANES) * len])
+                    .map_err(dim)
+            }
+            (_, out) => {
+                code.call_lanes(inputs, results).map_err(dim)?;
+                for (l, r) in results.chunks_exact(code.outputs()).enumerate() {
+                    let mut at = 0;
+                    for (o, &len) in out.iter_mut().zip(sizes.iter()) {
+                        o[(s + l) * len..(s + l + 1) * len].copy_from_slice(&r[at..at + len]);
+                        at += len;
+                    }
+                }
+                Ok(())
+            }
+        }
+    }
+
     /// Evaluates `f` at one state: `args` in the order of [`Function::arguments`], `out` one
     /// slice per result of [`Function::outputs`] (row-major). Allocates nothing for robots of
     /// up to 26 joints.
@@ -181,17 +276,7 @@ impl JitRobot {
                 (Function::ForwardDynamicsDerivatives, [dq, dqd, dtau]) => {
                     with_scratch(3 * n * n, |t| {
                         call(inputs, t)?;
-                        let (d, factor) = t.split_at(2 * n * n);
-                        dq.copy_from_slice(&d[..n * n]);
-                        dqd.copy_from_slice(&d[n * n..]);
-                        // As the generated wrapper (`forward_dynamics_derivatives_from_ldl`).
-                        symdyn_runtime::ldl_solve_flat(n, factor, dq);
-                        symdyn_runtime::ldl_solve_flat(n, factor, dqd);
-                        for (k, v) in dtau.iter_mut().enumerate() {
-                            *v = f64::from(k / n == k % n);
-                        }
-                        symdyn_runtime::ldl_solve_flat(n, factor, dtau);
-                        dq.iter_mut().chain(dqd.iter_mut()).for_each(|v| *v = -*v);
+                        solve_derivatives(n, t, dq, dqd, dtau);
                         Ok(())
                     })
                 }
@@ -208,4 +293,20 @@ impl JitRobot {
             }
         })
     }
+}
+
+/// The forward-dynamics derivatives from the compiled function's results `t` (∂τ/∂q, ∂τ/∂q̇
+/// and M's LDLᵀ factors), as the generated wrapper (`forward_dynamics_derivatives_from_ldl`)
+/// solves them.
+fn solve_derivatives(n: usize, t: &[f64], dq: &mut [f64], dqd: &mut [f64], dtau: &mut [f64]) {
+    let (d, factor) = t.split_at(2 * n * n);
+    dq.copy_from_slice(&d[..n * n]);
+    dqd.copy_from_slice(&d[n * n..]);
+    symdyn_runtime::ldl_solve_flat(n, factor, dq);
+    symdyn_runtime::ldl_solve_flat(n, factor, dqd);
+    for (k, v) in dtau.iter_mut().enumerate() {
+        *v = f64::from(k / n == k % n);
+    }
+    symdyn_runtime::ldl_solve_flat(n, factor, dtau);
+    dq.iter_mut().chain(dqd.iter_mut()).for_each(|v| *v = -*v);
 }

@@ -165,12 +165,14 @@ fn parts_and_optimization_levels_give_the_same_bits() {
             opt_level: OptLevel::None,
             verify: true,
             inline_sin_cos: false,
+            lanes: true,
         },
     )
     .unwrap();
     assert!(small.functions().all(|f| f.parts() > 1 || f.ops() <= 37));
     assert!(whole.functions().all(|f| f.parts() == 1));
     let mut rng = Rng::new(3);
+    let mut prev = state(&mut rng, &model);
     for _ in 0..10 {
         let s = state(&mut rng, &model);
         for (k, spec) in specs.iter().enumerate() {
@@ -179,8 +181,24 @@ fn parts_and_optimization_levels_give_the_same_bits() {
                 let mut got = vec![f64::NAN; want.len()];
                 jit.function(k).call(&s, &mut got).unwrap();
                 assert!(same_bits(&got, &want), "{}", spec.name);
+                // The lane function: this state in lane 1, beside the previous one.
+                let two: Vec<f64> = prev.iter().chain(&s).copied().collect();
+                let mut lanes = vec![f64::NAN; 2 * want.len()];
+                jit.function(k).call_lanes(&two, &mut lanes).unwrap();
+                let first = eval(&e.graph, &spec.roots, &prev);
+                assert!(
+                    same_bits(&lanes[..want.len()], &first),
+                    "{} lane 0",
+                    spec.name
+                );
+                assert!(
+                    same_bits(&lanes[want.len()..], &want),
+                    "{} lane 1",
+                    spec.name
+                );
             }
         }
+        prev = s;
     }
 }
 
@@ -215,6 +233,22 @@ fn sign_and_tanh_are_the_runtimes() {
             v,
         ];
         assert!(same_bits(&out, &want), "{v}: {out:?} {want:?}");
+        // Beside every other value in the other lane, either way round.
+        for w in [0.0, -0.0, 1e-300, -2.5, f64::NAN, f64::INFINITY, 3e5] {
+            let mut other = [0.0; 4];
+            jit.function(0).call(&[w], &mut other).unwrap();
+            let mut lanes = [0.0; 8];
+            jit.function(0).call_lanes(&[v, w], &mut lanes).unwrap();
+            assert!(
+                same_bits(&lanes[..4], &out) && same_bits(&lanes[4..], &other),
+                "{v} {w}"
+            );
+            jit.function(0).call_lanes(&[w, v], &mut lanes).unwrap();
+            assert!(
+                same_bits(&lanes[..4], &other) && same_bits(&lanes[4..], &out),
+                "{w} {v}"
+            );
+        }
     }
 }
 
@@ -263,12 +297,19 @@ fn sin_cos_written_out_is_the_runtimes_bit_for_bit() {
     for _ in 0..100_000 {
         values.push(rng.uniform(-1.2e5, 1.2e5));
     }
-    for v in values {
+    for (k, &v) in values.iter().enumerate() {
         let (s, c) = symdyn_runtime::math::sin_cos(v);
+        // The lane functions, beside the previous value (NaN, ±∞ and |x| ≥ 10⁵ beside
+        // in-range values: the runtime's fallback for both lanes).
+        let w = values[k.saturating_sub(1)];
+        let (sw, cw) = symdyn_runtime::math::sin_cos(w);
         for j in [&jit, &called] {
             let mut out = [0.0; 2];
             j.function(0).call(&[v], &mut out).unwrap();
             assert!(same_bits(&out, &[s, c]), "{v:e}: {out:?} vs {:?}", (s, c));
+            let mut lanes = [0.0; 4];
+            j.function(0).call_lanes(&[w, v], &mut lanes).unwrap();
+            assert!(same_bits(&lanes, &[sw, cw, s, c]), "{w:e} {v:e}: {lanes:?}");
         }
     }
 }
@@ -328,6 +369,36 @@ fn calls_do_not_allocate() {
                 jit.eval(f, a, &mut out[..f.outputs().len()]).unwrap();
                 jit.function(f).unwrap().call(&s, &mut flat[k]).unwrap();
             }
+        }
+    });
+    assert_eq!(count, 0);
+}
+
+#[test]
+fn batches_do_not_allocate() {
+    let (_, e) = load(&robots_dir().join("baxter_left.toml"));
+    let jit = JitRobot::new(&e, "baxter_left").unwrap();
+    let (n, states) = (e.n, 5);
+    let s = Rng::new(2).vec(3 * states * n, -1.0, 1.0);
+    let mut bufs: Vec<Vec<Vec<f64>>> = Function::ALL
+        .iter()
+        .map(|f| {
+            f.outputs()
+                .iter()
+                .map(|o| vec![0.0; states * o.shape.dims(n, e.base.count()).len()])
+                .collect()
+        })
+        .collect();
+    let k = states * n;
+    let args: [&[f64]; 3] = [&s[..k], &s[k..2 * k], &s[2 * k..]];
+    let count = allocations(|| {
+        for (k, f) in Function::ALL.into_iter().enumerate() {
+            let a = &args[..f.arguments().len()];
+            let mut out: [&mut [f64]; 4] = Default::default();
+            for (slot, b) in out.iter_mut().zip(bufs[k].iter_mut()) {
+                *slot = &mut b[..];
+            }
+            jit.eval_batch(f, a, &mut out[..f.outputs().len()]).unwrap();
         }
     });
     assert_eq!(count, 0);

@@ -26,6 +26,7 @@ mod generated_vs_numeric;
 mod generic;
 mod identities;
 mod jit;
+mod jit_batch;
 mod kinematics;
 mod lagrangian;
 mod no_std;

@@ -15,3 +15,13 @@ pub(super) fn eval(
 ) -> Result<(), Failure> {
     r.eval(f, a, out).map_err(Failure::from)
 }
+
+/// Evaluates `f` of `r` at every state of a batch, through the lane functions.
+pub(super) fn eval_batch(
+    r: &JitRobot,
+    f: Function,
+    a: &Args,
+    out: &mut [&mut [f64]],
+) -> Result<(), Failure> {
+    r.eval_batch(f, a, out).map_err(Failure::from)
+}

@@ -335,6 +335,27 @@ impl<'a> Evaluation<'a> {
     }
 }
 
+impl Evaluation<'_> {
+    /// Evaluates `f` at every state of a batch, where the backend has a batched path (the
+    /// JIT's lane functions, [`JitRobot::eval_batch`]): `args` in the order of
+    /// [`Function::arguments`], each the states' vectors one after the other, `out` one slice
+    /// per result, each the states' results one after the other. Each state's results are
+    /// [`Evaluation::eval`]'s bit for bit. `None` where the backend has no batched path or the
+    /// robot lacks `f` (the caller evaluates state by state, which names the error).
+    pub fn eval_batch(
+        &mut self,
+        f: Function,
+        args: &Args,
+        out: &mut [&mut [f64]],
+    ) -> Option<Result<(), Failure>> {
+        let r = self.robot;
+        match &r.backend {
+            Backend::Jit(j) if r.has(f) => Some(jit::eval_batch(j, f, args, out)),
+            _ => None,
+        }
+    }
+}
+
 /// The error of an output list that does not match [`Function::outputs`].
 fn wrong_outputs(f: Function) -> Failure {
     Failure::Failed(format!("`{}`: wrong outputs", f.name()))
