@@ -106,7 +106,8 @@ pub fn try_batched(robot: &Evaluator, f: Function, args: &[Arg], buffers: &mut [
             for (slot, b) in outs.iter_mut().zip(buffers.iter_mut()) {
                 *slot = b;
             }
-            let (args, outs) = (&state[..args.len()], &mut outs[..buffers.len()]);
+            let results = f.outputs().len();
+            let (args, outs) = (&state[..args.len()], &mut outs[..results]);
             return matches!(
                 Evaluation::new(robot).eval_batch(f, args, outs),
                 Some(Ok(()))
