@@ -133,10 +133,15 @@ def pinocchio_comparison(r, rng):
     except ImportError:
         print("pinocchio: not installed (pip install pin), no comparison")
         return
-    full = pin.buildModelFromUrdf(str(ROOT / "generated/robots/baxter_left.urdf"))
-    # The same chain as the robot file: every joint off it (the head's pan) locked at 0.
-    lock = [full.getJointId(name) for name in full.names[1:] if name not in CHAIN]
-    model = pin.buildReducedModel(full, lock, pin.neutral(full))
+    import re
+
+    # The same chain as the robot file: the head (a branch off the torso, its link and its pan
+    # joint) cut from the URDF. (`buildReducedModel` would lock the pan joint instead, but
+    # refuses this URDF: its fixed joint `left_hand` and its link `left_hand` share a name.)
+    urdf = (ROOT / "generated/robots/baxter_left.urdf").read_text()
+    urdf = re.sub(r'<link name="head">.*?</link>', "", urdf, flags=re.S)
+    urdf = re.sub(r'<joint name="head_pan".*?</joint>', "", urdf, flags=re.S)
+    model = pin.buildModelFromXML(urdf)
     assert list(model.names[1:]) == CHAIN, list(model.names)
     data = model.createData()
     loaded = symdyn.load(ROOT / "generated/robots/baxter_left_urdf.toml")
