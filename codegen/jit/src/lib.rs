@@ -113,6 +113,16 @@ pub struct Spec {
 /// The compiled code's type.
 type RawFn = unsafe extern "C" fn(*const f64, *mut f64);
 
+/// The ids of one function and of its lane function (if compiled) in the module.
+type Ids = (FuncId, Option<FuncId>);
+
+/// The code of `id`, a function of `module` defined with the signature of [`RawFn`].
+fn finalized(module: &JITModule, id: FuncId) -> RawFn {
+    let ptr = module.get_finalized_function(id);
+    // SAFETY: `id` was defined with the signature `(ptr, ptr) -> ()` of `RawFn`.
+    unsafe { std::mem::transmute::<*const u8, RawFn>(ptr) }
+}
+
 /// One compiled function.
 #[derive(Debug, Clone)]
 struct Compiled {
@@ -227,13 +237,8 @@ impl Jit {
             return Err(JitError::module(e));
         }
         for (f, (id, lanes)) in functions.iter_mut().zip(ids) {
-            let raw = |id| {
-                let ptr = module.get_finalized_function(id);
-                // SAFETY: `id` was defined with the signature `(ptr, ptr) -> ()` of `RawFn`.
-                unsafe { std::mem::transmute::<*const u8, RawFn>(ptr) }
-            };
-            f.code = raw(id);
-            f.lanes = lanes.map(raw);
+            f.code = finalized(&module, id);
+            f.lanes = lanes.map(|id| finalized(&module, id));
         }
         Ok(Jit {
             module: Some(module),
@@ -249,7 +254,7 @@ impl Jit {
         inputs: usize,
         specs: &[Spec],
         opts: &Options,
-    ) -> Result<(Vec<(FuncId, Option<FuncId>)>, Vec<Compiled>), JitError> {
+    ) -> Result<(Vec<Ids>, Vec<Compiled>), JitError> {
         let callees = lower::Callees::declare(module)?;
         let mut ctx = module.make_context();
         let mut fctx = FunctionBuilderContext::new();
