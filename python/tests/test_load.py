@@ -97,3 +97,31 @@ def test_a_urdf_robot_file_loads_with_its_urdf(root, tmp_path):
     loaded = symdyn.load(tmp_path / "baxter_left_urdf.toml")
     q = np.linspace(-1, 1, 7)
     assert close(loaded.mass_matrix(q), symdyn.Robot("baxter_left_urdf").mass_matrix(q), 1e-12)
+
+
+@pytest.mark.parametrize("states", [1, 2, 7])
+def test_a_loaded_batch_is_its_compiled_twin_state_by_state(opened, root, states):
+    # A batch of a robot file runs the JIT's lane functions (two states per call, the odd one
+    # alone): each state bit for bit the compiled twin's scalar code at that state.
+    rng = np.random.default_rng(states)
+    for name in ["baxter_left", "ur5"]:
+        loaded, twin = symdyn.load(root / f"generated/robots/{name}.toml"), opened[name]
+        n = twin.dof
+        values = {"q": rng.uniform(-2, 2, (states, n)), "qd": rng.uniform(-2, 2, (states, n)),
+                  "qdd": rng.uniform(-5, 5, (states, n)), "tau_in": rng.uniform(-20, 20, (states, n))}
+        for function, (args, _) in FUNCTIONS.items():
+            got = as_tuple(getattr(loaded, function)(*(values[a] for a in args)))
+            for i in range(states):
+                want = as_tuple(getattr(twin, function)(*(values[a][i] for a in args)))
+                for g, w in zip(got, want):
+                    assert np.array_equal(g[i], w), (name, function, states, i)
+
+
+def test_a_loaded_batch_names_the_state_that_overflows(root):
+    loaded = symdyn.load(root / "generated/robots/ur5.toml")
+    qd = np.zeros((5, 6))
+    qd[3] = 1e200
+    with pytest.raises(symdyn.NonFiniteError, match=r"^state 3: bias\[\d+\] is not finite"):
+        loaded.bias(np.zeros((5, 6)), qd)
+    with pytest.raises(symdyn.NonFiniteError, match=r"^state 3: tau\[\d+\] is not finite"):
+        loaded.inverse_dynamics(np.zeros((5, 6)), qd, np.zeros((5, 6)))
