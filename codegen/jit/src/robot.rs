@@ -130,7 +130,8 @@ impl JitRobot {
     /// result of [`Function::outputs`], each the states' results one after the other. The
     /// states go through the lane functions [`LANES`] at a time (the last `states % LANES` one
     /// by one through [`JitRobot::eval`]); each state's results are [`JitRobot::eval`]'s bit for
-    /// bit. Allocates nothing for robots of up to 26 joints.
+    /// bit. Allocates nothing for robots of up to 18 joints (two states' results of the
+    /// multi-result functions on the stack).
     pub fn eval_batch(
         &self,
         f: Function,
@@ -144,15 +145,10 @@ impl JitRobot {
         let lanes = states - states % LANES;
         let n = self.n;
         let sizes = batch::Sizes::of(f, n, self.base_count);
-        with_scratch(LANES * 4 * n, |inputs| {
-            with_scratch(LANES * code.outputs(), |results| {
-                for s in (0..lanes).step_by(LANES) {
-                    batch::gather(f, n, args, s, inputs);
-                    self.run_lanes(f, &code, &sizes, inputs, results, out, s)?;
-                }
-                Ok::<(), CallError>(())
-            })
-        })?;
+        // A batch shorter than the lanes goes straight to the scalar code: no scratch to zero.
+        if lanes > 0 {
+            self.run_all_lanes(f, &code, &sizes, args, out, lanes)?;
+        }
         for s in lanes..states {
             let mut state: [&[f64]; 4] = [&[]; 4];
             for (slot, a) in state.iter_mut().zip(args) {
@@ -165,6 +161,31 @@ impl JitRobot {
             self.eval(f, &state[..args.len()], &mut outs[..sizes.len()])?;
         }
         Ok(())
+    }
+
+    /// The lane functions of `f` over states `0..lanes` (a multiple of [`LANES`]).
+    fn run_all_lanes(
+        &self,
+        f: Function,
+        code: &JitFunction<'_>,
+        sizes: &batch::Sizes,
+        args: &[&[f64]],
+        out: &mut [&mut [f64]],
+        lanes: usize,
+    ) -> Result<(), CallError> {
+        let n = self.n;
+        // A single result is written in place: no scratch for it.
+        let single = sizes.len() == 1 && !matches!(f, Function::ForwardDynamicsDerivatives);
+        let results = if single { 0 } else { LANES * code.outputs() };
+        with_scratch(LANES * 4 * n, |inputs| {
+            with_scratch(results, |results| {
+                for s in (0..lanes).step_by(LANES) {
+                    batch::gather(f, n, args, s, inputs);
+                    self.run_lanes(f, code, sizes, inputs, results, out, s)?;
+                }
+                Ok::<(), CallError>(())
+            })
+        })
     }
 
     /// The lane function of `f` at states `s..s + LANES` (their inputs gathered in `inputs`),
