@@ -5,6 +5,7 @@ use symdyn_runtime::Robot;
 
 use crate::delay::SampledDelay;
 use crate::disturbance::{DisturbanceObserver, Offset, TorqueOffset};
+use crate::integral::{IntegralAction, Integrator};
 use crate::law::{TrackingLaw, saturate};
 use crate::observer::PredictionErrorObserver;
 use crate::plant::Adjusted;
@@ -65,6 +66,9 @@ pub struct ControllerConfig<const N: usize> {
     /// re-simulation predictor, D > 0, torque mode (no joint servo) and no
     /// [`disturbance_filter`](Self::disturbance_filter).
     pub prediction_observer: Option<f64>,
+    /// Integral action on the measured tracking error ([`crate::integral`]), `None` for none.
+    /// Torque mode only (no robot-side loop).
+    pub integral: Option<IntegralAction>,
 }
 
 impl<const N: usize> ControllerConfig<N> {
@@ -80,6 +84,7 @@ impl<const N: usize> ControllerConfig<N> {
             disturbance_filter: None,
             robot_side_loop: None,
             prediction_observer: None,
+            integral: None,
         }
     }
 
@@ -111,6 +116,9 @@ pub struct Controller<'a, const N: usize, M: ?Sized, T: ?Sized> {
     predicted: ([f64; N], [f64; N]),
     observer: Option<DisturbanceObserver<N>>,
     prediction_observer: Option<PredictionErrorObserver<N>>,
+    integrator: Option<Integrator<N>>,
+    /// The last command's torque and, per joint, whether it was clamped (anti-windup).
+    last_clamped: ([f64; N], [bool; N]),
     servo: Option<Servo<N>>,
     initial: Command<N>,
 }
@@ -145,6 +153,7 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
         let observer = Self::observer(&config)?;
         let prediction_observer = Self::prediction_observer(&config)?;
         let servo = Self::servo(model, &config, q0)?;
+        let integrator = Self::integrator(&config)?;
         let initial_torque = match config.initial_input {
             InitialInput::GravityHold => model.gravity(q0),
             InitialInput::Zero | InitialInput::Hold => [0.0; N],
@@ -164,9 +173,28 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             predicted: (*q0, [0.0; N]),
             observer,
             prediction_observer,
+            integrator,
+            last_clamped: ([0.0; N], [false; N]),
             servo,
             initial,
         })
+    }
+
+    fn integrator(config: &ControllerConfig<N>) -> Result<Option<Integrator<N>>, ControlError> {
+        let Some(settings) = config.integral else {
+            return Ok(None);
+        };
+        if config.robot_side_loop.is_some() {
+            return Err(ControlError::InvalidConfig(
+                "integral action is for torque mode: it needs no robot-side loop".into(),
+            ));
+        }
+        Integrator::new(settings, config.ts()).map(Some)
+    }
+
+    /// The integrator's state ζ = ∫ e₁ (rad·s; zero without integral action).
+    pub fn integral_state(&self) -> [f64; N] {
+        self.integrator.as_ref().map_or([0.0; N], |i| i.state())
     }
 
     fn servo(
@@ -279,6 +307,10 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
         if let Some(o) = self.prediction_observer.as_mut() {
             o.reset();
         }
+        if let Some(i) = self.integrator.as_mut() {
+            i.reset();
+        }
+        self.last_clamped = ([0.0; N], [false; N]);
     }
 
     /// One control step at time `t` with the measured joint state: returns the (saturated)
@@ -346,8 +378,20 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
         }
         let model: Offset<'_, M, N> = Adjusted::with(self.model, TorqueOffset(dhat));
         let (predicted, mut tau) = self.predictor.predict(&model, trajectory, law, t, q, qd);
+        if let Some(i) = self.integrator.as_mut() {
+            // ζ integrates the anchor's error (the measurement; the nominal twin in the
+            // open-loop ablation), and acts at the predicted state through M̂.
+            let des = trajectory.sample(t).q;
+            let e1: [f64; N] = std::array::from_fn(|j| des[j] - q[j]);
+            i.update(&e1, &self.last_clamped.1, &self.last_clamped.0);
+            let m = self.model.mass_matrix(&predicted.0);
+            let extra = crate::linalg::mat_vec(&m, &i.acceleration());
+            tau.iter_mut().zip(extra).for_each(|(t, x)| *t += x);
+        }
         if self.config.saturate {
+            let unclamped = tau;
             saturate(&mut tau, self.model.limits());
+            self.last_clamped = (tau, std::array::from_fn(|j| tau[j] != unclamped[j]));
         }
         let mut cmd = Command::torque(tau);
         if self.servo.is_some() {

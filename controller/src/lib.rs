@@ -18,6 +18,8 @@
 //!   quantization).
 //! * [`disturbance`]: the optional estimate d̂ of a constant unmodelled torque.
 //! * [`observer`]: the prediction-error disturbance observer, stable through the delay.
+//! * [`integral`]: integral action on the measured error, its gain from the delay margin of
+//!   the loop's quasi-polynomial.
 //! * [`robust`]: joint friction in the controller's model and an identified model under the
 //!   firmware's nominal gravity compensation.
 //! * [`linear`]: the Smith-predictor-style linearized prediction (a baseline).
@@ -45,6 +47,7 @@ pub mod effects;
 pub mod error;
 pub mod gains;
 pub mod history;
+pub mod integral;
 pub mod law;
 pub mod linalg;
 pub mod linear;

@@ -49,6 +49,13 @@ pub struct Summary {
     /// The loop on the robot's side of the delay, undelayed, that executes the commands
     /// (`null`: torque mode, the paper's setting).
     pub robot_side_loop: Option<RobotSideLoop>,
+    /// Integral action on the measured error ([`crate::integral`]; it reads the state the
+    /// predictor is anchored on, so it is part of `"state"` feedback, and of none in the
+    /// open-loop ablation): its gain k_I (1/s³), `null` without.
+    pub integral_gain: Option<f64>,
+    /// The largest stable k_I of the linearized loop at the run's gains and D
+    /// ([`crate::integral::min_integral_margin`]), `null` without integral action.
+    pub integral_margin: Option<f64>,
     /// The gains.
     pub gains: GainsSummary,
     /// Plant mass scale relative to the model.
@@ -230,6 +237,10 @@ impl Summary {
             )
             .to_string(),
             robot_side_loop: cc.robot_side_loop,
+            integral_gain: cc.integral.map(|i| i.gain),
+            integral_margin: cc.integral.map(|_| {
+                crate::integral::min_integral_margin(&cc.gains, cc.delay.sampled_seconds())
+            }),
             gains: GainsSummary {
                 alpha: cc.gains.alpha().to_vec(),
                 beta: cc.gains.beta().to_vec(),

@@ -18,6 +18,7 @@ mod convergence;
 mod disturbance;
 mod energy;
 mod eq9;
+mod integral;
 mod linear;
 mod margin;
 mod missing_limits;
