@@ -9,6 +9,7 @@
 
 mod args;
 mod figures;
+mod margins;
 mod output;
 mod plot;
 mod report;
@@ -143,6 +144,21 @@ pub fn robustness_cmd<const N: usize, R: Robot<N>>(
     }
 }
 
+/// The margin curves of `sweep` ([`symdyn_experiments::margin_curves`]) at the default delays
+/// up to `--max-delay`, on the task of the sweep.
+fn margin_study<R: Robot<7> + Sync>(
+    robot: &R,
+    args: &SweepArgs,
+    settings: &symdyn_experiments::SweepSettings,
+) -> Result<symdyn_experiments::margin_curves::MarginStudy, ControlCmdError> {
+    use symdyn_experiments::margin_curves::{MarginSettings, margin_curves};
+    let model = symdyn_session::select(&args.robot)?.model;
+    let task = symdyn_experiments::baxter_pick_and_place(robot.joint_names(), robot.limits())?;
+    let mut ms = MarginSettings::default();
+    ms.delays.retain(|&d| d <= settings.max_delay + 1e-9);
+    Ok(margin_curves(robot, &model, &task, &ms)?)
+}
+
 /// `symdyn reproduce`: the paper's seven cases on `robot`; per case a CSV and three figures,
 /// the overlays of Figs. 4–8 (and 9: simulated errors at 0.8 s), and summary.json with the
 /// computed delay margin next to the simulated onset of instability. Prints a table.
@@ -167,7 +183,7 @@ pub fn reproduce_cmd<R: Robot<7>>(robot: &R, args: &ReproduceArgs) -> Result<(),
 /// `symdyn sweep`: final tracking error against delay (0 … `--max-delay`) with and without the
 /// predictor, the robustness runs (±10 % mass, ±5 % delay, noise; both initial-input modes) and
 /// the two prediction schemes compared. Shows a progress bar.
-pub fn sweep_cmd<R: Robot<7>>(robot: &R, args: &SweepArgs) -> Result<(), ControlCmdError> {
+pub fn sweep_cmd<R: Robot<7> + Sync>(robot: &R, args: &SweepArgs) -> Result<(), ControlCmdError> {
     let settings = args.settings()?;
     // Validate the output location before the long runs; a signal removes the partial output.
     output::install_signal_cleanup();
@@ -188,12 +204,26 @@ pub fn sweep_cmd<R: Robot<7>>(robot: &R, args: &SweepArgs) -> Result<(), Control
         bar.set_position(p.done as u64);
         bar.set_message(p.stage);
     })?;
+    bar.set_message("margins");
+    let margins = margin_study(robot, args, &settings)?;
     bar.finish_and_clear();
+    margins::tables(&dir, &margins)?;
+    margins::figures(&dir, &margins)?;
     tables::sweep(&dir.path("sweep.csv"), &study.sweep)?;
     tables::robustness(&dir.path("robustness.csv"), &study.robustness)?;
     tables::schemes(&dir.path("schemes.csv"), &study.schemes)?;
     figures::sweep(&dir, &study)?;
-    dir.write_json("summary.json", &study)?;
+    #[derive(serde::Serialize)]
+    struct Summary<'a> {
+        #[serde(flatten)]
+        study: &'a symdyn_experiments::SweepStudy,
+        margins: &'a symdyn_experiments::margin_curves::MarginStudy,
+    }
+    let summary = Summary {
+        study: &study,
+        margins: &margins,
+    };
+    dir.write_json("summary.json", &summary)?;
     crate::stdout::print(&report::sweep(&study))
         .map_err(|e| ControlCmdError::Output(e.to_string()))?;
     output::report(&dir.commit()?);
@@ -226,6 +256,7 @@ mod tests {
             torque_lag: None,
             disturbance_estimate: false,
             disturbance_filter: 0.5,
+            integral: None,
             delay,
             no_predictor: true,
             scheme: SchemeArg::Resim,

@@ -189,7 +189,7 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
                 "integral action is for torque mode: it needs no robot-side loop".into(),
             ));
         }
-        Integrator::new(settings, config.ts()).map(Some)
+        Integrator::new(settings, config.ts(), config.delay.samples()).map(Some)
     }
 
     /// The integrator's state ζ = ∫ e₁ (rad·s; zero without integral action).

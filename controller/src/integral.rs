@@ -60,8 +60,7 @@ impl IntegralAction {
 
     /// Errors unless the gain is finite and ≥ 0 and the limit finite and > 0.
     pub fn validate(&self) -> Result<(), ControlError> {
-        if self.gain.is_finite() && self.gain >= 0.0 && self.limit.is_finite() && self.limit > 0.0
-        {
+        if self.gain.is_finite() && self.gain >= 0.0 && self.limit.is_finite() && self.limit > 0.0 {
             Ok(())
         } else {
             Err(ControlError::InvalidConfig(format!(
@@ -133,16 +132,25 @@ pub struct Integrator<const N: usize> {
     settings: IntegralAction,
     state: [f64; N],
     ts: f64,
+    /// Samples before the first command acts (D / Ts): no integration over them.
+    dead: usize,
+    /// Samples seen since the start.
+    seen: usize,
 }
 
 impl<const N: usize> Integrator<N> {
-    /// A zero integrator sampled every `ts` s.
-    pub fn new(settings: IntegralAction, ts: f64) -> Result<Self, ControlError> {
+    /// A zero integrator sampled every `ts` s for a delay of `dead` samples: over the first
+    /// `dead` samples no command has acted yet (the arm stands while the task moves on), and
+    /// integrating that error would only wind up ζ (conditional integration: the actuator is
+    /// as good as saturated at zero).
+    pub fn new(settings: IntegralAction, ts: f64, dead: usize) -> Result<Self, ControlError> {
         settings.validate()?;
         Ok(Self {
             settings,
             state: [0.0; N],
             ts,
+            dead,
+            seen: 0,
         })
     }
 
@@ -159,6 +167,7 @@ impl<const N: usize> Integrator<N> {
     /// Restarts from ζ = 0.
     pub fn reset(&mut self) {
         self.state = [0.0; N];
+        self.seen = 0;
     }
 
     /// Integrates the measured error `e1` over one sample, except on joints whose last command
@@ -166,7 +175,8 @@ impl<const N: usize> Integrator<N> {
     /// (`push[i]`: the sign of the last command); then clamps `|k_I ζ|`.
     pub fn update(&mut self, e1: &[f64; N], saturated: &[bool; N], push: &[f64; N]) {
         let (k, limit) = (self.settings.gain, self.settings.limit);
-        if k == 0.0 {
+        self.seen += 1;
+        if k == 0.0 || self.seen <= self.dead {
             return;
         }
         for i in 0..N {

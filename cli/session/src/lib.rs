@@ -46,8 +46,9 @@ pub use identified_file::stage_identified_robot_file;
 pub use plant::PlantBox;
 pub use regressor::{Interpreted as InterpretedRegressor, select_regressor};
 pub use simulate::{
-    SchemeChoice, SimulateSettings, Simulation, check_duration, friction_from, gains_from,
-    initial_input_from_name, parse_robot_side_loop, push_from, simulate, simulate_run, task,
+    IntegralGain, SchemeChoice, SimulateSettings, Simulation, check_duration, friction_from,
+    gains_from, initial_input_from_name, parse_robot_side_loop, push_from, simulate, simulate_run,
+    task,
 };
 pub use source::{Selected, compiled_model, robots, select};
 pub use symdyn_generated::Function;

@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use symdyn_controller::integral::IntegralAction;
 use symdyn_controller::sim::Noise;
 use symdyn_controller::{
     Gains, InitialInput, JointFriction, PlantEffects, Push, RobotSideLoop, Scheme,
@@ -94,6 +95,32 @@ pub fn push_from(v: &[f64]) -> Result<Push, Error> {
     }
 }
 
+/// The gain of `--integral` (integral action on the measured error,
+/// [`symdyn_controller::integral`]): a number k_I (1/s³) or `auto`, a third of the loop's
+/// integral gain margin at the run's gains and D.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntegralGain {
+    /// A third of [`symdyn_controller::integral::min_integral_margin`].
+    Auto,
+    /// This k_I (1/s³, finite, ≥ 0).
+    Value(f64),
+}
+
+impl IntegralGain {
+    /// `auto` or a finite non-negative number.
+    pub fn parse(s: &str) -> Result<IntegralGain, String> {
+        if s == "auto" {
+            return Ok(IntegralGain::Auto);
+        }
+        match s.parse::<f64>() {
+            Ok(k) if k.is_finite() && k >= 0.0 => Ok(IntegralGain::Value(k)),
+            _ => Err(format!(
+                "`{s}`: the integral gain is `auto` or a finite number ≥ 0 (1/s³)"
+            )),
+        }
+    }
+}
+
 /// Everything a run is asked for, with `symdyn simulate`'s defaults ([`SimulateSettings::new`]);
 /// the command's flags and the Python keyword arguments are these fields.
 #[derive(Debug, Clone, PartialEq)]
@@ -155,6 +182,9 @@ pub struct SimulateSettings {
     /// The joint loop on the robot's side of the delay that executes the commands; `None`
     /// (default): torque mode, the paper's setting.
     pub robot_side_loop: Option<RobotSideLoop>,
+    /// Integral action on the measured error, added to the law at the predicted state (torque
+    /// mode only); `None` (default): none, the paper's law.
+    pub integral: Option<IntegralGain>,
 }
 
 impl SimulateSettings {
@@ -187,6 +217,7 @@ impl SimulateSettings {
             noise: 0.0,
             seed: 1,
             robot_side_loop: None,
+            integral: None,
         }
     }
 
@@ -242,6 +273,7 @@ impl SimulateSettings {
         s.torque_lag = self.torque_lag;
         s.disturbance_estimate = self.disturbance_estimate.then_some(self.disturbance_filter);
         s.open_loop = self.open_loop;
+        s.integral = self.integral_action(&gains)?;
         s.effects = PlantEffects {
             friction: self.plant_friction,
             push: self.push,
@@ -261,6 +293,33 @@ impl SimulateSettings {
             seed: self.seed,
         });
         Ok(s)
+    }
+}
+
+impl SimulateSettings {
+    /// The integral action `--integral` asks for at `gains` and the run's D, checked.
+    fn integral_action<const N: usize>(
+        &self,
+        gains: &Gains<N>,
+    ) -> Result<Option<IntegralAction>, Error> {
+        let Some(g) = self.integral else {
+            return Ok(None);
+        };
+        if self.robot_side_loop.is_some() {
+            return Err(Error::Usage(
+                "--integral is for torque mode: it cannot be combined with --robot-side-loop"
+                    .into(),
+            ));
+        }
+        let k = match g {
+            IntegralGain::Auto => symdyn_controller::integral::gain_for_delay(gains, self.delay),
+            IntegralGain::Value(k) => k,
+        };
+        let action = IntegralAction::new(k);
+        action
+            .validate()
+            .map_err(|e| Error::Usage(format!("--integral: {e}")))?;
+        Ok(Some(action))
     }
 }
 

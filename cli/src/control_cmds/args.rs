@@ -158,6 +158,11 @@ pub struct SimulateArgs {
     /// alias (a bare `OMEGA` is `mhat:OMEGA`).
     #[arg(long, alias = "servo", value_parser = parse_loop, default_value = "off", allow_negative_numbers = true)]
     pub robot_side_loop: LoopArg,
+    /// Integral action on the measured error, added to the law at the predicted state (torque
+    /// mode; an extension beyond the paper): `KI` (1/s³) or `auto` (a third of the integral
+    /// gain margin of the linearized loop at the gains and D; summary.json reports both).
+    #[arg(long, value_parser = symdyn_session::IntegralGain::parse, allow_negative_numbers = true)]
+    pub integral: Option<symdyn_session::IntegralGain>,
     /// Write simulation.csv, summary.json and the figures into this directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -281,6 +286,7 @@ impl SimulateArgs {
             noise: self.noise,
             seed: self.seed,
             robot_side_loop: self.robot_side_loop.0,
+            integral: self.integral,
         })
     }
 }

@@ -19,9 +19,14 @@
 //! * `robust_study` (feature `numeric`): what makes feedback through the
 //!   delay survive friction, parameter errors and payloads in torque mode (identified model,
 //!   prediction-error observer), every case against every method.
+//! * `margin_curves` (feature `numeric`): the largest tolerated parameter error, friction and
+//!   payload against the delay in the paper's torque mode, with and without integral action,
+//!   and the free-fall bound of a payload picked up mid-task (`symdyn sweep`'s margin figure).
 //! * [`bench`](mod@bench): the timing of one control step for `symdyn bench`.
 
 pub mod bench;
+#[cfg(feature = "numeric")]
+pub mod margin_curves;
 #[cfg(feature = "numeric")]
 pub mod model_error;
 pub mod paper;

@@ -6,6 +6,7 @@ use symdyn_runtime::Robot;
 
 use crate::paper::PREDICTOR_GAIN;
 use crate::task::{PAPER_TS, TASK_DURATION, baxter_pick_and_place};
+use symdyn_controller::integral::IntegralAction;
 use symdyn_controller::margin::min_delay_margin;
 use symdyn_controller::sim::Noise;
 use symdyn_controller::{
@@ -56,6 +57,8 @@ pub struct RunSettings<const N: usize> {
     pub open_loop: bool,
     /// What the plant has that the model does not (friction, a push, encoder quantization).
     pub effects: PlantEffects,
+    /// Integral action on the measured error ([`symdyn_controller::integral`]); `None`: none.
+    pub integral: Option<IntegralAction>,
 }
 
 impl<const N: usize> RunSettings<N> {
@@ -81,6 +84,7 @@ impl<const N: usize> RunSettings<N> {
             robot_side_loop: None,
             open_loop: false,
             effects: PlantEffects::default(),
+            integral: None,
         }
     }
 
@@ -121,6 +125,7 @@ impl<const N: usize> RunSettings<N> {
         cc.initial_input = self.initial_input;
         cc.disturbance_filter = self.disturbance_estimate;
         cc.robot_side_loop = self.robot_side_loop;
+        cc.integral = self.integral;
         let mut cfg = SimConfig::new(cc, self.duration);
         cfg.mass_scale = self.mass_scale;
         cfg.plant_delay = self.plant_delay;

@@ -57,11 +57,19 @@ fn rightmost_root(k_i: f64, delay: f64) -> C {
     let (kd, kp) = (2.0 * GAIN, GAIN * GAIN);
     let f = |s: C| {
         let e = s.scale(-delay).exp().scale(k_i);
-        s.mul(s).mul(s).add(s.mul(s).scale(kd)).add(s.scale(kp)).add(e)
+        s.mul(s)
+            .mul(s)
+            .add(s.mul(s).scale(kd))
+            .add(s.scale(kp))
+            .add(e)
     };
     let df = |s: C| {
         let e = s.scale(-delay).exp().scale(-delay * k_i);
-        s.mul(s).scale(3.0).add(s.scale(2.0 * kd)).add(C(kp, 0.0)).add(e)
+        s.mul(s)
+            .scale(3.0)
+            .add(s.scale(2.0 * kd))
+            .add(C(kp, 0.0))
+            .add(e)
     };
     let mut best = C(f64::NEG_INFINITY, 0.0);
     for i in 0..20 {
@@ -116,7 +124,10 @@ fn the_margin_is_routh_at_zero_delay_and_a_root_crossing_beyond() {
         assert!(k < routh && k > 0.0);
         let below = rightmost_root(0.9 * k, delay);
         let above = rightmost_root(1.1 * k, delay);
-        assert!(below.0 < 0.0 && above.0 > 0.0, "D = {delay}: {below:?}, {above:?}");
+        assert!(
+            below.0 < 0.0 && above.0 > 0.0,
+            "D = {delay}: {below:?}, {above:?}"
+        );
     }
 }
 
@@ -136,7 +147,10 @@ fn a_constant_torque_is_removed_at_d_one_second() {
     let sigma = -rightmost_root(k, delay).0;
     assert!(sigma > 0.3, "slowest decay {sigma} /s");
     let (e, diverged) = run(delay, Some(k), d, 40.0, [39.0, 40.0]);
-    assert!(!diverged && e < 1e-5, "steady error with integral action: {e}");
+    assert!(
+        !diverged && e < 1e-5,
+        "steady error with integral action: {e}"
+    );
 }
 
 #[test]
@@ -160,7 +174,10 @@ fn integral_action_refuses_bad_gains_and_the_robot_side_loop() {
     let traj = QuinticTrajectory::new(vec![0.0, 1.0], vec![[0.3], [0.3]]).unwrap();
     for bad in [-1.0, f64::NAN, f64::INFINITY] {
         let cc = config(0.5, Some(bad));
-        assert!(Controller::new(&ARM, &traj, cc, &[0.3]).is_err(), "k_I = {bad}");
+        assert!(
+            Controller::new(&ARM, &traj, cc, &[0.3]).is_err(),
+            "k_I = {bad}"
+        );
     }
     let mut cc = config(0.5, Some(1.0));
     cc.initial_input = InitialInput::Hold;
