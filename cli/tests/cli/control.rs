@@ -152,6 +152,58 @@ fn the_summary_reports_the_robot_side_loop_and_the_feedback_through_the_delay() 
     assert_eq!(s["plant"]["payload_at"], 0.1, "{s}");
 }
 
+/// `--integral KI|auto`: the summary reports the gain and the loop's margin for it, the
+/// integral reads the state the predictor is anchored on (so the feedback through the delay is
+/// still `state`, and `none` open loop); bad gains are errors, exit 2, nothing written.
+#[test]
+fn integral_action_is_reported_and_bad_gains_are_refused() {
+    let run = |extra: &[&str]| {
+        let mut a = vec!["simulate", "--delay", "0.1", "--duration", "0.3"];
+        a.extend_from_slice(extra);
+        summary(&symdyn(&a))
+    };
+    let s = &run(&[])["summary"];
+    assert!(
+        s["integral_gain"].is_null() && s["integral_margin"].is_null(),
+        "{s}"
+    );
+    let s = &run(&["--integral", "2.5"])["summary"];
+    assert_eq!(s["integral_gain"], 2.5);
+    assert_eq!(s["feedback_through_delay"], "state");
+    // The margin of s³ + 6s² + 9s + k_I e^{−0.1 s}: below Routh's 54 at D = 0.
+    let margin = s["integral_margin"].as_f64().unwrap();
+    assert!(margin > 20.0 && margin < 54.0, "{margin}");
+    let s = &run(&["--integral", "auto", "--open-loop"])["summary"];
+    assert!((s["integral_gain"].as_f64().unwrap() - margin / 3.0).abs() < 1e-9 * margin);
+    assert_eq!(s["feedback_through_delay"], "none");
+    let d = temp("integral-flags");
+    let out = d.join("a/run");
+    let o = out.to_str().unwrap();
+    for (flags, needle) in [
+        (&["--integral", "-1"][..], "integral gain"),
+        (&["--integral", "nan"], "integral gain"),
+        (&["--integral", "fast"], "integral gain"),
+        (
+            &["--integral", "1", "--robot-side-loop", "mhat:20"],
+            "torque mode",
+        ),
+    ] {
+        let mut a = vec![
+            "simulate",
+            "--delay",
+            "0.1",
+            "--duration",
+            "0.3",
+            "--out",
+            o,
+        ];
+        a.extend_from_slice(flags);
+        refused(&symdyn(&a), &[needle]);
+    }
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 /// Bad values of the plant and mode flags of issue 22: exit 2, a message naming the problem,
 /// nothing written.
 #[test]

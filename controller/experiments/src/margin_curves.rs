@@ -84,9 +84,9 @@ impl Perturbation {
     /// The bisection's bracket `[lo, hi]`.
     pub fn range(&self) -> (f64, f64) {
         match self {
-            Perturbation::ParamError => (0.002, 0.5),
-            Perturbation::Viscous | Perturbation::Coulomb => (0.001, 10.0),
-            Perturbation::Payload | Perturbation::Pickup => (0.005, 10.0),
+            Perturbation::ParamError => (1e-4, 0.5),
+            Perturbation::Viscous | Perturbation::Coulomb => (1e-4, 10.0),
+            Perturbation::Payload | Perturbation::Pickup => (1e-3, 10.0),
         }
     }
 }
@@ -105,12 +105,13 @@ pub struct MarginSettings {
 }
 
 impl Default for MarginSettings {
-    /// D = 0, 0.2, …, 1 s, five halvings, seed 1, pick-up at 3 s: about 400 runs, within the
-    /// budget of `sweep` (measured in docs/src/benchmarks/controller.md).
+    /// D = 0, 0.1, …, 1 s, six halvings (a bracket of 10⁵ ends within a factor 1.2), seed 1,
+    /// pick-up at 3 s: at most 8 runs per point, 880 in all, within the budget of `sweep`
+    /// (measured in docs/src/benchmarks/controller.md).
     fn default() -> Self {
         Self {
-            delays: (0..=5).map(|k| k as f64 * 0.2).collect(),
-            steps: 5,
+            delays: (0..=10).map(|k| k as f64 / 10.0).collect(),
+            steps: 6,
             seed: 1,
             pickup_at: 3.0,
         }

@@ -9,6 +9,8 @@
 mod any_arm;
 mod baxter;
 mod honest;
+#[cfg(feature = "numeric")]
+mod margin_curves;
 mod paper;
 mod robustness_default;
 mod servo;
