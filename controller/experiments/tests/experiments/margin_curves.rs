@@ -21,7 +21,7 @@ fn baxter_model() -> symdyn_model::Model {
 fn the_fall_bound_matches_a_simulated_free_fall() {
     let model = baxter_model();
     let task = baxter_pick_and_place(BaxterLeft.joint_names(), BaxterLeft.limits()).unwrap();
-    let (at, delay, h) = (3.0, 0.1, 1e-4);
+    let (at, delay, h): (f64, f64, f64) = (3.0, 0.1, 1e-4);
     let loaded = NumericRobot::<7>::new(with_payload(&model, 1.0).unwrap()).unwrap();
     let q0 = task.sample(at).q;
     let (mut q, mut qd) = (q0, [0.0; 7]);
