@@ -181,8 +181,9 @@ pub fn reproduce_cmd<R: Robot<7>>(robot: &R, args: &ReproduceArgs) -> Result<(),
 }
 
 /// `symdyn sweep`: final tracking error against delay (0 … `--max-delay`) with and without the
-/// predictor, the robustness runs (±10 % mass, ±5 % delay, noise; both initial-input modes) and
-/// the two prediction schemes compared. Shows a progress bar.
+/// predictor, the robustness runs (±10 % mass, ±5 % delay, noise; both initial-input modes),
+/// the two prediction schemes compared, and the margin curves (the largest tolerated plant error
+/// against D in torque mode, with and without integral action). Shows a progress bar.
 pub fn sweep_cmd<R: Robot<7> + Sync>(robot: &R, args: &SweepArgs) -> Result<(), ControlCmdError> {
     let settings = args.settings()?;
     // Validate the output location before the long runs; a signal removes the partial output.

@@ -226,7 +226,8 @@ pub struct SweepArgs {
     /// Compiled-in 7-joint robot to control (see `symdyn robots`).
     #[arg(long, default_value = "baxter_left")]
     pub robot: String,
-    /// Output directory: sweep.csv/svg, robustness.csv, schemes.csv/svg, summary.json.
+    /// Output directory: sweep.csv/svg, robustness.csv, schemes.csv/svg, margins.csv,
+    /// margin_pickup_bound.csv, margin_<family>.svg (the margin curves), summary.json.
     #[arg(long)]
     pub out: PathBuf,
     /// Largest delay of the sweep (s); the grid is 0…0.1 s by 0.01 s, then by 0.05 s.
