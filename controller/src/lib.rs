@@ -24,6 +24,8 @@
 //!   of a run, [`Summary`] (NaN-aware: a non-finite sample ends the run as diverged).
 //! * [`plant`]: the delayed plant's models (RK4, zero-order hold, model and delay mismatch, the
 //!   firmware's gravity compensation).
+//! * [`integral`]: integral action on the measured error, with its gain margin through the
+//!   delay (an extension beyond the paper).
 //! * [`robust`] and [`observer`]: what makes feedback through the delay survive a plant that is
 //!   not the model (joint friction in the model, an identified model under the firmware's
 //!   nominal gravity compensation, the prediction-error observer).
@@ -47,6 +49,7 @@ mod effects;
 mod error;
 mod gains;
 mod history;
+pub mod integral;
 mod law;
 mod linalg;
 mod linear;

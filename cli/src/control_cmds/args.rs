@@ -158,6 +158,11 @@ pub struct SimulateArgs {
     /// alias (a bare `OMEGA` is `mhat:OMEGA`).
     #[arg(long, alias = "servo", value_parser = parse_loop, default_value = "off", allow_negative_numbers = true)]
     pub robot_side_loop: LoopArg,
+    /// Integral action on the measured error, added to the law at the predicted state (torque
+    /// mode; an extension beyond the paper): `KI` (1/s³) or `auto` (a third of the integral
+    /// gain margin of the linearized loop at the gains and D; summary.json reports both).
+    #[arg(long, value_parser = symdyn_session::IntegralGain::parse, allow_negative_numbers = true)]
+    pub integral: Option<symdyn_session::IntegralGain>,
     /// Write simulation.csv, summary.json and the figures into this directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -221,7 +226,8 @@ pub struct SweepArgs {
     /// Compiled-in 7-joint robot to control (see `symdyn robots`).
     #[arg(long, default_value = "baxter_left")]
     pub robot: String,
-    /// Output directory: sweep.csv/svg, robustness.csv, schemes.csv/svg, summary.json.
+    /// Output directory: sweep.csv/svg, robustness.csv, schemes.csv/svg, margins.csv,
+    /// margin_pickup_bound.csv, margin_<family>.svg (the margin curves), summary.json.
     #[arg(long)]
     pub out: PathBuf,
     /// Largest delay of the sweep (s); the grid is 0…0.1 s by 0.01 s, then by 0.05 s.
@@ -281,6 +287,7 @@ impl SimulateArgs {
             noise: self.noise,
             seed: self.seed,
             robot_side_loop: self.robot_side_loop.0,
+            integral: self.integral,
         })
     }
 }
