@@ -1,12 +1,14 @@
-//! The simulated robot's input side: the delay line of commands, the robot's own position hold
-//! before the first command arrives, its robot-side loop ([`crate::servo`]), the first-order
-//! torque loop, the firmware's gravity compensation and clamp of the total torque
+//! The simulated robot's input side: the delay line of commands (with the network's losses,
+//! [`crate::network`]), the robot's own position hold before the first command arrives, its
+//! robot-side loop ([`crate::servo`]), the command-rate limit ([`crate::rate_limit`]), the
+//! first-order torque loop, the firmware's gravity compensation and clamp of the total torque
 //! ([`Firmware`]), and the effort the robot reports.
 
 use symdyn_runtime::Robot;
 
 use crate::effects::PlantEffects;
 use crate::plant::{Adjusted, Firmware, rk4_step};
+use crate::rate_limit::RateLimit;
 use crate::servo::{Command, Servo};
 
 /// Bandwidth of the simulated robot's position hold before t = D (rad/s).
@@ -51,6 +53,14 @@ pub(crate) struct Actuator<const N: usize> {
     hold: Option<HoldLoop<N>>,
     servo: Option<Servo<N>>,
     q0: [f64; N],
+    /// The plant step at which the first command acts (the hold loop holds until then).
+    hold_steps: usize,
+    /// Per command slot, the command the robot applies ([`crate::network::applied_indices`]);
+    /// `None`: every command arrives.
+    pub(crate) network: Option<Vec<Option<usize>>>,
+    /// The command-rate limit, if any, and the torque it let through at the last plant step.
+    pub(crate) rate: Option<RateLimit>,
+    limited: [f64; N],
 }
 
 /// The actuator's settings, from the simulator's.
@@ -65,6 +75,9 @@ pub(crate) struct ActuatorSetup {
     pub(crate) h: f64,
     /// `1 − e^(−h/τ)` of the torque loop (1: ideal).
     pub(crate) lag: f64,
+    /// The plant step at which the first command acts: the delay, plus the measurement
+    /// delay's samples during which no measurement had arrived to compute one.
+    pub(crate) hold_steps: usize,
 }
 
 impl<const N: usize> Actuator<N> {
@@ -87,6 +100,10 @@ impl<const N: usize> Actuator<N> {
             hold,
             servo,
             q0,
+            hold_steps: setup.hold_steps,
+            network: None,
+            rate: None,
+            limited: initial.tau,
         }
     }
 
@@ -95,15 +112,43 @@ impl<const N: usize> Actuator<N> {
         self.sub
     }
 
-    /// The delayed command at plant step `j` and the fraction of its hold period elapsed.
+    /// The delayed command at plant step `j` and the fraction of its hold period elapsed. A
+    /// command the network lost leaves the last applied one in force, at the end of its
+    /// set-point segment (θ = 1; the torque is the same).
     fn input(&self, commands: &[Command<N>], j: usize) -> (Command<N>, f64) {
-        if j >= self.delay_steps {
-            let k = j - self.delay_steps;
-            let theta = (k % self.sub) as f64 / self.sub as f64;
-            (commands[k / self.sub], theta)
-        } else {
-            (self.initial, 0.0)
+        if j < self.delay_steps {
+            return (self.initial, 0.0);
         }
+        let k = j - self.delay_steps;
+        let (slot, theta) = (k / self.sub, (k % self.sub) as f64 / self.sub as f64);
+        match self.network.as_ref().map(|n| n[slot]) {
+            None => (commands[slot], theta),
+            Some(Some(i)) if i == slot => (commands[slot], theta),
+            Some(Some(i)) => (commands[i], 1.0),
+            Some(None) => (self.initial, 0.0),
+        }
+    }
+
+    /// `wanted` through the command-rate limit after the torque applied at the last plant
+    /// step (itself without a limit).
+    fn limit(&self, wanted: [f64; N]) -> [f64; N] {
+        match &self.rate {
+            Some(r) => r.apply(&self.limited, &wanted),
+            None => wanted,
+        }
+    }
+
+    /// The torque a sample reports as acting at plant step `j` (the first of a period):
+    /// [`Self::reported`] through the rate limit.
+    pub(crate) fn reported_limited<M: Robot<N> + ?Sized>(
+        &self,
+        nominal: &M,
+        commands: &[Command<N>],
+        j: usize,
+        q: &[f64; N],
+        qd: &[f64; N],
+    ) -> [f64; N] {
+        self.limit(self.reported(nominal, commands, j, q, qd))
     }
 
     /// The torque the robot applies at plant step `j` in the state `(q, q̇)` (beyond its
@@ -119,7 +164,7 @@ impl<const N: usize> Actuator<N> {
         qd: &[f64; N],
     ) -> [f64; N] {
         if let Some(hl) = &self.hold
-            && j < self.delay_steps
+            && j < self.hold_steps
         {
             return hl.torque(&self.q0, q, qd);
         }
@@ -163,7 +208,8 @@ impl<const N: usize> Actuator<N> {
         let h = self.h;
         for s in 0..self.sub {
             let j = k * self.sub + s;
-            let u = self.torque(nominal, commands, j, q, qd);
+            let u = self.limit(self.torque(nominal, commands, j, q, qd));
+            self.limited = u;
             // First-order torque loop, exact for an input held over the plant step.
             for i in 0..N {
                 self.acting[i] += self.lag * (u[i] - self.acting[i]);

@@ -6,9 +6,10 @@
 //! The values below called *typical* are orders of magnitude for geared arm joints, not
 //! measurements of a particular robot; where a published figure exists it is cited.
 //!
-//! Left out (listed in the issue, not simulated here): series-elastic actuators (Baxter's
-//! joints have springs between gearbox and link, with a torque loop closed on the spring
-//! deflection), torque-sensor quantization and noise, command-rate limits.
+//! The command-rate limit is the actuator's ([`crate::rate_limit`]). Left out (listed in the
+//! issue, not simulated here): series-elastic actuators (Baxter's joints have springs between
+//! gearbox and link, with a torque loop closed on the spring deflection), torque-sensor
+//! quantization and noise.
 
 use serde::Serialize;
 use symdyn_runtime::Robot;

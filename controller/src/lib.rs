@@ -16,6 +16,8 @@
 //!   joint), and its model in the predictor.
 //! * [`effects`]: what the plant has and the model does not (friction, a push, encoder
 //!   quantization).
+//! * [`network`], [`rate_limit`]: the robot's side of the link: network jitter and packet
+//!   loss behind a time-stamped buffer, and the command-rate limit.
 //! * [`disturbance`]: the optional estimate d̂ of a constant unmodelled torque.
 //! * [`observer`]: the prediction-error disturbance observer, stable through the delay.
 //! * [`robust`]: joint friction in the controller's model and an identified model under the
@@ -49,6 +51,7 @@ pub mod law;
 pub mod linalg;
 pub mod linear;
 pub mod margin;
+pub mod network;
 #[cfg(feature = "numeric")]
 pub mod numeric;
 pub mod observer;
@@ -57,6 +60,7 @@ pub mod perturb;
 pub mod plant;
 mod poly;
 pub mod predictor;
+pub mod rate_limit;
 pub mod rng;
 pub mod robust;
 pub mod sample;
@@ -73,6 +77,7 @@ pub use effects::{JointFriction, PlantEffects, Push};
 pub use error::ControlError;
 pub use gains::Gains;
 pub use law::{ErrorState, TrackingLaw};
+pub use network::Network;
 pub use predictor::{Predictor, Scheme};
 pub use sample::Sample;
 pub use servo::{Command, JointPd, RobotSideLoop, ServoSettings};

@@ -10,7 +10,9 @@ use crate::disturbance::TorqueOffset;
 use crate::effects::Friction;
 pub use crate::effects::PlantEffects;
 use crate::linalg::max_abs;
+use crate::network::{Network, applied_indices};
 use crate::plant::{Adjusted, Firmware, GravityCompensated, Scaled};
+use crate::rate_limit::RateLimit;
 use crate::rng::Rng;
 pub use crate::sample::Sample;
 use crate::servo::Command;
@@ -71,6 +73,18 @@ pub struct SimConfig<const N: usize> {
     pub open_loop: bool,
     /// What the plant has that the model does not: friction, a push, encoder quantization.
     pub effects: PlantEffects,
+    /// The network between controller and robot (jitter and losses, [`crate::network`]);
+    /// `None`: every command arrives. Its largest delay must not exceed the plant's delay.
+    pub network: Option<Network>,
+    /// The measurement delay S (s, a whole number of samples): the controller reads at t the
+    /// state of `t − S` (and the effort reported with it), and is stepped at that time stamp,
+    /// so its `delay` must be the total D + S it compensates; the plant's input delay is then
+    /// `plant_delay`, by default `delay − S`. No command is computed before the first
+    /// measurement arrives (t = S): the robot keeps its initial input until `D + S`.
+    pub measurement_delay: f64,
+    /// The robot's command-rate limit (N·m/s, [`crate::rate_limit`]), unknown to the
+    /// controller; `None`: none.
+    pub command_rate_limit: Option<f64>,
 }
 
 impl<const N: usize> SimConfig<N> {
@@ -92,6 +106,9 @@ impl<const N: usize> SimConfig<N> {
             torque_lag: None,
             open_loop: false,
             effects: PlantEffects::default(),
+            network: None,
+            measurement_delay: 0.0,
+            command_rate_limit: None,
         }
     }
 }
@@ -105,12 +122,15 @@ pub struct SimResult<const N: usize> {
     pub summary: Summary,
 }
 
-/// The checked plant settings of a run: plant step, plant delay, error window.
+/// The checked plant settings of a run: plant step, plant delay, error window, measurement
+/// delay (samples), rate limit.
 struct PlantSetup {
     h: f64,
     plant_delay: f64,
     delay_steps: usize,
     window: [f64; 2],
+    measurement_steps: usize,
+    rate: Option<RateLimit>,
 }
 
 fn check<const N: usize>(config: &SimConfig<N>) -> Result<PlantSetup, ControlError> {
@@ -163,7 +183,10 @@ fn check<const N: usize>(config: &SimConfig<N>) -> Result<PlantSetup, ControlErr
             "torque lag {tau} s must be finite and non-negative"
         ));
     }
-    let plant_delay = config.plant_delay.unwrap_or(cc.delay.seconds());
+    let measurement_steps = measurement_samples(config)?;
+    let plant_delay = config
+        .plant_delay
+        .unwrap_or(cc.delay.seconds() - config.measurement_delay);
     let dp = SampledDelay::new(plant_delay, h).map_err(|e| match e {
         ControlError::DelayNotMultiple { below, above, .. } => ControlError::InvalidConfig(format!(
             "plant delay {plant_delay} s is not a whole number of plant steps of {h} s (nearest: {below} s, {above} s)"
@@ -179,12 +202,51 @@ fn check<const N: usize>(config: &SimConfig<N>) -> Result<PlantSetup, ControlErr
             window[0], window[1]
         ));
     }
+    if let Some(n) = &config.network {
+        n.validate(dp.sampled_seconds())?;
+    }
+    let rate = config
+        .command_rate_limit
+        .map(|l| RateLimit::new(l, h))
+        .transpose()?;
     Ok(PlantSetup {
         h,
         plant_delay,
         delay_steps: dp.samples(),
         window,
+        measurement_steps,
+        rate,
     })
+}
+
+/// The measurement delay in samples: a whole number of them, at most the delay the controller
+/// compensates (which includes it), and not with the open-loop ablation (whose nominal
+/// simulation is not delayed).
+fn measurement_samples<const N: usize>(config: &SimConfig<N>) -> Result<usize, ControlError> {
+    let (s, cc) = (config.measurement_delay, &config.controller);
+    let m = SampledDelay::new(s, cc.ts()).map_err(|e| match e {
+        ControlError::DelayNotMultiple { below, above, .. } => ControlError::InvalidConfig(format!(
+            "measurement delay {s} s is not a whole number of samples of {} s (nearest: {below} s, {above} s)",
+            cc.ts()
+        )),
+        ControlError::InvalidDelay(_) => ControlError::InvalidConfig(format!(
+            "measurement delay {s} s must be finite and non-negative"
+        )),
+        other => other,
+    })?;
+    if m.samples() > cc.delay.samples() {
+        return Err(ControlError::InvalidConfig(format!(
+            "measurement delay {s} s exceeds the delay the controller compensates, {} s \
+             (the input delay plus the measurement delay)",
+            cc.delay.seconds()
+        )));
+    }
+    if m.samples() > 0 && config.open_loop {
+        return Err(ControlError::InvalidConfig(
+            "the open-loop ablation does not take a measurement delay".into(),
+        ));
+    }
+    Ok(m.samples())
 }
 
 fn summarize<const N: usize>(
@@ -292,7 +354,7 @@ where
             "the plant change time {t} s must be finite and non-negative"
         )));
     }
-    let (h, dp) = (setup.h, setup.delay_steps);
+    let (h, dp, m) = (setup.h, setup.delay_steps, setup.measurement_steps);
     let compensate = cc.initial_input.plant_compensates_gravity();
     let friction = Friction(config.effects.friction);
     let scaled = Scaled::new(plant, config.mass_scale);
@@ -340,6 +402,7 @@ where
         ts,
         h,
         lag: lag.map_or(1.0, |tau| -(-h / tau).exp_m1()),
+        hold_steps: dp + m * config.plant_substeps,
     };
     let mut act = Actuator::new(
         act_setup(config.torque_lag),
@@ -348,6 +411,13 @@ where
         servo,
         q0,
     );
+    act.rate = setup.rate;
+    act.network = config
+        .network
+        .map(|n| applied_indices(&n.deliveries(steps + 1, dp as f64 * h)));
+    // The measurements on their way to the controller: (q, q̇, reported effort) per sample.
+    let mut in_flight: Vec<([f64; N], [f64; N], [f64; N])> =
+        Vec::with_capacity(if m > 0 { steps + 1 } else { 0 });
     // The open-loop ablation's nominal simulation: the model, its firmware, the same commands.
     let mut twin = config.open_loop.then(|| {
         let a = Actuator::new(act_setup(None), ctrl.initial_command(), hold(), servo, q0);
@@ -359,6 +429,17 @@ where
         let t = k as f64 * ts;
         let (qm, qdm) = measure(&mut rng, &config.effects, &q, &qd);
         let cmd = match &twin {
+            None if m > 0 => {
+                // The controller reads the measurement taken S ago, at its time stamp.
+                in_flight.push((qm, qdm, act.effort));
+                match k.checked_sub(m) {
+                    Some(i) => {
+                        let (q_s, qd_s, effort) = &in_flight[i];
+                        ctrl.command_with_effort(i as f64 * ts, q_s, qd_s, Some(effort))
+                    }
+                    None => ctrl.initial_command(),
+                }
+            }
             None => ctrl.command_with_effort(t, &qm, &qdm, Some(&act.effort)),
             Some((tq, tqd, _)) => {
                 ctrl.command_anchored(t, (tq, tqd), (&qm, &qdm), Some(&act.effort))
@@ -369,7 +450,7 @@ where
         let tau = if config.torque_lag.is_some() {
             act.acting
         } else {
-            act.reported(&model, &commands, k * act.substeps(), &q, &qd)
+            act.reported_limited(&model, &commands, k * act.substeps(), &q, &qd)
         };
         let sample = Sample::at(
             t,

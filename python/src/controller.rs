@@ -18,10 +18,12 @@ use crate::robot::PyRobot;
 /// robot file (compiled by the JIT) or a `Robot`; the keyword arguments are those of
 /// `simulate` that describe the controller (`trajectory`, `no_predictor`, `scheme`,
 /// `no_midpoint`, `alpha`, `beta`, `initial`, `disturbance_estimate`, `disturbance_filter`,
-/// `robot_side_loop`) with the same defaults (for Baxter, the paper's task and setting: torque
-/// mode, the robot compensating its own gravity), plus `tolerance` (s, how far a step's time
-/// may be from its sample time; default Ts/10). Plant settings (`plant_friction`, `noise`, …)
-/// are refused: the plant is yours.
+/// `robot_side_loop`, `measurement_delay`) with the same defaults (for Baxter, the paper's task
+/// and setting: torque mode, the robot compensating its own gravity), plus `tolerance` (s, how
+/// far a step's time may be from its sample time; default Ts/10). With `measurement_delay=S`
+/// the controller compensates D + S (`delay` reports it): step it with each measurement's own
+/// time stamp. Plant settings (`plant_friction`, `noise`, `packet_loss`, …) are refused: the
+/// plant is yours.
 ///
 /// Call `step(t, q, qd)` at t = 0, Ts, 2·Ts, …; it returns the torque to send now, which
 /// the robot applies at t + D (over [0, D) it applies `initial_torque`). Errors:
@@ -35,7 +37,7 @@ pub struct PyController {
 }
 
 /// The settings a `Controller` takes (the rest of `simulate`'s are the plant's or the run's).
-const CONTROLLER_KEYWORDS: [&str; 11] = [
+const CONTROLLER_KEYWORDS: [&str; 12] = [
     "trajectory",
     "no_predictor",
     "scheme",
@@ -47,6 +49,7 @@ const CONTROLLER_KEYWORDS: [&str; 11] = [
     "disturbance_filter",
     "robot_side_loop",
     "servo",
+    "measurement_delay",
 ];
 
 fn step_error(e: StepError) -> PyErr {

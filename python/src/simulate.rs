@@ -17,7 +17,7 @@ use crate::arrays::to_numpy;
 use crate::errors::{SimulationError, SymdynError, UnknownRobotError};
 
 /// Every keyword argument `simulate` takes.
-const KEYWORDS: [&str; 28] = [
+const KEYWORDS: [&str; 33] = [
     "delay",
     "robot",
     "trajectory",
@@ -45,6 +45,11 @@ const KEYWORDS: [&str; 28] = [
     "seed",
     "robot_side_loop",
     "servo",
+    "network_delay",
+    "delay_jitter",
+    "packet_loss",
+    "measurement_delay",
+    "command_rate_limit",
     "out",
 ];
 
@@ -137,6 +142,11 @@ pub(crate) fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> 
         "mass_scale" => s.mass_scale = number(key, v)?,
         "plant_delay" => s.plant_delay = Some(number(key, v)?),
         "noise" => s.noise = number(key, v)?,
+        "network_delay" => s.network_delay = number(key, v)?,
+        "delay_jitter" => s.delay_jitter = number(key, v)?,
+        "packet_loss" => s.packet_loss = number(key, v)?,
+        "measurement_delay" => s.measurement_delay = number(key, v)?,
+        "command_rate_limit" => s.command_rate_limit = Some(number(key, v)?),
         "seed" => {
             s.seed = v
                 .extract::<u64>()

@@ -56,7 +56,10 @@ def simulate(**flags: Any) -> Dict[str, Any]:
     ``robot_side_loop="off" | "mhat:20" | "diagonal:20" | "diagonal:KP,KD"`` (``servo`` is the
     old name), ``open_loop=True`` (commands from the model alone), ``plant_friction=[viscous,
     coulomb]``, ``payload=kg, payload_at=t``, ``push=[joint, nm, t0, t1]``,
-    ``encoder_resolution=rad``.
+    ``encoder_resolution=rad``; the link to the robot: ``network_delay=s, delay_jitter=s,
+    packet_loss=p`` (commands buffered and applied at exactly t + D; a lost one holds the last),
+    ``measurement_delay=s`` (the controller reads the state of t − S and compensates D + S),
+    ``command_rate_limit=nm_per_s``.
     Returns ``summary``, ``report``, ``joint_names`` and arrays ``t`` (s,), ``q``, ``qd``,
     ``q_des``, ``qd_des``, ``e1``, ``tau_cmd``, ``tau``, ``q_pred`` (s, n)."""
 
@@ -67,7 +70,8 @@ class Controller:
     ``Controller(robot="baxter_left", delay=1.0, **settings)``: ``robot`` is a compiled-in name,
     a robot file (JIT) or a ``Robot``. Settings are ``simulate``'s controller keywords
     (``trajectory``, ``no_predictor``, ``scheme``, ``no_midpoint``, ``alpha``, ``beta``,
-    ``initial``, ``disturbance_estimate``, ``disturbance_filter``, ``robot_side_loop``) with its
+    ``initial``, ``disturbance_estimate``, ``disturbance_filter``, ``robot_side_loop``,
+    ``measurement_delay``: the controller then compensates D + S) with its
     defaults (Baxter: the paper's task, torque mode, gravity compensated by the robot), and
     ``tolerance`` (s; default ``ts / 10``). Plant keywords raise ``SimulationError``."""
 

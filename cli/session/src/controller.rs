@@ -92,8 +92,10 @@ trait Stepper: Send + Sync {
 }
 
 /// The settings of [`crate::simulate`] that describe the plant (or the run), not the
-/// controller: a controller stepped by its caller refuses them.
-const PLANT_SETTINGS: [&str; 13] = [
+/// controller: a controller stepped by its caller refuses them. The measurement delay is not
+/// among them: it is what the controller compensates on top of D (its `delay` is D + S, and
+/// its caller steps it with each measurement's own time stamp).
+const PLANT_SETTINGS: [&str; 17] = [
     "duration",
     "plant_model",
     "param_error",
@@ -107,6 +109,10 @@ const PLANT_SETTINGS: [&str; 13] = [
     "mass_scale",
     "plant_delay",
     "noise",
+    "network_delay",
+    "delay_jitter",
+    "packet_loss",
+    "command_rate_limit",
 ];
 
 /// The fields of `s` that differ from the defaults and belong to the plant.
@@ -126,6 +132,10 @@ fn plant_settings_given(s: &SimulateSettings) -> Vec<&'static str> {
         s.mass_scale != d.mass_scale,
         s.plant_delay.is_some(),
         s.noise != d.noise,
+        s.network_delay != d.network_delay,
+        s.delay_jitter != d.delay_jitter,
+        s.packet_loss != d.packet_loss,
+        s.command_rate_limit.is_some(),
     ];
     PLANT_SETTINGS
         .iter()
@@ -172,7 +182,8 @@ pub struct StepController {
     pub joint_names: Vec<String>,
     /// The sampling period Ts (s).
     pub ts: f64,
-    /// The delay D the controller compensates (s).
+    /// The delay the controller compensates (s): D, plus the measurement delay if one was
+    /// given (a command computed from the measurement stamped t acts at t + D + S).
     pub delay: f64,
     /// The torque the plant must apply over [−D, 0), before the first command arrives.
     pub initial_torque: Vec<f64>,

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use symdyn_controller::sim::Noise;
 use symdyn_controller::{
-    Gains, InitialInput, JointFriction, PlantEffects, Push, RobotSideLoop, Scheme,
+    Gains, InitialInput, JointFriction, Network, PlantEffects, Push, RobotSideLoop, Scheme,
 };
 use symdyn_experiments::{NO_PREDICTOR_GAIN, PREDICTOR_GAIN, RunSettings, TASK_DURATION};
 use symdyn_generated::Robot;
@@ -102,7 +102,8 @@ pub struct SimulateSettings {
     pub robot: String,
     /// Task file (default: the robot's built-in task; required for robots without one).
     pub trajectory: Option<PathBuf>,
-    /// Input delay D (s), a whole number of samples of Ts = 0.01 s, at most 10 s.
+    /// Input delay D (s), a whole number of samples of Ts = 0.01 s, at most 10 s: a command
+    /// sent at t acts at t + D. With a measurement delay S the controller compensates D + S.
     pub delay: f64,
     /// Run the plain law κ(E(t)) without a predictor.
     pub no_predictor: bool,
@@ -150,11 +151,24 @@ pub struct SimulateSettings {
     pub plant_delay: Option<f64>,
     /// Standard deviation of the angle measurement noise (rad; velocity noise is 10× in rad/s).
     pub noise: f64,
-    /// Seed of the measurement noise and of the parameter errors.
+    /// Seed of the measurement noise, of the parameter errors and of the network's draws.
     pub seed: u64,
     /// The joint loop on the robot's side of the delay that executes the commands; `None`
     /// (default): torque mode, the paper's setting.
     pub robot_side_loop: Option<RobotSideLoop>,
+    /// The smallest network delay D_net_min (s); each command's network delay is uniform on
+    /// `[network_delay, network_delay + delay_jitter]`, which must lie within D.
+    pub network_delay: f64,
+    /// The width of the network delay's distribution (s).
+    pub delay_jitter: f64,
+    /// The probability that a command is lost (`[0, 1)`); the robot holds the last one.
+    pub packet_loss: f64,
+    /// Measurement delay S (s, a whole number of samples): the controller reads the state of
+    /// t − S and compensates D + S.
+    pub measurement_delay: f64,
+    /// The robot's limit on the rate of change of the applied torque (N·m/s, every joint),
+    /// unknown to the controller.
+    pub command_rate_limit: Option<f64>,
 }
 
 impl SimulateSettings {
@@ -187,6 +201,11 @@ impl SimulateSettings {
             noise: 0.0,
             seed: 1,
             robot_side_loop: None,
+            network_delay: 0.0,
+            delay_jitter: 0.0,
+            packet_loss: 0.0,
+            measurement_delay: 0.0,
+            command_rate_limit: None,
         }
     }
 
@@ -255,11 +274,89 @@ impl SimulateSettings {
                 "--payload-at {t} needs a time ≥ 0 s and a --payload > 0"
             )));
         }
+        s.network = self.network()?;
+        s.measurement_delay = self.checked_measurement_delay()?;
+        s.command_rate_limit = self.command_rate_limit;
+        if let Some(l) = self.command_rate_limit
+            && !(l.is_finite() && l > 0.0)
+        {
+            return Err(Error::Usage(format!(
+                "--command-rate-limit {l} N·m/s must be a positive number"
+            )));
+        }
         s.noise = (self.noise > 0.0).then_some(Noise {
             q_std: self.noise,
             qd_std: 10.0 * self.noise,
             seed: self.seed,
         });
+        Ok(s)
+    }
+}
+
+impl SimulateSettings {
+    /// The network of `--network-delay`, `--delay-jitter` and `--packet-loss` (`None` when all
+    /// are zero), checked against the input delay the robot releases commands at.
+    fn network(&self) -> Result<Option<Network>, Error> {
+        for (flag, v) in [
+            ("--network-delay", self.network_delay),
+            ("--delay-jitter", self.delay_jitter),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::Usage(format!(
+                    "{flag} {v} s must be a non-negative number"
+                )));
+            }
+        }
+        let p = self.packet_loss;
+        if !(p.is_finite() && (0.0..1.0).contains(&p)) {
+            return Err(Error::Usage(format!(
+                "--packet-loss {p} must be a probability in [0, 1)"
+            )));
+        }
+        if self.network_delay == 0.0 && self.delay_jitter == 0.0 && p == 0.0 {
+            return Ok(None);
+        }
+        let release = self.plant_delay.unwrap_or(self.delay);
+        let largest = self.network_delay + self.delay_jitter;
+        if largest > release * (1.0 + 1e-12) {
+            return Err(Error::Usage(format!(
+                "--delay-jitter: the largest network delay, --network-delay {} s + \
+                 --delay-jitter {} s = {largest} s, exceeds the input delay {release} s at \
+                 which the robot applies each command (--delay, or --plant-delay)",
+                self.network_delay, self.delay_jitter
+            )));
+        }
+        Ok(Some(Network {
+            min_delay: self.network_delay,
+            jitter: self.delay_jitter,
+            loss: p,
+            seed: self.seed,
+        }))
+    }
+
+    /// `--measurement-delay`: non-negative, finite, a whole number of samples.
+    fn checked_measurement_delay(&self) -> Result<f64, Error> {
+        let (s, ts) = (self.measurement_delay, symdyn_experiments::PAPER_TS);
+        if !(s.is_finite() && s >= 0.0) {
+            return Err(Error::Usage(format!(
+                "--measurement-delay {s} s must be a non-negative number"
+            )));
+        }
+        let n = (s / ts).round();
+        if (s - n * ts).abs() > 1e-9 * (1.0 + s) {
+            return Err(Error::Usage(format!(
+                "--measurement-delay {s} s is not a whole number of samples of Ts = {ts} s \
+                 (nearest: {} s, {} s)",
+                (s / ts).floor() * ts,
+                (s / ts).floor() * ts + ts
+            )));
+        }
+        if s > symdyn_experiments::MAX_DELAY {
+            return Err(Error::Usage(format!(
+                "--measurement-delay {s} s is above the cap of {} s",
+                symdyn_experiments::MAX_DELAY
+            )));
+        }
         Ok(s)
     }
 }

@@ -147,9 +147,28 @@ pub struct SimulateArgs {
     /// Standard deviation of the angle measurement noise (rad; velocity noise is 10× in rad/s).
     #[arg(long, default_value_t = 0.0)]
     pub noise: f64,
-    /// Seed of the measurement noise and of the parameter errors.
+    /// Seed of the measurement noise, of the parameter errors and of the network's draws.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// The smallest network delay D_net_min (s) of the link to the robot.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub network_delay: f64,
+    /// Network jitter (s): each command's network delay is uniform on [D_net_min, D_net_min +
+    /// JITTER], at most D; the robot buffers the commands and applies each at exactly t + D.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub delay_jitter: f64,
+    /// Probability that a command is lost, in [0, 1) (seeded by --seed); the robot holds the
+    /// last command it applied. The controller is not told.
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub packet_loss: f64,
+    /// Measurement delay S (s, a whole number of samples): the controller reads the state of
+    /// t − S and compensates D + S (--delay stays the input delay).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub measurement_delay: f64,
+    /// The robot's limit on how fast the applied torque changes (N·m/s per joint, e.g. 1000,
+    /// Franka's), clamped at every plant step; unknown to the controller.
+    #[arg(long, allow_negative_numbers = true)]
+    pub command_rate_limit: Option<f64>,
     /// A joint loop on the robot's side of the delay, undelayed, executing the commands as
     /// set-points: `off` (torque mode, the paper's setting), `mhat:OMEGA` (inertia-shaped,
     /// bandwidth ω rad/s, at most 100 at the plant's 1 kHz), `diagonal:OMEGA` (per-joint PD,
@@ -281,6 +300,11 @@ impl SimulateArgs {
             noise: self.noise,
             seed: self.seed,
             robot_side_loop: self.robot_side_loop.0,
+            network_delay: self.network_delay,
+            delay_jitter: self.delay_jitter,
+            packet_loss: self.packet_loss,
+            measurement_delay: self.measurement_delay,
+            command_rate_limit: self.command_rate_limit,
         })
     }
 }

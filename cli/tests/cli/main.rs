@@ -16,4 +16,5 @@ mod excite;
 mod files_trust;
 mod hardening;
 mod identify;
+mod network;
 mod real_arms;

@@ -9,7 +9,7 @@ use crate::task::{PAPER_TS, TASK_DURATION, baxter_pick_and_place};
 use symdyn_controller::margin::min_delay_margin;
 use symdyn_controller::sim::Noise;
 use symdyn_controller::{
-    ControlError, ControllerConfig, Gains, InitialInput, PlantEffects, QuinticTrajectory,
+    ControlError, ControllerConfig, Gains, InitialInput, Network, PlantEffects, QuinticTrajectory,
     RobotSideLoop, Sample, SampledDelay, Scheme, SimConfig, Summary,
 };
 
@@ -22,7 +22,8 @@ pub const MAX_DURATION: f64 = 600.0;
 /// The settings of one run of the task.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunSettings<const N: usize> {
-    /// Input delay D the controller compensates (s), a whole number of samples of `ts`.
+    /// Input delay D (s), a whole number of samples of `ts`: a command sent at t acts at
+    /// t + D. The controller compensates D + [`measurement_delay`](Self::measurement_delay).
     pub delay: f64,
     /// The controller's sampling period (s).
     pub ts: f64,
@@ -56,6 +57,12 @@ pub struct RunSettings<const N: usize> {
     pub open_loop: bool,
     /// What the plant has that the model does not (friction, a push, encoder quantization).
     pub effects: PlantEffects,
+    /// Network jitter and packet loss behind the robot's buffer ([`SimConfig::network`]).
+    pub network: Option<Network>,
+    /// Measurement delay S (s, a whole number of samples; [`SimConfig::measurement_delay`]).
+    pub measurement_delay: f64,
+    /// The robot's command-rate limit (N·m/s), unknown to the controller.
+    pub command_rate_limit: Option<f64>,
 }
 
 impl<const N: usize> RunSettings<N> {
@@ -81,6 +88,9 @@ impl<const N: usize> RunSettings<N> {
             robot_side_loop: None,
             open_loop: false,
             effects: PlantEffects::default(),
+            network: None,
+            measurement_delay: 0.0,
+            command_rate_limit: None,
         }
     }
 
@@ -103,6 +113,7 @@ impl<const N: usize> RunSettings<N> {
         for (what, v) in [
             ("delay", self.delay),
             ("plant delay", self.plant_delay.unwrap_or(0.0)),
+            ("measurement delay", self.measurement_delay),
         ] {
             if v > MAX_DELAY {
                 return Err(ControlError::InvalidConfig(format!(
@@ -116,14 +127,34 @@ impl<const N: usize> RunSettings<N> {
                 self.duration
             )));
         }
-        let mut cc = ControllerConfig::new(SampledDelay::new(self.delay, self.ts)?, self.gains);
+        // The controller compensates the input and the measurement delay together.
+        let compensated = if self.measurement_delay > 0.0 {
+            SampledDelay::new(self.delay, self.ts)?;
+            self.delay + self.measurement_delay
+        } else {
+            self.delay
+        };
+        if compensated > MAX_DELAY {
+            return Err(ControlError::InvalidConfig(format!(
+                "the delay compensated, {} s of input delay + {} s of measurement delay, is \
+                 above the cap of {MAX_DELAY} s",
+                self.delay, self.measurement_delay
+            )));
+        }
+        let mut cc = ControllerConfig::new(SampledDelay::new(compensated, self.ts)?, self.gains);
         cc.predictor = self.predictor;
         cc.initial_input = self.initial_input;
         cc.disturbance_filter = self.disturbance_estimate;
         cc.robot_side_loop = self.robot_side_loop;
         let mut cfg = SimConfig::new(cc, self.duration);
         cfg.mass_scale = self.mass_scale;
-        cfg.plant_delay = self.plant_delay;
+        cfg.plant_delay = match self.plant_delay {
+            None if self.measurement_delay > 0.0 => Some(self.delay),
+            d => d,
+        };
+        cfg.network = self.network;
+        cfg.measurement_delay = self.measurement_delay;
+        cfg.command_rate_limit = self.command_rate_limit;
         cfg.noise = self.noise;
         cfg.window = self.window;
         cfg.torque_lag = self.torque_lag;
@@ -192,6 +223,13 @@ pub struct PlantReport {
     pub robot_side_loop: Option<RobotSideLoop>,
     /// Friction, push and encoder quantization of the plant.
     pub effects: PlantEffects,
+    /// The network's delay distribution, loss probability and seed; `null`: every command
+    /// arrives.
+    pub network: Option<Network>,
+    /// The measurement delay S (s); the summary's `delay` is the D + S compensated.
+    pub measurement_delay: f64,
+    /// The robot's command-rate limit (N·m/s), if any.
+    pub command_rate_limit: Option<f64>,
 }
 
 /// One run: its summary (serialized, as `symdyn simulate` prints it) and its time series.
@@ -272,6 +310,9 @@ where
             disturbance_estimate: settings.disturbance_estimate,
             robot_side_loop: settings.robot_side_loop,
             effects: settings.effects,
+            network: settings.network,
+            measurement_delay: settings.measurement_delay,
+            command_rate_limit: settings.command_rate_limit,
         },
         summary: r.summary,
         samples: r.samples,

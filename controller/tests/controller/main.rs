@@ -22,6 +22,7 @@ mod linear;
 mod margin;
 mod missing_limits;
 mod nan;
+mod network;
 mod observer;
 mod plant;
 mod predictor;

@@ -218,3 +218,20 @@ fn arms_of_five_four_and_ten_joints_converge_on_their_tasks() {
         assert!(err < 1e-3, "{name}: max |e1| over the last second {err}");
     }
 }
+
+#[test]
+fn the_link_settings_are_refused_and_the_measurement_delay_is_compensated() {
+    let mut s = SimulateSettings::new(0.5);
+    s.delay_jitter = 0.1;
+    s.packet_loss = 0.05;
+    s.command_rate_limit = Some(1000.0);
+    let e = StepController::new(&s).err().expect("refused").to_string();
+    for name in ["delay_jitter", "packet_loss", "command_rate_limit"] {
+        assert!(e.contains(name), "{name}: {e}");
+    }
+    // The measurement delay is the controller's to compensate: D + S.
+    let mut s = SimulateSettings::new(0.5);
+    s.measurement_delay = 0.1;
+    let c = StepController::new(&s).unwrap();
+    assert!((c.delay - 0.6).abs() < 1e-12, "{}", c.delay);
+}
