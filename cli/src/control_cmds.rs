@@ -239,6 +239,11 @@ mod tests {
             noise: 0.0,
             seed: 1,
             robot_side_loop: args::LoopArg(None),
+            network_delay: 0.0,
+            delay_jitter: 0.0,
+            packet_loss: 0.0,
+            measurement_delay: 0.0,
+            command_rate_limit: None,
             out: Some(out),
         }
     }
