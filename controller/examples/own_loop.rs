@@ -23,8 +23,8 @@ use std::collections::VecDeque;
 
 use symdyn_controller::{Controller, ControllerConfig, Gains, InitialInput, QuinticTrajectory};
 use symdyn_controller::{SampledDelay, Trajectory, plant::GravityCompensated};
-use symdyn_generated::Robot;
 use symdyn_generated::baxter_left::BaxterLeft;
+use symdyn_generated::{InverseDynamics, Robot};
 
 /// The user's plant: Baxter's joints obeying the generated model plus damping, integrated
 /// their own way.

@@ -3,18 +3,17 @@
 
 use symdyn_runtime::Robot;
 
-pub use crate::actuator::HOLD_BANDWIDTH;
 use crate::actuator::{Actuator, ActuatorSetup, HoldLoop};
 use crate::delay::SampledDelay;
 use crate::disturbance::TorqueOffset;
 use crate::effects::Friction;
-pub use crate::effects::PlantEffects;
+use crate::effects::PlantEffects;
 use crate::linalg::max_abs;
 use crate::network::{Network, applied_indices};
 use crate::plant::{Adjusted, Firmware, GravityCompensated, Scaled};
 use crate::rate_limit::RateLimit;
 use crate::rng::Rng;
-pub use crate::sample::Sample;
+use crate::sample::Sample;
 use crate::servo::Command;
 use crate::summary::{RunInfo, Summary};
 use crate::{ControlError, Controller, ControllerConfig, InitialInput, Trajectory};
@@ -73,7 +72,7 @@ pub struct SimConfig<const N: usize> {
     pub open_loop: bool,
     /// What the plant has that the model does not: friction, a push, encoder quantization.
     pub effects: PlantEffects,
-    /// The network between controller and robot (jitter and losses, [`crate::network`]);
+    /// The network between controller and robot (jitter and losses, [`Network`](crate::Network));
     /// `None`: every command arrives. Its largest delay must not exceed the plant's delay.
     pub network: Option<Network>,
     /// The measurement delay S (s, a whole number of samples): the controller reads at t the
@@ -82,7 +81,7 @@ pub struct SimConfig<const N: usize> {
     /// `plant_delay`, by default `delay − S`. No command is computed before the first
     /// measurement arrives (t = S): the robot keeps its initial input until `D + S`.
     pub measurement_delay: f64,
-    /// The robot's command-rate limit (N·m/s, [`crate::rate_limit`]), unknown to the
+    /// The robot's command-rate limit (N·m/s, [`RateLimit`](crate::RateLimit)), unknown to the
     /// controller; `None`: none.
     pub command_rate_limit: Option<f64>,
 }

@@ -3,8 +3,7 @@
 
 use std::path::Path;
 
-use symdyn_identify::robot_file::identify_robot_file;
-use symdyn_identify::{BaseRegressor, JointFriction};
+use symdyn_identify::{BaseRegressor, JointFriction, identify_robot_file};
 
 use crate::Error;
 use crate::output::{Inputs, StagedFile, stage};

@@ -4,12 +4,12 @@
 
 use std::path::PathBuf;
 
-use symdyn_controller::sim::Noise;
+use symdyn_controller::Noise;
 use symdyn_controller::{
     Gains, InitialInput, JointFriction, Network, PlantEffects, Push, RobotSideLoop, Scheme,
 };
 use symdyn_experiments::{NO_PREDICTOR_GAIN, PREDICTOR_GAIN, RunSettings, TASK_DURATION};
-use symdyn_generated::Robot;
+use symdyn_generated::{InverseDynamics, Robot};
 
 use crate::Error;
 
@@ -195,7 +195,7 @@ impl SimulateSettings {
             open_loop: false,
             torque_lag: None,
             disturbance_estimate: false,
-            disturbance_filter: symdyn_controller::disturbance::DEFAULT_FILTER,
+            disturbance_filter: symdyn_controller::DEFAULT_FILTER,
             mass_scale: 1.0,
             plant_delay: None,
             noise: 0.0,

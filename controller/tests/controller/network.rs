@@ -3,11 +3,11 @@
 //! checked against numbers built outside the simulator (the constant-delay run, a hand-built
 //! hold of the command sequence, the run with the delays moved to the input, the limit itself).
 
-use symdyn_controller::test_arms::TwoLinkArm;
 use symdyn_controller::{
     ControllerConfig, Gains, Network, QuinticTrajectory, SampledDelay, SimConfig, SimResult,
     simulate,
 };
+use symdyn_test_support::arms::TwoLinkArm;
 
 const TS: f64 = 0.01;
 

@@ -101,29 +101,27 @@ pub fn instruction_set() -> InstructionSet {
         return isa;
     }
     let best = supported();
-    let isa = asked_instruction_set()
-        .filter(|a| *a <= best)
-        .unwrap_or(best);
+    #[cfg(feature = "std")]
+    let isa = asked_instruction_set(best).unwrap_or(best);
+    #[cfg(not(feature = "std"))]
+    let isa = best;
     CHOSEN.store(isa.to_u8(), Ordering::Relaxed);
     isa
 }
 
-/// The instruction set `SYMDYN_ISA` names, if any (never without the `std` feature).
-fn asked_instruction_set() -> Option<InstructionSet> {
-    #[cfg(feature = "std")]
-    {
-        extern crate std;
-        let v = std::env::var("SYMDYN_ISA").ok()?;
-        [
-            InstructionSet::Sse2,
-            InstructionSet::Avx2,
-            InstructionSet::Avx512,
-        ]
-        .into_iter()
-        .find(|i| i.name() == v.trim())
-    }
-    #[cfg(not(feature = "std"))]
-    None
+/// `SYMDYN_ISA`'s instruction set, if it names one no wider than `best`.
+#[cfg(feature = "std")]
+fn asked_instruction_set(best: InstructionSet) -> Option<InstructionSet> {
+    extern crate std;
+    let v = std::env::var("SYMDYN_ISA").ok()?;
+    [
+        InstructionSet::Sse2,
+        InstructionSet::Avx2,
+        InstructionSet::Avx512,
+    ]
+    .into_iter()
+    .find(|i| i.name() == v.trim())
+    .filter(|a| *a <= best)
 }
 
 /// Makes batched calls use `isa` from now on; refused (returns the one in use) if the CPU

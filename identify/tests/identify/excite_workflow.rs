@@ -7,11 +7,11 @@ use std::time::Instant;
 
 use crate::support::base_of;
 use nalgebra::{DMatrix, DVector};
-use symdyn_identify::excite::{ExciteOptions, design_excitation};
-use symdyn_identify::physical::physical_parameters;
-use symdyn_identify::robot_file::{Provenance, identified_robot_file};
-use symdyn_identify::synthesize::{FnTorques, synthesize};
+use symdyn_identify::physical_parameters;
 use symdyn_identify::{BaseRegressor, Compiled};
+use symdyn_identify::{ExciteOptions, design_excitation};
+use symdyn_identify::{FnTorques, synthesize};
+use symdyn_identify::{Provenance, identified_robot_file};
 use symdyn_model::parse_robot_str;
 
 #[test]

@@ -3,9 +3,9 @@
 
 use serde::Serialize;
 use symdyn_controller::ControlError;
-use symdyn_identify::excite::{ExciteOptions, TrajectoryPoint, design_excitation};
-use symdyn_identify::synthesize::{ModelTorques, synthesize};
 use symdyn_identify::{Compiled, DriveTerms, Friction, Options, Sample, identify};
+use symdyn_identify::{ExciteOptions, TrajectoryPoint, design_excitation};
+use symdyn_identify::{ModelTorques, synthesize};
 use symdyn_model::Model;
 use symdyn_runtime::AnyRobot;
 
@@ -74,7 +74,7 @@ pub fn identify_plant(
         .source_files()
         .first()
         .ok_or_else(|| bad("identify", "no robot file text".into()))?;
-    let (file, _) = symdyn_identify::robot_file::identify_robot_file(
+    let (file, _) = symdyn_identify::identify_robot_file(
         source.text,
         &regressor,
         &pi_b,
@@ -86,7 +86,7 @@ pub fn identify_plant(
     let model = symdyn_model::parse_robot_str("identified", std::path::Path::new("."), &file.text)
         .map_err(|e| bad("identified robot file", e.to_string()))?
         .without_drives();
-    let coef = |j: usize, f: fn(&symdyn_identify::report::JointFriction) -> Option<f64>| {
+    let coef = |j: usize, f: fn(&symdyn_identify::JointFriction) -> Option<f64>| {
         id.friction.get(j).and_then(f).unwrap_or(0.0).max(0.0)
     };
     Ok(IdentifiedModel {

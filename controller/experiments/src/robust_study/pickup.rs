@@ -2,7 +2,7 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use symdyn_runtime::{Dynamics, JointLimits, Robot};
+use symdyn_runtime::{Dynamics, InverseDynamics, JointLimits, Robot};
 
 /// A plant that becomes another at a given time (a payload picked up). The simulator integrates
 /// its plant by RK4 only (four forward-dynamics calls per plant step, nothing else calls the
@@ -34,7 +34,7 @@ impl<'a, const N: usize> Pickup<'a, N> {
     }
 }
 
-impl<const N: usize> Robot<N> for Pickup<'_, N> {
+impl<const N: usize> InverseDynamics<N> for Pickup<'_, N> {
     fn name(&self) -> &'static str {
         self.before.name()
     }
@@ -53,11 +53,14 @@ impl<const N: usize> Robot<N> for Pickup<'_, N> {
     fn gravity(&self, q: &[f64; N]) -> [f64; N] {
         self.now().gravity(q)
     }
-    fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
-        self.now().mass_matrix_inverse(q)
-    }
     fn bias(&self, q: &[f64; N], qd: &[f64; N]) -> [f64; N] {
         self.now().bias(q, qd)
+    }
+}
+
+impl<const N: usize> Robot<N> for Pickup<'_, N> {
+    fn mass_matrix_inverse(&self, q: &[f64; N]) -> [[f64; N]; N] {
+        self.now().mass_matrix_inverse(q)
     }
     fn forward_dynamics(&self, q: &[f64; N], qd: &[f64; N], tau: &[f64; N]) -> [f64; N] {
         let r = self.now().forward_dynamics(q, qd, tau);
