@@ -22,6 +22,9 @@
 //!   [`JointFriction`], a [`Push`], encoder quantization), [`simulate`], [`simulate_plant`] and
 //!   [`simulate_plants`] with [`SimConfig`] and measurement [`Noise`], and the figures of merit
 //!   of a run, [`Summary`] (NaN-aware: a non-finite sample ends the run as diverged).
+//! * The robot's side of the link: the [`Network`] (jitter behind a time-stamped buffer, packet
+//!   loss, [`applied_indices`]) and the command-rate limit [`RateLimit`]
+//!   ([`FRANKA_TORQUE_RATE`]).
 //! * [`plant`]: the delayed plant's models (RK4, zero-order hold, model and delay mismatch, the
 //!   firmware's gravity compensation).
 //! * [`integral`]: integral action on the measured error, with its gain margin through the
@@ -54,6 +57,7 @@ mod law;
 mod linalg;
 mod linear;
 mod margin;
+mod network;
 #[cfg(feature = "numeric")]
 pub mod numeric;
 pub mod observer;
@@ -62,6 +66,7 @@ pub mod perturb;
 pub mod plant;
 mod poly;
 mod predictor;
+mod rate_limit;
 mod rng;
 pub mod robust;
 mod sample;
@@ -82,7 +87,9 @@ pub use effects::{
 pub use error::ControlError;
 pub use gains::Gains;
 pub use law::{ErrorState, TrackingLaw, saturate};
+pub use network::{NETWORK_SEED_SALT, Network, applied_indices};
 pub use predictor::{Predictor, Scheme};
+pub use rate_limit::{FRANKA_TORQUE_RATE, RateLimit};
 pub use sample::Sample;
 pub use servo::{
     Command, DEFAULT_DAMPING, DEFAULT_OMEGA, FIRMWARE_STEP, JointPd, MAX_DAMPING_STEP,
