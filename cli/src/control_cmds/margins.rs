@@ -1,5 +1,5 @@
-//! `symdyn sweep`'s margin curves: margins.csv, margin_pickup_bound.csv and one figure per
-//! perturbation (margin_<family>.svg), from [`symdyn_experiments::margin_curves`].
+//! `symdyn sweep`'s margin curves: `margins.csv`, `margin_pickup_bound.csv` and one figure per
+//! perturbation (`margin_<family>.svg`), from [`symdyn_experiments::margin_curves`].
 
 use symdyn_experiments::margin_curves::{MarginStudy, Perturbation, TARGET};
 
