@@ -9,15 +9,15 @@ use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use symdyn_session::{
-    SchemeChoice, SimulateSettings, Simulation, friction_from, initial_input_from_name,
-    parse_robot_side_loop, push_from,
+    IntegralGain, SchemeChoice, SimulateSettings, Simulation, friction_from,
+    initial_input_from_name, parse_robot_side_loop, push_from,
 };
 
 use crate::arrays::to_numpy;
 use crate::errors::{SimulationError, SymdynError, UnknownRobotError};
 
 /// Every keyword argument `simulate` takes.
-const KEYWORDS: [&str; 33] = [
+const KEYWORDS: [&str; 34] = [
     "delay",
     "robot",
     "trajectory",
@@ -50,6 +50,7 @@ const KEYWORDS: [&str; 33] = [
     "packet_loss",
     "measurement_delay",
     "command_rate_limit",
+    "integral",
     "out",
 ];
 
@@ -147,6 +148,14 @@ pub(crate) fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> 
         "packet_loss" => s.packet_loss = number(key, v)?,
         "measurement_delay" => s.measurement_delay = number(key, v)?,
         "command_rate_limit" => s.command_rate_limit = Some(number(key, v)?),
+        // `integral="auto"` or a gain k_I (1/s³).
+        "integral" => {
+            let text = match v.extract::<String>() {
+                Ok(t) => t,
+                Err(_) => format!("{:?}", number(key, v)?),
+            };
+            s.integral = Some(IntegralGain::parse(&text).map_err(|e| bad(key, e))?);
+        }
         "seed" => {
             s.seed = v
                 .extract::<u64>()

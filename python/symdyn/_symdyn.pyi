@@ -59,7 +59,9 @@ def simulate(**flags: Any) -> Dict[str, Any]:
     ``encoder_resolution=rad``; the link to the robot: ``network_delay=s, delay_jitter=s,
     packet_loss=p`` (commands buffered and applied at exactly t + D; a lost one holds the last),
     ``measurement_delay=s`` (the controller reads the state of t − S and compensates D + S),
-    ``command_rate_limit=nm_per_s``.
+    ``command_rate_limit=nm_per_s``; integral action on the measured error (torque mode, an
+    extension beyond the paper): ``integral="auto"`` (a third of its margin through the delay)
+    or ``integral=k_i``.
     Returns ``summary``, ``report``, ``joint_names`` and arrays ``t`` (s,), ``q``, ``qd``,
     ``q_des``, ``qd_des``, ``e1``, ``tau_cmd``, ``tau``, ``q_pred`` (s, n)."""
 

@@ -58,3 +58,20 @@ def test_bad_settings_have_the_command_lines_messages_or_name_the_keyword():
         symdyn.simulate(delay=0.1, robot="nope")
     with pytest.raises(symdyn.SimulationError, match="delay"):
         symdyn.simulate()
+
+
+def test_integral_action_reaches_the_run_and_bad_gains_raise():
+    # Integral action (an extension beyond the paper) from the keyword, as `--integral`.
+    fixed = symdyn.simulate(delay=0.5, duration=0.6, integral=2.0)["summary"]
+    assert fixed["integral_gain"] == 2.0
+    auto = symdyn.simulate(delay=0.5, duration=0.6, integral="auto")["summary"]
+    # Routh at D = 0: s³ + 6s² + 9s + k is stable for k < 6 · 9 = 54 (α = β = 3), and a delay
+    # only lowers that margin; `auto` is a third of the margin at the run's D.
+    assert 0.0 < auto["integral_margin"] < 54.0
+    assert auto["integral_gain"] == pytest.approx(auto["integral_margin"] / 3.0, rel=1e-12)
+    assert symdyn.simulate(delay=0.5, duration=0.6)["summary"]["integral_gain"] is None
+    for bad in (-1.0, "fast", float("nan")):
+        with pytest.raises(symdyn.SimulationError):
+            symdyn.simulate(delay=0.5, duration=0.6, integral=bad)
+    with pytest.raises(symdyn.SimulationError):
+        symdyn.simulate(delay=0.5, duration=0.6, integral=1.0, robot_side_loop="mhat:20")
