@@ -7,7 +7,7 @@
 use libfuzzer_sys::fuzz_target;
 use symdyn_controller::Trajectory;
 use symdyn_experiments::parse_task;
-use symdyn_generated::Robot;
+use symdyn_generated::InverseDynamics;
 use symdyn_generated::baxter_left::BaxterLeft;
 
 fuzz_target!(|data: &[u8]| {
