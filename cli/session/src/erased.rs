@@ -8,6 +8,7 @@ use symdyn_generated::{Dynamics, Function, InverseDynamics, JointLimits, Robot};
 
 use crate::Error;
 use crate::evaluate::{Backend, Evaluator};
+use crate::interned::{interned, interned_str};
 
 /// `Robot<N>` over an [`Evaluator`]. Every quantity is one catalogue call (no allocation on the
 /// compiled and JIT backends); slower than a robot's own generated type by the call's checks,
@@ -48,7 +49,7 @@ impl<const N: usize> Erased<N> {
             Backend::Jit(_) | Backend::Interpreted(_) => {
                 let joints = robot.model.joints();
                 let names: [&'static str; N] =
-                    std::array::from_fn(|i| &*Box::leak(joints[i].name.clone().into_boxed_str()));
+                    std::array::from_fn(|i| interned_str(&joints[i].name));
                 let limits: [JointLimits; N] = std::array::from_fn(|i| {
                     let l = joints[i].limits;
                     JointLimits {
@@ -58,10 +59,7 @@ impl<const N: usize> Erased<N> {
                         effort: l.effort,
                     }
                 });
-                (
-                    Some(&*Box::leak(Box::new(names))),
-                    Some(&*Box::leak(Box::new(limits))),
-                )
+                (Some(interned(names)), Some(interned(limits)))
             }
             Backend::Numeric => (None, None),
         };

@@ -26,6 +26,7 @@ mod eval;
 mod evaluate;
 mod identified_file;
 pub mod input;
+mod interned;
 pub mod measured;
 pub mod output;
 mod plant;

@@ -183,7 +183,7 @@ impl Evaluator {
         backend: impl FnOnce(Expansion, &'static str) -> Backend,
     ) -> Evaluator {
         let parameters = model.standard_parameters();
-        let name: &'static str = Box::leak(model.name().to_string().into_boxed_str());
+        let name = crate::interned::interned_str(model.name());
         let (base_count, base_parameters, base_parameter_names) = (
             e.base.count(),
             e.base.reduce(&parameters),
@@ -236,7 +236,7 @@ impl Evaluator {
     fn numeric_of(model: Arc<Model>, source: String) -> Evaluator {
         Evaluator {
             backend: Backend::Numeric,
-            name: Box::leak(model.name().to_string().into_boxed_str()),
+            name: crate::interned::interned_str(model.name()),
             dof: model.dof(),
             base_count: 0,
             parameters: model.standard_parameters(),
