@@ -47,6 +47,30 @@ pub fn refused(o: &Output, needles: &[&str]) {
     }
 }
 
+/// Runs a short `simulate --out` for each bad set of `flags` and asserts each is refused naming
+/// its needle, with nothing written in a fresh folder tagged `tag`.
+#[track_caller]
+pub fn simulate_refuses_and_writes_nothing(tag: &str, cases: &[(&[&str], &str)]) {
+    let d = temp(tag);
+    let out = d.join("a/run");
+    let o = out.to_str().unwrap();
+    for (flags, needle) in cases {
+        let mut a = vec![
+            "simulate",
+            "--delay",
+            "0.1",
+            "--duration",
+            "0.3",
+            "--out",
+            o,
+        ];
+        a.extend_from_slice(flags);
+        refused(&symdyn(&a), &[needle]);
+    }
+    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
+    let _ = std::fs::remove_dir_all(&d);
+}
+
 /// Every number of a JSON value (nested arrays flattened, row-major).
 pub fn flat(v: &Value) -> Vec<f64> {
     match v {

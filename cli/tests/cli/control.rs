@@ -176,72 +176,44 @@ fn integral_action_is_reported_and_bad_gains_are_refused() {
     let s = &run(&["--integral", "auto", "--open-loop"])["summary"];
     assert!((s["integral_gain"].as_f64().unwrap() - margin / 3.0).abs() < 1e-9 * margin);
     assert_eq!(s["feedback_through_delay"], "none");
-    let d = temp("integral-flags");
-    let out = d.join("a/run");
-    let o = out.to_str().unwrap();
-    for (flags, needle) in [
-        (&["--integral", "-1"][..], "integral gain"),
-        (&["--integral", "nan"], "integral gain"),
-        (&["--integral", "fast"], "integral gain"),
-        (
-            &["--integral", "1", "--robot-side-loop", "mhat:20"],
-            "torque mode",
-        ),
-    ] {
-        let mut a = vec![
-            "simulate",
-            "--delay",
-            "0.1",
-            "--duration",
-            "0.3",
-            "--out",
-            o,
-        ];
-        a.extend_from_slice(flags);
-        refused(&symdyn(&a), &[needle]);
-    }
-    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
-    let _ = std::fs::remove_dir_all(&d);
+    simulate_refuses_and_writes_nothing(
+        "integral-flags",
+        &[
+            (&["--integral", "-1"][..], "integral gain"),
+            (&["--integral", "nan"], "integral gain"),
+            (&["--integral", "fast"], "integral gain"),
+            (
+                &["--integral", "1", "--robot-side-loop", "mhat:20"],
+                "torque mode",
+            ),
+        ],
+    );
 }
 
 /// Bad values of the plant and mode flags of issue 22: exit 2, a message naming the problem,
 /// nothing written.
 #[test]
 fn bad_plant_and_mode_flags_are_errors_and_write_nothing() {
-    let d = temp("plant-flags");
-    let out = d.join("a/run");
-    let o = out.to_str().unwrap();
-    for (flags, needle) in [
-        (&["--plant-friction", "-1,0"][..], "friction"),
-        (&["--plant-friction", "0.1"], "VISCOUS,COULOMB"),
-        (&["--plant-friction", "0.1,nan"], "friction"),
-        (&["--push", "9,1,0,1"], "joint 9"),
-        (&["--push", "1.5,1,0,1"], "joint"),
-        (&["--push", "1,1,2,1"], "push interval"),
-        (&["--push", "1,1,0"], "JOINT,NM,T0,T1"),
-        (&["--encoder-resolution", "0"], "encoder resolution"),
-        (&["--encoder-resolution", "1"], "encoder resolution"),
-        (&["--payload-at", "-1", "--payload", "1"], "--payload-at"),
-        (&["--payload-at", "1"], "--payload"),
-        (&["--robot-side-loop", "diagonal:1e6,1e4"], "too stiff"),
-        (&["--robot-side-loop", "diagonal:-3"], "positive"),
-        (&["--robot-side-loop", "foo:3"], "robot-side loop"),
-        (&["--robot-side-loop", "mhat:x"], "not a number"),
-    ] {
-        let mut a = vec![
-            "simulate",
-            "--delay",
-            "0.1",
-            "--duration",
-            "0.3",
-            "--out",
-            o,
-        ];
-        a.extend_from_slice(flags);
-        refused(&symdyn(&a), &[needle]);
-    }
-    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
-    let _ = std::fs::remove_dir_all(&d);
+    simulate_refuses_and_writes_nothing(
+        "plant-flags",
+        &[
+            (&["--plant-friction", "-1,0"][..], "friction"),
+            (&["--plant-friction", "0.1"], "VISCOUS,COULOMB"),
+            (&["--plant-friction", "0.1,nan"], "friction"),
+            (&["--push", "9,1,0,1"], "joint 9"),
+            (&["--push", "1.5,1,0,1"], "joint"),
+            (&["--push", "1,1,2,1"], "push interval"),
+            (&["--push", "1,1,0"], "JOINT,NM,T0,T1"),
+            (&["--encoder-resolution", "0"], "encoder resolution"),
+            (&["--encoder-resolution", "1"], "encoder resolution"),
+            (&["--payload-at", "-1", "--payload", "1"], "--payload-at"),
+            (&["--payload-at", "1"], "--payload"),
+            (&["--robot-side-loop", "diagonal:1e6,1e4"], "too stiff"),
+            (&["--robot-side-loop", "diagonal:-3"], "positive"),
+            (&["--robot-side-loop", "foo:3"], "robot-side loop"),
+            (&["--robot-side-loop", "mhat:x"], "not a number"),
+        ],
+    );
 }
 
 #[test]

@@ -6,42 +6,28 @@ use crate::common::*;
 
 #[test]
 fn bad_link_flags_are_errors_and_write_nothing() {
-    let d = temp("link-flags");
-    let out = d.join("a/run");
-    let o = out.to_str().unwrap();
-    for (flags, needle) in [
-        (&["--delay-jitter", "-0.01"][..], "--delay-jitter"),
-        (&["--delay-jitter", "nan"], "--delay-jitter"),
-        (&["--delay-jitter", "0.11"], "exceeds the input delay"),
-        (
-            &["--network-delay", "0.05", "--delay-jitter", "0.06"],
-            "largest network delay",
-        ),
-        (&["--network-delay", "-1"], "--network-delay"),
-        (&["--packet-loss", "1"], "--packet-loss"),
-        (&["--packet-loss", "-0.1"], "--packet-loss"),
-        (&["--packet-loss", "nan"], "--packet-loss"),
-        (&["--measurement-delay", "0.015"], "whole number of samples"),
-        (&["--measurement-delay", "-0.01"], "--measurement-delay"),
-        (&["--measurement-delay", "inf"], "--measurement-delay"),
-        (&["--command-rate-limit", "0"], "--command-rate-limit"),
-        (&["--command-rate-limit", "-5"], "--command-rate-limit"),
-        (&["--command-rate-limit", "nan"], "--command-rate-limit"),
-    ] {
-        let mut a = vec![
-            "simulate",
-            "--delay",
-            "0.1",
-            "--duration",
-            "0.3",
-            "--out",
-            o,
-        ];
-        a.extend_from_slice(flags);
-        refused(&symdyn(&a), &[needle]);
-    }
-    assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
-    let _ = std::fs::remove_dir_all(&d);
+    simulate_refuses_and_writes_nothing(
+        "link-flags",
+        &[
+            (&["--delay-jitter", "-0.01"][..], "--delay-jitter"),
+            (&["--delay-jitter", "nan"], "--delay-jitter"),
+            (&["--delay-jitter", "0.11"], "exceeds the input delay"),
+            (
+                &["--network-delay", "0.05", "--delay-jitter", "0.06"],
+                "largest network delay",
+            ),
+            (&["--network-delay", "-1"], "--network-delay"),
+            (&["--packet-loss", "1"], "--packet-loss"),
+            (&["--packet-loss", "-0.1"], "--packet-loss"),
+            (&["--packet-loss", "nan"], "--packet-loss"),
+            (&["--measurement-delay", "0.015"], "whole number of samples"),
+            (&["--measurement-delay", "-0.01"], "--measurement-delay"),
+            (&["--measurement-delay", "inf"], "--measurement-delay"),
+            (&["--command-rate-limit", "0"], "--command-rate-limit"),
+            (&["--command-rate-limit", "-5"], "--command-rate-limit"),
+            (&["--command-rate-limit", "nan"], "--command-rate-limit"),
+        ],
+    );
 }
 
 #[test]
