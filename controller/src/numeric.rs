@@ -4,6 +4,7 @@
 use std::sync::Mutex;
 
 use symdyn_model::Model;
+use symdyn_model::interned::{interned, interned_str};
 use symdyn_model::numeric::{self, Workspace};
 use symdyn_runtime::{InverseDynamics, JointLimits, Robot};
 
@@ -24,8 +25,9 @@ impl<const N: usize> NumericRobot<N> {
     /// Wraps `model`; error unless it has exactly N joints and a regular mass matrix (a
     /// plant is simulated through its forward dynamics, which a singular M does not have: it
     /// would give huge or non-finite accelerations and a run reported unstable for a reason
-    /// that is the model's, not the loop's). Leaks the model's name, joint names and limits
-    /// once (the trait hands out `'static` references).
+    /// that is the model's, not the loop's). The model's name, joint names and limits are
+    /// interned (the trait hands out `'static` references): one copy per distinct value, however
+    /// many robots are made.
     pub fn new(model: Model) -> Result<Self, ControlError> {
         if model.dof() != N {
             return Err(ControlError::InvalidConfig(format!(
@@ -40,11 +42,9 @@ impl<const N: usize> NumericRobot<N> {
                 why: why.to_string(),
             });
         }
-        let name: &'static str = Box::leak(model.name().to_string().into_boxed_str());
-        let names: [&'static str; N] = core::array::from_fn(|i| {
-            let s: &'static str = Box::leak(model.joints()[i].name.clone().into_boxed_str());
-            s
-        });
+        let name = interned_str(model.name());
+        let names: [&'static str; N] =
+            core::array::from_fn(|i| interned_str(&model.joints()[i].name));
         let limits: [JointLimits; N] = core::array::from_fn(|i| {
             let l = model.joints()[i].limits;
             JointLimits {
@@ -58,8 +58,8 @@ impl<const N: usize> NumericRobot<N> {
             ws: Mutex::new(Workspace::new(&model)),
             model,
             name,
-            names: Box::leak(Box::new(names)),
-            limits: Box::leak(Box::new(limits)),
+            names: interned(names),
+            limits: interned(limits),
         })
     }
 

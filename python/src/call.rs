@@ -58,7 +58,7 @@ fn results(robot: &Evaluator, f: Function) -> Vec<(&'static str, Vec<usize>)> {
     f.outputs()
         .iter()
         .map(|o| {
-            let dims = o.shape.dims(robot.dof, robot.base_count);
+            let dims = o.shape.dims(robot.counts());
             (o.name, dims.as_slice().to_vec())
         })
         .collect()

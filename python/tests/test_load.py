@@ -125,3 +125,18 @@ def test_a_loaded_batch_names_the_state_that_overflows(root):
         loaded.bias(np.zeros((5, 6)), qd)
     with pytest.raises(symdyn.NonFiniteError, match=r"^state 3: tau\[\d+\] is not finite"):
         loaded.inverse_dynamics(np.zeros((5, 6)), qd, np.zeros((5, 6)))
+
+
+def test_a_mimic_robot_files_regressor_has_ten_columns_per_chain_body(root):
+    """The mimic joint's body has parameters of its own: Y is n × 10·bodies, and Y π is the
+    inverse dynamics without the armature (Y π = τ − (Aᵀ diag(armature) A) q̈, here with q̈ = 0
+    so that the armature drops out)."""
+    r = symdyn.load(str(root / "tests/robots/mimic/planar_mimic.toml"))
+    n, bodies = r.dof, r.parameters.size // 10
+    assert bodies > n
+    rng = np.random.default_rng(3)
+    q, qd, qdd = rng.uniform(-1, 1, n), rng.uniform(-1, 1, n), np.zeros(n)
+    y = r.regressor(q, qd, qdd)
+    assert y.shape == (n, 10 * bodies)
+    tau = r.inverse_dynamics(q, qd, qdd)
+    assert close(y @ r.parameters, tau, 1e-10), np.abs(y @ r.parameters - tau).max()

@@ -307,7 +307,7 @@ pub fn bench(robot: &str, millis: u64) -> Result<Bench, Error> {
 fn regressor_rows(r: &dyn AnyRobot, states: &[f64], budget: Duration) -> Vec<Row> {
     let n = r.dof();
     let b = r.inertial_parameters().base_count();
-    let mut y = vec![0.0; 10 * n * n];
+    let mut y = vec![0.0; n * r.inertial_parameters().standard.len()];
     let mut rows = Vec::new();
     for (name, base) in [("regressor", false), ("base_regressor", true)] {
         let generated_ns = time_per_call(STATES, budget, || {

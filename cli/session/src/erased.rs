@@ -8,7 +8,7 @@ use symdyn_generated::{Dynamics, Function, InverseDynamics, JointLimits, Robot};
 
 use crate::Error;
 use crate::evaluate::{Backend, Evaluator};
-use crate::interned::{interned, interned_str};
+use symdyn_model::interned::{interned, interned_str};
 
 /// `Robot<N>` over an [`Evaluator`]. Every quantity is one catalogue call (no allocation on the
 /// compiled and JIT backends); slower than a robot's own generated type by the call's checks,

@@ -26,7 +26,6 @@ mod eval;
 mod evaluate;
 mod identified_file;
 pub mod input;
-mod interned;
 pub mod measured;
 pub mod output;
 mod plant;

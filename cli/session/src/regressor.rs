@@ -28,13 +28,15 @@ impl Interpreted {
     pub fn new(sel: &Selected) -> Interpreted {
         let expansion = expand(&sel.model);
         let n = expansion.n;
+        // Ten columns per chain body: more than 10n with mimic joints.
+        let cols = expansion.regressor.len() / n;
         let roots: Vec<Id> = (0..n)
             .flat_map(|j| {
                 let e = &expansion;
                 e.base
                     .columns
                     .iter()
-                    .map(move |&c| e.regressor[j * 10 * n + c])
+                    .map(move |&c| e.regressor[j * cols + c])
             })
             .collect();
         let limits = sel

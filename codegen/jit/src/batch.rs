@@ -2,7 +2,7 @@
 //! result's length per state, and the inputs of [`LANES`] states gathered into the layout of
 //! the lane functions.
 
-use symdyn_runtime::{Argument, CallError, DimensionError, Function};
+use symdyn_runtime::{Argument, CallError, Counts, DimensionError, Function};
 
 use crate::LANES;
 
@@ -16,12 +16,12 @@ pub(crate) struct Sizes {
 }
 
 impl Sizes {
-    /// The lengths of `f`'s results for `n` joints and `b` base parameters.
-    pub fn of(f: Function, n: usize, b: usize) -> Sizes {
+    /// The lengths of `f`'s results for a robot of counts `c`.
+    pub fn of(f: Function, c: Counts) -> Sizes {
         let mut v = [0; MAX_RESULTS];
         let mut len = 0;
         for (slot, o) in v.iter_mut().zip(f.outputs()) {
-            *slot = o.shape.dims(n, b).len();
+            *slot = o.shape.dims(c).len();
             len += 1;
         }
         Sizes { len, v }
@@ -43,20 +43,20 @@ fn dim(argument: &'static str, expected: usize, found: usize) -> CallError {
     })
 }
 
-/// The number of states of a batch of `f` for `n` joints and `b` base parameters, every slice
+/// The number of states of a batch of `f` for a robot of counts `c`, every slice
 /// checked against it (the arguments' count and lengths first, as [`crate::JitRobot::eval`]
 /// checks them, then the results').
 pub(crate) fn check(
     f: Function,
-    n: usize,
-    b: usize,
+    c: Counts,
     args: &[&[f64]],
     out: &[&mut [f64]],
 ) -> Result<usize, CallError> {
     if args.len() != f.arguments().len() {
         return Err(dim("args", f.arguments().len(), args.len()));
     }
-    let sizes = Sizes::of(f, n, b);
+    let n = c.joints;
+    let sizes = Sizes::of(f, c);
     if out.len() != sizes.len() {
         return Err(dim("out", sizes.len(), out.len()));
     }

@@ -4,7 +4,7 @@ use std::time::Duration;
 
 use symdyn_codegen::dynamics::Expansion;
 use symdyn_codegen::expr::Id;
-use symdyn_runtime::{Argument, CallError, DimensionError, Function};
+use symdyn_runtime::{Argument, CallError, Counts, DimensionError, Function};
 
 use crate::{Jit, JitError, JitFunction, LANES, Options, Spec, batch};
 
@@ -39,7 +39,7 @@ pub(crate) fn with_scratch<R>(len: usize, f: impl FnOnce(&mut [f64]) -> R) -> R 
 pub struct JitRobot {
     jit: Jit,
     n: usize,
-    base_count: usize,
+    counts: Counts,
     name: &'static str,
     /// The compiled function of each catalogue entry, by its index in `Function::ALL`.
     index: [Option<usize>; Function::ALL.len()],
@@ -82,7 +82,12 @@ impl JitRobot {
         Ok(JitRobot {
             jit,
             n: e.n,
-            base_count: e.base.count(),
+            counts: Counts {
+                joints: e.n,
+                // Ten regressor columns per chain body (more than n with mimic joints).
+                bodies: e.regressor.len() / (10 * e.n).max(1),
+                base_parameters: e.base.count(),
+            },
             name,
             index,
         })
@@ -91,6 +96,11 @@ impl JitRobot {
     /// Degrees of freedom.
     pub fn dof(&self) -> usize {
         self.n
+    }
+
+    /// What the shapes of the robot's results depend on (joints, chain bodies, base parameters).
+    pub fn counts(&self) -> Counts {
+        self.counts
     }
 
     /// Whether the robot has `f` (a singular M has no M⁻¹, forward dynamics, kinematics or
@@ -141,10 +151,10 @@ impl JitRobot {
         let Some(code) = self.function(f) else {
             return Err(CallError::NoForwardDynamics { robot: self.name });
         };
-        let states = batch::check(f, self.n, self.base_count, args, out)?;
+        let states = batch::check(f, self.counts, args, out)?;
         let lanes = states - states % LANES;
         let n = self.n;
-        let sizes = batch::Sizes::of(f, n, self.base_count);
+        let sizes = batch::Sizes::of(f, self.counts);
         // A batch shorter than the lanes goes straight to the scalar code: no scratch to zero.
         if lanes > 0 {
             self.run_all_lanes(f, &code, &sizes, args, out, lanes)?;
@@ -274,7 +284,7 @@ impl JitRobot {
             return Err(dim("out", outputs.len(), out.len()));
         }
         for (o, s) in outputs.iter().zip(out.iter()) {
-            let expected = o.shape.dims(n, self.base_count).len();
+            let expected = o.shape.dims(self.counts).len();
             if s.len() != expected {
                 return Err(dim(o.name, expected, s.len()));
             }

@@ -110,7 +110,7 @@ fn every_function_of_every_robot_file_is_bit_identical_to_the_graph() {
                 let mut bufs: Vec<Vec<f64>> = f
                     .outputs()
                     .iter()
-                    .map(|o| vec![f64::NAN; o.shape.dims(n, e.base.count()).len()])
+                    .map(|o| vec![f64::NAN; o.shape.dims(jit.counts()).len()])
                     .collect();
                 let mut out: Vec<&mut [f64]> = bufs.iter_mut().map(|b| &mut b[..]).collect();
                 jit.eval(f, &args, &mut out).unwrap();
@@ -348,7 +348,7 @@ fn calls_do_not_allocate() {
         .map(|f| {
             f.outputs()
                 .iter()
-                .map(|o| vec![0.0; o.shape.dims(n, e.base.count()).len()])
+                .map(|o| vec![0.0; o.shape.dims(jit.counts()).len()])
                 .collect()
         })
         .collect();
@@ -385,7 +385,7 @@ fn batches_do_not_allocate() {
         .map(|f| {
             f.outputs()
                 .iter()
-                .map(|o| vec![0.0; states * o.shape.dims(n, e.base.count()).len()])
+                .map(|o| vec![0.0; states * o.shape.dims(jit.counts()).len()])
                 .collect()
         })
         .collect();

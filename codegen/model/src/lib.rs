@@ -29,6 +29,7 @@ mod error;
 mod files;
 mod frame;
 mod inertia;
+pub mod interned;
 mod names;
 pub mod numeric;
 pub mod parameters;

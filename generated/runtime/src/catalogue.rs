@@ -32,7 +32,19 @@ impl Argument {
     }
 }
 
-/// The shape of one result per state, for an `n`-joint robot with `b` base parameters.
+/// What the shapes of a robot's results depend on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Counts {
+    /// Degrees of freedom n (the independent coordinates).
+    pub joints: usize,
+    /// Moving bodies of the chain: n, or more when mimic joints follow others (the regressor has
+    /// ten columns per body, so it is not square in n).
+    pub bodies: usize,
+    /// Base parameters b.
+    pub base_parameters: usize,
+}
+
+/// The shape of one result per state, for a robot of [`Counts`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Shape {
     /// A joint vector, `n`.
@@ -47,7 +59,7 @@ pub enum Shape {
     Jacobian,
     /// One pose per link, `n × 4 × 4`.
     LinkPoses,
-    /// The regressor, `n × 10n`.
+    /// The regressor, `n × 10·bodies` (`n × 10n` without mimic joints).
     Regressor,
     /// The base regressor, `n × b`.
     BaseRegressor,
@@ -55,7 +67,8 @@ pub enum Shape {
 
 impl Shape {
     /// The dimensions, outermost first; the result is their product of values, row-major.
-    pub fn dims(self, n: usize, b: usize) -> Dims {
+    pub fn dims(self, c: Counts) -> Dims {
+        let (n, b) = (c.joints, c.base_parameters);
         match self {
             Shape::Joints => Dims::new(&[n]),
             Shape::JointMatrix => Dims::new(&[n, n]),
@@ -63,7 +76,7 @@ impl Shape {
             Shape::Spatial => Dims::new(&[6]),
             Shape::Jacobian => Dims::new(&[6, n]),
             Shape::LinkPoses => Dims::new(&[n, 4, 4]),
-            Shape::Regressor => Dims::new(&[n, 10 * n]),
+            Shape::Regressor => Dims::new(&[n, 10 * c.bodies]),
             Shape::BaseRegressor => Dims::new(&[n, b]),
         }
     }

@@ -41,7 +41,7 @@ pub use any::{AnyRobot, CallError};
 pub use any::{as_array as __as_array, check_len as __check_len};
 #[doc(hidden)]
 pub use any_derived::copy_rows as __copy_rows;
-pub use catalogue::{Argument, Availability, Dims, Function, Output, Shape};
+pub use catalogue::{Argument, Availability, Counts, Dims, Function, Output, Shape};
 pub use derivatives::{
     Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives,
     forward_dynamics_derivatives_from_ldl, ldl_solve, ldl_solve_flat,

@@ -47,14 +47,14 @@ fn arguments(f: Function, s: &[Vec<f64>; 4]) -> Vec<&[f64]> {
 
 /// `f` of `jit` (`b` base parameters) over the batch `s` through `eval_batch`, and state by state through `eval`;
 /// asserts the two bit for bit.
-fn assert_batch_is_scalar(jit: &JitRobot, b: usize, name: &str, f: Function, s: &[Vec<f64>; 4]) {
+fn assert_batch_is_scalar(jit: &JitRobot, name: &str, f: Function, s: &[Vec<f64>; 4]) {
     let n = jit.dof();
     let args = arguments(f, s);
     let states = s[0].len() / n;
     let lens: Vec<usize> = f
         .outputs()
         .iter()
-        .map(|o| o.shape.dims(n, b).len())
+        .map(|o| o.shape.dims(jit.counts()).len())
         .collect();
     let mut batched: Vec<Vec<f64>> = lens.iter().map(|l| vec![0.5; l * states]).collect();
     let mut slices: Vec<&mut [f64]> = batched.iter_mut().map(|v| &mut v[..]).collect();
@@ -100,7 +100,7 @@ fn jit_batches_are_bit_identical_to_the_scalar_jit_on_every_robot_file() {
         for (f, code) in jit.functions() {
             assert!(code.has_lanes(), "{name} {}", f.name());
             for s in [&s7, &s1, &nan] {
-                assert_batch_is_scalar(&jit, e.base.count(), name, f, s);
+                assert_batch_is_scalar(&jit, name, f, s);
             }
         }
     }

@@ -426,8 +426,8 @@ fn mimic_expansion_matches_pinocchio() {
 }
 
 /// Through the session, the JIT of a robot file with mimic joints against the numeric
-/// reference on every catalogue function but the regressors, which it refuses with an error
-/// (the catalogue's regressor is n × 10n; a coupled chain's has ten columns per chain body).
+/// reference on every catalogue function; the regressors (n × 10·bodies: ten columns per chain
+/// body, mimic joints' included) by `Y π = Y_b π_b = τ − (Aᵀ diag(armature) A) q̈`.
 #[test]
 fn the_jit_of_a_mimic_robot_matches_the_numeric_reference() {
     use crate::jit::{arguments, eval, state};
@@ -445,21 +445,23 @@ fn the_jit_of_a_mimic_robot_matches_the_numeric_reference() {
             for f in Function::ALL {
                 let args = arguments(f, &s);
                 let got = eval(&jit, f, &args);
-                if f == Function::Regressor {
-                    assert!(got.is_err(), "{name}: the regressor is refused");
-                    continue;
-                }
-                if f == Function::BaseRegressor {
-                    // Y_b π_b = τ − (Aᵀ diag(armature) A) q̈, τ by the numeric reference.
-                    let yb = &got.expect("the base regressor")[0];
-                    let fb = rect_matvec(yb, &jit.base_parameters);
+                let regressor = match f {
+                    Function::Regressor => Some(&jit.parameters),
+                    Function::BaseRegressor => Some(&jit.base_parameters),
+                    _ => None,
+                };
+                if let Some(pi) = regressor {
+                    // Y π = τ − (Aᵀ diag(armature) A) q̈, τ by the numeric reference.
+                    let y = &got.expect("the regressor")[0];
+                    assert_eq!(y.len(), model.dof() * pi.len(), "{name} {}", f.name());
+                    let fb = rect_matvec(y, pi);
                     let id = Function::InverseDynamics;
                     let tau = &eval(&numeric, id, &arguments(id, &s)).unwrap()[0];
                     let arm = armature(&model);
                     let want: Vec<f64> = (0..model.dof())
                         .map(|i| tau[i] - arm[i] * s[3][i])
                         .collect();
-                    assert_close(&format!("{name}: Yb pib"), &fb, &want, 1e-9, 1.0);
+                    assert_close(&format!("{name}: {} pi", f.name()), &fb, &want, 1e-9, 1.0);
                     continue;
                 }
                 let (Ok(got), Ok(want)) = (got, eval(&numeric, f, &args)) else {
@@ -495,4 +497,47 @@ fn armature(model: &Model) -> Vec<f64> {
         out[r.source] += r.multiplier * r.multiplier * j.drive.armature;
     }
     out
+}
+
+/// The base regressor `symdyn identify` fits a mimic robot file with (the session's
+/// interpreted/JIT regressor, ten columns per chain body): `Y_b (map π) = τ − (Aᵀ diag(armature)
+/// A) q̈`, τ by the numeric reference.
+#[test]
+fn the_identification_regressor_of_a_mimic_robot_file_gives_its_torques() {
+    use crate::jit::{arguments, eval, state};
+    use symdyn_generated::Function;
+    use symdyn_session::{Evaluator, select, select_regressor};
+    for name in ["mimic_slider", "planar_mimic"] {
+        let path = workspace_root().join(format!("tests/robots/mimic/{name}.toml"));
+        let sel = select(path.to_str().unwrap()).unwrap();
+        let model = sel.model.clone();
+        let reg = select_regressor(&sel).unwrap();
+        let (n, b) = (reg.dof(), reg.base_count());
+        let pi = reg.parameters();
+        assert_eq!(pi.len() % 10, 0);
+        assert!(
+            pi.len() > 10 * n,
+            "{name}: a mimic joint's body has parameters of its own"
+        );
+        let pib = rect_matvec(reg.base_map(), pi);
+        assert_eq!(pib.len(), b);
+        let numeric = Evaluator::interpreted(model.clone(), name.into()).numeric();
+        let mut rng = Rng::new(11);
+        for _ in 0..10 {
+            let s = state(&mut rng, &model);
+            let mut yb = vec![f64::NAN; n * b];
+            reg.base_regressor(&s[0], &s[1], &s[3], &mut yb);
+            let id = Function::InverseDynamics;
+            let tau = &eval(&numeric, id, &arguments(id, &s)).unwrap()[0];
+            let arm = armature(&model);
+            let want: Vec<f64> = (0..n).map(|i| tau[i] - arm[i] * s[3][i]).collect();
+            assert_close(
+                &format!("{name}: Yb pib"),
+                &rect_matvec(&yb, &pib),
+                &want,
+                1e-9,
+                1.0,
+            );
+        }
+    }
 }

@@ -143,13 +143,14 @@ fn columns(robot: &Evaluator, field: Field) -> usize {
     let Field::Result(f, k) = field else {
         return 0;
     };
-    let (n, b) = (robot.dof, robot.base_count);
+    let c = robot.counts();
+    let (n, b) = (c.joints, c.base_parameters);
     match f.outputs()[k].shape {
         Shape::Joints | Shape::Spatial => 0,
         Shape::Pose => 4,
         Shape::JointMatrix | Shape::Jacobian => n,
         Shape::LinkPoses => 16,
-        Shape::Regressor => 10 * n,
+        Shape::Regressor => 10 * c.bodies,
         Shape::BaseRegressor => b,
     }
 }

@@ -14,7 +14,7 @@ mod numeric;
 use std::sync::Arc;
 
 use symdyn_codegen::dynamics::{Expansion, expand};
-use symdyn_generated::{AnyRobot, CallError, Function};
+use symdyn_generated::{AnyRobot, CallError, Counts, Function};
 use symdyn_jit::JitRobot;
 use symdyn_model::Model;
 use symdyn_model::numeric::{NumericError, Workspace};
@@ -183,7 +183,7 @@ impl Evaluator {
         backend: impl FnOnce(Expansion, &'static str) -> Backend,
     ) -> Evaluator {
         let parameters = model.standard_parameters();
-        let name = crate::interned::interned_str(model.name());
+        let name = symdyn_model::interned::interned_str(model.name());
         let (base_count, base_parameters, base_parameter_names) = (
             e.base.count(),
             e.base.reduce(&parameters),
@@ -236,7 +236,7 @@ impl Evaluator {
     fn numeric_of(model: Arc<Model>, source: String) -> Evaluator {
         Evaluator {
             backend: Backend::Numeric,
-            name: crate::interned::interned_str(model.name()),
+            name: symdyn_model::interned::interned_str(model.name()),
             dof: model.dof(),
             base_count: 0,
             parameters: model.standard_parameters(),
@@ -270,10 +270,20 @@ impl Evaluator {
             && !(regressor && matches!(self.backend, Backend::Numeric))
     }
 
+    /// What the shapes of the robot's results depend on.
+    pub fn counts(&self) -> Counts {
+        Counts {
+            joints: self.dof,
+            // π has ten parameters per chain body, mimic joints' bodies included.
+            bodies: self.parameters.len() / 10,
+            base_parameters: self.base_count,
+        }
+    }
+
     /// The number of values of each result of `f` per state ([`Function::outputs`]).
     pub fn output_lengths(&self, f: Function) -> impl Iterator<Item = usize> + use<> {
-        let (n, b) = (self.dof, self.base_count);
-        f.outputs().iter().map(move |o| o.shape.dims(n, b).len())
+        let c = self.counts();
+        f.outputs().iter().map(move |o| o.shape.dims(c).len())
     }
 
     /// A context for a call of one or many states.

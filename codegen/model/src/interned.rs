@@ -1,7 +1,8 @@
 //! Values the runtime's traits hand out as `&'static` (a robot's name, its joint names and
 //! limits) for robots made at run time from a robot file. Each distinct value is leaked once and
 //! kept in a registry: a process that opens the same robot a thousand times (a Python session, a
-//! fuzzer) holds one copy, and every copy stays reachable, so nothing is lost track of.
+//! fuzzer) holds one copy, and every copy stays reachable, so nothing is lost track of. The
+//! session's run-time robots and the controller's `NumericRobot` share it.
 
 use std::any::Any;
 use std::sync::Mutex;
@@ -11,7 +12,7 @@ static VALUES: Mutex<Vec<&'static (dyn Any + Send + Sync)>> = Mutex::new(Vec::ne
 
 /// `value` with a `'static` lifetime: the registered copy if an equal one exists, else `value`,
 /// registered.
-pub(crate) fn interned<T: Any + Send + Sync + PartialEq>(value: T) -> &'static T {
+pub fn interned<T: Any + Send + Sync + PartialEq>(value: T) -> &'static T {
     // A panic elsewhere while the lock was held leaves the list itself intact.
     let mut values = VALUES.lock().unwrap_or_else(|e| e.into_inner());
     let existing = values
@@ -26,7 +27,7 @@ pub(crate) fn interned<T: Any + Send + Sync + PartialEq>(value: T) -> &'static T
 }
 
 /// A string with a `'static` lifetime ([`interned`]).
-pub(crate) fn interned_str(s: &str) -> &'static str {
+pub fn interned_str(s: &str) -> &'static str {
     interned(s.to_string()).as_str()
 }
 
