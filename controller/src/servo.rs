@@ -48,12 +48,17 @@ pub struct ServoSettings {
     pub damping: f64,
 }
 
+impl ServoSettings {
+    /// [`DEFAULT_OMEGA`] and [`DEFAULT_DAMPING`] (a constant, for constant tables of modes).
+    pub const DEFAULT: ServoSettings = ServoSettings {
+        omega: DEFAULT_OMEGA,
+        damping: DEFAULT_DAMPING,
+    };
+}
+
 impl Default for ServoSettings {
     fn default() -> Self {
-        Self {
-            omega: DEFAULT_OMEGA,
-            damping: DEFAULT_DAMPING,
-        }
+        Self::DEFAULT
     }
 }
 

@@ -3,6 +3,7 @@
 
 use std::time::{Duration, Instant};
 
+use symdyn_experiments::StepMode;
 use symdyn_generated::Function;
 use symdyn_model::numeric::{self, Workspace};
 
@@ -357,7 +358,7 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
     )
     .map_err(|e| Error::Usage(e.to_string()))?;
     let l = symdyn_experiments::control_step_latency(&BaxterLeft, &traj, 100_000);
-    let servo = Some(symdyn_controller::RobotSideLoop::mhat());
+    let servo = StepMode::RobotSide(symdyn_controller::RobotSideLoop::mhat());
     let ls = symdyn_experiments::control_step_latency_with(&BaxterLeft, &traj, 100_000, servo);
     // The same with the articulated-body forward dynamics, back to back.
     let aba_ns = symdyn_experiments::bench_baxter_control_step_ns(&BaxterAba, iters);
@@ -381,6 +382,9 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
         },
         latency_row("control_step_latency", &l),
         latency_row("control_step_latency_servo", &ls),
+    ]);
+    rows.extend(other_mode_rows(&traj));
+    rows.extend([
         Row {
             name: "control_step_aba".into(),
             generated_ns: aba_ns,
@@ -400,6 +404,25 @@ fn extra_rows(robot: &str, budget: std::time::Duration) -> Result<Vec<Row>, Erro
         },
     ]);
     Ok(rows)
+}
+
+/// `control_step_latency_<mode>` of every [`StepMode`] but the torque mode and the
+/// inertia-shaped loop (timed over 100 000 steps above), over 10 000 steps each.
+fn other_mode_rows(traj: &symdyn_controller::QuinticTrajectory<7>) -> Vec<Row> {
+    use symdyn_generated::baxter_left::BaxterLeft;
+    StepMode::ALL
+        .iter()
+        .filter(|m| {
+            !matches!(
+                m,
+                StepMode::Torque | StepMode::RobotSide(symdyn_controller::RobotSideLoop::Mhat(_))
+            )
+        })
+        .map(|&m| {
+            let l = symdyn_experiments::control_step_latency_with(&BaxterLeft, traj, 10_000, m);
+            latency_row(&format!("control_step_latency_{}", m.name()), &l)
+        })
+        .collect()
 }
 
 /// A bench row of control-step latency percentiles (no numeric counterpart).

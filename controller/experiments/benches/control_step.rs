@@ -5,7 +5,7 @@
 use symdyn_controller::{
     Controller, ControllerConfig, Gains, QuinticTrajectory, Scheme, Trajectory,
 };
-use symdyn_experiments::baxter_pick_and_place;
+use symdyn_experiments::{StepMode, baxter_pick_and_place};
 use symdyn_generated::baxter_left::BaxterLeft;
 use symdyn_generated::{InverseDynamics, Robot};
 use symdyn_test_support::arms::TwoLinkArm;
@@ -69,4 +69,30 @@ fn baxter_numeric_resim_d1(bencher: divan::Bencher) {
     let robot = symdyn_controller::numeric::NumericRobot::<7>::new(model).unwrap();
     let traj = baxter_pick_and_place(robot.joint_names(), robot.limits()).unwrap();
     run(bencher, &robot, &traj, false);
+}
+
+/// Every controller mode on Baxter, D = 1 s ([`StepMode`]; the robot-side loops with κ at the
+/// middle of the hold interval), the measured state following the task.
+#[divan::bench(args = StepMode::ALL.map(|m| m.name()))]
+fn baxter_mode(bencher: divan::Bencher, mode: &str) {
+    let robot = BaxterLeft;
+    let traj = baxter_pick_and_place(robot.joint_names(), robot.limits()).unwrap();
+    let m = StepMode::ALL
+        .into_iter()
+        .find(|m| m.name() == mode)
+        .unwrap();
+    let mut cfg = config::<7>(false);
+    m.configure(&mut cfg);
+    let q0 = traj.sample(0.0).q;
+    let mut c = Controller::new(&robot, &traj, cfg, &q0).unwrap();
+    let mut k = 0usize;
+    bencher.bench_local(|| {
+        k += 1;
+        if k.is_multiple_of(500) {
+            c.reset();
+        }
+        let t = (k % 500) as f64 * 0.01;
+        let d = traj.sample(t);
+        c.step(divan::black_box(t), divan::black_box(&d.q), &d.qd)
+    });
 }

@@ -4,9 +4,11 @@ use std::time::Instant;
 
 use symdyn_runtime::Robot;
 
+use symdyn_controller::integral::{IntegralAction, gain_for_delay};
+use symdyn_controller::observer::filter_for_delay;
 use symdyn_controller::{
-    Controller, ControllerConfig, Gains, InitialInput, RobotSideLoop, SampledDelay, Scheme,
-    Trajectory,
+    Controller, ControllerConfig, DEFAULT_FILTER, Gains, InitialInput, JointPd, RobotSideLoop,
+    SampledDelay, Scheme, ServoSettings, Trajectory,
 };
 
 use crate::task::PAPER_TS;
@@ -26,13 +28,81 @@ pub struct Latency {
     pub period_ns: f64,
 }
 
+/// What a timed control step computes: each of the controller's modes (the simulator's open
+/// loop is not one: it feeds the same torque-mode step a simulated state instead of the measured
+/// one, so its step costs what [`StepMode::Torque`]'s does).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepMode {
+    /// The paper's torque mode: κ at the start of the hold interval.
+    Torque,
+    /// Torque mode with the one-step disturbance estimate d̂ in the predictor and the law.
+    OneStepEstimate,
+    /// Torque mode with the prediction-error observer (filter 6D/π).
+    PredictionObserver,
+    /// Torque mode with integral action on the measured error.
+    Integral,
+    /// Set-points for a robot-side loop, the loop modelled in the predictor at every RK4 stage
+    /// (the diagonal loops at the firmware's 1 ms step), κ at the middle of the hold interval.
+    RobotSide(RobotSideLoop),
+}
+
+impl StepMode {
+    /// Every mode, the robot-side loops with their default settings (the per-joint PD with
+    /// 100 N·m/rad and 20 N·m·s/rad).
+    pub const ALL: [StepMode; 7] = [
+        StepMode::Torque,
+        StepMode::OneStepEstimate,
+        StepMode::PredictionObserver,
+        StepMode::Integral,
+        StepMode::RobotSide(RobotSideLoop::Mhat(ServoSettings::DEFAULT)),
+        StepMode::RobotSide(RobotSideLoop::DiagonalInertia(ServoSettings::DEFAULT)),
+        StepMode::RobotSide(RobotSideLoop::Diagonal(JointPd {
+            kp: 100.0,
+            kd: 20.0,
+        })),
+    ];
+
+    /// A short name (the suffix of `symdyn bench`'s `control_step_latency_*` rows).
+    pub fn name(&self) -> &'static str {
+        match self {
+            StepMode::Torque => "torque",
+            StepMode::OneStepEstimate => "one_step_estimate",
+            StepMode::PredictionObserver => "observer",
+            StepMode::Integral => "integral",
+            StepMode::RobotSide(RobotSideLoop::Mhat(_)) => "servo",
+            StepMode::RobotSide(RobotSideLoop::DiagonalInertia(_)) => "diagonal_inertia",
+            StepMode::RobotSide(RobotSideLoop::Diagonal(_)) => "diagonal",
+        }
+    }
+
+    /// Sets `cfg` up for this mode (from the torque-mode configuration of
+    /// [`ControllerConfig::new`]).
+    pub fn configure<const N: usize>(&self, cfg: &mut ControllerConfig<N>) {
+        let delay = cfg.delay.seconds();
+        match *self {
+            StepMode::Torque => {}
+            StepMode::OneStepEstimate => cfg.disturbance_filter = Some(DEFAULT_FILTER),
+            StepMode::PredictionObserver => cfg.prediction_observer = Some(filter_for_delay(delay)),
+            StepMode::Integral => {
+                let k_i = gain_for_delay(&cfg.gains, delay);
+                cfg.integral = Some(IntegralAction::new(k_i));
+            }
+            StepMode::RobotSide(l) => {
+                cfg.predictor = Some(Scheme::default());
+                cfg.initial_input = InitialInput::Hold;
+                cfg.robot_side_loop = Some(l);
+            }
+        }
+    }
+}
+
 /// A measured joint state `(q, q̇)`.
 type State<const N: usize> = ([f64; N], [f64; N]);
 
 fn benched_controller<'a, const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
     robot: &'a R,
     trajectory: &'a T,
-    servo: Option<RobotSideLoop>,
+    mode: StepMode,
 ) -> (Controller<'a, N, R, T>, Vec<State<N>>) {
     let gains = Gains::uniform(5.0, 5.0).expect("constant gains are valid");
     let delay = SampledDelay::new(1.0, PAPER_TS).expect("1 s is 100 samples");
@@ -41,13 +111,7 @@ fn benched_controller<'a, const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N>
         substeps: 1,
         midpoint: false,
     });
-    if servo.is_some() {
-        // The robot-side loop's mode: its set-points, the loop modelled in the predictor, κ
-        // at the middle of the hold interval.
-        cfg.predictor = Some(Scheme::default());
-        cfg.initial_input = InitialInput::Hold;
-        cfg.robot_side_loop = servo;
-    }
+    mode.configure(&mut cfg);
     let q0 = trajectory.sample(0.0).q;
     let c = Controller::new(robot, trajectory, cfg, &q0).expect("one substep");
     // The measured state follows the desired trajectory (a loop that tracks well), cycling
@@ -68,12 +132,10 @@ pub fn control_step_latency<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<
     trajectory: &T,
     steps: usize,
 ) -> Latency {
-    control_step_latency_with(robot, trajectory, steps, None)
+    control_step_latency_with(robot, trajectory, steps, StepMode::Torque)
 }
 
-/// [`control_step_latency`] in a given mode: torque mode (`servo = None`, κ at the start of the
-/// hold interval) or a robot-side loop's (set-points, the loop modelled in the predictor, κ at
-/// the middle of the hold interval).
+/// [`control_step_latency`] in a given mode.
 pub fn control_step_latency_with<
     const N: usize,
     R: Robot<N> + ?Sized,
@@ -82,9 +144,9 @@ pub fn control_step_latency_with<
     robot: &R,
     trajectory: &T,
     steps: usize,
-    servo: Option<RobotSideLoop>,
+    mode: StepMode,
 ) -> Latency {
-    let (mut c, states) = benched_controller(robot, trajectory, servo);
+    let (mut c, states) = benched_controller(robot, trajectory, mode);
     let mut times = Vec::with_capacity(steps.max(1));
     for k in 0..steps.max(1) + 100 {
         let i = k % states.len();
@@ -117,7 +179,7 @@ pub fn bench_control_step_ns<const N: usize, R: Robot<N> + ?Sized, T: Trajectory
     trajectory: &T,
     iters: usize,
 ) -> f64 {
-    let (mut c, states) = benched_controller(robot, trajectory, None);
+    let (mut c, states) = benched_controller(robot, trajectory, StepMode::Torque);
     for (k, (q, qd)) in states.iter().take(10).enumerate() {
         std::hint::black_box(c.step(k as f64 * PAPER_TS, q, qd));
     }

@@ -44,7 +44,7 @@ mod task;
 mod task_file;
 
 pub use bench::{
-    Latency, bench_baxter_control_step_ns, bench_control_step_ns, control_step_latency,
+    Latency, StepMode, bench_baxter_control_step_ns, bench_control_step_ns, control_step_latency,
     control_step_latency_with,
 };
 pub use paper::{
