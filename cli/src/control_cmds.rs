@@ -144,19 +144,17 @@ pub fn robustness_cmd<const N: usize, R: Robot<N>>(
     }
 }
 
-/// The margin curves of `sweep` ([`symdyn_experiments::margin_curves`]) at the default delays
-/// up to `--max-delay`, on the task of the sweep.
+/// The margin curves of `sweep` ([`symdyn_experiments::margin_curves`]) at `settings`' delays,
+/// on the task of the sweep.
 fn margin_study<R: Robot<7> + Sync>(
     robot: &R,
     args: &SweepArgs,
-    settings: &symdyn_experiments::SweepSettings,
+    settings: &symdyn_experiments::margin_curves::MarginSettings,
 ) -> Result<symdyn_experiments::margin_curves::MarginStudy, ControlCmdError> {
-    use symdyn_experiments::margin_curves::{MarginSettings, margin_curves};
+    use symdyn_experiments::margin_curves::margin_curves;
     let model = symdyn_session::select(&args.robot)?.model;
     let task = symdyn_experiments::baxter_pick_and_place(robot.joint_names(), robot.limits())?;
-    let mut ms = MarginSettings::default();
-    ms.delays.retain(|&d| d <= settings.max_delay + 1e-9);
-    Ok(margin_curves(robot, &model, &task, &ms)?)
+    Ok(margin_curves(robot, &model, &task, settings)?)
 }
 
 /// `symdyn reproduce`: the paper's seven cases on `robot`; per case a CSV and three figures,
@@ -186,6 +184,11 @@ pub fn reproduce_cmd<R: Robot<7>>(robot: &R, args: &ReproduceArgs) -> Result<(),
 /// against D in torque mode, with and without integral action). Shows a progress bar.
 pub fn sweep_cmd<R: Robot<7> + Sync>(robot: &R, args: &SweepArgs) -> Result<(), ControlCmdError> {
     let settings = args.settings()?;
+    // The margin curves' delays: every `--margin-delay-step` up to 1 s and `--max-delay`.
+    let margin_settings = symdyn_experiments::margin_curves::MarginSettings::with_delay_step(
+        args.margin_delay_step,
+        settings.max_delay.min(1.0),
+    )?;
     // Validate the output location before the long runs; a signal removes the partial output.
     output::install_signal_cleanup();
     let dir = StagedDir::new(&args.out, &output::robot_inputs(&args.robot))?;
@@ -206,7 +209,7 @@ pub fn sweep_cmd<R: Robot<7> + Sync>(robot: &R, args: &SweepArgs) -> Result<(), 
         bar.set_message(p.stage);
     })?;
     bar.set_message("margins");
-    let margins = margin_study(robot, args, &settings)?;
+    let margins = margin_study(robot, args, &margin_settings)?;
     bar.finish_and_clear();
     margins::tables(&dir, &margins)?;
     margins::figures(&dir, &margins)?;

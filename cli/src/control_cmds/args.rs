@@ -261,6 +261,10 @@ pub struct SweepArgs {
     /// Delay of the robustness runs (s).
     #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
     pub robust_delay: f64,
+    /// Step of the margin curves' delays, 0 to 1 s (s; in (0, 1]); their cost is linear in the
+    /// number of delays (0.1: twice the default's).
+    #[arg(long, default_value_t = symdyn_experiments::margin_curves::DEFAULT_DELAY_STEP, allow_negative_numbers = true)]
+    pub margin_delay_step: f64,
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,

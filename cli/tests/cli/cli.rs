@@ -282,7 +282,7 @@ fn control_commands_reject_bad_input_and_write_nothing() {
     let dir = temp("control-bad");
     let out = dir.join("run");
     let out_s = out.to_str().unwrap();
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 9] = [
         (
             &["simulate", "--delay", "0.015", "--out", out_s],
             "multiple",
@@ -300,6 +300,18 @@ fn control_commands_reject_bad_input_and_write_nothing() {
             "unknown robot",
         ),
         (&["sweep", "--out", out_s, "--robot", "ur5"], "6 joints"),
+        (
+            &["sweep", "--out", out_s, "--margin-delay-step", "0"],
+            "delay step",
+        ),
+        (
+            &["sweep", "--out", out_s, "--margin-delay-step", "NaN"],
+            "delay step",
+        ),
+        (
+            &["sweep", "--out", out_s, "--margin-delay-step", "2"],
+            "delay step",
+        ),
     ];
     for (args, needle) in cases {
         let o = symdyn(args);

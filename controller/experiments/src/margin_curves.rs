@@ -104,17 +104,40 @@ pub struct MarginSettings {
     pub pickup_at: f64,
 }
 
+/// The default step of the delays (s).
+pub const DEFAULT_DELAY_STEP: f64 = 0.2;
+
 impl Default for MarginSettings {
-    /// D = 0, 0.1, …, 1 s, six halvings (a bracket of 10⁵ ends within a factor 1.2), seed 1,
-    /// pick-up at 3 s: at most 8 runs per point, 880 in all, within the budget of `sweep`
+    /// D = 0, 0.2, …, 1 s, six halvings (a bracket of 10⁵ ends within a factor 1.2), seed 1,
+    /// pick-up at 3 s: at most 8 runs per point, 480 in all, within the budget of `sweep`
     /// (measured in docs/src/benchmarks/controller.md).
     fn default() -> Self {
-        Self {
-            delays: (0..=10).map(|k| k as f64 / 10.0).collect(),
+        Self::with_delay_step(DEFAULT_DELAY_STEP, 1.0).expect("the default step is valid")
+    }
+}
+
+impl MarginSettings {
+    /// The default settings with the delays `0, step, 2·step, …` up to `max_delay` (s); an error
+    /// unless `0 < step ≤ 1` and `max_delay ≥ 0` (both finite). The cost is linear in the
+    /// number of delays (`step = 0.1`: twice the default's).
+    pub fn with_delay_step(step: f64, max_delay: f64) -> Result<Self, ControlError> {
+        if !(step > 0.0 && step <= 1.0 && max_delay >= 0.0 && max_delay.is_finite()) {
+            return Err(ControlError::InvalidConfig(format!(
+                "the margin curves' delay step must be in (0, 1] s and the largest delay finite \
+                 and ≥ 0 (got {step} and {max_delay})"
+            )));
+        }
+        // The grid's points as multiples of the step (no accumulated rounding), the last one
+        // allowed a hair over the end, rounded to the nanosecond so that 3 × 0.2 is written 0.6.
+        let count = (max_delay / step + 1e-9).floor() as usize;
+        Ok(Self {
+            delays: (0..=count)
+                .map(|k| (k as f64 * step * 1e9).round() / 1e9)
+                .collect(),
             steps: 6,
             seed: 1,
             pickup_at: 3.0,
-        }
+        })
     }
 }
 

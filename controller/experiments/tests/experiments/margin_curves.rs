@@ -1,6 +1,6 @@
 //! The pick-up's free-fall bound of `sweep`'s margin curves against a simulation: the loaded arm
 //! released at rest under the firmware's nominal gravity compensation, integrated by RK4, falls
-//! `½ M⁻¹ΔG D²` to second order in D.
+//! `½ M⁻¹ΔG D²` to second order in D; and the curves' grid of delays.
 
 use std::path::Path;
 
@@ -41,4 +41,38 @@ fn the_fall_bound_matches_a_simulated_free_fall() {
     );
     let quadruple = fall_per_kg(&model, &task, at, 2.0 * delay).unwrap();
     assert!((quadruple - 4.0 * bound).abs() < 1e-12 * bound);
+}
+
+/// The margin curves' delays are the multiples of the step up to the largest delay, the end
+/// included when it is a multiple; steps outside (0, 1] s are refused.
+#[test]
+fn the_margin_delays_are_the_multiples_of_the_step() {
+    use symdyn_experiments::margin_curves::MarginSettings;
+    let d = MarginSettings::default().delays;
+    assert_eq!(d.len(), 6);
+    for (k, x) in d.iter().enumerate() {
+        assert!((x - 0.2 * k as f64).abs() < 1e-15, "{d:?}");
+    }
+    assert_eq!(
+        MarginSettings::with_delay_step(0.1, 1.0)
+            .unwrap()
+            .delays
+            .len(),
+        11
+    );
+    assert_eq!(
+        MarginSettings::with_delay_step(0.3, 1.0)
+            .unwrap()
+            .delays
+            .len(),
+        4
+    );
+    assert_eq!(
+        MarginSettings::with_delay_step(0.2, 0.5).unwrap().delays,
+        [0.0, 0.2, 0.4]
+    );
+    for bad in [0.0, -0.1, 1.5, f64::NAN, f64::INFINITY] {
+        assert!(MarginSettings::with_delay_step(bad, 1.0).is_err(), "{bad}");
+    }
+    assert!(MarginSettings::with_delay_step(0.2, f64::NAN).is_err());
 }
