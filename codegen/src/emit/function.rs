@@ -7,6 +7,7 @@ use quote::{format_ident, quote};
 
 use crate::expr::{Graph, Id, Node, Var};
 
+use super::body::Body;
 use super::schedule::{Parts, schedule};
 use super::signature::{Signature, shape_result, uses_input};
 use super::spec::{FnSpec, Soa};
@@ -39,7 +40,7 @@ impl Atom {
 /// the runtime crate (`::symdyn_runtime` unless the user re-exports it elsewhere);
 /// `max_ops` bounds the operations per emitted function body.
 pub fn emit_function(g: &Graph, spec: &FnSpec, rt: &TokenStream, max_ops: usize) -> TokenStream {
-    emit_with(g, spec, rt, max_ops, None)
+    emit_with(g, spec, rt, max_ops, None, false)
 }
 
 /// How a function generic over the scalar is emitted: `fn name<S: Scalar>(q: &[S; n]) -> [S; k]`,
@@ -59,18 +60,22 @@ pub fn emit_generic(
     max_ops: usize,
     generic: &Generic,
 ) -> TokenStream {
-    emit_with(g, spec, rt, max_ops, Some(generic))
+    emit_with(g, spec, rt, max_ops, Some(generic), false)
 }
 
-fn emit_with(
+/// [`emit_function`] (`generic` `None`) or [`emit_generic`] with the bodies as placeholders
+/// that [`super::body::splice`] fills in after formatting (what [`crate::generate`] formats).
+pub(super) fn emit_with(
     g: &Graph,
     spec: &FnSpec,
     rt: &TokenStream,
     max_ops: usize,
     generic: Option<&Generic>,
+    placeholder: bool,
 ) -> TokenStream {
     let mut e = Emitter::new(g, spec, rt);
     e.generic = generic.cloned();
+    e.placeholder &= placeholder;
     let parts = Parts::split(g, spec, &e.order, max_ops);
     let sig = Signature::of(spec, rt, generic.is_some());
     if parts.ids.len() == 1 {
@@ -85,12 +90,17 @@ pub(super) struct Emitter<'a> {
     g: &'a Graph,
     spec: &'a FnSpec,
     rt: &'a TokenStream,
+    /// The runtime's path as prettyplease prints it (`::symdyn_runtime`).
+    rt_text: String,
+    /// Bodies as placeholders ([`super::body`]); off for a runtime path that is not a plain
+    /// path (its printed form is then prettyplease's to decide).
+    pub(super) placeholder: bool,
     /// Which argument element each input variable is.
     var_of: HashMap<Var, (Ident, usize)>,
     /// The operations in emission order.
     order: Vec<Id>,
     /// The local each operation binds.
-    names: HashMap<Id, Ident>,
+    names: HashMap<Id, String>,
     /// Generic over the scalar (`None`: plain f64).
     generic: Option<Generic>,
     /// Lanes of a structure-of-arrays loop (`emit::soa`): inputs are read as `q[i][l]` and
@@ -111,10 +121,16 @@ impl<'a> Emitter<'a> {
             })
             .collect();
         let order = schedule(g, &spec.roots);
+        let rt_text: String = rt.to_string().split_whitespace().collect();
+        let placeholder = rt_text
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == ':');
         let mut e = Emitter {
             g,
             spec,
             rt,
+            rt_text,
+            placeholder,
             var_of,
             order,
             names: HashMap::new(),
@@ -127,9 +143,9 @@ impl<'a> Emitter<'a> {
 
     /// Names: sin/cos of input element i are `s{i}`/`c{i}` (`s_qd{i}` for other arrays); the
     /// rest `x{k}` in order.
-    fn local_names(&self) -> HashMap<Id, Ident> {
+    fn local_names(&self) -> HashMap<Id, String> {
         let mut k = 0usize;
-        let mut names = HashMap::new();
+        let mut names = HashMap::with_capacity(self.order.len());
         for &id in &self.order {
             let name = match self.g.node(id) {
                 Node::Sin(a) | Node::Cos(a) if self.input_of(a).is_some() => {
@@ -140,14 +156,14 @@ impl<'a> Emitter<'a> {
                         "c"
                     };
                     if arr == "q" {
-                        format_ident!("{}{}", prefix, i)
+                        format!("{prefix}{i}")
                     } else {
-                        format_ident!("{}_{}{}", prefix, arr, i)
+                        format!("{prefix}_{arr}{i}")
                     }
                 }
                 _ => {
                     k += 1;
-                    format_ident!("x{}", k)
+                    format!("x{k}")
                 }
             };
             names.insert(id, name);
@@ -171,7 +187,7 @@ impl<'a> Emitter<'a> {
                 let (arr, i) = &self.var_of[&v];
                 Atom::Input(arr.clone(), *i)
             }
-            _ => Atom::Local(self.names[&id].clone()),
+            _ => Atom::Local(format_ident!("{}", self.names[&id])),
         }
     }
 
@@ -186,7 +202,7 @@ impl<'a> Emitter<'a> {
     }
 
     /// The local bound to operation `id`.
-    pub(super) fn name(&self, id: Id) -> &Ident {
+    pub(super) fn name(&self, id: Id) -> &str {
         &self.names[&id]
     }
 
@@ -239,113 +255,97 @@ impl<'a> Emitter<'a> {
         }
     }
 
+    /// How `id` is written, as text: what [`Emitter::tok`] prints as.
+    pub(super) fn text(&self, id: Id) -> String {
+        match self.g.node(id) {
+            Node::Const(bits) => self.lit_text(f64::from_bits(bits)),
+            Node::Var(v) => {
+                let (arr, i) = &self.var_of[&v];
+                if self.soa.is_some() {
+                    format!("{arr}[{i}][l]")
+                } else {
+                    format!("{arr}[{i}]")
+                }
+            }
+            _ => self.names[&id].clone(),
+        }
+    }
+
+    /// A literal as text: itself in f64 code, `S::c(v)` in generic code.
+    fn lit_text(&self, v: f64) -> String {
+        let t = Literal::f64_unsuffixed(v).to_string();
+        if self.generic.is_some() {
+            format!("S::c({t})")
+        } else {
+            t
+        }
+    }
+
     /// Appends the `let` binding of `id` to `out`; a sin/cos pair of one argument becomes a
     /// single `sin_cos` call (`pairs` records the arguments already done).
-    pub(super) fn bind(&self, id: Id, out: &mut Vec<TokenStream>, pairs: &mut HashSet<Id>) {
-        let t = |x: Id| self.tok(x);
-        let rt = self.rt;
+    pub(super) fn bind(&self, id: Id, out: &mut Body, pairs: &mut HashSet<Id>) {
+        let t = |x: Id| self.text(x);
+        let rt = &self.rt_text;
         let generic = self.generic.is_some();
+        let lane = self.soa.map(|s| if s.single { "f32" } else { "f64" });
         let expr = match self.g.node(id) {
             Node::Add(a, b) => self.add(a, b),
-            Node::Sub(a, b) => {
-                let (a, b) = (t(a), t(b));
-                quote!(#a - #b)
-            }
-            Node::Mul(a, b) => {
-                let (a, b) = (t(a), t(b));
-                quote!(#a * #b)
-            }
-            Node::Div(a, b) => {
-                let (a, b) = (t(a), t(b));
-                quote!(#a / #b)
-            }
-            Node::Neg(a) => {
-                let a = t(a);
-                quote!(-#a)
-            }
+            Node::Sub(a, b) => format!("{} - {}", t(a), t(b)),
+            Node::Mul(a, b) => format!("{} * {}", t(a), t(b)),
+            Node::Div(a, b) => format!("{} / {}", t(a), t(b)),
+            Node::Neg(a) => format!("-{}", t(a)),
             Node::Sin(a) | Node::Cos(a) => {
                 let arg = t(a);
-                let sin = self.name_of(Node::Sin(a));
-                let cos = self.name_of(Node::Cos(a));
-                match (sin, cos) {
+                let sin_cos = match lane {
+                    Some(p) => format!("{rt}::__sin_cos_{p}_lane"),
+                    None if generic => format!("{rt}::Scalar::sin_cos"),
+                    None => format!("{rt}::math::sin_cos"),
+                };
+                let is_sin = matches!(self.g.node(id), Node::Sin(_));
+                match (self.name_of(Node::Sin(a)), self.name_of(Node::Cos(a))) {
                     (Some(sn), Some(cn)) => {
                         if pairs.insert(a) {
-                            out.push(if let Some(soa) = &self.soa {
-                                let f = soa.sin_cos(rt);
-                                quote!(let (#sn, #cn) = #f(#arg);)
-                            } else if generic {
-                                quote!(let (#sn, #cn) = #rt::Scalar::sin_cos(#arg);)
-                            } else {
-                                quote!(let (#sn, #cn) = #rt::math::sin_cos(#arg);)
-                            });
+                            out.push(&format!("let ({sn}, {cn}) = {sin_cos}({arg});"));
                         }
                         return;
                     }
                     // A lone sin or cos (its sibling unused): the pair's half.
-                    _ if self.soa.is_some() => {
-                        let f = self.soa.as_ref().map(|s| s.sin_cos(rt));
-                        if matches!(self.g.node(id), Node::Sin(_)) {
-                            quote!(#f(#arg).0)
-                        } else {
-                            quote!(#f(#arg).1)
-                        }
+                    _ if lane.is_some() || generic => {
+                        format!("{sin_cos}({arg}).{}", if is_sin { 0 } else { 1 })
                     }
-                    _ if generic && matches!(self.g.node(id), Node::Sin(_)) => {
-                        quote!(#rt::Scalar::sin_cos(#arg).0)
-                    }
-                    _ if generic => quote!(#rt::Scalar::sin_cos(#arg).1),
-                    _ if matches!(self.g.node(id), Node::Sin(_)) => quote!(#rt::math::sin(#arg)),
-                    _ => quote!(#rt::math::cos(#arg)),
+                    _ if is_sin => format!("{rt}::math::sin({arg})"),
+                    _ => format!("{rt}::math::cos({arg})"),
                 }
             }
             Node::Sign(a) if self.soa.as_ref().is_some_and(|s| s.single) => {
-                let a = t(a);
-                quote!(#rt::__sign_f32(#a))
+                format!("{rt}::__sign_f32({})", t(a))
             }
-            Node::Sign(a) if generic => {
-                let a = t(a);
-                quote!(#rt::Scalar::sign(#a))
-            }
-            Node::Tanh(a) if generic => {
-                let a = t(a);
-                quote!(#rt::Scalar::tanh(#a))
-            }
-            Node::Sign(a) => {
-                let a = t(a);
-                quote!(#rt::math::sign(#a))
-            }
-            Node::Tanh(a) => {
-                let a = t(a);
-                quote!(#rt::math::tanh(#a))
-            }
+            Node::Sign(a) if generic => format!("{rt}::Scalar::sign({})", t(a)),
+            Node::Tanh(a) if generic => format!("{rt}::Scalar::tanh({})", t(a)),
+            Node::Sign(a) => format!("{rt}::math::sign({})", t(a)),
+            Node::Tanh(a) => format!("{rt}::math::tanh({})", t(a)),
             Node::Const(_) | Node::Var(_) => return,
         };
-        let name = &self.names[&id];
-        out.push(quote!(let #name = #expr;));
+        out.push(&format!("let {} = {expr};", self.names[&id]));
     }
 
     /// `a + b`, written `x - 0.5` rather than `x + -0.5`.
-    fn add(&self, a: Id, b: Id) -> TokenStream {
+    fn add(&self, a: Id, b: Id) -> String {
         let neg_lit = |x: Id| self.g.constant(x).filter(|v| *v < 0.0);
-        let (x, k) = match (neg_lit(a), neg_lit(b)) {
-            (None, Some(k)) => (a, k),
-            (Some(k), None) => (b, k),
-            _ => {
-                let (a, b) = (self.tok(a), self.tok(b));
-                return quote!(#a + #b);
-            }
-        };
-        let (x, k) = (self.tok(x), self.lit(-k));
-        quote!(#x - #k)
+        match (neg_lit(a), neg_lit(b)) {
+            (None, Some(k)) => format!("{} - {}", self.text(a), self.lit_text(-k)),
+            (Some(k), None) => format!("{} - {}", self.text(b), self.lit_text(-k)),
+            _ => format!("{} + {}", self.text(a), self.text(b)),
+        }
     }
 
     /// The local bound to the node of this shape, if the function computes it. The graph is
     /// hash-consed, so the sibling exists iff some scheduled node has this shape.
-    fn name_of(&self, node: Node) -> Option<Ident> {
-        self.names
-            .iter()
-            .find(|(id, _)| self.g.node(**id) == node)
-            .map(|(_, n)| n.clone())
+    fn name_of(&self, node: Node) -> Option<&str> {
+        self.g
+            .find(node)
+            .and_then(|id| self.names.get(&id))
+            .map(String::as_str)
     }
 
     /// `let _ = arg;` for every argument the operations `ids` (and results `roots`) never read.
@@ -359,11 +359,12 @@ impl<'a> Emitter<'a> {
 
     /// The whole function in one body.
     fn single(&self, sig: &Signature) -> TokenStream {
-        let mut body = Vec::new();
+        let mut body = Body::default();
         let mut pairs = HashSet::new();
         for &id in &self.order {
             self.bind(id, &mut body, &mut pairs);
         }
+        let body = body.tokens(self.placeholder);
         let unused = self.unused_args(sig, &self.order, &self.spec.roots);
         let result = shape_result(self.spec, &|id| self.tok(id), self.rt);
         let Signature {
@@ -380,7 +381,7 @@ impl<'a> Emitter<'a> {
             #features
             pub fn #name #tp (#(#args),*) -> #ret_ty {
                 #(#unused)*
-                #(#body)*
+                #body
                 #result
             }
         }
@@ -448,21 +449,18 @@ impl<'a> Emitter<'a> {
             .collect();
         needed.sort_unstable();
         needed.dedup();
-        let mut body: Vec<TokenStream> = needed
-            .into_iter()
-            .map(|o| {
-                let (n, k) = (&self.names[&o], Literal::usize_unsuffixed(parts.slot[&o]));
-                quote!(let #n = t[#k];)
-            })
-            .collect();
+        let mut body = Body::default();
+        for o in needed {
+            body.push(&format!("let {} = t[{}];", self.names[&o], parts.slot[&o]));
+        }
         let mut pairs = HashSet::new();
         for &id in ids {
             self.bind(id, &mut body, &mut pairs);
             if let Some(&k) = parts.slot.get(&id) {
-                let (n, k) = (&self.names[&id], Literal::usize_unsuffixed(k));
-                body.push(quote!(t[#k] = #n;));
+                body.push(&format!("t[{k}] = {};", self.names[&id]));
             }
         }
+        let body = body.tokens(self.placeholder);
         let doc = format!(
             " Part {} of {} of [`{}`].",
             p + 1,
@@ -483,7 +481,7 @@ impl<'a> Emitter<'a> {
             #features
             fn #part_name #tp (#(#args,)* t: &mut [#slot_ty; #nslots]) {
                 #(#unused)*
-                #(#body)*
+                #body
             }
         }
     }

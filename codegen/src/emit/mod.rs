@@ -8,6 +8,7 @@
 //! super-linearly with function size).
 
 mod batch;
+mod body;
 mod catalogue;
 mod derived;
 mod function;
@@ -20,6 +21,7 @@ mod signature;
 mod soa;
 mod spec;
 
+pub use body::{expand_bodies, splice_bodies};
 pub use catalogue::{UNCATALOGUED, catalogue_function};
 pub use function::{Generic, emit_function, emit_generic};
 pub use index::{IndexEntry, emit_index};

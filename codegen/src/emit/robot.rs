@@ -7,7 +7,7 @@ use crate::dynamics::Expansion;
 use crate::expr::OpCount;
 use crate::model::Model;
 
-use super::function::emit_function;
+use super::function::emit_with;
 use super::quantities::function_specs;
 use super::spec::FnSpec;
 
@@ -57,6 +57,11 @@ pub struct FunctionStats {
 
 /// Emits the module body for `model` (to be placed in `pub mod <name> { … }`), and the op
 /// count of every public function.
+///
+/// The straight-line bodies of the functions are placeholder statements carrying their text
+/// (see [`splice_bodies`](super::splice_bodies)): format the tokens with prettyplease and pass
+/// the result to `splice_bodies`, or turn the placeholders back into statements with
+/// [`expand_bodies`](super::expand_bodies) first, as [`crate::generate`] does.
 pub fn emit_robot(
     model: &Model,
     e: &Expansion,
@@ -122,7 +127,7 @@ fn functions(
             name: spec.name.trim_end_matches(super::derived::FLAT).to_string(),
             ops,
         });
-        fns.push(emit_function(&e.graph, &spec, rt, max_ops));
+        fns.push(emit_with(&e.graph, &spec, rt, max_ops, None, true));
     }
     (fns, stats)
 }
@@ -222,12 +227,13 @@ fn generic_module(
         specs.retain(|s| only.contains(&s.name.as_str()));
     }
     let fns = specs.iter().map(|s| {
-        super::function::emit_generic(
+        emit_with(
             &e.graph,
             s,
             rt,
             max_ops,
-            &super::function::Generic::default(),
+            Some(&super::function::Generic::default()),
+            true,
         )
     });
     quote! {

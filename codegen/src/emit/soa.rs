@@ -17,6 +17,7 @@ use quote::{format_ident, quote};
 
 use crate::expr::{Graph, Id};
 
+use super::body::Body;
 use super::function::Emitter;
 use super::schedule::Parts;
 use super::spec::{FnSpec, Soa};
@@ -46,6 +47,8 @@ pub fn emit_soa(
 ) -> TokenStream {
     let mut e = Emitter::new(g, spec, rt);
     e.soa = Some(soa);
+    // Lane functions are emitted only inside a robot module, which `generate` formats and
+    // splices ([`super::body`]).
     let parts = Parts::split_for_lanes(g, spec, e.order(), max_ops, MAX_ACCESSES);
     let sig = LaneSignature::of(spec, soa, feature);
     let results = result_indices(spec);
@@ -169,26 +172,22 @@ fn lane_part(
         .collect();
     needed.sort_unstable();
     needed.dedup();
-    let mut body: Vec<TokenStream> = needed
-        .into_iter()
-        .map(|o| {
-            let (n, s) = (e.name(o), Literal::usize_unsuffixed(parts.slot[&o]));
-            quote!(let #n = t[#s][l];)
-        })
-        .collect();
+    let mut body = Body::default();
+    for o in needed {
+        body.push(&format!("let {} = t[{}][l];", e.name(o), parts.slot[&o]));
+    }
     let mut pairs = HashSet::new();
     for &id in ids {
         e.bind(id, &mut body, &mut pairs);
         let n = e.name(id);
         if let Some(&s) = parts.slot.get(&id) {
-            let s = Literal::usize_unsuffixed(s);
-            body.push(quote!(t[#s][l] = #n;));
+            body.push(&format!("t[{s}][l] = {n};"));
         }
         for &k in results.get(&id).into_iter().flatten() {
-            let k = Literal::usize_unsuffixed(k);
-            body.push(quote!(out[#k][l] = #n;));
+            body.push(&format!("out[{k}][l] = {n};"));
         }
     }
+    let body = body.tokens(e.placeholder);
     let unused: Vec<TokenStream> = sig
         .arg_names
         .iter()
@@ -211,7 +210,7 @@ fn lane_part(
             #(#unused)*
             let _ = (&out, &t);
             for l in 0..#lanes {
-                #(#body)*
+                #body
             }
         }
     }

@@ -54,15 +54,6 @@ pub struct Soa {
 }
 
 impl Soa {
-    /// The branch-free `sin_cos` of the lane's precision.
-    pub(super) fn sin_cos(&self, rt: &TokenStream) -> TokenStream {
-        if self.single {
-            quote!(#rt::__sin_cos_f32_lane)
-        } else {
-            quote!(#rt::__sin_cos_f64_lane)
-        }
-    }
-
     pub(super) fn scalar(&self) -> TokenStream {
         if self.single {
             quote!(f32)

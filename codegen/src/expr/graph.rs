@@ -58,6 +58,12 @@ impl Graph {
         self.nodes[id.index()].constant()
     }
 
+    /// The node of exactly this shape, if the graph holds one: hash-consing makes it unique,
+    /// so this is how an emitter finds a sibling (the `cos` of a `sin`'s argument) in O(1).
+    pub fn find(&self, node: Node) -> Option<Id> {
+        self.memo.get(&node).copied()
+    }
+
     fn intern(&mut self, node: Node) -> Id {
         if let Some(&id) = self.memo.get(&node) {
             return id;
