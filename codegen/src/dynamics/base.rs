@@ -68,8 +68,8 @@ fn stacked(g: &Graph, model: &Model, y: &[Id]) -> DMatrix<f64> {
     // The runtime's seeded generator: the base set must not depend on anything but the model.
     let mut rng = symdyn_runtime::rng::SplitMix64::new(0x005E_ED0F_BA5E);
     let mut w = DMatrix::zeros(n * STATES, cols);
-    let mut inputs = vec![0.0; 4 * n];
-    for s in 0..STATES {
+    let mut states = vec![vec![0.0; 4 * n]; STATES];
+    for inputs in &mut states {
         for (i, j) in model.joints().iter().enumerate() {
             let (lo, hi) = (j.limits.lower, j.limits.upper);
             let (lo, hi) = if lo.is_finite() && hi.is_finite() {
@@ -81,7 +81,8 @@ fn stacked(g: &Graph, model: &Model, y: &[Id]) -> DMatrix<f64> {
             inputs[n + i] = rng.uniform(-2.0, 2.0);
             inputs[3 * n + i] = rng.uniform(-2.0, 2.0);
         }
-        let values = g.eval(y, &inputs);
+    }
+    for (s, values) in g.eval_many(y, &states).iter().enumerate() {
         for r in 0..n {
             for c in 0..cols {
                 w[(s * n + r, c)] = values[r * cols + c];

@@ -1,11 +1,9 @@
 //! One generated function.
 
-use std::collections::{HashMap, HashSet};
-
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
 
-use crate::expr::{Graph, Id, Node, Var};
+use crate::expr::{FastMap, FastSet, Graph, Id, Node, Var};
 
 use super::body::Body;
 use super::schedule::{Parts, schedule};
@@ -96,11 +94,11 @@ pub(super) struct Emitter<'a> {
     /// path (its printed form is then prettyplease's to decide).
     pub(super) placeholder: bool,
     /// Which argument element each input variable is.
-    var_of: HashMap<Var, (Ident, usize)>,
+    var_of: FastMap<Var, (Ident, usize)>,
     /// The operations in emission order.
     order: Vec<Id>,
     /// The local each operation binds.
-    names: HashMap<Id, String>,
+    names: FastMap<Id, String>,
     /// Generic over the scalar (`None`: plain f64).
     generic: Option<Generic>,
     /// Lanes of a structure-of-arrays loop (`emit::soa`): inputs are read as `q[i][l]` and
@@ -133,7 +131,7 @@ impl<'a> Emitter<'a> {
             placeholder,
             var_of,
             order,
-            names: HashMap::new(),
+            names: FastMap::default(),
             generic: None,
             soa: None,
         };
@@ -143,9 +141,10 @@ impl<'a> Emitter<'a> {
 
     /// Names: sin/cos of input element i are `s{i}`/`c{i}` (`s_qd{i}` for other arrays); the
     /// rest `x{k}` in order.
-    fn local_names(&self) -> HashMap<Id, String> {
+    fn local_names(&self) -> FastMap<Id, String> {
         let mut k = 0usize;
-        let mut names = HashMap::with_capacity(self.order.len());
+        let mut names = FastMap::default();
+        names.reserve(self.order.len());
         for &id in &self.order {
             let name = match self.g.node(id) {
                 Node::Sin(a) | Node::Cos(a) if self.input_of(a).is_some() => {
@@ -283,7 +282,7 @@ impl<'a> Emitter<'a> {
 
     /// Appends the `let` binding of `id` to `out`; a sin/cos pair of one argument becomes a
     /// single `sin_cos` call (`pairs` records the arguments already done).
-    pub(super) fn bind(&self, id: Id, out: &mut Body, pairs: &mut HashSet<Id>) {
+    pub(super) fn bind(&self, id: Id, out: &mut Body, pairs: &mut FastSet<Id>) {
         let t = |x: Id| self.text(x);
         let rt = &self.rt_text;
         let generic = self.generic.is_some();
@@ -360,7 +359,7 @@ impl<'a> Emitter<'a> {
     /// The whole function in one body.
     fn single(&self, sig: &Signature) -> TokenStream {
         let mut body = Body::default();
-        let mut pairs = HashSet::new();
+        let mut pairs = FastSet::default();
         for &id in &self.order {
             self.bind(id, &mut body, &mut pairs);
         }
@@ -453,7 +452,7 @@ impl<'a> Emitter<'a> {
         for o in needed {
             body.push(&format!("let {} = t[{}];", self.names[&o], parts.slot[&o]));
         }
-        let mut pairs = HashSet::new();
+        let mut pairs = FastSet::default();
         for &id in ids {
             self.bind(id, &mut body, &mut pairs);
             if let Some(&k) = parts.slot.get(&id) {

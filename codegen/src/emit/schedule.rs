@@ -1,8 +1,6 @@
 //! The order operations are emitted in, and how a long function is split into parts.
 
-use std::collections::{HashMap, HashSet};
-
-use crate::expr::{Graph, Id, Node};
+use crate::expr::{FastMap, FastSet, Graph, Id, Node};
 
 use super::spec::FnSpec;
 
@@ -11,9 +9,9 @@ pub(super) struct Parts {
     /// The operations of each part, in order.
     pub ids: Vec<Vec<Id>>,
     /// The part each operation is in.
-    pub part_of: HashMap<Id, usize>,
+    pub part_of: FastMap<Id, usize>,
     /// The scratch-array slot of each value used after its own part (or in the result).
-    pub slot: HashMap<Id, usize>,
+    pub slot: FastMap<Id, usize>,
 }
 
 impl Parts {
@@ -65,7 +63,7 @@ impl Parts {
     /// the earlier parts' values it loads, the values it stores for later parts and the
     /// results it computes.
     pub fn accesses(&self, g: &Graph, spec: &FnSpec, p: usize) -> usize {
-        let mut read = HashSet::new();
+        let mut read = FastSet::default();
         for &id in &self.ids[p] {
             for o in g.node(id).operands() {
                 let earlier = self.part_of.get(&o).is_some_and(|&q| q < p);
@@ -90,16 +88,16 @@ impl Parts {
     /// `roots_in_slots` gives every result a slot (the scalar functions assemble their result
     /// from the slots at the end).
     fn with_parts(g: &Graph, spec: &FnSpec, ids: Vec<Vec<Id>>, roots_in_slots: bool) -> Parts {
-        let mut part_of: HashMap<Id, usize> = HashMap::new();
+        let mut part_of: FastMap<Id, usize> = FastMap::default();
         for (p, part) in ids.iter().enumerate() {
             for &id in part {
                 part_of.insert(id, p);
             }
         }
         let order: Vec<Id> = ids.iter().flatten().copied().collect();
-        let mut slot = HashMap::new();
+        let mut slot = FastMap::default();
         if ids.len() > 1 {
-            let mut last_use: HashMap<Id, usize> = HashMap::new();
+            let mut last_use: FastMap<Id, usize> = FastMap::default();
             for &id in &order {
                 for o in g.node(id).operands().filter(|o| part_of.contains_key(o)) {
                     let e = last_use.entry(o).or_insert(0);
@@ -137,7 +135,7 @@ pub(super) fn schedule(g: &Graph, roots: &[Id]) -> Vec<Id> {
 
 /// Operands before users, outputs in order, each node once.
 fn postorder(g: &Graph, roots: &[Id]) -> Vec<Id> {
-    let mut done = HashSet::new();
+    let mut done = FastSet::default();
     let mut out = Vec::new();
     let mut stack: Vec<(Id, bool)> = Vec::new();
     for &r in roots {

@@ -3,9 +3,8 @@
 
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
-use std::collections::HashMap;
 
-use crate::expr::{Graph, Id, Node, Var};
+use crate::expr::{FastMap, Graph, Id, Node, Var};
 
 use super::spec::{FnSpec, Output};
 
@@ -72,7 +71,7 @@ pub(super) fn uses_input(
     ids: &[Id],
     roots: &[Id],
     g: &Graph,
-    var_of: &HashMap<Var, (Ident, usize)>,
+    var_of: &FastMap<Var, (Ident, usize)>,
     arg: &Ident,
 ) -> bool {
     let is_arg = |x: Id| matches!(g.node(x), Node::Var(v) if &var_of[&v].0 == arg);

@@ -10,12 +10,10 @@
 //! lane `sin_cos` has no fallback; callers check the arguments first and send groups with a
 //! huge or NaN angle to the scalar code), so nothing stops it.
 
-use std::collections::{HashMap, HashSet};
-
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
-use crate::expr::{Graph, Id};
+use crate::expr::{FastMap, FastSet, Graph, Id};
 
 use super::body::Body;
 use super::function::Emitter;
@@ -144,8 +142,8 @@ impl LaneSignature {
 
 /// Where each result goes: the indices into `out` of every root (a value can be several
 /// results, e.g. both halves of M).
-fn result_indices(spec: &FnSpec) -> HashMap<Id, Vec<usize>> {
-    let mut result_of: HashMap<Id, Vec<usize>> = HashMap::new();
+fn result_indices(spec: &FnSpec) -> FastMap<Id, Vec<usize>> {
+    let mut result_of: FastMap<Id, Vec<usize>> = FastMap::default();
     for (k, &r) in spec.roots.iter().enumerate() {
         result_of.entry(r).or_default().push(k);
     }
@@ -161,7 +159,7 @@ fn lane_part(
     parts: &Parts,
     p: usize,
     part_name: &proc_macro2::Ident,
-    results: &HashMap<Id, Vec<usize>>,
+    results: &FastMap<Id, Vec<usize>>,
 ) -> TokenStream {
     let ids = &parts.ids[p];
     let g = e.graph();
@@ -176,7 +174,7 @@ fn lane_part(
     for o in needed {
         body.push(&format!("let {} = t[{}][l];", e.name(o), parts.slot[&o]));
     }
-    let mut pairs = HashSet::new();
+    let mut pairs = FastSet::default();
     for &id in ids {
         e.bind(id, &mut body, &mut pairs);
         let n = e.name(id);

@@ -1,8 +1,6 @@
 //! Memoized forward-mode symbolic differentiation.
 
-use std::collections::HashMap;
-
-use super::{Graph, Id, Node, Var};
+use super::{FastMap, FastSet, Graph, Id, Node, Var};
 
 /// A derivative operator `D = Σ_v seed(v) · ∂/∂v`, applied to nodes of a graph with memoization.
 ///
@@ -11,9 +9,9 @@ use super::{Graph, Id, Node, Var};
 /// derivative 0 without being visited, which keeps derivatives of deep chains cheap.
 #[derive(Debug, Clone)]
 pub struct Derivatives {
-    seeds: HashMap<Var, Id>,
+    seeds: FastMap<Var, Id>,
     mask: u64,
-    memo: HashMap<Id, Id>,
+    memo: FastMap<Id, Id>,
 }
 
 impl Derivatives {
@@ -31,7 +29,7 @@ impl Derivatives {
         Derivatives {
             seeds: seeds.iter().copied().collect(),
             mask,
-            memo: HashMap::new(),
+            memo: FastMap::default(),
         }
     }
 
@@ -48,7 +46,7 @@ impl Derivatives {
         // topological order; no recursion, so deep graphs cannot overflow the stack.
         let mut todo = Vec::new();
         let mut stack = vec![root];
-        let mut seen = std::collections::HashSet::new();
+        let mut seen = FastSet::default();
         while let Some(id) = stack.pop() {
             if self.memo.contains_key(&id) || !seen.insert(id) {
                 continue;

@@ -3,9 +3,7 @@
 // Comparisons with 0.0 and 1.0 stay as guards: a `0.0` pattern reads like bit equality.
 #![allow(clippy::redundant_guards)]
 
-use std::collections::HashMap;
-
-use super::{Id, Node, Var};
+use super::{FastMap, Id, Node, Var};
 
 /// The expression DAG. All constructors simplify locally and hash-cons, so structurally equal
 /// expressions share one node.
@@ -14,7 +12,7 @@ pub struct Graph {
     nodes: Vec<Node>,
     /// Bit set of the variables each node depends on (variables ≥ 64 share the top bit).
     deps: Vec<u64>,
-    memo: HashMap<Node, Id>,
+    memo: FastMap<Node, Id>,
 }
 
 impl Graph {

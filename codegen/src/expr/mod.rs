@@ -10,10 +10,12 @@ mod count;
 mod diff;
 mod eval;
 mod graph;
+mod hash;
 mod node;
 mod subst;
 
 pub use count::OpCount;
 pub use diff::Derivatives;
 pub use graph::Graph;
+pub use hash::{FastHasher, FastMap, FastSet};
 pub use node::{Id, Node, Var};

@@ -2,14 +2,14 @@
 
 use std::collections::HashMap;
 
-use super::{Graph, Id, Node, Var};
+use super::{FastMap, Graph, Id, Node, Var};
 
 impl Graph {
     /// `roots` with every variable `v` of `map` replaced by `map[v]`, rebuilt through the
     /// simplifying constructors. Nodes that depend on no replaced variable are kept as they are,
     /// so only the cone above the replaced variables is rebuilt.
     pub fn substitute(&mut self, roots: &[Id], map: &HashMap<Var, Id>) -> Vec<Id> {
-        let mut new: HashMap<Id, Id> = HashMap::new();
+        let mut new: FastMap<Id, Id> = FastMap::default();
         for id in self.reachable(roots) {
             if !map.keys().any(|&v| self.depends_on(id, v)) {
                 continue;
