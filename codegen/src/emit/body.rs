@@ -34,12 +34,21 @@ pub(super) struct Body {
 
 impl Body {
     /// Appends one statement (without a line break).
+    #[cfg(test)]
     pub(super) fn push(&mut self, statement: &str) {
+        self.push_with(|t| t.push_str(statement));
+    }
+
+    /// Appends the statement that `write` writes (ASCII, without a line break) straight into
+    /// the body's text.
+    pub(super) fn push_with(&mut self, write: impl FnOnce(&mut String)) {
         if !self.text.is_empty() {
             self.text.push('\n');
         }
-        self.text.push_str(statement);
-        self.longest = self.longest.max(statement.chars().count());
+        let start = self.text.len();
+        write(&mut self.text);
+        // Bytes, at least the characters: a conservative width.
+        self.longest = self.longest.max(self.text.len() - start);
     }
 
     /// The statements as tokens: the placeholder statement, or (with `placeholder` off, and

@@ -10,6 +10,8 @@
 //! lane `sin_cos` has no fallback; callers check the arguments first and send groups with a
 //! huge or NaN angle to the scalar code), so nothing stops it.
 
+use std::fmt::Write as _;
+
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -172,17 +174,23 @@ fn lane_part(
     needed.dedup();
     let mut body = Body::default();
     for o in needed {
-        body.push(&format!("let {} = t[{}][l];", e.name(o), parts.slot[&o]));
+        body.push_with(|b| {
+            let _ = write!(b, "let {} = t[{}][l];", e.name(o), parts.slot[&o]);
+        });
     }
     let mut pairs = FastSet::default();
     for &id in ids {
         e.bind(id, &mut body, &mut pairs);
         let n = e.name(id);
         if let Some(&s) = parts.slot.get(&id) {
-            body.push(&format!("t[{s}][l] = {n};"));
+            body.push_with(|b| {
+                let _ = write!(b, "t[{s}][l] = {n};");
+            });
         }
         for &k in results.get(&id).into_iter().flatten() {
-            body.push(&format!("out[{k}][l] = {n};"));
+            body.push_with(|b| {
+                let _ = write!(b, "out[{k}][l] = {n};");
+            });
         }
     }
     let body = body.tokens(e.placeholder);
