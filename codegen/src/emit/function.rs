@@ -337,7 +337,11 @@ impl<'a> Emitter<'a> {
                 self.put(o, arg);
                 o.push(')');
                 if half {
-                    o.push_str(if matches!(node, Node::Sin(_)) { ".0" } else { ".1" });
+                    o.push_str(if matches!(node, Node::Sin(_)) {
+                        ".0"
+                    } else {
+                        ".1"
+                    });
                 }
             }
             o.push(';');
