@@ -10,13 +10,14 @@
 //! lane `sin_cos` has no fallback; callers check the arguments first and send groups with a
 //! huge or NaN angle to the scalar code), so nothing stops it.
 
-use std::collections::{HashMap, HashSet};
+use std::fmt::Write as _;
 
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
-use crate::expr::{Graph, Id};
+use crate::expr::{FastMap, FastSet, Graph, Id};
 
+use super::body::Body;
 use super::function::Emitter;
 use super::schedule::Parts;
 use super::spec::{FnSpec, Soa};
@@ -46,6 +47,8 @@ pub fn emit_soa(
 ) -> TokenStream {
     let mut e = Emitter::new(g, spec, rt);
     e.soa = Some(soa);
+    // Lane functions are emitted only inside a robot module, which `generate` formats and
+    // splices ([`super::body`]).
     let parts = Parts::split_for_lanes(g, spec, e.order(), max_ops, MAX_ACCESSES);
     let sig = LaneSignature::of(spec, soa, feature);
     let results = result_indices(spec);
@@ -141,8 +144,8 @@ impl LaneSignature {
 
 /// Where each result goes: the indices into `out` of every root (a value can be several
 /// results, e.g. both halves of M).
-fn result_indices(spec: &FnSpec) -> HashMap<Id, Vec<usize>> {
-    let mut result_of: HashMap<Id, Vec<usize>> = HashMap::new();
+fn result_indices(spec: &FnSpec) -> FastMap<Id, Vec<usize>> {
+    let mut result_of: FastMap<Id, Vec<usize>> = FastMap::default();
     for (k, &r) in spec.roots.iter().enumerate() {
         result_of.entry(r).or_default().push(k);
     }
@@ -158,7 +161,7 @@ fn lane_part(
     parts: &Parts,
     p: usize,
     part_name: &proc_macro2::Ident,
-    results: &HashMap<Id, Vec<usize>>,
+    results: &FastMap<Id, Vec<usize>>,
 ) -> TokenStream {
     let ids = &parts.ids[p];
     let g = e.graph();
@@ -169,26 +172,28 @@ fn lane_part(
         .collect();
     needed.sort_unstable();
     needed.dedup();
-    let mut body: Vec<TokenStream> = needed
-        .into_iter()
-        .map(|o| {
-            let (n, s) = (e.name(o), Literal::usize_unsuffixed(parts.slot[&o]));
-            quote!(let #n = t[#s][l];)
-        })
-        .collect();
-    let mut pairs = HashSet::new();
+    let mut body = Body::default();
+    for o in needed {
+        body.push_with(|b| {
+            let _ = write!(b, "let {} = t[{}][l];", e.name(o), parts.slot[&o]);
+        });
+    }
+    let mut pairs = FastSet::default();
     for &id in ids {
         e.bind(id, &mut body, &mut pairs);
         let n = e.name(id);
         if let Some(&s) = parts.slot.get(&id) {
-            let s = Literal::usize_unsuffixed(s);
-            body.push(quote!(t[#s][l] = #n;));
+            body.push_with(|b| {
+                let _ = write!(b, "t[{s}][l] = {n};");
+            });
         }
         for &k in results.get(&id).into_iter().flatten() {
-            let k = Literal::usize_unsuffixed(k);
-            body.push(quote!(out[#k][l] = #n;));
+            body.push_with(|b| {
+                let _ = write!(b, "out[{k}][l] = {n};");
+            });
         }
     }
+    let body = body.tokens(e.placeholder);
     let unused: Vec<TokenStream> = sig
         .arg_names
         .iter()
@@ -211,7 +216,7 @@ fn lane_part(
             #(#unused)*
             let _ = (&out, &t);
             for l in 0..#lanes {
-                #(#body)*
+                #body
             }
         }
     }
