@@ -2,13 +2,16 @@
 //! [`crate::network`]), the robot's own position hold before the first command arrives, its
 //! robot-side loop ([`crate::servo`]), the command-rate limit ([`crate::rate_limit`]), the
 //! first-order torque loop, the firmware's gravity compensation and clamp of the total torque
-//! ([`Firmware`]), and the effort the robot reports.
+//! ([`Firmware`]), the series elastic actuators if any ([`crate::sea`]), and the effort the robot
+//! reports (through its torque sensors, [`TorqueSensor`]).
 
 use symdyn_runtime::Robot;
 
-use crate::effects::PlantEffects;
+use crate::effects::{PlantEffects, TorqueSensor};
 use crate::plant::{Adjusted, Firmware, rk4_step};
 use crate::rate_limit::RateLimit;
+use crate::rng::Rng;
+use crate::sea::Elastic;
 use crate::servo::{Command, Servo};
 
 /// Bandwidth of the simulated robot's position hold before t = D (rad/s).
@@ -61,6 +64,10 @@ pub(crate) struct Actuator<const N: usize> {
     /// The command-rate limit, if any, and the torque it let through at the last plant step.
     pub(crate) rate: Option<RateLimit>,
     limited: [f64; N],
+    /// The series elastic actuators' motor side, if the plant has them.
+    pub(crate) sea: Option<Elastic<N>>,
+    /// The torque sensors of the reported effort and their noise's generator, if not ideal.
+    pub(crate) sensor: Option<(TorqueSensor, Rng)>,
 }
 
 /// The actuator's settings, from the simulator's.
@@ -104,12 +111,20 @@ impl<const N: usize> Actuator<N> {
             network: None,
             rate: None,
             limited: initial.tau,
+            sea: None,
+            sensor: None,
         }
     }
 
     /// Plant steps per control period.
     pub(crate) fn substeps(&self) -> usize {
         self.sub
+    }
+
+    /// The series elastic actuators' spring torques at the link angles `q`, if the plant has
+    /// them: the torque acting on the links.
+    pub(crate) fn spring_torque(&self, q: &[f64; N]) -> Option<[f64; N]> {
+        self.sea.as_ref().map(|e| e.spring_torque(q))
     }
 
     /// The delayed command at plant step `j` and the fraction of its hold period elapsed. A
@@ -192,7 +207,10 @@ impl<const N: usize> Actuator<N> {
     /// Integrates control period `k` of the plant; the firmware samples the joint state and
     /// holds its torque over each plant step (its own 1 kHz loop), adds its gravity
     /// compensation and clamps the total torque ([`Firmware`], continuously over the step),
-    /// and the world adds the plant effects' external torque.
+    /// and the world adds the plant effects' external torque. With series elastic actuators the
+    /// clamped total is the torque loop's set-point and the springs drive the links. The effort
+    /// reported is the mean over the period of the torque at each plant step's start (the
+    /// springs' with SEA) beyond the gravity compensation, read by the torque sensors.
     #[allow(clippy::too_many_arguments)]
     pub(crate) fn period<P: Robot<N> + ?Sized, M: Robot<N> + ?Sized, G: Robot<N> + ?Sized>(
         &mut self,
@@ -206,6 +224,7 @@ impl<const N: usize> Actuator<N> {
         qd: &mut [f64; N],
     ) {
         let h = self.h;
+        let mut compensation = [0.0; N];
         for s in 0..self.sub {
             let j = k * self.sub + s;
             let u = self.limit(self.torque(nominal, commands, j, q, qd));
@@ -219,14 +238,30 @@ impl<const N: usize> Actuator<N> {
                 ..*firmware
             };
             // What the robot reports: the torque beyond its gravity compensation, after the
-            // clamp of the total.
+            // clamp of the total (with SEA: the spring's torque).
             let c = fw.compensation(q);
+            let spring = self.spring_torque(q);
             for i in 0..N {
-                let total = (self.acting[i] + c[i]).clamp(-fw.effort[i], fw.effort[i]);
+                let total = match &spring {
+                    Some(t) => t[i],
+                    None => (self.acting[i] + c[i]).clamp(-fw.effort[i], fw.effort[i]),
+                };
                 let prev = if s == 0 { 0.0 } else { self.effort[i] };
                 self.effort[i] = prev + (total - c[i]) / self.sub as f64;
+                compensation[i] += c[i] / self.sub as f64;
             }
-            rk4_step(&Adjusted::with(plant, fw), q, qd, &self.acting, h);
+            let acting = self.acting;
+            match self.sea.as_mut() {
+                None => rk4_step(&Adjusted::with(plant, fw), q, qd, &acting, h),
+                Some(e) => e.step(plant, (q, qd), h, |q| fw.total(q, &acting), &fw.external),
+            }
+        }
+        if let Some((sensor, rng)) = self.sensor.as_mut() {
+            // The sensors read the joint torque, gravity compensation included; the firmware
+            // subtracts its own (exact) compensation afterwards.
+            let mut reading: [f64; N] = std::array::from_fn(|i| self.effort[i] + compensation[i]);
+            sensor.read(rng, &mut reading);
+            self.effort = std::array::from_fn(|i| reading[i] - compensation[i]);
         }
     }
 }

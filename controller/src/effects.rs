@@ -1,21 +1,22 @@
 //! What real arms have and the controller's model does not: joint friction, a step external
-//! torque (a push), encoder quantization (and, in the simulator, a payload picked up
-//! mid-task: [`crate::sim::simulate_plants`]). Each is a property of the simulated plant only;
-//! the controller never sees it unless a robustification estimates it.
+//! torque (a push), encoder quantization, series elastic actuators ([`crate::sea`]: a spring
+//! between gearbox and link with a torque loop closed on its deflection, as on Baxter), torque
+//! sensors that quantize and add noise to the reported effort (and, in the simulator, a payload
+//! picked up mid-task: [`crate::sim::simulate_plants`]). Each is a property of the simulated
+//! plant only; the controller never sees it unless a robustification estimates it.
 //!
 //! The values below called *typical* are orders of magnitude for geared arm joints, not
 //! measurements of a particular robot; where a published figure exists it is cited.
 //!
-//! The command-rate limit is the actuator's ([`crate::rate_limit`]). Left out (listed in the
-//! issue, not simulated here): series-elastic actuators (Baxter's joints have springs between
-//! gearbox and link, with a torque loop closed on the spring deflection), torque-sensor
-//! quantization and noise.
+//! The command-rate limit is the actuator's ([`crate::rate_limit`]).
 
 use serde::Serialize;
 use symdyn_runtime::Robot;
 
 use crate::ControlError;
 use crate::plant::{Adjusted, Adjustment};
+use crate::rng::Rng;
+use crate::sea::SeriesElastic;
 
 /// ε of the smooth Coulomb friction `coulomb · tanh(q̇ / ε)` (rad/s): the value of the robot
 /// files' default (`symdyn_model::DEFAULT_FRICTION_SMOOTHING`), so that `--plant-friction` and a
@@ -25,6 +26,13 @@ pub const FRICTION_SMOOTHING: f64 = 0.01;
 pub const MAX_FRICTION: f64 = 100.0;
 /// The coarsest encoder resolution accepted (rad).
 pub const MAX_ENCODER_RESOLUTION: f64 = 0.1;
+/// The coarsest torque-sensor resolution accepted (N·m).
+pub const MAX_TORQUE_SENSOR_RESOLUTION: f64 = 10.0;
+/// The largest torque-sensor noise accepted (N·m, standard deviation).
+pub const MAX_TORQUE_SENSOR_NOISE: f64 = 100.0;
+/// XORed into the run's seed for the torque sensors' noise, so that their stream is not the
+/// measurement noise's (which uses the seed itself) nor the network's.
+pub const TORQUE_SENSOR_SEED_SALT: u64 = 0x0074_6F72_7175_6573;
 
 /// Viscous and Coulomb friction on every joint of the plant:
 /// `τ_f = viscous · q̇ + coulomb · tanh(q̇ / ε)` opposing the motion
@@ -145,6 +153,71 @@ impl Push {
     }
 }
 
+/// The joint torque sensors behind the effort the robot reports (the effort the disturbance
+/// estimate and the observers read): each reading is the torque plus Gaussian noise of standard
+/// deviation `noise`, rounded to a multiple of `resolution` (an ADC reads the noisy signal), then
+/// the firmware subtracts its gravity compensation (exact) to report the torque beyond it. The
+/// torque the joints get is untouched.
+///
+/// Typical values: Baxter's torque sensing is its SEA deflection read by the joint encoders
+/// ([`crate::sea`]), so its resolution is the stiffness times the deflection's resolution, ≈ 843
+/// N·m/rad × 3.8e-4 rad ≈ 0.3 N·m on the shoulder (an estimate from the assumed figures, not a
+/// datasheet value); strain-gauge joint torque sensors of lightweight arms resolve hundredths of
+/// a N·m.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TorqueSensor {
+    /// The reading's resolution (N·m), if it is quantized.
+    pub resolution: Option<f64>,
+    /// The standard deviation of the reading's noise (N·m; 0: none).
+    pub noise: f64,
+    /// The run's seed (the noise is seeded with `seed ^` [`TORQUE_SENSOR_SEED_SALT`]).
+    pub seed: u64,
+}
+
+impl TorqueSensor {
+    /// Errors unless the resolution is in `(0,` [`MAX_TORQUE_SENSOR_RESOLUTION`]`]` and the noise
+    /// in `[0,` [`MAX_TORQUE_SENSOR_NOISE`]`]`.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        if let Some(r) = self.resolution
+            && !(r.is_finite() && r > 0.0 && r <= MAX_TORQUE_SENSOR_RESOLUTION)
+        {
+            return Err(ControlError::InvalidConfig(format!(
+                "torque-sensor resolution {r} N·m must be positive, at most \
+                 {MAX_TORQUE_SENSOR_RESOLUTION}"
+            )));
+        }
+        let n = self.noise;
+        if !(n.is_finite() && (0.0..=MAX_TORQUE_SENSOR_NOISE).contains(&n)) {
+            return Err(ControlError::InvalidConfig(format!(
+                "torque-sensor noise {n} N·m must be between 0 and {MAX_TORQUE_SENSOR_NOISE}"
+            )));
+        }
+        Ok(())
+    }
+
+    /// `tau` rounded to the resolution (unchanged without one).
+    pub fn quantize(&self, tau: f64) -> f64 {
+        self.resolution.map_or(tau, |r| (tau / r).round() * r)
+    }
+
+    /// The sensor's generator.
+    pub(crate) fn rng(&self) -> Rng {
+        Rng::new(self.seed ^ TORQUE_SENSOR_SEED_SALT)
+    }
+
+    /// One reading of the joint torques `tau` (in place).
+    pub(crate) fn read<const N: usize>(&self, rng: &mut Rng, tau: &mut [f64; N]) {
+        for t in tau.iter_mut() {
+            let noisy = if self.noise > 0.0 {
+                *t + self.noise * rng.normal()
+            } else {
+                *t
+            };
+            *t = self.quantize(noisy);
+        }
+    }
+}
+
 /// The plant effects of a run ([`crate::SimConfig::effects`]); the default is none.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
 pub struct PlantEffects {
@@ -157,6 +230,11 @@ pub struct PlantEffects {
     /// joint encoder (the resolution usually quoted for Baxter's joint sensors; typical value,
     /// not checked against a datasheet here) gives 2π / 2¹⁴ ≈ 3.8e-4 rad.
     pub encoder_resolution: Option<f64>,
+    /// Series elastic actuators, if any ([`crate::sea`]); with them the joint friction above is
+    /// the gearboxes', inside the torque loop.
+    pub sea: Option<SeriesElastic>,
+    /// The torque sensors of the reported effort, if they are not ideal.
+    pub torque_sensor: Option<TorqueSensor>,
 }
 
 impl PlantEffects {
@@ -174,6 +252,12 @@ impl PlantEffects {
             return Err(ControlError::InvalidConfig(format!(
                 "encoder resolution {r} rad must be positive, at most {MAX_ENCODER_RESOLUTION}"
             )));
+        }
+        if let Some(s) = &self.sea {
+            s.validate(n)?;
+        }
+        if let Some(t) = &self.torque_sensor {
+            t.validate()?;
         }
         Ok(())
     }

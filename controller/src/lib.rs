@@ -19,7 +19,8 @@
 //!   per joint [`JointPd`]), and its model in the predictor ([`Servo`]).
 //! * The disturbance estimate d̂ of a constant unmodelled torque ([`DisturbanceObserver`]).
 //! * The plant and the run: [`PlantEffects`] (what the plant has and the model does not:
-//!   [`JointFriction`], a [`Push`], encoder quantization), [`simulate`], [`simulate_plant`] and
+//!   [`JointFriction`], a [`Push`], encoder quantization, series elastic actuators ([`sea`]),
+//!   the [`TorqueSensor`] of the reported effort), [`simulate`], [`simulate_plant`] and
 //!   [`simulate_plants`] with [`SimConfig`] and measurement [`Noise`], and the figures of merit
 //!   of a run, [`Summary`] (NaN-aware: a non-finite sample ends the run as diverged).
 //! * The robot's side of the link: the [`Network`] (jitter behind a time-stamped buffer, packet
@@ -70,6 +71,7 @@ mod rate_limit;
 mod rng;
 pub mod robust;
 mod sample;
+pub mod sea;
 mod servo;
 mod sim;
 mod stiffness;
@@ -82,7 +84,8 @@ pub use delay::{SampledDelay, delay_samples};
 pub use disturbance::{DEFAULT_FILTER, DisturbanceObserver, HOLD_FILTER, Offset, TorqueOffset};
 pub use effects::{
     FRICTION_SMOOTHING, Friction, JointFriction, MAX_ENCODER_RESOLUTION, MAX_FRICTION,
-    PlantEffects, Push, WithFriction,
+    MAX_TORQUE_SENSOR_NOISE, MAX_TORQUE_SENSOR_RESOLUTION, PlantEffects, Push,
+    TORQUE_SENSOR_SEED_SALT, TorqueSensor, WithFriction,
 };
 pub use error::ControlError;
 pub use gains::Gains;

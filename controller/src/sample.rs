@@ -21,6 +21,10 @@ pub struct Sample<const N: usize> {
     pub tau: [f64; N],
     /// The controller's predicted joint angles for t + D.
     pub q_pred: [f64; N],
+    /// The effort the robot reported with this sample (the torque beyond its gravity
+    /// compensation, mean over the last period, through its torque sensors; the initial torque
+    /// at t = 0): what the disturbance estimate reads.
+    pub effort: [f64; N],
 }
 
 impl<const N: usize> Sample<N> {
@@ -31,14 +35,15 @@ impl<const N: usize> Sample<N> {
     }
 
     /// The sample at `t` of the joint state `(q, q̇)` against the desired `des`, with the torque
-    /// sent (`tau_cmd`), the torque acting (`tau`) and the predicted angles.
+    /// sent (`tau_cmd`), the torque acting (`tau`), the predicted angles and the effort
+    /// reported.
     pub fn at(
         t: f64,
         (q, qd): ([f64; N], [f64; N]),
         des: &crate::DesiredState<N>,
-        tau_cmd: [f64; N],
-        tau: [f64; N],
+        (tau_cmd, tau): ([f64; N], [f64; N]),
         q_pred: [f64; N],
+        effort: [f64; N],
     ) -> Self {
         Self {
             t,
@@ -50,10 +55,11 @@ impl<const N: usize> Sample<N> {
             tau_cmd,
             tau,
             q_pred,
+            effort,
         }
     }
 
-    /// Whether the state, the error and both torques are all finite.
+    /// Whether the state, the error, both torques and the effort are all finite.
     pub fn is_finite(&self) -> bool {
         use crate::linalg::all_finite;
         // Every field: a prediction or a desired state gone non-finite is as much a failed
@@ -68,6 +74,7 @@ impl<const N: usize> Sample<N> {
                 self.tau,
                 self.tau_cmd,
                 self.q_pred,
+                self.effort,
             ]
             .iter()
             .all(|a| all_finite(a))

@@ -14,6 +14,7 @@ use crate::plant::{Adjusted, Firmware, GravityCompensated, Scaled};
 use crate::rate_limit::RateLimit;
 use crate::rng::Rng;
 use crate::sample::Sample;
+use crate::sea::Elastic;
 use crate::servo::Command;
 use crate::summary::{RunInfo, Summary};
 use crate::{ControlError, Controller, ControllerConfig, InitialInput, Trajectory};
@@ -70,7 +71,8 @@ pub struct SimConfig<const N: usize> {
     /// disturbance estimate the estimate still reads the measurement (and the nominal
     /// simulation carries it). On an exact plant it is the closed-loop run, sample for sample.
     pub open_loop: bool,
-    /// What the plant has that the model does not: friction, a push, encoder quantization.
+    /// What the plant has that the model does not: friction, a push, encoder quantization,
+    /// series elastic actuators, torque-sensor quantization and noise.
     pub effects: PlantEffects,
     /// The network between controller and robot (jitter and losses, [`Network`](crate::Network));
     /// `None`: every command arrives. Its largest delay must not exceed the plant's delay.
@@ -355,7 +357,9 @@ where
     }
     let (h, dp, m) = (setup.h, setup.delay_steps, setup.measurement_steps);
     let compensate = cc.initial_input.plant_compensates_gravity();
-    let friction = Friction(config.effects.friction);
+    // With series elastic actuators the joint friction is the gearboxes', on the motor side.
+    let sea = config.effects.sea;
+    let friction = Friction(config.effects.friction.filter(|_| sea.is_none()));
     let scaled = Scaled::new(plant, config.mass_scale);
     let plant = Adjusted::with(&scaled, friction);
     let scaled_after = after.map(|(t, p)| (t, Scaled::new(p, config.mass_scale)));
@@ -411,6 +415,13 @@ where
         q0,
     );
     act.rate = setup.rate;
+    if let Some(spec) = &sea {
+        let tau0 = firmware.total(&q0, &act.acting);
+        let start = (&q0, &config.qd0);
+        let f = config.effects.friction;
+        act.sea = Some(Elastic::new(spec, &plant, start, &tau0, f, h)?);
+    }
+    act.sensor = config.effects.torque_sensor.map(|t| (t, t.rng()));
     act.network = config
         .network
         .map(|n| applied_indices(&n.deliveries(steps + 1, dp as f64 * h)));
@@ -451,13 +462,17 @@ where
         } else {
             act.reported_limited(&model, &commands, k * act.substeps(), &q, &qd)
         };
+        // With SEA the springs' torque acts on the links.
+        let acting = act
+            .spring_torque(&q)
+            .unwrap_or_else(|| firmware.total(&q, &tau));
         let sample = Sample::at(
             t,
             (q, qd),
             &trajectory.sample(t),
-            tau_cmd,
-            firmware.total(&q, &tau),
+            (tau_cmd, acting),
             ctrl.prediction().0,
+            act.effort,
         );
         let e1 = sample.e1;
         samples.push(sample);

@@ -10,14 +10,14 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use symdyn_session::{
     IntegralGain, SchemeChoice, SimulateSettings, Simulation, friction_from,
-    initial_input_from_name, parse_robot_side_loop, push_from,
+    initial_input_from_name, parse_plant_sea, parse_robot_side_loop, push_from,
 };
 
 use crate::arrays::to_numpy;
 use crate::errors::{SimulationError, SymdynError, UnknownRobotError};
 
 /// Every keyword argument `simulate` takes.
-const KEYWORDS: [&str; 34] = [
+const KEYWORDS: [&str; 37] = [
     "delay",
     "robot",
     "trajectory",
@@ -35,6 +35,9 @@ const KEYWORDS: [&str; 34] = [
     "plant_friction",
     "push",
     "encoder_resolution",
+    "plant_sea",
+    "torque_sensor_resolution",
+    "torque_sensor_noise",
     "open_loop",
     "torque_lag",
     "disturbance_estimate",
@@ -96,6 +99,28 @@ fn text(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
         .map_err(|_| bad(key, "expected a string"))
 }
 
+/// `plant_sea`'s value: a bool, `"baxter"`, `"K,B,KTAU"` or three numbers.
+fn plant_sea(
+    key: &str,
+    v: &Bound<'_, PyAny>,
+) -> PyResult<Option<symdyn_session::SeriesElastic>> {
+    if v.is_instance_of::<pyo3::types::PyBool>() {
+        return match flag(key, v)? {
+            true => Ok(Some(symdyn_session::SeriesElastic::Baxter)),
+            false => Ok(None),
+        };
+    }
+    let spec = match v.extract::<String>() {
+        Ok(t) => t,
+        Err(_) => numbers(key, v)?
+            .iter()
+            .map(|x| format!("{x:?}"))
+            .collect::<Vec<_>>()
+            .join(","),
+    };
+    parse_plant_sea(&spec).map(Some).map_err(|e| bad(key, e))
+}
+
 /// Sets the field `key` of `s` from the Python value `v` (`None`: the default).
 pub(crate) fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
     if v.is_none() {
@@ -136,6 +161,11 @@ pub(crate) fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> 
         }
         "push" => s.push = Some(push_from(&numbers(key, v)?).map_err(|e| bad(key, e))?),
         "encoder_resolution" => s.encoder_resolution = Some(number(key, v)?),
+        // `plant_sea=True` or `"baxter"`: Baxter's actuators; `[K, B, KTAU]` (or the string
+        // `"K,B,KTAU"`): the same on every joint; `False`: none.
+        "plant_sea" => s.plant_sea = plant_sea(key, v)?,
+        "torque_sensor_resolution" => s.torque_sensor_resolution = Some(number(key, v)?),
+        "torque_sensor_noise" => s.torque_sensor_noise = number(key, v)?,
         "open_loop" => s.open_loop = flag(key, v)?,
         "torque_lag" => s.torque_lag = Some(number(key, v)?),
         "disturbance_estimate" => s.disturbance_estimate = flag(key, v)?,
@@ -216,7 +246,7 @@ fn to_python<'py>(py: Python<'py>, v: &serde_json::Value) -> PyResult<Bound<'py,
 /// the keyword arguments of `symdyn simulate`'s flags. Returns a dict: `summary` (the
 /// figures of merit), `report` (everything `symdyn simulate` prints: robot, plant, delay
 /// margin, summary), `joint_names`, and arrays `t` (s,) and `q`, `qd`, `q_des`, `qd_des`, `e1`,
-/// `tau_cmd`, `tau`, `q_pred` (s, n), one row per control period.
+/// `tau_cmd`, `tau`, `q_pred`, `effort` (s, n), one row per control period.
 #[pyfunction]
 #[pyo3(signature = (**kwargs))]
 pub fn simulate<'py>(

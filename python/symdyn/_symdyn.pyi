@@ -56,14 +56,16 @@ def simulate(**flags: Any) -> Dict[str, Any]:
     ``robot_side_loop="off" | "mhat:20" | "diagonal:20" | "diagonal:KP,KD"`` (``servo`` is the
     old name), ``open_loop=True`` (commands from the model alone), ``plant_friction=[viscous,
     coulomb]``, ``payload=kg, payload_at=t``, ``push=[joint, nm, t0, t1]``,
-    ``encoder_resolution=rad``; the link to the robot: ``network_delay=s, delay_jitter=s,
+    ``encoder_resolution=rad``, ``plant_sea=True | "baxter" | [k, b, k_tau]`` (series elastic
+    actuators, the friction in the gearboxes), ``torque_sensor_resolution=nm,
+    torque_sensor_noise=sigma`` (the reported effort); the link to the robot: ``network_delay=s, delay_jitter=s,
     packet_loss=p`` (commands buffered and applied at exactly t + D; a lost one holds the last),
     ``measurement_delay=s`` (the controller reads the state of t − S and compensates D + S),
     ``command_rate_limit=nm_per_s``; integral action on the measured error (torque mode, an
     extension beyond the paper): ``integral="auto"`` (a third of its margin through the delay)
     or ``integral=k_i``.
     Returns ``summary``, ``report``, ``joint_names`` and arrays ``t`` (s,), ``q``, ``qd``,
-    ``q_des``, ``qd_des``, ``e1``, ``tau_cmd``, ``tau``, ``q_pred`` (s, n)."""
+    ``q_des``, ``qd_des``, ``e1``, ``tau_cmd``, ``tau``, ``q_pred``, ``effort`` (s, n)."""
 
 class Controller:
     """The paper's delay controller (a predictor and the feedback-linearizing tracking law),

@@ -95,7 +95,7 @@ trait Stepper: Send + Sync {
 /// controller: a controller stepped by its caller refuses them. The measurement delay is not
 /// among them: it is what the controller compensates on top of D (its `delay` is D + S, and
 /// its caller steps it with each measurement's own time stamp).
-const PLANT_SETTINGS: [&str; 17] = [
+const PLANT_SETTINGS: [&str; 20] = [
     "duration",
     "plant_model",
     "param_error",
@@ -104,6 +104,9 @@ const PLANT_SETTINGS: [&str; 17] = [
     "plant_friction",
     "push",
     "encoder_resolution",
+    "plant_sea",
+    "torque_sensor_resolution",
+    "torque_sensor_noise",
     "open_loop",
     "torque_lag",
     "mass_scale",
@@ -127,6 +130,9 @@ fn plant_settings_given(s: &SimulateSettings) -> Vec<&'static str> {
         s.plant_friction.is_some(),
         s.push.is_some(),
         s.encoder_resolution.is_some(),
+        s.plant_sea.is_some(),
+        s.torque_sensor_resolution.is_some(),
+        s.torque_sensor_noise != d.torque_sensor_noise,
         s.open_loop,
         s.torque_lag.is_some(),
         s.mass_scale != d.mass_scale,

@@ -125,6 +125,19 @@ pub struct SimulateArgs {
     /// Encoder resolution of the measured angles (rad; a 14-bit encoder: 3.8e-4).
     #[arg(long, allow_negative_numbers = true)]
     pub encoder_resolution: Option<f64>,
+    /// Series elastic actuators on the plant, unknown to the controller: a spring between each
+    /// motor and link, the robot's torque loop closed on its deflection, the plant friction in
+    /// the gearboxes. Alone (or `baxter`): Baxter's (843 N·m/rad shoulder and elbow, 250 wrist;
+    /// 7-joint arms); `K,B,KTAU`: stiffness (N·m/rad), reflected motor inertia (kg·m²) and
+    /// torque-loop gain on every joint.
+    #[arg(long, value_name = "baxter|K,B,KTAU", num_args = 0..=1, default_missing_value = "baxter", value_parser = symdyn_session::parse_plant_sea, allow_hyphen_values = true)]
+    pub plant_sea: Option<symdyn_controller::sea::SeriesElastic>,
+    /// Resolution of the joint torque sensors behind the effort the robot reports (N·m).
+    #[arg(long, allow_negative_numbers = true)]
+    pub torque_sensor_resolution: Option<f64>,
+    /// Standard deviation of the torque sensors' noise (N·m; seeded by --seed).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub torque_sensor_noise: f64,
     /// Open-loop ablation: the same controller (and robot-side loop) computes its commands
     /// from the model alone from t = 0, never reading the measured state.
     #[arg(long)]
@@ -147,7 +160,8 @@ pub struct SimulateArgs {
     /// Standard deviation of the angle measurement noise (rad; velocity noise is 10× in rad/s).
     #[arg(long, default_value_t = 0.0)]
     pub noise: f64,
-    /// Seed of the measurement noise, of the parameter errors and of the network's draws.
+    /// Seed of the measurement noise, of the parameter errors, of the network's draws and of
+    /// the torque sensors' noise.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// The smallest network delay D_net_min (s) of the link to the robot.
@@ -297,6 +311,9 @@ impl SimulateArgs {
             plant_friction: opt(&self.plant_friction, symdyn_session::friction_from)?,
             push: opt(&self.push, symdyn_session::push_from)?,
             encoder_resolution: self.encoder_resolution,
+            plant_sea: self.plant_sea,
+            torque_sensor_resolution: self.torque_sensor_resolution,
+            torque_sensor_noise: self.torque_sensor_noise,
             open_loop: self.open_loop,
             torque_lag: self.torque_lag,
             disturbance_estimate: self.disturbance_estimate,

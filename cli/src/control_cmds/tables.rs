@@ -48,20 +48,21 @@ pub fn final_err(s: &Summary) -> f64 {
     s.final_err.unwrap_or(f64::INFINITY)
 }
 
-/// A run: time, then per joint q, q̇, q_des, e₁, τ (acting), τ (commanded), predicted q.
+/// A run: time, then per joint q, q̇, q_des, e₁, τ (acting), τ (commanded), predicted q, and the
+/// effort the robot reported.
 pub fn samples<const N: usize>(
     path: &Path,
     names: &[&str; N],
     samples: &[Sample<N>],
 ) -> Result<(), ControlCmdError> {
-    let cols = ["q", "qd", "q_des", "e1", "tau", "tau_cmd", "q_pred"];
+    let cols = ["q", "qd", "q_des", "e1", "tau", "tau_cmd", "q_pred", "effort"];
     let mut head = vec!["t".to_string()];
     head.extend(
         cols.iter()
             .flat_map(|c| names.iter().map(move |n| format!("{c}_{n}"))),
     );
     let rows = samples.iter().map(|x| {
-        let values = [x.q, x.qd, x.q_des, x.e1, x.tau, x.tau_cmd, x.q_pred];
+        let values = [x.q, x.qd, x.q_des, x.e1, x.tau, x.tau_cmd, x.q_pred, x.effort];
         std::iter::once(format!("{:.4}", x.t))
             .chain(values.into_iter().flatten().map(|v| format!("{v:.9e}")))
             .collect::<Vec<_>>()

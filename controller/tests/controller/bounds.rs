@@ -79,6 +79,7 @@ fn sample(t: f64, e: f64) -> Sample<2> {
         tau_cmd: [0.0; 2],
         tau: [0.0; 2],
         q_pred: [0.0; 2],
+        effort: [0.0; 2],
     }
 }
 

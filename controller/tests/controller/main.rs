@@ -26,6 +26,7 @@ mod nan;
 mod network;
 mod observer;
 mod plant;
+mod sea;
 mod predictor;
 mod servo;
 mod stiffness;

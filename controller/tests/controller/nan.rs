@@ -17,6 +17,7 @@ fn sample(t: f64, e: f64, tau: f64) -> Sample<2> {
         tau_cmd: [tau; 2],
         tau: [tau, -tau],
         q_pred: [0.0; 2],
+        effort: [0.0; 2],
     }
 }
 
@@ -50,6 +51,7 @@ fn max_abs_keeps_nan() {
         tau_cmd: [0.0; 3],
         tau: [0.0; 3],
         q_pred: [0.0; 3],
+        effort: [0.0; 3],
     };
     assert_eq!(with_e1([-3.0, 2.0, 0.0]).max_abs_e1(), 3.0);
     assert!(with_e1([1.0, f64::NAN, 2.0]).max_abs_e1().is_nan());
@@ -189,7 +191,7 @@ mod property {
         fn any_non_finite_sample_makes_the_run_unstable(
             errs in prop::collection::vec(-0.5..0.5f64, 2..200),
             at in any::<prop::sample::Index>(),
-            field in 0usize..9,
+            field in 0usize..10,
             bad in prop_oneof![Just(f64::NAN), Just(f64::INFINITY), Just(f64::NEG_INFINITY)],
         ) {
             let mut s: Vec<_> = errs
@@ -208,11 +210,12 @@ mod property {
                 5 => x.tau_cmd[1] = bad,
                 6 => x.tau[0] = bad,
                 7 => x.q_pred[1] = bad,
+                8 => x.effort[0] = bad,
                 _ => x.t = bad,
             }
             let m = summarize(&s, false);
             prop_assert!(m.unstable && m.aborted && m.diverged, "{m:?}");
-            if field != 8 {
+            if field != 9 {
                 prop_assert_eq!(m.diverged_at, Some(k as f64 * 0.01));
             }
             prop_assert!(!m.rms_err.is_nan());

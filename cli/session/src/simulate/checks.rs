@@ -1,10 +1,13 @@
 //! The checks of the settings that need more than a range: integral action (torque mode only,
 //! its gain from the delay margin), the link (network delay and jitter within the input delay,
-//! a loss probability) and a measurement delay of whole samples.
+//! a loss probability), a measurement delay of whole samples, the series elastic actuators and
+//! the torque sensors.
 
-use symdyn_controller::Gains;
-use symdyn_controller::Network;
 use symdyn_controller::integral::IntegralAction;
+use symdyn_controller::sea::{SeaJoint, SeriesElastic};
+use symdyn_controller::{
+    Gains, MAX_TORQUE_SENSOR_NOISE, MAX_TORQUE_SENSOR_RESOLUTION, Network, TorqueSensor,
+};
 
 use super::{IntegralGain, SimulateSettings};
 use crate::Error;
@@ -99,5 +102,67 @@ impl SimulateSettings {
             )));
         }
         Ok(s)
+    }
+}
+
+/// Parses `--plant-sea`: `baxter` (Baxter's actuators, [`symdyn_controller::sea::BAXTER_SEA`],
+/// a 7-joint arm only) or `K,B,KTAU` (stiffness N·m/rad, reflected motor inertia kg·m², torque-loop
+/// gain) for every joint, checked.
+pub fn parse_plant_sea(s: &str) -> Result<SeriesElastic, String> {
+    if s.trim() == "baxter" {
+        return Ok(SeriesElastic::Baxter);
+    }
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("`{s}`: `baxter` or K,B,KTAU (three numbers)"))?;
+    let [stiffness, motor_inertia, torque_gain] = v[..] else {
+        return Err(format!(
+            "`{s}`: `baxter` or K,B,KTAU (three numbers), got {} value(s)",
+            v.len()
+        ));
+    };
+    let joint = SeaJoint {
+        stiffness,
+        motor_inertia,
+        torque_gain,
+    };
+    joint.validate().map_err(|e| e.to_string())?;
+    Ok(SeriesElastic::Uniform(joint))
+}
+
+impl SimulateSettings {
+    /// The series elastic actuators of `--plant-sea` on an `n`-joint arm, checked.
+    pub(super) fn checked_sea(&self, n: usize) -> Result<Option<SeriesElastic>, Error> {
+        if let Some(s) = &self.plant_sea {
+            s.validate(n)
+                .map_err(|e| Error::Usage(format!("--plant-sea: {e}")))?;
+        }
+        Ok(self.plant_sea)
+    }
+
+    /// The torque sensors of `--torque-sensor-resolution` and `--torque-sensor-noise` (seeded by
+    /// `--seed`); `None` when both are ideal.
+    pub(super) fn torque_sensor(&self) -> Result<Option<TorqueSensor>, Error> {
+        let (r, n) = (self.torque_sensor_resolution, self.torque_sensor_noise);
+        if let Some(r) = r
+            && !(r.is_finite() && r > 0.0 && r <= MAX_TORQUE_SENSOR_RESOLUTION)
+        {
+            return Err(Error::Usage(format!(
+                "--torque-sensor-resolution {r} N·m must be positive, at most \
+                 {MAX_TORQUE_SENSOR_RESOLUTION}"
+            )));
+        }
+        if !(n.is_finite() && (0.0..=MAX_TORQUE_SENSOR_NOISE).contains(&n)) {
+            return Err(Error::Usage(format!(
+                "--torque-sensor-noise {n} N·m must be between 0 and {MAX_TORQUE_SENSOR_NOISE}"
+            )));
+        }
+        Ok((r.is_some() || n > 0.0).then_some(TorqueSensor {
+            resolution: r,
+            noise: n,
+            seed: self.seed,
+        }))
     }
 }

@@ -6,6 +6,8 @@ use std::path::PathBuf;
 
 mod checks;
 
+pub use checks::parse_plant_sea;
+
 use symdyn_controller::Noise;
 use symdyn_controller::{
     Gains, InitialInput, JointFriction, PlantEffects, Push, RobotSideLoop, Scheme,
@@ -164,6 +166,14 @@ pub struct SimulateSettings {
     pub push: Option<Push>,
     /// Encoder resolution of the measured angles (rad).
     pub encoder_resolution: Option<f64>,
+    /// Series elastic actuators between the plant's motors and links, with the robot's torque
+    /// loop closed on the springs ([`symdyn_controller::sea`]), unknown to the controller; the
+    /// plant friction is then the gearboxes'.
+    pub plant_sea: Option<symdyn_controller::sea::SeriesElastic>,
+    /// Resolution of the torque sensors behind the reported effort (N·m).
+    pub torque_sensor_resolution: Option<f64>,
+    /// Standard deviation of the torque sensors' noise (N·m), seeded by `seed`.
+    pub torque_sensor_noise: f64,
     /// The open-loop ablation: the commands from the model alone (the measured state is never
     /// read; with the disturbance estimate only the estimate reads it).
     pub open_loop: bool,
@@ -179,7 +189,8 @@ pub struct SimulateSettings {
     pub plant_delay: Option<f64>,
     /// Standard deviation of the angle measurement noise (rad; velocity noise is 10× in rad/s).
     pub noise: f64,
-    /// Seed of the measurement noise, of the parameter errors and of the network's draws.
+    /// Seed of the measurement noise, of the parameter errors, of the network's draws and of
+    /// the torque sensors' noise.
     pub seed: u64,
     /// The joint loop on the robot's side of the delay that executes the commands; `None`
     /// (default): torque mode, the paper's setting.
@@ -223,6 +234,9 @@ impl SimulateSettings {
             plant_friction: None,
             push: None,
             encoder_resolution: None,
+            plant_sea: None,
+            torque_sensor_resolution: None,
+            torque_sensor_noise: 0.0,
             open_loop: false,
             torque_lag: None,
             disturbance_estimate: false,
@@ -298,6 +312,8 @@ impl SimulateSettings {
             friction: self.plant_friction,
             push: self.push,
             encoder_resolution: self.encoder_resolution,
+            sea: self.checked_sea(N)?,
+            torque_sensor: self.torque_sensor()?,
         };
         s.effects.validate(N)?;
         if let Some(t) = self.payload_at
@@ -406,7 +422,8 @@ pub struct Simulation {
     /// Sample times (s), one per control period.
     pub t: Vec<f64>,
     /// `(name, values)` of each per-joint series of [`symdyn_controller::Sample`] (`q`, `qd`,
-    /// `q_des`, `qd_des`, `e1`, `tau_cmd`, `tau`, `q_pred`), row-major samples × joints.
+    /// `q_des`, `qd_des`, `e1`, `tau_cmd`, `tau`, `q_pred`, `effort`), row-major samples ×
+    /// joints.
     pub series: Vec<(&'static str, Vec<f64>)>,
 }
 
@@ -433,6 +450,7 @@ impl Simulation {
                 ("tau_cmd", col(|x| &x.tau_cmd)),
                 ("tau", col(|x| &x.tau)),
                 ("q_pred", col(|x| &x.q_pred)),
+                ("effort", col(|x| &x.effort)),
             ],
         })
     }
