@@ -129,8 +129,8 @@ pub struct SimulateArgs {
     /// motor and link, the robot's torque loop closed on its deflection, the plant friction in
     /// the gearboxes. Alone (or `baxter`): Baxter's (843 N·m/rad shoulder and elbow, 250 wrist;
     /// 7-joint arms); `K,B,KTAU`: stiffness (N·m/rad), reflected motor inertia (kg·m²) and
-    /// torque-loop gain on every joint.
-    #[arg(long, value_name = "baxter|K,B,KTAU", num_args = 0..=1, default_missing_value = "baxter", value_parser = symdyn_session::parse_plant_sea, allow_hyphen_values = true)]
+    /// torque-loop gain on every joint (a value beginning with `-` needs `--plant-sea=…`).
+    #[arg(long, value_name = "baxter|K,B,KTAU", num_args = 0..=1, default_missing_value = "baxter", value_parser = symdyn_session::parse_plant_sea)]
     pub plant_sea: Option<symdyn_controller::sea::SeriesElastic>,
     /// Resolution of the joint torque sensors behind the effort the robot reports (N·m).
     #[arg(long, allow_negative_numbers = true)]

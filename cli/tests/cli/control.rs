@@ -212,8 +212,106 @@ fn bad_plant_and_mode_flags_are_errors_and_write_nothing() {
             (&["--robot-side-loop", "diagonal:-3"], "positive"),
             (&["--robot-side-loop", "foo:3"], "robot-side loop"),
             (&["--robot-side-loop", "mhat:x"], "not a number"),
+            (&["--plant-sea", "0,0.1,4"], "stiffness"),
+            // A value beginning with `-` needs `=` (the flag's value is optional).
+            (&["--plant-sea=-843,0.1,4"], "stiffness"),
+            (&["--plant-sea", "nan,0.1,4"], "stiffness"),
+            (&["--plant-sea", "843,0,4"], "motor inertia"),
+            (&["--plant-sea", "843,0.1,-1"], "torque-loop gain"),
+            (&["--plant-sea", "843,0.1"], "--plant-sea"),
+            (&["--plant-sea", "843,0.1,4,1"], "--plant-sea"),
+            (&["--plant-sea", "stiff"], "--plant-sea"),
+            (&["--plant-sea", "1e5,1e-6,1000"], "substeps"),
+            (&["--torque-sensor-resolution", "0"], "--torque-sensor-resolution"),
+            (&["--torque-sensor-resolution", "-0.1"], "--torque-sensor-resolution"),
+            (&["--torque-sensor-resolution", "nan"], "--torque-sensor-resolution"),
+            (&["--torque-sensor-noise", "-1"], "--torque-sensor-noise"),
+            (&["--torque-sensor-noise", "nan"], "--torque-sensor-noise"),
         ],
     );
+    // Baxter's actuators are for a 7-joint arm.
+    simulate_refuses_and_writes_nothing(
+        "sea-joints",
+        &[(
+            &[
+                "--robot",
+                "ur5",
+                "--trajectory",
+                "examples/tasks/ur5_task.toml",
+                "--plant-sea",
+            ][..],
+            "--plant-sea: invalid setting: the Baxter series-elastic actuators are for a 7-joint arm",
+        )],
+    );
+}
+
+/// `--plant-sea` and the torque sensors reach summary.json (`plant.effects`), and the
+/// reported effort (simulation.csv's `effort_*` columns) is a multiple of the resolution: with
+/// `--initial gravity-hold` the plant does not compensate gravity, so the effort is the reading.
+#[test]
+fn sea_and_torque_sensors_are_reported_and_the_effort_is_quantized() {
+    let d = temp("sea-csv");
+    let out = d.join("run");
+    let o = out.to_str().unwrap();
+    let e = &summary(&symdyn(&["simulate", "--delay", "0.1", "--duration", "0.3"]))["plant"]["effects"];
+    assert!(e["sea"].is_null() && e["torque_sensor"].is_null(), "{e}");
+    let s = summary(&symdyn(&[
+        "simulate",
+        "--delay",
+        "0.1",
+        "--duration",
+        "0.3",
+        "--initial",
+        "gravity-hold",
+        "--plant-sea",
+        "--plant-friction",
+        "0.1,0.1",
+        "--torque-sensor-resolution",
+        "0.05",
+        "--torque-sensor-noise",
+        "0.02",
+        "--out",
+        o,
+    ]));
+    let e = &s["plant"]["effects"];
+    assert_eq!(e["sea"]["preset"], "baxter", "{e}");
+    let joints = e["sea"]["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 7);
+    assert_eq!(joints[0]["stiffness"], 843.0);
+    assert_eq!(joints[6]["stiffness"], 250.0);
+    // The derived damping of the critically damped torque loop: 2√(B(1 + K)/k).
+    let damping = joints[0]["torque_damping"].as_f64().unwrap();
+    assert!((damping - 2.0 * (0.1 * 5.0 / 843.0f64).sqrt()).abs() < 1e-12);
+    assert_eq!(e["torque_sensor"]["resolution"], 0.05);
+    assert_eq!(e["torque_sensor"]["noise"], 0.02);
+    assert_eq!(e["friction"]["coulomb"], 0.1);
+    let csv = std::fs::read_to_string(out.join("simulation.csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let cols: Vec<usize> = (0..head.len())
+        .filter(|&i| head[i].starts_with("effort_"))
+        .collect();
+    assert_eq!(cols.len(), 7, "{head:?}");
+    // The first sample reports the initial torque; every later one a sensor reading.
+    for line in lines.skip(1) {
+        let v: Vec<&str> = line.split(',').collect();
+        for &c in &cols {
+            let m = v[c].parse::<f64>().unwrap() / 0.05;
+            assert!((m - m.round()).abs() < 1e-6, "{line}");
+        }
+    }
+    let u = &summary(&symdyn(&[
+        "simulate",
+        "--delay",
+        "0.1",
+        "--duration",
+        "0.3",
+        "--plant-sea",
+        "300,0.05,2",
+    ]))["plant"]["effects"]["sea"];
+    assert_eq!(u["preset"], "uniform", "{u}");
+    assert_eq!(u["joints"][0]["torque_gain"], 2.0);
+    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
