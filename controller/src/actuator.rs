@@ -116,6 +116,25 @@ impl<const N: usize> Actuator<N> {
         }
     }
 
+    /// The plant effects on the actuator's side: the series elastic actuators on `plant`
+    /// (starting at `(q0, q̇0)` with the springs carrying the firmware's initial torque, the
+    /// effects' friction in their gearboxes) and the torque sensors.
+    pub(crate) fn add_effects<P: Robot<N> + ?Sized, G: Robot<N> + ?Sized>(
+        &mut self,
+        effects: &PlantEffects,
+        plant: &P,
+        firmware: &Firmware<'_, G, N>,
+        start: (&[f64; N], &[f64; N]),
+    ) -> Result<(), crate::ControlError> {
+        if let Some(spec) = &effects.sea {
+            let tau0 = firmware.total(start.0, &self.acting);
+            let f = effects.friction;
+            self.sea = Some(Elastic::new(spec, plant, start, &tau0, f, self.h)?);
+        }
+        self.sensor = effects.torque_sensor.map(|t| (t, t.rng()));
+        Ok(())
+    }
+
     /// Plant steps per control period.
     pub(crate) fn substeps(&self) -> usize {
         self.sub

@@ -66,9 +66,27 @@ impl SeaJoint {
     /// `0 ≤ K_τ ≤` [`MAX_TORQUE_GAIN`], all finite.
     pub fn validate(&self) -> Result<(), ControlError> {
         let checks = [
-            ("stiffness", "N·m/rad", self.stiffness, MAX_SEA_STIFFNESS, false),
-            ("motor inertia", "kg·m²", self.motor_inertia, MAX_MOTOR_INERTIA, false),
-            ("torque-loop gain", "", self.torque_gain, MAX_TORQUE_GAIN, true),
+            (
+                "stiffness",
+                "N·m/rad",
+                self.stiffness,
+                MAX_SEA_STIFFNESS,
+                false,
+            ),
+            (
+                "motor inertia",
+                "kg·m²",
+                self.motor_inertia,
+                MAX_MOTOR_INERTIA,
+                false,
+            ),
+            (
+                "torque-loop gain",
+                "",
+                self.torque_gain,
+                MAX_TORQUE_GAIN,
+                true,
+            ),
         ];
         for (what, unit, v, max, zero_ok) in checks {
             let low_ok = if zero_ok { v >= 0.0 } else { v > 0.0 };
@@ -235,7 +253,8 @@ impl<const N: usize> Elastic<N> {
         let mut substeps = 1;
         for (i, j) in joints.iter().enumerate() {
             let link = minv[i][i].abs();
-            let rate = 2.0 * (j.stiffness * ((1.0 + j.torque_gain) / j.motor_inertia + link)).sqrt();
+            let rate =
+                2.0 * (j.stiffness * ((1.0 + j.torque_gain) / j.motor_inertia + link)).sqrt();
             let need = (rate * h).ceil();
             if !(need <= MAX_SEA_SUBSTEPS as f64) {
                 return Err(ControlError::InvalidConfig(format!(

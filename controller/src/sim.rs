@@ -14,7 +14,6 @@ use crate::plant::{Adjusted, Firmware, GravityCompensated, Scaled};
 use crate::rate_limit::RateLimit;
 use crate::rng::Rng;
 use crate::sample::Sample;
-use crate::sea::Elastic;
 use crate::servo::Command;
 use crate::summary::{RunInfo, Summary};
 use crate::{ControlError, Controller, ControllerConfig, InitialInput, Trajectory};
@@ -358,8 +357,8 @@ where
     let (h, dp, m) = (setup.h, setup.delay_steps, setup.measurement_steps);
     let compensate = cc.initial_input.plant_compensates_gravity();
     // With series elastic actuators the joint friction is the gearboxes', on the motor side.
-    let sea = config.effects.sea;
-    let friction = Friction(config.effects.friction.filter(|_| sea.is_none()));
+    let sea = config.effects.sea.is_some();
+    let friction = Friction(config.effects.friction.filter(|_| !sea));
     let scaled = Scaled::new(plant, config.mass_scale);
     let plant = Adjusted::with(&scaled, friction);
     let scaled_after = after.map(|(t, p)| (t, Scaled::new(p, config.mass_scale)));
@@ -415,13 +414,7 @@ where
         q0,
     );
     act.rate = setup.rate;
-    if let Some(spec) = &sea {
-        let tau0 = firmware.total(&q0, &act.acting);
-        let start = (&q0, &config.qd0);
-        let f = config.effects.friction;
-        act.sea = Some(Elastic::new(spec, &plant, start, &tau0, f, h)?);
-    }
-    act.sensor = config.effects.torque_sensor.map(|t| (t, t.rng()));
+    act.add_effects(&config.effects, &plant, &firmware, (&q0, &config.qd0))?;
     act.network = config
         .network
         .map(|n| applied_indices(&n.deliveries(steps + 1, dp as f64 * h)));

@@ -100,10 +100,7 @@ fn text(key: &str, v: &Bound<'_, PyAny>) -> PyResult<String> {
 }
 
 /// `plant_sea`'s value: a bool, `"baxter"`, `"K,B,KTAU"` or three numbers.
-fn plant_sea(
-    key: &str,
-    v: &Bound<'_, PyAny>,
-) -> PyResult<Option<symdyn_session::SeriesElastic>> {
+fn plant_sea(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<symdyn_session::SeriesElastic>> {
     if v.is_instance_of::<pyo3::types::PyBool>() {
         return match flag(key, v)? {
             true => Ok(Some(symdyn_session::SeriesElastic::Baxter)),

@@ -12,7 +12,7 @@ def test_a_run_returns_arrays_and_the_summary():
     n, k = 7, 51  # Ts = 0.01 s: samples at 0, 0.01, …, 0.5
     assert s["joint_names"] == symdyn.Robot("baxter_left").joint_names
     assert s["t"].shape == (k,) and abs(s["t"][1] - 0.01) < 1e-12
-    for key in ("q", "qd", "q_des", "qd_des", "e1", "tau_cmd", "tau", "q_pred"):
+    for key in ("q", "qd", "q_des", "qd_des", "e1", "tau_cmd", "tau", "q_pred", "effort"):
         assert s[key].shape == (k, n), key
         assert np.isfinite(s[key]).all()
     assert np.array_equal(s["e1"], s["q_des"] - s["q"])
@@ -75,3 +75,43 @@ def test_integral_action_reaches_the_run_and_bad_gains_raise():
             symdyn.simulate(delay=0.5, duration=0.6, integral=bad)
     with pytest.raises(symdyn.SimulationError):
         symdyn.simulate(delay=0.5, duration=0.6, integral=1.0, robot_side_loop="mhat:20")
+
+
+def test_series_elastic_actuators_and_torque_sensors():
+    # `plant_sea=True` is Baxter's actuators (`--plant-sea`), three numbers the same on every
+    # joint; the summary says which were on.
+    run = dict(delay=0.1, duration=0.5, initial="gravity-hold")
+    baxter = symdyn.simulate(plant_sea=True, **run)["report"]["plant"]["effects"]["sea"]
+    assert baxter["preset"] == "baxter"
+    assert [j["stiffness"] for j in baxter["joints"]] == [843.0] * 4 + [250.0] * 3
+    uniform = symdyn.simulate(plant_sea=[300.0, 0.05, 2.0], **run)["report"]["plant"]["effects"]
+    assert uniform["sea"]["joints"] == [pytest.approx({
+        "stiffness": 300.0, "motor_inertia": 0.05, "torque_gain": 2.0,
+        # The critically damped loop against a still link: D = 2√(B(1 + K)/k), ω = √(k(1 + K)/B).
+        "torque_damping": 2.0 * np.sqrt(0.05 * 3.0 / 300.0),
+        "torque_bandwidth": np.sqrt(300.0 * 3.0 / 0.05),
+    }, rel=1e-12)]
+    assert symdyn.simulate(**run)["report"]["plant"]["effects"]["sea"] is None
+    # With gravity hold the plant adds no compensation: the reported effort is the sensors'
+    # reading, a multiple of the resolution (after the first sample, the initial torque).
+    ideal = symdyn.simulate(**run)
+    q = symdyn.simulate(torque_sensor_resolution=0.05, **run)
+    steps = q["effort"][1:] / 0.05
+    assert np.abs(steps - np.round(steps)).max() < 1e-9
+    assert np.abs(q["effort"][1:] - ideal["effort"][1:]).max() <= 0.025 + 1e-12
+    # Noise σ shows in the effort (50 × 7 Gaussian draws: the sample deviation within 5 standard
+    # errors σ/√(2(n − 1)), ≈ 27 %), not in the torque the joints get.
+    sigma = 0.1
+    n = symdyn.simulate(torque_sensor_noise=sigma, seed=3, **run)
+    d = (n["effort"][1:] - ideal["effort"][1:]).ravel()
+    assert abs(d.std(ddof=1) - sigma) < 5 * sigma / np.sqrt(2 * (d.size - 1))
+    assert np.array_equal(n["tau"], ideal["tau"])
+    for key, bad, message in (
+        ("plant_sea", [0.0, 0.1, 4.0], "stiffness"),
+        ("plant_sea", [843.0, 0.1], "three numbers"),
+        ("plant_sea", "stiff", "plant_sea"),
+        ("torque_sensor_resolution", 0.0, "--torque-sensor-resolution"),
+        ("torque_sensor_noise", float("nan"), "--torque-sensor-noise"),
+    ):
+        with pytest.raises(symdyn.SimulationError, match=message):
+            symdyn.simulate(delay=0.1, duration=0.2, **{key: bad})

@@ -50,14 +50,13 @@ pub use plant::PlantBox;
 pub use regressor::{Interpreted as InterpretedRegressor, select_regressor};
 pub use simulate::{
     IntegralGain, SchemeChoice, SimulateSettings, Simulation, check_duration, friction_from,
-    gains_from, initial_input_from_name, parse_plant_sea, parse_robot_side_loop, push_from, simulate,
-    simulate_run,
-    task,
+    gains_from, initial_input_from_name, parse_plant_sea, parse_robot_side_loop, push_from,
+    simulate, simulate_run, task,
 };
-/// The series elastic actuators of [`SimulateSettings::plant_sea`].
-pub use symdyn_controller::sea::SeriesElastic;
 pub use source::{Selected, compiled_model, robots, select};
 pub use stats::{JitFunctionRow, JitReport, StatsReport, stats};
+/// The series elastic actuators of [`SimulateSettings::plant_sea`].
+pub use symdyn_controller::sea::SeriesElastic;
 pub use symdyn_generated::Function;
 pub use symdyn_jit::JitRobot;
 

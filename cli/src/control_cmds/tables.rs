@@ -55,14 +55,18 @@ pub fn samples<const N: usize>(
     names: &[&str; N],
     samples: &[Sample<N>],
 ) -> Result<(), ControlCmdError> {
-    let cols = ["q", "qd", "q_des", "e1", "tau", "tau_cmd", "q_pred", "effort"];
+    let cols = [
+        "q", "qd", "q_des", "e1", "tau", "tau_cmd", "q_pred", "effort",
+    ];
     let mut head = vec!["t".to_string()];
     head.extend(
         cols.iter()
             .flat_map(|c| names.iter().map(move |n| format!("{c}_{n}"))),
     );
     let rows = samples.iter().map(|x| {
-        let values = [x.q, x.qd, x.q_des, x.e1, x.tau, x.tau_cmd, x.q_pred, x.effort];
+        let values = [
+            x.q, x.qd, x.q_des, x.e1, x.tau, x.tau_cmd, x.q_pred, x.effort,
+        ];
         std::iter::once(format!("{:.4}", x.t))
             .chain(values.into_iter().flatten().map(|v| format!("{v:.9e}")))
             .collect::<Vec<_>>()

@@ -222,9 +222,18 @@ fn bad_plant_and_mode_flags_are_errors_and_write_nothing() {
             (&["--plant-sea", "843,0.1,4,1"], "--plant-sea"),
             (&["--plant-sea", "stiff"], "--plant-sea"),
             (&["--plant-sea", "1e5,1e-6,1000"], "substeps"),
-            (&["--torque-sensor-resolution", "0"], "--torque-sensor-resolution"),
-            (&["--torque-sensor-resolution", "-0.1"], "--torque-sensor-resolution"),
-            (&["--torque-sensor-resolution", "nan"], "--torque-sensor-resolution"),
+            (
+                &["--torque-sensor-resolution", "0"],
+                "--torque-sensor-resolution",
+            ),
+            (
+                &["--torque-sensor-resolution", "-0.1"],
+                "--torque-sensor-resolution",
+            ),
+            (
+                &["--torque-sensor-resolution", "nan"],
+                "--torque-sensor-resolution",
+            ),
             (&["--torque-sensor-noise", "-1"], "--torque-sensor-noise"),
             (&["--torque-sensor-noise", "nan"], "--torque-sensor-noise"),
         ],
@@ -253,7 +262,13 @@ fn sea_and_torque_sensors_are_reported_and_the_effort_is_quantized() {
     let d = temp("sea-csv");
     let out = d.join("run");
     let o = out.to_str().unwrap();
-    let e = &summary(&symdyn(&["simulate", "--delay", "0.1", "--duration", "0.3"]))["plant"]["effects"];
+    let e = &summary(&symdyn(&[
+        "simulate",
+        "--delay",
+        "0.1",
+        "--duration",
+        "0.3",
+    ]))["plant"]["effects"];
     assert!(e["sea"].is_null() && e["torque_sensor"].is_null(), "{e}");
     let s = summary(&symdyn(&[
         "simulate",

@@ -13,8 +13,7 @@ use symdyn_test_support::arms::{Pendulum, TwoLinkArm};
 
 /// The two-link arm tracking a 2 s move with D = 0.1 s (the predictor on), for `duration` s.
 fn two_link(initial: InitialInput, duration: f64) -> (QuinticTrajectory<2>, SimConfig<2>) {
-    let traj =
-        QuinticTrajectory::new(vec![0.0, 2.0], vec![[-0.5, 0.8], [0.3, 0.2]]).expect("task");
+    let traj = QuinticTrajectory::new(vec![0.0, 2.0], vec![[-0.5, 0.8], [0.3, 0.2]]).expect("task");
     let mut cc = ControllerConfig::new(
         SampledDelay::new(0.1, 0.01).unwrap(),
         Gains::uniform(3.0, 3.0).unwrap(),
@@ -61,16 +60,28 @@ fn a_stiff_sea_with_a_fast_torque_loop_is_the_rigid_plant() {
     // inertia does (the stiff case is the limit, not a coincidence).
     let soft = max_q_difference(&rigid, &run(sea(300.0, 0.05, 1.0)));
     let mid = max_q_difference(&rigid, &run(sea(3e3, 0.01, 10.0)));
-    assert!(soft > mid && mid > 10.0 * stiff, "{soft} > {mid} > 10 × {stiff}");
+    assert!(
+        soft > mid && mid > 10.0 * stiff,
+        "{soft} > {mid} > 10 × {stiff}"
+    );
     // Before the first command arrives the springs hold the initial pose (they start deflected
     // by the gravity compensation's torque): the first samples are the rigid plant's at rest.
     let r = run(sea(300.0, 0.05, 1.0));
-    assert!(r.samples[..5].iter().all(|s| s.qd.iter().all(|v| v.abs() < 1e-9)));
+    assert!(
+        r.samples[..5]
+            .iter()
+            .all(|s| s.qd.iter().all(|v| v.abs() < 1e-9))
+    );
 }
 
 /// The pure inertia `J = m l²` with a Coulomb-free SEA, pushed from rest with `push` N·m while
 /// no command has arrived (D = 4 s, zero input, no gravity), sampled every 10 ms for `secs` s.
-fn pushed_inertia(joint: SeaJoint, friction: Option<JointFriction>, push: f64, secs: f64) -> SimResult<1> {
+fn pushed_inertia(
+    joint: SeaJoint,
+    friction: Option<JointFriction>,
+    push: f64,
+    secs: f64,
+) -> SimResult<1> {
     let arm = Pendulum {
         m: 4.0,
         l: 0.5,
@@ -170,7 +181,13 @@ fn the_torque_loop_divides_a_gearbox_coulomb_friction_by_one_plus_its_gain() {
             motor_inertia: b,
             torque_gain: gain,
         };
-        let spring = |f| pushed_inertia(joint, f, push, 1.0).samples.last().unwrap().tau[0];
+        let spring = |f| {
+            pushed_inertia(joint, f, push, 1.0)
+                .samples
+                .last()
+                .unwrap()
+                .tau[0]
+        };
         let delta = spring(Some(friction)) - spring(None);
         let expected = -c * j_link / ((1.0 + gain) * j_link + b);
         assert!(
@@ -201,7 +218,11 @@ fn at_rest_the_spring_carries_the_gravity_torque() {
     let last = r.samples.last().unwrap();
     let gravity = arm.m * arm.g * arm.l * last.q[0].sin();
     assert!((last.q[0] - 0.6).abs() < 1e-3, "settled at {}", last.q[0]);
-    assert!((last.tau[0] - gravity).abs() < 1e-6 * gravity.max(1.0) + 1e-4, "{} vs {gravity}", last.tau[0]);
+    assert!(
+        (last.tau[0] - gravity).abs() < 1e-6 * gravity.max(1.0) + 1e-4,
+        "{} vs {gravity}",
+        last.tau[0]
+    );
     assert!(last.effort[0].abs() < 1e-3, "effort {}", last.effort[0]);
 }
 
@@ -226,7 +247,12 @@ fn torque_sensors_quantize_and_add_noise_to_the_reported_effort_only() {
     for (s, i) in q.samples[1..].iter().zip(&ideal.samples[1..]) {
         for j in 0..2 {
             let m = s.effort[j] / r;
-            assert!((m - m.round()).abs() < 1e-9, "t {}: effort {}", s.t, s.effort[j]);
+            assert!(
+                (m - m.round()).abs() < 1e-9,
+                "t {}: effort {}",
+                s.t,
+                s.effort[j]
+            );
             assert!((s.effort[j] - i.effort[j]).abs() <= 0.5 * r + 1e-12);
         }
     }
@@ -252,7 +278,10 @@ fn torque_sensors_quantize_and_add_noise_to_the_reported_effort_only() {
     let std = (d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (count - 1.0)).sqrt();
     // 600 Gaussian draws: the sample deviation is within 5 standard errors, σ/√(2(n − 1)) each,
     // of σ (≈ 14 %), the mean within 5 σ/√n.
-    assert!((std - sigma).abs() < 5.0 * sigma / (2.0 * (count - 1.0)).sqrt(), "std {std}");
+    assert!(
+        (std - sigma).abs() < 5.0 * sigma / (2.0 * (count - 1.0)).sqrt(),
+        "std {std}"
+    );
     assert!(mean.abs() < 5.0 * sigma / count.sqrt(), "mean {mean}");
     // Seeded: the same seed gives the same readings.
     let again = with(TorqueSensor {
@@ -260,7 +289,12 @@ fn torque_sensors_quantize_and_add_noise_to_the_reported_effort_only() {
         noise: sigma,
         seed: 7,
     });
-    assert!(n.samples.iter().zip(&again.samples).all(|(a, b)| a.effort == b.effort));
+    assert!(
+        n.samples
+            .iter()
+            .zip(&again.samples)
+            .all(|(a, b)| a.effort == b.effort)
+    );
 }
 
 #[test]
@@ -300,4 +334,3 @@ fn bad_actuators_and_sensors_are_refused() {
     }
     assert_eq!(BAXTER_SEA.len(), 7);
 }
-
