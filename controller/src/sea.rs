@@ -256,7 +256,8 @@ impl<const N: usize> Elastic<N> {
             let rate =
                 2.0 * (j.stiffness * ((1.0 + j.torque_gain) / j.motor_inertia + link)).sqrt();
             let need = (rate * h).ceil();
-            if !(need <= MAX_SEA_SUBSTEPS as f64) {
+            // NaN-aware: a non-finite rate is refused too.
+            if need.is_nan() || need > MAX_SEA_SUBSTEPS as f64 {
                 return Err(ControlError::InvalidConfig(format!(
                     "series-elastic actuator of joint {}: its fastest mode (≈ {:.3e} rad/s) \
                      needs {need} substeps of the {h} s plant step, at most {MAX_SEA_SUBSTEPS}: \
