@@ -27,6 +27,7 @@ mod network;
 mod observer;
 mod plant;
 mod predictor;
+mod sea;
 mod servo;
 mod stiffness;
 mod validation;
