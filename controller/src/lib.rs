@@ -74,6 +74,7 @@ mod sample;
 pub mod sea;
 mod servo;
 mod sim;
+mod sim_config;
 mod stiffness;
 mod summary;
 mod trajectory;
@@ -98,10 +99,8 @@ pub use servo::{
     Command, DEFAULT_DAMPING, DEFAULT_OMEGA, FIRMWARE_STEP, JointPd, MAX_DAMPING_STEP,
     MAX_OMEGA_STEP, RobotSideLoop, Servo, ServoSettings, rk4_step_servo,
 };
-pub use sim::{
-    MAX_SAMPLING_PERIOD, MAX_STEPS, MIN_SAMPLING_PERIOD, Noise, SimConfig, SimResult, simulate,
-    simulate_plant, simulate_plants,
-};
+pub use sim::{SimResult, simulate, simulate_plant, simulate_plants};
+pub use sim_config::{MAX_SAMPLING_PERIOD, MAX_STEPS, MIN_SAMPLING_PERIOD, Noise, SimConfig};
 pub use summary::{
     GainsSummary, LIMIT_CYCLE_SATURATION, RECOVERY_TIME, RunInfo, SETTLE_BAND, Summary,
     feedback_through_delay,
