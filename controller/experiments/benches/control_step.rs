@@ -26,14 +26,17 @@ fn config<const N: usize>(midpoint: bool) -> ControllerConfig<N> {
     cfg
 }
 
+/// Times `Controller::step` under `cfg`; the measured state is `q0` at rest, or with `follow`
+/// the task's desired state (a loop that tracks well).
 fn run<const N: usize, R: Robot<N>, T: Trajectory<N>>(
     bencher: divan::Bencher,
     robot: &R,
     traj: &T,
-    midpoint: bool,
+    cfg: ControllerConfig<N>,
+    follow: bool,
 ) {
     let q0 = traj.sample(0.0).q;
-    let mut c = Controller::new(robot, traj, config(midpoint), &q0).unwrap();
+    let mut c = Controller::new(robot, traj, cfg, &q0).unwrap();
     let mut k = 0usize;
     bencher.bench_local(|| {
         k += 1;
@@ -42,7 +45,13 @@ fn run<const N: usize, R: Robot<N>, T: Trajectory<N>>(
             c.reset();
         }
         let t = (k % 500) as f64 * 0.01;
-        c.step(divan::black_box(t), divan::black_box(&q0), &[0.0; N])
+        let (q, qd) = if follow {
+            let d = traj.sample(t);
+            (d.q, d.qd)
+        } else {
+            (q0, [0.0; N])
+        };
+        c.step(divan::black_box(t), divan::black_box(&q), &qd)
     });
 }
 
@@ -50,14 +59,14 @@ fn run<const N: usize, R: Robot<N>, T: Trajectory<N>>(
 fn two_link_resim_d1(bencher: divan::Bencher) {
     let arm = TwoLinkArm::STANDARD;
     let traj = QuinticTrajectory::new(vec![0.0, 3.0], vec![[0.0, 0.5], [0.8, 1.2]]).unwrap();
-    run(bencher, &arm, &traj, false);
+    run(bencher, &arm, &traj, config(false), false);
 }
 
 #[divan::bench(args = [false, true])]
 fn baxter_generated_resim_d1(bencher: divan::Bencher, midpoint: bool) {
     let robot = BaxterLeft;
     let traj = baxter_pick_and_place(robot.joint_names(), robot.limits()).unwrap();
-    run(bencher, &robot, &traj, midpoint);
+    run(bencher, &robot, &traj, config(midpoint), false);
 }
 
 #[cfg(feature = "numeric")]
@@ -68,7 +77,7 @@ fn baxter_numeric_resim_d1(bencher: divan::Bencher) {
     let model = symdyn_model::load_robot_file(&path).unwrap();
     let robot = symdyn_controller::numeric::NumericRobot::<7>::new(model).unwrap();
     let traj = baxter_pick_and_place(robot.joint_names(), robot.limits()).unwrap();
-    run(bencher, &robot, &traj, false);
+    run(bencher, &robot, &traj, config(false), false);
 }
 
 /// Every controller mode on Baxter, D = 1 s ([`StepMode`]; the robot-side loops with κ at the
@@ -83,16 +92,5 @@ fn baxter_mode(bencher: divan::Bencher, mode: &str) {
         .unwrap();
     let mut cfg = config::<7>(false);
     m.configure(&mut cfg);
-    let q0 = traj.sample(0.0).q;
-    let mut c = Controller::new(&robot, &traj, cfg, &q0).unwrap();
-    let mut k = 0usize;
-    bencher.bench_local(|| {
-        k += 1;
-        if k.is_multiple_of(500) {
-            c.reset();
-        }
-        let t = (k % 500) as f64 * 0.01;
-        let d = traj.sample(t);
-        c.step(divan::black_box(t), divan::black_box(&d.q), &d.qd)
-    });
+    run(bencher, &robot, &traj, cfg, true);
 }
