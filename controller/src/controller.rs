@@ -150,6 +150,7 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
                 model.name()
             )));
         }
+        Self::check_incremental(&config)?;
         let observer = Self::observer(&config)?;
         let prediction_observer = Self::prediction_observer(&config)?;
         let servo = Self::servo(model, &config, q0)?;
@@ -178,6 +179,41 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             servo,
             initial,
         })
+    }
+
+    /// The incremental predictor updates a trajectory of a fixed model: a model that changes
+    /// every step (the disturbance estimates add d̂ to it) or a robot-side loop (not in its
+    /// linearization) would leave it wrong, so they are refused.
+    fn check_incremental(config: &ControllerConfig<N>) -> Result<(), ControlError> {
+        let Some(Scheme::Incremental { settings, .. }) = config.predictor else {
+            return Ok(());
+        };
+        settings.validate()?;
+        if config.robot_side_loop.is_some()
+            || config.disturbance_filter.is_some()
+            || config.prediction_observer.is_some()
+        {
+            return Err(ControlError::InvalidConfig(
+                "the incremental predictor is for torque mode with a fixed model: no robot-side                  loop, no disturbance estimate and no prediction observer (use the                  re-simulation predictor with them)"
+                    .into(),
+            ));
+        }
+        Ok(())
+    }
+
+    /// What the incremental predictor did so far (`None` with another scheme).
+    pub fn incremental_stats(&self) -> Option<crate::incremental::IncrementalStats> {
+        self.predictor.incremental_stats()
+    }
+
+    /// The full re-simulation's prediction from the measured `(q, q̇)` over the torques buffered
+    /// now (RK4 at Ts, the model with the current d̂): what the next [`step`](Self::step) at this
+    /// measurement predicts with [`Scheme::Resimulation`] (one substep, no robot-side loop), and
+    /// what [`Scheme::Incremental`] approximates. Call it before that step.
+    pub fn resimulated_prediction(&self, q: &[f64; N], qd: &[f64; N]) -> ([f64; N], [f64; N]) {
+        let model: Offset<'_, M, N> =
+            Adjusted::with(self.model, TorqueOffset(self.disturbance_estimate()));
+        self.predictor.resimulated(&model, q, qd)
     }
 
     fn integrator(config: &ControllerConfig<N>) -> Result<Option<Integrator<N>>, ControlError> {

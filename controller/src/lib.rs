@@ -12,7 +12,8 @@
 //! * The law: [`Gains`], [`ErrorState`] and [`TrackingLaw`], the error coordinates
 //!   `e₁ = q_des − q`, `e₂ = ė₁ + αe₁` and `κ(E) = M(h + (β + α)e₂)` that makes `ė₂ = −βe₂`.
 //! * The control step: [`Controller`] (allocation-free) with its [`ControllerConfig`], the
-//!   [`Predictor`] and its two [`Scheme`]s (anchored re-simulation, the paper's Eq. (9)),
+//!   [`Predictor`] and its [`Scheme`]s (anchored re-simulation, its [`incremental`] update,
+//!   the paper's Eq. (9), a linearized baseline),
 //!   [`SampledDelay`] (a delay as a whole number of sampling periods), [`InitialInput`].
 //! * The robot-side loop ([`RobotSideLoop`]; off by default): an undelayed joint loop in the
 //!   robot's firmware that executes set-point [`Command`]s (inertia-shaped [`ServoSettings`] or
@@ -53,6 +54,7 @@ mod effects;
 mod error;
 mod gains;
 mod history;
+pub mod incremental;
 pub mod integral;
 mod law;
 mod linalg;

@@ -19,6 +19,10 @@
 //!   carries the rectangle rule's `O(Ts)` error against
 //!   RK4's `O(Ts⁴)`. Kept for comparison only.
 //!
+//! * [`Scheme::Incremental`], the re-simulation (RK4 at Ts) kept up to date across steps by its
+//!   sensitivity to the measurement's mismatch, with an error monitor that runs the full
+//!   re-simulation when needed ([`crate::incremental`]): a step costs about a tenth of it.
+//!
 //! [`Predictor`] holds a scheme's state (the buffered torques, the Eq. (9) integrand) and runs
 //! it; the [`Controller`](crate::Controller) calls it once per sample.
 
@@ -27,12 +31,13 @@ use symdyn_runtime::Robot;
 use crate::Trajectory;
 use crate::delay::SampledDelay;
 use crate::history::RingBuffer;
+use crate::incremental::{Incremental, IncrementalSettings, IncrementalStats};
 use crate::law::{ErrorState, TrackingLaw};
 use crate::plant::rk4_step;
 use crate::servo::{Command, Servo, rk4_step_servo};
 
 /// How the controller predicts the state D ahead.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Scheme {
     /// Anchored re-simulation from the measured state over the buffered applied torques.
     Resimulation {
@@ -46,6 +51,16 @@ pub enum Scheme {
     },
     /// The paper's Eq. (9) as a discrete sum over stored past predictions.
     Eq9,
+    /// The re-simulation at RK4 step Ts, updated from the previous step's trajectory to first
+    /// order in the measurement's mismatch with it, and fully redone when the estimated error
+    /// exceeds the tolerance and every `refresh_every` steps ([`crate::incremental`]). Torque
+    /// mode with a fixed model only: no robot-side loop and no disturbance estimate.
+    Incremental {
+        /// κ at the middle of the hold interval, as [`Scheme::Resimulation`]'s `midpoint`.
+        midpoint: bool,
+        /// The error monitor's tolerance and refresh period.
+        settings: IncrementalSettings,
+    },
     /// Smith-predictor-style baseline: the model linearized at the measured state
     /// ([`Linearized`](crate::analysis::Linearized)), RK4 at Ts over the buffered torques, κ at t + D.
     Linear,
@@ -63,13 +78,17 @@ impl Default for Scheme {
 
 impl Scheme {
     /// Short name: `resim`, `resim-mid` (re-simulation with κ at the middle of the hold
-    /// interval) or `eq9`.
+    /// interval), `incremental`, `incremental-mid`, `eq9` or `linear`.
     pub fn name(&self) -> &'static str {
         match self {
             Scheme::Resimulation {
                 midpoint: false, ..
             } => "resim",
             Scheme::Resimulation { midpoint: true, .. } => "resim-mid",
+            Scheme::Incremental {
+                midpoint: false, ..
+            } => "incremental",
+            Scheme::Incremental { midpoint: true, .. } => "incremental-mid",
             Scheme::Eq9 => "eq9",
             Scheme::Linear => "linear",
         }
@@ -88,6 +107,7 @@ pub struct Predictor<const N: usize> {
     servo: Option<Servo<N>>,
     integrand: RingBuffer<ErrorState<N>>,
     eq9_started: bool,
+    incremental: Option<Incremental<N>>,
     /// Torques recorded so far (saturating at the window length).
     recorded: usize,
     /// The torque the initial (not yet overwritten) entries stand for, if not their stored
@@ -112,6 +132,10 @@ impl<const N: usize> Predictor<N> {
     ) -> Self {
         let n = delay.samples();
         let eq9 = matches!(scheme, Some(Scheme::Eq9));
+        let incremental = match scheme {
+            Some(Scheme::Incremental { settings, .. }) => Some(Incremental::new(settings, n)),
+            _ => None,
+        };
         Self {
             scheme,
             delay,
@@ -120,9 +144,43 @@ impl<const N: usize> Predictor<N> {
             servo,
             integrand: RingBuffer::new(if eq9 { n } else { 0 }, ErrorState::ZERO),
             eq9_started: false,
+            incremental,
             recorded: 0,
             initial_override: None,
         }
+    }
+
+    /// What the incremental predictor did so far (`None` for another scheme).
+    pub fn incremental_stats(&self) -> Option<IncrementalStats> {
+        self.incremental.as_ref().map(Incremental::stats)
+    }
+
+    /// The buffered torque over step `i` of the window (0 = the oldest), the initial entries
+    /// replaced by [`initial_override`](Self::initial_override) if set.
+    fn torque_at(&self, i: usize) -> [f64; N] {
+        buffered_torque(&self.torques, self.initial_override, self.recorded, i)
+    }
+
+    /// The full re-simulation from `(q, q̇)` over the buffered torques, RK4 at Ts, without a
+    /// robot-side loop: the state at `t + D` that [`Scheme::Resimulation`] with one substep
+    /// predicts and [`Scheme::Incremental`] approximates (what its tests compare with).
+    pub fn resimulated<M: Robot<N> + ?Sized>(
+        &self,
+        model: &M,
+        q: &[f64; N],
+        qd: &[f64; N],
+    ) -> ([f64; N], [f64; N]) {
+        let (mut pq, mut pqd) = (*q, *qd);
+        for i in 0..self.torques.len() {
+            rk4_step(
+                model,
+                &mut pq,
+                &mut pqd,
+                &self.torque_at(i),
+                self.delay.ts(),
+            );
+        }
+        (pq, pqd)
     }
 
     /// Restarts with the initial input history.
@@ -131,6 +189,9 @@ impl<const N: usize> Predictor<N> {
         self.integrand.fill(ErrorState::ZERO);
         self.eq9_started = false;
         self.recorded = 0;
+        if let Some(i) = self.incremental.as_mut() {
+            i.reset();
+        }
     }
 
     /// The predicted joint state `(q, q̇)` at `t + D` from the measured one at `t`, and the
@@ -182,14 +243,17 @@ impl<const N: usize> Predictor<N> {
                         }
                     }
                 }
-                let predicted = (pq, pqd);
-                let tau = law.torque(model, &pq, &pqd, &trajectory.sample(t + d));
-                if !midpoint {
-                    return (predicted, tau);
-                }
-                rk4_step(model, &mut pq, &mut pqd, &tau, 0.5 * ts);
-                let des = trajectory.sample(t + d + 0.5 * ts);
-                (predicted, law.torque(model, &pq, &pqd, &des))
+                self.law_at((pq, pqd), midpoint, (model, trajectory, law), t + d)
+            }
+            Some(Scheme::Incremental { midpoint, .. }) => {
+                let (torques, hold, recorded) =
+                    (&self.torques, self.initial_override, self.recorded);
+                let tau = |i| buffered_torque(torques, hold, recorded, i);
+                let predicted = match self.incremental.as_mut() {
+                    Some(inc) => inc.predict(model, tau, &(*q, *qd), ts),
+                    None => self.resimulated(model, q, qd), // not reached: built with the scheme
+                };
+                self.law_at(predicted, midpoint, (model, trajectory, law), t + d)
             }
             Some(Scheme::Linear) => {
                 let lin = crate::linear::Linearized::at(model, q, qd, &self.acting_torque());
@@ -214,6 +278,26 @@ impl<const N: usize> Predictor<N> {
                 ((pq, pqd), law.torque(model, &pq, &pqd, &des))
             }
         }
+    }
+
+    /// κ for the state `predicted` at `at` (= t + D), or with `midpoint` at the middle of the
+    /// hold interval from it; returns the prediction with it.
+    fn law_at<M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
+        &self,
+        predicted: ([f64; N], [f64; N]),
+        midpoint: bool,
+        (model, trajectory, law): (&M, &T, &TrackingLaw<N>),
+        at: f64,
+    ) -> (([f64; N], [f64; N]), [f64; N]) {
+        let (mut pq, mut pqd) = predicted;
+        let tau = law.torque(model, &pq, &pqd, &trajectory.sample(at));
+        if !midpoint {
+            return (predicted, tau);
+        }
+        let ts = self.delay.ts();
+        rk4_step(model, &mut pq, &mut pqd, &tau, 0.5 * ts);
+        let des = trajectory.sample(at + 0.5 * ts);
+        (predicted, law.torque(model, &pq, &pqd, &des))
     }
 
     /// The torque acting on the plant over the coming sample: the oldest buffered one, sent D
@@ -267,5 +351,19 @@ impl<const N: usize> Predictor<N> {
             self.integrand.push(f);
             p = p.add_scaled(ts, &f);
         }
+    }
+}
+
+/// Entry `i` of `torques` (0 = the oldest), or `hold` for the `len − recorded` initial entries
+/// if it is set.
+fn buffered_torque<const N: usize>(
+    torques: &RingBuffer<Command<N>>,
+    hold: Option<[f64; N]>,
+    recorded: usize,
+    i: usize,
+) -> [f64; N] {
+    match hold {
+        Some(hold) if i < torques.len() - recorded => hold,
+        _ => torques.get(i).tau,
     }
 }

@@ -268,6 +268,7 @@ where
             );
         }
     }
-    let summary = summarize(config, robot.limits(), &setup, &samples, aborted);
+    let mut summary = summarize(config, robot.limits(), &setup, &samples, aborted);
+    summary.incremental = ctrl.incremental_stats();
     Ok(SimResult { samples, summary })
 }

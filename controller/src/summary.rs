@@ -38,8 +38,12 @@ pub struct Summary {
     pub plant_delay: f64,
     /// Whether the controller used a predictor.
     pub predictor: bool,
-    /// Prediction scheme (`resim`, `resim-mid`, `eq9`), or `None` without a predictor.
+    /// Prediction scheme ([`Scheme::name`](crate::Scheme::name): `resim`, `resim-mid`,
+    /// `incremental`, `incremental-mid`, `eq9`, `linear`), or `None` without a predictor.
     pub scheme: Option<String>,
+    /// With the incremental predictor, what it did: its steps, full re-simulations and error
+    /// figures ([`crate::incremental::IncrementalStats`]).
+    pub incremental: Option<crate::incremental::IncrementalStats>,
     /// What of the measurement reaches the commands, through the delay: `"state"` (the
     /// predictor anchored on the measured state, or the plain law on it), `"state+disturbance"`
     /// (and a disturbance estimate from it), `"disturbance"` (open loop with the estimate:
@@ -231,6 +235,7 @@ impl Summary {
             plant_delay: info.plant_delay,
             predictor: cc.predictor.is_some(),
             scheme: cc.predictor.map(|p| p.name().to_string()),
+            incremental: None,
             feedback_through_delay: feedback_through_delay(
                 info.open_loop,
                 cc.disturbance_filter.is_some(),

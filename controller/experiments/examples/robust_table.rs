@@ -3,7 +3,9 @@
 //! `cargo run --release -p symdyn-experiments --features numeric --example robust_table -- [table|curve|timing] [SIGMA] [DELAY]`
 //! (SIGMA: torque noise of the identification data, N·m, default 0.1; DELAY default 1.0).
 //! `curve`: the largest parameter error, viscous friction and payload that meet 1e-2 rad at
-//! D = 0.2, 0.5, 0.8, 1.0 s per method; `timing`: the control step on Baxter per mode.
+//! D = 0.2, 0.5, 0.8, 1.0 s per method; `timing`: the control step on Baxter per mode;
+//! `incremental`: the incremental predictor against the full re-simulation on every target case
+//! (tolerance `SYMDYN_TOL`, default 1e-6 rad).
 
 use std::path::Path;
 
@@ -39,6 +41,7 @@ fn main() {
         task: &task,
         sigma,
         excitation_seconds: 30.0,
+        scheme: symdyn_controller::Scheme::default(),
     };
     if what == "timing" {
         timing(&robot, &task);
@@ -49,6 +52,10 @@ fn main() {
     eprintln!("excitation designed in {:?}", t0.elapsed());
     if what == "bound" {
         bound(&setup);
+        return;
+    }
+    if what == "incremental" {
+        incremental(&setup, delay, &traj);
         return;
     }
     let rows = if what == "extra" {
@@ -129,6 +136,54 @@ fn curve<R: Robot<7>>(setup: &Setup<'_, R>, traj: &[symdyn_identify::TrajectoryP
             }
             println!();
         }
+    }
+}
+
+fn incremental(
+    setup: &Setup<'_, BaxterLeft>,
+    delay: f64,
+    traj: &[symdyn_identify::TrajectoryPoint],
+) {
+    use symdyn_controller::incremental::IncrementalSettings;
+    use symdyn_experiments::robust_study::incremental::{METHODS, compare};
+    let tolerance = std::env::var("SYMDYN_TOL").map_or(1e-6, |t| t.parse().expect("a number"));
+    let refresh_every =
+        std::env::var("SYMDYN_REFRESH").map_or(100, |t| t.parse().expect("a count"));
+    let settings = IncrementalSettings {
+        tolerance,
+        refresh_every,
+        ..IncrementalSettings::default()
+    };
+    println!(
+        "D = {delay} s, tolerance {tolerance:e} rad: case, method, max|e1| resim / incremental, audited gap, steps: updated / fully re-simulated / suspended, Jacobians"
+    );
+    let mut cases = Case::targets();
+    if let Ok(i) = std::env::var("SYMDYN_CASE") {
+        cases = vec![cases[i.parse::<usize>().expect("a case index")]];
+    }
+    let methods: Vec<_> = match std::env::var("SYMDYN_METHOD") {
+        Ok(i) => vec![METHODS[i.parse::<usize>().expect("a method index")]],
+        Err(_) => METHODS.to_vec(),
+    };
+    for c in compare(setup, &cases, &methods, delay, traj, settings).unwrap() {
+        let e = |s: &symdyn_controller::Summary| match (s.aborted, s.max_err_window) {
+            (true, _) => format!("abort@{:.1}", s.duration),
+            (false, Some(e)) => format!("{e:.3e}"),
+            (false, None) => "-".into(),
+        };
+        let st = c.stats;
+        println!(
+            "{:<28}{:<26}{:>12}{:>12}{:>12.2e}{:>6}{:>6}{:>6}{:>7}",
+            c.case,
+            c.method.name(),
+            e(&c.resimulation),
+            e(&c.incremental),
+            st.max_audited.unwrap_or(0.0),
+            st.steps - st.full - st.suspended,
+            st.full,
+            st.suspended,
+            st.jacobians,
+        );
     }
 }
 

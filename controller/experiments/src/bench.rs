@@ -4,11 +4,12 @@ use std::time::Instant;
 
 use symdyn_runtime::Robot;
 
+use symdyn_controller::incremental::IncrementalSettings;
 use symdyn_controller::integral::{IntegralAction, gain_for_delay};
 use symdyn_controller::observer::filter_for_delay;
 use symdyn_controller::{
     Controller, ControllerConfig, DEFAULT_FILTER, Gains, InitialInput, JointPd, RobotSideLoop,
-    SampledDelay, Scheme, ServoSettings, Trajectory,
+    SampledDelay, Scheme, ServoSettings, SimConfig, Trajectory, simulate,
 };
 
 use crate::task::PAPER_TS;
@@ -44,13 +45,18 @@ pub enum StepMode {
     /// Set-points for a robot-side loop, the loop modelled in the predictor at every RK4 stage
     /// (the diagonal loops at the firmware's 1 ms step), κ at the middle of the hold interval.
     RobotSide(RobotSideLoop),
+    /// Torque mode with the incremental predictor ([`Scheme::Incremental`], default
+    /// settings), the measured states those of a closed-loop run on the exact plant
+    /// ([`closed_loop_states`]): its cost depends on how far they are from its prediction.
+    Incremental,
 }
 
 impl StepMode {
     /// Every mode, the robot-side loops with their default settings (the per-joint PD with
     /// 100 N·m/rad and 20 N·m·s/rad).
-    pub const ALL: [StepMode; 7] = [
+    pub const ALL: [StepMode; 8] = [
         StepMode::Torque,
+        StepMode::Incremental,
         StepMode::OneStepEstimate,
         StepMode::PredictionObserver,
         StepMode::Integral,
@@ -72,6 +78,7 @@ impl StepMode {
             StepMode::RobotSide(RobotSideLoop::Mhat(_)) => "servo",
             StepMode::RobotSide(RobotSideLoop::DiagonalInertia(_)) => "diagonal_inertia",
             StepMode::RobotSide(RobotSideLoop::Diagonal(_)) => "diagonal",
+            StepMode::Incremental => "incremental",
         }
     }
 
@@ -92,8 +99,77 @@ impl StepMode {
                 cfg.initial_input = InitialInput::Hold;
                 cfg.robot_side_loop = Some(l);
             }
+            StepMode::Incremental => {
+                let midpoint = matches!(
+                    cfg.predictor,
+                    Some(Scheme::Resimulation { midpoint: true, .. })
+                );
+                cfg.predictor = Some(Scheme::Incremental {
+                    midpoint,
+                    settings: IncrementalSettings::default(),
+                });
+            }
         }
     }
+
+    /// The measured states a timed run of this mode under `config` feeds the controller: for
+    /// [`StepMode::Incremental`] those of a closed loop on the exact plant
+    /// ([`closed_loop_states`]), for the others the task's desired states (a loop that tracks
+    /// well; their cost does not depend on the states).
+    pub fn measured_states<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
+        &self,
+        robot: &R,
+        trajectory: &T,
+        config: &ControllerConfig<N>,
+    ) -> Vec<State<N>> {
+        match self {
+            StepMode::Incremental => closed_loop_states(robot, trajectory, config, 1.0),
+            _ => (0..500)
+                .map(|k| {
+                    let d = trajectory.sample(k as f64 * PAPER_TS);
+                    (d.q, d.qd)
+                })
+                .collect(),
+        }
+    }
+}
+
+/// The measured states of 500 samples of a closed loop: `robot`'s controller under `config`
+/// with the full re-simulation (an incremental predictor replaced by it, the same `midpoint`)
+/// tracking `trajectory` on `robot` itself with its masses scaled by `mass_scale` (1: the exact
+/// plant). What the timing of the incremental predictor replays, with the same `config`: its
+/// cost depends on the mismatch.
+pub fn closed_loop_states<const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized>(
+    robot: &R,
+    trajectory: &T,
+    config: &ControllerConfig<N>,
+    mass_scale: f64,
+) -> Vec<State<N>> {
+    let mut config = *config;
+    if let Some(Scheme::Incremental { midpoint, .. }) = config.predictor {
+        config.predictor = Some(Scheme::Resimulation {
+            substeps: 1,
+            midpoint,
+        });
+    }
+    let ts = config.ts();
+    let mut cfg = SimConfig::new(config, 500.0 * ts - 0.5 * ts);
+    cfg.mass_scale = mass_scale;
+    let r = simulate(robot, trajectory, &cfg).expect("a valid configuration");
+    r.samples.iter().map(|s| (s.q, s.qd)).collect()
+}
+
+/// The configuration of the timed runs: D = 1 s at the paper's Ts, α = β = 5, the full
+/// re-simulation at RK4 step Ts with κ at the start of the hold interval.
+fn timed_config<const N: usize>() -> ControllerConfig<N> {
+    let gains = Gains::uniform(5.0, 5.0).expect("constant gains are valid");
+    let delay = SampledDelay::new(1.0, PAPER_TS).expect("1 s is 100 samples");
+    let mut cfg = ControllerConfig::new(delay, gains);
+    cfg.predictor = Some(Scheme::Resimulation {
+        substeps: 1,
+        midpoint: false,
+    });
+    cfg
 }
 
 /// A measured joint state `(q, q̇)`.
@@ -104,25 +180,13 @@ fn benched_controller<'a, const N: usize, R: Robot<N> + ?Sized, T: Trajectory<N>
     trajectory: &'a T,
     mode: StepMode,
 ) -> (Controller<'a, N, R, T>, Vec<State<N>>) {
-    let gains = Gains::uniform(5.0, 5.0).expect("constant gains are valid");
-    let delay = SampledDelay::new(1.0, PAPER_TS).expect("1 s is 100 samples");
-    let mut cfg = ControllerConfig::new(delay, gains);
-    cfg.predictor = Some(Scheme::Resimulation {
-        substeps: 1,
-        midpoint: false,
-    });
+    let mut cfg = timed_config();
     mode.configure(&mut cfg);
     let q0 = trajectory.sample(0.0).q;
     let c = Controller::new(robot, trajectory, cfg, &q0).expect("one substep");
-    // The measured state follows the desired trajectory (a loop that tracks well), cycling
-    // through the task so that the prediction never runs away from a frozen measurement.
-    let states = (0..500)
-        .map(|k| {
-            let d = trajectory.sample(k as f64 * PAPER_TS);
-            (d.q, d.qd)
-        })
-        .collect();
-    (c, states)
+    // Cycling through the task so that the prediction never runs away from a frozen
+    // measurement.
+    (c, mode.measured_states(robot, trajectory, &cfg))
 }
 
 /// Times `steps` individual control steps (D = 1 s, N = 100, RK4 at Ts, after 100 warm-up

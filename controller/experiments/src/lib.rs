@@ -44,8 +44,8 @@ mod task;
 mod task_file;
 
 pub use bench::{
-    Latency, StepMode, bench_baxter_control_step_ns, bench_control_step_ns, control_step_latency,
-    control_step_latency_with,
+    Latency, StepMode, bench_baxter_control_step_ns, bench_control_step_ns, closed_loop_states,
+    control_step_latency, control_step_latency_with,
 };
 pub use paper::{
     Case, CaseResult, NO_PREDICTOR_DELAYS, NO_PREDICTOR_GAIN, PREDICTOR_DELAYS, PREDICTOR_GAIN,

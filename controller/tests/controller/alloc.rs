@@ -26,6 +26,10 @@ fn control_step_does_not_allocate() {
             midpoint: true,
         }),
         Some(Scheme::Eq9),
+        Some(Scheme::Incremental {
+            midpoint: true,
+            settings: symdyn_controller::incremental::IncrementalSettings::default(),
+        }),
     ] {
         let mut cc = ControllerConfig::new(
             symdyn_controller::SampledDelay::new(1.0, 0.01).unwrap(),

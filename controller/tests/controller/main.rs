@@ -18,6 +18,7 @@ mod convergence;
 mod disturbance;
 mod energy;
 mod eq9;
+mod incremental;
 mod integral;
 mod linear;
 mod margin;

@@ -57,7 +57,9 @@ use symdyn_controller::observer::filter_for_delay;
 use symdyn_controller::perturb::{perturbed, with_payload};
 use symdyn_controller::plant::Adjusted;
 use symdyn_controller::robust::{COULOMB_SMOOTHING, FirmwareGravity, JointFriction};
-use symdyn_controller::{ControlError, InitialInput, QuinticTrajectory, Summary, simulate_plant};
+use symdyn_controller::{
+    ControlError, InitialInput, QuinticTrajectory, Scheme, Summary, simulate_plant,
+};
 use symdyn_identify::TrajectoryPoint;
 use symdyn_model::{Drive, Model};
 use symdyn_runtime::{AnyRobot, Robot};
@@ -65,6 +67,7 @@ use symdyn_runtime::{AnyRobot, Robot};
 use crate::run::RunSettings;
 
 mod identified;
+pub mod incremental;
 mod pickup;
 
 pub use identified::{IdentifiedModel, excitation, identify_plant};
@@ -194,6 +197,9 @@ pub struct Setup<'a, R: Robot<7>> {
     pub sigma: f64,
     /// Duration of the excitation (s, sampled at 100 Hz).
     pub excitation_seconds: f64,
+    /// The predictor of every run ([`Scheme::default`], the re-simulation, for the table; the
+    /// [`incremental`] study compares [`Scheme::Incremental`] with it).
+    pub scheme: Scheme,
 }
 
 /// One cell.
@@ -237,16 +243,18 @@ fn observer(method: Method) -> bool {
     matches!(method, Method::PaperObserver | Method::IdentifiedObserver)
 }
 
-/// Runs `task` with the controller's `model` against `plant` for `method` at `delay`.
+/// Runs `task` with the controller's `model` and predictor `scheme` against `plant` for
+/// `method` at `delay`.
 pub fn run_one<M: Robot<7> + ?Sized, P: Robot<7> + ?Sized>(
     model: &M,
     plant: &P,
     task: &QuinticTrajectory<7>,
-    delay: f64,
-    duration: f64,
+    (delay, duration): (f64, f64),
     method: Method,
+    scheme: Scheme,
 ) -> Result<(Summary, f64), ControlError> {
-    let s = settings(delay, duration, method)?;
+    let mut s = settings(delay, duration, method)?;
+    s.predictor = Some(scheme);
     let mut cfg = s.sim_config()?;
     if observer(method) {
         cfg.controller.prediction_observer = Some(filter_for_delay(delay));
@@ -322,9 +330,17 @@ pub fn run_case<R: Robot<7>>(
                             firmware: setup.nominal,
                         },
                     );
-                    run_one(&model, plant, setup.task, delay, duration, method)
+                    let times = (delay, duration);
+                    run_one(&model, plant, setup.task, times, method, setup.scheme)
                 }
-                None => run_one(setup.nominal, plant, setup.task, delay, duration, method),
+                None => run_one(
+                    setup.nominal,
+                    plant,
+                    setup.task,
+                    (delay, duration),
+                    method,
+                    setup.scheme,
+                ),
             }
         };
         let (summary, step_us) = match (&after_r, case) {

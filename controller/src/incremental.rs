@@ -1,0 +1,717 @@
+//! The incremental predictor: the anchored re-simulation kept up to date across steps instead of
+//! redone, with an error monitor that falls back to the full re-simulation.
+//!
+//! Step k re-simulates N samples from the measured state `y_k` over the buffered torques
+//! `u_{k−N} … u_{k−1}`; step k − 1 did the same from `y_{k−1}` over `u_{k−1−N} … u_{k−2}`. The two
+//! windows share N − 1 torques, so the new trajectory is the old one shifted by a sample, moved
+//! by the mismatch `δ = y_k − X_1` between the measurement and the old trajectory's state at the
+//! same time, plus one new RK4 step at the end. To first order in δ the move is the sensitivity
+//! along the old trajectory:
+//!
+//! ```text
+//! X'_0 = y_k,   X'_i = X_{i+1} + A_i ⋯ A_1 δ   (i = 1 … N−1),   X'_N = Φ(X'_{N−1}, u_{k−1}),
+//! ```
+//!
+//! with `A_i = ∂Φ(X_i, u)/∂X_i` the Jacobian of one RK4 step of the model. Each `A_i` is RK4
+//! applied to the model linearized at the start of its step, `I + hJ + (hJ)²/2 + (hJ)³/6 +
+//! (hJ)⁴/24` with `J = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, and `∂q̈/∂x` by forward differences of the
+//! model's forward dynamics (any [`Robot`], so a model with an offset or scaled parameters
+//! works as well as generated code). One new `A` is computed per step, for the new last step.
+//!
+//! So a step costs one RK4 step, one Jacobian (2n + 1 forward-dynamics calls) and N − 1
+//! products of a 2n × 2n matrix with a vector, where the full re-simulation costs N RK4 steps.
+//! With an exact model and no noise δ is the plant integrator's rounding, and the incremental
+//! prediction is the re-simulation's to that rounding.
+//!
+//! # The error monitor
+//!
+//! What the first-order update leaves out is second order in the accumulated correction `s`
+//! (the sum, over the steps since the last full re-simulation, of the largest correction along
+//! the window, `|δq| + Ts |δq̇|` in the max norm) and the drift of the kept Jacobians. Each
+//! full re-simulation also runs the incremental update from the same measurement and measures
+//! the difference `e` of their predicted joint angles; the estimate until the next one is
+//! `e · (s / s_e)²`, with `s_e` the accumulated correction `e` was measured at (before the first
+//! measurement: unknown, so the second step is a full re-simulation). A full re-simulation runs
+//! when the estimate exceeds [`IncrementalSettings::tolerance`] and at least every
+//! [`IncrementalSettings::refresh_every`] steps; it replaces the trajectory (the Jacobians are
+//! kept: each is at most one window old).
+
+use symdyn_runtime::Robot;
+
+use crate::ControlError;
+use crate::plant::rk4_step;
+
+/// Default [`IncrementalSettings::tolerance`]: 1e-6 rad, well below the tracking error the
+/// exact model reaches on Baxter at D = 1 s (≈ 5e-5 rad).
+pub const DEFAULT_INCREMENTAL_TOLERANCE: f64 = 1e-6;
+
+/// Default [`IncrementalSettings::refresh_every`]: a full re-simulation at least every 100
+/// samples (1 s at 100 Hz).
+pub const DEFAULT_REFRESH_EVERY: usize = 100;
+
+/// Settings of the incremental predictor.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IncrementalSettings {
+    /// Run the full re-simulation when the estimated error of the predicted joint angles
+    /// exceeds this (rad, > 0).
+    pub tolerance: f64,
+    /// Run the full re-simulation at least every this many steps (≥ 1; 1 is the full
+    /// re-simulation every step).
+    pub refresh_every: usize,
+    /// Also run the full re-simulation at every step and record how far the incremental
+    /// prediction is from it ([`IncrementalStats::max_audited`]): for tests and studies, at
+    /// the full re-simulation's cost.
+    pub audit: bool,
+}
+
+impl Default for IncrementalSettings {
+    fn default() -> Self {
+        Self {
+            tolerance: DEFAULT_INCREMENTAL_TOLERANCE,
+            refresh_every: DEFAULT_REFRESH_EVERY,
+            audit: false,
+        }
+    }
+}
+
+impl IncrementalSettings {
+    /// Errors unless the tolerance is a positive finite number and the period at least 1.
+    pub fn validate(&self) -> Result<(), ControlError> {
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) || self.refresh_every == 0 {
+            return Err(ControlError::InvalidConfig(format!(
+                "the incremental predictor needs a tolerance > 0 rad and a refresh period of at \
+                 least 1 step (got {:e} rad, {} steps)",
+                self.tolerance, self.refresh_every
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// What the incremental predictor did so far (since construction or the last reset).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct IncrementalStats {
+    /// Predictions made.
+    pub steps: usize,
+    /// Full re-simulations run, the first prediction's included.
+    pub full: usize,
+    /// Of those, the ones the error estimate asked for.
+    pub by_tolerance: usize,
+    /// Of those, the ones the refresh period asked for.
+    pub by_period: usize,
+    /// Step Jacobians computed (one per step for the new last step, the first prediction's
+    /// whole window, and those retaken after drifting by [`JACOBIAN_DRIFT`]).
+    pub jacobians: usize,
+    /// Steps run as the plain re-simulation while the update was suspended (after
+    /// [`BACKOFF_AFTER`] refused steps in a row); not counted in `full`.
+    pub suspended: usize,
+    /// The largest error estimate of a prediction that was used (rad).
+    pub max_estimate: f64,
+    /// The largest difference measured between the incremental and the full re-simulation's
+    /// predicted joint angles, at the full re-simulations (rad).
+    pub max_measured: f64,
+    /// With [`IncrementalSettings::audit`]: the largest difference between the predicted joint
+    /// angles used and the full re-simulation's at the same step, over every step (rad).
+    pub max_audited: Option<f64>,
+}
+
+type State<const N: usize> = ([f64; N], [f64; N]);
+
+/// `∂x⁺/∂x` of one RK4 step for `x = (q, q̇)`, as four n × n blocks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct StepJacobian<const N: usize> {
+    qq: [[f64; N]; N],
+    qv: [[f64; N]; N],
+    vq: [[f64; N]; N],
+    vv: [[f64; N]; N],
+}
+
+impl<const N: usize> StepJacobian<N> {
+    const IDENTITY: Self = {
+        let mut qq = [[0.0; N]; N];
+        let mut i = 0;
+        while i < N {
+            qq[i][i] = 1.0;
+            i += 1;
+        }
+        Self {
+            qq,
+            qv: [[0.0; N]; N],
+            vq: [[0.0; N]; N],
+            vv: qq,
+        }
+    };
+
+    /// RK4 over `h` on `ẋ = J x`, `J = [[0, I], [p, v]]`: the Taylor polynomial of `e^{hJ}` to
+    /// fourth order, by Horner's rule `I + hJ(I + hJ/2(I + hJ/3(I + hJ/4)))`.
+    fn rk4(p: &[[f64; N]; N], v: &[[f64; N]; N], h: f64) -> Self {
+        // I + (h/4) J, written out.
+        let c = 0.25 * h;
+        let mut w = Self::IDENTITY;
+        for i in 0..N {
+            w.qv[i][i] = c;
+            for j in 0..N {
+                w.vq[i][j] = c * p[i][j];
+                w.vv[i][j] += c * v[i][j];
+            }
+        }
+        for c in [h / 3.0, 0.5 * h, h] {
+            w = w.one_plus_scaled_j_times(p, v, c);
+        }
+        w
+    }
+
+    /// `I + c J W` for `W = self`: `J W = [[W_vq, W_vv], [p W_qq + v W_vq, p W_qv + v W_vv]]`.
+    fn one_plus_scaled_j_times(&self, p: &[[f64; N]; N], v: &[[f64; N]; N], c: f64) -> Self {
+        let mut out = Self::IDENTITY;
+        for i in 0..N {
+            for j in 0..N {
+                out.qq[i][j] += c * self.vq[i][j];
+                out.qv[i][j] += c * self.vv[i][j];
+                let (mut a, mut b) = (0.0, 0.0);
+                for k in 0..N {
+                    a += p[i][k] * self.qq[k][j] + v[i][k] * self.vq[k][j];
+                    b += p[i][k] * self.qv[k][j] + v[i][k] * self.vv[k][j];
+                }
+                out.vq[i][j] += c * a;
+                out.vv[i][j] += c * b;
+            }
+        }
+        out
+    }
+
+    /// `self · (dq, dv)`.
+    #[inline]
+    fn apply(&self, dq: &[f64; N], dv: &[f64; N]) -> State<N> {
+        let mut out = ([0.0; N], [0.0; N]);
+        for i in 0..N {
+            let (mut a, mut b) = (0.0, 0.0);
+            for k in 0..N {
+                a += self.qq[i][k] * dq[k] + self.qv[i][k] * dv[k];
+                b += self.vq[i][k] * dq[k] + self.vv[i][k] * dv[k];
+            }
+            out.0[i] = a;
+            out.1[i] = b;
+        }
+        out
+    }
+}
+
+/// `∂q̈/∂q` and `∂q̈/∂q̇` of `model`'s forward dynamics at `(q, q̇, τ)` by forward differences,
+/// each coordinate stepped by `√ε · max(1, |x|)`.
+fn forward_dynamics_jacobian<const N: usize, M: Robot<N> + ?Sized>(
+    model: &M,
+    q: &[f64; N],
+    qd: &[f64; N],
+    tau: &[f64; N],
+) -> ([[f64; N]; N], [[f64; N]; N]) {
+    let base = model.forward_dynamics(q, qd, tau);
+    let step = |x: f64| f64::EPSILON.sqrt() * x.abs().max(1.0);
+    let (mut p, mut v) = ([[0.0; N]; N], [[0.0; N]; N]);
+    for j in 0..N {
+        let mut qj = *q;
+        let hq = step(q[j]);
+        qj[j] += hq;
+        let fq = model.forward_dynamics(&qj, qd, tau);
+        let mut vj = *qd;
+        let hv = step(qd[j]);
+        vj[j] += hv;
+        let fv = model.forward_dynamics(q, &vj, tau);
+        for i in 0..N {
+            p[i][j] = (fq[i] - base[i]) / hq;
+            v[i][j] = (fv[i] - base[i]) / hv;
+        }
+    }
+    (p, v)
+}
+
+/// The Jacobian of the RK4 step from `x` to `end` under `tau` over `h`: RK4 on the model
+/// linearized at the step's middle, taken as the mean of its ends (the second-order Magnus
+/// approximation of the tangent flow, one Jacobian per step; its error is O(h³) per step
+/// where the Jacobian at the step's start alone leaves O(h²)).
+fn step_jacobian<const N: usize, M: Robot<N> + ?Sized>(
+    model: &M,
+    x: &State<N>,
+    end: &State<N>,
+    tau: &[f64; N],
+    h: f64,
+) -> StepJacobian<N> {
+    let q = std::array::from_fn(|j| 0.5 * (x.0[j] + end.0[j]));
+    let qd = std::array::from_fn(|j| 0.5 * (x.1[j] + end.1[j]));
+    let (p, v) = forward_dynamics_jacobian(model, &q, &qd, tau);
+    StepJacobian::rk4(&p, &v, h)
+}
+
+/// The largest correction `|δq| + h |δq̇|` (max norm), the monitor's measure of a correction.
+fn size<const N: usize>(d: &State<N>, h: f64) -> f64 {
+    let m = |a: &[f64; N]| a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    m(&d.0) + h * m(&d.1)
+}
+
+/// The largest difference of the joint angles of `a` and `b` (rad).
+fn max_gap<const N: usize>(a: &State<N>, b: &State<N>) -> f64 {
+    (0..N).fold(0.0f64, |m, j| m.max((a.0[j] - b.0[j]).abs()))
+}
+
+/// The state `n` RK4 steps of `h` from `x` under `tau(i)` (the full re-simulation, stored
+/// nowhere).
+fn resimulated<const N: usize, M: Robot<N> + ?Sized>(
+    model: &M,
+    tau: impl Fn(usize) -> [f64; N],
+    x: &State<N>,
+    h: f64,
+    n: usize,
+) -> State<N> {
+    let (mut q, mut qd) = *x;
+    for i in 0..n {
+        rk4_step(model, &mut q, &mut qd, &tau(i), h);
+    }
+    (q, qd)
+}
+
+/// How far (`|δq| + Ts |δq̇|`, max norm, summed) the trajectory may move at a step's start
+/// before that step's Jacobian is recomputed at the moved state: 1e-3. A Jacobian taken where
+/// the trajectory no longer is leaves an error first order in the correction it propagates;
+/// this bounds it to about 1e-3 of the correction (the Jacobian's relative change over 1e-3
+/// rad on an arm).
+pub const JACOBIAN_DRIFT: f64 = 1e-3;
+
+/// At most this many drifted Jacobians are retaken per step (the oldest first): 2. Under a
+/// steady mismatch every Jacobian drifts; retaking them all would cost more than the full
+/// re-simulation, and the error they leave is the monitor's to catch.
+pub const MAX_RETAKES: usize = 2;
+
+/// A step whose correction is more than this many times the largest correction of the
+/// steps the last measurement followed runs the full re-simulation: 2.
+pub const JUMP: f64 = 2.0;
+
+/// The corrections accumulated over steps: each step's largest correction along the window
+/// (`|δq| + Ts |δq̇|`, max norm), summed, squared and summed, and the largest.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Accumulated {
+    sum: f64,
+    squares: f64,
+    peak: f64,
+}
+
+impl Accumulated {
+    fn add(&mut self, x: f64) {
+        self.sum += x;
+        self.squares += x * x;
+        self.peak = self.peak.max(x);
+    }
+}
+
+/// After this many consecutive steps whose estimate asked for the full re-simulation, the
+/// incremental update is suspended (it only added its cost): 4.
+pub const BACKOFF_AFTER: usize = 4;
+
+/// The first suspension lasts this many steps, each next one twice as long up to
+/// [`MAX_SUSPENSION`], until [`BACKOFF_AFTER`] consecutive steps are accepted again: 8.
+pub const FIRST_SUSPENSION: usize = 8;
+
+/// The longest suspension (steps): 64. Resuming costs a full re-simulation and the whole
+/// window's Jacobians (about five full re-simulations on Baxter), so this bounds what probing
+/// a plant that stays mismatched adds to the re-simulation to a few percent.
+pub const MAX_SUSPENSION: usize = 64;
+
+/// When the incremental update keeps failing its estimate, it is suspended for a while: the
+/// steps are then the plain re-simulation, and resuming starts afresh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Backoff {
+    /// Consecutive steps refused (or accepted, counting towards the reset).
+    refused_in_a_row: usize,
+    accepted_in_a_row: usize,
+    /// Steps left in the current suspension.
+    suspended: usize,
+    /// The next suspension's length.
+    next: usize,
+}
+
+impl Default for Backoff {
+    fn default() -> Self {
+        Self {
+            refused_in_a_row: 0,
+            accepted_in_a_row: 0,
+            suspended: 0,
+            next: FIRST_SUSPENSION,
+        }
+    }
+}
+
+impl Backoff {
+    fn accepted(&mut self) {
+        self.refused_in_a_row = 0;
+        self.accepted_in_a_row += 1;
+        if self.accepted_in_a_row >= BACKOFF_AFTER {
+            self.next = FIRST_SUSPENSION;
+        }
+    }
+
+    /// Counts a refused step; true when that starts a suspension.
+    fn refused(&mut self) -> bool {
+        self.accepted_in_a_row = 0;
+        self.refused_in_a_row += 1;
+        if self.refused_in_a_row < BACKOFF_AFTER {
+            return false;
+        }
+        self.refused_in_a_row = 0;
+        self.suspended = self.next;
+        self.next = (2 * self.next).min(MAX_SUSPENSION);
+        true
+    }
+}
+
+/// Measured errors below this (rad) count as this in the estimate: 1e-12, the rounding of a
+/// re-simulation's joint angles, which does not grow with the correction.
+pub const ROUNDING: f64 = 1e-12;
+
+/// The incremental predictor's state: the trajectory over the window and each step's Jacobian,
+/// preallocated at construction (no allocation per step).
+#[derive(Debug, Clone)]
+pub(crate) struct Incremental<const N: usize> {
+    settings: IncrementalSettings,
+    /// `X_0 … X_N` in a ring of N + 1 starting at `head`.
+    states: Vec<State<N>>,
+    /// `A_0 … A_{N−1}` in a ring of N + 1 (one slot unused) starting at `head`.
+    jacobians: Vec<StepJacobian<N>>,
+    /// Per Jacobian, how far its step's start has moved since it was taken.
+    drift: Vec<f64>,
+    head: usize,
+    /// Whether `states` and `jacobians` hold the previous step's window.
+    ready: bool,
+    steps_since_full: usize,
+    /// The corrections since the last full re-simulation.
+    accumulated: Accumulated,
+    /// The last measured error and the (non-zero) corrections it was measured after.
+    calibration: Option<(f64, Accumulated)>,
+    backoff: Backoff,
+    stats: IncrementalStats,
+}
+
+impl<const N: usize> Incremental<N> {
+    /// The state for a window of `samples` steps.
+    pub(crate) fn new(settings: IncrementalSettings, samples: usize) -> Self {
+        Self {
+            settings,
+            states: vec![([0.0; N], [0.0; N]); samples + 1],
+            jacobians: vec![StepJacobian::IDENTITY; samples + 1],
+            drift: vec![0.0; samples + 1],
+            head: 0,
+            ready: false,
+            steps_since_full: 0,
+            accumulated: Accumulated::default(),
+            calibration: None,
+            backoff: Backoff::default(),
+            stats: IncrementalStats::default(),
+        }
+    }
+
+    /// What it did so far.
+    pub(crate) fn stats(&self) -> IncrementalStats {
+        self.stats
+    }
+
+    /// Forgets the trajectory: the next prediction is a full re-simulation.
+    pub(crate) fn reset(&mut self) {
+        self.ready = false;
+        self.calibration = None;
+        self.accumulated = Accumulated::default();
+        self.steps_since_full = 0;
+        self.backoff = Backoff::default();
+        self.stats = IncrementalStats::default();
+    }
+
+    fn window(&self) -> usize {
+        self.states.len() - 1
+    }
+
+    fn slot(&self, i: usize) -> usize {
+        (self.head + i) % self.states.len()
+    }
+
+    /// The state predicted N steps of `h` ahead of the measured `x`, where `tau(i)` is the torque
+    /// over step i (0 = the oldest buffered).
+    pub(crate) fn predict<M: Robot<N> + ?Sized>(
+        &mut self,
+        model: &M,
+        tau: impl Fn(usize) -> [f64; N],
+        x: &State<N>,
+        h: f64,
+    ) -> State<N> {
+        self.stats.steps += 1;
+        if self.window() == 0 {
+            return *x;
+        }
+        if self.backoff.suspended > 0 {
+            // Backed off: the plain re-simulation, nothing kept; a fresh start after it.
+            self.backoff.suspended -= 1;
+            self.stats.suspended += 1;
+            return resimulated(model, tau, x, h, self.window());
+        }
+        if !self.ready {
+            return self.start(model, &tau, x, h);
+        }
+        let end = self.advance(model, &tau, x, h);
+        self.steps_since_full += 1;
+        let estimate = self.estimate();
+        let by_period = self.steps_since_full >= self.settings.refresh_every;
+        let finite = end.0.iter().chain(&end.1).all(|x| x.is_finite());
+        if estimate <= self.settings.tolerance && !by_period && finite {
+            self.stats.max_estimate = self.stats.max_estimate.max(estimate);
+            self.backoff.accepted();
+            if self.settings.audit {
+                let exact = resimulated(model, tau, x, h, self.window());
+                let gap = max_gap(&exact, &end);
+                let worst = self.stats.max_audited.map_or(gap, |w| w.max(gap));
+                self.stats.max_audited = Some(worst);
+            }
+            return end;
+        }
+        let exact = self.resimulate(model, &tau, x, h);
+        let measured = max_gap(&exact, &end);
+        if by_period {
+            self.stats.by_period += 1;
+        } else {
+            self.stats.by_tolerance += 1;
+            if self.backoff.refused() {
+                self.ready = false;
+            }
+        }
+        self.after_full(Some(measured));
+        exact
+    }
+
+    /// The first prediction: the full re-simulation and every step's Jacobian along it.
+    fn start<M: Robot<N> + ?Sized>(
+        &mut self,
+        model: &M,
+        tau: &impl Fn(usize) -> [f64; N],
+        x: &State<N>,
+        h: f64,
+    ) -> State<N> {
+        self.head = 0;
+        let end = self.resimulate(model, tau, x, h);
+        for i in 0..self.window() {
+            let (s, e) = (self.slot(i), self.slot(i + 1));
+            let (x, end) = (self.states[s], self.states[e]);
+            self.jacobians[s] = step_jacobian(model, &x, &end, &tau(i), h);
+            self.drift[s] = 0.0;
+            self.stats.jacobians += 1;
+        }
+        self.ready = true;
+        self.after_full(None);
+        end
+    }
+
+    /// The estimated error of the prediction just made (rad).
+    ///
+    /// The smaller of two: the corrections themselves (their sum: an update cannot be off by
+    /// much more than the corrections it made since the trajectory was exact), and the last
+    /// measured error scaled by how much more correction has accumulated since, linearly,
+    /// quadratically in the sum and linearly in the sum of squares, whichever is largest. The
+    /// second is unknown (infinite) before the first measurement and when a step's correction
+    /// is more than [`JUMP`] times the largest the measurement saw: a sudden change is not
+    /// extrapolated from a quiet past.
+    fn estimate(&self) -> f64 {
+        let a = &self.accumulated;
+        let scaled = match self.calibration {
+            Some((e, c)) if a.squares.is_finite() && a.peak <= JUMP * c.peak => {
+                let (r, rq) = (a.sum / c.sum, a.squares / c.squares);
+                e.max(ROUNDING) * r.max(r * r).max(rq)
+            }
+            _ => f64::INFINITY,
+        };
+        a.sum.min(scaled)
+    }
+
+    /// Bookkeeping after a full re-simulation that found the incremental prediction off by
+    /// `measured` (rad; `None` for the first).
+    fn after_full(&mut self, measured: Option<f64>) {
+        self.stats.full += 1;
+        if let Some(e) = measured {
+            self.stats.max_measured = self.stats.max_measured.max(e);
+            // A measurement at no correction says nothing of how the error grows with it.
+            let a = self.accumulated;
+            if !(e.is_finite() && a.squares.is_finite()) {
+                self.calibration = None;
+            } else if a.sum > 0.0 {
+                self.calibration = Some((e, self.accumulated));
+            } else if e > 0.0 {
+                self.calibration = None;
+            }
+        }
+        self.accumulated = Accumulated::default();
+        self.steps_since_full = 0;
+    }
+
+    /// The full re-simulation from `x`: rewrites `X_0 … X_N`, adds how far each step's start
+    /// moved to its Jacobian's drift, and returns `X_N`.
+    fn resimulate<M: Robot<N> + ?Sized>(
+        &mut self,
+        model: &M,
+        tau: &impl Fn(usize) -> [f64; N],
+        x: &State<N>,
+        h: f64,
+    ) -> State<N> {
+        let (mut q, mut qd) = *x;
+        let s0 = self.slot(0);
+        self.states[s0] = *x;
+        for i in 0..self.window() {
+            rk4_step(model, &mut q, &mut qd, &tau(i), h);
+            let s = self.slot(i + 1);
+            let old = self.states[s];
+            let moved: State<N> = (
+                std::array::from_fn(|j| q[j] - old.0[j]),
+                std::array::from_fn(|j| qd[j] - old.1[j]),
+            );
+            self.drift[s] += size(&moved, h);
+            self.states[s] = (q, qd);
+        }
+        (q, qd)
+    }
+
+    /// The first-order update: shifts the window by a step, moves it by the sensitivity to the
+    /// mismatch at its new start (retaking a Jacobian whose step start has drifted by more than
+    /// [`JACOBIAN_DRIFT`]), and adds the new last step. Returns the new `X_N`.
+    fn advance<M: Robot<N> + ?Sized>(
+        &mut self,
+        model: &M,
+        tau: &impl Fn(usize) -> [f64; N],
+        x: &State<N>,
+        h: f64,
+    ) -> State<N> {
+        let n = self.window();
+        // The old X_1 is the new X_0's prediction; the ring's new start is there.
+        self.head = self.slot(1);
+        let s0 = self.slot(0);
+        let prev = &self.states[s0];
+        let mut d: State<N> = (
+            std::array::from_fn(|j| x.0[j] - prev.0[j]),
+            std::array::from_fn(|j| x.1[j] - prev.1[j]),
+        );
+        self.states[s0] = *x;
+        let mut largest = 0.0f64;
+        let mut retakes = 0;
+        for i in 1..n {
+            // d is the correction at X'_{i−1}, already applied there.
+            let (a, s) = (self.slot(i - 1), self.slot(i));
+            let moved = size(&d, h);
+            largest = largest.max(moved);
+            self.drift[a] += moved;
+            let mut next = self.jacobians[a].apply(&d.0, &d.1);
+            if self.drift[a] > JACOBIAN_DRIFT && retakes < MAX_RETAKES {
+                retakes += 1;
+                // Retaken over the corrected step: from X'_{i−1} to X_i moved by the old
+                // Jacobian's correction.
+                let old = &self.states[s];
+                let end: State<N> = (
+                    std::array::from_fn(|j| old.0[j] + next.0[j]),
+                    std::array::from_fn(|j| old.1[j] + next.1[j]),
+                );
+                self.jacobians[a] = step_jacobian(model, &self.states[a], &end, &tau(i - 1), h);
+                self.drift[a] = 0.0;
+                self.stats.jacobians += 1;
+                next = self.jacobians[a].apply(&d.0, &d.1);
+            }
+            d = next;
+            let xi = &mut self.states[s];
+            for j in 0..N {
+                xi.0[j] += d.0[j];
+                xi.1[j] += d.1[j];
+            }
+        }
+        largest = largest.max(size(&d, h));
+        self.accumulated.add(largest);
+        let last = self.slot(n - 1);
+        let u = tau(n - 1);
+        let start = self.states[last];
+        let (mut q, mut qd) = start;
+        rk4_step(model, &mut q, &mut qd, &u, h);
+        let end = self.slot(n);
+        self.states[end] = (q, qd);
+        self.jacobians[last] = step_jacobian(model, &start, &(q, qd), &u, h);
+        self.drift[last] = 0.0;
+        self.stats.jacobians += 1;
+        (q, qd)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use symdyn_test_support::arms::TwoLinkArm;
+
+    fn rk4_jacobian_by_differences(
+        arm: &TwoLinkArm,
+        x: &State<2>,
+        tau: &[f64; 2],
+        h: f64,
+    ) -> [[f64; 4]; 4] {
+        let flat = |s: &State<2>| [s.0[0], s.0[1], s.1[0], s.1[1]];
+        let mut out = [[0.0; 4]; 4];
+        for j in 0..4 {
+            let e = 1e-6;
+            let mut plus = flat(x);
+            let mut minus = flat(x);
+            plus[j] += e;
+            minus[j] -= e;
+            let step = |v: [f64; 4]| {
+                let (mut q, mut qd) = ([v[0], v[1]], [v[2], v[3]]);
+                rk4_step(arm, &mut q, &mut qd, tau, h);
+                flat(&(q, qd))
+            };
+            let (a, b) = (step(plus), step(minus));
+            for i in 0..4 {
+                out[i][j] = (a[i] - b[i]) / (2.0 * e);
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn the_step_jacobian_is_the_rk4_steps_to_third_order_in_h() {
+        let arm = TwoLinkArm::STANDARD;
+        let x = ([0.3, -0.7], [1.2, -0.4]);
+        let tau = [2.0, -1.0];
+        for h in [0.01, 0.005] {
+            let (mut q, mut qd) = x;
+            rk4_step(&arm, &mut q, &mut qd, &tau, h);
+            let a = step_jacobian(&arm, &x, &(q, qd), &tau, h);
+            let b = rk4_jacobian_by_differences(&arm, &x, &tau, h);
+            let blocks = [a.qq, a.qv, a.vq, a.vv];
+            let mut worst = 0.0f64;
+            for i in 0..4 {
+                for j in 0..4 {
+                    let m = &blocks[2 * (i / 2) + j / 2];
+                    worst = worst.max((m[i % 2][j % 2] - b[i][j]).abs());
+                }
+            }
+            eprintln!("h = {h}: {worst:e}");
+            assert!(worst < 100.0 * h * h * h, "h = {h}: {worst:e}");
+        }
+    }
+
+    #[test]
+    fn one_update_is_the_resimulation_to_second_order_in_the_mismatch() {
+        let arm = TwoLinkArm::STANDARD;
+        let h = 0.01;
+        let n = 30;
+        let torques: Vec<[f64; 2]> = (0..=n).map(|i| [1.0 + 0.1 * i as f64, -0.5]).collect();
+        let x0 = ([0.2, 0.4], [0.5, -0.3]);
+        for e in [1e-3, 1e-4] {
+            let mut inc = Incremental::<2>::new(IncrementalSettings::default(), n);
+            inc.predict(&arm, |i| torques[i], &x0, h);
+            let s1 = inc.slot(1);
+            let mut y = inc.states[s1];
+            y.0[0] += e;
+            y.1[1] -= e;
+            let shifted = |i: usize| torques[i + 1];
+            let got = inc.advance(&arm, &shifted, &y, h);
+            let exact = resimulated(&arm, shifted, &y, h, n);
+            let gap = max_gap(&got, &exact);
+            eprintln!("mismatch {e:e}: {gap:e}");
+            assert!(gap < 100.0 * e * e, "mismatch {e:e}: {gap:e}");
+        }
+    }
+}
