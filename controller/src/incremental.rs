@@ -111,19 +111,30 @@ pub struct IncrementalStats {
     /// predicted joint angles, at the full re-simulations (rad).
     pub max_measured: f64,
     /// With [`IncrementalSettings::audit`]: the largest difference between the predicted joint
-    /// angles used and the full re-simulation's at the same step, over every step (rad).
+    /// angles used and the full re-simulation's at the same step, over every step where the
+    /// latter is finite (rad).
     pub max_audited: Option<f64>,
 }
 
 type State<const N: usize> = ([f64; N], [f64; N]);
 
-/// `∂x⁺/∂x` of one RK4 step for `x = (q, q̇)`, as four n × n blocks.
+/// `∂x⁺/∂x` of one RK4 step for `x = (q, q̇)`, as four n × n blocks stored by columns
+/// (`qv[k]` is `∂q⁺/∂q̇_k`), so that products with it are sums of whole columns (vectorized
+/// over the rows).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct StepJacobian<const N: usize> {
     qq: [[f64; N]; N],
     qv: [[f64; N]; N],
     vq: [[f64; N]; N],
     vv: [[f64; N]; N],
+}
+
+/// `acc += a · x`, elementwise.
+#[inline(always)]
+fn axpy<const N: usize>(acc: &mut [f64; N], a: f64, x: &[f64; N]) {
+    for (y, x) in acc.iter_mut().zip(x) {
+        *y += a * x;
+    }
 }
 
 impl<const N: usize> StepJacobian<N> {
@@ -142,18 +153,17 @@ impl<const N: usize> StepJacobian<N> {
         }
     };
 
-    /// RK4 over `h` on `ẋ = J x`, `J = [[0, I], [p, v]]`: the Taylor polynomial of `e^{hJ}` to
-    /// fourth order, by Horner's rule `I + hJ(I + hJ/2(I + hJ/3(I + hJ/4)))`.
+    /// RK4 over `h` on `ẋ = J x`, `J = [[0, I], [P, V]]` with `p[k]`, `v[k]` the columns of
+    /// `P = ∂q̈/∂q`, `V = ∂q̈/∂q̇`: the Taylor polynomial of `e^{hJ}` to fourth order, by
+    /// Horner's rule `I + hJ(I + hJ/2(I + hJ/3(I + hJ/4)))`.
     fn rk4(p: &[[f64; N]; N], v: &[[f64; N]; N], h: f64) -> Self {
-        // I + (h/4) J, written out.
+        // I + (h/4) J, written out: J's column for q_k is (0, P_k), for q̇_k (e_k, V_k).
         let c = 0.25 * h;
         let mut w = Self::IDENTITY;
-        for i in 0..N {
-            w.qv[i][i] = c;
-            for j in 0..N {
-                w.vq[i][j] = c * p[i][j];
-                w.vv[i][j] += c * v[i][j];
-            }
+        for k in 0..N {
+            w.qv[k][k] = c;
+            axpy(&mut w.vq[k], c, &p[k]);
+            axpy(&mut w.vv[k], c, &v[k]);
         }
         for c in [h / 3.0, 0.5 * h, h] {
             w = w.one_plus_scaled_j_times(p, v, c);
@@ -161,21 +171,21 @@ impl<const N: usize> StepJacobian<N> {
         w
     }
 
-    /// `I + c J W` for `W = self`: `J W = [[W_vq, W_vv], [p W_qq + v W_vq, p W_qv + v W_vv]]`.
+    /// `I + c J W` for `W = self`, column by column: `J (a, b) = (b, P a + V b)`.
     fn one_plus_scaled_j_times(&self, p: &[[f64; N]; N], v: &[[f64; N]; N], c: f64) -> Self {
         let mut out = Self::IDENTITY;
-        for i in 0..N {
-            for j in 0..N {
-                out.qq[i][j] += c * self.vq[i][j];
-                out.qv[i][j] += c * self.vv[i][j];
-                let (mut a, mut b) = (0.0, 0.0);
-                for k in 0..N {
-                    a += p[i][k] * self.qq[k][j] + v[i][k] * self.vq[k][j];
-                    b += p[i][k] * self.qv[k][j] + v[i][k] * self.vv[k][j];
-                }
-                out.vq[i][j] += c * a;
-                out.vv[i][j] += c * b;
+        let column = |a: &[f64; N], b: &[f64; N], q: &mut [f64; N], w: &mut [f64; N]| {
+            axpy(q, c, b);
+            let mut jb = [0.0; N];
+            for k in 0..N {
+                axpy(&mut jb, a[k], &p[k]);
+                axpy(&mut jb, b[k], &v[k]);
             }
+            axpy(w, c, &jb);
+        };
+        for k in 0..N {
+            column(&self.qq[k], &self.vq[k], &mut out.qq[k], &mut out.vq[k]);
+            column(&self.qv[k], &self.vv[k], &mut out.qv[k], &mut out.vv[k]);
         }
         out
     }
@@ -184,21 +194,30 @@ impl<const N: usize> StepJacobian<N> {
     #[inline]
     fn apply(&self, dq: &[f64; N], dv: &[f64; N]) -> State<N> {
         let mut out = ([0.0; N], [0.0; N]);
-        for i in 0..N {
-            let (mut a, mut b) = (0.0, 0.0);
-            for k in 0..N {
-                a += self.qq[i][k] * dq[k] + self.qv[i][k] * dv[k];
-                b += self.vq[i][k] * dq[k] + self.vv[i][k] * dv[k];
-            }
-            out.0[i] = a;
-            out.1[i] = b;
+        for k in 0..N {
+            axpy(&mut out.0, dq[k], &self.qq[k]);
+            axpy(&mut out.1, dq[k], &self.vq[k]);
+            axpy(&mut out.0, dv[k], &self.qv[k]);
+            axpy(&mut out.1, dv[k], &self.vv[k]);
         }
         out
     }
+
+    /// Entry `(i, j)` of the 2n × 2n matrix (tests).
+    #[cfg(test)]
+    fn entry(&self, i: usize, j: usize) -> f64 {
+        let block = match (i < N, j < N) {
+            (true, true) => &self.qq,
+            (true, false) => &self.qv,
+            (false, true) => &self.vq,
+            (false, false) => &self.vv,
+        };
+        block[j % N][i % N]
+    }
 }
 
-/// `∂q̈/∂q` and `∂q̈/∂q̇` of `model`'s forward dynamics at `(q, q̇, τ)` by forward differences,
-/// each coordinate stepped by `√ε · max(1, |x|)`.
+/// The columns of `∂q̈/∂q` and `∂q̈/∂q̇` (`p[k] = ∂q̈/∂q_k`) of `model`'s forward dynamics at
+/// `(q, q̇, τ)` by forward differences, each coordinate stepped by `√ε · max(1, |x|)`.
 fn forward_dynamics_jacobian<const N: usize, M: Robot<N> + ?Sized>(
     model: &M,
     q: &[f64; N],
@@ -208,18 +227,18 @@ fn forward_dynamics_jacobian<const N: usize, M: Robot<N> + ?Sized>(
     let base = model.forward_dynamics(q, qd, tau);
     let step = |x: f64| f64::EPSILON.sqrt() * x.abs().max(1.0);
     let (mut p, mut v) = ([[0.0; N]; N], [[0.0; N]; N]);
-    for j in 0..N {
-        let mut qj = *q;
-        let hq = step(q[j]);
-        qj[j] += hq;
-        let fq = model.forward_dynamics(&qj, qd, tau);
-        let mut vj = *qd;
-        let hv = step(qd[j]);
-        vj[j] += hv;
-        let fv = model.forward_dynamics(q, &vj, tau);
+    for k in 0..N {
+        let mut qk = *q;
+        let hq = step(q[k]);
+        qk[k] += hq;
+        let fq = model.forward_dynamics(&qk, qd, tau);
+        let mut vk = *qd;
+        let hv = step(qd[k]);
+        vk[k] += hv;
+        let fv = model.forward_dynamics(q, &vk, tau);
         for i in 0..N {
-            p[i][j] = (fq[i] - base[i]) / hq;
-            v[i][j] = (fv[i] - base[i]) / hv;
+            p[k][i] = (fq[i] - base[i]) / hq;
+            v[k][i] = (fv[i] - base[i]) / hv;
         }
     }
     (p, v)
@@ -462,9 +481,12 @@ impl<const N: usize> Incremental<N> {
             self.backoff.accepted();
             if self.settings.audit {
                 let exact = resimulated(model, tau, x, h, self.window());
+                // A re-simulation that diverged gives no reference to measure against.
                 let gap = max_gap(&exact, &end);
-                let worst = self.stats.max_audited.map_or(gap, |w| w.max(gap));
-                self.stats.max_audited = Some(worst);
+                if gap.is_finite() {
+                    let worst = self.stats.max_audited.map_or(gap, |w| w.max(gap));
+                    self.stats.max_audited = Some(worst);
+                }
             }
             return end;
         }
@@ -530,7 +552,9 @@ impl<const N: usize> Incremental<N> {
     fn after_full(&mut self, measured: Option<f64>) {
         self.stats.full += 1;
         if let Some(e) = measured {
-            self.stats.max_measured = self.stats.max_measured.max(e);
+            if e.is_finite() {
+                self.stats.max_measured = self.stats.max_measured.max(e);
+            }
             // A measurement at no correction says nothing of how the error grows with it.
             let a = self.accumulated;
             if !(e.is_finite() && a.squares.is_finite()) {
@@ -679,12 +703,10 @@ mod tests {
             rk4_step(&arm, &mut q, &mut qd, &tau, h);
             let a = step_jacobian(&arm, &x, &(q, qd), &tau, h);
             let b = rk4_jacobian_by_differences(&arm, &x, &tau, h);
-            let blocks = [a.qq, a.qv, a.vq, a.vv];
             let mut worst = 0.0f64;
             for i in 0..4 {
                 for j in 0..4 {
-                    let m = &blocks[2 * (i / 2) + j / 2];
-                    worst = worst.max((m[i % 2][j % 2] - b[i][j]).abs());
+                    worst = worst.max((a.entry(i, j) - b[i][j]).abs());
                 }
             }
             eprintln!("h = {h}: {worst:e}");
@@ -693,7 +715,9 @@ mod tests {
     }
 
     #[test]
-    fn one_update_is_the_resimulation_to_second_order_in_the_mismatch() {
+    fn one_update_is_the_resimulation_to_a_thousandth_of_the_mismatch() {
+        // The update is first order; what it leaves is the step Jacobians' O(h³) error
+        // (linear in the mismatch, ≈ 4e-4 of it here) and the second-order term.
         let arm = TwoLinkArm::STANDARD;
         let h = 0.01;
         let n = 30;
@@ -711,7 +735,7 @@ mod tests {
             let exact = resimulated(&arm, shifted, &y, h, n);
             let gap = max_gap(&got, &exact);
             eprintln!("mismatch {e:e}: {gap:e}");
-            assert!(gap < 100.0 * e * e, "mismatch {e:e}: {gap:e}");
+            assert!(gap < 1e-3 * e, "mismatch {e:e}: {gap:e}");
         }
     }
 }

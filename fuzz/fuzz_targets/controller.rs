@@ -1,10 +1,12 @@
 //! Controller settings from raw numbers (delay, sample time, gains, plant mismatch, noise,
-//! torque lag, disturbance filter) → validation and a short closed-loop run of the Baxter
-//! task: an error, or a summary with no NaN in it; never a panic.
+//! torque lag, disturbance filter, the incremental predictor's tolerance and refresh period)
+//! → validation and a short closed-loop run of the Baxter task: an error, or a summary with no
+//! NaN in it (the incremental predictor's audited figures included); never a panic.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
 use symdyn_controller::Noise;
+use symdyn_controller::incremental::IncrementalSettings;
 use symdyn_controller::{Gains, InitialInput, Scheme};
 use symdyn_experiments::RunSettings;
 use symdyn_generated::baxter_left::BaxterLeft;
@@ -52,6 +54,17 @@ fuzz_target!(|data: &[u8]| {
         s.predictor = None;
     } else if flags & 128 != 0 {
         s.predictor = Some(Scheme::Eq9);
+    } else if flags >> 4 & 3 == 3 {
+        // Saturating: a huge or negative period is the product's to refuse or bound.
+        let refresh_every = next().clamp(-1.0, 1e6) as usize;
+        s.predictor = Some(Scheme::Incremental {
+            midpoint: true,
+            settings: IncrementalSettings {
+                tolerance: next(),
+                refresh_every,
+                audit: true,
+            },
+        });
     }
     // The product refuses runs beyond `symdyn_controller::MAX_STEPS`; the harness keeps
     // to small ones so that the fuzzer explores settings, not long simulations.
@@ -66,6 +79,12 @@ fuzz_target!(|data: &[u8]| {
     assert!(m.rms_err.is_finite() || m.unstable, "rms_err {} of a stable run", m.rms_err);
     assert!(!m.rms_err.is_nan(), "rms_err is NaN");
     assert!(m.peak_torque.iter().all(|t| !t.is_nan()), "peak torque NaN");
+    if let Some(i) = &m.incremental {
+        assert!(i.full + i.suspended <= i.steps, "{i:?}");
+        for v in [i.max_estimate, i.max_measured].into_iter().chain(i.max_audited) {
+            assert!(!v.is_nan(), "an incremental figure is NaN: {i:?}");
+        }
+    }
     for v in [m.max_err_window, m.settle_time, m.final_err, m.diverged_at].into_iter().flatten() {
         assert!(!v.is_nan(), "a summary field is NaN: {m:?}");
     }

@@ -17,7 +17,7 @@ use crate::robot::PyRobot;
 /// `Controller(robot="baxter_left", delay=1.0, **settings)`: `robot` is a compiled-in name, a
 /// robot file (compiled by the JIT) or a `Robot`; the keyword arguments are those of
 /// `simulate` that describe the controller (`trajectory`, `no_predictor`, `scheme`,
-/// `no_midpoint`, `alpha`, `beta`, `initial`, `disturbance_estimate`, `disturbance_filter`,
+/// `no_midpoint`, `incremental_tolerance`, `incremental_refresh`, `alpha`, `beta`, `initial`, `disturbance_estimate`, `disturbance_filter`,
 /// `robot_side_loop`, `measurement_delay`) with the same defaults (for Baxter, the paper's task
 /// and setting: torque mode, the robot compensating its own gravity), plus `tolerance` (s, how
 /// far a step's time may be from its sample time; default Ts/10). With `measurement_delay=S`
@@ -37,11 +37,13 @@ pub struct PyController {
 }
 
 /// The settings a `Controller` takes (the rest of `simulate`'s are the plant's or the run's).
-const CONTROLLER_KEYWORDS: [&str; 12] = [
+const CONTROLLER_KEYWORDS: [&str; 14] = [
     "trajectory",
     "no_predictor",
     "scheme",
     "no_midpoint",
+    "incremental_tolerance",
+    "incremental_refresh",
     "alpha",
     "beta",
     "initial",

@@ -17,13 +17,16 @@ use crate::arrays::to_numpy;
 use crate::errors::{SimulationError, SymdynError, UnknownRobotError};
 
 /// Every keyword argument `simulate` takes.
-const KEYWORDS: [&str; 37] = [
+const KEYWORDS: [&str; 40] = [
     "delay",
     "robot",
     "trajectory",
     "no_predictor",
     "scheme",
     "no_midpoint",
+    "incremental_tolerance",
+    "incremental_refresh",
+    "incremental_audit",
     "alpha",
     "beta",
     "duration",
@@ -135,10 +138,22 @@ pub(crate) fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> 
         "no_predictor" => s.no_predictor = flag(key, v)?,
         "scheme" => {
             let name = text(key, v)?;
-            s.scheme = SchemeChoice::from_name(&name)
-                .ok_or_else(|| bad(key, format!("`{name}`: one of resim, eq9, linear")))?;
+            s.scheme = SchemeChoice::from_name(&name).ok_or_else(|| {
+                bad(
+                    key,
+                    format!("`{name}`: one of resim, incremental, eq9, linear"),
+                )
+            })?;
         }
         "no_midpoint" => s.no_midpoint = flag(key, v)?,
+        "incremental_tolerance" => s.incremental_tolerance = Some(number(key, v)?),
+        "incremental_refresh" => {
+            s.incremental_refresh = Some(
+                v.extract::<usize>()
+                    .map_err(|_| bad(key, "expected a positive integer"))?,
+            )
+        }
+        "incremental_audit" => s.incremental_audit = flag(key, v)?,
         "alpha" => s.alpha = numbers(key, v)?,
         "beta" => s.beta = numbers(key, v)?,
         "duration" => s.duration = number(key, v)?,

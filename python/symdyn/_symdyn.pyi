@@ -63,7 +63,9 @@ def simulate(**flags: Any) -> Dict[str, Any]:
     ``measurement_delay=s`` (the controller reads the state of t − S and compensates D + S),
     ``command_rate_limit=nm_per_s``; integral action on the measured error (torque mode, an
     extension beyond the paper): ``integral="auto"`` (a third of its margin through the delay)
-    or ``integral=k_i``.
+    or ``integral=k_i``; the incremental predictor (torque mode with a fixed model, an
+    extension): ``scheme="incremental", incremental_tolerance=rad, incremental_refresh=steps,
+    incremental_audit=True`` (``summary["incremental"]`` reports what it did).
     Returns ``summary``, ``report``, ``joint_names`` and arrays ``t`` (s,), ``q``, ``qd``,
     ``q_des``, ``qd_des``, ``e1``, ``tau_cmd``, ``tau``, ``q_pred``, ``effort`` (s, n)."""
 
@@ -73,8 +75,8 @@ class Controller:
 
     ``Controller(robot="baxter_left", delay=1.0, **settings)``: ``robot`` is a compiled-in name,
     a robot file (JIT) or a ``Robot``. Settings are ``simulate``'s controller keywords
-    (``trajectory``, ``no_predictor``, ``scheme``, ``no_midpoint``, ``alpha``, ``beta``,
-    ``initial``, ``disturbance_estimate``, ``disturbance_filter``, ``robot_side_loop``,
+    (``trajectory``, ``no_predictor``, ``scheme``, ``no_midpoint``, ``incremental_tolerance``,
+    ``incremental_refresh``, ``alpha``, ``beta``, ``initial``, ``disturbance_estimate``, ``disturbance_filter``, ``robot_side_loop``,
     ``measurement_delay``: the controller then compensates D + S) with its
     defaults (Baxter: the paper's task, torque mode, gravity compensated by the robot), and
     ``tolerance`` (s; default ``ts / 10``). Plant keywords raise ``SimulationError``."""

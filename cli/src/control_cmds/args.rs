@@ -18,6 +18,9 @@ pub enum SchemeArg {
     Eq9,
     /// Smith-predictor-style: the model linearized at the measured state (a baseline).
     Linear,
+    /// The re-simulation kept up to date by its sensitivity to the measurement's mismatch, with
+    /// an error monitor that re-simulates in full when needed (an extension beyond the paper).
+    Incremental,
 }
 
 /// Input over [−D, 0) on the command line.
@@ -39,6 +42,7 @@ impl From<SchemeArg> for SchemeChoice {
             SchemeArg::Resim => SchemeChoice::Resim,
             SchemeArg::Eq9 => SchemeChoice::Eq9,
             SchemeArg::Linear => SchemeChoice::Linear,
+            SchemeArg::Incremental => SchemeChoice::Incremental,
         }
     }
 }
@@ -86,6 +90,18 @@ pub struct SimulateArgs {
     /// Evaluate κ at the start of each hold interval instead of its middle (re-simulation only).
     #[arg(long)]
     pub no_midpoint: bool,
+    /// `--scheme incremental`: re-simulate in full when the estimated error of the predicted
+    /// joint angles exceeds this (rad) [default: 1e-6].
+    #[arg(long, value_name = "RAD", allow_negative_numbers = true)]
+    pub incremental_tolerance: Option<f64>,
+    /// `--scheme incremental`: re-simulate in full at least every this many samples
+    /// [default: 100].
+    #[arg(long, value_name = "STEPS")]
+    pub incremental_refresh: Option<usize>,
+    /// `--scheme incremental`: also run the full re-simulation at every step and report the
+    /// largest gap to it (`incremental.max_audited` in summary.json).
+    #[arg(long)]
+    pub incremental_audit: bool,
     /// α: one value for every joint or one comma-separated value per joint
     /// [default: 3 with a predictor, 30 without].
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
@@ -304,6 +320,9 @@ impl SimulateArgs {
             no_predictor: self.no_predictor,
             scheme: self.scheme.into(),
             no_midpoint: self.no_midpoint,
+            incremental_tolerance: self.incremental_tolerance,
+            incremental_refresh: self.incremental_refresh,
+            incremental_audit: self.incremental_audit,
             alpha: self.alpha.clone(),
             beta: self.beta.clone(),
             duration: self.duration,

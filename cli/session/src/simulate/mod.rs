@@ -11,6 +11,7 @@ pub use checks::parse_plant_sea;
 use symdyn_controller::Noise;
 use symdyn_controller::{
     Gains, InitialInput, JointFriction, PlantEffects, Push, RobotSideLoop, Scheme,
+    incremental::IncrementalSettings,
 };
 use symdyn_experiments::{NO_PREDICTOR_GAIN, PREDICTOR_GAIN, RunSettings, TASK_DURATION};
 use symdyn_generated::{InverseDynamics, Robot};
@@ -27,13 +28,18 @@ pub enum SchemeChoice {
     Eq9,
     /// Smith-predictor-style: the model linearized at the measured state (a baseline).
     Linear,
+    /// The re-simulation kept up to date by its sensitivity to the measurement's mismatch,
+    /// with an error monitor ([`symdyn_controller::incremental`]; an extension beyond the
+    /// paper).
+    Incremental,
 }
 
 impl SchemeChoice {
-    /// The choice of a name: `resim`, `eq9` or `linear`.
+    /// The choice of a name: `resim`, `incremental`, `eq9` or `linear`.
     pub fn from_name(name: &str) -> Option<SchemeChoice> {
         match name {
             "resim" => Some(SchemeChoice::Resim),
+            "incremental" => Some(SchemeChoice::Incremental),
             "eq9" => Some(SchemeChoice::Eq9),
             "linear" => Some(SchemeChoice::Linear),
             _ => None,
@@ -141,6 +147,16 @@ pub struct SimulateSettings {
     pub scheme: SchemeChoice,
     /// Evaluate κ at the start of each hold interval instead of its middle (re-simulation only).
     pub no_midpoint: bool,
+    /// The incremental predictor's tolerance (rad; `None`: its default). Needs
+    /// [`SchemeChoice::Incremental`].
+    pub incremental_tolerance: Option<f64>,
+    /// The incremental predictor's refresh period (steps; `None`: its default). Needs
+    /// [`SchemeChoice::Incremental`].
+    pub incremental_refresh: Option<usize>,
+    /// Also run the full re-simulation at every step and report the incremental predictor's
+    /// largest gap to it (`summary.json`'s `incremental.max_audited`). Needs
+    /// [`SchemeChoice::Incremental`].
+    pub incremental_audit: bool,
     /// α: none (the default: 3 with a predictor, 30 without), one value for every joint, or one
     /// per joint.
     pub alpha: Vec<f64>,
@@ -223,6 +239,9 @@ impl SimulateSettings {
             no_predictor: false,
             scheme: SchemeChoice::Resim,
             no_midpoint: false,
+            incremental_tolerance: None,
+            incremental_refresh: None,
+            incremental_audit: false,
             alpha: Vec::new(),
             beta: Vec::new(),
             duration: TASK_DURATION,
@@ -272,6 +291,23 @@ impl SimulateSettings {
         inputs
     }
 
+    /// The incremental predictor's settings from the flags (defaults for those not given).
+    fn incremental_settings(&self) -> Result<IncrementalSettings, Error> {
+        let d = IncrementalSettings::default();
+        let settings = IncrementalSettings {
+            tolerance: self.incremental_tolerance.unwrap_or(d.tolerance),
+            refresh_every: self.incremental_refresh.unwrap_or(d.refresh_every),
+            audit: self.incremental_audit,
+        };
+        settings.validate().map_err(|_| {
+            Error::Usage(format!(
+                "--incremental-tolerance {} must be a number > 0 (rad) and --incremental-refresh                  {} at least 1 (steps)",
+                settings.tolerance, settings.refresh_every
+            ))
+        })?;
+        Ok(settings)
+    }
+
     /// The run's settings (the delay and plant settings are validated by the run itself).
     pub fn run_settings<const N: usize>(&self) -> Result<RunSettings<N>, Error> {
         let default_gain = if self.no_predictor {
@@ -301,7 +337,21 @@ impl SimulateSettings {
             }),
             (false, SchemeChoice::Eq9) => Some(Scheme::Eq9),
             (false, SchemeChoice::Linear) => Some(Scheme::Linear),
+            (false, SchemeChoice::Incremental) => Some(Scheme::Incremental {
+                midpoint: !self.no_midpoint,
+                settings: self.incremental_settings()?,
+            }),
         };
+        if !matches!(s.predictor, Some(Scheme::Incremental { .. }))
+            && (self.incremental_tolerance.is_some()
+                || self.incremental_refresh.is_some()
+                || self.incremental_audit)
+        {
+            return Err(Error::Usage(
+                "--incremental-tolerance, --incremental-refresh and --incremental-audit need                  --scheme incremental"
+                    .into(),
+            ));
+        }
         s.mass_scale = self.mass_scale;
         s.plant_delay = self.plant_delay;
         s.torque_lag = self.torque_lag;

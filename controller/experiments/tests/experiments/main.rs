@@ -10,6 +10,8 @@ mod any_arm;
 mod baxter;
 mod honest;
 #[cfg(feature = "numeric")]
+mod incremental;
+#[cfg(feature = "numeric")]
 mod margin_curves;
 mod paper;
 mod robustness_default;
