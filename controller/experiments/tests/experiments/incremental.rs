@@ -9,7 +9,7 @@ use symdyn_experiments::baxter_pick_and_place;
 use symdyn_experiments::robust_study::incremental::compare;
 use symdyn_experiments::robust_study::{Case, Method, Setup};
 use symdyn_generated::baxter_left::BaxterLeft;
-use symdyn_generated::{InverseDynamics, Robot};
+use symdyn_generated::InverseDynamics;
 
 fn baxter_model() -> symdyn_model::Model {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../generated/robots/baxter_left.toml");
