@@ -8,8 +8,8 @@ use symdyn_controller::incremental::IncrementalSettings;
 use symdyn_experiments::baxter_pick_and_place;
 use symdyn_experiments::robust_study::incremental::compare;
 use symdyn_experiments::robust_study::{Case, Method, Setup};
-use symdyn_generated::baxter_left::BaxterLeft;
 use symdyn_generated::InverseDynamics;
+use symdyn_generated::baxter_left::BaxterLeft;
 
 fn baxter_model() -> symdyn_model::Model {
     let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../generated/robots/baxter_left.toml");
