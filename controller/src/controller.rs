@@ -194,7 +194,9 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             || config.prediction_observer.is_some()
         {
             return Err(ControlError::InvalidConfig(
-                "the incremental predictor is for torque mode with a fixed model: no robot-side                  loop, no disturbance estimate and no prediction observer (use the                  re-simulation predictor with them)"
+                "the incremental predictor is for torque mode with a fixed model: no robot-side \
+                 loop, no disturbance estimate and no prediction observer (use the \
+                 re-simulation predictor with them)"
                     .into(),
             ));
         }

@@ -115,3 +115,24 @@ def test_series_elastic_actuators_and_torque_sensors():
     ):
         with pytest.raises(symdyn.SimulationError, match=message):
             symdyn.simulate(delay=0.1, duration=0.2, **{key: bad})
+
+
+def test_the_incremental_predictor_is_the_resimulation_on_an_exact_plant():
+    # `scheme="incremental"` (an extension): with the audit it also runs the full
+    # re-simulation at every step; on the exact plant the two predictions agree to the plant
+    # integrator's rounding, and so do the closed loops.
+    run = dict(delay=0.5, duration=1.5)
+    full = symdyn.simulate(**run)
+    inc = symdyn.simulate(scheme="incremental", incremental_audit=True, **run)
+    stats = inc["summary"]["incremental"]
+    assert inc["summary"]["scheme"] == "incremental-mid"
+    assert stats["steps"] == len(inc["t"])
+    assert stats["max_audited"] < 1e-9
+    assert np.abs(inc["q"] - full["q"]).max() < 1e-9
+    assert full["summary"]["incremental"] is None
+    with pytest.raises(symdyn.SimulationError, match="incremental-tolerance"):
+        symdyn.simulate(scheme="incremental", incremental_tolerance=0.0, **run)
+    with pytest.raises(symdyn.SimulationError, match="need --scheme incremental"):
+        symdyn.simulate(incremental_refresh=5, **run)
+    with pytest.raises(symdyn.SimulationError, match="fixed model"):
+        symdyn.simulate(scheme="incremental", disturbance_estimate=True, **run)

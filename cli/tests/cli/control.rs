@@ -223,6 +223,31 @@ fn bad_plant_and_mode_flags_are_errors_and_write_nothing() {
             (&["--plant-sea", "stiff"], "--plant-sea"),
             (&["--plant-sea", "1e5,1e-6,1000"], "substeps"),
             (
+                &["--scheme", "incremental", "--incremental-tolerance", "0"],
+                "--incremental-tolerance",
+            ),
+            (
+                &["--scheme", "incremental", "--incremental-tolerance", "nan"],
+                "--incremental-tolerance",
+            ),
+            (
+                &["--scheme", "incremental", "--incremental-refresh", "0"],
+                "--incremental-refresh",
+            ),
+            (
+                &["--incremental-tolerance", "1e-5"],
+                "need --scheme incremental",
+            ),
+            (&["--incremental-audit"], "need --scheme incremental"),
+            (
+                &["--scheme", "incremental", "--disturbance-estimate"],
+                "fixed model",
+            ),
+            (
+                &["--scheme", "incremental", "--robot-side-loop", "mhat:20"],
+                "fixed model",
+            ),
+            (
                 &["--torque-sensor-resolution", "0"],
                 "--torque-sensor-resolution",
             ),
@@ -456,4 +481,29 @@ fn a_signalled_sweep_leaves_no_staging_folder_or_created_parent() {
         assert!(left.is_empty(), "left behind: {left:?}");
         let _ = std::fs::remove_dir_all(&d);
     }
+}
+
+/// `--scheme incremental --incremental-audit` reports what the incremental predictor did in
+/// summary.json; on the exact plant its predictions are the full re-simulation's to the plant
+/// integrator's rounding (the audit), and so is the closed loop's error.
+#[test]
+fn the_incremental_predictor_reports_its_audit() {
+    let run = |extra: &[&str]| {
+        let mut args = vec!["simulate", "--delay", "0.5", "--duration", "1.5"];
+        args.extend_from_slice(extra);
+        summary(&symdyn(&args))
+    };
+    let full = run(&[]);
+    let inc = run(&["--scheme", "incremental", "--incremental-audit"]);
+    let s = &inc["summary"];
+    assert_eq!(s["scheme"], "incremental-mid");
+    let stats = &s["incremental"];
+    assert_eq!(stats["steps"], 151, "{stats}");
+    assert!(stats["max_audited"].as_f64().unwrap() < 1e-9, "{stats}");
+    assert!(full["summary"]["incremental"].is_null());
+    let (a, b) = (
+        full["summary"]["max_err_window"].as_f64().unwrap(),
+        s["max_err_window"].as_f64().unwrap(),
+    );
+    assert!((a - b).abs() < 1e-9, "{a} vs {b}");
 }

@@ -69,6 +69,15 @@ fn baxter_control_step_does_not_allocate() {
         (None, false, false),
         (Some(Scheme::default()), false, false),
         (Some(Scheme::Eq9), false, false),
+        // The incremental predictor: its first step takes every Jacobian, the next ones update.
+        (
+            Some(Scheme::Incremental {
+                midpoint: true,
+                settings: symdyn_controller::incremental::IncrementalSettings::default(),
+            }),
+            false,
+            false,
+        ),
         (Some(Scheme::default()), true, false),
         // The joint servo (set-point commands, the servo modelled in the predictor), with and
         // without the estimate.

@@ -301,7 +301,8 @@ impl SimulateSettings {
         };
         settings.validate().map_err(|_| {
             Error::Usage(format!(
-                "--incremental-tolerance {} must be a number > 0 (rad) and --incremental-refresh                  {} at least 1 (steps)",
+                "--incremental-tolerance {} must be a number > 0 (rad) and --incremental-refresh \
+                 {} at least 1 (steps)",
                 settings.tolerance, settings.refresh_every
             ))
         })?;
@@ -348,7 +349,8 @@ impl SimulateSettings {
                 || self.incremental_audit)
         {
             return Err(Error::Usage(
-                "--incremental-tolerance, --incremental-refresh and --incremental-audit need                  --scheme incremental"
+                "--incremental-tolerance, --incremental-refresh and --incremental-audit need \
+                 --scheme incremental"
                     .into(),
             ));
         }
