@@ -13,28 +13,36 @@
 //! ```
 //!
 //! with `A_i = ∂Φ(X_i, u)/∂X_i` the Jacobian of one RK4 step of the model. Each `A_i` is RK4
-//! applied to the model linearized at the start of its step, `I + hJ + (hJ)²/2 + (hJ)³/6 +
-//! (hJ)⁴/24` with `J = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, and `∂q̈/∂x` by forward differences of the
-//! model's forward dynamics (any [`Robot`], so a model with an offset or scaled parameters
-//! works as well as generated code). One new `A` is computed per step, for the new last step.
+//! applied to the model linearized at the middle of its step (the mean of its ends),
+//! `I + hJ + (hJ)²/2 + (hJ)³/6 + (hJ)⁴/24` with `J = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`: an O(h³)
+//! error per step against the RK4 step's exact tangent. `∂q̈/∂x` is taken by forward
+//! differences of the model's forward dynamics (any [`Robot`], so a model with an offset or
+//! scaled parameters works as well as generated code). One new `A` is computed per step, for
+//! the new last step.
 //!
 //! So a step costs one RK4 step, one Jacobian (2n + 1 forward-dynamics calls) and N − 1
 //! products of a 2n × 2n matrix with a vector, where the full re-simulation costs N RK4 steps.
 //! With an exact model and no noise δ is the plant integrator's rounding, and the incremental
-//! prediction is the re-simulation's to that rounding.
+//! prediction is the re-simulation's to about that.
 //!
 //! # The error monitor
 //!
-//! What the first-order update leaves out is second order in the accumulated correction `s`
-//! (the sum, over the steps since the last full re-simulation, of the largest correction along
-//! the window, `|δq| + Ts |δq̇|` in the max norm) and the drift of the kept Jacobians. Each
-//! full re-simulation also runs the incremental update from the same measurement and measures
-//! the difference `e` of their predicted joint angles; the estimate until the next one is
-//! `e · (s / s_e)²`, with `s_e` the accumulated correction `e` was measured at (before the first
-//! measurement: unknown, so the second step is a full re-simulation). A full re-simulation runs
-//! when the estimate exceeds [`IncrementalSettings::tolerance`] and at least every
-//! [`IncrementalSettings::refresh_every`] steps; it replaces the trajectory (the Jacobians are
-//! kept: each is at most one window old).
+//! The update leaves out what is first order in the Jacobians' error and second order in the
+//! corrections. Each step's correction is measured as the largest `|δq| + Ts |δq̇|` (max norm)
+//! along the window, and accumulated since the last full re-simulation (sum, sum of squares,
+//! largest). Each full re-simulation also runs the update from the same measurement and
+//! measures the gap `e` between their predicted joint angles. The estimate of a later step's
+//! error is the smaller of the corrections' sum and `e` scaled by the
+//! growth of the accumulated corrections; it is unknown when a step's correction is more than
+//! [`JUMP`] times the largest `e` was measured after. The full re-simulation runs when the
+//! estimate exceeds [`IncrementalSettings::tolerance`] and at least every
+//! [`IncrementalSettings::refresh_every`] steps; it replaces the trajectory and keeps the
+//! Jacobians, each of which is retaken once its step's start has drifted by [`JACOBIAN_DRIFT`]
+//! (at most [`MAX_RETAKES`] per step). After [`BACKOFF_AFTER`] refused steps in a row the
+//! update is suspended (the plain re-simulation, nothing kept) for [`FIRST_SUSPENSION`] steps,
+//! doubling up to [`MAX_SUSPENSION`], and then starts afresh.
+//!
+//! The estimate is not a bound: [`IncrementalSettings::audit`] measures the gap at every step.
 
 use symdyn_runtime::Robot;
 
