@@ -189,6 +189,16 @@ impl<'a, const N: usize, M: Robot<N> + ?Sized, T: Trajectory<N> + ?Sized> Contro
             return Ok(());
         };
         settings.validate()?;
+        let window = config.delay.samples();
+        if window > crate::incremental::MAX_WINDOW {
+            return Err(ControlError::InvalidConfig(format!(
+                "the incremental predictor keeps at most {} samples of delay (got {window}: \
+                 D = {} s at Ts = {} s); use the re-simulation predictor",
+                crate::incremental::MAX_WINDOW,
+                config.delay.sampled_seconds(),
+                config.ts()
+            )));
+        }
         if config.robot_side_loop.is_some()
             || config.disturbance_filter.is_some()
             || config.prediction_observer.is_some()

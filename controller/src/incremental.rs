@@ -57,6 +57,10 @@ pub const DEFAULT_INCREMENTAL_TOLERANCE: f64 = 1e-6;
 /// samples (1 s at 100 Hz).
 pub const DEFAULT_REFRESH_EVERY: usize = 100;
 
+/// The longest window the incremental predictor keeps (samples): 10 000 (100 s at 100 Hz). Its
+/// state is (N + 1)·(2n)² numbers, 16 MB for a 7-joint arm at this length.
+pub const MAX_WINDOW: usize = 10_000;
+
 /// Settings of the incremental predictor.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct IncrementalSettings {
@@ -101,9 +105,10 @@ impl IncrementalSettings {
 pub struct IncrementalStats {
     /// Predictions made.
     pub steps: usize,
-    /// Full re-simulations run, the first prediction's included.
+    /// Full re-simulations run: the first prediction's and each one after a suspension or a
+    /// non-finite update (which also take every Jacobian), and those the monitor asked for.
     pub full: usize,
-    /// Of those, the ones the error estimate asked for.
+    /// Of those, the ones the error estimate (or a non-finite update) asked for.
     pub by_tolerance: usize,
     /// Of those, the ones the refresh period asked for.
     pub by_period: usize,
@@ -271,13 +276,19 @@ fn step_jacobian<const N: usize, M: Robot<N> + ?Sized>(
 
 /// The largest correction `|δq| + h |δq̇|` (max norm), the monitor's measure of a correction.
 fn size<const N: usize>(d: &State<N>, h: f64) -> f64 {
-    let m = |a: &[f64; N]| a.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let m = |a: &[f64; N]| a.iter().fold(0.0f64, |m, x| m.max(magnitude(*x)));
     m(&d.0) + h * m(&d.1)
+}
+
+/// `|x|`, NaN as infinity: a max over components must not drop a NaN (`f64::max` does).
+#[inline]
+fn magnitude(x: f64) -> f64 {
+    if x.is_nan() { f64::INFINITY } else { x.abs() }
 }
 
 /// The largest difference of the joint angles of `a` and `b` (rad).
 fn max_gap<const N: usize>(a: &State<N>, b: &State<N>) -> f64 {
-    (0..N).fold(0.0f64, |m, j| m.max((a.0[j] - b.0[j]).abs()))
+    (0..N).fold(0.0f64, |m, j| m.max(magnitude(a.0[j] - b.0[j])))
 }
 
 /// The state `n` RK4 steps of `h` from `x` under `tau(i)` (the full re-simulation, stored
@@ -309,7 +320,9 @@ pub const JACOBIAN_DRIFT: f64 = 1e-3;
 pub const MAX_RETAKES: usize = 2;
 
 /// A step whose correction is more than this many times the largest correction of the
-/// steps the last measurement followed runs the full re-simulation: 2.
+/// steps the last measurement followed is not extrapolated from that measurement (its estimate
+/// is then the corrections' sum, so unless they are within the tolerance it runs the full
+/// re-simulation): 2.
 pub const JUMP: f64 = 2.0;
 
 /// The corrections accumulated over steps: each step's largest correction along the window
@@ -476,6 +489,12 @@ impl<const N: usize> Incremental<N> {
             self.stats.suspended += 1;
             return resimulated(model, tau, x, h, self.window());
         }
+        if self.settings.refresh_every == 1 {
+            // The full re-simulation every step: nothing to update or measure.
+            self.stats.full += 1;
+            self.stats.by_period += 1;
+            return resimulated(model, tau, x, h, self.window());
+        }
         if !self.ready {
             return self.start(model, &tau, x, h);
         }
@@ -497,6 +516,11 @@ impl<const N: usize> Incremental<N> {
                 }
             }
             return end;
+        }
+        if !finite {
+            // A non-finite update (a non-finite measurement, say) may have left non-finite
+            // Jacobians behind: the next step starts afresh.
+            self.ready = false;
         }
         let exact = self.resimulate(model, &tau, x, h);
         let measured = max_gap(&exact, &end);

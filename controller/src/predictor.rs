@@ -21,7 +21,8 @@
 //!
 //! * [`Scheme::Incremental`], the re-simulation (RK4 at Ts) kept up to date across steps by its
 //!   sensitivity to the measurement's mismatch, with an error monitor that runs the full
-//!   re-simulation when needed ([`crate::incremental`]): a step costs about a tenth of it.
+//!   re-simulation when needed ([`crate::incremental`]): on an exact model a step costs a
+//!   tenth of it or less.
 //!
 //! [`Predictor`] holds a scheme's state (the buffered torques, the Eq. (9) integrand) and runs
 //! it; the [`Controller`](crate::Controller) calls it once per sample.

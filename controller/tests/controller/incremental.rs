@@ -4,8 +4,8 @@
 
 use symdyn_controller::incremental::{IncrementalSettings, IncrementalStats};
 use symdyn_controller::{
-    Controller, ControllerConfig, Gains, InitialInput, JointFriction, Noise, QuinticTrajectory,
-    SampledDelay, Scheme, SimConfig, SimResult, Trajectory, simulate,
+    Controller, ControllerConfig, Gains, InitialInput, JointFriction, Noise, Push,
+    QuinticTrajectory, SampledDelay, Scheme, SimConfig, SimResult, Trajectory, simulate,
 };
 use symdyn_test_support::arms::TwoLinkArm;
 
@@ -70,8 +70,8 @@ fn on_the_exact_plant_it_is_the_resimulation_to_rounding() {
     // integration: the first-order update is exact to far below the tolerance.
     assert!(audit < 1e-9, "gap to the full re-simulation {audit:e} rad");
     assert_eq!(s.steps, inc.samples.len());
-    // Only the refresh period and the first two steps ran the full re-simulation.
-    assert!(s.full <= 2 + s.steps / 100 + 1, "{s:?}");
+    // Only the start and the refresh period (every 100 steps) ran the full re-simulation.
+    assert!(s.full <= 1 + s.steps / 100, "{s:?}");
     let resim = run(Scheme::default(), |_| {});
     let gap = largest_gap(&inc, &resim);
     assert!(gap < 1e-9, "closed loops differ by {gap:e} rad");
@@ -84,8 +84,16 @@ fn on_mismatched_plants_the_monitor_keeps_it_near_the_resimulation() {
         viscous: 0.05,
         coulomb: 0.02,
     };
-    let cases: [(&str, Box<PlantChange>); 3] = [
+    let push = Push {
+        joint: 1,
+        torque: 2.0,
+        t0: 1.5,
+        t1: 1.6,
+    };
+    let cases: [(&str, Box<PlantChange>); 4] = [
         ("mass +2 %", Box::new(|c| c.mass_scale = 1.02)),
+        // A sudden change after a quiet second: the jump rule must not extrapolate.
+        ("push", Box::new(move |c| c.effects.push = Some(push))),
         (
             "friction",
             Box::new(move |c| c.effects.friction = Some(friction)),
@@ -108,7 +116,6 @@ fn on_mismatched_plants_the_monitor_keeps_it_near_the_resimulation() {
         eprintln!("{name}: {s:?}");
         // Every step is the update accepted, a full re-simulation, or suspended.
         let accepted = s.steps - s.full - s.suspended;
-        assert!(s.max_estimate <= tolerance, "{name}: {s:?}");
         if accepted > 0 {
             // The estimate is not a bound: the audit measures what it let through.
             let audit = s.max_audited.unwrap();
@@ -125,8 +132,80 @@ fn a_plant_far_from_the_model_suspends_the_update() {
     let s = stats(&run(incremental(audited(1e-6)), |c| c.mass_scale = 1.2));
     eprintln!("mass +20 %: {s:?}");
     assert!(s.suspended > s.steps / 2, "{s:?}");
-    // Suspensions grow to at most 64 steps, each resumption probing afresh.
-    assert!(s.full >= s.suspended / 64, "{s:?}");
+    // While suspended the steps are the plain re-simulation; the closed loop is the full
+    // re-simulation's (the few accepted updates within their audit).
+    let inc = run(incremental(audited(1e-6)), |c| c.mass_scale = 1.2);
+    let resim = run(Scheme::default(), |c| c.mass_scale = 1.2);
+    let gap = largest_gap(&inc, &resim);
+    assert!(gap < 1e-4, "closed loops differ by {gap:e} rad");
+}
+
+/// Steps the incremental and the full re-simulation controllers with the same measurements
+/// and returns the largest difference of their predicted joint angles from step `from` on.
+fn replay(
+    states: &[([f64; 2], [f64; 2])],
+    delay: f64,
+    from: usize,
+    reset_at: Option<usize>,
+) -> f64 {
+    let arm = TwoLinkArm::STANDARD;
+    let traj = trajectory();
+    let config = |scheme| {
+        let mut cc = ControllerConfig::new(
+            SampledDelay::new(delay, 0.01).unwrap(),
+            Gains::uniform(4.0, 6.0).unwrap(),
+        );
+        cc.predictor = Some(scheme);
+        cc
+    };
+    let q0 = traj.sample(0.0).q;
+    let mut a = Controller::new(&arm, &traj, config(incremental(audited(1e-6))), &q0).unwrap();
+    let mut b = Controller::new(&arm, &traj, config(Scheme::default()), &q0).unwrap();
+    let mut worst = 0.0f64;
+    for (k, (q, qd)) in states.iter().enumerate() {
+        if Some(k) == reset_at {
+            a.reset();
+            b.reset();
+        }
+        let t = k as f64 * 0.01;
+        let (x, y) = (a.step(t, q, qd), b.step(t, q, qd));
+        if k >= from {
+            for j in 0..2 {
+                worst = worst.max((a.prediction().0[j] - b.prediction().0[j]).abs());
+                assert!(x[j].is_finite() && y[j].is_finite(), "step {k}");
+            }
+        }
+    }
+    worst
+}
+
+/// The measured states of a closed loop of the two-link arm (the full re-simulation, exact
+/// plant), D = 0.3 s.
+fn measured_states() -> Vec<([f64; 2], [f64; 2])> {
+    run(Scheme::default(), |_| {})
+        .samples
+        .iter()
+        .map(|s| (s.q, s.qd))
+        .collect()
+}
+
+#[test]
+fn an_outlier_measurement_is_met_by_the_full_resimulation() {
+    let mut states = measured_states();
+    // One velocity reading 50 rad/s off: the update's correction jumps a thousandfold.
+    states[120].1[0] += 50.0;
+    let gap = replay(&states, 0.3, 0, None);
+    assert!(gap < 1e-6, "{gap:e}");
+}
+
+#[test]
+fn a_reset_and_a_zero_delay_behave_like_the_resimulation() {
+    let states = measured_states();
+    let gap = replay(&states, 0.3, 0, Some(150));
+    assert!(gap < 1e-9, "reset mid-run: {gap:e}");
+    // No delay: the prediction is the measurement itself.
+    let gap = replay(&states, 0.0, 0, None);
+    assert_eq!(gap, 0.0);
 }
 
 #[test]

@@ -38,20 +38,25 @@ fn on_the_robustness_cases_it_stays_near_the_full_resimulation() {
     let cases = [Case::ParamError(0.1, 1), Case::Payload(0.5)];
     let methods = [Method::Paper, Method::Exact];
     let cells = compare(&setup, &cases, &methods, 1.0, &[], settings).unwrap();
+    assert_eq!(cells.len(), 4);
     for c in &cells {
         let (a, b, s) = (&c.resimulation, &c.incremental, &c.stats);
-        eprintln!("{} / {}: {s:?}", c.case, c.method.name());
-        assert_eq!(a.aborted, b.aborted, "{} / {}", c.case, c.method.name());
-        let gap = s.max_audited.unwrap_or(0.0);
-        // Measured on every robustness case: at most 5.8 tolerances (release, the guide).
-        assert!(
-            gap < 10.0 * tolerance,
-            "{} / {}: {gap:e}",
-            c.case,
-            c.method.name()
-        );
-        if let (Some(x), Some(y)) = (a.max_err_window, b.max_err_window) {
-            assert!((x - y).abs() <= 1e-3 * x + 1e-9, "{}: {x} vs {y}", c.case);
+        let name = format!("{} / {}", c.case, c.method.name());
+        eprintln!("{name}: {s:?}");
+        assert!(b.incremental.is_some() && a.incremental.is_none(), "{name}");
+        assert_eq!(s.steps, (b.duration / 0.01).round() as usize + 1, "{name}");
+        // Where the update was used, the audit measured its gap to the full re-simulation:
+        // at most 5.8 tolerances on every robustness case (release, the guide).
+        if s.steps > s.full + s.suspended {
+            let gap = s.max_audited.expect("audited");
+            assert!(gap < 10.0 * tolerance, "{name}: {gap:e}");
+        }
+        // The same closed loop: the same abort time, or the same error to a thousandth.
+        assert_eq!((a.aborted, a.duration), (b.aborted, b.duration), "{name}");
+        let (x, y) = (a.max_err_window, b.max_err_window);
+        assert_eq!(x.is_some(), y.is_some(), "{name}");
+        if let (Some(x), Some(y)) = (x, y) {
+            assert!((x - y).abs() <= 1e-3 * x + 1e-9, "{name}: {x} vs {y}");
         }
     }
     // The exact model: nearly every step is the update (its Jacobian, one RK4 step).
