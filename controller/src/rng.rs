@@ -20,7 +20,8 @@ impl Rng {
         }
     }
 
-    /// Next 64 random bits.
+    /// Next 64 random bits (the parameter perturbations of the `numeric` feature draw them).
+    #[cfg_attr(not(feature = "numeric"), allow(dead_code))]
     pub fn next_u64(&mut self) -> u64 {
         self.bits.next_u64()
     }
