@@ -123,9 +123,22 @@ fn plant_sea(key: &str, v: &Bound<'_, PyAny>) -> PyResult<Option<symdyn_session:
 
 /// Sets the field `key` of `s` from the Python value `v` (`None`: the default).
 pub(crate) fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> PyResult<()> {
-    if v.is_none() {
+    if v.is_none() || set_controller(s, key, v)? || set_plant(s, key, v)? {
         return Ok(());
     }
+    if key == "out" {
+        return Err(SimulationError::new_err(
+            "simulate() returns the run; write files with the `symdyn simulate --out DIR` command",
+        ));
+    }
+    Err(SimulationError::new_err(format!(
+        "unknown keyword argument `{key}`; known: {}",
+        KEYWORDS.join(", ")
+    )))
+}
+
+/// [`set`] for the keys of the controller and the run (true if `key` is one).
+fn set_controller(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
     match key {
         "delay" => s.delay = number(key, v)?,
         "robot" => s.robot = text(key, v)?,
@@ -164,6 +177,35 @@ pub(crate) fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> 
                     bad(key, format!("`{name}`: one of gravity-hold, zero, hold"))
                 })?);
         }
+        "open_loop" => s.open_loop = flag(key, v)?,
+        "torque_lag" => s.torque_lag = Some(number(key, v)?),
+        "disturbance_estimate" => s.disturbance_estimate = flag(key, v)?,
+        "disturbance_filter" => s.disturbance_filter = number(key, v)?,
+        "measurement_delay" => s.measurement_delay = number(key, v)?,
+        // `integral="auto"` or a gain k_I (1/s³).
+        "integral" => {
+            let text = match v.extract::<String>() {
+                Ok(t) => t,
+                Err(_) => format!("{:?}", number(key, v)?),
+            };
+            s.integral = Some(IntegralGain::parse(&text).map_err(|e| bad(key, e))?);
+        }
+        // `servo`: the old name of `robot_side_loop` (a bare number is `mhat:OMEGA`).
+        "robot_side_loop" | "servo" => {
+            let text = match v.extract::<String>() {
+                Ok(t) => t,
+                Err(_) => format!("{:?}", number(key, v)?),
+            };
+            s.robot_side_loop = parse_robot_side_loop(&text).map_err(|e| bad(key, e))?;
+        }
+        _ => return Ok(false),
+    }
+    Ok(true)
+}
+
+/// [`set`] for the keys of the plant and the link to it (true if `key` is one).
+fn set_plant(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> PyResult<bool> {
+    match key {
         "plant_model" => s.plant_model = Some(text(key, v)?),
         "param_error" => s.param_error = number(key, v)?,
         "payload" => s.payload = number(key, v)?,
@@ -178,52 +220,21 @@ pub(crate) fn set(s: &mut SimulateSettings, key: &str, v: &Bound<'_, PyAny>) -> 
         "plant_sea" => s.plant_sea = plant_sea(key, v)?,
         "torque_sensor_resolution" => s.torque_sensor_resolution = Some(number(key, v)?),
         "torque_sensor_noise" => s.torque_sensor_noise = number(key, v)?,
-        "open_loop" => s.open_loop = flag(key, v)?,
-        "torque_lag" => s.torque_lag = Some(number(key, v)?),
-        "disturbance_estimate" => s.disturbance_estimate = flag(key, v)?,
-        "disturbance_filter" => s.disturbance_filter = number(key, v)?,
         "mass_scale" => s.mass_scale = number(key, v)?,
         "plant_delay" => s.plant_delay = Some(number(key, v)?),
         "noise" => s.noise = number(key, v)?,
         "network_delay" => s.network_delay = number(key, v)?,
         "delay_jitter" => s.delay_jitter = number(key, v)?,
         "packet_loss" => s.packet_loss = number(key, v)?,
-        "measurement_delay" => s.measurement_delay = number(key, v)?,
         "command_rate_limit" => s.command_rate_limit = Some(number(key, v)?),
-        // `integral="auto"` or a gain k_I (1/s³).
-        "integral" => {
-            let text = match v.extract::<String>() {
-                Ok(t) => t,
-                Err(_) => format!("{:?}", number(key, v)?),
-            };
-            s.integral = Some(IntegralGain::parse(&text).map_err(|e| bad(key, e))?);
-        }
         "seed" => {
             s.seed = v
                 .extract::<u64>()
                 .map_err(|_| bad(key, "expected a non-negative integer"))?
         }
-        // `servo`: the old name of `robot_side_loop` (a bare number is `mhat:OMEGA`).
-        "robot_side_loop" | "servo" => {
-            let text = match v.extract::<String>() {
-                Ok(t) => t,
-                Err(_) => format!("{:?}", number(key, v)?),
-            };
-            s.robot_side_loop = parse_robot_side_loop(&text).map_err(|e| bad(key, e))?;
-        }
-        "out" => {
-            return Err(SimulationError::new_err(
-                "simulate() returns the run; write files with the `symdyn simulate --out DIR` command",
-            ));
-        }
-        _ => {
-            return Err(SimulationError::new_err(format!(
-                "unknown keyword argument `{key}`; known: {}",
-                KEYWORDS.join(", ")
-            )));
-        }
+        _ => return Ok(false),
     }
-    Ok(())
+    Ok(true)
 }
 
 /// A JSON value as the Python object `json.loads` would give.

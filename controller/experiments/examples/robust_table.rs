@@ -73,6 +73,18 @@ fn main() {
         curve(&setup, &traj);
         return;
     }
+    table(&setup, rows, delay, &traj);
+    eprintln!("total {:?}", t0.elapsed());
+}
+
+/// The table: every case of `rows` against every method, max |e₁| over the last second.
+fn table(
+    setup: &Setup<'_, BaxterLeft>,
+    rows: Vec<Case>,
+    delay: f64,
+    traj: &[symdyn_identify::TrajectoryPoint],
+) {
+    let sigma = setup.sigma;
     println!(
         "D = {delay} s, identification noise σ = {sigma} N·m; max |e1| over the last second (rad), 'abort@t' = e-stop at π rad"
     );
@@ -82,7 +94,7 @@ fn main() {
     }
     println!();
     for case in rows {
-        let row = run_case(&setup, case, &Method::ALL, delay, &traj).unwrap();
+        let row = run_case(setup, case, &Method::ALL, delay, traj).unwrap();
         print!("{:<28}", row.label);
         for c in &row.cells {
             let s = &c.summary;
@@ -109,7 +121,6 @@ fn main() {
             );
         }
     }
-    eprintln!("total {:?}", t0.elapsed());
 }
 
 fn curve<R: Robot<7>>(setup: &Setup<'_, R>, traj: &[symdyn_identify::TrajectoryPoint]) {

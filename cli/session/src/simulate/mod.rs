@@ -5,47 +5,17 @@
 use std::path::PathBuf;
 
 mod checks;
+mod scheme;
 
 pub use checks::parse_plant_sea;
+pub use scheme::SchemeChoice;
 
 use symdyn_controller::Noise;
-use symdyn_controller::{
-    Gains, InitialInput, JointFriction, PlantEffects, Push, RobotSideLoop, Scheme,
-    incremental::IncrementalSettings,
-};
+use symdyn_controller::{Gains, InitialInput, JointFriction, PlantEffects, Push, RobotSideLoop};
 use symdyn_experiments::{NO_PREDICTOR_GAIN, PREDICTOR_GAIN, RunSettings, TASK_DURATION};
 use symdyn_generated::{InverseDynamics, Robot};
 
 use crate::Error;
-
-/// The prediction scheme of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum SchemeChoice {
-    /// Anchored re-simulation from the measured state (default).
-    #[default]
-    Resim,
-    /// The paper's Eq. (9) taken literally (unstable for large D; for comparison).
-    Eq9,
-    /// Smith-predictor-style: the model linearized at the measured state (a baseline).
-    Linear,
-    /// The re-simulation kept up to date by its sensitivity to the measurement's mismatch,
-    /// with an error monitor ([`symdyn_controller::incremental`]; an extension beyond the
-    /// paper).
-    Incremental,
-}
-
-impl SchemeChoice {
-    /// The choice of a name: `resim`, `incremental`, `eq9` or `linear`.
-    pub fn from_name(name: &str) -> Option<SchemeChoice> {
-        match name {
-            "resim" => Some(SchemeChoice::Resim),
-            "incremental" => Some(SchemeChoice::Incremental),
-            "eq9" => Some(SchemeChoice::Eq9),
-            "linear" => Some(SchemeChoice::Linear),
-            _ => None,
-        }
-    }
-}
 
 /// Input over `[−D, 0)` by name: `gravity-hold`, `zero` or `hold`.
 pub fn initial_input_from_name(name: &str) -> Option<InitialInput> {
@@ -291,24 +261,6 @@ impl SimulateSettings {
         inputs
     }
 
-    /// The incremental predictor's settings from the flags (defaults for those not given).
-    fn incremental_settings(&self) -> Result<IncrementalSettings, Error> {
-        let d = IncrementalSettings::default();
-        let settings = IncrementalSettings {
-            tolerance: self.incremental_tolerance.unwrap_or(d.tolerance),
-            refresh_every: self.incremental_refresh.unwrap_or(d.refresh_every),
-            audit: self.incremental_audit,
-        };
-        settings.validate().map_err(|_| {
-            Error::Usage(format!(
-                "--incremental-tolerance {} must be a number > 0 (rad) and --incremental-refresh \
-                 {} at least 1 (steps)",
-                settings.tolerance, settings.refresh_every
-            ))
-        })?;
-        Ok(settings)
-    }
-
     /// The run's settings (the delay and plant settings are validated by the run itself).
     pub fn run_settings<const N: usize>(&self) -> Result<RunSettings<N>, Error> {
         let default_gain = if self.no_predictor {
@@ -330,30 +282,7 @@ impl SimulateSettings {
         if let Some(i) = self.initial {
             s.initial_input = i;
         }
-        s.predictor = match (self.no_predictor, self.scheme) {
-            (true, _) => None,
-            (false, SchemeChoice::Resim) => Some(Scheme::Resimulation {
-                substeps: 1,
-                midpoint: !self.no_midpoint,
-            }),
-            (false, SchemeChoice::Eq9) => Some(Scheme::Eq9),
-            (false, SchemeChoice::Linear) => Some(Scheme::Linear),
-            (false, SchemeChoice::Incremental) => Some(Scheme::Incremental {
-                midpoint: !self.no_midpoint,
-                settings: self.incremental_settings()?,
-            }),
-        };
-        if !matches!(s.predictor, Some(Scheme::Incremental { .. }))
-            && (self.incremental_tolerance.is_some()
-                || self.incremental_refresh.is_some()
-                || self.incremental_audit)
-        {
-            return Err(Error::Usage(
-                "--incremental-tolerance, --incremental-refresh and --incremental-audit need \
-                 --scheme incremental"
-                    .into(),
-            ));
-        }
+        s.predictor = scheme::predictor(self)?;
         s.mass_scale = self.mass_scale;
         s.plant_delay = self.plant_delay;
         s.torque_lag = self.torque_lag;
