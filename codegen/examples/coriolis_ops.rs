@@ -20,16 +20,7 @@ use std::path::PathBuf;
 
 use symdyn_codegen::dynamics::{GraphInputs, expand, q_var, qd_var};
 use symdyn_codegen::expr::{Derivatives, Graph, Id};
-
-/// A deterministic pseudo-random number in [-1, 1) (SplitMix64).
-fn uniform(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-}
+use symdyn_runtime::rng::SplitMix64;
 
 /// `½ ∂h/∂q̇`, row-major.
 fn half_bias_jacobian(g: &mut Graph, bias: &[Id], n: usize) -> Vec<Id> {
@@ -96,11 +87,11 @@ fn main() {
 /// 100 random states with |q| ≤ 3 rad and |q̇| ≤ 3 rad/s.
 fn check(e: &symdyn_codegen::dynamics::Expansion, c_alt: &[Id], mdot: &[Id]) -> (f64, f64) {
     let n = e.n;
-    let mut seed = 7u64;
+    let mut rng = SplitMix64::new(7);
     let (mut difference, mut skew) = (0.0f64, 0.0f64);
     for _ in 0..100 {
-        let q: Vec<f64> = (0..n).map(|_| 3.0 * uniform(&mut seed)).collect();
-        let qd: Vec<f64> = (0..n).map(|_| 3.0 * uniform(&mut seed)).collect();
+        let q: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
+        let qd: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
         let inputs = GraphInputs {
             q: &q,
             qd: &qd,

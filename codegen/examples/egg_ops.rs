@@ -21,6 +21,7 @@ use std::path::PathBuf;
 use egg::{AstSize, EGraph, Extractor, Id as EId, Language, Runner, Symbol, rewrite as rw};
 use symdyn_codegen::dynamics::{GraphInputs, expand};
 use symdyn_codegen::expr::{Graph, Id, Node};
+use symdyn_runtime::rng::SplitMix64;
 
 egg::define_language! {
     /// The expression graph's operations; leaves are `c<bits>` constants and `v<index>` variables.
@@ -167,8 +168,14 @@ fn local_search(
         .classes()
         .map(|c| (c.id, ex.find_best_node(c.id).clone()))
         .collect();
+    // Where saturation merged classes of the graph, the earliest of their nodes: each node's
+    // operands come earlier in the graph, so this choice is acyclic.
+    let mut taken = std::collections::HashSet::new();
     for (c, node) in original {
         let c = egraph.find(*c);
+        if !taken.insert(c) {
+            continue;
+        }
         let mut node = node.clone();
         node.update_children(|k| egraph.find(k));
         choice.insert(c, node);
@@ -242,16 +249,6 @@ fn value(
     v
 }
 
-/// A deterministic pseudo-random number in [-1, 1) (SplitMix64).
-fn uniform(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 52) as f64 - 1.0
-}
-
 /// What one saturation gave.
 struct Measured {
     /// The e-graph's DAG before saturation (the graph's own, hash-consed again).
@@ -279,10 +276,13 @@ fn measure(
     egraph.rebuild();
     let eroots: Vec<EId> = roots.iter().map(|r| class[r]).collect();
     let before = dag_ops(&Extractor::new(&egraph, AstSize), &egraph, &eroots);
-    // The graph's own node of each e-class, to start the local search from.
-    let original: Vec<(EId, Math)> = class
-        .values()
-        .map(|&c| (c, egraph[c].nodes[0].clone()))
+    // The graph's own node of each e-class, to start the local search from, in the graph's
+    // (topological) order.
+    let mut original: Vec<(Id, EId)> = class.iter().map(|(&id, &c)| (id, c)).collect();
+    original.sort();
+    let original: Vec<(EId, Math)> = original
+        .into_iter()
+        .map(|(_, c)| (c, egraph[c].nodes[0].clone()))
         .collect();
     let runner = Runner::default()
         .with_egraph(egraph)
@@ -294,12 +294,12 @@ fn measure(
     let egraph = &runner.egraph;
     let tree = dag_ops(&Extractor::new(egraph, AstSize), egraph, &eroots);
     let (choice, dag) = local_search(egraph, &original, &eroots, 3);
-    let mut seed = 11u64;
+    let mut rng = SplitMix64::new(11);
     let mut worst = 0.0f64;
     let n = e.n;
     for _ in 0..20 {
-        let q: Vec<f64> = (0..n).map(|_| 3.0 * uniform(&mut seed)).collect();
-        let qd: Vec<f64> = (0..n).map(|_| 3.0 * uniform(&mut seed)).collect();
+        let q: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
+        let qd: Vec<f64> = (0..n).map(|_| rng.uniform(-3.0, 3.0)).collect();
         let inputs = GraphInputs {
             q: &q,
             qd: &qd,
