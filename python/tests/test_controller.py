@@ -33,6 +33,23 @@ def test_stepping_through_a_simulated_run_sends_the_simulators_commands():
     assert np.array_equal(q, run["q_pred"][-1])
 
 
+def test_the_incremental_predictor_follows_the_full_resimulation():
+    # Fed the measured states of a run with the full re-simulation on the exact plant, the
+    # incremental predictor (an extension) predicts the same state to far below its 1e-6 rad
+    # tolerance, and sends the same torques to match.
+    run = symdyn.simulate(delay=1.0, duration=3.0)
+    c = symdyn.Controller("baxter_left", delay=1.0, scheme="incremental")
+    worst_q, worst_tau = 0.0, 0.0
+    for k, t in enumerate(run["t"]):
+        tau = c.step(t, run["q"][k], run["qd"][k])
+        worst_q = max(worst_q, np.abs(c.prediction[0] - run["q_pred"][k]).max())
+        worst_tau = max(worst_tau, np.abs(tau - run["tau_cmd"][k]).max())
+    assert worst_q < 1e-8, worst_q
+    assert worst_tau < 1e-5, worst_tau
+    with pytest.raises(symdyn.SimulationError, match="incremental-tolerance"):
+        symdyn.Controller("baxter_left", delay=1.0, scheme="incremental", incremental_tolerance=-1)
+
+
 def rk4(robot, q, qd, tau, h):
     """One RK4 step of q̈ = FD(q, q̇, τ + G(q)): the robot compensates its own gravity."""
     f = lambda q, qd: (qd, robot.forward_dynamics(q, qd, tau + robot.gravity(q)))
