@@ -19,8 +19,8 @@
 //   tool_pose_jacobian   8 mul, 6 add, 0 div, 2 neg, 4 trig
 //   tool_jacobian_dot_qd 20 mul, 12 add, 0 div, 0 neg, 4 trig
 //   inverse_dynamics     33 mul, 18 add, 0 div, 0 neg, 4 trig
-//   inverse_dynamics_derivatives 55 mul, 31 add, 0 div, 0 neg, 4 trig
-//   forward_dynamics_derivatives 75 mul, 48 add, 2 div, 0 neg, 4 trig
+//   inverse_dynamics_derivatives 35 mul, 20 add, 0 div, 0 neg, 4 trig
+//   forward_dynamics_derivatives 70 mul, 39 add, 2 div, 0 neg, 4 trig
 
 /// Degrees of freedom.
 pub const DOF: usize = 2;
@@ -777,8 +777,9 @@ pub fn inverse_dynamics(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 2]
     [x51, x29]
 }
 /// ∂τ/∂q then ∂τ/∂q̇, each row-major n×n (see `inverse_dynamics_derivatives`).
+/// Built by the analytic Newton–Euler derivatives in body 0's frame: of the two, the one with fewer operations here.
 ///
-/// Operations: 55 mul, 31 add, 0 div, 0 neg, 4 trig.
+/// Operations: 35 mul, 20 add, 0 div, 0 neg, 4 trig.
 #[inline]
 pub fn inverse_dynamics_derivatives_flat(
     q: &[f64; 2],
@@ -787,98 +788,68 @@ pub fn inverse_dynamics_derivatives_flat(
 ) -> [f64; 8] {
     let (s0, c0) = ::symdyn_runtime::math::sin_cos(q[0]);
     let (s1, c1) = ::symdyn_runtime::math::sin_cos(q[1]);
-    let x1 = -8.583750000000002 * s0;
-    let x2 = c0 * s1;
-    let x3 = -9.81 * x2;
-    let x4 = s0 * c1;
-    let x5 = -9.81 * x4;
-    let x6 = x3 + x5;
-    let x7 = 0.375 * x6;
-    let x8 = s0 * s1;
-    let x9 = -9.81 * x8;
-    let x10 = c0 * c1;
-    let x11 = 9.81 * x10;
-    let x12 = x9 + x11;
-    let x13 = s1 * x12;
-    let x14 = 1.5 * x13;
-    let x15 = c1 * x6;
-    let x16 = 1.5 * x15;
-    let x17 = x14 + x16;
-    let x18 = 0.8 * x17;
-    let x19 = x7 + x18;
-    let x20 = x1 + x19;
-    let x21 = qd[0] * c1;
-    let x22 = 1.2000000000000002 * x21;
-    let x23 = qd[0] + qd[1];
-    let x24 = -0.375 * x23;
-    let x25 = x22 - x24;
-    let x26 = x21 * x25;
-    let x27 = qd[0] * s1;
-    let x28 = x27 * x27;
-    let x29 = -1.2000000000000002 * x28;
-    let x30 = x26 + x29;
-    let x31 = 0.8 * x30;
-    let x32 = x21 * x21;
-    let x33 = x32 - x28;
-    let x34 = 0.9600000000000002 * x33;
-    let x35 = x31 - x34;
-    let x36 = qd[1] * x21;
-    let x37 = -0.8 * x36;
-    let x38 = 9.81 * c0;
-    let x39 = -0.8 * qdd[0];
-    let x40 = x38 - x39;
-    let x41 = s1 * x40;
-    let x42 = x5 - x41;
-    let x43 = x37 + x42;
-    let x44 = 0.375 * x43;
-    let x45 = x35 + x44;
-    let x46 = 0.8 * x36;
-    let x47 = 9.81 * x4;
-    let x48 = x47 + x41;
-    let x49 = x46 + x48;
-    let x50 = 1.5 * x49;
-    let x51 = x23 * x25;
-    let x52 = x50 - x51;
-    let x53 = c1 * x52;
-    let x54 = qd[1] * x27;
-    let x55 = -0.8 * x54;
-    let x56 = c1 * x40;
-    let x57 = x9 + x56;
-    let x58 = x55 + x57;
-    let x59 = 1.5 * x58;
-    let x60 = x27 * x23;
-    let x61 = -1.2000000000000002 * x60;
-    let x62 = x59 - x61;
-    let x63 = s1 * x62;
-    let x64 = x53 + x63;
-    let x65 = x21 * x23;
-    let x66 = 1.2000000000000002 * x65;
-    let x67 = 1.5 * x43;
-    let x68 = x66 + x67;
-    let x69 = c1 * x68;
-    let x70 = 1.2000000000000002 * x60;
-    let x71 = qdd[0] + qdd[1];
-    let x72 = -0.375 * x71;
-    let x73 = x59 - x72;
-    let x74 = x70 + x73;
-    let x75 = s1 * x74;
-    let x76 = x69 - x75;
-    let x77 = x64 + x76;
-    let x78 = 0.8 * x77;
-    let x79 = x45 + x78;
-    let x80 = qd[1] * s1;
-    let x81 = -0.6000000000000001 * x80;
-    let x82 = -0.30000000000000004 * x80;
-    let x83 = -0.6000000000000001 * x27;
-    let x84 = x82 + x83;
-    let x85 = x82 + x84;
-    let x86 = x82 - x84;
-    [x20, x79, x7, x45, x81, x85, x86, 0.0]
+    let x1 = c0 * s1;
+    let x2 = -3.67875 * x1;
+    let x3 = 0.375 * c1;
+    let x4 = x3 + 2.075;
+    let x5 = s0 * x4;
+    let x6 = -9.81 * x5;
+    let x7 = x2 + x6;
+    let x8 = 9.81 * s0;
+    let x9 = qd[0] * qd[1];
+    let x10 = 0.8 * x9;
+    let x11 = x8 + x10;
+    let x12 = 1.5 * x11;
+    let x13 = qdd[0] + qdd[1];
+    let x14 = s1 * x13;
+    let x15 = 0.375 * x14;
+    let x16 = x12 - x15;
+    let x17 = qd[0] + qd[1];
+    let x18 = x3 + 1.2000000000000002;
+    let x19 = x18 * x17;
+    let x20 = -1.2000000000000002 * qd[1];
+    let x21 = x19 + x20;
+    let x22 = x17 * x21;
+    let x23 = x16 - x22;
+    let x24 = 0.8 * x23;
+    let x25 = -9.81 * s0;
+    let x26 = qd[0] * qd[0];
+    let x27 = 0.8 * x26;
+    let x28 = x25 + x27;
+    let x29 = x18 * x28;
+    let x30 = 9.81 * c0;
+    let x31 = 0.8 * qdd[0];
+    let x32 = x30 + x31;
+    let x33 = s1 * x32;
+    let x34 = 0.375 * x33;
+    let x35 = x29 - x34;
+    let x36 = x24 + x35;
+    let x37 = s0 * c1;
+    let x38 = -3.67875 * x37;
+    let x39 = x2 + x38;
+    let x40 = -0.375 * x33;
+    let x41 = c1 * x28;
+    let x42 = 0.375 * x41;
+    let x43 = x40 + x42;
+    let x44 = qd[1] * s1;
+    let x45 = -0.6000000000000001 * x44;
+    let x46 = qd[0] * s1;
+    let x47 = -0.6000000000000001 * x46;
+    let x48 = s1 * x17;
+    let x49 = 0.30000000000000004 * x48;
+    let x50 = x45 + x49;
+    let x51 = -0.30000000000000004 * x48;
+    let x52 = x50 + x51;
+    let x53 = x47 + x52;
+    let x54 = x50 - x51;
+    let x55 = x47 + x54;
+    [x7, x36, x39, x43, x45, x53, x54, x55]
 }
 /// The packed LDLᵀ factors of M (n²), q̈ = FD(q, q̇, τ) (n), and ∂τ/∂q, ∂τ/∂q̇ at that q̈
 /// (n² each): what `forward_dynamics_derivatives` solves with.
+/// Built by the analytic Newton–Euler derivatives in body 0's frame: of the two, the one with fewer operations here.
 ///
-/// Operations: 75 mul, 48 add, 2 div, 0 neg, 4 trig.
+/// Operations: 70 mul, 39 add, 2 div, 0 neg, 4 trig.
 #[inline]
 pub fn forward_dynamics_derivatives_flat(
     q: &[f64; 2],
@@ -947,72 +918,58 @@ pub fn forward_dynamics_derivatives_flat(
     let x58 = x9 * x57;
     let x59 = x6 * x58;
     let x60 = x54 - x59;
-    let x61 = -8.583750000000002 * s0;
-    let x62 = -9.81 * x34;
-    let x63 = -9.81 * x32;
-    let x64 = x62 + x63;
-    let x65 = 0.375 * x64;
-    let x66 = s1 * x15;
-    let x67 = 1.5 * x66;
-    let x68 = c1 * x64;
-    let x69 = 1.5 * x68;
+    let x61 = -3.67875 * x34;
+    let x62 = 0.375 * c1;
+    let x63 = x62 + 2.075;
+    let x64 = s0 * x63;
+    let x65 = -9.81 * x64;
+    let x66 = x61 + x65;
+    let x67 = 9.81 * s0;
+    let x68 = qd[0] * qd[1];
+    let x69 = 0.8 * x68;
     let x70 = x67 + x69;
-    let x71 = 0.8 * x70;
-    let x72 = x65 + x71;
-    let x73 = x61 + x72;
-    let x74 = x21 * x25;
-    let x75 = x16 * x16;
-    let x76 = -1.2000000000000002 * x75;
-    let x77 = x74 + x76;
-    let x78 = 0.8 * x77;
-    let x79 = x21 * x21;
-    let x80 = x79 - x75;
-    let x81 = 0.9600000000000002 * x80;
-    let x82 = x78 - x81;
-    let x83 = -0.8 * x37;
-    let x84 = 9.81 * c0;
-    let x85 = -0.8 * x60;
-    let x86 = x84 - x85;
-    let x87 = s1 * x86;
-    let x88 = x63 - x87;
-    let x89 = x83 + x88;
-    let x90 = 0.375 * x89;
-    let x91 = x82 + x90;
-    let x92 = x33 + x87;
-    let x93 = x38 + x92;
-    let x94 = 1.5 * x93;
-    let x95 = x94 - x41;
-    let x96 = c1 * x95;
+    let x71 = 1.5 * x70;
+    let x72 = x58 + x60;
+    let x73 = s1 * x72;
+    let x74 = 0.375 * x73;
+    let x75 = x71 - x74;
+    let x76 = x62 + 1.2000000000000002;
+    let x77 = x76 * x23;
+    let x78 = -1.2000000000000002 * qd[1];
+    let x79 = x77 + x78;
+    let x80 = x23 * x79;
+    let x81 = x75 - x80;
+    let x82 = 0.8 * x81;
+    let x83 = -9.81 * s0;
+    let x84 = qd[0] * qd[0];
+    let x85 = 0.8 * x84;
+    let x86 = x83 + x85;
+    let x87 = x76 * x86;
+    let x88 = 9.81 * c0;
+    let x89 = 0.8 * x60;
+    let x90 = x88 + x89;
+    let x91 = s1 * x90;
+    let x92 = 0.375 * x91;
+    let x93 = x87 - x92;
+    let x94 = x82 + x93;
+    let x95 = -3.67875 * x32;
+    let x96 = x61 + x95;
     let x97 = c1 * x86;
-    let x98 = x12 + x97;
-    let x99 = x18 + x98;
-    let x100 = 1.5 * x99;
-    let x101 = -1.2000000000000002 * x45;
-    let x102 = x100 - x101;
-    let x103 = s1 * x102;
-    let x104 = x96 + x103;
-    let x105 = x21 * x23;
-    let x106 = 1.2000000000000002 * x105;
-    let x107 = 1.5 * x89;
+    let x98 = 0.375 * x97;
+    let x99 = -0.375 * x91;
+    let x100 = x98 + x99;
+    let x101 = qd[1] * s1;
+    let x102 = -0.6000000000000001 * x101;
+    let x103 = -0.6000000000000001 * x16;
+    let x104 = s1 * x23;
+    let x105 = 0.30000000000000004 * x104;
+    let x106 = x102 + x105;
+    let x107 = -0.30000000000000004 * x104;
     let x108 = x106 + x107;
-    let x109 = c1 * x108;
-    let x110 = x58 + x60;
-    let x111 = -0.375 * x110;
-    let x112 = x100 - x111;
-    let x113 = x46 + x112;
-    let x114 = s1 * x113;
-    let x115 = x109 - x114;
-    let x116 = x104 + x115;
-    let x117 = 0.8 * x116;
-    let x118 = x91 + x117;
-    let x119 = qd[1] * s1;
-    let x120 = -0.6000000000000001 * x119;
-    let x121 = -0.30000000000000004 * x119;
-    let x122 = -0.6000000000000001 * x16;
-    let x123 = x121 + x122;
-    let x124 = x121 + x123;
-    let x125 = x121 - x123;
-    [x3, 0.0, x6, x9, x60, x58, x73, x118, x65, x91, x120, x124, x125, 0.0]
+    let x109 = x103 + x108;
+    let x110 = x106 - x107;
+    let x111 = x103 + x110;
+    [x3, 0.0, x6, x9, x60, x58, x66, x94, x96, x100, x102, x109, x110, x111]
 }
 /// Pose of every body frame in the base frame (homogeneous 4×4, row-major), base to tip.
 #[inline]
@@ -1934,6 +1891,7 @@ pub mod generic {
         [x51, x29]
     }
     /// ∂τ/∂q then ∂τ/∂q̇, each row-major n×n (see `inverse_dynamics_derivatives`).
+    /// Built by the analytic Newton–Euler derivatives in body 0's frame: of the two, the one with fewer operations here.
     #[inline]
     pub fn inverse_dynamics_derivatives_flat<S: ::symdyn_runtime::Scalar>(
         q: &[S; 2],
@@ -1942,96 +1900,66 @@ pub mod generic {
     ) -> [S; 8] {
         let (s0, c0) = ::symdyn_runtime::Scalar::sin_cos(q[0]);
         let (s1, c1) = ::symdyn_runtime::Scalar::sin_cos(q[1]);
-        let x1 = S::c(-8.583750000000002) * s0;
-        let x2 = c0 * s1;
-        let x3 = S::c(-9.81) * x2;
-        let x4 = s0 * c1;
-        let x5 = S::c(-9.81) * x4;
-        let x6 = x3 + x5;
-        let x7 = S::c(0.375) * x6;
-        let x8 = s0 * s1;
-        let x9 = S::c(-9.81) * x8;
-        let x10 = c0 * c1;
-        let x11 = S::c(9.81) * x10;
-        let x12 = x9 + x11;
-        let x13 = s1 * x12;
-        let x14 = S::c(1.5) * x13;
-        let x15 = c1 * x6;
-        let x16 = S::c(1.5) * x15;
-        let x17 = x14 + x16;
-        let x18 = S::c(0.8) * x17;
-        let x19 = x7 + x18;
-        let x20 = x1 + x19;
-        let x21 = qd[0] * c1;
-        let x22 = S::c(1.2000000000000002) * x21;
-        let x23 = qd[0] + qd[1];
-        let x24 = S::c(-0.375) * x23;
-        let x25 = x22 - x24;
-        let x26 = x21 * x25;
-        let x27 = qd[0] * s1;
-        let x28 = x27 * x27;
-        let x29 = S::c(-1.2000000000000002) * x28;
-        let x30 = x26 + x29;
-        let x31 = S::c(0.8) * x30;
-        let x32 = x21 * x21;
-        let x33 = x32 - x28;
-        let x34 = S::c(0.9600000000000002) * x33;
-        let x35 = x31 - x34;
-        let x36 = qd[1] * x21;
-        let x37 = S::c(-0.8) * x36;
-        let x38 = S::c(9.81) * c0;
-        let x39 = S::c(-0.8) * qdd[0];
-        let x40 = x38 - x39;
-        let x41 = s1 * x40;
-        let x42 = x5 - x41;
-        let x43 = x37 + x42;
-        let x44 = S::c(0.375) * x43;
-        let x45 = x35 + x44;
-        let x46 = S::c(0.8) * x36;
-        let x47 = S::c(9.81) * x4;
-        let x48 = x47 + x41;
-        let x49 = x46 + x48;
-        let x50 = S::c(1.5) * x49;
-        let x51 = x23 * x25;
-        let x52 = x50 - x51;
-        let x53 = c1 * x52;
-        let x54 = qd[1] * x27;
-        let x55 = S::c(-0.8) * x54;
-        let x56 = c1 * x40;
-        let x57 = x9 + x56;
-        let x58 = x55 + x57;
-        let x59 = S::c(1.5) * x58;
-        let x60 = x27 * x23;
-        let x61 = S::c(-1.2000000000000002) * x60;
-        let x62 = x59 - x61;
-        let x63 = s1 * x62;
-        let x64 = x53 + x63;
-        let x65 = x21 * x23;
-        let x66 = S::c(1.2000000000000002) * x65;
-        let x67 = S::c(1.5) * x43;
-        let x68 = x66 + x67;
-        let x69 = c1 * x68;
-        let x70 = S::c(1.2000000000000002) * x60;
-        let x71 = qdd[0] + qdd[1];
-        let x72 = S::c(-0.375) * x71;
-        let x73 = x59 - x72;
-        let x74 = x70 + x73;
-        let x75 = s1 * x74;
-        let x76 = x69 - x75;
-        let x77 = x64 + x76;
-        let x78 = S::c(0.8) * x77;
-        let x79 = x45 + x78;
-        let x80 = qd[1] * s1;
-        let x81 = S::c(-0.6000000000000001) * x80;
-        let x82 = S::c(-0.30000000000000004) * x80;
-        let x83 = S::c(-0.6000000000000001) * x27;
-        let x84 = x82 + x83;
-        let x85 = x82 + x84;
-        let x86 = x82 - x84;
-        [x20, x79, x7, x45, x81, x85, x86, S::c(0.0)]
+        let x1 = c0 * s1;
+        let x2 = S::c(-3.67875) * x1;
+        let x3 = S::c(0.375) * c1;
+        let x4 = x3 + S::c(2.075);
+        let x5 = s0 * x4;
+        let x6 = S::c(-9.81) * x5;
+        let x7 = x2 + x6;
+        let x8 = S::c(9.81) * s0;
+        let x9 = qd[0] * qd[1];
+        let x10 = S::c(0.8) * x9;
+        let x11 = x8 + x10;
+        let x12 = S::c(1.5) * x11;
+        let x13 = qdd[0] + qdd[1];
+        let x14 = s1 * x13;
+        let x15 = S::c(0.375) * x14;
+        let x16 = x12 - x15;
+        let x17 = qd[0] + qd[1];
+        let x18 = x3 + S::c(1.2000000000000002);
+        let x19 = x18 * x17;
+        let x20 = S::c(-1.2000000000000002) * qd[1];
+        let x21 = x19 + x20;
+        let x22 = x17 * x21;
+        let x23 = x16 - x22;
+        let x24 = S::c(0.8) * x23;
+        let x25 = S::c(-9.81) * s0;
+        let x26 = qd[0] * qd[0];
+        let x27 = S::c(0.8) * x26;
+        let x28 = x25 + x27;
+        let x29 = x18 * x28;
+        let x30 = S::c(9.81) * c0;
+        let x31 = S::c(0.8) * qdd[0];
+        let x32 = x30 + x31;
+        let x33 = s1 * x32;
+        let x34 = S::c(0.375) * x33;
+        let x35 = x29 - x34;
+        let x36 = x24 + x35;
+        let x37 = s0 * c1;
+        let x38 = S::c(-3.67875) * x37;
+        let x39 = x2 + x38;
+        let x40 = S::c(-0.375) * x33;
+        let x41 = c1 * x28;
+        let x42 = S::c(0.375) * x41;
+        let x43 = x40 + x42;
+        let x44 = qd[1] * s1;
+        let x45 = S::c(-0.6000000000000001) * x44;
+        let x46 = qd[0] * s1;
+        let x47 = S::c(-0.6000000000000001) * x46;
+        let x48 = s1 * x17;
+        let x49 = S::c(0.30000000000000004) * x48;
+        let x50 = x45 + x49;
+        let x51 = S::c(-0.30000000000000004) * x48;
+        let x52 = x50 + x51;
+        let x53 = x47 + x52;
+        let x54 = x50 - x51;
+        let x55 = x47 + x54;
+        [x7, x36, x39, x43, x45, x53, x54, x55]
     }
     /// The packed LDLᵀ factors of M (n²), q̈ = FD(q, q̇, τ) (n), and ∂τ/∂q, ∂τ/∂q̇ at that q̈
     /// (n² each): what `forward_dynamics_derivatives` solves with.
+    /// Built by the analytic Newton–Euler derivatives in body 0's frame: of the two, the one with fewer operations here.
     #[inline]
     pub fn forward_dynamics_derivatives_flat<S: ::symdyn_runtime::Scalar>(
         q: &[S; 2],
@@ -2100,87 +2028,58 @@ pub mod generic {
         let x58 = x9 * x57;
         let x59 = x6 * x58;
         let x60 = x54 - x59;
-        let x61 = S::c(-8.583750000000002) * s0;
-        let x62 = S::c(-9.81) * x34;
-        let x63 = S::c(-9.81) * x32;
-        let x64 = x62 + x63;
-        let x65 = S::c(0.375) * x64;
-        let x66 = s1 * x15;
-        let x67 = S::c(1.5) * x66;
-        let x68 = c1 * x64;
-        let x69 = S::c(1.5) * x68;
+        let x61 = S::c(-3.67875) * x34;
+        let x62 = S::c(0.375) * c1;
+        let x63 = x62 + S::c(2.075);
+        let x64 = s0 * x63;
+        let x65 = S::c(-9.81) * x64;
+        let x66 = x61 + x65;
+        let x67 = S::c(9.81) * s0;
+        let x68 = qd[0] * qd[1];
+        let x69 = S::c(0.8) * x68;
         let x70 = x67 + x69;
-        let x71 = S::c(0.8) * x70;
-        let x72 = x65 + x71;
-        let x73 = x61 + x72;
-        let x74 = x21 * x25;
-        let x75 = x16 * x16;
-        let x76 = S::c(-1.2000000000000002) * x75;
-        let x77 = x74 + x76;
-        let x78 = S::c(0.8) * x77;
-        let x79 = x21 * x21;
-        let x80 = x79 - x75;
-        let x81 = S::c(0.9600000000000002) * x80;
-        let x82 = x78 - x81;
-        let x83 = S::c(-0.8) * x37;
-        let x84 = S::c(9.81) * c0;
-        let x85 = S::c(-0.8) * x60;
-        let x86 = x84 - x85;
-        let x87 = s1 * x86;
-        let x88 = x63 - x87;
-        let x89 = x83 + x88;
-        let x90 = S::c(0.375) * x89;
-        let x91 = x82 + x90;
-        let x92 = x33 + x87;
-        let x93 = x38 + x92;
-        let x94 = S::c(1.5) * x93;
-        let x95 = x94 - x41;
-        let x96 = c1 * x95;
+        let x71 = S::c(1.5) * x70;
+        let x72 = x58 + x60;
+        let x73 = s1 * x72;
+        let x74 = S::c(0.375) * x73;
+        let x75 = x71 - x74;
+        let x76 = x62 + S::c(1.2000000000000002);
+        let x77 = x76 * x23;
+        let x78 = S::c(-1.2000000000000002) * qd[1];
+        let x79 = x77 + x78;
+        let x80 = x23 * x79;
+        let x81 = x75 - x80;
+        let x82 = S::c(0.8) * x81;
+        let x83 = S::c(-9.81) * s0;
+        let x84 = qd[0] * qd[0];
+        let x85 = S::c(0.8) * x84;
+        let x86 = x83 + x85;
+        let x87 = x76 * x86;
+        let x88 = S::c(9.81) * c0;
+        let x89 = S::c(0.8) * x60;
+        let x90 = x88 + x89;
+        let x91 = s1 * x90;
+        let x92 = S::c(0.375) * x91;
+        let x93 = x87 - x92;
+        let x94 = x82 + x93;
+        let x95 = S::c(-3.67875) * x32;
+        let x96 = x61 + x95;
         let x97 = c1 * x86;
-        let x98 = x12 + x97;
-        let x99 = x18 + x98;
-        let x100 = S::c(1.5) * x99;
-        let x101 = S::c(-1.2000000000000002) * x45;
-        let x102 = x100 - x101;
-        let x103 = s1 * x102;
-        let x104 = x96 + x103;
-        let x105 = x21 * x23;
-        let x106 = S::c(1.2000000000000002) * x105;
-        let x107 = S::c(1.5) * x89;
+        let x98 = S::c(0.375) * x97;
+        let x99 = S::c(-0.375) * x91;
+        let x100 = x98 + x99;
+        let x101 = qd[1] * s1;
+        let x102 = S::c(-0.6000000000000001) * x101;
+        let x103 = S::c(-0.6000000000000001) * x16;
+        let x104 = s1 * x23;
+        let x105 = S::c(0.30000000000000004) * x104;
+        let x106 = x102 + x105;
+        let x107 = S::c(-0.30000000000000004) * x104;
         let x108 = x106 + x107;
-        let x109 = c1 * x108;
-        let x110 = x58 + x60;
-        let x111 = S::c(-0.375) * x110;
-        let x112 = x100 - x111;
-        let x113 = x46 + x112;
-        let x114 = s1 * x113;
-        let x115 = x109 - x114;
-        let x116 = x104 + x115;
-        let x117 = S::c(0.8) * x116;
-        let x118 = x91 + x117;
-        let x119 = qd[1] * s1;
-        let x120 = S::c(-0.6000000000000001) * x119;
-        let x121 = S::c(-0.30000000000000004) * x119;
-        let x122 = S::c(-0.6000000000000001) * x16;
-        let x123 = x121 + x122;
-        let x124 = x121 + x123;
-        let x125 = x121 - x123;
-        [
-            x3,
-            S::c(0.0),
-            x6,
-            x9,
-            x60,
-            x58,
-            x73,
-            x118,
-            x65,
-            x91,
-            x120,
-            x124,
-            x125,
-            S::c(0.0),
-        ]
+        let x109 = x103 + x108;
+        let x110 = x106 - x107;
+        let x111 = x103 + x110;
+        [x3, S::c(0.0), x6, x9, x60, x58, x66, x94, x96, x100, x102, x109, x110, x111]
     }
     /// M, C, G and M⁻¹, flat: n² + n² + n + n² values, matrices row-major.
     #[inline]

@@ -11,6 +11,8 @@
 use crate::expr::{Graph, Id};
 use crate::model::{Coupling, Model};
 
+use super::rnea_derivatives::RneaDerivatives;
+
 /// `A x + b` (or `A x` with `offset` false) as expressions of the coordinates' `x`: a chain
 /// joint with multiplier 1 and no offset is the coordinate's own node, so the chain's
 /// sin/cos of it are shared.
@@ -123,4 +125,21 @@ pub fn viscous(model: &Model) -> Vec<f64> {
         v[r.source] += r.multiplier * r.multiplier * j.drive.viscous;
     }
     v
+}
+
+/// `Aᵀ J A` of the chain's inverse-dynamics Jacobians: the coordinates' (q_chain = A q + b and
+/// q̇_chain = A q̇, τ = Aᵀ τ_chain).
+pub fn jacobians(g: &mut Graph, model: &Model, j: RneaDerivatives) -> RneaDerivatives {
+    let Some(a) = model.coupling() else {
+        return j;
+    };
+    let (nc, n) = (a.chain_len(), a.dof());
+    let mut reduce = |m: &[Id]| {
+        let left = rows(g, model, m, nc);
+        columns(g, model, &left, n)
+    };
+    RneaDerivatives {
+        dtau_dq: reduce(&j.dtau_dq),
+        dtau_dqd: reduce(&j.dtau_dqd),
+    }
 }

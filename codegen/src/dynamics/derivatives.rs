@@ -1,13 +1,17 @@
 //! Analytic derivatives of inverse dynamics, and what forward dynamics needs for its own.
 //!
-//! `τ(q, q̇, q̈)` is the symbolic Newton–Euler graph of [`super::bias::inverse_dynamics`];
-//! ∂τ/∂qⱼ is one [`Derivatives`] pass per variable over that one graph, so the passes share
-//! every node they have in common through hash-consing (∂τ/∂q̈ is M itself).
+//! `τ(q, q̇, q̈)` is the symbolic Newton–Euler graph of [`super::bias::inverse_dynamics`]
+//! (∂τ/∂q̈ is M itself). ∂τ/∂q and ∂τ/∂q̇ have two constructions, and the generator keeps the
+//! one with fewer operations for each robot ([`JacobianConstruction`]):
 //!
-//! ∂τ/∂q̇ is `2 C(q, q̇)` for the Christoffel C: `C(q, q̇) q̇ = Σ Γᵢₖₗ q̇ₖ q̇ₗ` with Γ symmetric in
-//! (k, l), so `∂(C q̇)ᵢ/∂q̇ⱼ = 2 Σₗ Γᵢⱼₗ q̇ₗ = 2 Cᵢⱼ`. C is already the symbolic derivative of M, and
-//! reusing it costs n² multiplications, where differentiating the Newton–Euler graph by q̇ costs
-//! more than twice C itself (4.7k against 2.0k operations on Baxter).
+//! - the analytic Newton–Euler derivatives (`rnea_derivatives.rs`): O(n) spatial quantities
+//!   per joint and a dot product or two per pair of joints, reduced to the coordinates by the
+//!   mimic coupling (`Aᵀ J A`); the fewer on 7-joint arms (Baxter 4.7k against 6.8k);
+//! - [`symbolic_jacobians`]: ∂τ/∂qⱼ as one [`Derivatives`] pass per variable over the
+//!   Newton–Euler graph, and ∂τ/∂q̇ as `2 C(q, q̇)` for the Christoffel C (`C(q, q̇) q̇ =
+//!   Σ Γᵢₖₗ q̇ₖ q̇ₗ` with Γ symmetric in (k, l), so `∂(C q̇)ᵢ/∂q̇ⱼ = 2 Cᵢⱼ`); the fewer on some
+//!   6-joint arms whose DH frames fold the recursion's derivatives (the Puma 560). It is also
+//!   the test oracle of the other.
 //!
 //! Forward dynamics is differentiated through `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = FD(q, q̇, τ)`.
 //! Substituting the symbolic q̈ into the *derivatives* (not differentiating through it) adds
@@ -18,8 +22,84 @@ use std::collections::HashMap;
 
 use crate::expr::{Derivatives, Graph, Id, Var};
 
+use super::coupled;
 use super::ldl::Ldl;
+use super::rnea_derivatives::{ChainState, RneaDerivatives, rnea_derivatives};
 use super::{q_var, qdd_var};
+use crate::model::Model;
+
+/// How a robot's ∂τ/∂q and ∂τ/∂q̇ are built: whichever takes fewer operations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JacobianConstruction {
+    /// The analytic Newton–Euler derivatives with every quantity in body `frame`'s coordinates
+    /// (0-based).
+    Analytic {
+        /// The body whose frame the spatial quantities are expressed in.
+        frame: usize,
+    },
+    /// The symbolic derivative of the Newton–Euler graph by each qⱼ, and `2 C`.
+    Symbolic,
+}
+
+impl std::fmt::Display for JacobianConstruction {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            JacobianConstruction::Analytic { frame } => write!(
+                f,
+                "the analytic Newton–Euler derivatives in body {frame}'s frame"
+            ),
+            JacobianConstruction::Symbolic => {
+                write!(
+                    f,
+                    "the symbolic derivative of Newton–Euler by q and 2 C(q, q̇)"
+                )
+            }
+        }
+    }
+}
+
+/// The frames the analytic construction is tried in: bodies 0 and 1 (on the workspace's
+/// robots a frame further out was never cheaper, its poses carrying more of the inboard
+/// joints' sines and cosines into gravity and the inboard axes).
+const FRAMES: [usize; 2] = [0, 1];
+
+/// `(∂τ/∂q, ∂τ/∂q̇)` in the coordinates of `model` by whichever construction takes fewer
+/// operations: each candidate is built on a copy of the graph and counted, and the cheapest
+/// is built on `g` (ties go to the analytic one). `tau` is the Newton–Euler τ on the q̈
+/// variables and `christoffel` the coordinates' C, for the symbolic candidate.
+pub fn cheapest_jacobians(
+    g: &mut Graph,
+    model: &Model,
+    at: &ChainState,
+    tau: &[Id],
+    christoffel: &[Id],
+) -> (RneaDerivatives, JacobianConstruction) {
+    let n = model.dof();
+    let build = |g: &mut Graph, how: JacobianConstruction| match how {
+        JacobianConstruction::Analytic { frame } => {
+            let chain = rnea_derivatives(g, at, frame);
+            coupled::jacobians(g, model, chain)
+        }
+        JacobianConstruction::Symbolic => {
+            let (dtau_dq, dtau_dqd) = symbolic_jacobians(g, n, tau, christoffel);
+            RneaDerivatives { dtau_dq, dtau_dqd }
+        }
+    };
+    let frames = FRAMES.into_iter().filter(|&f| f < at.links.len());
+    let candidates = frames
+        .map(|frame| JacobianConstruction::Analytic { frame })
+        .chain([JacobianConstruction::Symbolic]);
+    let cheapest = candidates
+        .min_by_key(|&how| {
+            let mut trial = g.clone();
+            let d = build(&mut trial, how);
+            let mut roots = d.dtau_dq;
+            roots.extend(d.dtau_dqd);
+            trial.count(&roots).total()
+        })
+        .expect("the symbolic construction is always a candidate");
+    (build(g, cheapest), cheapest)
+}
 
 /// Handles of the derivative outputs.
 #[derive(Debug, Clone)]
@@ -36,9 +116,10 @@ pub struct DynamicsDerivatives {
     pub fd_dtau_dq: Vec<Id>,
     /// `∂τ/∂q̇` at `q̈ = FD(q, q̇, τ)`.
     pub fd_dtau_dqd: Vec<Id>,
+    /// How ∂τ/∂q and ∂τ/∂q̇ were built (`None` without forward dynamics, which has neither).
+    pub construction: Option<JacobianConstruction>,
 }
 
-/// The n×n Jacobian of `f` with respect to the variables `vars`, row-major.
 impl DynamicsDerivatives {
     /// For a robot without forward dynamics: inverse dynamics only, no derivatives.
     pub fn only_inverse(tau: Vec<Id>) -> DynamicsDerivatives {
@@ -49,10 +130,12 @@ impl DynamicsDerivatives {
             ldl_factor: Vec::new(),
             fd_dtau_dq: Vec::new(),
             fd_dtau_dqd: Vec::new(),
+            construction: None,
         }
     }
 }
 
+/// The n×n Jacobian of `f` with respect to the variables `vars`, row-major.
 fn jacobian(g: &mut Graph, f: &[Id], vars: &[Var]) -> Vec<Id> {
     let n = f.len();
     let zero = g.zero();
@@ -66,20 +149,33 @@ fn jacobian(g: &mut Graph, f: &[Id], vars: &[Var]) -> Vec<Id> {
     out
 }
 
-/// Differentiates `tau` (built on q̈ variables) and prepares the forward-dynamics derivatives
-/// from the factorization `ldl` of M and the symbolic forward dynamics `fd_qdd`.
+/// The oracle: `(∂τ/∂q, ∂τ/∂q̇)` as the symbolic derivative of the Newton–Euler graph `tau`
+/// by each qⱼ and as `2 C` of the `christoffel` matrix (n×n, row-major).
+pub fn symbolic_jacobians(
+    g: &mut Graph,
+    n: usize,
+    tau: &[Id],
+    christoffel: &[Id],
+) -> (Vec<Id>, Vec<Id>) {
+    let qs: Vec<Var> = (0..n).map(q_var).collect();
+    let dtau_dq = jacobian(g, tau, &qs);
+    let two = g.c(2.0);
+    let dtau_dqd: Vec<Id> = christoffel.iter().map(|&c| g.mul(two, c)).collect();
+    (dtau_dq, dtau_dqd)
+}
+
+/// Bundles `tau` (built on q̈ variables) with its Jacobians and their construction, and prepares the
+/// forward-dynamics derivatives from the factorization `ldl` of M and the symbolic forward
+/// dynamics `fd_qdd`.
 pub fn dynamics_derivatives(
     g: &mut Graph,
     n: usize,
     tau: Vec<Id>,
-    christoffel: &[Id],
+    (jacobians, construction): (RneaDerivatives, JacobianConstruction),
     ldl: &Ldl,
     fd_qdd: &[Id],
 ) -> DynamicsDerivatives {
-    let qs: Vec<Var> = (0..n).map(q_var).collect();
-    let dtau_dq = jacobian(g, &tau, &qs);
-    let two = g.c(2.0);
-    let dtau_dqd: Vec<Id> = christoffel.iter().map(|&c| g.mul(two, c)).collect();
+    let RneaDerivatives { dtau_dq, dtau_dqd } = jacobians;
     let at_fd: HashMap<Var, Id> = (0..n).map(|i| (qdd_var(n, i), fd_qdd[i])).collect();
     let fd_dtau_dq = g.substitute(&dtau_dq, &at_fd);
     let fd_dtau_dqd = g.substitute(&dtau_dqd, &at_fd);
@@ -90,5 +186,109 @@ pub fn dynamics_derivatives(
         ldl_factor: ldl.packed(g),
         fd_dtau_dq,
         fd_dtau_dqd,
+        construction: Some(construction),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use symdyn_runtime::rng::SplitMix64;
+
+    use super::*;
+    use crate::dynamics::{Expansion, GraphInputs, expand};
+
+    /// The robots of the workspace that have forward dynamics: DH and URDF, revolute and
+    /// prismatic joints, and mimic couplings.
+    const ROBOTS: &[&str] = &[
+        "../generated/robots/baxter_left.toml",
+        "../generated/robots/baxter_left_urdf.toml",
+        "../generated/robots/panda.toml",
+        "../generated/robots/puma560.toml",
+        "../generated/robots/stanford.toml",
+        "../generated/robots/ur5.toml",
+        "../tests/robots/mimic/planar_mimic.toml",
+        "../tests/robots/mimic/mimic_slider.toml",
+    ];
+
+    /// The analytic derivatives in body `frame`'s coordinates, built on `e`'s graph from the
+    /// same chain quantities `expand` builds (hash-consing returns its nodes).
+    fn analytic(e: &mut Expansion, model: &Model, frame: usize) -> Vec<Id> {
+        use crate::dynamics::{coupled, kinematics, mass};
+        let g = &mut e.graph;
+        let chain = model.chain();
+        let qc = coupled::chain_values(g, model, &e.q, true);
+        let qdc = coupled::chain_values(g, model, &e.qd, false);
+        let qddc = coupled::chain_values(g, model, &e.qdd_in, false);
+        let links = kinematics::joint_transforms(g, chain, &qc);
+        let own = mass::composite(g, chain, &links).own;
+        let at = ChainState {
+            chain,
+            links: &links,
+            own: &own,
+            qd: &qdc,
+            qdd: &qddc,
+        };
+        let chain_jacobians = rnea_derivatives(g, &at, frame);
+        let d = coupled::jacobians(g, model, chain_jacobians);
+        let mut roots = d.dtau_dq;
+        roots.extend(d.dtau_dqd);
+        roots
+    }
+
+    /// The analytic Newton–Euler derivatives, in every body's frame, equal the symbolic
+    /// derivative of the Newton–Euler graph (∂τ/∂q) and twice the Christoffel C (∂τ/∂q̇) to
+    /// 1e-12 at random states of every robot; and the generator keeps the construction with
+    /// the fewest operations.
+    #[test]
+    fn the_analytic_derivatives_equal_the_symbolic_ones_in_every_frame() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut rng = SplitMix64::new(0xD7A0);
+        for file in ROBOTS {
+            let model = crate::model::load_robot_file(&root.join(file)).unwrap();
+            let mut e = expand(&model);
+            let n = e.n;
+            let d = e.derivatives.clone();
+            let (dq, dqd) = symbolic_jacobians(&mut e.graph, n, &d.inverse_dynamics, &e.c);
+            let oracle = [dq, dqd].concat();
+            let chosen = [d.dtau_dq.clone(), d.dtau_dqd.clone()].concat();
+            let frames = model.chain().dof();
+            let candidates: Vec<Vec<Id>> =
+                (0..frames).map(|f| analytic(&mut e, &model, f)).collect();
+            for _ in 0..5 {
+                let mut draw = || -> Vec<f64> { (0..n).map(|_| rng.uniform(-2.0, 2.0)).collect() };
+                let (q, qd, qdd) = (draw(), draw(), draw());
+                let at = GraphInputs {
+                    q: &q,
+                    qd: &qd,
+                    qdd: &qdd,
+                    ..GraphInputs::default()
+                };
+                let o = e.evaluate(&oracle, &at).unwrap();
+                for (frame, roots) in candidates.iter().enumerate() {
+                    let a = e.evaluate(roots, &at).unwrap();
+                    for (k, (x, y)) in a.iter().zip(&o).enumerate() {
+                        let err = (x - y).abs() / y.abs().max(1.0);
+                        assert!(
+                            err <= 1e-12,
+                            "{file}, frame {frame}: entry {k}: {x} against {y}"
+                        );
+                    }
+                }
+            }
+            let ops = |roots: &[Id]| e.graph.count(roots).total();
+            let tried = FRAMES
+                .iter()
+                .filter(|&&f| f < frames)
+                .map(|&f| ops(&candidates[f]));
+            let best = tried.chain([ops(&oracle)]).min().unwrap();
+            assert_eq!(ops(&chosen), best, "{file}: {:?}", d.construction);
+            let all: Vec<usize> = candidates.iter().map(|c| ops(c)).collect();
+            eprintln!(
+                "{file}: symbolic {}, analytic by frame {all:?}",
+                ops(&oracle)
+            );
+        }
     }
 }

@@ -28,11 +28,13 @@ mod kinematics;
 mod ldl;
 mod mass;
 mod regressor;
+mod rnea_derivatives;
 mod roots;
+mod spatial;
 mod sym;
 
 pub use base::BaseParameters;
-pub use derivatives::DynamicsDerivatives;
+pub use derivatives::{DynamicsDerivatives, JacobianConstruction};
 pub use frames::ToolKinematics;
 
 use crate::expr::{Graph, Id, Var};
@@ -217,7 +219,15 @@ pub fn expand(model: &Model) -> Expansion {
             })
             .collect();
         let qdd = ldl.solve(&mut g, &rhs);
-        let mut d = derivatives::dynamics_derivatives(&mut g, n, tau_id, &c, &ldl, &qdd);
+        let at = rnea_derivatives::ChainState {
+            chain,
+            links: &links,
+            own: &crba.own,
+            qd: &qdc,
+            qdd: &qddc,
+        };
+        let jacobians = derivatives::cheapest_jacobians(&mut g, model, &at, &tau_id, &c);
+        let mut d = derivatives::dynamics_derivatives(&mut g, n, tau_id, jacobians, &ldl, &qdd);
         // Forward dynamics sees τ − F: ∂F/∂q̇ = diag(viscous) (Coulomb friction's derivative
         // is zero away from q̇ = 0) joins ∂τ/∂q̇ there.
         friction::add_viscous_diagonal(&mut g, model, &mut d.fd_dtau_dqd);

@@ -36,7 +36,11 @@ use symdyn_runtime::Function;
 fn spec(name: &str, doc: &[&str], inputs: &[&Input], output: Output, roots: Vec<Id>) -> FnSpec {
     FnSpec {
         name: name.into(),
-        doc: doc.iter().map(|d| (*d).to_string()).collect(),
+        doc: doc
+            .iter()
+            .filter(|d| !d.is_empty())
+            .map(|d| (*d).to_string())
+            .collect(),
         inputs: inputs.iter().map(|i| (*i).clone()).collect(),
         output,
         roots,
@@ -109,6 +113,11 @@ pub fn derivative_specs(e: &Expansion) -> Vec<FnSpec> {
     fdd.extend(&e.qdd);
     fdd.extend(&d.fd_dtau_dq);
     fdd.extend(&d.fd_dtau_dqd);
+    // Which construction of ∂τ/∂q and ∂τ/∂q̇ the generator kept (an empty line is dropped).
+    let how = match d.construction {
+        Some(c) => format!("Built by {c}: of the two, the one with fewer operations here."),
+        None => String::new(),
+    };
     vec![
         spec(
             Function::InverseDynamics.name(),
@@ -121,7 +130,10 @@ pub fn derivative_specs(e: &Expansion) -> Vec<FnSpec> {
         ),
         spec(
             &flat(Function::InverseDynamicsDerivatives),
-            &["∂τ/∂q then ∂τ/∂q̇, each row-major n×n (see `inverse_dynamics_derivatives`)."],
+            &[
+                "∂τ/∂q then ∂τ/∂q̇, each row-major n×n (see `inverse_dynamics_derivatives`).",
+                &how,
+            ],
             &[&q, &qd, &qdd],
             Output::Vector(2 * n * n),
             idd,
@@ -131,6 +143,7 @@ pub fn derivative_specs(e: &Expansion) -> Vec<FnSpec> {
             &[
                 "The packed LDLᵀ factors of M (n²), q̈ = FD(q, q̇, τ) (n), and ∂τ/∂q, ∂τ/∂q̇ at that q̈",
                 "(n² each): what `forward_dynamics_derivatives` solves with.",
+                &how,
             ],
             &[&q, &qd, &tau],
             Output::Vector(3 * n * n + n),
