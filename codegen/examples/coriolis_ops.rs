@@ -1,4 +1,4 @@
-//! Operation counts of two constructions of the Coriolis matrix C(q, q̇), measured on the same
+//! Operation counts of three constructions of the Coriolis matrix C(q, q̇), measured on the same
 //! expression graph (issue #25, item 3: "a different C construction").
 //!
 //! `cargo run --release -p symdyn-codegen --example coriolis_ops -- ROBOT.toml…` prints, per
@@ -9,6 +9,9 @@
 //! * C as half the q̇-Jacobian of the Newton–Euler bias `h(q, q̇) = C(q, q̇) q̇ + G(q)`: h is
 //!   quadratic in q̇ with the Christoffel symbols symmetric in their last two indices, so
 //!   `∂h_i/∂q̇_j = 2 Σ_k Γ_ijk q̇_k = 2 C_ij`, the same matrix, from an O(n) recursion;
+//! * C as half the q̇-Jacobian of τ by the analytic Newton–Euler derivatives
+//!   (`Expansion::analytic_jacobians`, in body 1's frame, the cheaper for the 7-joint arms):
+//!   an O(n²) construction, a few dot products per entry;
 //!
 //! alone and together with M, G and M⁻¹ (the `dynamics` function), each shared subexpression
 //! counted once. It also checks that the two are the same matrix at 100 random states (their
@@ -53,15 +56,18 @@ fn mass_matrix_rate(g: &mut Graph, m: &[Id], qd: &[Id], n: usize) -> Vec<Id> {
 fn main() {
     let robots: Vec<PathBuf> = std::env::args().skip(1).map(PathBuf::from).collect();
     println!(
-        "| robot | n | C, Christoffel | C, ½ ∂h/∂q̇ | M + C + G + M⁻¹, Christoffel | with ½ ∂h/∂q̇ | max rel. difference | max rel. skew(Ṁ − 2C) |"
+        "| robot | n | C, Christoffel | C, ½ ∂h/∂q̇ | C, analytic ½ ∂τ/∂q̇ | M + C + G + M⁻¹, Christoffel | with ½ ∂h/∂q̇ | with the analytic C | max rel. difference | max rel. skew(Ṁ − 2C) |"
     );
-    println!("|---|---|---|---|---|---|---|---|");
+    println!("|---|---|---|---|---|---|---|---|---|---|");
     for path in &robots {
         let model = symdyn_codegen::model::load_robot_file(path).expect("robot file loads");
         let mut e = expand(&model);
         let n = e.n;
         let bias = e.bias.clone();
         let c_alt = half_bias_jacobian(&mut e.graph, &bias, n);
+        let (_, dtau_dqd) = e.analytic_jacobians(&model, 1);
+        let half = e.graph.c(0.5);
+        let c_analytic: Vec<Id> = dtau_dqd.iter().map(|&d| e.graph.mul(half, d)).collect();
         let (m, qd) = (e.m.clone(), e.qd.clone());
         let mdot = mass_matrix_rate(&mut e.graph, &m, &qd, n);
         let g = &e.graph;
@@ -70,20 +76,27 @@ fn main() {
             g.count(&roots).total()
         };
         let (christoffel, alt) = (g.count(&e.c).total(), g.count(&c_alt).total());
-        let (difference, skew) = check(&e, &c_alt, &mdot);
+        let analytic = g.count(&c_analytic).total();
+        let (d1, s1) = check(&e, &c_alt, &mdot);
+        let (d2, s2) = check(&e, &c_analytic, &mdot);
+        let (difference, skew) = (d1.max(d2), s1.max(s2));
+        let pct = |a: usize, b: usize| 100.0 * (a as f64 / b as f64 - 1.0);
         println!(
-            "| {} | {n} | {christoffel} | {alt} ({:+.0} %) | {} | {} ({:+.0} %) | {difference:.1e} | {skew:.1e} |",
+            "| {} | {n} | {christoffel} | {alt} ({:+.0} %) | {analytic} ({:+.0} %) | {} | {} ({:+.0} %) | {} ({:+.0} %) | {difference:.1e} | {skew:.1e} |",
             path.file_stem().unwrap_or_default().to_string_lossy(),
-            100.0 * (alt as f64 / christoffel as f64 - 1.0),
+            pct(alt, christoffel),
+            pct(analytic, christoffel),
             four(&e.c),
             four(&c_alt),
-            100.0 * (four(&c_alt) as f64 / four(&e.c) as f64 - 1.0),
+            pct(four(&c_alt), four(&e.c)),
+            four(&c_analytic),
+            pct(four(&c_analytic), four(&e.c)),
         );
     }
 }
 
-/// The largest difference between the two constructions and the largest entry of
-/// `Ṁ − 2C + (Ṁ − 2C)ᵀ` for the second, each relative to the largest |C| (resp. |Ṁ|) entry, over
+/// The largest difference between the Christoffel C and another construction `c_alt`, and the
+/// largest entry of `Ṁ − 2C + (Ṁ − 2C)ᵀ` for the other, each relative to the largest |C| (resp. |Ṁ|) entry, over
 /// 100 random states with |q| ≤ 3 rad and |q̇| ≤ 3 rad/s.
 fn check(e: &symdyn_codegen::dynamics::Expansion, c_alt: &[Id], mdot: &[Id]) -> (f64, f64) {
     let n = e.n;

@@ -212,29 +212,10 @@ mod tests {
         "../tests/robots/mimic/mimic_slider.toml",
     ];
 
-    /// The analytic derivatives in body `frame`'s coordinates, built on `e`'s graph from the
-    /// same chain quantities `expand` builds (hash-consing returns its nodes).
+    /// ∂τ/∂q then ∂τ/∂q̇ by the analytic pass in body `frame`'s coordinates.
     fn analytic(e: &mut Expansion, model: &Model, frame: usize) -> Vec<Id> {
-        use crate::dynamics::{coupled, kinematics, mass};
-        let g = &mut e.graph;
-        let chain = model.chain();
-        let qc = coupled::chain_values(g, model, &e.q, true);
-        let qdc = coupled::chain_values(g, model, &e.qd, false);
-        let qddc = coupled::chain_values(g, model, &e.qdd_in, false);
-        let links = kinematics::joint_transforms(g, chain, &qc);
-        let own = mass::composite(g, chain, &links).own;
-        let at = ChainState {
-            chain,
-            links: &links,
-            own: &own,
-            qd: &qdc,
-            qdd: &qddc,
-        };
-        let chain_jacobians = rnea_derivatives(g, &at, frame);
-        let d = coupled::jacobians(g, model, chain_jacobians);
-        let mut roots = d.dtau_dq;
-        roots.extend(d.dtau_dqd);
-        roots
+        let (dq, dqd) = e.analytic_jacobians(model, frame);
+        [dq, dqd].concat()
     }
 
     /// The analytic Newton–Euler derivatives, in every body's frame, equal the symbolic

@@ -170,6 +170,33 @@ impl Expansion {
     }
 }
 
+impl Expansion {
+    /// `(∂τ/∂q, ∂τ/∂q̇)` of `model` (the model this expansion is of) by the analytic
+    /// Newton–Euler derivatives with every spatial quantity in body `frame`'s coordinates,
+    /// whichever construction `derivatives` holds: for measuring and testing the construction
+    /// the generator did not keep. Built on this graph from the chain quantities [`expand`]
+    /// built (hash-consing returns their nodes).
+    pub fn analytic_jacobians(&mut self, model: &Model, frame: usize) -> (Vec<Id>, Vec<Id>) {
+        let g = &mut self.graph;
+        let chain = model.chain();
+        let qc = coupled::chain_values(g, model, &self.q, true);
+        let qdc = coupled::chain_values(g, model, &self.qd, false);
+        let qddc = coupled::chain_values(g, model, &self.qdd_in, false);
+        let links = kinematics::joint_transforms(g, chain, &qc);
+        let own = mass::composite(g, chain, &links).own;
+        let at = rnea_derivatives::ChainState {
+            chain,
+            links: &links,
+            own: &own,
+            qd: &qdc,
+            qdd: &qddc,
+        };
+        let on_chain = rnea_derivatives::rnea_derivatives(g, &at, frame);
+        let d = coupled::jacobians(g, model, on_chain);
+        (d.dtau_dq, d.dtau_dqd)
+    }
+}
+
 /// Expands the dynamics of `model` symbolically.
 pub fn expand(model: &Model) -> Expansion {
     let n = model.dof();

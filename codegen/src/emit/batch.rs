@@ -1,8 +1,10 @@
 //! The batched items of a robot module (robots the build asks for): for each function in
 //! [`BATCHED`], one lane copy per instruction set and precision (`sse2`, `avx2`, `avx512`
-//! modules; the wide ones x86 only) and the entry points `<name>_batch` and `<name>_batch_f32`,
-//! which pick the copy at run time (`symdyn_runtime::batch`) and fall back to the scalar code
-//! (the plain f64 functions, the `generic` module's f32 ones) for states the lanes cannot take.
+//! modules; the wide ones x86 only) and the entry points `<name>_batch` and `<name>_batch_f32`
+//! (one result array per state) and `<name>_batch_soa` and `<name>_batch_soa_f32` (structure
+//! of arrays: one run of values per result, so no transposition out of the lanes), which pick
+//! the copy at run time (`symdyn_runtime::batch`) and fall back to the scalar code (the plain
+//! f64 functions, the `generic` module's f32 ones) for states the lanes cannot take.
 //!
 //! Only the functions in [`BATCHED`] get lane copies: they are what samplers, identification
 //! and the predictor call in bulk, and each copy costs compile time (five copies per function).
@@ -130,14 +132,33 @@ fn lanes_module(
     quote!(#(#fns)*)
 }
 
-/// How one entry point is called: its scalar type, inputs and result length.
+/// How one entry point is called: its scalar type, inputs, result length and layout.
 struct Entry<'a> {
     spec: &'a FnSpec,
     single: bool,
     rt: &'a TokenStream,
+    /// Structure-of-arrays results (`<f>_batch_soa`: value k of state s at `out[k · states +
+    /// s]`) instead of one array per state (`<f>_batch`).
+    soa: bool,
 }
 
 impl Entry<'_> {
+    /// `_soa` for the structure-of-arrays entry points and their runners.
+    fn layout(&self) -> &'static str {
+        if self.soa { "_soa" } else { "" }
+    }
+
+    /// The type of `out`.
+    fn out_type(&self) -> TokenStream {
+        let s = self.scalar();
+        let k = Literal::usize_unsuffixed(self.spec.roots.len());
+        if self.soa {
+            quote!(&mut [#s])
+        } else {
+            quote!(&mut [[#s; #k]])
+        }
+    }
+
     fn scalar(&self) -> TokenStream {
         if self.single {
             quote!(f32)
@@ -189,15 +210,29 @@ impl Entry<'_> {
         let n = Literal::usize_unsuffixed(self.spec.inputs[0].len);
         let k = Literal::usize_unsuffixed(self.spec.roots.len());
         let suffix = if self.single { "f32" } else { "f64" };
-        let runner = format_ident!("{}_batch_{suffix}", stem(self.spec));
+        let runner = format_ident!("{}_batch{}_{suffix}", stem(self.spec), self.layout());
         let params: Vec<TokenStream> = args.iter().map(|a| quote!(#a: &[[#s; #n]])).collect();
+        let out_type = self.out_type();
         if scalar_path(set.feature, self.single) {
             let call = self.scalar_call(&args.iter().map(|a| quote!(&#a[i])).collect::<Vec<_>>());
-            return quote! {
-                pub(super) fn #runner(#(#params,)* out: &mut [[#s; #k]]) {
+            let first = &args[0];
+            let body = if self.soa {
+                quote! {
+                    let states = #first.len();
+                    for i in 0..states {
+                        #rt::batch::scatter_values::<#s, #k>(out, states, i, #call);
+                    }
+                }
+            } else {
+                quote! {
                     for (i, o) in out.iter_mut().enumerate() {
                         *o = #call;
                     }
+                }
+            };
+            return quote! {
+                pub(super) fn #runner(#(#params,)* out: #out_type) {
+                    #body
                 }
             };
         }
@@ -226,12 +261,17 @@ impl Entry<'_> {
         let mut slices: Vec<TokenStream> = args.iter().map(|a| quote!(#a)).collect();
         slices.resize(3, quote!(&[]));
         let scalar = self.scalar_call(used);
+        let run = if self.soa {
+            quote!(run_soa_values)
+        } else {
+            quote!(run_soa)
+        };
         quote! {
             #attrs
-            pub(super) fn #runner(#(#params,)* out: &mut [[#s; #k]]) {
+            pub(super) fn #runner(#(#params,)* out: #out_type) {
                 // Cleared once per batch; every slot is written before it is read.
                 let mut t = [[0.0 as #s; #l]; #scratch];
-                #rt::batch::run_soa::<#s, #l, #n, #k>(
+                #rt::batch::#run::<#s, #l, #n, #k>(
                     #(#slices,)* out, #limit,
                     |a, b, c, o| {
                         let _ = (&a, &b, &c);
@@ -254,8 +294,9 @@ impl Entry<'_> {
         let k = Literal::usize_unsuffixed(self.spec.roots.len());
         let suffix = if self.single { "f32" } else { "f64" };
         let f = format_ident!(
-            "{}_batch{}",
+            "{}_batch{}{}",
             stem(self.spec),
+            self.layout(),
             if self.single { "_f32" } else { "" }
         );
         let params: Vec<TokenStream> = args.iter().map(|a| quote!(#a: &[[#s; #n]])).collect();
@@ -263,9 +304,14 @@ impl Entry<'_> {
             let name = a.to_string();
             quote!((#name, #a.len()))
         });
+        let check = if self.soa {
+            quote!(#rt::batch::check_batch_values(&[#(#checks,)*], out.len(), #k)?;)
+        } else {
+            quote!(#rt::batch::check_batch(&[#(#checks,)* ("out", out.len())])?;)
+        };
         let mut arms = Vec::new();
         for set in SETS.iter().rev() {
-            let runner = format_ident!("{}_batch_{suffix}", stem(self.spec));
+            let runner = format_ident!("{}_batch{}_{suffix}", stem(self.spec), self.layout());
             let m = format_ident!("{}", set.module);
             let v = format_ident!("{}", set.variant);
             match set.feature {
@@ -277,8 +323,16 @@ impl Entry<'_> {
                 None => arms.push(quote!(_ => #m::#runner(#(#args,)* out),)),
             }
         }
+        let layout = if self.soa {
+            format!(
+                "structure of arrays: value k of state s at `out[k * states + s]`, {k} values \
+                 per state, the results left in the lanes' layout"
+            )
+        } else {
+            "one entry per state".to_string()
+        };
         let doc = format!(
-            " `{}` of every state ({}), into `out` (one entry per state), on the lanes the CPU \
+            " `{}` of every state ({}), into `out` ({layout}), on the lanes the CPU \
              has (see `symdyn_runtime::batch`). Every argument must hold the same number of \
              states; a state with a NaN or huge angle is computed by the scalar code.",
             self.spec.name,
@@ -288,10 +342,11 @@ impl Entry<'_> {
                 "double precision, bit-identical to the scalar functions"
             }
         );
+        let out_type = self.out_type();
         quote! {
             #[doc = #doc]
-            pub fn #f(#(#params,)* out: &mut [[#s; #k]]) -> Result<(), #rt::batch::BatchLengthError> {
-                #rt::batch::check_batch(&[#(#checks,)* ("out", out.len())])?;
+            pub fn #f(#(#params,)* out: #out_type) -> Result<(), #rt::batch::BatchLengthError> {
+                #check
                 match #rt::batch::instruction_set() {
                     #(#arms)*
                 }
@@ -309,7 +364,7 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
         let body = lanes_module(&specs, e, rt, max_ops, set);
         let runners = specs
             .iter()
-            .flat_map(|spec| [false, true].map(|single| Entry { spec, single, rt }.runner(set)));
+            .flat_map(|spec| entries(spec, rt).map(|entry| entry.runner(set)));
         let doc = format!(
             " Lane loops compiled for {}.",
             set.feature.unwrap_or("the baseline target")
@@ -331,12 +386,15 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
     let lens = specs.iter().map(|spec| {
         let c = format_ident!("{}_LEN", stem(spec).to_uppercase());
         let k = Literal::usize_unsuffixed(spec.roots.len());
-        let doc = format!(" Values per state of `{}_batch`.", stem(spec));
+        let doc = format!(
+            " Values per state of `{0}_batch` (and per state of `{0}_batch_soa`'s `out`).",
+            stem(spec)
+        );
         quote!(#[doc = #doc] pub const #c: usize = #k;)
     });
     let entries = specs
         .iter()
-        .flat_map(|spec| [false, true].map(|single| Entry { spec, single, rt }.items()));
+        .flat_map(|spec| entries(spec, rt).map(|entry| entry.items()));
     quote! {
         #(#lens)*
 
@@ -344,4 +402,15 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
 
         #(#entries)*
     }
+}
+
+/// The four entry points of a batched function: f64 and f32, each with one array per state
+/// and with structure-of-arrays results.
+fn entries<'a>(spec: &'a FnSpec, rt: &'a TokenStream) -> [Entry<'a>; 4] {
+    [(false, false), (true, false), (false, true), (true, true)].map(|(single, soa)| Entry {
+        spec,
+        single,
+        rt,
+        soa,
+    })
 }

@@ -19,7 +19,10 @@
 //! supports (one it does not is ignored: it would fault). Each group of states is first
 //! transposed to structure-of-arrays lanes and its results back (`LaneElement`, SSE2 shuffles),
 //! so results of many values per state (M, C, G, M⁻¹: 154 for Baxter) pay for the
-//! transposition. A batch of any
+//! transposition. The `<f>_batch_soa` and `<f>_batch_soa_f32` twins skip it: they write
+//! structure-of-arrays results, value k of state s at `out[k · states + s]` (`K · states`
+//! values, one contiguous run per result: what NumPy calls a `(K, states)` array), copied out of
+//! the lanes as they are ([`run_soa_values`]). A batch of any
 //! length works: the last, partial group of lanes is padded with copies of its first state and
 //! only the real states are written back. Lanes never mix: a NaN state gives NaN only in its
 //! own outputs.
@@ -140,19 +143,30 @@ pub fn force_instruction_set(isa: InstructionSet) -> InstructionSet {
 pub struct BatchLengthError {
     /// The argument.
     pub argument: &'static str,
-    /// States in the first argument.
+    /// States in the first argument (for a structure-of-arrays result: values, `K` per state).
     pub expected: usize,
-    /// States in this one.
+    /// States in this one (for a structure-of-arrays result: values).
     pub found: usize,
+    /// Values per state of the argument as counted here: 1 for one array per state, `K` for a
+    /// structure-of-arrays result.
+    pub values_per_state: usize,
 }
 
 impl core::fmt::Display for BatchLengthError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
-        write!(
-            f,
-            "batch argument `{}` has {} states, expected {}",
-            self.argument, self.found, self.expected
-        )
+        if self.values_per_state == 1 {
+            write!(
+                f,
+                "batch argument `{}` has {} states, expected {}",
+                self.argument, self.found, self.expected
+            )
+        } else {
+            write!(
+                f,
+                "batch argument `{}` has {} values, expected {} ({} per state)",
+                self.argument, self.found, self.expected, self.values_per_state
+            )
+        }
     }
 }
 
@@ -167,8 +181,31 @@ pub fn check_batch(lengths: &[(&'static str, usize)]) -> Result<(), BatchLengthE
             argument,
             expected,
             found,
+            values_per_state: 1,
         }),
         None => Ok(()),
+    }
+}
+
+/// [`check_batch`] for an entry point with a structure-of-arrays result: the inputs agree, and
+/// `out` holds `values` per state of them.
+#[doc(hidden)]
+pub fn check_batch_values(
+    inputs: &[(&'static str, usize)],
+    out: usize,
+    values: usize,
+) -> Result<(), BatchLengthError> {
+    check_batch(inputs)?;
+    let expected = inputs.first().map_or(0, |l| l.1) * values;
+    if out == expected {
+        Ok(())
+    } else {
+        Err(BatchLengthError {
+            argument: "out",
+            expected,
+            found: out,
+            values_per_state: values,
+        })
     }
 }
 
@@ -177,7 +214,7 @@ pub fn check_batch(lengths: &[(&'static str, usize)]) -> Result<(), BatchLengthE
 /// of fewer inputs, and are then zeros), or through `scalar`
 /// state by state for a group whose first input (the joint positions) has an entry that is
 /// NaN or not below `limit` in magnitude (the lane `sin_cos` has no fallback). The partial last
-/// group is padded with its first state.
+/// group is padded with its first state. The results go to `out`, one array per state.
 #[doc(hidden)]
 #[inline(always)]
 pub fn run_soa<T: LaneElement, const L: usize, const N: usize, const K: usize>(
@@ -186,6 +223,104 @@ pub fn run_soa<T: LaneElement, const L: usize, const N: usize, const K: usize>(
     c: &[[T; N]],
     out: &mut [[T; K]],
     limit: T,
+    soa: impl FnMut(&[[T; L]; N], &[[T; L]; N], &[[T; L]; N], &mut [[T; L]; K]),
+    scalar: impl FnMut(&[T; N], &[T; N], &[T; N]) -> [T; K],
+) {
+    run_groups(a, b, c, &mut PerState(out), limit, soa, scalar);
+}
+
+/// [`run_soa`] with the results in structure-of-arrays layout: value k of state s at
+/// `out[k · states + s]` (`out` holds `K · a.len()` values). A full group's results are copied
+/// out of the lanes as they are, one contiguous run of `L` values per result, so this layout
+/// skips the transposition that [`run_soa`] pays.
+#[doc(hidden)]
+#[inline(always)]
+pub fn run_soa_values<T: LaneElement, const L: usize, const N: usize, const K: usize>(
+    a: &[[T; N]],
+    b: &[[T; N]],
+    c: &[[T; N]],
+    out: &mut [T],
+    limit: T,
+    soa: impl FnMut(&[[T; L]; N], &[[T; L]; N], &[[T; L]; N], &mut [[T; L]; K]),
+    scalar: impl FnMut(&[T; N], &[T; N], &[T; N]) -> [T; K],
+) {
+    let states = a.len();
+    run_groups(a, b, c, &mut PerValue { out, states }, limit, soa, scalar);
+}
+
+/// Writes one state's results `r` in the structure-of-arrays layout of [`run_soa_values`]:
+/// the scalar path of an entry point that has no lanes.
+#[doc(hidden)]
+#[inline(always)]
+pub fn scatter_values<T: Copy, const K: usize>(out: &mut [T], states: usize, s: usize, r: [T; K]) {
+    for (k, v) in r.into_iter().enumerate() {
+        out[k * states + s] = v;
+    }
+}
+
+/// Where [`run_groups`] writes results: one array per state, or one run per result value.
+trait Sink<T, const L: usize, const K: usize> {
+    /// The full group `g` (states `g · L ..`): lane `l` of `lanes[k]` is value k of its state l.
+    fn group(&mut self, g: usize, lanes: &[[T; L]; K]);
+    /// The first `count` lanes of `lanes`, for the states from `start` on.
+    fn partial(&mut self, start: usize, count: usize, lanes: &[[T; L]; K]);
+    /// One state's results.
+    fn state(&mut self, s: usize, r: [T; K]);
+}
+
+/// One array of `K` values per state.
+struct PerState<'a, T, const K: usize>(&'a mut [[T; K]]);
+
+impl<T: LaneElement, const L: usize, const K: usize> Sink<T, L, K> for PerState<'_, T, K> {
+    #[inline(always)]
+    fn group(&mut self, g: usize, lanes: &[[T; L]; K]) {
+        T::transpose(lanes, &mut self.0.as_chunks_mut::<L>().0[g]);
+    }
+    #[inline(always)]
+    fn partial(&mut self, start: usize, count: usize, lanes: &[[T; L]; K]) {
+        scatter_partial(lanes, &mut self.0[start..start + count]);
+    }
+    #[inline(always)]
+    fn state(&mut self, s: usize, r: [T; K]) {
+        self.0[s] = r;
+    }
+}
+
+/// One run of `states` values per result value.
+struct PerValue<'a, T> {
+    out: &'a mut [T],
+    states: usize,
+}
+
+impl<T: LaneElement, const L: usize, const K: usize> Sink<T, L, K> for PerValue<'_, T> {
+    #[inline(always)]
+    fn group(&mut self, g: usize, lanes: &[[T; L]; K]) {
+        for (k, lane) in lanes.iter().enumerate() {
+            let at = k * self.states + g * L;
+            self.out[at..at + L].copy_from_slice(lane);
+        }
+    }
+    #[inline(always)]
+    fn partial(&mut self, start: usize, count: usize, lanes: &[[T; L]; K]) {
+        for (k, lane) in lanes.iter().enumerate() {
+            let at = k * self.states + start;
+            self.out[at..at + count].copy_from_slice(&lane[..count]);
+        }
+    }
+    #[inline(always)]
+    fn state(&mut self, s: usize, r: [T; K]) {
+        scatter_values(self.out, self.states, s, r);
+    }
+}
+
+/// The group loop of [`run_soa`] and [`run_soa_values`].
+#[inline(always)]
+fn run_groups<T: LaneElement, const L: usize, const N: usize, const K: usize>(
+    a: &[[T; N]],
+    b: &[[T; N]],
+    c: &[[T; N]],
+    out: &mut impl Sink<T, L, K>,
+    limit: T,
     mut soa: impl FnMut(&[[T; L]; N], &[[T; L]; N], &[[T; L]; N], &mut [[T; L]; K]),
     mut scalar: impl FnMut(&[T; N], &[T; N], &[T; N]) -> [T; K],
 ) {
@@ -193,21 +328,21 @@ pub fn run_soa<T: LaneElement, const L: usize, const N: usize, const K: usize>(
     let mut lanes_in = [[[T::default(); L]; N]; 3];
     let mut lanes_out = [[T::default(); L]; K];
     let in_range = |x: &[[T; N]]| x.iter().flatten().all(|&v| v < limit && v > -limit);
-    let (full, _) = out.as_chunks_mut::<L>();
     let (a_full, b_full, c_full) = (
         a.as_chunks::<L>().0,
         b.as_chunks::<L>().0,
         c.as_chunks::<L>().0,
     );
-    for (g, rows) in full.iter_mut().enumerate() {
-        if !in_range(&a_full[g]) {
-            for (i, o) in rows.iter_mut().enumerate() {
-                let s = g * L + i;
-                *o = scalar(&a[s], b.get(s).unwrap_or(&zero), c.get(s).unwrap_or(&zero));
+    let mut by_state =
+        |s: usize| scalar(&a[s], b.get(s).unwrap_or(&zero), c.get(s).unwrap_or(&zero));
+    for (g, group) in a_full.iter().enumerate() {
+        if !in_range(group) {
+            for s in g * L..(g + 1) * L {
+                out.state(s, by_state(s));
             }
             continue;
         }
-        T::transpose(&a_full[g], &mut lanes_in[0]);
+        T::transpose(group, &mut lanes_in[0]);
         for (x, to) in [(b_full, 1), (c_full, 2)] {
             if let Some(rows) = x.get(g) {
                 T::transpose(rows, &mut lanes_in[to]);
@@ -215,15 +350,15 @@ pub fn run_soa<T: LaneElement, const L: usize, const N: usize, const K: usize>(
         }
         let [la, lb, lc] = &lanes_in;
         soa(la, lb, lc, &mut lanes_out);
-        T::transpose(&lanes_out, rows);
+        out.group(g, &lanes_out);
     }
     let start = a.len() / L * L;
     if start == a.len() {
         return;
     }
     if !in_range(&a[start..]) {
-        for i in start..a.len() {
-            out[i] = scalar(&a[i], b.get(i).unwrap_or(&zero), c.get(i).unwrap_or(&zero));
+        for s in start..a.len() {
+            out.state(s, by_state(s));
         }
         return;
     }
@@ -232,7 +367,7 @@ pub fn run_soa<T: LaneElement, const L: usize, const N: usize, const K: usize>(
     }
     let [la, lb, lc] = &lanes_in;
     soa(la, lb, lc, &mut lanes_out);
-    scatter_partial(&lanes_out, &mut out[start..]);
+    out.partial(start, a.len() - start, &lanes_out);
 }
 
 /// The lanes of the partial last group, from the states from `start` on, padded with the first

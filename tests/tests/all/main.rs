@@ -16,6 +16,7 @@ mod architecture;
 mod articulated_body;
 mod batch;
 mod batch_functions;
+mod batch_soa;
 mod build_errors;
 mod builder_directives;
 mod catalogue;

@@ -1,5 +1,5 @@
 //! The batched and single-precision rows of the robots generated with batches (Baxter and the
-//! UR5), ns per state. Their baselines are the scalar rows of the same run (`all`,
+//! UR5), ns per state; the `_soa` rows write structure-of-arrays results. Their baselines are the scalar rows of the same run (`all`,
 //! `forward_dynamics`, `inverse_dynamics`, …).
 
 use std::time::Duration;
@@ -50,6 +50,8 @@ macro_rules! rows_of {
         let (q32, qd32, tau32) = (to32(&q), to32(&qd), to32(&tau));
         let mut all = vec![[0.0; r::DYNAMICS_LEN]; BATCH];
         let mut all32 = vec![[0.0f32; r::DYNAMICS_LEN]; BATCH];
+        let mut all_soa = vec![0.0; r::DYNAMICS_LEN * BATCH];
+        let mut all32_soa = vec![0.0f32; r::DYNAMICS_LEN * BATCH];
         let mut v = vec![[0.0; N]; BATCH];
         let mut v32 = vec![[0.0f32; N]; BATCH];
         let mut m = vec![[0.0; r::MASS_MATRIX_LEN]; BATCH];
@@ -80,6 +82,24 @@ macro_rules! rows_of {
                 }),
                 isa,
             ),
+            // The same with structure-of-arrays results: no transposition out of the lanes.
+            row(
+                "all_batch_soa",
+                time_per_call(BATCH, budget, || {
+                    let done = r::dynamics_batch_soa(&q, &qd, all_soa.as_mut_slice());
+                    last(done, all_soa[4 * BATCH - 1])
+                }),
+                isa,
+            ),
+            row(
+                "all_batch_soa_64",
+                time_per_call(64, budget, || {
+                    let out = &mut all_soa[..64 * r::DYNAMICS_LEN];
+                    let done = r::dynamics_batch_soa(&q[..64], &qd[..64], out);
+                    last(done, all_soa[4 * 64 - 1])
+                }),
+                isa,
+            ),
             row(
                 "all_f32",
                 time_per_call(BATCH, budget, || {
@@ -107,6 +127,14 @@ macro_rules! rows_of {
                 time_per_call(64, budget, || {
                     let done = r::dynamics_batch_f32(&q32[..64], &qd32[..64], &mut all32[..64]);
                     last(done, f64::from(all32[63][3]))
+                }),
+                isa,
+            ),
+            row(
+                "all_f32_batch_soa",
+                time_per_call(BATCH, budget, || {
+                    let done = r::dynamics_batch_soa_f32(&q32, &qd32, all32_soa.as_mut_slice());
+                    last(done, f64::from(all32_soa[4 * BATCH - 1]))
                 }),
                 isa,
             ),
