@@ -10,8 +10,8 @@
 //! bodies k ≥ j about Sⱼ and so
 //!
 //! - `∂vₖ/∂qⱼ = Sⱼ × vₖ + ψ̇ⱼ`, `∂aₖ/∂qⱼ = Sⱼ × aₖ + ψ̇ⱼ × vₖ + ψ̈ⱼ`, `∂Iₖ/∂qⱼ = Sⱼ ×* Iₖ − Iₖ Sⱼ ×`;
-//! - `∂fₖ/∂qⱼ = Sⱼ ×* fₖ + Iₖ ψ̈ⱼ + Bₖ ψ̇ⱼ` for `fₖ = Iₖ aₖ + İₖ vₖ`, with `Bₖ x = İₖ x + x ×* hₖ`
-//!   (`hₖ = Iₖ vₖ` the momentum, `İₖ` the inertia's rate);
+//! - `∂fₖ/∂qⱼ = Sⱼ ×* fₖ + Iₖ ψ̈ⱼ + Bₖ ψ̇ⱼ` for `fₖ = Iₖ aₖ + vₖ ×* hₖ`, with
+//!   `Bₖ x = İₖ x + x ×* hₖ` (`hₖ = Iₖ vₖ` the momentum, `İₖ` the inertia's rate);
 //! - `∂vₖ/∂q̇ⱼ = Sⱼ`, `∂aₖ/∂q̇ⱼ = 2ψ̇ⱼ + Sⱼ × vₖ`, so `∂fₖ/∂q̇ⱼ = 2 Iₖ ψ̇ⱼ + Bₖ Sⱼ`.
 //!
 //! Summed over the composite `Cᵢ` of the bodies i..n (plain sums in one frame) and
@@ -146,7 +146,8 @@ fn composite_b(g: &mut Graph, c: &CompositeBody, x: &Motion) -> Force {
 }
 
 /// Each body's pose in body `frame`'s coordinates, motion subspace, velocity, acceleration, and what the
-/// backward pass sums: inertia, its rate, momentum and `fₖ = Iₖ aₖ + İₖ vₖ`.
+/// backward pass sums: inertia, its rate, momentum and `fₖ = Iₖ aₖ + vₖ ×* hₖ`
+/// (= `Iₖ aₖ + İₖ vₖ`).
 fn forward_pass(g: &mut Graph, at: &ChainState, frame: usize) -> (Vec<Joint>, Vec<CompositeBody>) {
     let ChainState {
         chain,
@@ -196,7 +197,7 @@ fn forward_pass(g: &mut Graph, at: &ChainState, frame: usize) -> (Vec<Joint>, Ve
         let rate = inertia_rate(g, &inertia, &vel);
         let momentum = inertia_times(g, &inertia, &vel);
         let ia = inertia_times(g, &inertia, &acc);
-        let iv = rate_times(g, &rate, &vel);
+        let iv = vel.cross_force(g, &momentum);
         let force = ia.add(g, &iv);
         joints.push(Joint { s, psi_d, psi_dd });
         bodies.push(CompositeBody {
