@@ -73,6 +73,39 @@ fn numeric_derived(
     b.jacobian[0] + b.six[0] + b.tau[0] + d0[0] + d1[0] + d2[0]
 }
 
+/// Mean times per call of `a` and `b` (each making `per_batch` calls), measured in alternating
+/// short rounds and taking each one's best: on a shared machine, interference then hits both
+/// alike, which the separate rows' rounds (seconds apart) cannot promise.
+fn time_pair(
+    per_batch: usize,
+    budget: Duration,
+    mut a: impl FnMut() -> f64,
+    mut b: impl FnMut() -> f64,
+) -> (f64, f64) {
+    const ROUNDS: usize = 40;
+    let mut sink = 0.0;
+    let t = Instant::now();
+    let mut reps = 0usize;
+    while t.elapsed() < budget / (4 * ROUNDS as u32) || reps < 3 {
+        sink += a() + b();
+        reps += 1;
+    }
+    let mut best = (f64::INFINITY, f64::INFINITY);
+    let mut round = |f: &mut dyn FnMut() -> f64, best: &mut f64| {
+        let t = Instant::now();
+        for _ in 0..reps {
+            sink += f();
+        }
+        *best = best.min(t.elapsed().as_secs_f64() / (reps * per_batch) as f64);
+    };
+    for _ in 0..ROUNDS {
+        round(&mut a, &mut best.0);
+        round(&mut b, &mut best.1);
+    }
+    std::hint::black_box(sink);
+    (best.0 * 1e9, best.1 * 1e9)
+}
+
 /// Mean time per call of `batch` (which makes `per_batch` calls), over about `budget`,
 /// taking the best of five rounds to shed interference from other processes.
 fn time_per_call(per_batch: usize, budget: Duration, mut batch: impl FnMut() -> f64) -> f64 {

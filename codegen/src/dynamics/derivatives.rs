@@ -63,16 +63,17 @@ impl std::fmt::Display for JacobianConstruction {
 /// joints' sines and cosines into gravity and the inboard axes).
 const FRAMES: [usize; 2] = [0, 1];
 
-/// `(∂τ/∂q, ∂τ/∂q̇)` in the coordinates of `model` by whichever construction takes fewer
-/// operations: each candidate is built on a copy of the graph and counted, and the cheapest
-/// is built on `g` (ties go to the analytic one). `tau` is the Newton–Euler τ on the q̈
-/// variables and `christoffel` the coordinates' C, for the symbolic candidate.
-pub fn cheapest_jacobians(
+/// `(∂τ/∂q, ∂τ/∂q̇)` in the coordinates of `model` by whichever construction makes `cost` (the
+/// operations of the function they feed, on a graph holding them) smallest: each candidate is
+/// built on a copy of the graph and scored, and the cheapest is built on `g` (ties go to the
+/// analytic one). `tau` is the Newton–Euler τ on the q̈ variables and `christoffel` the
+/// coordinates' C, for the symbolic candidate.
+fn cheapest_jacobians(
     g: &mut Graph,
     model: &Model,
     at: &ChainState,
-    tau: &[Id],
-    christoffel: &[Id],
+    (tau, christoffel): (&[Id], &[Id]),
+    cost: impl Fn(&mut Graph, &RneaDerivatives) -> usize,
 ) -> (RneaDerivatives, JacobianConstruction) {
     let n = model.dof();
     let build = |g: &mut Graph, how: JacobianConstruction| match how {
@@ -93,12 +94,19 @@ pub fn cheapest_jacobians(
         .min_by_key(|&how| {
             let mut trial = g.clone();
             let d = build(&mut trial, how);
-            let mut roots = d.dtau_dq;
-            roots.extend(d.dtau_dqd);
-            trial.count(&roots).total()
+            cost(&mut trial, &d)
         })
         .expect("the symbolic construction is always a candidate");
     (build(g, cheapest), cheapest)
+}
+
+/// Which construction each derivative function was built by.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Constructions {
+    /// `inverse_dynamics_derivatives`'.
+    pub inverse: JacobianConstruction,
+    /// `forward_dynamics_derivatives`' (its ∂τ/∂x at q̈ = FD(q, q̇, τ), with the LDLᵀ factors).
+    pub forward: JacobianConstruction,
 }
 
 /// Handles of the derivative outputs.
@@ -116,8 +124,9 @@ pub struct DynamicsDerivatives {
     pub fd_dtau_dq: Vec<Id>,
     /// `∂τ/∂q̇` at `q̈ = FD(q, q̇, τ)`.
     pub fd_dtau_dqd: Vec<Id>,
-    /// How ∂τ/∂q and ∂τ/∂q̇ were built (`None` without forward dynamics, which has neither).
-    pub construction: Option<JacobianConstruction>,
+    /// How each function's ∂τ/∂q and ∂τ/∂q̇ were built (`None` without forward dynamics, which
+    /// has neither).
+    pub construction: Option<Constructions>,
 }
 
 impl DynamicsDerivatives {
@@ -164,29 +173,43 @@ pub fn symbolic_jacobians(
     (dtau_dq, dtau_dqd)
 }
 
-/// Bundles `tau` (built on q̈ variables) with its Jacobians and their construction, and prepares the
-/// forward-dynamics derivatives from the factorization `ldl` of M and the symbolic forward
-/// dynamics `fd_qdd`.
+/// Inverse dynamics `tau` (built on q̈ variables) with its Jacobians, and the forward-dynamics
+/// derivatives from the factorization `ldl` of M and the symbolic forward dynamics `fd_qdd`:
+/// each function's Jacobians by the construction that takes it the fewest operations (for
+/// forward dynamics, counted with the factors and q̈ it returns and the substitution of q̈).
+/// `at` is the chain's state for the analytic pass and `christoffel` the coordinates' C for
+/// the symbolic one.
 pub fn dynamics_derivatives(
     g: &mut Graph,
-    n: usize,
-    tau: Vec<Id>,
-    (jacobians, construction): (RneaDerivatives, JacobianConstruction),
+    model: &Model,
+    at: &ChainState,
+    (tau, christoffel): (Vec<Id>, &[Id]),
     ldl: &Ldl,
     fd_qdd: &[Id],
 ) -> DynamicsDerivatives {
-    let RneaDerivatives { dtau_dq, dtau_dqd } = jacobians;
+    let n = model.dof();
+    let ldl_factor = ldl.packed(g);
     let at_fd: HashMap<Var, Id> = (0..n).map(|i| (qdd_var(n, i), fd_qdd[i])).collect();
-    let fd_dtau_dq = g.substitute(&dtau_dq, &at_fd);
-    let fd_dtau_dqd = g.substitute(&dtau_dqd, &at_fd);
+    let symbolic = (&tau[..], christoffel);
+    let (id, inverse) = cheapest_jacobians(g, model, at, symbolic, |g, d| {
+        g.count(&[&d.dtau_dq[..], &d.dtau_dqd[..]].concat()).total()
+    });
+    let (fd, forward) = cheapest_jacobians(g, model, at, symbolic, |g, d| {
+        let dq = g.substitute(&d.dtau_dq, &at_fd);
+        let dqd = g.substitute(&d.dtau_dqd, &at_fd);
+        g.count(&[&ldl_factor[..], fd_qdd, &dq, &dqd].concat())
+            .total()
+    });
+    let fd_dtau_dq = g.substitute(&fd.dtau_dq, &at_fd);
+    let fd_dtau_dqd = g.substitute(&fd.dtau_dqd, &at_fd);
     DynamicsDerivatives {
         inverse_dynamics: tau,
-        dtau_dq,
-        dtau_dqd,
-        ldl_factor: ldl.packed(g),
+        dtau_dq: id.dtau_dq,
+        dtau_dqd: id.dtau_dqd,
+        ldl_factor,
         fd_dtau_dq,
         fd_dtau_dqd,
-        construction: Some(construction),
+        construction: Some(Constructions { inverse, forward }),
     }
 }
 
@@ -264,7 +287,8 @@ mod tests {
                 .filter(|&&f| f < frames)
                 .map(|&f| ops(&candidates[f]));
             let best = tried.chain([ops(&oracle)]).min().unwrap();
-            assert_eq!(ops(&chosen), best, "{file}: {:?}", d.construction);
+            let inverse = d.construction.map(|c| c.inverse);
+            assert_eq!(ops(&chosen), best, "{file}: {inverse:?}");
             let all: Vec<usize> = candidates.iter().map(|c| ops(c)).collect();
             eprintln!(
                 "{file}: symbolic {}, analytic by frame {all:?}",

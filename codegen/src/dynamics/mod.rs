@@ -34,7 +34,7 @@ mod spatial;
 mod sym;
 
 pub use base::BaseParameters;
-pub use derivatives::{DynamicsDerivatives, JacobianConstruction};
+pub use derivatives::{Constructions, DynamicsDerivatives, JacobianConstruction};
 pub use frames::ToolKinematics;
 
 use crate::expr::{Graph, Id, Var};
@@ -253,8 +253,7 @@ pub fn expand(model: &Model) -> Expansion {
             qd: &qdc,
             qdd: &qddc,
         };
-        let jacobians = derivatives::cheapest_jacobians(&mut g, model, &at, &tau_id, &c);
-        let mut d = derivatives::dynamics_derivatives(&mut g, n, tau_id, jacobians, &ldl, &qdd);
+        let mut d = derivatives::dynamics_derivatives(&mut g, model, &at, (tau_id, &c), &ldl, &qdd);
         // Forward dynamics sees τ − F: ∂F/∂q̇ = diag(viscous) (Coulomb friction's derivative
         // is zero away from q̇ = 0) joins ∂τ/∂q̇ there.
         friction::add_viscous_diagonal(&mut g, model, &mut d.fd_dtau_dqd);

@@ -8,7 +8,7 @@
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::quote;
 
-use crate::dynamics::Expansion;
+use crate::dynamics::{Expansion, JacobianConstruction};
 use crate::expr::Id;
 
 use super::spec::{FnSpec, Input, Output};
@@ -114,10 +114,14 @@ pub fn derivative_specs(e: &Expansion) -> Vec<FnSpec> {
     fdd.extend(&d.fd_dtau_dq);
     fdd.extend(&d.fd_dtau_dqd);
     // Which construction of ∂τ/∂q and ∂τ/∂q̇ the generator kept (an empty line is dropped).
-    let how = match d.construction {
+    let how = |c: Option<JacobianConstruction>| match c {
         Some(c) => format!("Built by {c}: of the two, the one with fewer operations here."),
         None => String::new(),
     };
+    let (how_id, how_fd) = (
+        how(d.construction.map(|c| c.inverse)),
+        how(d.construction.map(|c| c.forward)),
+    );
     vec![
         spec(
             Function::InverseDynamics.name(),
@@ -132,7 +136,7 @@ pub fn derivative_specs(e: &Expansion) -> Vec<FnSpec> {
             &flat(Function::InverseDynamicsDerivatives),
             &[
                 "∂τ/∂q then ∂τ/∂q̇, each row-major n×n (see `inverse_dynamics_derivatives`).",
-                &how,
+                &how_id,
             ],
             &[&q, &qd, &qdd],
             Output::Vector(2 * n * n),
@@ -143,7 +147,7 @@ pub fn derivative_specs(e: &Expansion) -> Vec<FnSpec> {
             &[
                 "The packed LDLᵀ factors of M (n²), q̈ = FD(q, q̇, τ) (n), and ∂τ/∂q, ∂τ/∂q̇ at that q̈",
                 "(n² each): what `forward_dynamics_derivatives` solves with.",
-                &how,
+                &how_fd,
             ],
             &[&q, &qd, &tau],
             Output::Vector(3 * n * n + n),

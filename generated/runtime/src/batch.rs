@@ -223,16 +223,60 @@ pub fn run_soa<T: LaneElement, const L: usize, const N: usize, const K: usize>(
     c: &[[T; N]],
     out: &mut [[T; K]],
     limit: T,
-    soa: impl FnMut(&[[T; L]; N], &[[T; L]; N], &[[T; L]; N], &mut [[T; L]; K]),
-    scalar: impl FnMut(&[T; N], &[T; N], &[T; N]) -> [T; K],
+    mut soa: impl FnMut(&[[T; L]; N], &[[T; L]; N], &[[T; L]; N], &mut [[T; L]; K]),
+    mut scalar: impl FnMut(&[T; N], &[T; N], &[T; N]) -> [T; K],
 ) {
-    run_groups(a, b, c, &mut PerState(out), limit, soa, scalar);
+    let zero = [T::default(); N];
+    let mut lanes_in = [[[T::default(); L]; N]; 3];
+    let mut lanes_out = [[T::default(); L]; K];
+    let in_range = |x: &[[T; N]]| x.iter().flatten().all(|&v| v < limit && v > -limit);
+    let (full, _) = out.as_chunks_mut::<L>();
+    let (a_full, b_full, c_full) = (
+        a.as_chunks::<L>().0,
+        b.as_chunks::<L>().0,
+        c.as_chunks::<L>().0,
+    );
+    for (g, rows) in full.iter_mut().enumerate() {
+        if !in_range(&a_full[g]) {
+            for (i, o) in rows.iter_mut().enumerate() {
+                let s = g * L + i;
+                *o = scalar(&a[s], b.get(s).unwrap_or(&zero), c.get(s).unwrap_or(&zero));
+            }
+            continue;
+        }
+        T::transpose(&a_full[g], &mut lanes_in[0]);
+        for (x, to) in [(b_full, 1), (c_full, 2)] {
+            if let Some(rows) = x.get(g) {
+                T::transpose(rows, &mut lanes_in[to]);
+            }
+        }
+        let [la, lb, lc] = &lanes_in;
+        soa(la, lb, lc, &mut lanes_out);
+        T::transpose(&lanes_out, rows);
+    }
+    let start = a.len() / L * L;
+    if start == a.len() {
+        return;
+    }
+    if !in_range(&a[start..]) {
+        for i in start..a.len() {
+            out[i] = scalar(&a[i], b.get(i).unwrap_or(&zero), c.get(i).unwrap_or(&zero));
+        }
+        return;
+    }
+    for (x, to) in [(a, 0), (b, 1), (c, 2)] {
+        gather_padded(x, start, &mut lanes_in[to]);
+    }
+    let [la, lb, lc] = &lanes_in;
+    soa(la, lb, lc, &mut lanes_out);
+    scatter_partial(&lanes_out, &mut out[start..]);
 }
 
 /// [`run_soa`] with the results in structure-of-arrays layout: value k of state s at
 /// `out[k · states + s]` (`out` holds `K · a.len()` values). A full group's results are copied
 /// out of the lanes as they are, one contiguous run of `L` values per result, so this layout
-/// skips the transposition that [`run_soa`] pays.
+/// skips the transposition that [`run_soa`] pays. The loop is [`run_soa`]'s with the other
+/// writes (a shared loop over a result sink measured 30 % slower for both layouts).
 #[doc(hidden)]
 #[inline(always)]
 pub fn run_soa_values<T: LaneElement, const L: usize, const N: usize, const K: usize>(
@@ -241,89 +285,10 @@ pub fn run_soa_values<T: LaneElement, const L: usize, const N: usize, const K: u
     c: &[[T; N]],
     out: &mut [T],
     limit: T,
-    soa: impl FnMut(&[[T; L]; N], &[[T; L]; N], &[[T; L]; N], &mut [[T; L]; K]),
-    scalar: impl FnMut(&[T; N], &[T; N], &[T; N]) -> [T; K],
-) {
-    let states = a.len();
-    run_groups(a, b, c, &mut PerValue { out, states }, limit, soa, scalar);
-}
-
-/// Writes one state's results `r` in the structure-of-arrays layout of [`run_soa_values`]:
-/// the scalar path of an entry point that has no lanes.
-#[doc(hidden)]
-#[inline(always)]
-pub fn scatter_values<T: Copy, const K: usize>(out: &mut [T], states: usize, s: usize, r: [T; K]) {
-    for (k, v) in r.into_iter().enumerate() {
-        out[k * states + s] = v;
-    }
-}
-
-/// Where [`run_groups`] writes results: one array per state, or one run per result value.
-trait Sink<T, const L: usize, const K: usize> {
-    /// The full group `g` (states `g · L ..`): lane `l` of `lanes[k]` is value k of its state l.
-    fn group(&mut self, g: usize, lanes: &[[T; L]; K]);
-    /// The first `count` lanes of `lanes`, for the states from `start` on.
-    fn partial(&mut self, start: usize, count: usize, lanes: &[[T; L]; K]);
-    /// One state's results.
-    fn state(&mut self, s: usize, r: [T; K]);
-}
-
-/// One array of `K` values per state.
-struct PerState<'a, T, const K: usize>(&'a mut [[T; K]]);
-
-impl<T: LaneElement, const L: usize, const K: usize> Sink<T, L, K> for PerState<'_, T, K> {
-    #[inline(always)]
-    fn group(&mut self, g: usize, lanes: &[[T; L]; K]) {
-        T::transpose(lanes, &mut self.0.as_chunks_mut::<L>().0[g]);
-    }
-    #[inline(always)]
-    fn partial(&mut self, start: usize, count: usize, lanes: &[[T; L]; K]) {
-        scatter_partial(lanes, &mut self.0[start..start + count]);
-    }
-    #[inline(always)]
-    fn state(&mut self, s: usize, r: [T; K]) {
-        self.0[s] = r;
-    }
-}
-
-/// One run of `states` values per result value.
-struct PerValue<'a, T> {
-    out: &'a mut [T],
-    states: usize,
-}
-
-impl<T: LaneElement, const L: usize, const K: usize> Sink<T, L, K> for PerValue<'_, T> {
-    #[inline(always)]
-    fn group(&mut self, g: usize, lanes: &[[T; L]; K]) {
-        for (k, lane) in lanes.iter().enumerate() {
-            let at = k * self.states + g * L;
-            self.out[at..at + L].copy_from_slice(lane);
-        }
-    }
-    #[inline(always)]
-    fn partial(&mut self, start: usize, count: usize, lanes: &[[T; L]; K]) {
-        for (k, lane) in lanes.iter().enumerate() {
-            let at = k * self.states + start;
-            self.out[at..at + count].copy_from_slice(&lane[..count]);
-        }
-    }
-    #[inline(always)]
-    fn state(&mut self, s: usize, r: [T; K]) {
-        scatter_values(self.out, self.states, s, r);
-    }
-}
-
-/// The group loop of [`run_soa`] and [`run_soa_values`].
-#[inline(always)]
-fn run_groups<T: LaneElement, const L: usize, const N: usize, const K: usize>(
-    a: &[[T; N]],
-    b: &[[T; N]],
-    c: &[[T; N]],
-    out: &mut impl Sink<T, L, K>,
-    limit: T,
     mut soa: impl FnMut(&[[T; L]; N], &[[T; L]; N], &[[T; L]; N], &mut [[T; L]; K]),
     mut scalar: impl FnMut(&[T; N], &[T; N], &[T; N]) -> [T; K],
 ) {
+    let states = a.len();
     let zero = [T::default(); N];
     let mut lanes_in = [[[T::default(); L]; N]; 3];
     let mut lanes_out = [[T::default(); L]; K];
@@ -333,12 +298,11 @@ fn run_groups<T: LaneElement, const L: usize, const N: usize, const K: usize>(
         b.as_chunks::<L>().0,
         c.as_chunks::<L>().0,
     );
-    let mut by_state =
-        |s: usize| scalar(&a[s], b.get(s).unwrap_or(&zero), c.get(s).unwrap_or(&zero));
     for (g, group) in a_full.iter().enumerate() {
         if !in_range(group) {
-            for s in g * L..(g + 1) * L {
-                out.state(s, by_state(s));
+            for (s, qs) in (g * L..).zip(group) {
+                let r = scalar(qs, b.get(s).unwrap_or(&zero), c.get(s).unwrap_or(&zero));
+                scatter_values(out, states, s, r);
             }
             continue;
         }
@@ -350,15 +314,21 @@ fn run_groups<T: LaneElement, const L: usize, const N: usize, const K: usize>(
         }
         let [la, lb, lc] = &lanes_in;
         soa(la, lb, lc, &mut lanes_out);
-        out.group(g, &lanes_out);
+        // A fixed-size copy per result (a slice copy of run-time length would call memcpy).
+        for (k, lane) in lanes_out.iter().enumerate() {
+            let at = k * states + g * L;
+            let run: &mut [T; L] = (&mut out[at..at + L]).try_into().expect("L values");
+            *run = *lane;
+        }
     }
-    let start = a.len() / L * L;
-    if start == a.len() {
+    let start = states / L * L;
+    if start == states {
         return;
     }
     if !in_range(&a[start..]) {
-        for s in start..a.len() {
-            out.state(s, by_state(s));
+        for (s, qs) in (start..).zip(&a[start..]) {
+            let r = scalar(qs, b.get(s).unwrap_or(&zero), c.get(s).unwrap_or(&zero));
+            scatter_values(out, states, s, r);
         }
         return;
     }
@@ -367,7 +337,20 @@ fn run_groups<T: LaneElement, const L: usize, const N: usize, const K: usize>(
     }
     let [la, lb, lc] = &lanes_in;
     soa(la, lb, lc, &mut lanes_out);
-    out.partial(start, a.len() - start, &lanes_out);
+    for (k, lane) in lanes_out.iter().enumerate() {
+        let at = k * states + start;
+        out[at..at + (states - start)].copy_from_slice(&lane[..states - start]);
+    }
+}
+
+/// Writes one state's results `r` in the structure-of-arrays layout of [`run_soa_values`]:
+/// the scalar path of an entry point that has no lanes.
+#[doc(hidden)]
+#[inline(always)]
+pub fn scatter_values<T: Copy, const K: usize>(out: &mut [T], states: usize, s: usize, r: [T; K]) {
+    for (k, v) in r.into_iter().enumerate() {
+        out[k * states + s] = v;
+    }
 }
 
 /// The lanes of the partial last group, from the states from `start` on, padded with the first

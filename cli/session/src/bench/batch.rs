@@ -1,10 +1,11 @@
 //! The batched and single-precision rows of the robots generated with batches (Baxter and the
-//! UR5), ns per state; the `_soa` rows write structure-of-arrays results. Their baselines are the scalar rows of the same run (`all`,
+//! UR5), ns per state; the `_vs_soa` rows time the structure-of-arrays results against the
+//! per-state ones. Their baselines are the scalar rows of the same run (`all`,
 //! `forward_dynamics`, `inverse_dynamics`, …).
 
 use std::time::Duration;
 
-use super::{Row, time_per_call};
+use super::{Row, time_pair, time_per_call};
 
 /// States per batch in the batched rows.
 pub const BATCH: usize = 1024;
@@ -50,8 +51,6 @@ macro_rules! rows_of {
         let (q32, qd32, tau32) = (to32(&q), to32(&qd), to32(&tau));
         let mut all = vec![[0.0; r::DYNAMICS_LEN]; BATCH];
         let mut all32 = vec![[0.0f32; r::DYNAMICS_LEN]; BATCH];
-        let mut all_soa = vec![0.0; r::DYNAMICS_LEN * BATCH];
-        let mut all32_soa = vec![0.0f32; r::DYNAMICS_LEN * BATCH];
         let mut v = vec![[0.0; N]; BATCH];
         let mut v32 = vec![[0.0f32; N]; BATCH];
         let mut m = vec![[0.0; r::MASS_MATRIX_LEN]; BATCH];
@@ -62,7 +61,8 @@ macro_rules! rows_of {
         let last = |done: Result<(), symdyn_generated::batch::BatchLengthError>, x: f64| {
             done.map_or(f64::NAN, |()| x)
         };
-        vec![
+        let mut rows = soa_rows!(r, q, qd, q32, qd32, budget, isa);
+        rows.extend([
             row(
                 "all_batch",
                 time_per_call(BATCH, budget, || {
@@ -79,24 +79,6 @@ macro_rules! rows_of {
                         r::dynamics_batch(&q[..64], &qd[..64], &mut all[..64]),
                         all[63][3],
                     )
-                }),
-                isa,
-            ),
-            // The same with structure-of-arrays results: no transposition out of the lanes.
-            row(
-                "all_batch_soa",
-                time_per_call(BATCH, budget, || {
-                    let done = r::dynamics_batch_soa(&q, &qd, all_soa.as_mut_slice());
-                    last(done, all_soa[4 * BATCH - 1])
-                }),
-                isa,
-            ),
-            row(
-                "all_batch_soa_64",
-                time_per_call(64, budget, || {
-                    let out = &mut all_soa[..64 * r::DYNAMICS_LEN];
-                    let done = r::dynamics_batch_soa(&q[..64], &qd[..64], out);
-                    last(done, all_soa[4 * 64 - 1])
                 }),
                 isa,
             ),
@@ -127,14 +109,6 @@ macro_rules! rows_of {
                 time_per_call(64, budget, || {
                     let done = r::dynamics_batch_f32(&q32[..64], &qd32[..64], &mut all32[..64]);
                     last(done, f64::from(all32[63][3]))
-                }),
-                isa,
-            ),
-            row(
-                "all_f32_batch_soa",
-                time_per_call(BATCH, budget, || {
-                    let done = r::dynamics_batch_soa_f32(&q32, &qd32, all32_soa.as_mut_slice());
-                    last(done, f64::from(all32_soa[4 * BATCH - 1]))
                 }),
                 isa,
             ),
@@ -207,7 +181,60 @@ macro_rules! rows_of {
                 }),
                 isa,
             ),
-        ]
+        ]);
+        rows
+    }};
+}
+
+/// The structure-of-arrays batches of M, C, G, M⁻¹ against the per-state ones, timed in
+/// alternating rounds (`all_batch_vs_soa*`: `per_state_ns`, `soa_ns`, `ratio` = soa / per
+/// state) at 1024 states (1.3 MB of results, a power-of-two stride between the result runs),
+/// 1000 and 64 (in L2), and in f32.
+macro_rules! soa_rows {
+    ($r:ident, $q:expr, $qd:expr, $q32:expr, $qd32:expr, $budget:expr, $isa:expr) => {{
+        use $r as r;
+        let (q, qd, q32, qd32) = (&$q, &$qd, &$q32, &$qd32);
+        let mut per_state = vec![[0.0; r::DYNAMICS_LEN]; BATCH];
+        let mut soa = vec![0.0; r::DYNAMICS_LEN * BATCH];
+        let mut per_state32 = vec![[0.0f32; r::DYNAMICS_LEN]; BATCH];
+        let mut soa32 = vec![0.0f32; r::DYNAMICS_LEN * BATCH];
+        let mut pairs = Vec::new();
+        for (name, len) in [("", BATCH), ("_1000", 1000), ("_64", 64)] {
+            let (a, b) = time_pair(
+                len,
+                $budget,
+                || {
+                    let done = r::dynamics_batch(&q[..len], &qd[..len], &mut per_state[..len]);
+                    done.map_or(f64::NAN, |()| per_state[len - 1][3])
+                },
+                || {
+                    let out = &mut soa[..len * r::DYNAMICS_LEN];
+                    let done = r::dynamics_batch_soa(&q[..len], &qd[..len], out);
+                    done.map_or(f64::NAN, |()| soa[4 * len - 1])
+                },
+            );
+            pairs.push((format!("all_batch_vs_soa{name}"), a, b));
+        }
+        let (a, b) = time_pair(
+            BATCH,
+            $budget,
+            || {
+                let done = r::dynamics_batch_f32(q32, qd32, &mut per_state32);
+                done.map_or(f64::NAN, |()| f64::from(per_state32[BATCH - 1][3]))
+            },
+            || {
+                let done = r::dynamics_batch_soa_f32(q32, qd32, &mut soa32);
+                done.map_or(f64::NAN, |()| f64::from(soa32[4 * BATCH - 1]))
+            },
+        );
+        pairs.push(("all_f32_batch_vs_soa".to_string(), a, b));
+        pairs
+            .into_iter()
+            .map(|(name, a, b)| Row {
+                extra: vec![("per_state_ns", a), ("soa_ns", b), ("ratio", b / a)],
+                ..row(&name, b, $isa)
+            })
+            .collect::<Vec<Row>>()
     }};
 }
 
