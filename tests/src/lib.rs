@@ -78,6 +78,11 @@ pub fn robots() -> Vec<(&'static dyn AnyRobot, Model)> {
 
 pub use symdyn_test_support::Rng;
 
+/// Each state rounded to single precision (the inputs of the f32 functions and batches).
+pub fn f32s<const N: usize>(x: &[[f64; N]]) -> Vec<[f32; N]> {
+    x.iter().map(|s| s.map(|v| v as f32)).collect()
+}
+
 /// One random state.
 #[derive(Debug, Clone)]
 pub struct State {

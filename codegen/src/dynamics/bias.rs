@@ -10,14 +10,8 @@ use crate::model::{JointKind, Model};
 
 use super::kinematics::LinkTransform;
 use super::mass::SpatialInertia;
+use super::spatial::{self, Motion};
 use super::sym::{V3, m3_mul_v3, m3t_mul_v3, v3_add, v3_const, v3_cross, v3_dot, v3_scale};
-
-/// A spatial motion vector (angular, linear).
-#[derive(Debug, Clone, Copy)]
-struct Motion {
-    w: V3,
-    v: V3,
-}
 
 /// Parent coordinates → body coordinates: `(Rᵀ ω, Rᵀ (v − p × ω))`.
 fn motion_to_child(g: &mut Graph, x: &LinkTransform, m: &Motion) -> Motion {
@@ -29,27 +23,10 @@ fn motion_to_child(g: &mut Graph, x: &LinkTransform, m: &Motion) -> Motion {
     }
 }
 
-/// `a × b` for motions.
-fn motion_cross(g: &mut Graph, a: &Motion, b: &Motion) -> Motion {
-    let ww = v3_cross(g, &a.w, &b.w);
-    let wv = v3_cross(g, &a.w, &b.v);
-    let vw = v3_cross(g, &a.v, &b.w);
-    Motion {
-        w: ww,
-        v: v3_add(g, &wv, &vw),
-    }
-}
-
-/// `I · m = (Ī ω + h × v, m v − h × ω)`.
+/// `I · m = (Ī ω + h × v, m v − h × ω)` as the pair (moment, force).
 fn inertia_times(g: &mut Graph, b: &SpatialInertia, m: &Motion) -> (V3, V3) {
-    let iw = m3_mul_v3(g, &b.inertia, &m.w);
-    let hv = v3_cross(g, &b.h, &m.v);
-    let mv = v3_scale(g, b.mass, &m.v);
-    let hw = v3_cross(g, &b.h, &m.w);
-    (
-        v3_add(g, &iw, &hv),
-        std::array::from_fn(|i| g.sub(mv[i], hw[i])),
-    )
+    let f = spatial::inertia_times(g, b, m);
+    (f.n, f.f)
 }
 
 /// `C(q, q̇) q̇ + G(q)` for the bodies' own inertias `own` (about each body origin).
@@ -108,7 +85,7 @@ fn newton_euler(
             v: v3_add(g, &vp.v, &joint.v),
         };
         let ap = motion_to_child(g, x, &acc);
-        let coriolis = motion_cross(g, &vel, &joint);
+        let coriolis = vel.cross(g, &joint);
         acc = Motion {
             w: v3_add(g, &ap.w, &coriolis.w),
             v: v3_add(g, &ap.v, &coriolis.v),

@@ -1,10 +1,11 @@
-//! Spatial vectors and inertias all in one frame, for the analytic derivatives of
-//! Newton–Euler (`rnea_derivatives.rs`). Motions are `(ω, v)` with `v` the velocity of the
-//! body point at the frame's origin; forces are `(n, f)` with the moment `n` about the origin.
+//! Spatial vectors and inertias: the algebra of the Newton–Euler passes (`bias.rs`, in body
+//! coordinates; `rnea_derivatives.rs`, everything in one frame). Motions are `(ω, v)` with `v`
+//! the velocity of the body point at the frame's origin; forces are `(n, f)` with the moment `n`
+//! about the origin.
 //!
 //! In one frame every quantity of a body moves with it, so a joint's rotation acts on all of
 //! them by one cross product, and composite quantities are plain sums (no transform between
-//! bodies): what makes the derivatives a few dot products per pair of joints.
+//! bodies): what makes the analytic derivatives a few dot products per pair of joints.
 
 use crate::expr::{Graph, Id};
 

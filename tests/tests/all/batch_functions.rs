@@ -54,10 +54,6 @@ fn flat<const N: usize, const K: usize>(m: [[f64; N]; N]) -> [f64; K] {
     std::array::from_fn(|i| m[i / N][i % N])
 }
 
-fn f32s<const N: usize>(x: &[[f64; N]]) -> Vec<[f32; N]> {
-    x.iter().map(|s| s.map(|v| v as f32)).collect()
-}
-
 /// The checks of one robot module, for every batched function.
 macro_rules! check_robot {
     ($m:ident, $robot:expr, $n:literal) => {{

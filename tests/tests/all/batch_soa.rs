@@ -51,10 +51,6 @@ macro_rules! same_as_per_state {
     }};
 }
 
-fn f32s<const N: usize>(x: &[[f64; N]]) -> Vec<[f32; N]> {
-    x.iter().map(|s| s.map(|v| v as f32)).collect()
-}
-
 /// The checks of one robot module, for every batched function, both precisions.
 macro_rules! check_robot {
     ($m:ident, $robot:expr, $n:literal) => {{
