@@ -14,8 +14,8 @@
 //!   an O(n²) construction, a few dot products per entry;
 //!
 //! alone and together with M, G and M⁻¹ (the `dynamics` function), each shared subexpression
-//! counted once. It also checks that the two are the same matrix at 100 random states (their
-//! largest difference relative to the largest entry), and that the second satisfies the
+//! counted once. It also checks that the other two are the Christoffel matrix at 100 random
+//! states (their largest difference relative to the largest entry), and that they satisfy the
 //! Christoffel identity `Ṁ − 2C` skew-symmetric, with Ṁ from the graph's own directional
 //! derivative of M.
 

@@ -777,7 +777,7 @@ pub fn inverse_dynamics(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 2]
     [x51, x29]
 }
 /// ∂τ/∂q then ∂τ/∂q̇, each row-major n×n (see `inverse_dynamics_derivatives`).
-/// Built by the analytic Newton–Euler derivatives in body 0's frame: of the two, the one with fewer operations here.
+/// Built by the analytic Newton–Euler derivatives in body 0's frame: of the constructions tried, the fewest operations here.
 ///
 /// Operations: 35 mul, 20 add, 0 div, 0 neg, 4 trig.
 #[inline]
@@ -847,7 +847,7 @@ pub fn inverse_dynamics_derivatives_flat(
 }
 /// The packed LDLᵀ factors of M (n²), q̈ = FD(q, q̇, τ) (n), and ∂τ/∂q, ∂τ/∂q̇ at that q̈
 /// (n² each): what `forward_dynamics_derivatives` solves with.
-/// Built by the analytic Newton–Euler derivatives in body 0's frame: of the two, the one with fewer operations here.
+/// Built by the analytic Newton–Euler derivatives in body 0's frame: of the constructions tried, the fewest operations here.
 ///
 /// Operations: 70 mul, 39 add, 2 div, 0 neg, 4 trig.
 #[inline]
@@ -1891,7 +1891,7 @@ pub mod generic {
         [x51, x29]
     }
     /// ∂τ/∂q then ∂τ/∂q̇, each row-major n×n (see `inverse_dynamics_derivatives`).
-    /// Built by the analytic Newton–Euler derivatives in body 0's frame: of the two, the one with fewer operations here.
+    /// Built by the analytic Newton–Euler derivatives in body 0's frame: of the constructions tried, the fewest operations here.
     #[inline]
     pub fn inverse_dynamics_derivatives_flat<S: ::symdyn_runtime::Scalar>(
         q: &[S; 2],
@@ -1959,7 +1959,7 @@ pub mod generic {
     }
     /// The packed LDLᵀ factors of M (n²), q̈ = FD(q, q̇, τ) (n), and ∂τ/∂q, ∂τ/∂q̇ at that q̈
     /// (n² each): what `forward_dynamics_derivatives` solves with.
-    /// Built by the analytic Newton–Euler derivatives in body 0's frame: of the two, the one with fewer operations here.
+    /// Built by the analytic Newton–Euler derivatives in body 0's frame: of the constructions tried, the fewest operations here.
     #[inline]
     pub fn forward_dynamics_derivatives_flat<S: ::symdyn_runtime::Scalar>(
         q: &[S; 2],

@@ -58,10 +58,12 @@ impl std::fmt::Display for JacobianConstruction {
     }
 }
 
-/// The frames the analytic construction is tried in: bodies 0 and 1 (on the workspace's
-/// robots a frame further out was never cheaper, its poses carrying more of the inboard
-/// joints' sines and cosines into gravity and the inboard axes).
-const FRAMES: [usize; 2] = [0, 1];
+/// The frames the analytic construction is tried in: every body's. Bodies 0 and 1 are the
+/// cheapest on the compiled-in robots, but not everywhere (the 10-joint example arm's is
+/// body 2's, the SCARA example's too), and a trial costs a copy of the graph and one pass.
+fn frames(joints: usize) -> std::ops::Range<usize> {
+    0..joints
+}
 
 /// `(∂τ/∂q, ∂τ/∂q̇)` in the coordinates of `model` by whichever construction makes `cost` (the
 /// operations of the function they feed, on a graph holding them) smallest: each candidate is
@@ -86,7 +88,7 @@ fn cheapest_jacobians(
             RneaDerivatives { dtau_dq, dtau_dqd }
         }
     };
-    let frames = FRAMES.into_iter().filter(|&f| f < at.links.len());
+    let frames = frames(at.links.len());
     let candidates = frames
         .map(|frame| JacobianConstruction::Analytic { frame })
         .chain([JacobianConstruction::Symbolic]);
@@ -222,18 +224,26 @@ mod tests {
     use super::*;
     use crate::dynamics::{Expansion, GraphInputs, expand};
 
-    /// The robots of the workspace that have forward dynamics: DH and URDF, revolute and
-    /// prismatic joints, and mimic couplings.
-    const ROBOTS: &[&str] = &[
-        "../generated/robots/baxter_left.toml",
-        "../generated/robots/baxter_left_urdf.toml",
-        "../generated/robots/panda.toml",
-        "../generated/robots/puma560.toml",
-        "../generated/robots/stanford.toml",
-        "../generated/robots/ur5.toml",
-        "../tests/robots/mimic/planar_mimic.toml",
-        "../tests/robots/mimic/mimic_slider.toml",
-    ];
+    /// Every robot file of the repository (compiled-in robots, test fixtures with mimic
+    /// couplings, the examples): DH and URDF, revolute and prismatic joints, armature.
+    fn robot_files() -> Vec<std::path::PathBuf> {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let dirs = [
+            "generated/robots",
+            "tests/robots",
+            "tests/robots/mimic",
+            "examples/robots",
+        ];
+        let mut files: Vec<_> = dirs
+            .iter()
+            .flat_map(|d| std::fs::read_dir(root.join("..").join(d)).unwrap())
+            .map(|entry| entry.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+            .collect();
+        files.sort();
+        assert!(files.len() >= 14, "{files:?}");
+        files
+    }
 
     /// ∂τ/∂q then ∂τ/∂q̇ by the analytic pass in body `frame`'s coordinates.
     fn analytic(e: &mut Expansion, model: &Model, frame: usize) -> Vec<Id> {
@@ -243,20 +253,23 @@ mod tests {
 
     /// The analytic Newton–Euler derivatives, in every body's frame, equal the symbolic
     /// derivative of the Newton–Euler graph (∂τ/∂q) and twice the Christoffel C (∂τ/∂q̇) to
-    /// 1e-12 at random states of every robot; and the generator keeps the construction with
-    /// the fewest operations.
+    /// 1e-12 at random states of every robot file with forward dynamics; and each derivative
+    /// function is built by the construction its doc names, the one of the tried ones that
+    /// takes it the fewest operations.
     #[test]
     fn the_analytic_derivatives_equal_the_symbolic_ones_in_every_frame() {
-        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
         let mut rng = SplitMix64::new(0xD7A0);
-        for file in ROBOTS {
-            let model = crate::model::load_robot_file(&root.join(file)).unwrap();
+        let mut checked = 0;
+        for file in robot_files() {
+            let model = crate::model::load_robot_file(&file).unwrap();
+            if !model.has_forward_dynamics() {
+                continue;
+            }
             let mut e = expand(&model);
             let n = e.n;
             let d = e.derivatives.clone();
             let (dq, dqd) = symbolic_jacobians(&mut e.graph, n, &d.inverse_dynamics, &e.c);
             let oracle = [dq, dqd].concat();
-            let chosen = [d.dtau_dq.clone(), d.dtau_dqd.clone()].concat();
             let frames = model.chain().dof();
             let candidates: Vec<Vec<Id>> =
                 (0..frames).map(|f| analytic(&mut e, &model, f)).collect();
@@ -270,30 +283,82 @@ mod tests {
                     ..GraphInputs::default()
                 };
                 let o = e.evaluate(&oracle, &at).unwrap();
+                assert_eq!(o.len(), 2 * n * n);
                 for (frame, roots) in candidates.iter().enumerate() {
                     let a = e.evaluate(roots, &at).unwrap();
+                    assert_eq!(a.len(), o.len(), "{file:?}, frame {frame}");
                     for (k, (x, y)) in a.iter().zip(&o).enumerate() {
                         let err = (x - y).abs() / y.abs().max(1.0);
                         assert!(
                             err <= 1e-12,
-                            "{file}, frame {frame}: entry {k}: {x} against {y}"
+                            "{file:?}, frame {frame}: entry {k}: {x} against {y}"
                         );
                     }
                 }
             }
-            let ops = |roots: &[Id]| e.graph.count(roots).total();
-            let tried = FRAMES
-                .iter()
-                .filter(|&&f| f < frames)
-                .map(|&f| ops(&candidates[f]));
-            let best = tried.chain([ops(&oracle)]).min().unwrap();
-            let inverse = d.construction.map(|c| c.inverse);
-            assert_eq!(ops(&chosen), best, "{file}: {inverse:?}");
-            let all: Vec<usize> = candidates.iter().map(|c| ops(c)).collect();
-            eprintln!(
-                "{file}: symbolic {}, analytic by frame {all:?}",
-                ops(&oracle)
-            );
+            check_choice(&mut e, &d, &candidates, &oracle, &file);
+            checked += 1;
         }
+        assert!(checked >= 12, "{checked} robots with forward dynamics");
+    }
+
+    /// The constructions `d` names are the cheapest of those tried, for each function: the
+    /// inverse-dynamics derivatives by their own count, the forward-dynamics ones with the LDLᵀ
+    /// factors and q̈ they return and q̈ substituted (`candidates[f]` is the analytic pass in
+    /// body f's frame, `oracle` the symbolic one; ∂τ/∂q then ∂τ/∂q̇).
+    fn check_choice(
+        e: &mut Expansion,
+        d: &DynamicsDerivatives,
+        candidates: &[Vec<Id>],
+        oracle: &[Id],
+        file: &Path,
+    ) {
+        let n = e.n;
+        let at_fd: HashMap<Var, Id> = (0..n).map(|i| (qdd_var(n, i), e.qdd[i])).collect();
+        let tried: Vec<(JacobianConstruction, &[Id])> = frames(candidates.len())
+            .map(|frame| {
+                (
+                    JacobianConstruction::Analytic { frame },
+                    &candidates[frame][..],
+                )
+            })
+            .chain([(JacobianConstruction::Symbolic, oracle)])
+            .collect();
+        let mut inverse = Vec::new();
+        let mut forward = Vec::new();
+        for &(how, roots) in &tried {
+            inverse.push((e.graph.count(roots).total(), how));
+            let at = e.graph.substitute(roots, &at_fd);
+            let all = [&d.ldl_factor[..], &e.qdd, &at].concat();
+            forward.push((e.graph.count(&all).total(), how));
+        }
+        let cheapest = |c: &[(usize, JacobianConstruction)]| c.iter().map(|x| x.0).min();
+        let named =
+            |c: &[(usize, JacobianConstruction)], how| c.iter().find(|x| x.1 == how).map(|x| x.0);
+        let chosen = d.construction.expect("a robot with forward dynamics");
+        assert_eq!(
+            named(&inverse, chosen.inverse),
+            cheapest(&inverse),
+            "{file:?} {inverse:?}"
+        );
+        assert_eq!(
+            named(&forward, chosen.forward),
+            cheapest(&forward),
+            "{file:?} {forward:?}"
+        );
+        let kept = [&d.dtau_dq[..], &d.dtau_dqd[..]].concat();
+        assert_eq!(
+            Some(e.graph.count(&kept).total()),
+            cheapest(&inverse),
+            "{file:?}"
+        );
+        let all: Vec<usize> = candidates
+            .iter()
+            .map(|c| e.graph.count(c).total())
+            .collect();
+        eprintln!(
+            "{file:?}: symbolic {}, analytic by frame {all:?}; kept {chosen:?}",
+            e.graph.count(oracle).total()
+        );
     }
 }

@@ -197,6 +197,27 @@ impl Expansion {
     }
 }
 
+/// The LDLᵀ factors of `m`, M⁻¹, and forward dynamics `M⁻¹(τ − bias − friction)` through them.
+fn forward_solve(
+    g: &mut Graph,
+    m: &[Id],
+    tau: &[Id],
+    bias: &[Id],
+    friction: &[Id],
+) -> (ldl::Ldl, Vec<Id>, Vec<Id>) {
+    let n = tau.len();
+    let ldl = ldl::Ldl::factor(g, m, n);
+    let minv = ldl.inverse(g);
+    let rhs: Vec<Id> = (0..n)
+        .map(|i| {
+            let t = g.sub(tau[i], bias[i]);
+            g.sub(t, friction[i])
+        })
+        .collect();
+    let qdd = ldl.solve(g, &rhs);
+    (ldl, minv, qdd)
+}
+
 /// Expands the dynamics of `model` symbolically.
 pub fn expand(model: &Model) -> Expansion {
     let n = model.dof();
@@ -237,15 +258,7 @@ pub fn expand(model: &Model) -> Expansion {
     // A singular M has no LDLᵀ factors (a zero pivot would fold into 1/0 constants), so it
     // has no M⁻¹, forward dynamics or their derivatives.
     let (minv, qdd, derivs) = if model.has_forward_dynamics() {
-        let ldl = ldl::Ldl::factor(&mut g, &m, n);
-        let minv = ldl.inverse(&mut g);
-        let rhs: Vec<Id> = (0..n)
-            .map(|i| {
-                let t = g.sub(tau[i], bias[i]);
-                g.sub(t, fr[i])
-            })
-            .collect();
-        let qdd = ldl.solve(&mut g, &rhs);
+        let (ldl, minv, qdd) = forward_solve(&mut g, &m, &tau, &bias, &fr);
         let at = rnea_derivatives::ChainState {
             chain,
             links: &links,

@@ -85,8 +85,11 @@ pub struct ChainState<'a> {
 /// the frame's choice does not change), so the frame is free: the one whose poses fold to the
 /// fewest operations. Body 0's makes S₀ and body 0's inertia constant and drops q₀ from every
 /// other pose; body 1's also shortens the poses of the bodies beyond it.
+///
+/// A `frame` past the tip is the tip's.
 pub fn rnea_derivatives(g: &mut Graph, at: &ChainState, frame: usize) -> RneaDerivatives {
     let n = at.links.len();
+    debug_assert!(n > 0, "a model has at least one joint");
     let (joints, bodies) = forward_pass(g, at, frame.min(n - 1));
     let composites = backward_pass(g, bodies);
     let zero = g.zero();
@@ -145,9 +148,9 @@ fn composite_b(g: &mut Graph, c: &CompositeBody, x: &Motion) -> Force {
     ix.add(g, &xh)
 }
 
-/// Each body's pose in body `frame`'s coordinates, motion subspace, velocity, acceleration, and what the
-/// backward pass sums: inertia, its rate, momentum and `fₖ = Iₖ aₖ + vₖ ×* hₖ`
-/// (= `Iₖ aₖ + İₖ vₖ`).
+/// The forward sweep in body `frame`'s coordinates: each joint's `Sⱼ`, `ψ̇ⱼ` and `ψ̈ⱼ`, and each
+/// body's share of the backward pass's sums (inertia, its rate, momentum and
+/// `fₖ = Iₖ aₖ + vₖ ×* hₖ`, which is `Iₖ aₖ + İₖ vₖ`).
 fn forward_pass(g: &mut Graph, at: &ChainState, frame: usize) -> (Vec<Joint>, Vec<CompositeBody>) {
     let ChainState {
         chain,

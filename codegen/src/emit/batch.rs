@@ -203,39 +203,58 @@ impl Entry<'_> {
         }
     }
 
-    /// The runner of one instruction set: the scalar loop, or the lanes through `run_soa`.
+    /// The runner's name and parameters (inputs, then `out`).
+    fn runner_signature(&self) -> (Ident, Vec<TokenStream>) {
+        let (s, args) = (self.scalar(), self.args());
+        let n = Literal::usize_unsuffixed(self.spec.inputs[0].len);
+        let suffix = if self.single { "f32" } else { "f64" };
+        let runner = format_ident!("{}_batch{}_{suffix}", stem(self.spec), self.layout());
+        let mut params: Vec<TokenStream> = args.iter().map(|a| quote!(#a: &[[#s; #n]])).collect();
+        let out_type = self.out_type();
+        params.push(quote!(out: #out_type));
+        (runner, params)
+    }
+
+    /// The runner of a set without lanes for this precision: the scalar code state by state.
+    fn scalar_runner(&self) -> TokenStream {
+        let (rt, s, args) = (self.rt, self.scalar(), self.args());
+        let k = Literal::usize_unsuffixed(self.spec.roots.len());
+        let (runner, params) = self.runner_signature();
+        let call = self.scalar_call(&args.iter().map(|a| quote!(&#a[i])).collect::<Vec<_>>());
+        let first = &args[0];
+        let body = if self.soa {
+            quote! {
+                let states = #first.len();
+                for i in 0..states {
+                    #rt::batch::scatter_values::<#s, #k>(out, states, i, #call);
+                }
+            }
+        } else {
+            quote! {
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = #call;
+                }
+            }
+        };
+        quote! {
+            pub(super) fn #runner(#(#params),*) {
+                #body
+            }
+        }
+    }
+
+    /// The runner of one instruction set: the scalar loop, or the lanes through `run_soa`
+    /// (`run_soa_values` for structure-of-arrays results).
     fn runner(&self, set: &Set) -> TokenStream {
+        if scalar_path(set.feature, self.single) {
+            return self.scalar_runner();
+        }
         let rt = self.rt;
         let (s, args) = (self.scalar(), self.args());
         let n = Literal::usize_unsuffixed(self.spec.inputs[0].len);
         let k = Literal::usize_unsuffixed(self.spec.roots.len());
         let suffix = if self.single { "f32" } else { "f64" };
-        let runner = format_ident!("{}_batch{}_{suffix}", stem(self.spec), self.layout());
-        let params: Vec<TokenStream> = args.iter().map(|a| quote!(#a: &[[#s; #n]])).collect();
-        let out_type = self.out_type();
-        if scalar_path(set.feature, self.single) {
-            let call = self.scalar_call(&args.iter().map(|a| quote!(&#a[i])).collect::<Vec<_>>());
-            let first = &args[0];
-            let body = if self.soa {
-                quote! {
-                    let states = #first.len();
-                    for i in 0..states {
-                        #rt::batch::scatter_values::<#s, #k>(out, states, i, #call);
-                    }
-                }
-            } else {
-                quote! {
-                    for (i, o) in out.iter_mut().enumerate() {
-                        *o = #call;
-                    }
-                }
-            };
-            return quote! {
-                pub(super) fn #runner(#(#params,)* out: #out_type) {
-                    #body
-                }
-            };
-        }
+        let (runner, params) = self.runner_signature();
         let l = Literal::usize_unsuffixed(if self.single {
             set.lanes.1
         } else {
@@ -268,7 +287,7 @@ impl Entry<'_> {
         };
         quote! {
             #attrs
-            pub(super) fn #runner(#(#params,)* out: #out_type) {
+            pub(super) fn #runner(#(#params),*) {
                 // Cleared once per batch; every slot is written before it is read.
                 let mut t = [[0.0 as #s; #l]; #scratch];
                 #rt::batch::#run::<#s, #l, #n, #k>(
@@ -333,8 +352,9 @@ impl Entry<'_> {
         };
         let doc = format!(
             " `{}` of every state ({}), into `out` ({layout}), on the lanes the CPU \
-             has (see `symdyn_runtime::batch`). Every argument must hold the same number of \
-             states; a state with a NaN or huge angle is computed by the scalar code.",
+             has (see `symdyn_runtime::batch`). Every input must hold the same number of \
+             states, and `out` its values for as many; a state with a NaN or huge angle is \
+             computed by the scalar code.",
             self.spec.name,
             if self.single {
                 "single precision"

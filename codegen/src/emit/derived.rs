@@ -115,7 +115,7 @@ pub fn derivative_specs(e: &Expansion) -> Vec<FnSpec> {
     fdd.extend(&d.fd_dtau_dqd);
     // Which construction of ∂τ/∂q and ∂τ/∂q̇ the generator kept (an empty line is dropped).
     let how = |c: Option<JacobianConstruction>| match c {
-        Some(c) => format!("Built by {c}: of the two, the one with fewer operations here."),
+        Some(c) => format!("Built by {c}: of the constructions tried, the fewest operations here."),
         None => String::new(),
     };
     let (how_id, how_fd) = (

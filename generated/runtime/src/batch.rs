@@ -196,7 +196,9 @@ pub fn check_batch_values(
     values: usize,
 ) -> Result<(), BatchLengthError> {
     check_batch(inputs)?;
-    let expected = inputs.first().map_or(0, |l| l.1) * values;
+    let states = inputs.first().map_or(0, |l| l.1);
+    // A product past usize is a length no `out` can have (saturating keeps it unequal).
+    let expected = states.saturating_mul(values);
     if out == expected {
         Ok(())
     } else {

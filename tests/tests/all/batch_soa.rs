@@ -2,14 +2,16 @@
 //! `out[k · states + s]`) of every batched function of Baxter and the UR5, on every instruction
 //! set this CPU has, bit-identical to the per-state batches (which `batch_functions` holds to
 //! the scalar code): over batch lengths 0, 1, 5 (less than a group) and 1003 (a padded last
-//! group), with a huge-angle state (the scalar path inside a batch) and a NaN state among them.
+//! group), with huge-angle states (the scalar path inside a batch and in its last, partial
+//! group) and a NaN state among them.
 
 use symdyn_generated::batch;
 use symdyn_generated::{Robot, baxter_left, ur5};
 use symdyn_tests::*;
 
 /// `count` random states (q, q̇, and a third vector used as τ or q̈) within `robot`'s limits; of
-/// 1003, one has q₀ = 3·10⁵ rad (the lanes hand its group to the scalar code) and one a NaN.
+/// 1003, one has q₀ = 3·10⁵ rad (the lanes hand its group to the scalar code), one a NaN, and
+/// the last a huge angle too (the partial last group by the scalar code).
 fn states<const N: usize>(robot: &impl Robot<N>, count: usize, seed: u64) -> [Vec<[f64; N]>; 3] {
     let mut rng = Rng::new(seed);
     let mut out: [Vec<[f64; N]>; 3] = Default::default();
@@ -21,6 +23,10 @@ fn states<const N: usize>(robot: &impl Robot<N>, count: usize, seed: u64) -> [Ve
         }
         if count > 100 && k == count / 3 {
             q[1] = f64::NAN;
+        }
+        // The partial last group's scalar path.
+        if count > 100 && k == count - 1 {
+            q[2] = -3.0e5;
         }
         out[0].push(q);
         out[1].push(s.qd.try_into().unwrap());
@@ -236,6 +242,7 @@ fn a_structure_of_arrays_result_of_the_wrong_length_is_an_error() {
             .contains("69 values, expected 70 (7 per state)"),
         "{err}"
     );
+    assert!(out.iter().all(|&v| v == -1.0), "nothing written");
     let mut out = vec![-1.0; k * 10];
     let err = baxter_left::bias_batch_soa(&q, &qd[1..], &mut out).unwrap_err();
     assert_eq!((err.argument, err.found), ("qd", 9));

@@ -227,7 +227,7 @@ macro_rules! soa_rows {
                 done.map_or(f64::NAN, |()| f64::from(soa32[4 * BATCH - 1]))
             },
         );
-        pairs.push(("all_f32_batch_vs_soa".to_string(), a, b));
+        pairs.push(("all_batch_vs_soa_f32".to_string(), a, b));
         pairs
             .into_iter()
             .map(|(name, a, b)| Row {
