@@ -238,11 +238,8 @@ pub fn sweep_cmd<R: Robot<7> + Sync>(robot: &R, args: &SweepArgs) -> Result<(), 
 mod tests {
     use super::*;
 
-    fn scratch(name: &str) -> PathBuf {
-        let d = std::env::temp_dir().join(format!("symdyn-ctl-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&d);
-        std::fs::create_dir_all(&d).unwrap();
-        d
+    fn scratch(name: &str) -> symdyn_test_support::Scratch {
+        symdyn_test_support::Scratch::new(&format!("ctl-{name}"))
     }
 
     fn args(delay: f64, out: PathBuf) -> SimulateArgs {

@@ -258,8 +258,7 @@ mod tests {
     /// Exactly the cap passes, one more is refused before it is stored, in both formats.
     #[test]
     fn the_sample_cap_is_exact() {
-        let dir = std::env::temp_dir().join(format!("symdyn-cap-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
+        let dir = symdyn_test_support::Scratch::new("cap");
         let csv = |rows: usize| {
             let mut s = "q1,qd1,qdd1,tau1\n".to_string();
             s += &"0,0,0,0\n".repeat(rows);

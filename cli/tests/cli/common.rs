@@ -3,9 +3,9 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use serde_json::Value;
+pub use symdyn_test_support::Scratch;
 
 /// The workspace root (the binary runs there, so relative robot paths work).
 pub fn root() -> PathBuf {
@@ -80,12 +80,7 @@ pub fn flat(v: &Value) -> Vec<f64> {
 }
 
 /// A fresh, empty temporary folder for one test (its own even if another test of the binary
-/// uses the same tag).
-pub fn temp(tag: &str) -> PathBuf {
-    static NEXT: AtomicUsize = AtomicUsize::new(0);
-    let n = NEXT.fetch_add(1, Ordering::Relaxed);
-    let d = std::env::temp_dir().join(format!("symdyn-cli-{tag}-{}-{n}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+/// uses the same tag), removed with its contents when the returned value is dropped.
+pub fn temp(tag: &str) -> Scratch {
+    Scratch::new(&format!("cli-{tag}"))
 }

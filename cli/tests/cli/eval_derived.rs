@@ -45,8 +45,7 @@ fn three_paths_agree_on_kinematics_and_derivatives() {
     let compiled = eval("baxter_left", &[&only]);
     let numeric = eval("baxter_left", &[&only, "--numeric"]);
     // A copy of the robot file elsewhere is not compiled in: interpreted.
-    let dir = std::env::temp_dir().join(format!("symdyn-derived-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = symdyn_test_support::Scratch::new("derived");
     let copy = dir.join("baxter_left.toml");
     std::fs::copy(root().join("generated/robots/baxter_left.toml"), &copy).unwrap();
     let interpreted = eval(copy.to_str().unwrap(), &[&only]);
@@ -65,8 +64,7 @@ fn three_paths_agree_on_kinematics_and_derivatives() {
 #[test]
 fn only_limits_fields_and_rejects_unknown_ones() {
     // A states file with only q, q̇, q̈ (the fixture's states carry M, C, … of their own).
-    let dir = std::env::temp_dir().join(format!("symdyn-only-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = symdyn_test_support::Scratch::new("only");
     let states = dir.join("states.json");
     let q = "[0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]";
     let doc = format!(r#"{{"states": [{{"q": {q}, "qd": {q}, "qdd": {q}}}]}}"#);
@@ -123,8 +121,7 @@ fn regressor_fields_reproduce_tau() {
         .map(|(_, v)| v.trim_end_matches('}').trim().parse().unwrap())
         .collect();
     assert_eq!(armature.len(), 7, "armature of every joint");
-    let dir = std::env::temp_dir().join(format!("symdyn-regressor-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = symdyn_test_support::Scratch::new("regressor");
     let copy = dir.join("renamed.toml");
     std::fs::copy(
         root().join("generated/robots/baxter_left.urdf"),

@@ -17,20 +17,21 @@ fn states(dir: &Path, n: usize) -> PathBuf {
 
 /// The Puma 560's robot file without its `acknowledge_warnings` key, as a user would write it,
 /// in a fresh folder: its documented figures are warnings again.
-fn unacknowledged_puma(tag: &str) -> PathBuf {
+fn unacknowledged_puma(tag: &str) -> (Scratch, PathBuf) {
     let src = std::fs::read_to_string(root().join("generated/robots/puma560.toml")).unwrap();
     let line = src
         .lines()
         .find(|l| l.starts_with("acknowledge_warnings"))
         .expect("puma560.toml acknowledges its warnings");
-    let file = temp(tag).join("puma_user.toml");
+    let dir = temp(tag);
+    let file = dir.join("puma_user.toml");
     std::fs::write(&file, src.replacen(line, "", 1)).unwrap();
-    file
+    (dir, file)
 }
 
 #[test]
 fn stats_and_generate_print_the_warnings() {
-    let file = unacknowledged_puma("warnings");
+    let (_dir, file) = unacknowledged_puma("warnings");
     let file = file.to_str().unwrap();
     let o = symdyn(&["stats", file]);
     let out = text(&o.stdout);
@@ -60,8 +61,10 @@ fn stats_and_generate_print_the_warnings() {
 
 #[test]
 fn strict_refuses_what_would_be_a_warning() {
-    let src = std::fs::read_to_string(unacknowledged_puma("strict")).unwrap();
-    let file = temp("strict-copy").join("puma_strict.toml");
+    let (_dir, puma) = unacknowledged_puma("strict");
+    let src = std::fs::read_to_string(puma).unwrap();
+    let d = temp("strict-copy");
+    let file = d.join("puma_strict.toml");
     std::fs::write(
         &file,
         src.replacen("\n[[link]]", "\nstrict = true\n[[link]]", 1),

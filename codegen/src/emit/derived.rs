@@ -180,8 +180,9 @@ pub fn wrappers(n: usize, rt: &TokenStream) -> TokenStream {
             let f = tool_pose_jacobian_flat(q);
             (#rt::__reshape::<4, 4>(&f[..16]), #rt::__reshape::<6, #nl>(&f[16..]))
         }
-        /// ∂τ/∂q and ∂τ/∂q̇ at (q, q̇, q̈), by symbolic differentiation of inverse dynamics;
-        /// `[i][j]` is ∂τᵢ/∂xⱼ (∂τ/∂q̈ is the mass matrix).
+        /// ∂τ/∂q and ∂τ/∂q̇ at (q, q̇, q̈); `[i][j]` is ∂τᵢ/∂xⱼ (∂τ/∂q̈ is the mass matrix).
+        /// `inverse_dynamics_derivatives_flat` says which construction the generator kept for
+        /// this robot (the analytic Newton–Euler derivatives or the symbolic ones).
         #[inline]
         pub fn inverse_dynamics_derivatives(
             q: &[f64; #nl],

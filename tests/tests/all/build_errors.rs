@@ -8,9 +8,7 @@ use std::process::Command;
 #[test]
 fn build_rs_reports_a_bad_robot_file_with_cargo_error() {
     let root = symdyn_tests::workspace_root();
-    let dir = std::env::temp_dir().join(format!("symdyn-bad-robots-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = symdyn_test_support::Scratch::new("bad-robots");
     let good = std::fs::read_to_string(root.join("generated/robots/baxter_left.toml")).unwrap();
     std::fs::write(dir.join("baxter_left.toml"), &good).unwrap();
     // The second link's mass made negative.
@@ -25,7 +23,7 @@ fn build_rs_reports_a_bad_robot_file_with_cargo_error() {
         .current_dir(&root)
         .env_remove("RUSTFLAGS")
         .env_remove("CARGO_TARGET_DIR")
-        .env("SYMDYN_ROBOTS_DIR", &dir)
+        .env("SYMDYN_ROBOTS_DIR", dir.path())
         .args([
             "build",
             "--offline",
@@ -38,7 +36,6 @@ fn build_rs_reports_a_bad_robot_file_with_cargo_error() {
         .output()
         .expect("run cargo");
     let stderr = String::from_utf8_lossy(&out.stderr);
-    let _ = std::fs::remove_dir_all(&dir);
     assert!(
         !out.status.success(),
         "a bad robot file must fail the build:\n{stderr}"

@@ -38,9 +38,7 @@ fn builder_prints_rerun_if_changed_for_the_urdf() {
     if let Some(robot) = std::env::var_os(CHILD) {
         return child(Path::new(&robot));
     }
-    let dir = std::env::temp_dir().join(format!("symdyn-builder-rerun-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = symdyn_test_support::Scratch::new("builder-rerun");
     let urdf = fixtures().join("lumped_arm.urdf");
     let robot = dir.join("lumped.toml");
     std::fs::write(
@@ -62,7 +60,6 @@ fn builder_prints_rerun_if_changed_for_the_urdf() {
         .output()
         .expect("run the child");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    let _ = std::fs::remove_dir_all(&dir);
     assert!(out.status.success(), "child failed:\n{stdout}");
     // The test harness prints `test … ` on the same line as the first directive.
     let directives: Vec<&str> = stdout
@@ -125,9 +122,7 @@ fn builder_prints_model_warnings_for_cargo() {
     if let Some(robot) = std::env::var_os(CHILD) {
         return child(Path::new(&robot));
     }
-    let dir = std::env::temp_dir().join(format!("symdyn-builder-warn-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = symdyn_test_support::Scratch::new("builder-warn");
     let robot = dir.join("ur5_point_mass.toml");
     let fixture = symdyn_tests::workspace_root().join("tests/robots/ur5_point_mass.toml");
     std::fs::copy(&fixture, &robot).unwrap();
@@ -137,7 +132,6 @@ fn builder_prints_model_warnings_for_cargo() {
         .output()
         .expect("run the child");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    let _ = std::fs::remove_dir_all(&dir);
     assert!(out.status.success(), "child failed:\n{stdout}");
     let warnings: Vec<&str> = stdout
         .lines()
@@ -173,9 +167,7 @@ fn builder_leaves_out_acknowledged_warnings() {
     if let Some(robot) = std::env::var_os(CHILD) {
         return child(Path::new(&robot));
     }
-    let dir = std::env::temp_dir().join(format!("symdyn-builder-ack-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = symdyn_test_support::Scratch::new("builder-ack");
     let robot = dir.join("ur5_point_mass.toml");
     let fixture = symdyn_tests::workspace_root().join("tests/robots/ur5_point_mass.toml");
     let text = std::fs::read_to_string(&fixture).unwrap().replacen(
@@ -190,7 +182,6 @@ fn builder_leaves_out_acknowledged_warnings() {
         .output()
         .expect("run the child");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    let _ = std::fs::remove_dir_all(&dir);
     assert!(out.status.success(), "child failed:\n{stdout}");
     let warnings: Vec<&str> = stdout
         .lines()
@@ -212,8 +203,7 @@ fn builder_leaves_out_acknowledged_warnings() {
 /// without a key regenerates it.
 #[test]
 fn builder_skips_robots_whose_files_did_not_change() {
-    let dir = std::env::temp_dir().join(format!("symdyn-builder-skip-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+    let dir = symdyn_test_support::Scratch::new("builder-skip");
     let (robots, out) = (dir.join("robots"), dir.join("out"));
     std::fs::create_dir_all(&robots).unwrap();
     std::fs::create_dir_all(&out).unwrap();
@@ -264,5 +254,4 @@ fn builder_skips_robots_whose_files_did_not_change() {
     assert!(!out.join("planar_two_link.key").exists());
     assert_eq!(run(true, 1500), ["planar_two_link", "second"]);
     assert!(run(true, 1500).is_empty());
-    let _ = std::fs::remove_dir_all(&dir);
 }

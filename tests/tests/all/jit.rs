@@ -10,7 +10,7 @@
 
 use symdyn_generated::{Argument, CallError, Function};
 use symdyn_session::{BackendChoice, Evaluator, Failure};
-use symdyn_test_support::{Rng, workspace_root};
+use symdyn_test_support::{Rng, Scratch, workspace_root};
 use symdyn_tests::rel_err;
 
 /// Evaluates `f` at one state, one fresh buffer per result.
@@ -170,13 +170,10 @@ fn a_robot_file_that_is_not_compiled_in_gets_the_jit() {
     // Forcing the compiled code of a robot that is not compiled in is an error.
     let sel = symdyn_session::select(edited.to_str().unwrap()).unwrap();
     assert!(Evaluator::with_backend(sel, BackendChoice::Compiled).is_err());
-    let _ = std::fs::remove_dir_all(dir);
 }
 
-fn tempfile_dir() -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("symdyn-jit-test-{}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tempfile_dir() -> Scratch {
+    Scratch::new("jit-test")
 }
 
 #[test]

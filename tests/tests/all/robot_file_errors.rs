@@ -1,9 +1,10 @@
 //! Bad robot files are rejected with an error (never a panic) naming the file, the link and
 //! the field at fault; `Builder` on a bad file writes nothing.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use symdyn_model::{MAX_DOF, ModelError, load_robot_file, parse_robot_str};
+use symdyn_test_support::Scratch;
 use symdyn_tests::PLANAR_TOML;
 
 const FILE: &str = "bad_arm.toml";
@@ -316,11 +317,8 @@ fn invalid_toml_and_missing_file() {
     assert!(e.to_string().contains("/nonexistent/arm.toml"), "{e}");
 }
 
-fn temp_dir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("symdyn-tests-{tag}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn temp_dir(tag: &str) -> Scratch {
+    Scratch::new(&format!("tests-{tag}"))
 }
 
 /// A load through the file system names the path.

@@ -107,13 +107,11 @@ pub fn load_urdf_str(
     tip: &str,
     extra: &str,
 ) -> Result<Model, ModelError> {
-    let dir = std::env::temp_dir().join(format!("symdyn_urdf_{}_{tag}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = symdyn_test_support::Scratch::new(&format!("urdf-{tag}"));
     std::fs::write(dir.join("robot.urdf"), urdf).unwrap();
     let toml = format!(
         "name = \"t\"\nurdf = \"robot.urdf\"\nbase_link = \"{base}\"\ntip_link = \"{tip}\"\n{extra}\n"
     );
     let r = parse_robot_str("robot.toml", &dir, &toml);
-    let _ = std::fs::remove_dir_all(&dir);
     r
 }
