@@ -6,9 +6,12 @@
 //! the copy at run time (`symdyn_runtime::batch`) and fall back to the scalar code (the plain
 //! f64 functions, the `generic` module's f32 ones) for states the lanes cannot take.
 //!
-//! Only the functions in [`BATCHED`] get lane copies: they are what samplers, identification
-//! and the predictor call in bulk, and each copy costs compile time (five copies per function).
-//! The derivatives and the full regressor (thousands of operations each) are left out.
+//! Only the functions in [`BATCHED`] get lane copies: they are what samplers, identification,
+//! the predictor and MPC or DDP rollouts call in bulk, and each copy costs compile time (five
+//! copies per function). The full regressor is left out. The forward-dynamics derivatives'
+//! lanes compute what their scalar function does (the LDLᵀ factors, q̈ and ∂τ/∂x); each state
+//! is then solved in place by the runtime (`forward_dynamics_derivatives_in_place`), so their
+//! batches have the per-state layout only.
 
 use proc_macro2::{Ident, Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -21,7 +24,7 @@ use super::spec::Soa;
 use super::spec::{FnSpec, Input, Output};
 
 /// The functions with batched entry points, by their name in the `generic` module.
-pub const BATCHED: [&str; 8] = [
+pub const BATCHED: [&str; 10] = [
     "dynamics_flat",
     "forward_dynamics",
     "inverse_dynamics",
@@ -30,7 +33,15 @@ pub const BATCHED: [&str; 8] = [
     "mass_matrix",
     "tool_pose_jacobian_flat",
     "base_regressor_flat",
+    "inverse_dynamics_derivatives_flat",
+    "forward_dynamics_derivatives_flat",
 ];
+
+/// Whether a batched function's lanes leave a solve to do per state: the forward-dynamics
+/// derivatives, whose entry points return q̈ and ∂q̈/∂x rather than the factors.
+fn solves_per_state(spec: &FnSpec) -> bool {
+    spec.name == "forward_dynamics_derivatives_flat"
+}
 
 /// `dynamics_flat`: M, C, G and M⁻¹ in one array (the generic and batched form of `dynamics`).
 pub(super) fn dynamics_flat(e: &Expansion) -> FnSpec {
@@ -342,7 +353,12 @@ impl Entry<'_> {
                 None => arms.push(quote!(_ => #m::#runner(#(#args,)* out),)),
             }
         }
-        let layout = if self.soa {
+        let layout = if solves_per_state(self.spec) {
+            format!(
+                "one entry per state: q̈ (n), ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ = M⁻¹ (n² each, row-major), \
+                 {k} values, the lanes' LDLᵀ factors and ∂τ/∂x solved state by state"
+            )
+        } else if self.soa {
             format!(
                 "structure of arrays: value k of state s at `out[k * states + s]`, {k} values \
                  per state, the results left in the lanes' layout"
@@ -355,7 +371,11 @@ impl Entry<'_> {
              has (see `symdyn_runtime::batch`). Every input must hold the same number of \
              states, and `out` its values for as many; a state with a NaN or huge angle is \
              computed by the scalar code.",
-            self.spec.name,
+            if solves_per_state(self.spec) {
+                "forward_dynamics_derivatives"
+            } else {
+                &self.spec.name
+            },
             if self.single {
                 "single precision"
             } else {
@@ -363,6 +383,15 @@ impl Entry<'_> {
             }
         );
         let out_type = self.out_type();
+        let solve = if solves_per_state(self.spec) {
+            quote! {
+                for o in out.iter_mut() {
+                    #rt::forward_dynamics_derivatives_in_place::<#s, #n>(o);
+                }
+            }
+        } else {
+            TokenStream::new()
+        };
         quote! {
             #[doc = #doc]
             pub fn #f(#(#params,)* out: #out_type) -> Result<(), #rt::batch::BatchLengthError> {
@@ -370,6 +399,7 @@ impl Entry<'_> {
                 match #rt::batch::instruction_set() {
                     #(#arms)*
                 }
+                #solve
                 Ok(())
             }
         }
@@ -406,10 +436,14 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
     let lens = specs.iter().map(|spec| {
         let c = format_ident!("{}_LEN", stem(spec).to_uppercase());
         let k = Literal::usize_unsuffixed(spec.roots.len());
-        let doc = format!(
-            " Values per state of `{0}_batch` (and per state of `{0}_batch_soa`'s `out`).",
-            stem(spec)
-        );
+        let doc = if solves_per_state(spec) {
+            format!(" Values per state of `{}_batch`.", stem(spec))
+        } else {
+            format!(
+                " Values per state of `{0}_batch` (and per state of `{0}_batch_soa`'s `out`).",
+                stem(spec)
+            )
+        };
         quote!(#[doc = #doc] pub const #c: usize = #k;)
     });
     let entries = specs
@@ -424,13 +458,20 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
     }
 }
 
-/// The four entry points of a batched function: f64 and f32, each with one array per state
-/// and with structure-of-arrays results.
-fn entries<'a>(spec: &'a FnSpec, rt: &'a TokenStream) -> [Entry<'a>; 4] {
-    [(false, false), (true, false), (false, true), (true, true)].map(|(single, soa)| Entry {
-        spec,
-        single,
-        rt,
-        soa,
+/// The entry points of a batched function: f64 and f32, each with one array per state and
+/// (unless each state is solved afterwards) with structure-of-arrays results.
+fn entries<'a>(spec: &'a FnSpec, rt: &'a TokenStream) -> impl Iterator<Item = Entry<'a>> {
+    let layouts: &[bool] = if solves_per_state(spec) {
+        &[false]
+    } else {
+        &[false, true]
+    };
+    layouts.iter().flat_map(move |&soa| {
+        [false, true].map(|single| Entry {
+            spec,
+            single,
+            rt,
+            soa,
+        })
     })
 }

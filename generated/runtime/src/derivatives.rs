@@ -1,7 +1,7 @@
 //! Derivatives of inverse and forward dynamics, and the allocation-free LDLᵀ solves that turn
 //! the first into the second.
 
-use crate::Robot;
+use crate::{Robot, Scalar};
 
 /// `∂τ/∂q` and `∂τ/∂q̇` of inverse dynamics at one state; `[i][j]` is `∂τᵢ/∂xⱼ`. (`∂τ/∂q̈`
 /// is M.)
@@ -29,7 +29,7 @@ pub struct ForwardDynamicsDerivatives<const N: usize> {
 /// Analytic derivatives of the dynamics.
 ///
 /// Beside [`Robot`] because a hand-written robot has no generic way to differentiate its
-/// inverse dynamics; every generated robot implements it (symbolic derivatives). Forward
+/// inverse dynamics; every generated robot implements it (generated derivatives). Forward
 /// dynamics derivatives have a default composed from the rest, which generated robots replace
 /// by one function that reuses the LDLᵀ factors of M.
 pub trait Derivatives<const N: usize>: Robot<N> {
@@ -75,20 +75,20 @@ pub trait Derivatives<const N: usize>: Robot<N> {
 #[inline]
 // Index loops: each step reads one row of the factor and updates rows of `b` split apart.
 #[allow(clippy::needless_range_loop)]
-pub fn ldl_solve<const N: usize>(factor: &[[f64; N]; N], b: &mut [[f64; N]; N]) {
+pub fn ldl_solve<S: Scalar, const N: usize>(factor: &[[S; N]; N], b: &mut [[S; N]; N]) {
     for i in 1..N {
         for k in 0..i {
             let l = factor[i][k];
             let (done, rest) = b.split_at_mut(i);
             for (x, y) in rest[0].iter_mut().zip(&done[k]) {
-                *x -= l * y;
+                *x = *x - l * *y;
             }
         }
     }
     for (i, row) in b.iter_mut().enumerate() {
         let dinv = factor[i][i];
         for x in row.iter_mut() {
-            *x *= dinv;
+            *x = *x * dinv;
         }
     }
     for i in (0..N).rev() {
@@ -96,7 +96,7 @@ pub fn ldl_solve<const N: usize>(factor: &[[f64; N]; N], b: &mut [[f64; N]; N]) 
             let l = factor[k][i];
             let (head, tail) = b.split_at_mut(k);
             for (x, y) in head[i].iter_mut().zip(&tail[0]) {
-                *x -= l * y;
+                *x = *x - l * *y;
             }
         }
     }
@@ -126,6 +126,44 @@ pub fn forward_dynamics_derivatives_from_ldl<const N: usize>(
         }
     }
     out
+}
+
+/// Turns one state's `forward_dynamics_derivatives_flat` result, `[factors of M (n²), q̈ (n),
+/// ∂τ/∂q (n²), ∂τ/∂q̇ (n²)]`, in place into `[q̈ (n), ∂q̈/∂q (n²), ∂q̈/∂q̇ (n²), ∂q̈/∂τ = M⁻¹
+/// (n²)]`, matrices row-major: what the batched `forward_dynamics_derivatives_batch` entry
+/// points run on each state after the lanes.
+///
+/// In f64 it performs the operations of [`forward_dynamics_derivatives_from_ldl`] in the same
+/// order, so a batch equals the scalar `forward_dynamics_derivatives` bit for bit.
+///
+/// # Panics
+/// If `flat` does not hold `3 n² + n` values.
+#[inline]
+pub fn forward_dynamics_derivatives_in_place<S: Scalar, const N: usize>(flat: &mut [S]) {
+    let nn = N * N;
+    assert_eq!(flat.len(), 3 * nn + N, "forward-dynamics derivatives of {N} joints");
+    let matrix = |at: usize| -> [[S; N]; N] {
+        core::array::from_fn(|i| core::array::from_fn(|j| flat[at + i * N + j]))
+    };
+    let factor = matrix(0);
+    let qdd: [S; N] = core::array::from_fn(|i| flat[nn + i]);
+    let mut dq = matrix(nn + N);
+    let mut dqd = matrix(2 * nn + N);
+    let mut dtau: [[S; N]; N] =
+        core::array::from_fn(|i| core::array::from_fn(|j| S::c(f64::from(i == j))));
+    ldl_solve(&factor, &mut dq);
+    ldl_solve(&factor, &mut dqd);
+    ldl_solve(&factor, &mut dtau);
+    flat[..N].copy_from_slice(&qdd);
+    let blocks = [(&dq, true), (&dqd, true), (&dtau, false)];
+    for (b, (m, negate)) in blocks.into_iter().enumerate() {
+        let at = N + b * nn;
+        for (i, row) in m.iter().enumerate() {
+            for (j, &x) in row.iter().enumerate() {
+                flat[at + i * N + j] = if negate { -x } else { x };
+            }
+        }
+    }
 }
 
 /// [`ldl_solve`] on flat row-major slices for an `n` known only at run time (interpreters):

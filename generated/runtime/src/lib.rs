@@ -44,7 +44,8 @@ pub use any_derived::copy_rows as __copy_rows;
 pub use catalogue::{Argument, Availability, Counts, Dims, Function, Output, Shape};
 pub use derivatives::{
     Derivatives, ForwardDynamicsDerivatives, InverseDynamicsDerivatives,
-    forward_dynamics_derivatives_from_ldl, ldl_solve, ldl_solve_flat,
+    forward_dynamics_derivatives_from_ldl, forward_dynamics_derivatives_in_place, ldl_solve,
+    ldl_solve_flat,
 };
 pub use inverse::InverseDynamics;
 #[doc(hidden)]

@@ -184,6 +184,9 @@ fn batched_calls_do_not_allocate() {
     let mut qdd = vec![[0.0; 7]; 37];
     let mut pose = vec![[0.0; bl::TOOL_POSE_JACOBIAN_LEN]; 37];
     let mut yb = vec![[0.0; bl::BASE_REGRESSOR_LEN]; 37];
+    let mut did = vec![[0.0; bl::INVERSE_DYNAMICS_DERIVATIVES_LEN]; 37];
+    let mut fdd = vec![[0.0; bl::FORWARD_DYNAMICS_DERIVATIVES_LEN]; 37];
+    let mut fdd32 = vec![[0.0f32; bl::FORWARD_DYNAMICS_DERIVATIVES_LEN]; 37];
     let count = allocations(|| {
         bl::dynamics_batch(&q, &qd, &mut out).unwrap();
         bl::dynamics_batch_f32(&q32, &q32, &mut out32).unwrap();
@@ -192,6 +195,9 @@ fn batched_calls_do_not_allocate() {
         bl::gravity_batch(&q, &mut qdd).unwrap();
         bl::tool_pose_jacobian_batch(&q, &mut pose).unwrap();
         bl::base_regressor_batch(&q, &qd, &qd, &mut yb).unwrap();
+        bl::inverse_dynamics_derivatives_batch(&q, &qd, &qd, &mut did).unwrap();
+        bl::forward_dynamics_derivatives_batch(&q, &qd, &qd, &mut fdd).unwrap();
+        bl::forward_dynamics_derivatives_batch_f32(&q32, &q32, &q32, &mut fdd32).unwrap();
         std::hint::black_box(bl::dynamics_batch(&q, &qd[1..], &mut out).unwrap_err());
     });
     assert_eq!(count, 0, "batched calls allocated {count} times");

@@ -54,6 +54,46 @@ fn flat<const N: usize, const K: usize>(m: [[f64; N]; N]) -> [f64; K] {
     std::array::from_fn(|i| m[i / N][i % N])
 }
 
+/// `forward_dynamics_derivatives`'s result in the batches' layout: q̈, then ∂q̈/∂q, ∂q̈/∂q̇ and
+/// ∂q̈/∂τ row-major.
+fn fd_derivatives_flat<const N: usize, const K: usize>(
+    d: &symdyn_runtime::ForwardDynamicsDerivatives<N>,
+) -> [f64; K] {
+    let v: Vec<f64> = [
+        &d.qdd[..],
+        d.dqdd_dq.as_flattened(),
+        d.dqdd_dqd.as_flattened(),
+        d.dqdd_dtau.as_flattened(),
+    ]
+    .concat();
+    v.try_into().unwrap()
+}
+
+/// An f32 state in f64 (exactly).
+fn widen<const N: usize>(x: &[f32; N]) -> [f64; N] {
+    x.map(f64::from)
+}
+
+/// Asserts that every f32 result is within single precision of the f64 one at the same (f32)
+/// state, relative to the largest magnitude of its state's result (the solve mixes them), for
+/// the states `take` says (the huge angle's sine is not representable to f32's precision).
+fn single_precision_close<const K: usize>(
+    what: &str,
+    got: &[[f32; K]],
+    take: impl Fn(usize) -> bool,
+    want: impl Fn(usize) -> [f64; K],
+) {
+    for (k, g) in got.iter().enumerate().filter(|(k, _)| take(*k)) {
+        let w = want(k);
+        let scale = w.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+        let worst = g
+            .iter()
+            .zip(&w)
+            .fold(0.0f64, |m, (a, b)| m.max((f64::from(*a) - b).abs()));
+        assert!(worst <= 1e-4 * scale, "{what}: state {k}: {worst:e} of {scale:e}");
+    }
+}
+
 /// The checks of one robot module, for every batched function.
 macro_rules! check_robot {
     ($m:ident, $robot:expr, $n:literal) => {{
@@ -150,6 +190,46 @@ macro_rules! check_robot {
             same_bits(&at("base_regressor f32"), &y32, |k| {
                 r::generic::base_regressor_flat::<f32>(&q32[k], &qd32[k], &x32[k])
             });
+
+            // The derivatives: ∂τ/∂x against the scalar flat function, and q̈ with ∂q̈/∂x
+            // (the lanes' factors solved state by state) against the scalar function, which
+            // solves through `forward_dynamics_derivatives_from_ldl`.
+            let mut d = vec![[0.0; r::INVERSE_DYNAMICS_DERIVATIVES_LEN]; len];
+            r::inverse_dynamics_derivatives_batch(&q, &qd, &x, &mut d).unwrap();
+            same_bits(&at("inverse_dynamics_derivatives"), &d, |k| {
+                r::inverse_dynamics_derivatives_flat(&q[k], &qd[k], &x[k])
+            });
+            let mut f = vec![[0.0; r::FORWARD_DYNAMICS_DERIVATIVES_LEN]; len];
+            r::forward_dynamics_derivatives_batch(&q, &qd, &x, &mut f).unwrap();
+            same_bits(&at("forward_dynamics_derivatives"), &f, |k| {
+                fd_derivatives_flat(&r::forward_dynamics_derivatives(&q[k], &qd[k], &x[k]))
+            });
+            let mut d32 = vec![[0.0f32; r::INVERSE_DYNAMICS_DERIVATIVES_LEN]; len];
+            r::inverse_dynamics_derivatives_batch_f32(&q32, &qd32, &x32, &mut d32).unwrap();
+            same_bits(&at("inverse_dynamics_derivatives f32"), &d32, |k| {
+                r::generic::inverse_dynamics_derivatives_flat::<f32>(&q32[k], &qd32[k], &x32[k])
+            });
+            // f32 forward derivatives: the lanes against the scalar f32 code, and the solved
+            // result against the f64 one to single precision (the solve is the runtime's, so
+            // the f64 comparison is what holds it).
+            let mut f32s_out = vec![[0.0f32; r::FORWARD_DYNAMICS_DERIVATIVES_LEN]; len];
+            r::forward_dynamics_derivatives_batch_f32(&q32, &qd32, &x32, &mut f32s_out).unwrap();
+            same_bits(&at("forward_dynamics_derivatives f32"), &f32s_out, |k| {
+                let mut v =
+                    r::generic::forward_dynamics_derivatives_flat::<f32>(&q32[k], &qd32[k], &x32[k]);
+                symdyn_runtime::forward_dynamics_derivatives_in_place::<f32, N>(&mut v);
+                v
+            });
+            let ordinary = |k: usize| q32[k].iter().all(|a| a.abs() < 1.0e4);
+            single_precision_close(
+                &at("forward_dynamics_derivatives f32"),
+                &f32s_out,
+                ordinary,
+                |k| {
+                    let (q, qd, x) = (widen(&q32[k]), widen(&qd32[k]), widen(&x32[k]));
+                    fd_derivatives_flat(&r::forward_dynamics_derivatives(&q, &qd, &x))
+                },
+            );
 
             // Lengths that disagree are an error naming the argument, not a panic.
             let err = r::inverse_dynamics_batch(&q, &qd, &x[1..], &mut v).unwrap_err();

@@ -141,6 +141,26 @@ macro_rules! check_robot {
                     &x
                 );
                 same_as_per_state!(
+                    at("inverse_dynamics_derivatives"),
+                    r::inverse_dynamics_derivatives_batch,
+                    r::inverse_dynamics_derivatives_batch_soa,
+                    r::INVERSE_DYNAMICS_DERIVATIVES_LEN,
+                    0.0,
+                    &q,
+                    &qd,
+                    &x
+                );
+                same_as_per_state!(
+                    at("inverse_dynamics_derivatives f32"),
+                    r::inverse_dynamics_derivatives_batch_f32,
+                    r::inverse_dynamics_derivatives_batch_soa_f32,
+                    r::INVERSE_DYNAMICS_DERIVATIVES_LEN,
+                    0.0f32,
+                    &q32,
+                    &qd32,
+                    &x32
+                );
+                same_as_per_state!(
                     at("dynamics f32"),
                     r::dynamics_batch_f32,
                     r::dynamics_batch_soa_f32,

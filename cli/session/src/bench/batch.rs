@@ -1,7 +1,8 @@
 //! The batched and single-precision rows of the robots generated with batches (Baxter and the
 //! UR5), ns per state; the `_vs_soa` rows time the structure-of-arrays results against the
-//! per-state ones. Their baselines are the scalar rows of the same run (`all`,
-//! `forward_dynamics`, `inverse_dynamics`, …).
+//! per-state ones, and the derivative batches (`*_derivatives_batch`) are timed against the
+//! scalar function over the same states in alternating rounds. The other rows' baselines are
+//! the scalar rows of the same run (`all`, `forward_dynamics`, `inverse_dynamics`, …).
 
 use std::time::Duration;
 
@@ -62,6 +63,7 @@ macro_rules! rows_of {
             done.map_or(f64::NAN, |()| x)
         };
         let mut rows = soa_rows!(r, q, qd, q32, qd32, budget, isa);
+        rows.extend(derivative_rows!(r, q, qd, tau, q32, qd32, tau32, budget, isa));
         rows.extend([
             row(
                 "all_batch",
@@ -235,6 +237,65 @@ macro_rules! soa_rows {
                 ..row(&name, b, $isa)
             })
             .collect::<Vec<Row>>()
+    }};
+}
+
+/// The derivative batches against the scalar functions over the same 1024 states, in
+/// alternating rounds (`scalar_ns`, `batch_ns`, `ratio` = scalar / batch, the speed-up), and
+/// the f32 batch of the forward-dynamics derivatives on its own.
+macro_rules! derivative_rows {
+    ($r:ident, $q:expr, $qd:expr, $x:expr, $q32:expr, $qd32:expr, $x32:expr, $budget:expr, $isa:expr) => {{
+        use $r as r;
+        let (q, qd, x) = (&$q, &$qd, &$x);
+        let mut id = vec![[0.0; r::INVERSE_DYNAMICS_DERIVATIVES_LEN]; BATCH];
+        let mut fd = vec![[0.0; r::FORWARD_DYNAMICS_DERIVATIVES_LEN]; BATCH];
+        let mut fd32 = vec![[0.0f32; r::FORWARD_DYNAMICS_DERIVATIVES_LEN]; BATCH];
+        let inverse = time_pair(
+            BATCH,
+            $budget,
+            || {
+                let states = q.iter().zip(qd.iter()).zip(x.iter());
+                states
+                    .map(|((a, b), c)| {
+                        std::hint::black_box(r::inverse_dynamics_derivatives_flat(a, b, c))[3]
+                    })
+                    .sum()
+            },
+            || {
+                let done = r::inverse_dynamics_derivatives_batch(q, qd, x, &mut id);
+                done.map_or(f64::NAN, |()| id[BATCH - 1][3])
+            },
+        );
+        let forward = time_pair(
+            BATCH,
+            $budget,
+            || {
+                let states = q.iter().zip(qd.iter()).zip(x.iter());
+                states
+                    .map(|((a, b), c)| {
+                        std::hint::black_box(r::forward_dynamics_derivatives(a, b, c)).dqdd_dq[0]
+                            [3]
+                    })
+                    .sum()
+            },
+            || {
+                let done = r::forward_dynamics_derivatives_batch(q, qd, x, &mut fd);
+                done.map_or(f64::NAN, |()| fd[BATCH - 1][3])
+            },
+        );
+        let pair = |name: &str, (a, b): (f64, f64)| Row {
+            extra: vec![("scalar_ns", a), ("batch_ns", b), ("ratio", a / b)],
+            ..row(name, b, $isa)
+        };
+        let f32_ns = time_per_call(BATCH, $budget, || {
+            let done = r::forward_dynamics_derivatives_batch_f32(&$q32, &$qd32, &$x32, &mut fd32);
+            done.map_or(f64::NAN, |()| f64::from(fd32[BATCH - 1][3]))
+        });
+        vec![
+            pair("inverse_dynamics_derivatives_batch", inverse),
+            pair("forward_dynamics_derivatives_batch", forward),
+            row("forward_dynamics_derivatives_f32_batch", f32_ns, $isa),
+        ]
     }};
 }
 
