@@ -21,6 +21,7 @@ pub const HOLD_BANDWIDTH: f64 = 10.0;
 /// arrives ([`InitialInput::Hold`](crate::InitialInput::Hold) without a robot-side loop): per joint
 /// `K_p (q₀ − q) − K_d q̇` with `K_p = m_ii ω²`, `K_d = 2 m_ii ω` (critically damped at
 /// [`HOLD_BANDWIDTH`] for the diagonal of the nominal M(q₀)), undelayed.
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct HoldLoop<const N: usize> {
     kp: [f64; N],
     kd: [f64; N],
@@ -71,6 +72,7 @@ pub(crate) struct Actuator<const N: usize> {
 }
 
 /// The actuator's settings, from the simulator's.
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct ActuatorSetup {
     /// Plant steps per control period.
     pub(crate) sub: usize,

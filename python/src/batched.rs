@@ -1,6 +1,7 @@
 //! The batched entry points of the robots generated with them (`Builder::batched`: Baxter's
 //! left arm and the UR5): M, C, G, M⁻¹ together, forward and inverse dynamics, the bias,
-//! gravity, M, the tool pose and Jacobian and the base regressor over many states, on the lanes the CPU has,
+//! gravity, M, the tool pose and Jacobian, the base regressor and the inverse- and
+//! forward-dynamics derivatives over many states, on the lanes the CPU has,
 //! bit-identical to the scalar code; and a robot file's JIT lane functions
 //! ([`Evaluation::eval_batch`]).
 
@@ -70,6 +71,33 @@ macro_rules! batched {
                 chunked::<{ r::DYNAMICS_LEN }>(q.len(), &mut outs, |at, flat| {
                     r::dynamics_batch(&q[at.clone()], &qd[at], flat).is_ok()
                 })
+            }
+            (Function::InverseDynamicsDerivatives, [dq, dqd]) => {
+                let (q, qd, qdd) = (st(0), st(1), st(2));
+                let nn = N * N;
+                let mut outs = [(nn, Some(dq)), (nn, Some(dqd))];
+                chunked::<{ r::INVERSE_DYNAMICS_DERIVATIVES_LEN }>(
+                    q.len(),
+                    &mut outs,
+                    |at, flat| {
+                        let (a, b, c) = (&q[at.clone()], &qd[at.clone()], &qdd[at]);
+                        r::inverse_dynamics_derivatives_batch(a, b, c, flat).is_ok()
+                    },
+                )
+            }
+            (Function::ForwardDynamicsDerivatives, [dq, dqd, dtau]) => {
+                let (q, qd, tau) = (st(0), st(1), st(2));
+                let nn = N * N;
+                // q̈ leads each state's values; the method returns only the derivatives.
+                let mut outs = [(N, None), (nn, Some(dq)), (nn, Some(dqd)), (nn, Some(dtau))];
+                chunked::<{ r::FORWARD_DYNAMICS_DERIVATIVES_LEN }>(
+                    q.len(),
+                    &mut outs,
+                    |at, flat| {
+                        let (a, b, c) = (&q[at.clone()], &qd[at.clone()], &tau[at]);
+                        r::forward_dynamics_derivatives_batch(a, b, c, flat).is_ok()
+                    },
+                )
             }
             (Function::ToolPose, [pose]) => {
                 let q = st(0);

@@ -83,6 +83,8 @@ def test_batched_robots_use_the_lanes_and_stay_bit_identical(opened, name):
         "tool_pose": (q,),
         "tool_jacobian": (q,),
         "base_regressor": (q, qd, qdd),
+        "inverse_dynamics_derivatives": (q, qd, qdd),
+        "forward_dynamics_derivatives": (q, qd, tau),
     }
     for function, args in batched.items():
         f = getattr(r, function)

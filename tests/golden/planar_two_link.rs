@@ -991,8 +991,9 @@ pub fn tool_pose_jacobian(q: &[f64; 2]) -> (::symdyn_runtime::Pose, [[f64; 2]; 6
         ::symdyn_runtime::__reshape::<6, 2>(&f[16..]),
     )
 }
-/// ∂τ/∂q and ∂τ/∂q̇ at (q, q̇, q̈), by symbolic differentiation of inverse dynamics;
-/// `[i][j]` is ∂τᵢ/∂xⱼ (∂τ/∂q̈ is the mass matrix).
+/// ∂τ/∂q and ∂τ/∂q̇ at (q, q̇, q̈); `[i][j]` is ∂τᵢ/∂xⱼ (∂τ/∂q̈ is the mass matrix).
+/// `inverse_dynamics_derivatives_flat` says which construction the generator kept for
+/// this robot (the analytic Newton–Euler derivatives or the symbolic ones).
 #[inline]
 pub fn inverse_dynamics_derivatives(
     q: &[f64; 2],

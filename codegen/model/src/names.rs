@@ -120,6 +120,14 @@ pub const IN_MODULE: &[&str] = &[
     "base_regressor_batch_f32",
     "base_regressor_batch_soa",
     "base_regressor_batch_soa_f32",
+    "INVERSE_DYNAMICS_DERIVATIVES_LEN",
+    "inverse_dynamics_derivatives_batch",
+    "inverse_dynamics_derivatives_batch_f32",
+    "inverse_dynamics_derivatives_batch_soa",
+    "inverse_dynamics_derivatives_batch_soa_f32",
+    "FORWARD_DYNAMICS_DERIVATIVES_LEN",
+    "forward_dynamics_derivatives_batch",
+    "forward_dynamics_derivatives_batch_f32",
 ];
 
 /// The type generated for robot `name`: `baxter_left` → `BaxterLeft`.

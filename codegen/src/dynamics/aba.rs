@@ -20,9 +20,9 @@ use crate::model::{JointKind, Model};
 
 use super::kinematics::LinkTransform;
 use super::mass::SpatialInertia;
+use super::spatial::{Force, Motion};
 use super::sym::{
-    M3, V3, m3_congruence, m3_mul, m3_mul_v3, m3t_mul_v3, v3_add, v3_const, v3_cross, v3_dot,
-    v3_scale,
+    M3, V3, m3_congruence, m3_mul, m3_mul_v3, m3t_mul_v3, v3_add, v3_const, v3_cross,
 };
 
 /// A symmetric spatial inertia in 3×3 blocks about a frame origin: the force
@@ -33,13 +33,6 @@ struct Articulated {
     a: M3,
     b: M3,
     c: M3,
-}
-
-/// A spatial vector (angular, linear): a motion `(ω, v)` or a force `(n, f)`.
-#[derive(Debug, Clone, Copy)]
-struct Spatial {
-    ang: V3,
-    lin: V3,
 }
 
 fn m3_add(g: &mut Graph, x: &M3, y: &M3) -> M3 {
@@ -84,14 +77,14 @@ fn rigid(g: &mut Graph, b: &SpatialInertia) -> Articulated {
 }
 
 /// `I · m`.
-fn apply(g: &mut Graph, i: &Articulated, m: &Spatial) -> Spatial {
-    let aw = m3_mul_v3(g, &i.a, &m.ang);
-    let bv = m3_mul_v3(g, &i.b, &m.lin);
-    let btw = m3t_mul_v3(g, &i.b, &m.ang);
-    let cv = m3_mul_v3(g, &i.c, &m.lin);
-    Spatial {
-        ang: v3_add(g, &aw, &bv),
-        lin: v3_add(g, &btw, &cv),
+fn apply(g: &mut Graph, i: &Articulated, m: &Motion) -> Force {
+    let aw = m3_mul_v3(g, &i.a, &m.w);
+    let bv = m3_mul_v3(g, &i.b, &m.v);
+    let btw = m3t_mul_v3(g, &i.b, &m.w);
+    let cv = m3_mul_v3(g, &i.c, &m.v);
+    Force {
+        n: v3_add(g, &aw, &bv),
+        f: v3_add(g, &btw, &cv),
     }
 }
 
@@ -126,64 +119,14 @@ fn to_parent(g: &mut Graph, x: &LinkTransform, i: &Articulated) -> Articulated {
     }
 }
 
-/// Parent coordinates → body coordinates: `(Rᵀ ω, Rᵀ (v − p × ω))`.
-fn motion_to_child(g: &mut Graph, x: &LinkTransform, m: &Spatial) -> Spatial {
-    let pw = v3_cross(g, &x.pos, &m.ang);
-    let d: V3 = std::array::from_fn(|i| g.sub(m.lin[i], pw[i]));
-    Spatial {
-        ang: m3t_mul_v3(g, &x.rot, &m.ang),
-        lin: m3t_mul_v3(g, &x.rot, &d),
-    }
-}
-
-/// Body coordinates → parent coordinates for a force: `f′ = R f`, `n′ = R n + p × f′`.
-fn force_to_parent(g: &mut Graph, x: &LinkTransform, w: &Spatial) -> Spatial {
-    let f = m3_mul_v3(g, &x.rot, &w.lin);
-    let rn = m3_mul_v3(g, &x.rot, &w.ang);
-    let pf = v3_cross(g, &x.pos, &f);
-    Spatial {
-        ang: v3_add(g, &rn, &pf),
-        lin: f,
-    }
-}
-
-fn spatial_add(g: &mut Graph, x: &Spatial, y: &Spatial) -> Spatial {
-    Spatial {
-        ang: v3_add(g, &x.ang, &y.ang),
-        lin: v3_add(g, &x.lin, &y.lin),
-    }
-}
-
-fn spatial_dot(g: &mut Graph, x: &Spatial, y: &Spatial) -> Id {
-    let a = v3_dot(g, &x.ang, &y.ang);
-    let l = v3_dot(g, &x.lin, &y.lin);
-    g.add(a, l)
-}
-
-/// The joint's motion subspace `S` scaled by `k`.
-fn joint_motion(g: &mut Graph, x: &LinkTransform, k: Id) -> Spatial {
-    let zero = g.zero();
-    let s = v3_scale(g, k, &x.axis);
-    match x.kind {
-        JointKind::Revolute => Spatial {
-            ang: s,
-            lin: [zero; 3],
-        },
-        JointKind::Prismatic => Spatial {
-            ang: [zero; 3],
-            lin: s,
-        },
-    }
-}
-
-/// `Iᵃ = Iᴬ − U Uᵀ / D` with `U = (u_ang, u_lin)` and `U / D = (k_ang, k_lin)`.
-fn project_out(g: &mut Graph, i: &Articulated, u: &Spatial, k: &Spatial) -> Articulated {
+/// `Iᵃ = Iᴬ − U Uᵀ / D` for the force `U` and `k = U / D`.
+fn project_out(g: &mut Graph, i: &Articulated, u: &Force, k: &Force) -> Articulated {
     let outer = |g: &mut Graph, x: &V3, y: &V3| -> M3 {
         std::array::from_fn(|r| std::array::from_fn(|c| g.mul(x[r], y[c])))
     };
-    let aa = outer(g, &k.ang, &u.ang);
-    let al = outer(g, &k.ang, &u.lin);
-    let ll = outer(g, &k.lin, &u.lin);
+    let aa = outer(g, &k.n, &u.n);
+    let al = outer(g, &k.n, &u.f);
+    let ll = outer(g, &k.f, &u.f);
     // The symmetric blocks share their mirrored entries.
     let sym = |g: &mut Graph, m: &M3, o: &M3| -> M3 {
         let mut s = *m;
@@ -235,15 +178,15 @@ fn annihilate(g: &mut Graph, x: &LinkTransform, ia: &mut Articulated) {
 /// The outward velocity pass's results for one body.
 struct Moving {
     /// Velocity-product acceleration `c = v × S q̇`.
-    coriolis: Spatial,
+    coriolis: Motion,
     /// Bias force `p = v ×* I v`.
-    bias: Spatial,
+    bias: Force,
 }
 
 /// The per-joint quantities of the inward pass that the outward acceleration pass reuses.
 struct Projected {
     /// `U = Iᴬ S`.
-    u: Spatial,
+    u: Force,
     /// `1 / D`.
     dinv: Id,
     /// `u = τ − F − Sᵀ pᴬ`.
@@ -273,23 +216,19 @@ fn velocities(
     own: &[SpatialInertia],
     qd: &[Id],
 ) -> Vec<Moving> {
-    let zero = g.zero();
-    let mut vel = Spatial {
-        ang: [zero; 3],
-        lin: [zero; 3],
-    };
+    let mut vel = Motion::zero(g);
     links
         .iter()
         .zip(own.iter().zip(qd))
         .map(|(x, (body, &v))| {
-            let sq = joint_motion(g, x, v);
-            let vp = motion_to_child(g, x, &vel);
-            vel = spatial_add(g, &vp, &sq);
+            let sq = Motion::joint(g, x, v);
+            let vp = vel.in_child(g, x);
+            vel = vp.add(g, &sq);
             let body = rigid(g, body);
             let iv = apply(g, &body, &vel);
             Moving {
-                coriolis: motion_cross(g, &vel, &sq),
-                bias: force_cross(g, &vel, &iv),
+                coriolis: vel.cross(g, &sq),
+                bias: vel.cross_force(g, &iv),
             }
         })
         .collect()
@@ -307,31 +246,31 @@ fn articulated(
 ) -> Vec<Projected> {
     let n = links.len();
     let mut inertia: Vec<Articulated> = own.iter().map(|b| rigid(g, b)).collect();
-    let mut bias: Vec<Spatial> = moving.iter().map(|m| m.bias).collect();
+    let mut bias: Vec<Force> = moving.iter().map(|m| m.bias).collect();
     let mut out = Vec::with_capacity(n);
     for i in (0..n).rev() {
         let x = &links[i];
         let one = g.one();
-        let s = joint_motion(g, x, one);
+        let s = Motion::joint(g, x, one);
         let u = apply(g, &inertia[i], &s);
-        let d = spatial_dot(g, &s, &u);
+        let d = s.dot(g, &u);
         let armature = model.joints()[i].drive.armature;
         let arm = g.c(armature);
         let d = g.add(d, arm);
         let dinv = g.div(one, d);
-        let sp = spatial_dot(g, &s, &bias[i]);
+        let sp = s.dot(g, &bias[i]);
         let ui = g.sub(torque[i], sp);
         if i > 0 {
-            let k = spatial_scale(g, dinv, &u);
+            let k = u.scale(g, dinv);
             let mut ia = project_out(g, &inertia[i], &u, &k);
             if armature == 0.0 {
                 annihilate(g, x, &mut ia);
             }
             // pᵃ = pᴬ + Iᵃ c + U u / D
             let ic = apply(g, &ia, &moving[i].coriolis);
-            let ku = spatial_scale(g, ui, &k);
-            let pa = spatial_add(g, &bias[i], &ic);
-            let pa = spatial_add(g, &pa, &ku);
+            let ku = k.scale(g, ui);
+            let pa = bias[i].add(g, &ic);
+            let pa = pa.add(g, &ku);
             let moved = to_parent(g, x, &ia);
             let parent = &inertia[i - 1];
             inertia[i - 1] = Articulated {
@@ -339,8 +278,8 @@ fn articulated(
                 b: m3_add(g, &parent.b, &moved.b),
                 c: m3_add(g, &parent.c, &moved.c),
             };
-            let pf = force_to_parent(g, x, &pa);
-            bias[i - 1] = spatial_add(g, &bias[i - 1], &pf);
+            let pf = pa.in_parent(g, x);
+            bias[i - 1] = bias[i - 1].add(g, &pf);
         }
         out.push(Projected {
             u,
@@ -362,51 +301,22 @@ fn accelerations(
 ) -> Vec<Id> {
     let zero = g.zero();
     let up = model.gravity().map(|x| -x);
-    let mut acc = Spatial {
-        ang: [zero; 3],
-        lin: v3_const(g, &up),
+    let mut acc = Motion {
+        w: [zero; 3],
+        v: v3_const(g, &up),
     };
     links
         .iter()
         .zip(moving.iter().zip(projected))
         .map(|(x, (m, p))| {
-            let ap = motion_to_child(g, x, &acc);
-            let a = spatial_add(g, &ap, &m.coriolis);
-            let ua = spatial_dot(g, &p.u, &a);
+            let ap = acc.in_child(g, x);
+            let a = ap.add(g, &m.coriolis);
+            let ua = a.dot(g, &p.u);
             let r = g.sub(p.torque, ua);
             let qdd = g.mul(r, p.dinv);
-            let sa = joint_motion(g, x, qdd);
-            acc = spatial_add(g, &a, &sa);
+            let sa = Motion::joint(g, x, qdd);
+            acc = a.add(g, &sa);
             qdd
         })
         .collect()
-}
-
-fn spatial_scale(g: &mut Graph, k: Id, x: &Spatial) -> Spatial {
-    Spatial {
-        ang: v3_scale(g, k, &x.ang),
-        lin: v3_scale(g, k, &x.lin),
-    }
-}
-
-/// `a × b` for motions.
-fn motion_cross(g: &mut Graph, a: &Spatial, b: &Spatial) -> Spatial {
-    let ww = v3_cross(g, &a.ang, &b.ang);
-    let wv = v3_cross(g, &a.ang, &b.lin);
-    let vw = v3_cross(g, &a.lin, &b.ang);
-    Spatial {
-        ang: ww,
-        lin: v3_add(g, &wv, &vw),
-    }
-}
-
-/// `m ×* f = (ω × n + v × f, ω × f)`.
-fn force_cross(g: &mut Graph, m: &Spatial, f: &Spatial) -> Spatial {
-    let wn = v3_cross(g, &m.ang, &f.ang);
-    let vf = v3_cross(g, &m.lin, &f.lin);
-    let wf = v3_cross(g, &m.ang, &f.lin);
-    Spatial {
-        ang: v3_add(g, &wn, &vf),
-        lin: wf,
-    }
 }

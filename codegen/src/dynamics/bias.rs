@@ -10,18 +10,8 @@ use crate::model::{JointKind, Model};
 
 use super::kinematics::LinkTransform;
 use super::mass::SpatialInertia;
-use super::spatial::{self, Motion};
-use super::sym::{V3, m3_mul_v3, m3t_mul_v3, v3_add, v3_const, v3_cross, v3_dot, v3_scale};
-
-/// Parent coordinates → body coordinates: `(Rᵀ ω, Rᵀ (v − p × ω))`.
-fn motion_to_child(g: &mut Graph, x: &LinkTransform, m: &Motion) -> Motion {
-    let pw = v3_cross(g, &x.pos, &m.w);
-    let d: V3 = std::array::from_fn(|i| g.sub(m.v[i], pw[i]));
-    Motion {
-        w: m3t_mul_v3(g, &x.rot, &m.w),
-        v: m3t_mul_v3(g, &x.rot, &d),
-    }
-}
+use super::spatial::{self, Force, Motion};
+use super::sym::{V3, v3_add, v3_const, v3_cross, v3_dot, v3_scale};
 
 /// `I · m = (Ī ω + h × v, m v − h × ω)` as the pair (moment, force).
 fn inertia_times(g: &mut Graph, b: &SpatialInertia, m: &Motion) -> (V3, V3) {
@@ -74,17 +64,13 @@ fn newton_euler(
     let mut forces: Vec<(V3, V3)> = Vec::with_capacity(n);
     for i in 0..n {
         let x = &links[i];
-        let sq = v3_scale(g, qd[i], &x.axis);
-        let joint = match x.kind {
-            JointKind::Revolute => Motion { w: sq, v: z3 },
-            JointKind::Prismatic => Motion { w: z3, v: sq },
-        };
-        let vp = motion_to_child(g, x, &vel);
+        let joint = Motion::joint(g, x, qd[i]);
+        let vp = vel.in_child(g, x);
         vel = Motion {
             w: v3_add(g, &vp.w, &joint.w),
             v: v3_add(g, &vp.v, &joint.v),
         };
-        let ap = motion_to_child(g, x, &acc);
+        let ap = acc.in_child(g, x);
         let coriolis = vel.cross(g, &joint);
         acc = Motion {
             w: v3_add(g, &ap.w, &coriolis.w),
@@ -116,12 +102,9 @@ fn newton_euler(
             JointKind::Prismatic => v3_dot(g, &x.axis, &ff),
         };
         if i > 0 {
-            let f = m3_mul_v3(g, &x.rot, &ff);
-            let rn = m3_mul_v3(g, &x.rot, &fn_);
-            let pf = v3_cross(g, &x.pos, &f);
-            let n_parent = v3_add(g, &rn, &pf);
+            let up = Force { n: fn_, f: ff }.in_parent(g, x);
             let (pn, pfo) = forces[i - 1];
-            forces[i - 1] = (v3_add(g, &pn, &n_parent), v3_add(g, &pfo, &f));
+            forces[i - 1] = (v3_add(g, &pn, &up.n), v3_add(g, &pfo, &up.f));
         }
     }
     tau

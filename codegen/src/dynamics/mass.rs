@@ -12,6 +12,7 @@ use crate::expr::{Graph, Id};
 use crate::model::{JointKind, Model};
 
 use super::kinematics::LinkTransform;
+use super::spatial::{Force, add_inertia};
 use super::sym::{
     M3, V3, m3_congruence, m3_const, m3_mul_v3, v3_add, v3_const, v3_cross, v3_dot, v3_scale,
 };
@@ -76,34 +77,6 @@ pub fn to_parent(g: &mut Graph, x: &LinkTransform, b: &SpatialInertia) -> Spatia
     }
 }
 
-fn add_inertia(g: &mut Graph, a: &SpatialInertia, b: &SpatialInertia) -> SpatialInertia {
-    let inertia =
-        std::array::from_fn(|i| std::array::from_fn(|j| g.add(a.inertia[i][j], b.inertia[i][j])));
-    SpatialInertia {
-        mass: g.add(a.mass, b.mass),
-        h: v3_add(g, &a.h, &b.h),
-        inertia,
-    }
-}
-
-/// A spatial force: moment `n` about the frame origin and force `f`.
-#[derive(Debug, Clone, Copy)]
-struct Force {
-    n: V3,
-    f: V3,
-}
-
-/// Carries a force from body coordinates to parent coordinates: `f' = R f`, `n' = R n + p × f'`.
-fn force_to_parent(g: &mut Graph, x: &LinkTransform, w: &Force) -> Force {
-    let f = m3_mul_v3(g, &x.rot, &w.f);
-    let rn = m3_mul_v3(g, &x.rot, &w.n);
-    let pf = v3_cross(g, &x.pos, &f);
-    Force {
-        n: v3_add(g, &rn, &pf),
-        f,
-    }
-}
-
 /// The generalized force a joint feels from a spatial force in its body's frame: `sᵀ w`.
 fn project(g: &mut Graph, x: &LinkTransform, w: &Force) -> Id {
     match x.kind {
@@ -156,7 +129,7 @@ pub fn composite(g: &mut Graph, model: &Model, links: &[LinkTransform]) -> Compo
         };
         m[i * n + i] = project(g, x, &w);
         for j in (0..i).rev() {
-            w = force_to_parent(g, &links[j + 1], &w);
+            w = w.in_parent(g, &links[j + 1]);
             let e = project(g, &links[j], &w);
             m[j * n + i] = e;
             m[i * n + j] = e;

@@ -1,16 +1,18 @@
-//! Spatial vectors and inertias: the algebra of the Newton–Euler passes (`bias.rs`, in body
-//! coordinates; `rnea_derivatives.rs`, everything in one frame). Motions are `(ω, v)` with `v`
-//! the velocity of the body point at the frame's origin; forces are `(n, f)` with the moment `n`
-//! about the origin.
+//! Spatial vectors and inertias: the algebra of the recursive passes (`bias.rs` and `aba.rs`,
+//! in body coordinates, carried between bodies by the joint transforms; `rnea_derivatives.rs`,
+//! everything in one frame). Motions are `(ω, v)` with `v` the velocity of the body point at
+//! the frame's origin; forces are `(n, f)` with the moment `n` about the origin.
 //!
 //! In one frame every quantity of a body moves with it, so a joint's rotation acts on all of
 //! them by one cross product, and composite quantities are plain sums (no transform between
 //! bodies): what makes the analytic derivatives a few dot products per pair of joints.
 
 use crate::expr::{Graph, Id};
+use crate::model::JointKind;
 
+use super::kinematics::LinkTransform;
 use super::mass::SpatialInertia;
-use super::sym::{M3, V3, m3_mul_v3, v3_add, v3_cross, v3_dot, v3_scale};
+use super::sym::{M3, V3, m3_mul_v3, m3t_mul_v3, v3_add, v3_cross, v3_dot, v3_scale};
 
 /// A spatial motion vector (angular, linear at the origin).
 #[derive(Debug, Clone, Copy)]
@@ -48,6 +50,28 @@ impl Motion {
         Motion {
             w: [z; 3],
             v: [z; 3],
+        }
+    }
+
+    /// The joint's motion subspace `S` scaled by `k` (body coordinates): `(k·axis, 0)` for a
+    /// revolute joint, `(0, k·axis)` for a prismatic one.
+    pub fn joint(g: &mut Graph, x: &LinkTransform, k: Id) -> Motion {
+        let zero = g.zero();
+        let s = v3_scale(g, k, &x.axis);
+        match x.kind {
+            JointKind::Revolute => Motion { w: s, v: [zero; 3] },
+            JointKind::Prismatic => Motion { w: [zero; 3], v: s },
+        }
+    }
+
+    /// The motion in the child body's coordinates, from its parent's: `(Rᵀ ω, Rᵀ (v − p × ω))`
+    /// for the joint transform `x` (rotation `R`, origin `p` in the parent).
+    pub fn in_child(&self, g: &mut Graph, x: &LinkTransform) -> Motion {
+        let pw = v3_cross(g, &x.pos, &self.w);
+        let d: V3 = std::array::from_fn(|i| g.sub(self.v[i], pw[i]));
+        Motion {
+            w: m3t_mul_v3(g, &x.rot, &self.w),
+            v: m3t_mul_v3(g, &x.rot, &d),
         }
     }
 
@@ -97,6 +121,18 @@ impl Motion {
 }
 
 impl Force {
+    /// The force in the parent's coordinates, from the child body's: `f′ = R f`,
+    /// `n′ = R n + p × f′` for the joint transform `x`.
+    pub fn in_parent(&self, g: &mut Graph, x: &LinkTransform) -> Force {
+        let f = m3_mul_v3(g, &x.rot, &self.f);
+        let rn = m3_mul_v3(g, &x.rot, &self.n);
+        let pf = v3_cross(g, &x.pos, &f);
+        Force {
+            n: v3_add(g, &rn, &pf),
+            f,
+        }
+    }
+
     /// `self + b`.
     pub fn add(&self, g: &mut Graph, b: &Force) -> Force {
         Force {

@@ -316,13 +316,70 @@ impl Entry<'_> {
         }
     }
 
-    /// The public entry point (its runners are in the instruction sets' modules).
+    /// The arms of the entry point's `match` on the instruction set: each calls its set's
+    /// runner.
+    fn dispatch_arms(&self) -> Vec<TokenStream> {
+        let (rt, args) = (self.rt, self.args());
+        let suffix = if self.single { "f32" } else { "f64" };
+        let runner = format_ident!("{}_batch{}_{suffix}", stem(self.spec), self.layout());
+        SETS.iter()
+            .rev()
+            .map(|set| {
+                let m = format_ident!("{}", set.module);
+                let v = format_ident!("{}", set.variant);
+                match set.feature {
+                    // SAFETY: `instruction_set` only returns sets this CPU supports.
+                    Some(_) => quote! {
+                        #[cfg(any(target_arch = "x86_64", target_arch = "x86"))]
+                        #rt::batch::InstructionSet::#v => unsafe { #m::#runner(#(#args,)* out) },
+                    },
+                    None => quote!(_ => #m::#runner(#(#args,)* out),),
+                }
+            })
+            .collect()
+    }
+
+    /// The entry point's doc comment: what it computes, in which precision and layout.
+    fn doc(&self) -> String {
+        let k = self.spec.roots.len();
+        let layout = if solves_per_state(self.spec) {
+            format!(
+                "one entry per state: q̈ (n), ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ = M⁻¹ (n² each, row-major), \
+                 {k} values, the lanes' LDLᵀ factors and ∂τ/∂x solved state by state"
+            )
+        } else if self.soa {
+            format!(
+                "structure of arrays: value k of state s at `out[k * states + s]`, {k} values \
+                 per state, the results left in the lanes' layout"
+            )
+        } else {
+            "one entry per state".to_string()
+        };
+        format!(
+            " `{}` of every state ({}), into `out` ({layout}), on the lanes the CPU \
+             has (see `symdyn_runtime::batch`). Every input must hold the same number of \
+             states, and `out` its values for as many; a state with a NaN or huge angle is \
+             computed by the scalar code.",
+            if solves_per_state(self.spec) {
+                "forward_dynamics_derivatives"
+            } else {
+                &self.spec.name
+            },
+            if self.single {
+                "single precision"
+            } else {
+                "double precision, bit-identical to the scalar functions"
+            }
+        )
+    }
+
+    /// The public entry point (its runners are in the instruction sets' modules): the length
+    /// check, the dispatch, and for the forward-dynamics derivatives the solve of each state.
     fn items(&self) -> TokenStream {
         let rt = self.rt;
         let (s, args) = (self.scalar(), self.args());
         let n = Literal::usize_unsuffixed(self.spec.inputs[0].len);
         let k = Literal::usize_unsuffixed(self.spec.roots.len());
-        let suffix = if self.single { "f32" } else { "f64" };
         let f = format_ident!(
             "{}_batch{}{}",
             stem(self.spec),
@@ -339,49 +396,8 @@ impl Entry<'_> {
         } else {
             quote!(#rt::batch::check_batch(&[#(#checks,)* ("out", out.len())])?;)
         };
-        let mut arms = Vec::new();
-        for set in SETS.iter().rev() {
-            let runner = format_ident!("{}_batch{}_{suffix}", stem(self.spec), self.layout());
-            let m = format_ident!("{}", set.module);
-            let v = format_ident!("{}", set.variant);
-            match set.feature {
-                // SAFETY: `instruction_set` only returns sets this CPU supports.
-                Some(_) => arms.push(quote! {
-                    #[cfg(any(target_arch = "x86_64", target_arch = "x86"))]
-                    #rt::batch::InstructionSet::#v => unsafe { #m::#runner(#(#args,)* out) },
-                }),
-                None => arms.push(quote!(_ => #m::#runner(#(#args,)* out),)),
-            }
-        }
-        let layout = if solves_per_state(self.spec) {
-            format!(
-                "one entry per state: q̈ (n), ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ = M⁻¹ (n² each, row-major), \
-                 {k} values, the lanes' LDLᵀ factors and ∂τ/∂x solved state by state"
-            )
-        } else if self.soa {
-            format!(
-                "structure of arrays: value k of state s at `out[k * states + s]`, {k} values \
-                 per state, the results left in the lanes' layout"
-            )
-        } else {
-            "one entry per state".to_string()
-        };
-        let doc = format!(
-            " `{}` of every state ({}), into `out` ({layout}), on the lanes the CPU \
-             has (see `symdyn_runtime::batch`). Every input must hold the same number of \
-             states, and `out` its values for as many; a state with a NaN or huge angle is \
-             computed by the scalar code.",
-            if solves_per_state(self.spec) {
-                "forward_dynamics_derivatives"
-            } else {
-                &self.spec.name
-            },
-            if self.single {
-                "single precision"
-            } else {
-                "double precision, bit-identical to the scalar functions"
-            }
-        );
+        let arms = self.dispatch_arms();
+        let doc = self.doc();
         let out_type = self.out_type();
         let solve = if solves_per_state(self.spec) {
             quote! {

@@ -141,7 +141,11 @@ pub fn forward_dynamics_derivatives_from_ldl<const N: usize>(
 #[inline]
 pub fn forward_dynamics_derivatives_in_place<S: Scalar, const N: usize>(flat: &mut [S]) {
     let nn = N * N;
-    assert_eq!(flat.len(), 3 * nn + N, "forward-dynamics derivatives of {N} joints");
+    assert_eq!(
+        flat.len(),
+        3 * nn + N,
+        "forward-dynamics derivatives of {N} joints"
+    );
     let matrix = |at: usize| -> [[S; N]; N] {
         core::array::from_fn(|i| core::array::from_fn(|j| flat[at + i * N + j]))
     };

@@ -90,7 +90,10 @@ fn single_precision_close<const K: usize>(
             .iter()
             .zip(&w)
             .fold(0.0f64, |m, (a, b)| m.max((f64::from(*a) - b).abs()));
-        assert!(worst <= 1e-4 * scale, "{what}: state {k}: {worst:e} of {scale:e}");
+        assert!(
+            worst <= 1e-4 * scale,
+            "{what}: state {k}: {worst:e} of {scale:e}"
+        );
     }
 }
 

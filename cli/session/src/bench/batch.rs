@@ -63,7 +63,9 @@ macro_rules! rows_of {
             done.map_or(f64::NAN, |()| x)
         };
         let mut rows = soa_rows!(r, q, qd, q32, qd32, budget, isa);
-        rows.extend(derivative_rows!(r, q, qd, tau, q32, qd32, tau32, budget, isa));
+        rows.extend(derivative_rows!(
+            r, q, qd, tau, q32, qd32, tau32, budget, isa
+        ));
         rows.extend([
             row(
                 "all_batch",
@@ -273,8 +275,7 @@ macro_rules! derivative_rows {
                 let states = q.iter().zip(qd.iter()).zip(x.iter());
                 states
                     .map(|((a, b), c)| {
-                        std::hint::black_box(r::forward_dynamics_derivatives(a, b, c)).dqdd_dq[0]
-                            [3]
+                        std::hint::black_box(r::forward_dynamics_derivatives(a, b, c)).dqdd_dq[0][3]
                     })
                     .sum()
             },
