@@ -31,6 +31,8 @@ fn main() {
         // Cargo sets CARGO_FEATURE_GENERIC for the `generic` feature (and reruns build.rs when
         // features change).
         .generic(std::env::var_os("CARGO_FEATURE_GENERIC").is_some())
+        // The `batch-derivatives` feature: lane copies of the batched robots' derivatives.
+        .batched_derivatives(std::env::var_os("CARGO_FEATURE_BATCH_DERIVATIVES").is_some())
         // Robots whose files did not change keep their module (not expanded again, and the
         // incremental release build of this crate does not recompile them).
         .skip_unchanged(true)

@@ -72,6 +72,7 @@ pub struct Builder {
     source_base: Option<PathBuf>,
     batched: Vec<String>,
     generic: Option<bool>,
+    batched_derivatives: bool,
     skip_unchanged: bool,
 }
 
@@ -145,6 +146,16 @@ impl Builder {
         self
     }
 
+    /// Whether the [`batched`](Self::batched) robots' derivative batches
+    /// (`inverse_dynamics_derivatives_batch`, `forward_dynamics_derivatives_batch` and their
+    /// twins) run on lanes (off by default). Off, those entry points run the scalar code state
+    /// by state; on, they are 2.5–4.5× faster per state and the robots' release build takes
+    /// about half as long again (five lane copies of two functions of 4–6 thousand operations).
+    pub fn batched_derivatives(mut self, on: bool) -> Builder {
+        self.batched_derivatives = on;
+        self
+    }
+
     /// Whether every robot gets its `generic` module (every function generic over the runtime's
     /// `Scalar`; on by default). Robots generated with [`batched`](Self::batched) have at least
     /// the functions their f32 batches fall back to, whatever this says.
@@ -215,6 +226,7 @@ impl Builder {
         if let Some(on) = self.generic {
             opts.generic = on;
         }
+        opts.batch_derivatives = self.batched_derivatives;
         opts
     }
 

@@ -22,4 +22,9 @@
 
 pub use symdyn_runtime::*;
 
+/// Whether the batched robots' derivative batches (`inverse_dynamics_derivatives_batch`,
+/// `forward_dynamics_derivatives_batch` and their twins) run on lanes: the `batch-derivatives`
+/// feature. Without it they run the scalar code state by state.
+pub const BATCH_DERIVATIVE_LANES: bool = cfg!(feature = "batch-derivatives");
+
 include!(concat!(env!("OUT_DIR"), "/robots.rs"));

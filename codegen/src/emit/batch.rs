@@ -8,7 +8,9 @@
 //!
 //! Only the functions in [`BATCHED`] get lane copies: they are what samplers, identification,
 //! the predictor and MPC or DDP rollouts call in bulk, and each copy costs compile time (five
-//! copies per function). The full regressor is left out. The forward-dynamics derivatives'
+//! copies per function). The full regressor is left out. The derivatives get lane copies only
+//! when the build asks for them (`EmitOptions::batch_derivatives`); without, their entry points
+//! exist all the same and run the scalar code state by state. The forward-dynamics derivatives'
 //! lanes compute what their scalar function does (the LDLᵀ factors, q̈ and ∂τ/∂x); each state
 //! is then solved in place by the runtime (`forward_dynamics_derivatives_in_place`), so their
 //! batches have the per-state layout only.
@@ -41,6 +43,13 @@ pub const BATCHED: [&str; 10] = [
 /// derivatives, whose entry points return q̈ and ∂q̈/∂x rather than the factors.
 fn solves_per_state(spec: &FnSpec) -> bool {
     spec.name == "forward_dynamics_derivatives_flat"
+}
+
+/// Whether a batched function gets lane copies: all but the derivatives always, the
+/// derivatives when the build asks for them (`EmitOptions::batch_derivatives`); without lanes
+/// their entry points run the scalar code state by state.
+fn has_lanes(spec: &FnSpec, derivative_lanes: bool) -> bool {
+    derivative_lanes || !spec.name.ends_with("_derivatives_flat")
 }
 
 /// `dynamics_flat`: M, C, G and M⁻¹ in one array (the generic and batched form of `dynamics`).
@@ -151,6 +160,9 @@ struct Entry<'a> {
     /// Structure-of-arrays results (`<f>_batch_soa`: value k of state s at `out[k · states +
     /// s]`) instead of one array per state (`<f>_batch`).
     soa: bool,
+    /// Whether the function has lane copies; without, every instruction set runs the scalar
+    /// code and the entry point calls the baseline set's runner.
+    lanes: bool,
 }
 
 impl Entry<'_> {
@@ -257,7 +269,7 @@ impl Entry<'_> {
     /// The runner of one instruction set: the scalar loop, or the lanes through `run_soa`
     /// (`run_soa_values` for structure-of-arrays results).
     fn runner(&self, set: &Set) -> TokenStream {
-        if scalar_path(set.feature, self.single) {
+        if !self.lanes || scalar_path(set.feature, self.single) {
             return self.scalar_runner();
         }
         let rt = self.rt;
@@ -316,13 +328,18 @@ impl Entry<'_> {
         }
     }
 
-    /// The arms of the entry point's `match` on the instruction set: each calls its set's
-    /// runner.
-    fn dispatch_arms(&self) -> Vec<TokenStream> {
+    /// The call of the runners: a `match` on the instruction set whose arms call their set's
+    /// runner, or the baseline set's runner for a function without lanes.
+    fn dispatch(&self) -> TokenStream {
         let (rt, args) = (self.rt, self.args());
         let suffix = if self.single { "f32" } else { "f64" };
         let runner = format_ident!("{}_batch{}_{suffix}", stem(self.spec), self.layout());
-        SETS.iter()
+        if !self.lanes {
+            let m = format_ident!("{}", SETS[0].module);
+            return quote!(#m::#runner(#(#args,)* out););
+        }
+        let arms = SETS
+            .iter()
             .rev()
             .map(|set| {
                 let m = format_ident!("{}", set.module);
@@ -336,7 +353,12 @@ impl Entry<'_> {
                     None => quote!(_ => #m::#runner(#(#args,)* out),),
                 }
             })
-            .collect()
+            .collect::<Vec<_>>();
+        quote! {
+            match #rt::batch::instruction_set() {
+                #(#arms)*
+            }
+        }
     }
 
     /// The entry point's doc comment: what it computes, in which precision and layout.
@@ -345,7 +367,7 @@ impl Entry<'_> {
         let layout = if solves_per_state(self.spec) {
             format!(
                 "one entry per state: q̈ (n), ∂q̈/∂q, ∂q̈/∂q̇ and ∂q̈/∂τ = M⁻¹ (n² each, row-major), \
-                 {k} values, the lanes' LDLᵀ factors and ∂τ/∂x solved state by state"
+                 {k} values; the LDLᵀ factors and ∂τ/∂x are solved state by state"
             )
         } else if self.soa {
             format!(
@@ -355,11 +377,17 @@ impl Entry<'_> {
         } else {
             "one entry per state".to_string()
         };
+        let how = if self.lanes {
+            "on the lanes the CPU has (see `symdyn_runtime::batch`)"
+        } else {
+            "state by state on the scalar code (this build has no lane copies of it: \
+             `Builder::batched_derivatives`, the `batch-derivatives` feature of \
+             symdyn-generated)"
+        };
         format!(
-            " `{}` of every state ({}), into `out` ({layout}), on the lanes the CPU \
-             has (see `symdyn_runtime::batch`). Every input must hold the same number of \
-             states, and `out` its values for as many; a state with a NaN or huge angle is \
-             computed by the scalar code.",
+            " `{}` of every state ({}), into `out` ({layout}), {how}. Every input must hold \
+             the same number of states, and `out` its values for as many; a state with a NaN \
+             or huge angle is computed by the scalar code.",
             if solves_per_state(self.spec) {
                 "forward_dynamics_derivatives"
             } else {
@@ -396,7 +424,7 @@ impl Entry<'_> {
         } else {
             quote!(#rt::batch::check_batch(&[#(#checks,)* ("out", out.len())])?;)
         };
-        let arms = self.dispatch_arms();
+        let dispatch = self.dispatch();
         let doc = self.doc();
         let out_type = self.out_type();
         let solve = if solves_per_state(self.spec) {
@@ -412,9 +440,7 @@ impl Entry<'_> {
             #[doc = #doc]
             pub fn #f(#(#params,)* out: #out_type) -> Result<(), #rt::batch::BatchLengthError> {
                 #check
-                match #rt::batch::instruction_set() {
-                    #(#arms)*
-                }
+                #dispatch
                 #solve
                 Ok(())
             }
@@ -423,14 +449,28 @@ impl Entry<'_> {
 }
 
 /// The batched items of a robot module.
-pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
+pub fn items(
+    e: &Expansion,
+    rt: &TokenStream,
+    max_ops: usize,
+    derivative_lanes: bool,
+) -> TokenStream {
     let specs = batched_specs(e);
+    let with_lanes: Vec<FnSpec> = specs
+        .iter()
+        .filter(|s| has_lanes(s, derivative_lanes))
+        .cloned()
+        .collect();
     let modules = SETS.iter().map(|set| {
         let m = format_ident!("{}", set.module);
-        let body = lanes_module(&specs, e, rt, max_ops, set);
+        let body = lanes_module(&with_lanes, e, rt, max_ops, set);
+        // A function without lanes has its scalar runner in the baseline set only.
         let runners = specs
             .iter()
-            .flat_map(|spec| entries(spec, rt).map(|entry| entry.runner(set)));
+            .flat_map(|spec| entries(spec, rt, has_lanes(spec, derivative_lanes)))
+            .filter(|entry| entry.lanes || set.feature.is_none())
+            .map(|entry| entry.runner(set))
+            .collect::<Vec<_>>();
         let doc = format!(
             " Lane loops compiled for {}.",
             set.feature.unwrap_or("the baseline target")
@@ -462,9 +502,9 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
         };
         quote!(#[doc = #doc] pub const #c: usize = #k;)
     });
-    let entries = specs
-        .iter()
-        .flat_map(|spec| entries(spec, rt).map(|entry| entry.items()));
+    let entries = specs.iter().flat_map(|spec| {
+        entries(spec, rt, has_lanes(spec, derivative_lanes)).map(|entry| entry.items())
+    });
     quote! {
         #(#lens)*
 
@@ -476,7 +516,11 @@ pub fn items(e: &Expansion, rt: &TokenStream, max_ops: usize) -> TokenStream {
 
 /// The entry points of a batched function: f64 and f32, each with one array per state and
 /// (unless each state is solved afterwards) with structure-of-arrays results.
-fn entries<'a>(spec: &'a FnSpec, rt: &'a TokenStream) -> impl Iterator<Item = Entry<'a>> {
+fn entries<'a>(
+    spec: &'a FnSpec,
+    rt: &'a TokenStream,
+    lanes: bool,
+) -> impl Iterator<Item = Entry<'a>> {
     let layouts: &[bool] = if solves_per_state(spec) {
         &[false]
     } else {
@@ -488,6 +532,7 @@ fn entries<'a>(spec: &'a FnSpec, rt: &'a TokenStream) -> impl Iterator<Item = En
             single,
             rt,
             soa,
+            lanes,
         })
     })
 }

@@ -31,6 +31,11 @@ pub struct EmitOptions {
     /// Generate the `generic` module (every function generic over `Scalar`); always with
     /// `batch`.
     pub generic: bool,
+    /// With `batch`, lane copies of the inverse- and forward-dynamics derivatives too. Without
+    /// it their batched entry points exist all the same and run the scalar code state by
+    /// state (bit-identical, no faster): five lane copies of these two functions double a
+    /// 7-joint arm's batched code and add about half to its release build.
+    pub batch_derivatives: bool,
 }
 
 impl Default for EmitOptions {
@@ -42,6 +47,7 @@ impl Default for EmitOptions {
             embedded: Vec::new(),
             batch: false,
             generic: true,
+            batch_derivatives: false,
         }
     }
 }
@@ -198,7 +204,7 @@ fn generic_and_batch(
         TokenStream::new()
     };
     let batch = if opts.batch {
-        super::batch::items(e, rt, max_ops)
+        super::batch::items(e, rt, max_ops, opts.batch_derivatives)
     } else {
         TokenStream::new()
     };
@@ -315,8 +321,8 @@ mod tests {
 
     /// Every item the emitter generates in a robot module is one `symdyn-model` reserves, so
     /// that robot-name validation knows every name a robot's type could clash with.
-    #[test]
-    fn every_generated_item_is_reserved_in_the_model() {
+    /// A two-joint arm.
+    fn two_joint_arm() -> crate::model::Model {
         let toml = "name = \"arm\"\nconvention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n\
             [[link]]\njoint = \"j1\"\ntype = \"revolute\"\na = 0.5\nd = 0.0\nalpha = 0.3\n\
             theta_offset = 0.0\nmass = 1.0\ncom = [0.1, 0.0, 0.0]\n\
@@ -326,8 +332,67 @@ mod tests {
             "{toml}{}",
             &toml[toml.find("[[link]]").unwrap()..].replace("j1", "j2")
         );
-        let model =
-            crate::model::parse_robot_str("arm.toml", std::path::Path::new("."), &toml).unwrap();
+        crate::model::parse_robot_str("arm.toml", std::path::Path::new("."), &toml).unwrap()
+    }
+
+    /// The names of the functions in module `module` of the emitted items (`None`: top level).
+    fn functions_in(file: &syn::File, module: Option<&str>) -> Vec<String> {
+        let items = match module {
+            None => &file.items,
+            Some(m) => file
+                .items
+                .iter()
+                .find_map(|i| match i {
+                    syn::Item::Mod(x) if x.ident == m => x.content.as_ref().map(|c| &c.1),
+                    _ => None,
+                })
+                .unwrap_or_else(|| panic!("no module {m}")),
+        };
+        items
+            .iter()
+            .filter_map(|i| match i {
+                syn::Item::Fn(f) => Some(f.sig.ident.to_string()),
+                _ => None,
+            })
+            .collect()
+    }
+
+    /// The derivative batches exist with and without their lane copies; only
+    /// `batch_derivatives` adds the lane functions and the wide sets' runners.
+    #[test]
+    fn derivative_lanes_follow_the_option() {
+        let model = two_joint_arm();
+        let e = crate::dynamics::expand(&model);
+        for lanes in [false, true] {
+            let opts = EmitOptions {
+                batch: true,
+                batch_derivatives: lanes,
+                ..EmitOptions::default()
+            };
+            let file: syn::File = syn::parse2(emit_robot(&model, &e, &opts).0).unwrap();
+            let top = functions_in(&file, None);
+            for f in [
+                "inverse_dynamics_derivatives_batch",
+                "inverse_dynamics_derivatives_batch_soa_f32",
+                "forward_dynamics_derivatives_batch",
+                "forward_dynamics_derivatives_batch_f32",
+            ] {
+                assert!(top.iter().any(|t| t == f), "{f} missing (lanes {lanes})");
+            }
+            let wide = functions_in(&file, Some("avx512"));
+            for f in ["inverse_dynamics_derivatives_f64", "forward_dynamics_derivatives_batch_f64"] {
+                assert_eq!(wide.iter().any(|t| t == f), lanes, "{f} (lanes {lanes})");
+            }
+            // The other batches keep their lanes either way.
+            assert!(wide.iter().any(|t| t == "dynamics_f64"), "lanes {lanes}");
+            let baseline = functions_in(&file, Some("sse2"));
+            assert!(baseline.iter().any(|t| t == "forward_dynamics_derivatives_batch_f64"));
+        }
+    }
+
+    #[test]
+    fn every_generated_item_is_reserved_in_the_model() {
+        let model = two_joint_arm();
         let e = crate::dynamics::expand(&model);
         let opts = EmitOptions {
             max_ops_per_function: 16, // forces split functions and their parts

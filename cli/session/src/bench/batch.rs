@@ -243,7 +243,8 @@ macro_rules! soa_rows {
 }
 
 /// The derivative batches against the scalar functions over the same 1024 states, in
-/// alternating rounds (`scalar_ns`, `batch_ns`, `ratio` = scalar / batch, the speed-up), and
+/// alternating rounds (`scalar_ns`, `batch_ns`, `ratio` = scalar / batch, the speed-up;
+/// `lanes`: whether this build has their lane copies, the `batch-derivatives` feature), and
 /// the f32 batch of the forward-dynamics derivatives on its own.
 macro_rules! derivative_rows {
     ($r:ident, $q:expr, $qd:expr, $x:expr, $q32:expr, $qd32:expr, $x32:expr, $budget:expr, $isa:expr) => {{
@@ -284,8 +285,16 @@ macro_rules! derivative_rows {
                 done.map_or(f64::NAN, |()| fd[BATCH - 1][3])
             },
         );
+        // `lanes` 0: a build without the `batch-derivatives` feature, whose batches run the
+        // scalar code (a ratio near 1 is then the expected one).
+        let lanes = f64::from(u8::from(symdyn_generated::BATCH_DERIVATIVE_LANES));
         let pair = |name: &str, (a, b): (f64, f64)| Row {
-            extra: vec![("scalar_ns", a), ("batch_ns", b), ("ratio", a / b)],
+            extra: vec![
+                ("scalar_ns", a),
+                ("batch_ns", b),
+                ("ratio", a / b),
+                ("lanes", lanes),
+            ],
             ..row(name, b, $isa)
         };
         let f32_ns = time_per_call(BATCH, $budget, || {

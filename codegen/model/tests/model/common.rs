@@ -112,6 +112,5 @@ pub fn load_urdf_str(
     let toml = format!(
         "name = \"t\"\nurdf = \"robot.urdf\"\nbase_link = \"{base}\"\ntip_link = \"{tip}\"\n{extra}\n"
     );
-    let r = parse_robot_str("robot.toml", &dir, &toml);
-    r
+    parse_robot_str("robot.toml", &dir, &toml)
 }
