@@ -306,7 +306,6 @@ mod tests {
             Err(ControlCmdError::Session(symdyn_session::Error::Usage(_)))
         ));
         assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
-        let _ = std::fs::remove_dir_all(&d);
     }
 
     #[test]
@@ -340,6 +339,5 @@ mod tests {
             std::fs::read_to_string(foreign.join("notes.txt")).unwrap(),
             "keep"
         );
-        let _ = std::fs::remove_dir_all(&d);
     }
 }

@@ -149,7 +149,7 @@ impl Builder {
     /// Whether the [`batched`](Self::batched) robots' derivative batches
     /// (`inverse_dynamics_derivatives_batch`, `forward_dynamics_derivatives_batch` and their
     /// twins) run on lanes (off by default). Off, those entry points run the scalar code state
-    /// by state; on, they are 2.5–4.5× faster per state and the robots' release build takes
+    /// by state; on, they are 2–4.6× faster per state (by instruction set and robot) and the robots' release build takes
     /// about half as long again (five lane copies of two functions of 4–6 thousand operations).
     pub fn batched_derivatives(mut self, on: bool) -> Builder {
         self.batched_derivatives = on;

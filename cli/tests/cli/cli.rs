@@ -99,7 +99,6 @@ fn bad_states(tag: &str, doc: Value, needles: &[&str]) {
             assert!(err.contains(n), "{tag}: stderr lacks `{n}`:\n{err}");
         }
     }
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 fn ok_state() -> Value {
@@ -172,7 +171,6 @@ fn eval_unknown_robot_and_bad_json() {
         "{}",
         stderr(&o)
     );
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 fn expected_generate() -> String {
@@ -210,7 +208,6 @@ fn generate_prints_what_build_rs_writes() {
         want,
         "-o writes the same code"
     );
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -233,7 +230,6 @@ fn generate_bad_file_exits_2() {
         "{err}"
     );
     assert!(!out.exists(), "-o written despite the error");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]

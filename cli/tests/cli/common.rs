@@ -68,7 +68,6 @@ pub fn simulate_refuses_and_writes_nothing(tag: &str, cases: &[(&[&str], &str)])
         refused(&symdyn(&a), &[needle]);
     }
     assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 /// Every number of a JSON value (nested arrays flattened, row-major).

@@ -103,7 +103,6 @@ fn a_bad_servo_bandwidth_is_an_error_and_writes_nothing() {
     );
     refused(&symdyn(&["robustness", "--servo", "-1"]), &["positive"]);
     assert_eq!(std::fs::read_dir(&d).unwrap().count(), 0, "nothing written");
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -351,7 +350,6 @@ fn sea_and_torque_sensors_are_reported_and_the_effort_is_quantized() {
     ]))["plant"]["effects"]["sea"];
     assert_eq!(u["preset"], "uniform", "{u}");
     assert_eq!(u["joints"][0]["torque_gain"], 2.0);
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -409,7 +407,6 @@ fn caps_and_bad_tasks_are_errors_and_write_nothing() {
         vec![std::ffi::OsString::from("bad.toml")],
         "nothing written"
     );
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[test]
@@ -444,7 +441,6 @@ fn rerunning_keeps_the_users_files_and_names_them() {
         "mine"
     );
     assert!(out.join("summary.json").is_file());
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 #[cfg(unix)]
@@ -479,7 +475,6 @@ fn a_signalled_sweep_leaves_no_staging_folder_or_created_parent() {
             .map(|e| e.unwrap().path())
             .collect();
         assert!(left.is_empty(), "left behind: {left:?}");
-        let _ = std::fs::remove_dir_all(&d);
     }
 }
 

@@ -97,6 +97,14 @@ fn scalar_path(feature: Option<&str>, single: bool) -> bool {
     feature.is_none() && !single
 }
 
+/// The instruction set every x86 CPU has (and the only one elsewhere): the one without
+/// target features, whose module holds the runners of the functions without lanes.
+fn baseline() -> &'static Set {
+    SETS.iter()
+        .find(|s| s.feature.is_none())
+        .expect("SETS has a baseline set")
+}
+
 /// An instruction set: its module, `InstructionSet` variant, target features and (f64, f32)
 /// lanes.
 struct Set {
@@ -335,7 +343,7 @@ impl Entry<'_> {
         let suffix = if self.single { "f32" } else { "f64" };
         let runner = format_ident!("{}_batch{}_{suffix}", stem(self.spec), self.layout());
         if !self.lanes {
-            let m = format_ident!("{}", SETS[0].module);
+            let m = format_ident!("{}", baseline().module);
             return quote!(#m::#runner(#(#args,)* out););
         }
         let arms = SETS
@@ -372,7 +380,12 @@ impl Entry<'_> {
         } else if self.soa {
             format!(
                 "structure of arrays: value k of state s at `out[k * states + s]`, {k} values \
-                 per state, the results left in the lanes' layout"
+                 per state{}",
+                if self.lanes {
+                    ", the results left in the lanes' layout"
+                } else {
+                    ""
+                }
             )
         } else {
             "one entry per state".to_string()
@@ -384,10 +397,14 @@ impl Entry<'_> {
              `Builder::batched_derivatives`, the `batch-derivatives` feature of \
              symdyn-generated)"
         };
+        let odd = if self.lanes {
+            "; a state with a NaN or huge angle is computed by the scalar code"
+        } else {
+            ""
+        };
         format!(
             " `{}` of every state ({}), into `out` ({layout}), {how}. Every input must hold \
-             the same number of states, and `out` its values for as many; a state with a NaN \
-             or huge angle is computed by the scalar code.",
+             the same number of states, and `out` its values for as many{odd}.",
             if solves_per_state(self.spec) {
                 "forward_dynamics_derivatives"
             } else {
@@ -468,7 +485,7 @@ pub fn items(
         let runners = specs
             .iter()
             .flat_map(|spec| entries(spec, rt, has_lanes(spec, derivative_lanes)))
-            .filter(|entry| entry.lanes || set.feature.is_none())
+            .filter(|entry| entry.lanes || std::ptr::eq(set, baseline()))
             .map(|entry| entry.runner(set))
             .collect::<Vec<_>>();
         let doc = format!(

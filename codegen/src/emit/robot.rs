@@ -380,13 +380,20 @@ mod tests {
                 assert!(top.iter().any(|t| t == f), "{f} missing (lanes {lanes})");
             }
             let wide = functions_in(&file, Some("avx512"));
-            for f in ["inverse_dynamics_derivatives_f64", "forward_dynamics_derivatives_batch_f64"] {
+            for f in [
+                "inverse_dynamics_derivatives_f64",
+                "forward_dynamics_derivatives_batch_f64",
+            ] {
                 assert_eq!(wide.iter().any(|t| t == f), lanes, "{f} (lanes {lanes})");
             }
             // The other batches keep their lanes either way.
             assert!(wide.iter().any(|t| t == "dynamics_f64"), "lanes {lanes}");
             let baseline = functions_in(&file, Some("sse2"));
-            assert!(baseline.iter().any(|t| t == "forward_dynamics_derivatives_batch_f64"));
+            assert!(
+                baseline
+                    .iter()
+                    .any(|t| t == "forward_dynamics_derivatives_batch_f64")
+            );
         }
     }
 

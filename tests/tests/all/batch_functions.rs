@@ -97,6 +97,60 @@ fn single_precision_close<const K: usize>(
     }
 }
 
+/// The derivative batches of one robot module on the current instruction set: ∂τ/∂x against
+/// the scalar flat function, and q̈ with ∂q̈/∂x (the lanes' factors solved state by state)
+/// against the scalar function, which solves through `forward_dynamics_derivatives_from_ldl`;
+/// the f32 twins against the scalar f32 code and, for the forward ones, the f64 results.
+macro_rules! check_derivatives {
+    ($m:ident, ($q:expr, $qd:expr, $x:expr), ($q32:expr, $qd32:expr, $x32:expr), $at:expr) => {{
+        use $m as r;
+        const N: usize = r::DOF;
+        let (q, qd, x): (&[[f64; N]], &[[f64; N]], &[[f64; N]]) = ($q, $qd, $x);
+        let (q32, qd32, x32): (&[[f32; N]], &[[f32; N]], &[[f32; N]]) = ($q32, $qd32, $x32);
+        let len = q.len();
+        let at = $at;
+        // The derivatives: ∂τ/∂x against the scalar flat function, and q̈ with ∂q̈/∂x
+        // (the lanes' factors solved state by state) against the scalar function, which
+        // solves through `forward_dynamics_derivatives_from_ldl`.
+        let mut d = vec![[0.0; r::INVERSE_DYNAMICS_DERIVATIVES_LEN]; len];
+        r::inverse_dynamics_derivatives_batch(&q, &qd, &x, &mut d).unwrap();
+        same_bits(&at("inverse_dynamics_derivatives"), &d, |k| {
+            r::inverse_dynamics_derivatives_flat(&q[k], &qd[k], &x[k])
+        });
+        let mut f = vec![[0.0; r::FORWARD_DYNAMICS_DERIVATIVES_LEN]; len];
+        r::forward_dynamics_derivatives_batch(&q, &qd, &x, &mut f).unwrap();
+        same_bits(&at("forward_dynamics_derivatives"), &f, |k| {
+            fd_derivatives_flat(&r::forward_dynamics_derivatives(&q[k], &qd[k], &x[k]))
+        });
+        let mut d32 = vec![[0.0f32; r::INVERSE_DYNAMICS_DERIVATIVES_LEN]; len];
+        r::inverse_dynamics_derivatives_batch_f32(&q32, &qd32, &x32, &mut d32).unwrap();
+        same_bits(&at("inverse_dynamics_derivatives f32"), &d32, |k| {
+            r::generic::inverse_dynamics_derivatives_flat::<f32>(&q32[k], &qd32[k], &x32[k])
+        });
+        // f32 forward derivatives: the lanes against the scalar f32 code, and the solved
+        // result against the f64 one to single precision (the solve is the runtime's, so
+        // the f64 comparison is what holds it).
+        let mut f32s_out = vec![[0.0f32; r::FORWARD_DYNAMICS_DERIVATIVES_LEN]; len];
+        r::forward_dynamics_derivatives_batch_f32(&q32, &qd32, &x32, &mut f32s_out).unwrap();
+        same_bits(&at("forward_dynamics_derivatives f32"), &f32s_out, |k| {
+            let mut v =
+                r::generic::forward_dynamics_derivatives_flat::<f32>(&q32[k], &qd32[k], &x32[k]);
+            symdyn_runtime::forward_dynamics_derivatives_in_place::<f32, N>(&mut v);
+            v
+        });
+        let ordinary = |k: usize| q32[k].iter().all(|a| a.abs() < 1.0e4);
+        single_precision_close(
+            &at("forward_dynamics_derivatives f32"),
+            &f32s_out,
+            ordinary,
+            |k| {
+                let (q, qd, x) = (widen(&q32[k]), widen(&qd32[k]), widen(&x32[k]));
+                fd_derivatives_flat(&r::forward_dynamics_derivatives(&q, &qd, &x))
+            },
+        );
+    }};
+}
+
 /// The checks of one robot module, for every batched function.
 macro_rules! check_robot {
     ($m:ident, $robot:expr, $n:literal) => {{
@@ -194,45 +248,7 @@ macro_rules! check_robot {
                 r::generic::base_regressor_flat::<f32>(&q32[k], &qd32[k], &x32[k])
             });
 
-            // The derivatives: ∂τ/∂x against the scalar flat function, and q̈ with ∂q̈/∂x
-            // (the lanes' factors solved state by state) against the scalar function, which
-            // solves through `forward_dynamics_derivatives_from_ldl`.
-            let mut d = vec![[0.0; r::INVERSE_DYNAMICS_DERIVATIVES_LEN]; len];
-            r::inverse_dynamics_derivatives_batch(&q, &qd, &x, &mut d).unwrap();
-            same_bits(&at("inverse_dynamics_derivatives"), &d, |k| {
-                r::inverse_dynamics_derivatives_flat(&q[k], &qd[k], &x[k])
-            });
-            let mut f = vec![[0.0; r::FORWARD_DYNAMICS_DERIVATIVES_LEN]; len];
-            r::forward_dynamics_derivatives_batch(&q, &qd, &x, &mut f).unwrap();
-            same_bits(&at("forward_dynamics_derivatives"), &f, |k| {
-                fd_derivatives_flat(&r::forward_dynamics_derivatives(&q[k], &qd[k], &x[k]))
-            });
-            let mut d32 = vec![[0.0f32; r::INVERSE_DYNAMICS_DERIVATIVES_LEN]; len];
-            r::inverse_dynamics_derivatives_batch_f32(&q32, &qd32, &x32, &mut d32).unwrap();
-            same_bits(&at("inverse_dynamics_derivatives f32"), &d32, |k| {
-                r::generic::inverse_dynamics_derivatives_flat::<f32>(&q32[k], &qd32[k], &x32[k])
-            });
-            // f32 forward derivatives: the lanes against the scalar f32 code, and the solved
-            // result against the f64 one to single precision (the solve is the runtime's, so
-            // the f64 comparison is what holds it).
-            let mut f32s_out = vec![[0.0f32; r::FORWARD_DYNAMICS_DERIVATIVES_LEN]; len];
-            r::forward_dynamics_derivatives_batch_f32(&q32, &qd32, &x32, &mut f32s_out).unwrap();
-            same_bits(&at("forward_dynamics_derivatives f32"), &f32s_out, |k| {
-                let mut v =
-                    r::generic::forward_dynamics_derivatives_flat::<f32>(&q32[k], &qd32[k], &x32[k]);
-                symdyn_runtime::forward_dynamics_derivatives_in_place::<f32, N>(&mut v);
-                v
-            });
-            let ordinary = |k: usize| q32[k].iter().all(|a| a.abs() < 1.0e4);
-            single_precision_close(
-                &at("forward_dynamics_derivatives f32"),
-                &f32s_out,
-                ordinary,
-                |k| {
-                    let (q, qd, x) = (widen(&q32[k]), widen(&qd32[k]), widen(&x32[k]));
-                    fd_derivatives_flat(&r::forward_dynamics_derivatives(&q, &qd, &x))
-                },
-            );
+            check_derivatives!($m, (&q, &qd, &x), (&q32, &qd32, &x32), at);
 
             // Lengths that disagree are an error naming the argument, not a panic.
             let err = r::inverse_dynamics_batch(&q, &qd, &x[1..], &mut v).unwrap_err();

@@ -332,7 +332,6 @@ fn file_errors_name_the_path() {
         e.contains(&f.display().to_string()) && e.contains("mass") && e.contains("elbow"),
         "{e}"
     );
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 /// `Builder` with one good and one bad robot writes nothing at all to its out_dir.
@@ -369,7 +368,6 @@ fn builder_on_a_bad_file_writes_nothing() {
         .generate()
         .unwrap();
     assert!(out.join("robots.rs").is_file() && out.join("planar_two_link.rs").is_file());
-    let _ = std::fs::remove_dir_all(&d);
 }
 
 /// The exact message for `text`.
